@@ -1,0 +1,2 @@
+//! The Seahelm executive: mission model, behaviour-tree helm, navigation, the GNC tick chain,
+//! plugin loading, the simulator and telemetry. `main.rs` is the command line only.

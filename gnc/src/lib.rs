@@ -1,0 +1,1 @@
+//! GNC math shared by the standard plugins and the simulator.

@@ -1,0 +1,257 @@
+//! Support for [`export_plugins!`](crate::export_plugins): a plugin file's list of
+//! factories, and the constructors the root module dispatches to.
+
+use crate::describe::{ErrorKind, PluginError, PluginInfo, PluginKind};
+use crate::host::{Context, HostServices, Logger};
+use crate::params::{schema_json, Params};
+use crate::traits::*;
+use abi_stable::{
+    sabi_trait::TD_Opaque,
+    std_types::{RResult, RStr, RString, RVec},
+};
+use std::marker::PhantomData;
+
+/// One exported plugin, type-erased inside its own file. Not part of the ABI.
+pub trait Factory: Sync {
+    fn info(&self) -> PluginInfo;
+    fn id(&self) -> &'static str;
+    fn kind(&self) -> PluginKind;
+    fn new_guidance(&self, _: &Params, _: &Context) -> Result<GuidanceBox, PluginError> {
+        Err(wrong_kind(self.id(), PluginKind::Guidance))
+    }
+    fn new_regulator(&self, _: &Params, _: &Context) -> Result<RegulatorBox, PluginError> {
+        Err(wrong_kind(self.id(), PluginKind::Regulator))
+    }
+    fn new_avoidance(&self, _: &Params, _: &Context) -> Result<AvoidanceBox, PluginError> {
+        Err(wrong_kind(self.id(), PluginKind::Avoidance))
+    }
+    fn new_allocator(&self, _: &Params, _: &Context) -> Result<AllocatorBox, PluginError> {
+        Err(wrong_kind(self.id(), PluginKind::Allocation))
+    }
+    fn new_effector(&self, _: &Params, _: &Context) -> Result<EffectorBox, PluginError> {
+        Err(wrong_kind(self.id(), PluginKind::Effector))
+    }
+    fn params(&self) -> &'static [crate::ParamSpec];
+}
+
+fn wrong_kind(id: &str, asked: PluginKind) -> PluginError {
+    PluginError::new(
+        ErrorKind::UnknownPlugin,
+        format!("`{id}` is not a {} plugin", asked.as_str()),
+    )
+}
+
+fn info_of<T: Plugin>() -> PluginInfo {
+    PluginInfo {
+        id: T::ID.into(),
+        role: T::ROLE,
+        version: T::VERSION.into(),
+        description: T::DESCRIPTION.into(),
+        params_schema: schema_json(T::PARAMS).into(),
+    }
+}
+
+macro_rules! kind_factory {
+    ($name:ident, $bound:ident, $kind:expr, $method:ident, $boxty:ty, $to:ident) => {
+        #[allow(non_camel_case_types)]
+        #[doc(hidden)]
+        pub struct $name<T>(PhantomData<fn() -> T>);
+
+        impl<T> $name<T> {
+            pub const NEW: Self = $name(PhantomData);
+        }
+
+        impl<T: $bound> Factory for $name<T> {
+            fn info(&self) -> PluginInfo {
+                info_of::<T>()
+            }
+            fn id(&self) -> &'static str {
+                T::ID
+            }
+            fn kind(&self) -> PluginKind {
+                $kind
+            }
+            fn params(&self) -> &'static [crate::ParamSpec] {
+                T::PARAMS
+            }
+            fn $method(&self, params: &Params, ctx: &Context) -> Result<$boxty, PluginError> {
+                if T::ROLE.kind() != $kind {
+                    return Err(PluginError::new(
+                        ErrorKind::Internal,
+                        format!(
+                            "`{}` declares role {:?} but is exported as {}",
+                            T::ID,
+                            T::ROLE,
+                            $kind.as_str()
+                        ),
+                    ));
+                }
+                let p = T::new(params, ctx)?;
+                Ok($to::from_value(Guarded::new(p, ctx.log), TD_Opaque))
+            }
+        }
+    };
+}
+
+kind_factory!(
+    guidance,
+    Guidance,
+    PluginKind::Guidance,
+    new_guidance,
+    GuidanceBox,
+    GuidanceFfi_TO
+);
+kind_factory!(
+    regulator,
+    Regulator,
+    PluginKind::Regulator,
+    new_regulator,
+    RegulatorBox,
+    RegulatorFfi_TO
+);
+kind_factory!(
+    avoidance,
+    Avoidance,
+    PluginKind::Avoidance,
+    new_avoidance,
+    AvoidanceBox,
+    AvoidanceFfi_TO
+);
+kind_factory!(
+    allocation,
+    Allocator,
+    PluginKind::Allocation,
+    new_allocator,
+    AllocatorBox,
+    AllocatorFfi_TO
+);
+kind_factory!(
+    effector,
+    Effector,
+    PluginKind::Effector,
+    new_effector,
+    EffectorBox,
+    EffectorFfi_TO
+);
+
+/// The catalogue of a file.
+pub fn catalogue(factories: &[&dyn Factory]) -> RResult<RVec<PluginInfo>, PluginError> {
+    guard("catalogue", || {
+        Ok(factories.iter().map(|f| f.info()).collect())
+    })
+}
+
+/// Finds `id`, validates `params`, and calls `make` on the factory, all under the panic guard.
+pub fn construct<B>(
+    factories: &[&dyn Factory],
+    id: RStr<'_>,
+    params: RStr<'_>,
+    host: HostServices,
+    make: impl FnOnce(&dyn Factory, &Params, &Context) -> Result<B, PluginError>,
+) -> RResult<B, PluginError> {
+    guard("construction", || {
+        let f = factories
+            .iter()
+            .find(|f| f.id() == id.as_str())
+            .ok_or_else(|| {
+                PluginError::new(
+                    ErrorKind::UnknownPlugin,
+                    format!("no plugin `{id}` in this file"),
+                )
+            })?;
+        let p = Params::parse(params.as_str(), f.params())
+            .map_err(|e| PluginError::new(e.kind, format!("{}: {}", f.id(), e.message)))?;
+        let ctx = Context {
+            log: Logger::new(host, f.id()),
+        };
+        make(*f, &p, &ctx)
+    })
+}
+
+/// One line describing how this file was built.
+pub fn build_info() -> RString {
+    format!(
+        "seahelm-plugin-api {}, {} build",
+        env!("CARGO_PKG_VERSION"),
+        if cfg!(debug_assertions) {
+            "debug"
+        } else {
+            "release"
+        }
+    )
+    .into()
+}
+
+/// Exports a set of plugins from a `cdylib`: one invocation per crate.
+///
+/// ```ignore
+/// seahelm_plugin_api::export_plugins! {
+///     guidance: TrackFollowing,
+///     guidance: Disabled,
+///     regulator: VelocityPid,
+/// }
+/// ```
+///
+/// Each type implements [`Plugin`](crate::Plugin) and the trait of its kind. Every call into
+/// the plugins — catalogue, construction, tick — runs under `catch_unwind` inside this file.
+#[macro_export]
+macro_rules! export_plugins {
+    ($($kind:ident : $ty:ty),+ $(,)?) => {
+        #[doc(hidden)]
+        pub mod __seahelm_export {
+            #[allow(unused_imports)]
+            use super::*;
+            use $crate::abi_stable::std_types::{RResult, RStr, RString, RVec};
+            use $crate::export::Factory;
+
+            pub static FACTORIES: &[&dyn Factory] = &[$(&$crate::export::$kind::<$ty>::NEW),+];
+
+            extern "C" fn catalogue() -> RResult<RVec<$crate::PluginInfo>, $crate::PluginError> {
+                $crate::export::catalogue(FACTORIES)
+            }
+            extern "C" fn new_guidance(id: RStr<'_>, p: RStr<'_>, h: $crate::HostServices)
+                -> RResult<$crate::GuidanceBox, $crate::PluginError> {
+                $crate::export::construct(FACTORIES, id, p, h, |f, p, c| f.new_guidance(p, c))
+            }
+            extern "C" fn new_regulator(id: RStr<'_>, p: RStr<'_>, h: $crate::HostServices)
+                -> RResult<$crate::RegulatorBox, $crate::PluginError> {
+                $crate::export::construct(FACTORIES, id, p, h, |f, p, c| f.new_regulator(p, c))
+            }
+            extern "C" fn new_avoidance(id: RStr<'_>, p: RStr<'_>, h: $crate::HostServices)
+                -> RResult<$crate::AvoidanceBox, $crate::PluginError> {
+                $crate::export::construct(FACTORIES, id, p, h, |f, p, c| f.new_avoidance(p, c))
+            }
+            extern "C" fn new_allocator(id: RStr<'_>, p: RStr<'_>, h: $crate::HostServices)
+                -> RResult<$crate::AllocatorBox, $crate::PluginError> {
+                $crate::export::construct(FACTORIES, id, p, h, |f, p, c| f.new_allocator(p, c))
+            }
+            extern "C" fn new_effector(id: RStr<'_>, p: RStr<'_>, h: $crate::HostServices)
+                -> RResult<$crate::EffectorBox, $crate::PluginError> {
+                $crate::export::construct(FACTORIES, id, p, h, |f, p, c| f.new_effector(p, c))
+            }
+            extern "C" fn build_info() -> RString {
+                $crate::export::build_info()
+            }
+
+            /// The module value, for in-process tests of this crate.
+            pub fn module() -> $crate::SeahelmModuleRef {
+                use $crate::abi_stable::prefix_type::PrefixTypeTrait;
+                $crate::SeahelmModule {
+                    catalogue,
+                    new_guidance,
+                    new_regulator,
+                    new_avoidance,
+                    new_allocator,
+                    new_effector,
+                    build_info,
+                }
+                .leak_into_prefix()
+            }
+
+            #[$crate::abi_stable::export_root_module]
+            pub fn seahelm_root_module() -> $crate::SeahelmModuleRef {
+                module()
+            }
+        }
+    };
+}

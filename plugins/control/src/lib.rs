@@ -1,0 +1,1 @@
+//! Standard control plugins.
