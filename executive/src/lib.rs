@@ -1,2 +1,4 @@
 //! The Seahelm executive: mission model, behaviour-tree helm, navigation, the GNC tick chain,
 //! plugin loading, the simulator and telemetry. `main.rs` is the command line only.
+
+pub mod cli;

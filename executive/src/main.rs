@@ -1,1 +1,16 @@
-fn main() {}
+//! The `seahelm` command line. Every subcommand lives in `seahelm::cli`; this file only parses
+//! arguments, sets up logging and maps the outcome to an exit code (0 success, 1 the mission
+//! or a conformance check failed, 2 bad input or configuration).
+
+use clap::Parser;
+use seahelm::cli::{Cli, Command};
+use std::process::ExitCode;
+
+fn main() -> ExitCode {
+    let cli = Cli::parse();
+    seahelm::cli::init_logging(cli.verbose, cli.quiet);
+    let status = match &cli.command {
+        Command::Plugins(args) => seahelm::cli::plugins::run(&cli, args),
+    };
+    ExitCode::from(status as u8)
+}

@@ -1,0 +1,57 @@
+//! Subcommands of the `seahelm` binary, one file each.
+
+pub mod plugins;
+
+use clap::{ArgAction, Parser, Subcommand};
+use std::path::PathBuf;
+
+/// Seahelm: a mission executive for autonomous underwater vehicles.
+#[derive(Debug, Parser)]
+#[command(name = "seahelm", version, about)]
+pub struct Cli {
+    /// More log output (-v info, -vv debug, -vvv trace). RUST_LOG overrides.
+    #[arg(short, long, action = ArgAction::Count, global = true)]
+    pub verbose: u8,
+    /// Only errors.
+    #[arg(short, long, global = true)]
+    pub quiet: bool,
+    /// Extra folder to search for plugin `.so` files, searched first (repeatable).
+    #[arg(long = "plugin-path", value_name = "DIR", global = true)]
+    pub plugin_path: Vec<PathBuf>,
+    #[command(subcommand)]
+    pub command: Command,
+}
+
+#[derive(Debug, Subcommand)]
+pub enum Command {
+    /// List the plugins found on the search path, from their own self-description.
+    Plugins(plugins::Args),
+}
+
+/// Process exit status, as documented in the README.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum Status {
+    /// The command did what was asked.
+    Success = 0,
+    /// The mission did not complete, or a conformance check failed.
+    Failed = 1,
+    /// Bad input or configuration.
+    BadInput = 2,
+}
+
+/// Logs go to stderr; `RUST_LOG` wins over `-v`/`-q`.
+pub fn init_logging(verbose: u8, quiet: bool) {
+    use tracing_subscriber::EnvFilter;
+    let default = match (quiet, verbose) {
+        (true, _) => "error",
+        (false, 0) => "warn",
+        (false, 1) => "info",
+        (false, 2) => "debug",
+        _ => "trace",
+    };
+    let filter = EnvFilter::try_from_default_env().unwrap_or_else(|_| EnvFilter::new(default));
+    let _ = tracing_subscriber::fmt()
+        .with_env_filter(filter)
+        .with_writer(std::io::stderr)
+        .try_init();
+}
