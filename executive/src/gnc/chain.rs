@@ -1,0 +1,479 @@
+//! The tick chain of DESIGN.md / the paper's Fig. 3, after the helm:
+//! avoidance → guidance → regulators → allocation → effector inverses → actuator commands.
+//!
+//! One call of [`Chain::tick`] is a pure function of its inputs and the plugins' state: time
+//! comes in as `nav.time_s`, nothing is read from a clock, nothing is allocated in the steady
+//! state (every value crossing a plugin boundary is a fixed-size `repr(C)` value on the stack
+//! or in a buffer owned here). Every plugin call goes through a [`Slot`], so an error, a
+//! caught panic or a non-finite output switches to the fallback or fails the stage safely.
+
+use super::slot::{check_finite, Slot, SlotState};
+use crate::events::EventLog;
+use seahelm_plugin_api::{
+    AllocationProblem, AllocationResult, AllocatorBox, AvoidanceBox, AvoidanceInput,
+    AvoidanceOutput, AvoidanceStatus, Constraints, EffectorBox, EffectorGeometry, FlowState, Goal,
+    GuidanceBox, GuidanceFeedback, GuidanceInput, NavState, Path, PlaneOutput, RegulatorBox,
+    RegulatorInput, Setpoints, Wrench, MAX_EFFECTORS,
+};
+
+/// The three guidance planes, in the order of [`ChainInput::modes`].
+pub const PLANES: [&str; 3] = ["frontal", "vertical", "horizontal"];
+
+/// One effector: its geometry (with the input bounds its model reports) and its model.
+pub struct EffectorSlot {
+    pub name: String,
+    pub geometry: EffectorGeometry,
+    pub model: Slot<EffectorBox>,
+}
+
+/// Vehicle-level allocation settings.
+#[derive(Debug, Clone, Copy)]
+pub struct AllocationConfig {
+    /// E_DOF of (22): which of [X, Y, Z, K, M, N] are allocated.
+    pub dof_selected: [bool; 6],
+    /// Diagonal of W in (20), per effector.
+    pub weights: [f64; MAX_EFFECTORS],
+    /// Diagonal of Q in (19), per DOF.
+    pub dof_priority: [f64; 6],
+    /// Water density ρ, kg/m³, for the control-surface models.
+    pub density_kgpm3: f64,
+}
+
+/// Everything the chain is built from.
+pub struct ChainParts {
+    /// Guidance modes per plane (frontal, vertical, horizontal); the helm picks one per plane
+    /// by index.
+    pub planes: [Vec<Slot<GuidanceBox>>; 3],
+    pub velocity: Slot<RegulatorBox>,
+    pub orientation: Slot<RegulatorBox>,
+    pub reactive: Vec<Slot<AvoidanceBox>>,
+    pub deliberative: Vec<Slot<AvoidanceBox>>,
+    pub allocator: Slot<AllocatorBox>,
+    pub effectors: Vec<EffectorSlot>,
+    pub allocation: AllocationConfig,
+}
+
+/// What the helm and navigation give the chain each tick.
+#[derive(Debug, Clone, Copy)]
+pub struct ChainInput {
+    pub nav: NavState,
+    pub goal: Goal,
+    pub constraints: Constraints,
+    /// Index of the active mode in each plane's list (frontal, vertical, horizontal).
+    pub modes: [usize; 3],
+    /// Availability ε_i of each effector from the actuators' health monitors (Sec. 4.5).
+    pub available: [bool; MAX_EFFECTORS],
+    /// Control period, s.
+    pub dt_s: f64,
+}
+
+/// What one tick produces, for the actuators, the helm and telemetry.
+#[derive(Debug, Clone, Copy)]
+pub struct ChainOutput {
+    /// Goal and constraints after reactive avoidance.
+    pub goal: Goal,
+    pub constraints: Constraints,
+    pub avoidance: AvoidanceStatus,
+    /// A deliberative strategy's path, for the helm to accept or reject (Sec. 4.2).
+    pub recommendation: Option<Path>,
+    pub setpoints: Setpoints,
+    pub feedback: GuidanceFeedback,
+    /// τ_d from the regulators.
+    pub demand: Wrench,
+    /// The allocation algorithm's result, in force space.
+    pub allocation: AllocationResult,
+    /// Wrench T·h(u*) of the commands actually sent, (18).
+    pub allocated: Wrench,
+    /// Actuator commands u* after h⁻¹ and the clamp of (21); 0 for unavailable effectors.
+    pub commands: [f64; MAX_EFFECTORS],
+    /// A stage has no working plugin left (its safe output was used).
+    pub plugin_failed: bool,
+}
+
+pub struct Chain {
+    parts: ChainParts,
+    problem: AllocationProblem,
+    active_modes: [usize; 3],
+    last_track: [[f64; 2]; 2],
+    started: bool,
+    pub events: EventLog,
+}
+
+impl Chain {
+    /// Builds the chain and the static part of the allocation problem: the TCM columns
+    /// (17)–(18) of every effector, E_DOF and the weights.
+    pub fn new(parts: ChainParts) -> Chain {
+        let mut problem = AllocationProblem::EMPTY;
+        problem.n = parts.effectors.len().min(MAX_EFFECTORS) as u32;
+        for (i, e) in parts.effectors.iter().take(MAX_EFFECTORS).enumerate() {
+            problem.tcm_columns[i] = tcm_column(&e.geometry);
+            problem.available[i] = true;
+        }
+        problem.dof_selected = parts.allocation.dof_selected;
+        problem.weights = parts.allocation.weights;
+        problem.dof_priority = parts.allocation.dof_priority;
+        problem.configuration_epoch = 1;
+        Chain {
+            parts,
+            problem,
+            active_modes: [usize::MAX; 3],
+            last_track: [[f64::NAN; 2]; 2],
+            started: false,
+            events: EventLog::with_capacity(256),
+        }
+    }
+
+    /// Ids of the modes of one plane, in index order.
+    pub fn mode_ids(&self, plane: usize) -> impl Iterator<Item = &str> {
+        self.parts.planes[plane].iter().map(|s| s.active_id())
+    }
+
+    pub fn effector_names(&self) -> impl Iterator<Item = &str> {
+        self.parts.effectors.iter().map(|e| e.name.as_str())
+    }
+
+    /// Injects a plugin fault at `t_s` into the slot called `role` (simulation only).
+    /// Returns false when no slot has that role.
+    pub fn inject_fault(&mut self, role: &str, t_s: f64) -> bool {
+        let p = &mut self.parts;
+        let mut found = false;
+        let hit = |r: &str| r == role;
+        for plane in p.planes.iter_mut() {
+            for s in plane.iter_mut().filter(|s| hit(&s.role)) {
+                s.inject_fault_at(t_s);
+                found = true;
+            }
+        }
+        for s in [&mut p.velocity, &mut p.orientation]
+            .into_iter()
+            .filter(|s| hit(&s.role))
+        {
+            s.inject_fault_at(t_s);
+            found = true;
+        }
+        for s in p
+            .reactive
+            .iter_mut()
+            .chain(p.deliberative.iter_mut())
+            .filter(|s| hit(&s.role))
+        {
+            s.inject_fault_at(t_s);
+            found = true;
+        }
+        if hit(&p.allocator.role) {
+            p.allocator.inject_fault_at(t_s);
+            found = true;
+        }
+        found
+    }
+
+    /// Emergency bypass: pass the vehicle's emergency commands straight to the actuators.
+    /// Nothing else runs (paper Sec. 1, "direct access to actuators by-passing the control
+    /// chain").
+    pub fn emergency_output(
+        &self,
+        commands: [f64; MAX_EFFECTORS],
+        input: &ChainInput,
+    ) -> ChainOutput {
+        ChainOutput {
+            goal: input.goal,
+            constraints: input.constraints,
+            avoidance: AvoidanceStatus::Clear,
+            recommendation: None,
+            setpoints: Setpoints::INACTIVE,
+            feedback: GuidanceFeedback::NONE,
+            demand: Wrench::ZERO,
+            allocation: AllocationResult::ZERO,
+            allocated: Wrench::ZERO,
+            commands,
+            plugin_failed: false,
+        }
+    }
+
+    pub fn tick(&mut self, input: &ChainInput) -> ChainOutput {
+        let t = input.nav.time_s;
+        let mut failed = false;
+
+        // Avoidance (Sec. 4.2): reactive strategies in order, each on the previous one's
+        // output; deliberative ones only when a reactive one signals failure.
+        let mut av = AvoidanceOutput {
+            goal: input.goal,
+            constraints: input.constraints,
+            status: AvoidanceStatus::Clear,
+        };
+        for s in self.parts.reactive.iter_mut() {
+            let ain = AvoidanceInput {
+                nav: input.nav,
+                goal: av.goal,
+                constraints: av.constraints,
+            };
+            let r = s.call(t, &mut self.events, |b| {
+                let mut out = AvoidanceOutput {
+                    goal: ain.goal,
+                    constraints: ain.constraints,
+                    status: AvoidanceStatus::Clear,
+                };
+                b.react(&ain, &mut out)
+                    .into_result()
+                    .map_err(|e| e.to_string())?;
+                check_finite(
+                    "goal",
+                    &[out.goal.target_depth_m, out.goal.cruise_speed_mps],
+                )?;
+                Ok(out)
+            });
+            match r {
+                Some(out) => {
+                    let status = worst(av.status, out.status);
+                    av = AvoidanceOutput { status, ..out };
+                }
+                None => failed = true,
+            }
+        }
+        let mut recommendation = None;
+        if av.status == AvoidanceStatus::Failure {
+            let ain = AvoidanceInput {
+                nav: input.nav,
+                goal: av.goal,
+                constraints: av.constraints,
+            };
+            for s in self.parts.deliberative.iter_mut() {
+                let r = s.call(t, &mut self.events, |b| {
+                    let mut path = Path::EMPTY;
+                    let has = b
+                        .propose(&ain, &mut path)
+                        .into_result()
+                        .map_err(|e| e.to_string())?;
+                    for p in path.points() {
+                        check_finite("path", p)?;
+                    }
+                    Ok(has.then_some(path))
+                });
+                match r {
+                    Some(Some(path)) => {
+                        recommendation = Some(path);
+                        break;
+                    }
+                    Some(None) => {}
+                    None => failed = true,
+                }
+            }
+        }
+
+        // Guidance (Sec. 4.3): one mode per plane. The integral of (9) belongs to one track:
+        // the horizontal mode is reset whenever the track changes, and a mode is reset when
+        // it becomes active, so no state leaks from an earlier use.
+        let track = [av.goal.start_ne_m, av.goal.destination_ne_m];
+        let track_changed = !self.started || track != self.last_track;
+        self.last_track = track;
+        self.started = true;
+        let gin = GuidanceInput {
+            nav: input.nav,
+            goal: av.goal,
+            constraints: av.constraints,
+            dt_s: input.dt_s,
+        };
+        let mut setpoints = Setpoints::INACTIVE;
+        let mut feedback = GuidanceFeedback::NONE;
+        for (p, modes) in self.parts.planes.iter_mut().enumerate() {
+            let Some(slot) = modes.get_mut(input.modes[p]) else {
+                continue;
+            };
+            let reset = input.modes[p] != self.active_modes[p] || (p == 2 && track_changed);
+            self.active_modes[p] = input.modes[p];
+            let r = slot.call(t, &mut self.events, |b| {
+                if reset {
+                    b.reset().into_result().map_err(|e| e.to_string())?;
+                }
+                let mut out = PlaneOutput::INACTIVE;
+                b.step(&gin, &mut out)
+                    .into_result()
+                    .map_err(|e| e.to_string())?;
+                for sp in out
+                    .setpoints
+                    .linear
+                    .iter()
+                    .chain(out.setpoints.angular.iter())
+                {
+                    if sp.active {
+                        check_finite("set-point", &[sp.value])?;
+                    }
+                }
+                Ok(out)
+            });
+            let Some(out) = r else {
+                failed = true;
+                continue;
+            };
+            merge_plane(p, &out, &mut setpoints, &mut feedback);
+        }
+
+        // Regulators (Sec. 4.4): forces from velocity errors (13), moments from attitude (14).
+        let rin = RegulatorInput {
+            nav: input.nav,
+            setpoints,
+            dt_s: input.dt_s,
+        };
+        let mut demand = Wrench::ZERO;
+        for (slot, dst) in [
+            (&mut self.parts.velocity, &mut demand.force_n),
+            (&mut self.parts.orientation, &mut demand.moment_nm),
+        ] {
+            let r = slot.call(t, &mut self.events, |b| {
+                let mut out = [0.0; 3];
+                b.step(&rin, &mut out)
+                    .into_result()
+                    .map_err(|e| e.to_string())?;
+                check_finite("wrench", &out)?;
+                Ok(out)
+            });
+            match r {
+                Some(v) => *dst = v,
+                None => failed = true,
+            }
+        }
+
+        // Allocation (Sec. 4.5): the TCM keeps only the available effectors (18); the force
+        // bounds come from the effector models at the current flow.
+        let flow = FlowState {
+            speed_mps: input.nav.velocity_body_mps[0],
+            density_kgpm3: self.parts.allocation.density_kgpm3,
+        };
+        let n = self.problem.n as usize;
+        if self.problem.available[..n] != input.available[..n] {
+            self.problem.available[..n].copy_from_slice(&input.available[..n]);
+            self.problem.configuration_epoch += 1;
+        }
+        for (i, e) in self.parts.effectors.iter_mut().enumerate().take(n) {
+            let g = e.geometry;
+            let r = e.model.call(t, &mut self.events, |b| {
+                let lo = b
+                    .force(g.input_min, &flow)
+                    .into_result()
+                    .map_err(|e| e.to_string())?;
+                let hi = b
+                    .force(g.input_max, &flow)
+                    .into_result()
+                    .map_err(|e| e.to_string())?;
+                check_finite("force bound", &[lo, hi])?;
+                Ok((lo.min(hi), lo.max(hi)))
+            });
+            let (lo, hi) = r.unwrap_or((0.0, 0.0));
+            self.problem.force_min_n[i] = lo;
+            self.problem.force_max_n[i] = hi;
+            if e.model.state() == SlotState::Failed && self.problem.available[i] {
+                self.problem.available[i] = false;
+                self.problem.configuration_epoch += 1;
+                failed = true;
+            }
+        }
+        self.problem.demand = demand.as_array();
+        let problem = self.problem;
+        let allocation = self
+            .parts
+            .allocator
+            .call(t, &mut self.events, |b| {
+                let mut out = AllocationResult::ZERO;
+                b.solve(&problem, &mut out)
+                    .into_result()
+                    .map_err(|e| e.to_string())?;
+                check_finite("force", &out.forces_n[..n])?;
+                Ok(out)
+            })
+            .unwrap_or_else(|| {
+                failed = true;
+                AllocationResult::ZERO
+            });
+
+        // Effector inverses and the clamp of (21), on actuator commands.
+        let mut commands = [0.0; MAX_EFFECTORS];
+        let mut allocated = [0.0; 6];
+        for (i, e) in self.parts.effectors.iter_mut().enumerate().take(n) {
+            if !self.problem.available[i] {
+                continue;
+            }
+            let g = e.geometry;
+            let f = allocation.forces_n[i];
+            let r = e.model.call(t, &mut self.events, |b| {
+                let u = b
+                    .command(f, &flow)
+                    .into_result()
+                    .map_err(|e| e.to_string())?;
+                check_finite("command", &[u])?;
+                let u = u.clamp(g.input_min, g.input_max);
+                let f_real = b.force(u, &flow).into_result().map_err(|e| e.to_string())?;
+                Ok((u, f_real))
+            });
+            if let Some((u, f_real)) = r {
+                commands[i] = u;
+                for (a, c) in allocated.iter_mut().zip(problem.tcm_columns[i]) {
+                    *a += c * f_real;
+                }
+            } else {
+                failed = true;
+            }
+        }
+
+        ChainOutput {
+            goal: av.goal,
+            constraints: av.constraints,
+            avoidance: av.status,
+            recommendation,
+            setpoints,
+            feedback,
+            demand,
+            allocation,
+            allocated: Wrench::from_array(allocated),
+            commands,
+            plugin_failed: failed,
+        }
+    }
+}
+
+fn worst(a: AvoidanceStatus, b: AvoidanceStatus) -> AvoidanceStatus {
+    let rank = |s| match s {
+        AvoidanceStatus::Clear => 0,
+        AvoidanceStatus::Modified => 1,
+        AvoidanceStatus::Failure => 2,
+    };
+    if rank(b) > rank(a) {
+        b
+    } else {
+        a
+    }
+}
+
+/// Copies the DOFs a plane owns: frontal → roll; vertical → heave, pitch; horizontal →
+/// surge, sway, yaw. A mode that writes outside its plane is ignored there.
+fn merge_plane(plane: usize, out: &PlaneOutput, sp: &mut Setpoints, fb: &mut GuidanceFeedback) {
+    let s = &out.setpoints;
+    match plane {
+        0 => sp.angular[0] = s.angular[0],
+        1 => {
+            sp.linear[2] = s.linear[2];
+            sp.angular[1] = s.angular[1];
+            fb.depth_error_m = out.feedback.depth_error_m;
+        }
+        _ => {
+            sp.linear[0] = s.linear[0];
+            sp.linear[1] = s.linear[1];
+            sp.angular[2] = s.angular[2];
+            fb.range_to_go_m = out.feedback.range_to_go_m;
+            fb.cross_track_m = out.feedback.cross_track_m;
+        }
+    }
+}
+
+/// Column t_i = [f̄_i; r_i × f̄_i] of the thrust configuration matrix, (17).
+fn tcm_column(g: &EffectorGeometry) -> [f64; 6] {
+    let [rx, ry, rz] = g.position_m;
+    let [fx, fy, fz] = g.direction;
+    [
+        fx,
+        fy,
+        fz,
+        ry * fz - rz * fy,
+        rz * fx - rx * fz,
+        rx * fy - ry * fx,
+    ]
+}

@@ -1,0 +1,10 @@
+//! The GNC tick chain: the standard and third-party plugins wired together, with fault
+//! containment at every plugin boundary.
+
+pub mod chain;
+pub mod slot;
+
+pub use chain::{
+    AllocationConfig, Chain, ChainInput, ChainOutput, ChainParts, EffectorSlot, PLANES,
+};
+pub use slot::{Slot, SlotState};

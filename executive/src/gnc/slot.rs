@@ -1,0 +1,189 @@
+//! Fault containment around one plugin instance in the tick chain.
+//!
+//! A call that returns an error, panics (caught inside the plugin and returned as an error)
+//! or produces a non-finite output is a *fault*. The slot then switches to its configured
+//! fallback instance, if any, and retries the same call once on it; without a fallback, or
+//! when the fallback faults too, the slot is *failed*: the chain uses the stage's safe output
+//! and reports the failure, so the helm can take its countermeasure. Every switch is an event.
+
+use crate::events::EventLog;
+
+/// Health of a slot.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum SlotState {
+    /// The configured plugin is running.
+    Primary,
+    /// The primary faulted; the fallback is running.
+    Fallback,
+    /// No working instance is left.
+    Failed,
+}
+
+/// One stage of the chain: a primary plugin instance and an optional fallback.
+pub struct Slot<B> {
+    /// What this slot does, for events: "allocation", "guidance.horizontal", …
+    pub role: String,
+    primary_id: String,
+    primary: B,
+    fallback: Option<(String, B)>,
+    state: SlotState,
+    /// From this time on, calls fail as if the plugin had faulted (simulation fault injection).
+    inject_fault_at_s: f64,
+}
+
+impl<B> Slot<B> {
+    pub fn new(role: impl Into<String>, id: impl Into<String>, primary: B) -> Slot<B> {
+        Slot {
+            role: role.into(),
+            primary_id: id.into(),
+            primary,
+            fallback: None,
+            state: SlotState::Primary,
+            inject_fault_at_s: f64::INFINITY,
+        }
+    }
+
+    pub fn with_fallback(mut self, id: impl Into<String>, fallback: B) -> Slot<B> {
+        self.fallback = Some((id.into(), fallback));
+        self
+    }
+
+    /// Makes every call from `t_s` on fail, as a plugin fault would.
+    pub fn inject_fault_at(&mut self, t_s: f64) {
+        self.inject_fault_at_s = t_s;
+    }
+
+    pub fn state(&self) -> SlotState {
+        self.state
+    }
+
+    /// Id of the plugin currently running in this slot.
+    pub fn active_id(&self) -> &str {
+        match (&self.state, &self.fallback) {
+            (SlotState::Fallback, Some((id, _))) => id,
+            _ => &self.primary_id,
+        }
+    }
+
+    /// Direct access to the running instance (for reset and set-up calls).
+    pub fn active_mut(&mut self) -> Option<&mut B> {
+        match self.state {
+            SlotState::Primary => Some(&mut self.primary),
+            SlotState::Fallback => self.fallback.as_mut().map(|(_, b)| b),
+            SlotState::Failed => None,
+        }
+    }
+
+    /// Runs `f` on the running instance. `f` returns `Err(reason)` for an error value or a
+    /// non-finite output. On a fault, switches to the fallback and retries once. `None` means
+    /// the slot has failed and the caller must use the stage's safe output.
+    pub fn call<R>(
+        &mut self,
+        t_s: f64,
+        events: &mut EventLog,
+        mut f: impl FnMut(&mut B) -> Result<R, String>,
+    ) -> Option<R> {
+        loop {
+            let injected = t_s >= self.inject_fault_at_s && self.state == SlotState::Primary;
+            let result = match self.active_mut() {
+                None => return None,
+                Some(_) if injected => Err("injected plugin fault (simulation)".to_string()),
+                Some(b) => f(b),
+            };
+            match result {
+                Ok(r) => return Some(r),
+                Err(reason) => {
+                    let id = self.active_id().to_string();
+                    if self.state == SlotState::Primary && self.fallback.is_some() {
+                        let fb = self
+                            .fallback
+                            .as_ref()
+                            .map(|(i, _)| i.as_str())
+                            .unwrap_or("");
+                        events.push(
+                            t_s,
+                            "plugin_fault",
+                            format!(
+                                "{}: `{id}` faulted ({reason}); fallback `{fb}` takes over",
+                                self.role
+                            ),
+                        );
+                        self.state = SlotState::Fallback;
+                    } else {
+                        events.push(
+                            t_s,
+                            "plugin_failed",
+                            format!("{}: `{id}` faulted ({reason}); no fallback left", self.role),
+                        );
+                        self.state = SlotState::Failed;
+                        return None;
+                    }
+                }
+            }
+        }
+    }
+}
+
+/// `Err` naming the first non-finite value, for output checks.
+pub fn check_finite(what: &str, values: &[f64]) -> Result<(), String> {
+    match values.iter().position(|v| !v.is_finite()) {
+        None => Ok(()),
+        Some(i) => Err(format!("non-finite {what}[{i}] = {}", values[i])),
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn a_fault_switches_to_the_fallback_once_and_is_logged() {
+        let mut events = EventLog::with_capacity(8);
+        let mut s = Slot::new("allocation", "a.primary", 1).with_fallback("a.backup", 2);
+        let bad_primary = |b: &mut i32| {
+            if *b == 1 {
+                Err("boom".to_string())
+            } else {
+                Ok(*b)
+            }
+        };
+        assert_eq!(s.call(1.0, &mut events, bad_primary), Some(2));
+        assert_eq!(s.state(), SlotState::Fallback);
+        assert_eq!(s.active_id(), "a.backup");
+        assert_eq!(s.call(2.0, &mut events, bad_primary), Some(2));
+        let ev: Vec<_> = events.drain().collect();
+        assert_eq!(ev.len(), 1);
+        assert!(ev[0].detail.contains("a.primary") && ev[0].detail.contains("a.backup"));
+    }
+
+    #[test]
+    fn without_a_fallback_the_slot_fails_and_stays_failed() {
+        let mut events = EventLog::with_capacity(8);
+        let mut s = Slot::new("regulator.velocity", "r", ());
+        assert_eq!(
+            s.call(0.0, &mut events, |_| Err::<(), _>("nan".into())),
+            None
+        );
+        assert_eq!(s.state(), SlotState::Failed);
+        assert_eq!(s.call(0.1, &mut events, |_| Ok(())), None);
+        assert_eq!(events.drain().next().map(|e| e.kind), Some("plugin_failed"));
+    }
+
+    #[test]
+    fn injected_fault_fires_at_its_time() {
+        let mut events = EventLog::with_capacity(8);
+        let mut s = Slot::new("allocation", "p", 1).with_fallback("f", 2);
+        s.inject_fault_at(10.0);
+        assert_eq!(s.call(9.9, &mut events, |b| Ok(*b)), Some(1));
+        assert_eq!(s.call(10.0, &mut events, |b| Ok(*b)), Some(2));
+    }
+
+    #[test]
+    fn finite_check_names_the_element() {
+        assert!(check_finite("force", &[1.0, 2.0]).is_ok());
+        assert_eq!(
+            check_finite("force", &[1.0, f64::NAN]).unwrap_err(),
+            "non-finite force[1] = NaN"
+        );
+    }
+}

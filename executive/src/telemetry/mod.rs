@@ -1,0 +1,97 @@
+//! Telemetry of every run: `telemetry.mcap` (JSON channels with JSON Schemas, read by
+//! Foxglove and PlotJuggler) and `telemetry.csv` (the same values as one flat table).
+
+pub mod record;
+pub mod writer;
+
+pub use record::{TelemetryMeta, TickRecord, TOPICS};
+pub use writer::{Telemetry, TelemetryError, TelemetryStats};
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::events::Event;
+    use seahelm_plugin_api::*;
+
+    fn record(t: f64) -> TickRecord {
+        let mut nav = NavState::AT_ORIGIN;
+        nav.time_s = t;
+        nav.position_ned_m = [t, 2.0 * t, 10.0];
+        TickRecord {
+            nav,
+            truth_ned_m: nav.position_ned_m,
+            truth_altitude_m: 40.0,
+            goal: Goal::IDLE,
+            safe_depth_m: 10.0,
+            constraints: Constraints::DEFAULT,
+            setpoints: Setpoints::INACTIVE,
+            feedback: GuidanceFeedback::NONE,
+            demand: Wrench::ZERO,
+            allocated: Wrench::ZERO,
+            commands: [0.0; MAX_EFFECTORS],
+            available: [true; MAX_EFFECTORS],
+            behaviour: 0,
+            emergency: false,
+        }
+    }
+
+    #[test]
+    fn mcap_and_csv_read_back_with_every_topic_and_schema() {
+        let dir = std::env::temp_dir().join(format!("seahelm-telemetry-{}", std::process::id()));
+        std::fs::create_dir_all(&dir).unwrap();
+        let meta = TelemetryMeta {
+            mission: "m".into(),
+            vehicle: "v".into(),
+            effectors: vec!["propeller".into(), "rudder".into()],
+            behaviours: vec!["track 1".into()],
+        };
+        let mut tel = Telemetry::start(&dir, meta).unwrap();
+        for i in 0..50 {
+            tel.record(&record(i as f64 * 0.5));
+        }
+        tel.event(&Event {
+            t: 3.0,
+            kind: "test",
+            detail: "a, \"quoted\" detail".into(),
+        });
+        let stats = tel.finish().unwrap();
+        assert_eq!((stats.records, stats.events, stats.dropped), (50, 1, 0));
+
+        let bytes = std::fs::read(dir.join("telemetry.mcap")).unwrap();
+        let mut counts = std::collections::BTreeMap::<String, usize>::new();
+        for m in mcap::MessageStream::new(&bytes).unwrap() {
+            let m = m.unwrap();
+            let schema = m
+                .channel
+                .schema
+                .as_ref()
+                .expect("every channel has a schema");
+            assert_eq!(schema.encoding, "jsonschema");
+            let _: serde_json::Value = serde_json::from_slice(&schema.data).unwrap();
+            let body: serde_json::Value = serde_json::from_slice(&m.data).unwrap();
+            if m.channel.topic == "/navigation" {
+                assert_eq!(
+                    body["north_m"].as_f64().unwrap() * 2.0,
+                    body["east_m"].as_f64().unwrap()
+                );
+            }
+            *counts.entry(m.channel.topic.clone()).or_default() += 1;
+        }
+        for t in TOPICS.iter() {
+            let want = if t.name == "/events" { 1 } else { 50 };
+            assert_eq!(counts.get(t.name).copied(), Some(want), "{}", t.name);
+        }
+
+        let mut rd = csv::Reader::from_path(dir.join("telemetry.csv")).unwrap();
+        let headers = rd.headers().unwrap().clone();
+        let east = headers
+            .iter()
+            .position(|h| h == "navigation.east_m")
+            .unwrap();
+        assert!(headers.iter().any(|h| h == "actuators.rudder_command"));
+        let rows: Vec<_> = rd.records().map(|r| r.unwrap()).collect();
+        assert_eq!(rows.len(), 50);
+        assert_eq!(rows[10][east].parse::<f64>().unwrap(), 10.0);
+        std::fs::remove_dir_all(&dir).ok();
+    }
+}
