@@ -4,4 +4,5 @@
 pub mod cli;
 pub mod events;
 pub mod gnc;
+pub mod report;
 pub mod telemetry;

@@ -11,29 +11,6 @@ pub use writer::{Telemetry, TelemetryError, TelemetryStats};
 mod tests {
     use super::*;
     use crate::events::Event;
-    use seahelm_plugin_api::*;
-
-    fn record(t: f64) -> TickRecord {
-        let mut nav = NavState::AT_ORIGIN;
-        nav.time_s = t;
-        nav.position_ned_m = [t, 2.0 * t, 10.0];
-        TickRecord {
-            nav,
-            truth_ned_m: nav.position_ned_m,
-            truth_altitude_m: 40.0,
-            goal: Goal::IDLE,
-            safe_depth_m: 10.0,
-            constraints: Constraints::DEFAULT,
-            setpoints: Setpoints::INACTIVE,
-            feedback: GuidanceFeedback::NONE,
-            demand: Wrench::ZERO,
-            allocated: Wrench::ZERO,
-            commands: [0.0; MAX_EFFECTORS],
-            available: [true; MAX_EFFECTORS],
-            behaviour: 0,
-            emergency: false,
-        }
-    }
 
     #[test]
     fn mcap_and_csv_read_back_with_every_topic_and_schema() {
@@ -47,7 +24,7 @@ mod tests {
         };
         let mut tel = Telemetry::start(&dir, meta).unwrap();
         for i in 0..50 {
-            tel.record(&record(i as f64 * 0.5));
+            tel.record(&record::sample(i as f64 * 0.5));
         }
         tel.event(&Event {
             t: 3.0,

@@ -236,3 +236,36 @@ pub fn event_schema() -> Value {
         "required": ["t", "kind", "detail"]
     })
 }
+
+/// A plausible record at time `t` (north = t, east = 2t, 10 m deep), for tests.
+#[cfg(test)]
+pub(crate) fn sample(t: f64) -> TickRecord {
+    let mut nav = NavState::AT_ORIGIN;
+    nav.time_s = t;
+    nav.position_ned_m = [t, 2.0 * t, 10.0];
+    let mut setpoints = Setpoints::INACTIVE;
+    setpoints.angular[1] = Setpoint::active(-0.1);
+    TickRecord {
+        nav,
+        truth_ned_m: nav.position_ned_m,
+        truth_altitude_m: 40.0,
+        goal: Goal {
+            destination_ne_m: [100.0, 200.0],
+            target_depth_m: 10.0,
+            ..Goal::IDLE
+        },
+        safe_depth_m: 10.0,
+        constraints: Constraints::DEFAULT,
+        setpoints,
+        feedback: GuidanceFeedback::NONE,
+        demand: Wrench {
+            force_n: [t, 0.0, 0.0],
+            moment_nm: [0.0; 3],
+        },
+        allocated: Wrench::ZERO,
+        commands: [t.sin(); MAX_EFFECTORS],
+        available: [true; MAX_EFFECTORS],
+        behaviour: 0,
+        emergency: false,
+    }
+}
