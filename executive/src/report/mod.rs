@@ -58,7 +58,7 @@ impl Columns {
                 }
             }
         }
-        if cols.first().map_or(true, Vec::is_empty) {
+        if cols.first().is_none_or(Vec::is_empty) {
             return Err(err("no telemetry rows".into()));
         }
         Ok(Columns {
