@@ -1,6 +1,9 @@
-//! `seahelm plugins [--json]`: the catalogue of every plugin on the search path.
+//! `seahelm plugins [--json]`: the catalogue of every plugin on the search path, from the
+//! plugins' own self-description (nothing here is a copy of what a plugin says about itself).
 
 use super::{Cli, Status};
+use crate::plugins::{host_api_version, PluginDescription, Registry, SearchPath};
+use serde_json::{json, Value};
 
 #[derive(Debug, clap::Args)]
 pub struct Args {
@@ -9,6 +12,107 @@ pub struct Args {
     pub json: bool,
 }
 
-pub fn run(_cli: &Cli, _args: &Args) -> Status {
-    Status::BadInput
+pub fn run(cli: &Cli, args: &Args) -> Status {
+    let registry = match Registry::load(&SearchPath::standard(&cli.plugin_path)) {
+        Ok(r) => r,
+        Err(e) => {
+            eprintln!("error: {e}");
+            return e.status();
+        }
+    };
+    let catalogue = registry.catalogue();
+    if args.json {
+        let list: Vec<Value> = catalogue.iter().map(|d| to_json(d)).collect();
+        match serde_json::to_string_pretty(&list) {
+            Ok(text) => println!("{text}"),
+            Err(e) => {
+                eprintln!("error: cannot format the catalogue as JSON: {e}");
+                return Status::BadInput;
+            }
+        }
+    } else {
+        print!("{}", to_text(&catalogue));
+    }
+    Status::Success
+}
+
+fn api(v: (u32, u32, u32)) -> String {
+    format!("{}.{}.{}", v.0, v.1, v.2)
+}
+
+/// One catalogue entry as JSON: `id`, `kind`, `role`, `version`, `file`, `description`,
+/// `api_version` and `parameters` (name, unit, type, default, minimum, maximum, choices,
+/// description).
+pub fn to_json(d: &PluginDescription) -> Value {
+    let params: Vec<Value> = d
+        .params
+        .iter()
+        .map(|p| {
+            json!({
+                "name": p.name,
+                "unit": p.unit,
+                "type": p.ty,
+                "default": p.default,
+                "minimum": p.minimum,
+                "maximum": p.maximum,
+                "choices": p.choices,
+                "description": p.description,
+            })
+        })
+        .collect();
+    json!({
+        "id": d.id,
+        "kind": d.kind.as_str(),
+        "role": d.role.as_str(),
+        "version": d.version,
+        "file": d.file.display().to_string(),
+        "description": d.description,
+        "api_version": api(d.api_version),
+        "parameters": params,
+    })
+}
+
+/// The catalogue for a terminal: one block per plugin, its parameters indented below.
+pub fn to_text(catalogue: &[&PluginDescription]) -> String {
+    use std::fmt::Write;
+    let mut s = String::new();
+    if catalogue.is_empty() {
+        let _ = writeln!(
+            s,
+            "no plugins found (plugin API {}); add folders with --plugin-path or {}",
+            host_api_version(),
+            crate::plugins::PLUGIN_PATH_ENV
+        );
+        return s;
+    }
+    for d in catalogue {
+        let _ = writeln!(
+            s,
+            "{}  {}/{}  v{}  (API {})",
+            d.id,
+            d.kind.as_str(),
+            d.role.as_str(),
+            d.version,
+            api(d.api_version)
+        );
+        let _ = writeln!(s, "    {}", d.description);
+        let _ = writeln!(s, "    file: {}", d.file.display());
+        for p in &d.params {
+            let default = p
+                .default
+                .as_ref()
+                .map_or(String::new(), |v| format!(", default {v}"));
+            let _ = writeln!(
+                s,
+                "    - {}: {}{}{}",
+                p.name,
+                p.expected(),
+                default,
+                p.description
+                    .as_deref()
+                    .map_or(String::new(), |t| format!(" — {t}"))
+            );
+        }
+    }
+    s
 }

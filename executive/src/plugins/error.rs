@@ -1,0 +1,153 @@
+//! Everything that can go wrong finding, loading, trusting and constructing a plugin.
+//!
+//! Every variant names the file (and the plugin id where there is one) and maps to exit
+//! status 2: a plugin problem is always a configuration problem, never a crash.
+
+use crate::cli::Status;
+use seahelm_plugin_api::{PluginError, PluginKind};
+use std::path::PathBuf;
+
+/// Why a plugin could not be loaded or constructed.
+#[derive(Debug, thiserror::Error)]
+pub enum PluginLoadError {
+    /// A folder on the search path could not be listed.
+    #[error("plugin folder `{}`: {reason}", .dir.display())]
+    Folder { dir: PathBuf, reason: String },
+
+    /// The file is a loadable shared library but not a Seahelm plugin.
+    #[error("`{}` is not a Seahelm plugin: {reason}", .file.display())]
+    NotAPlugin { file: PathBuf, reason: String },
+
+    /// The dynamic loader refused the file (not a shared library, wrong architecture, a
+    /// missing dependency).
+    #[error("`{}` cannot be loaded as a shared library: {reason}", .file.display())]
+    Unloadable { file: PathBuf, reason: String },
+
+    /// The file was built against another major version of the plugin API.
+    #[error(
+        "`{}` was built against plugin API {found}, but this executive implements plugin API \
+         {host}; a plugin must be rebuilt for a new major version",
+        .file.display()
+    )]
+    MajorMismatch {
+        file: PathBuf,
+        host: String,
+        found: String,
+    },
+
+    /// The version matched but the layouts did not. `summary` holds the final `Error:`
+    /// lines of abi_stable's report; the full report went to the debug log.
+    #[error(
+        "`{}` is ABI-incompatible: built against plugin API {found}, this executive implements \
+         {host} (the full layout report is in the debug log, -vv)\n{summary}",
+        .file.display()
+    )]
+    AbiIncompatible {
+        file: PathBuf,
+        host: String,
+        found: String,
+        summary: String,
+    },
+
+    /// Anyone may replace this file, or files in its folder, with code of their choosing.
+    #[error(
+        "`{}` is refused: {what} is world-writable (mode {mode:o}); \
+         run `chmod o-w` on it",
+        .file.display()
+    )]
+    WorldWritable {
+        file: PathBuf,
+        /// "the plugin file" or "its folder `...`".
+        what: String,
+        mode: u32,
+    },
+
+    /// The file's SHA-256 differs from the one the vehicle file pins.
+    #[error(
+        "`{}` (plugin `{id}`) does not match the SHA-256 pinned by the vehicle file: expected \
+         {expected}, found {actual}",
+        .file.display()
+    )]
+    PinMismatch {
+        id: String,
+        file: PathBuf,
+        expected: String,
+        actual: String,
+    },
+
+    /// The pin itself is not a SHA-256 in hex.
+    #[error("plugin `{id}`: `{pin}` is not a SHA-256 (64 hexadecimal digits)")]
+    BadPin { id: String, pin: String },
+
+    /// The file's self-description could not be read or is malformed.
+    #[error("`{}`: bad self-description: {reason}", .file.display())]
+    BadCatalogue { file: PathBuf, reason: String },
+
+    /// The same id is exported by two files.
+    #[error(
+        "plugin `{id}` is exported by two files, `{}` and `{}`; remove one from the search path",
+        .first.display(), .second.display()
+    )]
+    DuplicateId {
+        id: String,
+        first: PathBuf,
+        second: PathBuf,
+    },
+
+    /// No loaded file exports this id.
+    #[error("no {} plugin `{id}` on the search path{}", kind_word(*.kind), nearest_text(.nearest))]
+    UnknownId {
+        id: String,
+        kind: Option<PluginKind>,
+        nearest: Vec<String>,
+    },
+
+    /// The id exists but is of another kind than the one asked for.
+    #[error(
+        "plugin `{id}` (`{}`) is a {} plugin, not a {} plugin",
+        .file.display(), .actual.as_str(), .asked.as_str()
+    )]
+    WrongKind {
+        id: String,
+        file: PathBuf,
+        actual: PluginKind,
+        asked: PluginKind,
+    },
+
+    /// A parameter was rejected, by the schema or by the plugin itself. The message names
+    /// the parameter, its unit and its range.
+    #[error("plugin `{id}` (`{}`): {message}", .file.display())]
+    InvalidParameter {
+        id: String,
+        file: PathBuf,
+        message: String,
+    },
+
+    /// The plugin's constructor failed for another reason (including a caught panic).
+    #[error("plugin `{id}` (`{}`) could not be constructed: {error}", .file.display())]
+    Construction {
+        id: String,
+        file: PathBuf,
+        error: PluginError,
+    },
+}
+
+impl PluginLoadError {
+    /// Every plugin problem is bad input or configuration.
+    pub fn status(&self) -> Status {
+        Status::BadInput
+    }
+}
+
+fn kind_word(kind: Option<PluginKind>) -> &'static str {
+    kind.map_or("such", PluginKind::as_str)
+}
+
+fn nearest_text(nearest: &[String]) -> String {
+    if nearest.is_empty() {
+        "; `seahelm plugins` lists what is available".to_string()
+    } else {
+        let list: Vec<String> = nearest.iter().map(|n| format!("`{n}`")).collect();
+        format!("; nearest: {}", list.join(", "))
+    }
+}

@@ -1,0 +1,339 @@
+//! Fault containment on the tick path: plugin instances behind a thin wrapper that turns an
+//! error value (including a panic the plugin's export layer caught) or a non-finite output
+//! into a [`Fault`]. What to do about a fault — the configured fallback, or the helm's
+//! countermeasure — is the tick chain's decision, not this module's.
+//!
+//! The success path allocates nothing: the checks are comparisons on the caller's buffers.
+//! A fault carries the plugin id as a shared `Arc<str>` (a reference-count increment).
+
+use seahelm_plugin_api::{
+    AllocationProblem, AllocationResult, AllocatorBox, AvoidanceBox, AvoidanceInput,
+    AvoidanceOutput, EffectorBox, ErrorKind, FlowState, GuidanceBox, GuidanceInput, Path,
+    PlaneOutput, PluginError, RegulatorBox, RegulatorInput, Vec3, MAX_PATH_POINTS,
+};
+use std::sync::Arc;
+
+/// Why a plugin call did not produce a usable result.
+#[derive(Debug, Clone, PartialEq)]
+pub enum FaultCause {
+    /// The plugin returned an error, or panicked (kind `Panic`; the instance is then
+    /// poisoned and every later call fails too).
+    Error(PluginError),
+    /// The call succeeded but wrote NaN or ±∞ here.
+    NonFinite(&'static str),
+    /// The call succeeded but this output breaks the contract (for example u_min > u_max).
+    Invalid(&'static str),
+}
+
+/// A failed plugin call on the tick path.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Fault {
+    pub plugin_id: Arc<str>,
+    /// The method called: "step", "react", "solve", "force", ...
+    pub call: &'static str,
+    pub cause: FaultCause,
+}
+
+impl Fault {
+    /// Whether the plugin panicked (the instance can no longer be used).
+    pub fn is_panic(&self) -> bool {
+        matches!(&self.cause, FaultCause::Error(e) if e.kind == ErrorKind::Panic)
+    }
+}
+
+impl std::fmt::Display for Fault {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        match &self.cause {
+            FaultCause::Error(e) => write!(
+                f,
+                "plugin `{}` faulted in {}: {e}",
+                self.plugin_id, self.call
+            ),
+            FaultCause::NonFinite(what) => write!(
+                f,
+                "plugin `{}` returned a non-finite {what} from {}",
+                self.plugin_id, self.call
+            ),
+            FaultCause::Invalid(what) => write!(
+                f,
+                "plugin `{}` returned an invalid {what} from {}",
+                self.plugin_id, self.call
+            ),
+        }
+    }
+}
+
+impl std::error::Error for Fault {}
+
+fn finite(x: f64, what: &'static str) -> Result<(), &'static str> {
+    if x.is_finite() {
+        Ok(())
+    } else {
+        Err(what)
+    }
+}
+
+fn finite_opt(
+    x: &abi_stable::std_types::ROption<f64>,
+    what: &'static str,
+) -> Result<(), &'static str> {
+    match x {
+        abi_stable::std_types::ROption::RSome(v) => finite(*v, what),
+        abi_stable::std_types::ROption::RNone => Ok(()),
+    }
+}
+
+macro_rules! checked {
+    ($(#[$doc:meta])* $name:ident, $boxty:ty) => {
+        $(#[$doc])*
+        pub struct $name {
+            id: Arc<str>,
+            inner: $boxty,
+        }
+
+        impl $name {
+            pub fn new(id: impl Into<Arc<str>>, inner: $boxty) -> $name {
+                $name {
+                    id: id.into(),
+                    inner,
+                }
+            }
+
+            /// The plugin id this instance was constructed from.
+            pub fn id(&self) -> &str {
+                &self.id
+            }
+
+            /// The raw instance, for callers that do their own checking.
+            pub fn into_inner(self) -> $boxty {
+                self.inner
+            }
+
+            fn fault(&self, call: &'static str, cause: FaultCause) -> Fault {
+                Fault {
+                    plugin_id: Arc::clone(&self.id),
+                    call,
+                    cause,
+                }
+            }
+
+            fn check<T>(
+                &self,
+                call: &'static str,
+                r: abi_stable::std_types::RResult<T, PluginError>,
+            ) -> Result<T, Fault> {
+                r.into_result()
+                    .map_err(|e| self.fault(call, FaultCause::Error(e)))
+            }
+
+            fn finite(&self, call: &'static str, r: Result<(), &'static str>) -> Result<(), Fault> {
+                r.map_err(|what| self.fault(call, FaultCause::NonFinite(what)))
+            }
+        }
+
+        impl std::fmt::Debug for $name {
+            fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+                f.debug_struct(stringify!($name)).field("id", &self.id).finish_non_exhaustive()
+            }
+        }
+    };
+}
+
+checked!(
+    /// A guidance mode instance. `step` faults on an error or on a non-finite active
+    /// set-point or feedback value.
+    CheckedGuidance,
+    GuidanceBox
+);
+checked!(
+    /// A regulator instance. `step` faults on an error or a non-finite output component.
+    CheckedRegulator,
+    RegulatorBox
+);
+checked!(
+    /// An avoidance strategy instance. Faults on an error or a non-finite goal, constraint
+    /// (the timeout may be +∞) or path point.
+    CheckedAvoidance,
+    AvoidanceBox
+);
+checked!(
+    /// An allocation algorithm instance. Faults on an error or a non-finite force or
+    /// achieved wrench.
+    CheckedAllocator,
+    AllocatorBox
+);
+checked!(
+    /// An effector model instance. Faults on an error, a non-finite force or command, or
+    /// input bounds that are NaN or out of order.
+    CheckedEffector,
+    EffectorBox
+);
+
+const LINEAR: [&str; 3] = ["surge set-point", "sway set-point", "heave set-point"];
+const ANGULAR: [&str; 3] = ["roll set-point", "pitch set-point", "yaw set-point"];
+const COMPONENT: [&str; 3] = [
+    "output component 0",
+    "output component 1",
+    "output component 2",
+];
+
+impl CheckedGuidance {
+    pub fn step(&mut self, input: &GuidanceInput, out: &mut PlaneOutput) -> Result<(), Fault> {
+        let r = self.inner.step(input, out);
+        self.check("step", r)?;
+        self.finite("step", plane_output_finite(out))
+    }
+
+    pub fn reset(&mut self) -> Result<(), Fault> {
+        let r = self.inner.reset();
+        self.check("reset", r)
+    }
+}
+
+fn plane_output_finite(out: &PlaneOutput) -> Result<(), &'static str> {
+    for (i, sp) in out.setpoints.linear.iter().enumerate() {
+        if sp.active {
+            finite(sp.value, LINEAR[i])?;
+        }
+    }
+    for (i, sp) in out.setpoints.angular.iter().enumerate() {
+        if sp.active {
+            finite(sp.value, ANGULAR[i])?;
+        }
+    }
+    let fb = &out.feedback;
+    finite_opt(&fb.depth_error_m, "depth error")?;
+    finite_opt(&fb.range_to_go_m, "range to go")?;
+    finite_opt(&fb.cross_track_m, "cross-track error")
+}
+
+impl CheckedRegulator {
+    pub fn step(&mut self, input: &RegulatorInput, out: &mut Vec3) -> Result<(), Fault> {
+        let r = self.inner.step(input, out);
+        self.check("step", r)?;
+        let r = out
+            .iter()
+            .enumerate()
+            .try_for_each(|(i, x)| finite(*x, COMPONENT[i]));
+        self.finite("step", r)
+    }
+
+    pub fn reset(&mut self) -> Result<(), Fault> {
+        let r = self.inner.reset();
+        self.check("reset", r)
+    }
+}
+
+impl CheckedAvoidance {
+    pub fn react(
+        &mut self,
+        input: &AvoidanceInput,
+        out: &mut AvoidanceOutput,
+    ) -> Result<(), Fault> {
+        let r = self.inner.react(input, out);
+        self.check("react", r)?;
+        self.finite("react", avoidance_output_finite(out))
+    }
+
+    pub fn propose(&mut self, input: &AvoidanceInput, out: &mut Path) -> Result<bool, Fault> {
+        let r = self.inner.propose(input, out);
+        let has_path = self.check("propose", r)?;
+        if has_path {
+            if out.len as usize > MAX_PATH_POINTS {
+                return Err(self.fault("propose", FaultCause::Invalid("path length")));
+            }
+            let r = out
+                .points()
+                .iter()
+                .try_for_each(|p| finite(p[0], "path point").and(finite(p[1], "path point")));
+            self.finite("propose", r)?;
+        }
+        Ok(has_path)
+    }
+
+    pub fn reset(&mut self) -> Result<(), Fault> {
+        let r = self.inner.reset();
+        self.check("reset", r)
+    }
+}
+
+fn avoidance_output_finite(out: &AvoidanceOutput) -> Result<(), &'static str> {
+    let g = &out.goal;
+    for x in g.start_ne_m.iter().chain(&g.destination_ne_m) {
+        finite(*x, "goal track point")?;
+    }
+    finite(g.target_depth_m, "goal target depth")?;
+    finite(g.cruise_speed_mps, "goal cruise speed")?;
+    finite_opt(&g.heading_rad, "goal heading")?;
+    finite(g.roll_rad, "goal roll")?;
+    let c = &out.constraints;
+    if c.timeout_s.is_nan() {
+        return Err("timeout");
+    }
+    for x in [
+        c.depth_tolerance_m,
+        c.acceptance_radius_m,
+        c.pitch_min_rad,
+        c.pitch_max_rad,
+        c.heave_min_mps,
+        c.heave_max_mps,
+        c.min_altitude_m,
+    ] {
+        finite(x, "constraint")?;
+    }
+    Ok(())
+}
+
+impl CheckedAllocator {
+    pub fn solve(
+        &mut self,
+        problem: &AllocationProblem,
+        out: &mut AllocationResult,
+    ) -> Result<(), Fault> {
+        let r = self.inner.solve(problem, out);
+        self.check("solve", r)?;
+        let r = out
+            .forces_n
+            .iter()
+            .try_for_each(|x| finite(*x, "effector force"))
+            .and_then(|()| {
+                out.achieved
+                    .iter()
+                    .try_for_each(|x| finite(*x, "achieved wrench"))
+            });
+        self.finite("solve", r)
+    }
+
+    pub fn reset(&mut self) -> Result<(), Fault> {
+        let r = self.inner.reset();
+        self.check("reset", r)
+    }
+}
+
+impl CheckedEffector {
+    /// f = h(u), N.
+    pub fn force(&mut self, command: f64, flow: &FlowState) -> Result<f64, Fault> {
+        let r = self.inner.force(command, flow);
+        let f = self.check("force", r)?;
+        self.finite("force", finite(f, "force"))?;
+        Ok(f)
+    }
+
+    /// u = h⁻¹(f).
+    pub fn command(&mut self, force: f64, flow: &FlowState) -> Result<f64, Fault> {
+        let r = self.inner.command(force, flow);
+        let u = self.check("command", r)?;
+        self.finite("command", finite(u, "command"))?;
+        Ok(u)
+    }
+
+    /// [u_min, u_max]; may be infinite but not NaN, and u_min ≤ u_max.
+    pub fn input_bounds(&mut self) -> Result<[f64; 2], Fault> {
+        let r = self.inner.input_bounds();
+        let b = self.check("input_bounds", r)?;
+        if !(b[0] <= b[1]) {
+            return Err(self.fault("input_bounds", FaultCause::Invalid("input bounds")));
+        }
+        Ok(b)
+    }
+}

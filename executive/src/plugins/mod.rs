@@ -1,0 +1,33 @@
+//! Finding, loading, trusting and constructing plugins (issue 2 items 4 and 7).
+//!
+//! - [`search`]: the search path (`--plugin-path`, `SEAHELM_PLUGIN_PATH`, the executable's
+//!   folder, `../lib/seahelm/plugins`);
+//! - [`library`]: one `.so` opened and layout-checked against the root module of the API
+//!   version it was built with (the versioning policy of docs/PLUGIN_API.md);
+//! - [`registry`]: every plugin id of every file; construction by id with parameter
+//!   validation;
+//! - [`fault`]: instances wrapped so that an error, a caught panic or a non-finite output
+//!   becomes a [`Fault`] for the tick chain;
+//! - [`trust`]: world-writable refusal and SHA-256 pins; [`host`]: the logging callback.
+
+pub mod error;
+pub mod fault;
+pub mod host;
+pub mod library;
+pub mod params;
+pub mod registry;
+pub mod search;
+pub mod suggest;
+pub mod trust;
+
+pub use error::PluginLoadError;
+pub use fault::{
+    CheckedAllocator, CheckedAvoidance, CheckedEffector, CheckedGuidance, CheckedRegulator, Fault,
+    FaultCause,
+};
+pub use host::host_services;
+pub use library::{host_api_version, LoadedModule};
+pub use params::ParamDescription;
+pub use registry::{PluginDescription, Registry};
+pub use search::{DirOrigin, SearchDir, SearchPath, PLUGIN_PATH_ENV};
+pub use trust::sha256_hex;

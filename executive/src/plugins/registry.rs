@@ -1,0 +1,333 @@
+//! Every plugin id from every file on the search path, and construction by id.
+//!
+//! Loading is all-or-nothing and happens at start-up: any problem is a
+//! [`PluginLoadError`] naming the file, never a half-filled registry. Construction validates
+//! parameters against the plugin's own schema first, then lets the plugin validate them, and
+//! returns an instance wrapped for fault containment on the tick path ([`super::fault`]).
+
+use super::error::PluginLoadError;
+use super::fault::*;
+use super::host::host_services;
+use super::library::LoadedModule;
+use super::params::{ParamDescription, ParamValidator};
+use super::search::{Candidate, SearchPath};
+use super::suggest;
+use super::trust;
+use seahelm_plugin_api::{ErrorKind, HostServices, PluginError, PluginKind, PluginRole};
+use serde_json::Value;
+use std::collections::BTreeMap;
+use std::path::{Path, PathBuf};
+
+/// One plugin, as it describes itself, plus where it came from.
+#[derive(Debug, Clone, PartialEq)]
+pub struct PluginDescription {
+    pub id: String,
+    pub kind: PluginKind,
+    pub role: PluginRole,
+    /// The plugin's own version.
+    pub version: String,
+    pub description: String,
+    /// The `.so` file that exports it.
+    pub file: PathBuf,
+    /// The plugin API version that file was built against.
+    pub api_version: (u32, u32, u32),
+    /// Parameters, from its JSON Schema.
+    pub params: Vec<ParamDescription>,
+    /// The JSON Schema (draft-07) of its parameter object.
+    pub schema: Value,
+}
+
+#[derive(Debug)]
+struct Entry {
+    module: usize,
+    description: PluginDescription,
+    validator: ParamValidator,
+}
+
+/// The loaded plugin files and the plugins they export, by id.
+#[derive(Debug)]
+pub struct Registry {
+    modules: Vec<LoadedModule>,
+    entries: BTreeMap<String, Entry>,
+    host: HostServices,
+}
+
+impl Default for Registry {
+    fn default() -> Registry {
+        Registry::empty()
+    }
+}
+
+impl Registry {
+    /// A registry with no plugins.
+    pub fn empty() -> Registry {
+        Registry {
+            modules: Vec::new(),
+            entries: BTreeMap::new(),
+            host: host_services(),
+        }
+    }
+
+    /// Loads every plugin file on `search`. In an explicit folder (`--plugin-path`,
+    /// `SEAHELM_PLUGIN_PATH`) every `.so` must be a Seahelm plugin; in a default folder a
+    /// foreign library is skipped with a debug log line. Every other problem is an error.
+    pub fn load(search: &SearchPath) -> Result<Registry, PluginLoadError> {
+        let mut reg = Registry::empty();
+        for c in search.candidates()? {
+            reg.add_candidate(&c)?;
+        }
+        Ok(reg)
+    }
+
+    fn add_candidate(&mut self, c: &Candidate) -> Result<(), PluginLoadError> {
+        match self.add_file(&c.path) {
+            Err(e @ (PluginLoadError::NotAPlugin { .. } | PluginLoadError::Unloadable { .. }))
+                if !c.origin.is_explicit() =>
+            {
+                tracing::debug!(file = %c.path.display(), origin = c.origin.as_str(), "skipped: {e}");
+                Ok(())
+            }
+            other => other,
+        }
+    }
+
+    /// Loads one plugin file and registers its plugins.
+    pub fn add_file(&mut self, path: &Path) -> Result<(), PluginLoadError> {
+        let module = LoadedModule::load(path)?;
+        let bad = |reason: String| PluginLoadError::BadCatalogue {
+            file: path.to_path_buf(),
+            reason,
+        };
+        let infos = module
+            .catalogue()
+            .map_err(|e| bad(format!("its catalogue call failed: {e}")))?;
+        let mut fresh: Vec<Entry> = Vec::with_capacity(infos.len());
+        for info in infos {
+            let id = info.id.to_string();
+            if id.is_empty() {
+                return Err(bad("a plugin has an empty id".to_string()));
+            }
+            let schema: Value = serde_json::from_str(info.params_schema.as_str())
+                .map_err(|e| bad(format!("`{id}`: parameter schema is not JSON: {e}")))?;
+            let validator = ParamValidator::new(&schema)
+                .map_err(|e| bad(format!("`{id}`: parameter schema is invalid: {e}")))?;
+            if let Some(first) = self
+                .entries
+                .get(&id)
+                .map(|e| e.description.file.clone())
+                .or_else(|| {
+                    fresh
+                        .iter()
+                        .find(|e| e.description.id == id)
+                        .map(|e| e.description.file.clone())
+                })
+            {
+                return Err(PluginLoadError::DuplicateId {
+                    id,
+                    first,
+                    second: path.to_path_buf(),
+                });
+            }
+            fresh.push(Entry {
+                module: self.modules.len(),
+                description: PluginDescription {
+                    id,
+                    kind: info.role.kind(),
+                    role: info.role,
+                    version: info.version.to_string(),
+                    description: info.description.to_string(),
+                    file: path.to_path_buf(),
+                    api_version: module.api_version(),
+                    params: validator.params().to_vec(),
+                    schema,
+                },
+                validator,
+            });
+        }
+        tracing::debug!(
+            file = %path.display(),
+            api = ?module.api_version(),
+            build = module.build_info().as_deref().unwrap_or("(API 1.0: no build info)"),
+            plugins = fresh.len(),
+            "loaded plugin file"
+        );
+        self.modules.push(module);
+        for e in fresh {
+            self.entries.insert(e.description.id.clone(), e);
+        }
+        Ok(())
+    }
+
+    /// Every plugin, sorted by kind then id.
+    pub fn catalogue(&self) -> Vec<&PluginDescription> {
+        let mut all: Vec<&PluginDescription> =
+            self.entries.values().map(|e| &e.description).collect();
+        all.sort_by(|a, b| (a.kind as u8, &a.id).cmp(&(b.kind as u8, &b.id)));
+        all
+    }
+
+    /// One plugin's description.
+    pub fn get(&self, id: &str) -> Option<&PluginDescription> {
+        self.entries.get(id).map(|e| &e.description)
+    }
+
+    /// The loaded files, in load order.
+    pub fn modules(&self) -> &[LoadedModule] {
+        &self.modules
+    }
+
+    /// Checks that the file exporting `id` has SHA-256 `expected_hex` (as a vehicle file
+    /// pins it). Call before constructing the plugin. The hash is of the file on disk now;
+    /// the world-writable refusal is what stops it being swapped between load and check.
+    pub fn verify_pin(&self, id: &str, expected_hex: &str) -> Result<(), PluginLoadError> {
+        let entry = self.entry(id, None)?;
+        trust::verify_sha256(id, &entry.description.file, expected_hex)
+    }
+
+    /// Validates `params` for plugin `id` against its schema; the error names the
+    /// parameter, its unit and its range.
+    pub fn validate_params(&self, id: &str, params: &Value) -> Result<(), PluginLoadError> {
+        let entry = self.entry(id, None)?;
+        entry
+            .validator
+            .check(params)
+            .map_err(|message| PluginLoadError::InvalidParameter {
+                id: id.to_string(),
+                file: entry.description.file.clone(),
+                message,
+            })
+    }
+
+    fn entry(&self, id: &str, kind: Option<PluginKind>) -> Result<&Entry, PluginLoadError> {
+        let Some(entry) = self.entries.get(id) else {
+            let same_kind: Vec<&str> = self
+                .entries
+                .values()
+                .filter(|e| kind.is_none_or(|k| e.description.kind == k))
+                .map(|e| e.description.id.as_str())
+                .collect();
+            let pool: Vec<&str> = if same_kind.is_empty() {
+                self.entries.keys().map(String::as_str).collect()
+            } else {
+                same_kind
+            };
+            return Err(PluginLoadError::UnknownId {
+                id: id.to_string(),
+                kind,
+                nearest: suggest::nearest(id, pool, 3),
+            });
+        };
+        if let Some(asked) = kind {
+            if entry.description.kind != asked {
+                return Err(PluginLoadError::WrongKind {
+                    id: id.to_string(),
+                    file: entry.description.file.clone(),
+                    actual: entry.description.kind,
+                    asked,
+                });
+            }
+        }
+        Ok(entry)
+    }
+
+    /// Looks `id` up as a plugin of `kind`, validates `params` and calls `make` with the
+    /// module, the parameters as JSON text and the host services.
+    fn construct<B>(
+        &self,
+        id: &str,
+        kind: PluginKind,
+        params: &Value,
+        make: impl FnOnce(&LoadedModule, &str, HostServices) -> Result<B, PluginError>,
+    ) -> Result<B, PluginLoadError> {
+        let entry = self.entry(id, Some(kind))?;
+        self.validate_params(id, params)?;
+        let text = if params.is_null() {
+            "{}".to_string()
+        } else {
+            params.to_string()
+        };
+        let file = entry.description.file.clone();
+        make(&self.modules[entry.module], &text, self.host).map_err(|error| {
+            if error.kind == ErrorKind::InvalidParameter {
+                // The export layer prefixes "<id>: "; the variant names the id already.
+                let m = error.message.as_str();
+                let message = m
+                    .strip_prefix(id)
+                    .and_then(|r| r.strip_prefix(": "))
+                    .unwrap_or(m)
+                    .to_string();
+                PluginLoadError::InvalidParameter {
+                    id: id.to_string(),
+                    file,
+                    message,
+                }
+            } else {
+                PluginLoadError::Construction {
+                    id: id.to_string(),
+                    file,
+                    error,
+                }
+            }
+        })
+    }
+
+    /// Constructs guidance mode `id` with `params` (a JSON object; `null` for defaults).
+    pub fn new_guidance(
+        &self,
+        id: &str,
+        params: &Value,
+    ) -> Result<CheckedGuidance, PluginLoadError> {
+        self.construct(id, PluginKind::Guidance, params, |m, p, h| {
+            m.new_guidance(id, p, h)
+        })
+        .map(|b| CheckedGuidance::new(id, b))
+    }
+
+    /// Constructs regulator `id`.
+    pub fn new_regulator(
+        &self,
+        id: &str,
+        params: &Value,
+    ) -> Result<CheckedRegulator, PluginLoadError> {
+        self.construct(id, PluginKind::Regulator, params, |m, p, h| {
+            m.new_regulator(id, p, h)
+        })
+        .map(|b| CheckedRegulator::new(id, b))
+    }
+
+    /// Constructs avoidance strategy `id`.
+    pub fn new_avoidance(
+        &self,
+        id: &str,
+        params: &Value,
+    ) -> Result<CheckedAvoidance, PluginLoadError> {
+        self.construct(id, PluginKind::Avoidance, params, |m, p, h| {
+            m.new_avoidance(id, p, h)
+        })
+        .map(|b| CheckedAvoidance::new(id, b))
+    }
+
+    /// Constructs allocation algorithm `id`.
+    pub fn new_allocator(
+        &self,
+        id: &str,
+        params: &Value,
+    ) -> Result<CheckedAllocator, PluginLoadError> {
+        self.construct(id, PluginKind::Allocation, params, |m, p, h| {
+            m.new_allocator(id, p, h)
+        })
+        .map(|b| CheckedAllocator::new(id, b))
+    }
+
+    /// Constructs effector model `id`.
+    pub fn new_effector(
+        &self,
+        id: &str,
+        params: &Value,
+    ) -> Result<CheckedEffector, PluginLoadError> {
+        self.construct(id, PluginKind::Effector, params, |m, p, h| {
+            m.new_effector(id, p, h)
+        })
+        .map(|b| CheckedEffector::new(id, b))
+    }
+}
