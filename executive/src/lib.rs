@@ -4,5 +4,6 @@
 pub mod cli;
 pub mod events;
 pub mod gnc;
+pub mod plugins;
 pub mod report;
 pub mod telemetry;
