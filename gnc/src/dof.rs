@@ -1,0 +1,150 @@
+//! DOF selection E_DOF, paper (22)–(23), and the lost-authority check.
+//!
+//! The wrench order is [X, Y, Z, K, M, N] (forces along x, y, z of {b} in N, then moments
+//! about them in N·m).
+
+use crate::tcm::Tcm;
+use crate::MAX_EFFECTORS;
+use nalgebra::{Matrix6, SMatrix, Vector6};
+
+/// One degree of freedom of the wrench, by its SNAME name and index.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum Dof {
+    X = 0,
+    Y = 1,
+    Z = 2,
+    K = 3,
+    M = 4,
+    N = 5,
+}
+
+/// Which DOFs are allocated, indexed [X, Y, Z, K, M, N].
+pub type DofSelection = [bool; 6];
+
+/// Every DOF (AH-1).
+pub const ALL_DOFS: DofSelection = [true; 6];
+/// Surge force and pitch and yaw moments only: ALR, and Autosub5's (23).
+pub const SURGE_PITCH_YAW: DofSelection = [true, false, false, false, true, true];
+
+/// The selection of the given DOFs.
+pub fn selection(dofs: &[Dof]) -> DofSelection {
+    let mut s = [false; 6];
+    for d in dofs {
+        s[*d as usize] = true;
+    }
+    s
+}
+
+/// E_DOF of (22) as the m×6 matrix whose rows are the selected rows of the 6×6 identity, in
+/// order. At fixed size it is returned in the first m rows of a 6×6 matrix (the rest zero),
+/// with m.
+pub fn selection_matrix(sel: &DofSelection) -> (Matrix6<f64>, usize) {
+    let mut e = Matrix6::zeros();
+    let mut m = 0;
+    for (j, s) in sel.iter().enumerate() {
+        if *s {
+            e[(m, j)] = 1.0;
+            m += 1;
+        }
+    }
+    (e, m)
+}
+
+/// The reduced system of (22): τ_red = E_DOF·τ and T_red = E_DOF·T, in their first m rows.
+pub fn reduce(sel: &DofSelection, tau: &Vector6<f64>, t: &Tcm) -> (Vector6<f64>, Tcm, usize) {
+    let (e, m) = selection_matrix(sel);
+    (e * tau, e * t, m)
+}
+
+/// The masked form of (22) the allocator uses at fixed size: the rows of unselected DOFs set
+/// to zero instead of removed. Both forms have the same weighted pseudo-inverse solution, since
+/// (E·T)⁺·E = (EᵀE·T)⁺ and EᵀE is exactly this row mask.
+pub fn mask_rows(sel: &DofSelection, t: &Tcm) -> Tcm {
+    let mut out = *t;
+    for (j, s) in sel.iter().enumerate() {
+        if !*s {
+            out.row_mut(j).fill(0.0);
+        }
+    }
+    out
+}
+
+/// Selected DOFs on which no available effector acts: the row of T (built from the available
+/// columns only) is zero, so no force vector can produce any wrench there. This is exactly the
+/// case where e_j lies in ker(Tᵀ) of Sec. 4.5 (iii) for a single DOF; when it happens
+/// T·W⁻¹·Tᵀ of (20) is singular. An entry counts as zero below 1e-9 of the largest entry of T.
+pub fn lost_dofs(sel: &DofSelection, t: &Tcm) -> DofSelection {
+    let scale = t.amax().max(f64::MIN_POSITIVE);
+    let mut lost = [false; 6];
+    for j in 0..6 {
+        lost[j] = sel[j] && t.row(j).amax() <= 1e-9 * scale;
+    }
+    lost
+}
+
+/// A zero-padded column vector of effector values.
+pub type EffectorVector = SMatrix<f64, MAX_EFFECTORS, 1>;
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::tcm::{tcm_columns, tcm_matrix, vehicles::ALR};
+    use approx::assert_relative_eq;
+    use nalgebra::Matrix3x6;
+
+    #[test]
+    fn eq23_autosub5_selection_matrix_literal() {
+        // (23): rows 1, 5 and 6 of the identity (X, M, N).
+        let (e, m) = selection_matrix(&selection(&[Dof::X, Dof::M, Dof::N]));
+        assert_eq!(m, 3);
+        #[rustfmt::skip]
+        let expected = Matrix3x6::new(
+            1.0, 0.0, 0.0, 0.0, 0.0, 0.0,
+            0.0, 0.0, 0.0, 0.0, 1.0, 0.0,
+            0.0, 0.0, 0.0, 0.0, 0.0, 1.0,
+        );
+        assert_eq!(e.fixed_rows::<3>(0), expected);
+        assert!(e.fixed_rows::<3>(3).iter().all(|x| *x == 0.0));
+        assert_eq!(selection(&[Dof::X, Dof::M, Dof::N]), SURGE_PITCH_YAW);
+    }
+
+    #[test]
+    fn eq22_reduced_alr_system() {
+        // τ = [10, 1, 2, 3, 4, 5]: τ_red = [X, M, N] = [10, 4, 5].
+        // T_red = rows X, M, N of the ALR TCM:
+        //   [[1, 0, 0], [0, 0, 1.7], [0, −1.7, 0]].
+        let t = tcm_matrix(&tcm_columns(&ALR).unwrap(), &[true; MAX_EFFECTORS], 3);
+        let tau = Vector6::new(10.0, 1.0, 2.0, 3.0, 4.0, 5.0);
+        let (tr, t_red, m) = reduce(&SURGE_PITCH_YAW, &tau, &t);
+        assert_eq!(m, 3);
+        assert_eq!(tr.fixed_rows::<3>(0).as_slice(), &[10.0, 4.0, 5.0]);
+        #[rustfmt::skip]
+        let expected = nalgebra::Matrix3::new(
+            1.0, 0.0, 0.0,
+            0.0, 0.0, 1.7,
+            0.0, -1.7, 0.0,
+        );
+        assert_relative_eq!(t_red.fixed_view::<3, 3>(0, 0).into_owned(), expected);
+        assert!(t_red.fixed_view::<3, 13>(0, 3).iter().all(|x| *x == 0.0));
+    }
+
+    #[test]
+    fn lost_dof_when_the_rudder_is_unavailable() {
+        // Without the rudder, nothing acts on N (nor Y): with E_DOF = {X, M, N}, N is lost.
+        let mut avail = [true; MAX_EFFECTORS];
+        avail[1] = false;
+        let t = tcm_matrix(&tcm_columns(&ALR).unwrap(), &avail, 3);
+        assert_eq!(
+            lost_dofs(&SURGE_PITCH_YAW, &t),
+            [false, false, false, false, false, true]
+        );
+        // Y is also without authority, but it is not selected, so it is not reported.
+        let all = tcm_matrix(&tcm_columns(&ALR).unwrap(), &[true; MAX_EFFECTORS], 3);
+        assert_eq!(lost_dofs(&SURGE_PITCH_YAW, &all), [false; 6]);
+        // K (roll) has no effector on ALR at all.
+        assert_eq!(
+            lost_dofs(&ALL_DOFS, &all),
+            [false, false, false, true, false, false]
+        );
+    }
+}
