@@ -6,6 +6,9 @@
 
 use nalgebra::Vector2;
 
+/// A point [north, east] of the local tangent plane, m.
+pub type Point = Vector2<f64>;
+
 /// A track shorter than this, m, is a single point (S = D).
 pub const MIN_TRACK_LENGTH_M: f64 = 1e-3;
 
