@@ -106,7 +106,7 @@ impl Chain {
         let mut problem = AllocationProblem::EMPTY;
         problem.n = parts.effectors.len().min(MAX_EFFECTORS) as u32;
         for (i, e) in parts.effectors.iter().take(MAX_EFFECTORS).enumerate() {
-            problem.tcm_columns[i] = tcm_column(&e.geometry);
+            problem.tcm_columns[i] = seahelm_gnc::tcm::tcm_column(&e.geometry);
             problem.available[i] = true;
         }
         problem.dof_selected = parts.allocation.dof_selected;
@@ -464,16 +464,3 @@ fn merge_plane(plane: usize, out: &PlaneOutput, sp: &mut Setpoints, fb: &mut Gui
     }
 }
 
-/// Column t_i = [f̄_i; r_i × f̄_i] of the thrust configuration matrix, (17).
-fn tcm_column(g: &EffectorGeometry) -> [f64; 6] {
-    let [rx, ry, rz] = g.position_m;
-    let [fx, fy, fz] = g.direction;
-    [
-        fx,
-        fy,
-        fz,
-        ry * fz - rz * fy,
-        rz * fx - rx * fz,
-        rx * fy - ry * fx,
-    ]
-}
