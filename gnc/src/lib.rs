@@ -15,4 +15,5 @@ pub mod pinv;
 pub mod tcm;
 pub mod track;
 
+pub use nalgebra;
 pub use seahelm_plugin_api::MAX_EFFECTORS;

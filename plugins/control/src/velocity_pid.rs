@@ -1,0 +1,177 @@
+//! Linear-velocity regulator, paper (13): forces in {b} from body-velocity errors.
+//!
+//! ```text
+//! f_d = K_p·ṽ + K_i·∫ṽ dt + K_d·dṽ/dt,   ṽ = ν₁,d − ν̂₁  (m/s, {b}: surge, sway, heave)
+//! ```
+//!
+//! - Gains: `kp` N·s/m, `ki` N/m, `kd` N·s²/m; 3 values = diagonal, 9 = full, row-major.
+//! - The integral ∫ṽ dt (m) is clamped element-wise to ±`integral_limit_m`.
+//! - Derivative on the measurement: dṽ/dt is taken as −dν̂₁/dt, the backward difference of the
+//!   measured body velocity over Δt (NavState carries no acceleration). It is 0 on the first
+//!   step after construction or reset. Autosub5 runs (13) as a PI (K_d = 0, the default).
+//! - An inactive set-point (Autosub5: sway and heave) outputs 0 N and its integral is reset;
+//!   with full gains its error does not leak into the other DOFs.
+
+use crate::gains;
+use seahelm_gnc::nalgebra::Vector3;
+use seahelm_gnc::pid::Pid3;
+use seahelm_plugin_api::*;
+
+pub struct VelocityPid {
+    pid: Pid3,
+    previous: Option<Vector3<f64>>,
+}
+
+impl VelocityPid {
+    /// ∫ṽ dt per DOF, m.
+    pub fn integral(&self) -> [f64; 3] {
+        self.pid.integral().into()
+    }
+}
+
+impl Plugin for VelocityPid {
+    const ID: &'static str = "seahelm.regulator.velocity_pid";
+    const ROLE: PluginRole = PluginRole::RegulatorVelocity;
+    const VERSION: &'static str = "1.0.0";
+    const DESCRIPTION: &'static str =
+        "3-DOF PID (13): body forces from surge, sway and heave velocity errors, with anti-windup";
+    const PARAMS: &'static [ParamSpec] = &[
+        gains::gain_spec(
+            "kp",
+            "N·s/m",
+            100.0,
+            "proportional gain K_p,v: 3 (diagonal) or 9 (row-major) values",
+        ),
+        gains::gain_spec(
+            "ki",
+            "N/m",
+            0.0,
+            "integral gain K_i,v: 3 (diagonal) or 9 (row-major) values",
+        ),
+        gains::gain_spec(
+            "kd",
+            "N·s²/m",
+            0.0,
+            "derivative gain K_d,v, on the measured acceleration: 3 or 9 values",
+        ),
+        gains::limit_spec(
+            "integral_limit_m",
+            "m",
+            10.0,
+            "element-wise clamp on the integral of the velocity error",
+        ),
+    ];
+
+    fn new(params: &Params, _: &Context) -> Result<Self, PluginError> {
+        Ok(VelocityPid {
+            pid: gains::pid(params, "integral_limit_m")?,
+            previous: None,
+        })
+    }
+}
+
+impl Regulator for VelocityPid {
+    fn step(&mut self, input: &RegulatorInput) -> Result<Vec3, PluginError> {
+        let dt = gains::step_dt(input.dt_s)?;
+        let (active, demand) = gains::setpoints(&input.setpoints.linear, "velocity")?;
+        let v = gains::measured(&input.nav.velocity_body_mps, "body velocity")?;
+        let rate = match self.previous {
+            Some(prev) => -(v - prev) / dt,
+            None => Vector3::zeros(),
+        };
+        self.previous = Some(v);
+        let f = self.pid.step(&(demand - v), &rate, active, dt);
+        Ok(f.into())
+    }
+
+    fn reset(&mut self) {
+        self.pid.reset();
+        self.previous = None;
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::testutil::*;
+    use approx::assert_relative_eq;
+
+    #[test]
+    fn eq13_on_worked_numbers() {
+        // K_p = diag(100, 200, 300), K_i = diag(10, 0, 0); ν₁,d = [1.2, 0, 0.1], ν̂₁ = [1, 0.1, 0].
+        // ṽ = [0.2, −0.1, 0.1]; Δt = 0.5 s → ∫ṽ = [0.1, −0.05, 0.05].
+        // f = [100·0.2 + 10·0.1, 200·(−0.1), 300·0.1] = [21, −20, 30] N.
+        let mut r = make::<VelocityPid>(r#"{"kp": [100, 200, 300], "ki": [10, 0, 0]}"#);
+        let mut i = input(0.5);
+        i.setpoints.linear = [
+            Setpoint::active(1.2),
+            Setpoint::active(0.0),
+            Setpoint::active(0.1),
+        ];
+        i.nav.velocity_body_mps = [1.0, 0.1, 0.0];
+        let f = r.step(&i).unwrap();
+        assert_relative_eq!(
+            Vector3::from(f),
+            Vector3::new(21.0, -20.0, 30.0),
+            epsilon = 1e-12
+        );
+        // Sway inactive (Autosub5): its force is 0 and its integral reset.
+        i.setpoints.linear[1] = Setpoint::INACTIVE;
+        let f = r.step(&i).unwrap();
+        // ∫ṽ_x = 0.2 now: f_x = 20 + 2 = 22.
+        assert_relative_eq!(
+            Vector3::from(f),
+            Vector3::new(22.0, 0.0, 30.0),
+            epsilon = 1e-12
+        );
+        assert_eq!(r.integral()[1], 0.0);
+    }
+
+    #[test]
+    fn derivative_acts_on_the_measurement() {
+        // K_p = 0, K_d = diag(50, 0, 0). Surge 1.0 → 1.1 m/s over Δt = 0.5 s: dν̂/dt = 0.2 m/s²,
+        // f_x = 50·(−0.2) = −10 N. A set-point step on the same tick adds nothing.
+        let mut r = make::<VelocityPid>(r#"{"kp": [0, 0, 0], "kd": [50, 0, 0]}"#);
+        let mut i = input(0.5);
+        i.setpoints.linear[0] = Setpoint::active(1.0);
+        i.nav.velocity_body_mps = [1.0, 0.0, 0.0];
+        assert_eq!(r.step(&i).unwrap(), [0.0; 3]);
+        i.nav.velocity_body_mps = [1.1, 0.0, 0.0];
+        i.setpoints.linear[0] = Setpoint::active(3.0);
+        let f = r.step(&i).unwrap();
+        assert_relative_eq!(f[0], -10.0, epsilon = 1e-9);
+        r.reset();
+        assert_eq!(r.step(&i).unwrap(), [0.0; 3]);
+    }
+
+    #[test]
+    fn full_gain_matrix_and_anti_windup() {
+        // K_p row-major [[1, 2, 0], [0, 1, 0], [0, 0, 1]], ṽ = [1, 1, 1]: f = [3, 1, 1].
+        let mut r = make::<VelocityPid>(r#"{"kp": [1, 2, 0, 0, 1, 0, 0, 0, 1]}"#);
+        let mut i = input(1.0);
+        i.setpoints.linear = [Setpoint::active(1.0); 3];
+        assert_eq!(r.step(&i).unwrap(), [3.0, 1.0, 1.0]);
+        // K_i = I, limit 2 m: ṽ = 1 m/s for 5 s gives ∫ = 2, not 5.
+        let mut r = make::<VelocityPid>(
+            r#"{"kp": [0, 0, 0], "ki": [1, 1, 1], "integral_limit_m": [2, 2, 2]}"#,
+        );
+        for _ in 0..5 {
+            r.step(&i).unwrap();
+        }
+        assert_eq!(r.integral(), [2.0; 3]);
+    }
+
+    #[test]
+    fn wrong_gain_count_names_the_parameter() {
+        let ctx = Context {
+            log: Logger::new(HostServices::SILENT, "t"),
+        };
+        let p = Params::parse(r#"{"ki": [1, 2, 3, 4]}"#, VelocityPid::PARAMS).unwrap();
+        let e = VelocityPid::new(&p, &ctx).err().unwrap();
+        assert!(
+            e.message.contains("`ki`") && e.message.contains("found 4"),
+            "{}",
+            e.message
+        );
+    }
+}
