@@ -1,0 +1,68 @@
+//! The tick path allocates nothing: once the pseudo-inverse is cached for an epoch, solving
+//! through the exported module allocates no heap memory.
+
+use std::alloc::{GlobalAlloc, Layout, System};
+use std::sync::atomic::{AtomicUsize, Ordering};
+
+/// Counts every heap allocation of this test binary (one test per binary, so no other thread
+/// allocates while it runs).
+struct Counting;
+
+static ALLOCATIONS: AtomicUsize = AtomicUsize::new(0);
+
+unsafe impl GlobalAlloc for Counting {
+    unsafe fn alloc(&self, layout: Layout) -> *mut u8 {
+        ALLOCATIONS.fetch_add(1, Ordering::SeqCst);
+        // SAFETY: forwarded unchanged to the system allocator.
+        unsafe { System.alloc(layout) }
+    }
+    unsafe fn dealloc(&self, ptr: *mut u8, layout: Layout) {
+        // SAFETY: forwarded unchanged to the system allocator.
+        unsafe { System.dealloc(ptr, layout) }
+    }
+}
+
+#[global_allocator]
+static GLOBAL: Counting = Counting;
+
+fn allocations() -> usize {
+    ALLOCATIONS.load(Ordering::SeqCst)
+}
+
+use seahelm_gnc::tcm::{tcm_columns, vehicles};
+use seahelm_plugin_api::abi_stable::std_types::RStr;
+use seahelm_plugin_api::*;
+
+#[test]
+fn cached_allocation_steps_do_not_allocate() {
+    let m = seahelm_allocation::__seahelm_export::module();
+    let mut a = m.new_allocator()(
+        RStr::from("seahelm.allocation.pseudo_inverse"),
+        RStr::from(""),
+        HostServices::SILENT,
+    )
+    .unwrap();
+    let mut p = AllocationProblem::EMPTY;
+    p.n = 6;
+    p.tcm_columns = tcm_columns(&vehicles::AUTOSUB5).unwrap();
+    p.available[..6].copy_from_slice(&[true; 6]);
+    p.force_min_n[..6].copy_from_slice(&[-50.0; 6]);
+    p.force_max_n[..6].copy_from_slice(&[50.0; 6]);
+    p.dof_selected = [true, false, false, false, true, true];
+    let mut out = AllocationResult::ZERO;
+    a.solve(&p, &mut out).unwrap();
+    let before = allocations();
+    for k in 0..100 {
+        p.demand = [k as f64, 0.0, 0.0, 0.0, 0.1 * k as f64, -0.05 * k as f64];
+        a.solve(&p, &mut out).unwrap();
+    }
+    // A new epoch (an actuator lost) recomputes in place, also without allocating.
+    p.available[2] = false;
+    p.configuration_epoch += 1;
+    a.solve(&p, &mut out).unwrap();
+    assert_eq!(
+        allocations(),
+        before,
+        "the allocator allocated on the tick path"
+    );
+}
