@@ -124,6 +124,46 @@ mod tests {
     }
 
     #[test]
+    fn eq19_minimum_weighted_effort_among_exact_solutions() {
+        // (19) with J(f) = fᵀWf: for the feasible demand above, every exact solution is
+        // f = [75 + δ, 25 − δ]; the cost 1·(75 + δ)² + 3·(25 − δ)² = 5625 + 150δ + δ² + 1875
+        // − 150δ + 3δ² = 7500 + 4δ² is least at δ = 0, the pseudo-inverse solution: δ = ±1
+        // costs 7504.
+        let cost = |f0: f64, f1: f64| f0 * f0 + 3.0 * f1 * f1;
+        assert_eq!(cost(75.0, 25.0), 7500.0);
+        assert_eq!(cost(76.0, 24.0), 7504.0);
+        assert_eq!(cost(74.0, 26.0), 7504.0);
+        let mut t = Tcm::zeros();
+        t[(0, 0)] = 1.0;
+        t[(0, 1)] = 1.0;
+        let p = weighted_pseudo_inverse(
+            &t,
+            &[true; MAX_EFFECTORS],
+            &[true; 6],
+            &weights(&[1.0, 3.0]),
+        );
+        let f = forces(&p, [100.0, 0.0, 0.0, 0.0, 0.0, 0.0]);
+        assert_relative_eq!(cost(f[0], f[1]), 7500.0, epsilon = 1e-6);
+    }
+
+    #[test]
+    fn eq19_least_allocation_error_when_unreachable() {
+        // (19)'s first term ‖z‖, z = τ − T·f: on ALR with all six DOFs selected, Y and N are
+        // both driven by the rudder alone (Y = f_r, N = −1.7·f_r). τ_Y = 1, τ_N = 1.7 cannot
+        // both be met; least squares gives f_r = (1·1 + (−1.7)·1.7)/(1 + 2.89) = −1.89/3.89
+        // = −0.4858612 N, and Tᵀz = 0 (the normal equations) holds.
+        let t = tcm_matrix(&tcm_columns(&ALR).unwrap(), &[true; MAX_EFFECTORS], 3);
+        let p = weighted_pseudo_inverse(&t, &[true; MAX_EFFECTORS], &ALL_DOFS, &[1.0; 16]);
+        let tau = [0.0, 1.0, 0.0, 0.0, 0.0, 1.7];
+        let f = forces(&p, tau);
+        assert_relative_eq!(f[1], -1.89 / 3.89, epsilon = 1e-9);
+        let got = wrench(&t, &f);
+        let z = Vector6::from(tau) - Vector6::from(got);
+        let normal = t.transpose() * z;
+        assert!(normal.amax() < 1e-9, "Tᵀz = {normal}");
+    }
+
+    #[test]
     fn eq20_alr_reduced_square_system() {
         // T_red = [[1, 0, 0], [0, 0, 1.7], [0, −1.7, 0]] (X, M, N rows), τ = [X 50, M 17, N −3.4]:
         // propeller 50 N; sternplane 17/1.7 = 10 N; rudder −3.4/−1.7 = 2 N.

@@ -211,7 +211,7 @@ mod tests {
     }
 
     #[test]
-    fn alr_feasible_demand_reproduced_and_selection_honoured() {
+    fn eq20_eq22_alr_feasible_demand_reproduced_and_selection_honoured() {
         // ALR on {X, M, N}: τ_d = [X 50, Y 7, Z −9, K 3, M 17, N −3.4]. Y, Z, K are not selected
         // and ignored. Propeller 50 N; sternplane 17/1.7 = 10 N; rudder −3.4/(−1.7) = 2 N.
         let mut p = problem(&vehicles::ALR, SURGE_PITCH_YAW, 100.0);
@@ -231,7 +231,7 @@ mod tests {
     }
 
     #[test]
-    fn autosub5_feasible_demand_reproduced() {
+    fn eq20_eq23_autosub5_feasible_demand_reproduced() {
         // (23) on Autosub5, τ = [X 100, M 13.52, N 0]: f = [50, 50, b, b, −b, −b], b = 1.8384776
         // (see seahelm_gnc::pinv for the arithmetic); achieved X, M, N equal the demand.
         let mut p = problem(&vehicles::AUTOSUB5, SURGE_PITCH_YAW, 200.0);
@@ -248,7 +248,7 @@ mod tests {
     }
 
     #[test]
-    fn ah1_six_dof_demand_reproduced() {
+    fn eq20_ah1_six_dof_demand_reproduced() {
         // AH-1 is fully actuated: T is square and invertible, f = T⁻¹τ.
         // τ = [X 20, 0, 0, 0, 0, N 3] (columns 1-based): forward pair f₅ + f₆ = 20,
         // N = 0.7·f₄ + 0.3·(f₅ − f₆) = 3 with lateral f₄ = 0 (Y = 0) → f₅ − f₆ = 10
@@ -263,7 +263,7 @@ mod tests {
     }
 
     #[test]
-    fn infeasible_demand_respects_the_bounds() {
+    fn eq21_infeasible_demand_is_clamped_to_the_bounds() {
         // ALR, X = 500 N with the propeller limited to [−20, 80] N: f = 80, saturated.
         let mut p = problem(&vehicles::ALR, SURGE_PITCH_YAW, 100.0);
         p.force_min_n[0] = -20.0;
@@ -292,7 +292,7 @@ mod tests {
     }
 
     #[test]
-    fn unavailable_effector_gets_zero_and_the_others_take_over() {
+    fn eq18_unavailable_effector_gets_zero_and_the_others_take_over() {
         // Autosub5 starboard propeller (column 0) lost: X comes from the port one alone,
         // f₁ = 100 N, which also yaws by 0.25·100 = 25 N·m; the planes cancel it (N = 0).
         // The lost propeller gets exactly 0 N.
