@@ -30,9 +30,8 @@
 //! - Unavailable effectors, and slots at or beyond `n`, get exactly 0 N.
 
 use seahelm_gnc::dof::lost_dofs;
-use seahelm_gnc::nalgebra::Vector6;
 use seahelm_gnc::pinv::{weighted_pseudo_inverse, AllocationMatrix};
-use seahelm_gnc::tcm::{tcm_matrix, wrench, Tcm};
+use seahelm_gnc::tcm::{tcm_matrix, Tcm};
 use seahelm_plugin_api::*;
 
 /// What is cached per configuration epoch.
@@ -141,11 +140,13 @@ impl Allocator for PseudoInverse {
             ));
         };
         // (20)–(22): the masks are inside P (zero rows for unavailable effectors, zero columns
-        // for unselected DOFs).
-        let f_inf = c.pinv * Vector6::from(problem.demand);
+        // for unselected DOFs). Only the first n rows are used: the rest are zero by
+        // construction, and skipping them keeps the tick cost proportional to n.
+        let tau = problem.demand;
         let mut forces = [0.0; MAX_EFFECTORS];
+        let mut achieved = [0.0; 6];
         let mut saturated = false;
-        for i in 0..n {
+        for (i, force) in forces.iter_mut().enumerate().take(n) {
             if !problem.available[i] {
                 continue;
             }
@@ -155,13 +156,21 @@ impl Allocator for PseudoInverse {
                     "force bounds of effector {i} must be finite with min ≤ max, found [{lo}, {hi}] N"
                 )));
             }
+            let mut f_inf = 0.0;
+            for (j, t) in tau.iter().enumerate() {
+                f_inf += c.pinv[(i, j)] * t;
+            }
             // (21)
-            let f = f_inf[i].max(lo).min(hi);
-            saturated |= f != f_inf[i];
-            forces[i] = f;
+            let f = f_inf.max(lo).min(hi);
+            saturated |= f != f_inf;
+            *force = f;
+            // (18): achieved τ = T·f, column by column.
+            for (j, a) in achieved.iter_mut().enumerate() {
+                *a += c.tcm[(j, i)] * f;
+            }
         }
         out.forces_n = forces;
-        out.achieved = wrench(&c.tcm, &forces);
+        out.achieved = achieved;
         out.dof_lost = c.lost;
         out.saturated = saturated;
         Ok(())
