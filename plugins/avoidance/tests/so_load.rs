@@ -1,0 +1,49 @@
+//! The real `.so` this crate builds (cargo puts it beside the test binary in `deps/`), loaded
+//! with abi_stable's layout check as the executive loads it, and one call through it.
+
+use seahelm_plugin_api::abi_stable::library::lib_header_from_path;
+use seahelm_plugin_api::abi_stable::std_types::RStr;
+use seahelm_plugin_api::*;
+
+fn module() -> SeahelmModuleRef {
+    let exe = std::env::current_exe().unwrap();
+    let path = exe.parent().unwrap().join(format!(
+        "{}seahelm_avoidance{}",
+        std::env::consts::DLL_PREFIX,
+        std::env::consts::DLL_SUFFIX
+    ));
+    lib_header_from_path(&path)
+        .and_then(|h| h.init_root_module::<SeahelmModuleRef>())
+        .unwrap_or_else(|e| panic!("{}: {e}", path.display()))
+}
+
+#[test]
+fn the_shared_library_loads_and_runs() {
+    let m = module();
+    let mut a = m.new_avoidance()(
+        RStr::from("seahelm.avoidance.min_altitude"),
+        RStr::from(""),
+        HostServices::SILENT,
+    )
+    .unwrap();
+    let mut input = AvoidanceInput {
+        nav: NavState::AT_ORIGIN,
+        goal: Goal::IDLE,
+        constraints: Constraints::DEFAULT,
+    };
+    input.nav.position_ned_m[2] = 80.0;
+    input.nav.altitude_m = Some(30.0).into();
+    input.goal.target_depth_m = 100.0;
+    input.constraints.min_altitude_m = 50.0;
+    let mut out = AvoidanceOutput {
+        goal: Goal::IDLE,
+        constraints: Constraints::DEFAULT,
+        status: AvoidanceStatus::Clear,
+    };
+    a.react(&input, &mut out).unwrap();
+    // Seabed at 110 m, 50 m above it: 60 m.
+    assert_eq!(
+        (out.goal.target_depth_m, out.status),
+        (60.0, AvoidanceStatus::Modified)
+    );
+}
