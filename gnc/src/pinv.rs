@@ -10,6 +10,9 @@ pub type AllocationMatrix = SMatrix<f64, MAX_EFFECTORS, 6>;
 /// Singular values below this fraction of the largest are treated as zero.
 pub const RELATIVE_SINGULAR_TOLERANCE: f64 = 1e-9;
 
+/// Iteration cap of the SVD (a 6×16 matrix converges in a few dozen).
+pub const SVD_MAX_ITERATIONS: usize = 10_000;
+
 /// P with its numerical rank.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct WeightedPinv {
@@ -35,12 +38,15 @@ pub struct WeightedPinv {
 /// of P is zero, so it receives no force); `selected[j]` false leaves DOF j out of (22) (its
 /// column of P is zero, so the demand on it is ignored). A weight that is not finite and
 /// positive is treated as an unavailable effector.
+///
+/// `None` when the (weighted, masked) TCM has a non-finite entry, or the SVD does not converge
+/// within [`SVD_MAX_ITERATIONS`] — never a panic or an endless loop.
 pub fn weighted_pseudo_inverse(
     t: &Tcm,
     available: &[bool; MAX_EFFECTORS],
     selected: &[bool; 6],
     weights: &[f64; MAX_EFFECTORS],
-) -> WeightedPinv {
+) -> Option<WeightedPinv> {
     // A = E·T·W^{-½}, with unavailable columns and unselected rows zero.
     let mut inv_sqrt_w = [0.0; MAX_EFFECTORS];
     let mut a = Tcm::zeros();
@@ -55,7 +61,10 @@ pub fn weighted_pseudo_inverse(
             }
         }
     }
-    let svd = SVD::new(a, true, true);
+    if a.iter().any(|x| !x.is_finite()) {
+        return None;
+    }
+    let svd = SVD::try_new(a, true, true, f64::EPSILON, SVD_MAX_ITERATIONS)?;
     let smax = svd.singular_values.max();
     let tol = smax * RELATIVE_SINGULAR_TOLERANCE;
     let rank = svd.singular_values.iter().filter(|s| **s > tol).count();
@@ -79,7 +88,7 @@ pub fn weighted_pseudo_inverse(
             };
         }
     }
-    WeightedPinv { matrix: p, rank }
+    Some(WeightedPinv { matrix: p, rank })
 }
 
 #[cfg(test)]
@@ -98,6 +107,15 @@ mod tests {
         out
     }
 
+    fn wpi(
+        t: &Tcm,
+        available: &[bool; MAX_EFFECTORS],
+        selected: &[bool; 6],
+        weights: &[f64; MAX_EFFECTORS],
+    ) -> WeightedPinv {
+        weighted_pseudo_inverse(t, available, selected, weights).unwrap()
+    }
+
     fn weights(w: &[f64]) -> [f64; MAX_EFFECTORS] {
         let mut out = [1.0; MAX_EFFECTORS];
         out[..w.len()].copy_from_slice(w);
@@ -111,7 +129,7 @@ mod tests {
         let mut t = Tcm::zeros();
         t[(0, 0)] = 1.0;
         t[(0, 1)] = 1.0;
-        let p = weighted_pseudo_inverse(
+        let p = wpi(
             &t,
             &[true; MAX_EFFECTORS],
             &[true, false, false, false, false, false],
@@ -136,7 +154,7 @@ mod tests {
         let mut t = Tcm::zeros();
         t[(0, 0)] = 1.0;
         t[(0, 1)] = 1.0;
-        let p = weighted_pseudo_inverse(
+        let p = wpi(
             &t,
             &[true; MAX_EFFECTORS],
             &[true; 6],
@@ -153,7 +171,7 @@ mod tests {
         // both be met; least squares gives f_r = (1·1 + (−1.7)·1.7)/(1 + 2.89) = −1.89/3.89
         // = −0.4858612 N, and Tᵀz = 0 (the normal equations) holds.
         let t = tcm_matrix(&tcm_columns(&ALR).unwrap(), &[true; MAX_EFFECTORS], 3);
-        let p = weighted_pseudo_inverse(&t, &[true; MAX_EFFECTORS], &ALL_DOFS, &[1.0; 16]);
+        let p = wpi(&t, &[true; MAX_EFFECTORS], &ALL_DOFS, &[1.0; 16]);
         let tau = [0.0, 1.0, 0.0, 0.0, 0.0, 1.7];
         let f = forces(&p, tau);
         assert_relative_eq!(f[1], -1.89 / 3.89, epsilon = 1e-9);
@@ -168,7 +186,7 @@ mod tests {
         // T_red = [[1, 0, 0], [0, 0, 1.7], [0, −1.7, 0]] (X, M, N rows), τ = [X 50, M 17, N −3.4]:
         // propeller 50 N; sternplane 17/1.7 = 10 N; rudder −3.4/−1.7 = 2 N.
         let t = tcm_matrix(&tcm_columns(&ALR).unwrap(), &[true; MAX_EFFECTORS], 3);
-        let p = weighted_pseudo_inverse(&t, &[true; MAX_EFFECTORS], &SURGE_PITCH_YAW, &[1.0; 16]);
+        let p = wpi(&t, &[true; MAX_EFFECTORS], &SURGE_PITCH_YAW, &[1.0; 16]);
         let f = forces(&p, [50.0, 123.0, -45.0, 6.0, 17.0, -3.4]);
         assert_relative_eq!(f[0], 50.0, epsilon = 1e-9);
         assert_relative_eq!(f[1], 2.0, epsilon = 1e-9);
@@ -188,7 +206,7 @@ mod tests {
         // τ = [X 100, M 13.52, N 0]: y = (TTᵀ)⁻¹τ = [50, 1, 0], f = Tᵀy = [50, 50, b, b, −b, −b].
         const B: f64 = 1.838_477_631_085_023_5;
         let t = tcm_matrix(&tcm_columns(&AUTOSUB5).unwrap(), &[true; MAX_EFFECTORS], 6);
-        let p = weighted_pseudo_inverse(&t, &[true; MAX_EFFECTORS], &SURGE_PITCH_YAW, &[1.0; 16]);
+        let p = wpi(&t, &[true; MAX_EFFECTORS], &SURGE_PITCH_YAW, &[1.0; 16]);
         let f = forces(&p, [100.0, 0.0, 0.0, 0.0, 13.52, 0.0]);
         let e = [50.0, 50.0, B, B, -B, -B];
         for i in 0..6 {
@@ -207,7 +225,7 @@ mod tests {
         // AH-1, all six DOFs, W = diag(1..6): compare with W⁻¹Tᵀ(TW⁻¹Tᵀ)⁻¹ by dense algebra.
         let t = tcm_matrix(&tcm_columns(&AH1).unwrap(), &[true; MAX_EFFECTORS], 6);
         let w = weights(&[1.0, 2.0, 3.0, 4.0, 5.0, 6.0]);
-        let p = weighted_pseudo_inverse(&t, &[true; MAX_EFFECTORS], &ALL_DOFS, &w);
+        let p = wpi(&t, &[true; MAX_EFFECTORS], &ALL_DOFS, &w);
         let td = DMatrix::from_fn(6, 6, |r, c| t[(r, c)]);
         let winv = DMatrix::from_diagonal(&nalgebra::DVector::from_fn(6, |i, _| 1.0 / w[i]));
         let closed = &winv * td.transpose() * (&td * &winv * td.transpose()).try_inverse().unwrap();
@@ -226,7 +244,7 @@ mod tests {
         let mut avail = [true; MAX_EFFECTORS];
         avail[1] = false;
         let t = tcm_matrix(&tcm_columns(&ALR).unwrap(), &avail, 3);
-        let p = weighted_pseudo_inverse(&t, &avail, &SURGE_PITCH_YAW, &[1.0; 16]);
+        let p = wpi(&t, &avail, &SURGE_PITCH_YAW, &[1.0; 16]);
         assert!(p.matrix.iter().all(|x| x.is_finite()));
         assert_eq!(p.rank, 2);
         let f = forces(&p, [50.0, 0.0, 0.0, 0.0, 17.0, -3.4]);
@@ -234,9 +252,26 @@ mod tests {
         assert_eq!(f[1], 0.0);
         assert_relative_eq!(f[2], 10.0, epsilon = 1e-9);
         // No effector at all: P = 0.
-        let p = weighted_pseudo_inverse(&Tcm::zeros(), &avail, &ALL_DOFS, &[1.0; 16]);
+        let p = wpi(&Tcm::zeros(), &avail, &ALL_DOFS, &[1.0; 16]);
         assert_eq!(p.matrix, AllocationMatrix::zeros());
         assert_eq!(p.rank, 0);
+    }
+
+    #[test]
+    fn non_finite_input_is_refused_not_looped_on() {
+        let mut t = Tcm::zeros();
+        t[(0, 0)] = f64::NAN;
+        assert!(
+            weighted_pseudo_inverse(&t, &[true; MAX_EFFECTORS], &ALL_DOFS, &[1.0; 16]).is_none()
+        );
+        t[(0, 0)] = f64::INFINITY;
+        assert!(
+            weighted_pseudo_inverse(&t, &[true; MAX_EFFECTORS], &ALL_DOFS, &[1.0; 16]).is_none()
+        );
+        // The same entry in an unavailable column does not matter.
+        let mut avail = [true; MAX_EFFECTORS];
+        avail[0] = false;
+        assert!(weighted_pseudo_inverse(&t, &avail, &ALL_DOFS, &[1.0; 16]).is_some());
     }
 
     #[test]
@@ -247,7 +282,7 @@ mod tests {
         let (tr, t_red, m) = reduce(&SURGE_PITCH_YAW, &tau, &t);
         let a = DMatrix::from_fn(m, 6, |r, c| t_red[(r, c)]);
         let compact = a.clone().pseudo_inverse(1e-12).unwrap() * tr.rows(0, m);
-        let p = weighted_pseudo_inverse(&t, &[true; MAX_EFFECTORS], &SURGE_PITCH_YAW, &[1.0; 16]);
+        let p = wpi(&t, &[true; MAX_EFFECTORS], &SURGE_PITCH_YAW, &[1.0; 16]);
         let f = p.matrix * tau;
         for i in 0..6 {
             assert_relative_eq!(f[i], compact[i], epsilon = 1e-9);
@@ -263,7 +298,7 @@ mod tests {
             w in prop::array::uniform6(0.1f64..10.0),
         ) {
             let t = tcm_matrix(&tcm_columns(&AH1).unwrap(), &[true; MAX_EFFECTORS], 6);
-            let p = weighted_pseudo_inverse(&t, &[true; MAX_EFFECTORS], &ALL_DOFS, &weights(&w));
+            let p = wpi(&t, &[true; MAX_EFFECTORS], &ALL_DOFS, &weights(&w));
             let f = forces(&p, tau);
             let got = wrench(&t, &f);
             for j in 0..6 {

@@ -78,7 +78,13 @@ impl PseudoInverse {
             *a = false;
         }
         let tcm = tcm_matrix(&p.tcm_columns, &available, n);
-        let pinv = weighted_pseudo_inverse(&tcm, &available, &p.dof_selected, &p.weights).matrix;
+        let pinv = weighted_pseudo_inverse(&tcm, &available, &p.dof_selected, &p.weights)
+            .ok_or_else(|| {
+                PluginError::invalid_input(
+                    "the weighted TCM has no pseudo-inverse (non-finite entries or no SVD convergence)",
+                )
+            })?
+            .matrix;
         let lost = lost_dofs(&p.dof_selected, &tcm);
         let c = Configuration {
             epoch: p.configuration_epoch,
