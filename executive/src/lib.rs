@@ -2,3 +2,5 @@
 //! plugin loading, the simulator and telemetry. `main.rs` is the command line only.
 
 pub mod cli;
+pub mod helm;
+pub mod mission;

@@ -1,0 +1,1 @@
+//! Behaviour-tree helm (being written).

@@ -1,0 +1,205 @@
+//! The mission format: YAML read with serde-saphyr (exact line and column for every error,
+//! bounded resources whatever the file holds), expanded into a [`Plan`] the helm runs, and
+//! described by a JSON Schema (`seahelm schema mission`).
+//!
+//! Reading happens in three steps, each reporting `file:line:column`:
+//! 1. [`spec`]: the file as written, every mapping denying unknown keys, units parsed;
+//! 2. [`expand`]: subtrees inlined (cycles caught), parameters substituted, lawnmowers turned
+//!    into tracks, defaults merged, positions converted to {n}, ranges checked;
+//! 3. `seahelm check` ([`crate::cli::check`]) adds what needs the vehicle and the plugins.
+
+pub mod error;
+pub mod expand;
+pub mod geo;
+pub mod plan;
+pub mod simulation;
+pub mod spec;
+pub mod units;
+
+pub use error::MissionError;
+pub use plan::Plan;
+pub use spec::MissionFile;
+
+use serde_saphyr::{Budget, DuplicateKeyPolicy, Location, Options};
+use std::io::Read;
+use std::path::{Path, PathBuf};
+use std::sync::Arc;
+
+/// Largest mission file accepted, bytes. Real missions are a few kilobytes.
+pub const MAX_FILE_BYTES: u64 = 4 * 1024 * 1024;
+
+/// A loaded, expanded mission.
+#[derive(Debug, Clone)]
+pub struct Mission {
+    /// The file it was read from (as given).
+    pub file: PathBuf,
+    /// Its text, for error snippets.
+    pub source: Arc<str>,
+    /// The file as written.
+    pub spec: MissionFile,
+    /// The expanded mission the helm runs.
+    pub plan: Plan,
+}
+
+/// serde-saphyr options: tight budgets against YAML bombs and deep nesting, duplicate keys
+/// are errors.
+fn options() -> Options {
+    let mut budget = Budget::default();
+    budget.max_depth = 96;
+    budget.max_nodes = 200_000;
+    budget.max_events = 400_000;
+    budget.max_aliases = 1_000;
+    budget.max_anchors = 1_000;
+    budget.max_documents = 1;
+    budget.max_total_scalar_bytes = MAX_FILE_BYTES as usize;
+    budget.max_recorded_anchor_bytes = 1024 * 1024;
+    let mut o = Options::default();
+    o.budget = Some(budget);
+    o.duplicate_keys = DuplicateKeyPolicy::Error;
+    o.with_snippet = false;
+    o
+}
+
+impl Mission {
+    /// Reads, parses and expands a mission file. Never panics; every error is located.
+    pub fn load(path: &Path) -> Result<Mission, MissionError> {
+        let io = |e: std::io::Error| {
+            MissionError::new(
+                path,
+                Location::UNKNOWN,
+                format!("cannot read the mission: {e}"),
+            )
+        };
+        let f = std::fs::File::open(path).map_err(io)?;
+        let mut bytes = Vec::new();
+        f.take(MAX_FILE_BYTES + 1)
+            .read_to_end(&mut bytes)
+            .map_err(io)?;
+        if bytes.len() as u64 > MAX_FILE_BYTES {
+            return Err(MissionError::new(
+                path,
+                Location::UNKNOWN,
+                format!(
+                    "the file is larger than {} MiB; a mission is a few kilobytes",
+                    MAX_FILE_BYTES / (1024 * 1024)
+                ),
+            ));
+        }
+        let text = match String::from_utf8(bytes) {
+            Ok(t) => t,
+            Err(e) => {
+                let good = &e.as_bytes()[..e.utf8_error().valid_up_to()];
+                // valid_up_to is a char boundary, so this cannot fail; fall back to 1:1 anyway.
+                let prefix = std::str::from_utf8(good).unwrap_or("");
+                let line = prefix.matches('\n').count() as u64 + 1;
+                let col = prefix
+                    .rsplit('\n')
+                    .next()
+                    .map(|l| l.chars().count())
+                    .unwrap_or(0) as u64
+                    + 1;
+                return Err(MissionError {
+                    file: path.to_path_buf(),
+                    line,
+                    column: col,
+                    message: "the file is not UTF-8 text (binary data?)".into(),
+                    source_text: None,
+                });
+            }
+        };
+        Mission::from_str(&text, path)
+    }
+
+    /// Parses and expands mission text; `file` names it in errors.
+    pub fn from_str(text: &str, file: &Path) -> Result<Mission, MissionError> {
+        let source: Arc<str> = Arc::from(text);
+        let spec: MissionFile = serde_saphyr::from_str_with_options(text, options())
+            .map_err(|e| saphyr_error(file, &e).with_source(&source))?;
+        let plan = expand::expand(file, &spec).map_err(|e| e.with_source(&source))?;
+        Ok(Mission {
+            file: file.to_path_buf(),
+            source,
+            spec,
+            plan,
+        })
+    }
+
+    /// The vehicle file: `vehicle:` ending in `.yaml`/`.yml` is a path relative to the mission
+    /// file; otherwise `vehicles/<name>.yaml` is looked up in `extra_dirs` first, then in the
+    /// mission's folder and each parent folder.
+    pub fn vehicle_path(&self, extra_dirs: &[PathBuf]) -> Result<PathBuf, MissionError> {
+        let v = &self.spec.vehicle;
+        let name = v.value.trim();
+        let here = self.file.parent().unwrap_or(Path::new("."));
+        let err = |msg: String| {
+            MissionError::new(&self.file, v.referenced, msg).with_source(&self.source)
+        };
+        if name.ends_with(".yaml") || name.ends_with(".yml") || name.contains('/') {
+            let p = here.join(name);
+            return if p.is_file() {
+                Ok(p)
+            } else {
+                Err(err(format!("vehicle file `{}` not found", p.display())))
+            };
+        }
+        if name.is_empty()
+            || !name
+                .chars()
+                .all(|c| c.is_ascii_alphanumeric() || c == '_' || c == '-')
+        {
+            return Err(err(format!(
+                "`{name}` is not a vehicle name (letters, digits, - and _)"
+            )));
+        }
+        let file = format!("{name}.yaml");
+        let mut tried = Vec::new();
+        for d in extra_dirs {
+            let p = d.join(&file);
+            if p.is_file() {
+                return Ok(p);
+            }
+            tried.push(p);
+        }
+        let mut dir = Some(here.to_path_buf());
+        if here.as_os_str().is_empty() {
+            dir = Some(PathBuf::from("."));
+        }
+        while let Some(d) = dir {
+            let p = d.join("vehicles").join(&file);
+            if p.is_file() {
+                return Ok(p);
+            }
+            tried.push(p);
+            dir = d
+                .parent()
+                .map(Path::to_path_buf)
+                .filter(|p| !p.as_os_str().is_empty());
+        }
+        Err(err(format!(
+            "no vehicle `{name}`: looked for {}",
+            tried
+                .iter()
+                .map(|p| p.display().to_string())
+                .collect::<Vec<_>>()
+                .join(", ")
+        )))
+    }
+}
+
+/// A serde-saphyr error as a located [`MissionError`].
+fn saphyr_error(file: &Path, e: &serde_saphyr::Error) -> MissionError {
+    let at = e.location().unwrap_or(Location::UNKNOWN);
+    let mut message = e.without_snippet().to_string();
+    // serde-saphyr appends "at line L column C"; the location is already in front.
+    if let Some(i) = message.rfind(" at line ") {
+        message.truncate(i);
+    }
+    MissionError::new(file, at, message)
+}
+
+/// The JSON Schema (draft-07) of mission files.
+pub fn schema() -> serde_json::Value {
+    let generator = schemars::generate::SchemaSettings::draft07().into_generator();
+    let schema = generator.into_root_schema_for::<MissionFile>();
+    serde_json::to_value(schema).unwrap_or(serde_json::Value::Null)
+}

@@ -1,0 +1,262 @@
+//! The expanded mission: subtrees inlined, parameters substituted, lawnmowers turned into
+//! tracks, defaults merged, positions converted to {n} (north, east metres) and every value in
+//! SI units. The helm is built from this; nothing here needs the YAML any more.
+
+pub use super::spec::{Action, NavSourceName, OnTimeout, RecommendationPolicy};
+use seahelm_plugin_api::Constraints;
+use serde_saphyr::Location;
+
+/// Indices into [`Plan::modes`], the table of guidance-mode plugin ids built at load.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash)]
+pub struct ModeIds {
+    pub frontal: u16,
+    pub vertical: u16,
+    pub horizontal: u16,
+}
+
+/// The guidance plane a mode serves (Sec. 4.3).
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum Plane {
+    Frontal,
+    Vertical,
+    Horizontal,
+}
+
+/// One expanded node.
+#[derive(Debug, Clone)]
+pub struct PlanNode {
+    /// Full path of the node in the expanded tree, e.g. `tree/survey/leg 3`.
+    pub path: String,
+    pub kind: PlanKind,
+    pub children: Vec<PlanNode>,
+    /// Where the node was written (for a subtree's nodes: inside the subtree definition).
+    pub at: Location,
+}
+
+#[derive(Debug, Clone, PartialEq)]
+pub enum PlanKind {
+    Sequence,
+    Fallback,
+    ReactiveSequence,
+    ReactiveFallback,
+    Parallel {
+        success_threshold: u32,
+        failure_threshold: u32,
+    },
+    Timeout {
+        after_s: f64,
+    },
+    Retry {
+        times: u32,
+    },
+    Repeat {
+        times: u32,
+    },
+    Invert,
+    ForceSuccess,
+    ForceFailure,
+    Condition(Condition),
+    Behaviour(Behaviour),
+}
+
+impl PlanKind {
+    /// Short name of the kind, as written in the mission.
+    pub fn name(&self) -> &'static str {
+        match self {
+            PlanKind::Sequence => "sequence",
+            PlanKind::Fallback => "fallback",
+            PlanKind::ReactiveSequence => "reactive_sequence",
+            PlanKind::ReactiveFallback => "reactive_fallback",
+            PlanKind::Parallel { .. } => "parallel",
+            PlanKind::Timeout { .. } => "timeout",
+            PlanKind::Retry { .. } => "retry",
+            PlanKind::Repeat { .. } => "repeat",
+            PlanKind::Invert => "invert",
+            PlanKind::ForceSuccess => "force_success",
+            PlanKind::ForceFailure => "force_failure",
+            PlanKind::Condition(c) => c.name(),
+            PlanKind::Behaviour(b) => b.kind.name(),
+        }
+    }
+}
+
+/// Conditions: SUCCESS when true, FAILURE when false; never RUNNING.
+#[derive(Debug, Clone, PartialEq)]
+pub enum Condition {
+    /// min ≤ depth ≤ max, m.
+    Depth { min_m: f64, max_m: f64 },
+    /// min ≤ altitude ≤ max, m; FAILURE without bottom lock.
+    Altitude { min_m: f64, max_m: f64 },
+    /// Horizontal position inside the polygon (vertices north, east in m).
+    InsidePolygon { points: Vec<[f64; 2]> },
+    /// Horizontal distance to `point` ≤ `max_m`.
+    DistanceFrom { point: [f64; 2], max_m: f64 },
+    /// at_least ≤ mission time < less_than, s.
+    Elapsed { at_least_s: f64, less_than_s: f64 },
+    /// The navigation source is one of these.
+    NavSource { any_of: Vec<NavSourceName> },
+    /// GPS fix age ≤ max, s.
+    GpsFixAge { max_s: f64 },
+    /// All listed effectors available.
+    ActuatorsAvailable { indices: Vec<u8> },
+}
+
+impl Condition {
+    pub fn name(&self) -> &'static str {
+        match self {
+            Condition::Depth { .. } => "depth",
+            Condition::Altitude { .. } => "altitude",
+            Condition::InsidePolygon { .. } => "inside_polygon",
+            Condition::DistanceFrom { .. } => "distance_from",
+            Condition::Elapsed { .. } => "elapsed",
+            Condition::NavSource { .. } => "nav_source",
+            Condition::GpsFixAge { .. } => "gps_fix_age",
+            Condition::ActuatorsAvailable { .. } => "actuators_available",
+        }
+    }
+}
+
+/// A behaviour leaf: what it flies, its goal parameters and its constraints.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Behaviour {
+    pub kind: BehaviourKind,
+    /// Target depth d_des, m (for profile: unused, see `BehaviourKind::Profile`).
+    pub depth_m: f64,
+    pub speed_mps: f64,
+    pub heading_rad: Option<f64>,
+    pub roll_rad: f64,
+    /// Timeout, tolerances, pitch and heave limits, minimum altitude.
+    pub constraints: Constraints,
+    pub on_timeout: OnTimeout,
+    pub modes: ModeIds,
+}
+
+#[derive(Debug, Clone, PartialEq)]
+pub enum BehaviourKind {
+    /// Track S→D; `from: None` means the previous destination or the position at start.
+    Track {
+        from: Option<[f64; 2]>,
+        to: [f64; 2],
+    },
+    /// Profile along S→D between `upper_m` and `lower_m`, holding `hold_s` at each, with
+    /// pitch limits forced to ±`pitch_rad` while changing depth (Sec. 5.2).
+    Profile {
+        from: Option<[f64; 2]>,
+        to: [f64; 2],
+        upper_m: f64,
+        lower_m: f64,
+        hold_s: f64,
+        pitch_rad: f64,
+    },
+    /// Keep station at `at` (None: the position at start) for `duration_s`.
+    Hover {
+        at: Option<[f64; 2]>,
+        duration_s: f64,
+    },
+    /// Change depth on the spot; completes on (2).
+    Dive,
+    /// Go to 0 m; completes on (2).
+    Surface,
+    /// Wait at the surface for a fix newer than the behaviour's start and at most `max_age_s` old.
+    WaitGpsFix { max_age_s: f64 },
+}
+
+impl BehaviourKind {
+    pub fn name(&self) -> &'static str {
+        match self {
+            BehaviourKind::Track { from, to } if from.as_ref() == Some(to) => "waypoint",
+            BehaviourKind::Track { .. } => "track",
+            BehaviourKind::Profile { .. } => "profile",
+            BehaviourKind::Hover { at: Some(_), .. } => "hover",
+            BehaviourKind::Hover { at: None, .. } => "hold_position",
+            BehaviourKind::Dive => "dive",
+            BehaviourKind::Surface => "surface",
+            BehaviourKind::WaitGpsFix { .. } => "wait_gps_fix",
+        }
+    }
+}
+
+/// A health check, ready to run.
+#[derive(Debug, Clone, PartialEq)]
+pub struct HealthCheck {
+    pub name: String,
+    pub kind: CheckKind,
+    pub action: Action,
+    pub debounce_s: f64,
+    pub clear_after_s: f64,
+    pub escalate_after_s: Option<f64>,
+    pub at: Location,
+}
+
+#[derive(Debug, Clone, PartialEq)]
+pub enum CheckKind {
+    MaxDepth {
+        limit_m: f64,
+        hysteresis_m: f64,
+    },
+    MinAltitude {
+        limit_m: f64,
+        hysteresis_m: f64,
+    },
+    DepthSensor {
+        stale_after_s: f64,
+        frozen_after_s: Option<f64>,
+        max_jump_m: Option<f64>,
+    },
+    Navigation {
+        allowed: Vec<NavSourceName>,
+    },
+    /// Bit i set: watch effector i.
+    Actuators {
+        mask: u16,
+    },
+    Plugin,
+    MissionTimeout {
+        limit_s: f64,
+    },
+    Geofence {
+        polygon: Vec<[f64; 2]>,
+    },
+    Leak,
+}
+
+/// Settings the lead passes to guidance plugins (not per behaviour in the paper's missions).
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct GuidanceSettings {
+    /// Look-ahead l of (8), m.
+    pub look_ahead_m: f64,
+    /// Integral cross-track term of (9) on.
+    pub integral_cross_track: bool,
+}
+
+/// The whole expanded mission.
+#[derive(Debug, Clone)]
+pub struct Plan {
+    pub tree: PlanNode,
+    pub abort: PlanNode,
+    pub health: Vec<HealthCheck>,
+    pub recommendation_policy: RecommendationPolicy,
+    /// Guidance-mode plugin ids (`seahelm.guidance.*`); [`ModeIds`] index this table.
+    pub modes: Vec<String>,
+    pub guidance: GuidanceSettings,
+    /// Mission defaults as behaviours see them (used for detours and the default abort).
+    pub default_behaviour: Behaviour,
+}
+
+impl Plan {
+    /// Every behaviour in the main tree and the abort branch, depth first.
+    pub fn behaviours(&self) -> Vec<(&PlanNode, &Behaviour)> {
+        fn walk<'a>(n: &'a PlanNode, out: &mut Vec<(&'a PlanNode, &'a Behaviour)>) {
+            if let PlanKind::Behaviour(b) = &n.kind {
+                out.push((n, b));
+            }
+            for c in &n.children {
+                walk(c, out);
+            }
+        }
+        let mut out = Vec::new();
+        walk(&self.tree, &mut out);
+        walk(&self.abort, &mut out);
+        out
+    }
+}
