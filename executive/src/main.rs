@@ -11,6 +11,9 @@ fn main() -> ExitCode {
     seahelm::cli::init_logging(cli.verbose, cli.quiet);
     let status = match &cli.command {
         Command::Plugins(args) => seahelm::cli::plugins::run(&cli, args),
+        Command::Check(args) => seahelm::cli::check::run(&cli, args),
+        Command::Tree(args) => seahelm::cli::tree::run(&cli, args),
+        Command::Schema(args) => seahelm::cli::schema::run(&cli, args),
     };
     ExitCode::from(status as u8)
 }

@@ -1,6 +1,9 @@
 //! Subcommands of the `seahelm` binary, one file each.
 
+pub mod check;
 pub mod plugins;
+pub mod schema;
+pub mod tree;
 
 use clap::{ArgAction, Parser, Subcommand};
 use std::path::PathBuf;
@@ -26,6 +29,12 @@ pub struct Cli {
 pub enum Command {
     /// List the plugins found on the search path, from their own self-description.
     Plugins(plugins::Args),
+    /// Check a mission before launch: schema, units, vehicle, plugins, abort path.
+    Check(check::Args),
+    /// Print the expanded behaviour tree of a mission as Graphviz DOT.
+    Tree(tree::Args),
+    /// Print a JSON Schema (draft-07), e.g. `seahelm schema mission`.
+    Schema(schema::Args),
 }
 
 /// Process exit status, as documented in the README.
@@ -54,4 +63,15 @@ pub fn init_logging(verbose: u8, quiet: bool) {
         .with_env_filter(filter)
         .with_writer(std::io::stderr)
         .try_init();
+}
+
+/// Writes to stdout, ignoring a closed pipe (`seahelm tree M | head` must not panic).
+pub fn print_stdout(text: &str) {
+    use std::io::Write;
+    let mut out = std::io::stdout().lock();
+    let _ = out.write_all(text.as_bytes());
+    if !text.ends_with('\n') {
+        let _ = out.write_all(b"\n");
+    }
+    let _ = out.flush();
 }

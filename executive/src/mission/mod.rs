@@ -160,10 +160,12 @@ impl Mission {
             }
             tried.push(p);
         }
-        let mut dir = Some(here.to_path_buf());
-        if here.as_os_str().is_empty() {
-            dir = Some(PathBuf::from("."));
-        }
+        let start = if here.as_os_str().is_empty() {
+            Path::new(".")
+        } else {
+            here
+        };
+        let mut dir = Some(start.canonicalize().unwrap_or_else(|_| start.to_path_buf()));
         while let Some(d) = dir {
             let p = d.join("vehicles").join(&file);
             if p.is_file() {
