@@ -539,3 +539,6 @@ impl Helm {
         }
     }
 }
+
+#[cfg(test)]
+mod tests;
