@@ -182,7 +182,7 @@ pub(crate) fn expand(file: &Path, m: &MissionFile) -> Result<Plan, MissionError>
     };
     let mut health = Vec::new();
     for h in &m.health {
-        health.push(x.health(h)?);
+        health.push(x.health(&h.value, h.referenced)?);
     }
     let d = &m.defaults;
     let guidance = GuidanceSettings {
@@ -334,20 +334,21 @@ impl Expander<'_> {
     fn read_defaults(&mut self) -> Result<Behaviour, MissionError> {
         let d = &self.m.defaults;
         let a = Args::new();
+        let modes_at = d.modes.referenced;
         let mut need = |s: &Option<Spanned<String>>, plane: &str| -> Result<u16, MissionError> {
             match s {
                 Some(s) => self.mode(s),
                 None => Err(MissionError::new(
                     self.file,
-                    Location::UNKNOWN,
+                    modes_at,
                     format!("defaults.modes.{plane} is required (a guidance mode id)"),
                 )),
             }
         };
         let modes = ModeIds {
-            frontal: need(&d.modes.frontal, "frontal")?,
-            vertical: need(&d.modes.vertical, "vertical")?,
-            horizontal: need(&d.modes.horizontal, "horizontal")?,
+            frontal: need(&d.modes.value.frontal, "frontal")?,
+            vertical: need(&d.modes.value.vertical, "vertical")?,
+            horizontal: need(&d.modes.value.horizontal, "horizontal")?,
         };
         let pitch_min = self.ranged(
             &d.pitch_min,
@@ -930,7 +931,7 @@ impl Expander<'_> {
         })
     }
 
-    fn health(&mut self, h: &spec::HealthSpec) -> Result<HealthCheck, MissionError> {
+    fn health(&mut self, h: &spec::HealthSpec, at: Location) -> Result<HealthCheck, MissionError> {
         use spec::CheckSpec as C;
         let a = Args::new();
         let (name, kind) = match &h.check {
@@ -995,7 +996,7 @@ impl Expander<'_> {
             C::Actuators(x) => {
                 let mask = match &x.indices {
                     Some(idx) => {
-                        self.indices(idx, Location::UNKNOWN)?;
+                        self.indices(idx, at)?;
                         idx.iter().fold(0u16, |m, &i| m | (1 << i))
                     }
                     None => u16::MAX,
@@ -1028,7 +1029,7 @@ impl Expander<'_> {
                 .opt(&h.clear_after, &a, 0.0, 1.0e5, "clear_after (s)")?
                 .unwrap_or(10.0),
             escalate_after_s: self.opt(&h.escalate_after, &a, 0.0, 1.0e6, "escalate_after (s)")?,
-            at: Location::UNKNOWN,
+            at,
         })
     }
 }

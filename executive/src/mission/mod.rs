@@ -76,14 +76,17 @@ impl Mission {
             .read_to_end(&mut bytes)
             .map_err(io)?;
         if bytes.len() as u64 > MAX_FILE_BYTES {
-            return Err(MissionError::new(
-                path,
-                Location::UNKNOWN,
-                format!(
+            // The whole file is at fault; point at its start.
+            return Err(MissionError {
+                file: path.to_path_buf(),
+                line: 1,
+                column: 1,
+                message: format!(
                     "the file is larger than {} MiB; a mission is a few kilobytes",
                     MAX_FILE_BYTES / (1024 * 1024)
                 ),
-            ));
+                source_text: None,
+            });
         }
         let text = match String::from_utf8(bytes) {
             Ok(t) => t,
@@ -205,3 +208,6 @@ pub fn schema() -> serde_json::Value {
     let schema = generator.into_root_schema_for::<MissionFile>();
     serde_json::to_value(schema).unwrap_or(serde_json::Value::Null)
 }
+
+#[cfg(test)]
+mod tests;

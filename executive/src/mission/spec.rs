@@ -29,7 +29,8 @@ pub struct MissionFile {
     pub defaults: Defaults,
     /// Health checks, run every tick before the mission tree.
     #[serde(default)]
-    pub health: Vec<HealthSpec>,
+    #[schemars(with = "Vec<HealthSpec>")]
+    pub health: Vec<Spanned<HealthSpec>>,
     /// What to do with a path recommended by a deliberative avoidance strategy (Sec. 4.2).
     #[serde(default)]
     pub avoidance: AvoidancePolicySpec,
@@ -107,7 +108,8 @@ pub struct Defaults {
     #[serde(default)]
     pub integral_cross_track: Option<bool>,
     /// The triplet of guidance modes; all three are required here.
-    pub modes: ModesSpec,
+    #[schemars(with = "ModesSpec")]
+    pub modes: Spanned<ModesSpec>,
 }
 
 /// A horizontal position: `{north, east}` in metres from the origin, or `{lat, lon}` degrees.

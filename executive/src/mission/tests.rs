@@ -1,0 +1,102 @@
+//! Expansion on numbers: lawnmower geometry, subtree parameters, defaults, lat/lon positions.
+
+use super::plan::{BehaviourKind, PlanKind, PlanNode};
+use super::Mission;
+use std::path::Path;
+
+const HEADER: &str = "name: t\nvehicle: v\norigin: {lat: 50, lon: -4}\n\
+defaults: {speed: 1.1 m/s, depth: 40 m, depth_tolerance: 1, acceptance_radius: 10, \
+pitch_min: -15 deg, pitch_max: 15 deg, modes: {frontal: frontal_disabled, \
+vertical: flight_depth, horizontal: track_following}}\n";
+
+fn load(body: &str) -> Mission {
+    match Mission::from_str(&format!("{HEADER}{body}"), Path::new("t.yaml")) {
+        Ok(m) => m,
+        Err(e) => panic!("{}", e.render()),
+    }
+}
+
+fn tracks(n: &PlanNode) -> Vec<([f64; 2], [f64; 2])> {
+    let mut v = Vec::new();
+    if let PlanKind::Behaviour(b) = &n.kind {
+        if let BehaviourKind::Track { from, to } = b.kind {
+            v.push((from.unwrap_or([f64::NAN; 2]), to));
+        }
+    }
+    for c in &n.children {
+        v.extend(tracks(c));
+    }
+    v
+}
+
+fn close(a: [f64; 2], b: [f64; 2]) -> bool {
+    (a[0] - b[0]).abs() < 1e-9 && (a[1] - b[1]).abs() < 1e-9
+}
+
+#[test]
+fn lawnmower_heading_east_grows_to_starboard_south() {
+    // Legs along 090°, starboard of east is south: leg i is offset i·200 m to the south.
+    let m = load(
+        "tree: {lawnmower: {start: {north: 0, east: 0}, legs: 3, length: 1 km, spacing: 200 m, leg_heading: 90 deg}}\n",
+    );
+    let t = tracks(&m.plan.tree);
+    let want = [
+        ([0.0, 0.0], [0.0, 1000.0]),
+        ([0.0, 1000.0], [-200.0, 1000.0]),
+        ([-200.0, 1000.0], [-200.0, 0.0]),
+        ([-200.0, 0.0], [-400.0, 0.0]),
+        ([-400.0, 0.0], [-400.0, 1000.0]),
+    ];
+    assert_eq!(t.len(), want.len());
+    for (got, w) in t.iter().zip(want) {
+        assert!(close(got.0, w.0) && close(got.1, w.1), "{got:?} vs {w:?}");
+    }
+}
+
+#[test]
+fn subtree_parameters_are_substituted_per_call() {
+    let m = load(
+        "tree: {sequence: {children: [\
+           {subtree: {ref: leg, args: {n: 100, d: \"20 m\"}}},\
+           {subtree: {ref: leg, args: {n: \"1 km\", d: 30}}}]}}\n\
+         subtrees:\n  leg:\n    params: [n, d]\n    tree: {track: {to: {north: $n, east: 0}, depth: $d}}\n",
+    );
+    let b = m.plan.behaviours();
+    let got: Vec<(f64, f64)> = b
+        .iter()
+        .filter_map(|(_, b)| match b.kind {
+            BehaviourKind::Track { to, .. } => Some((to[0], b.depth_m)),
+            _ => None,
+        })
+        .collect();
+    assert_eq!(got, vec![(100.0, 20.0), (1000.0, 30.0)]);
+    // Defaults reach behaviours that do not override them.
+    assert_eq!(b[0].1.speed_mps, 1.1);
+}
+
+#[test]
+fn lat_lon_positions_land_on_the_tangent_plane() {
+    // 0.01° of latitude at 50° N: M·π/180·0.01 with M = 6 373 497 m → 1112.4 m.
+    let m = load("tree: {waypoint: {at: {lat: 50.01, lon: -4}}}\n");
+    let (_, b) = m.plan.behaviours()[0];
+    let BehaviourKind::Track { to, .. } = b.kind else {
+        panic!("not a track")
+    };
+    assert!((to[0] - 1112.4).abs() < 0.5 && to[1].abs() < 1e-6, "{to:?}");
+}
+
+#[test]
+fn mode_short_names_map_to_standard_ids() {
+    let m = load(
+        "tree: {waypoint: {at: {north: 0, east: 0}, modes: {horizontal: acme.guidance.spiral}}}\n",
+    );
+    assert_eq!(
+        m.plan.modes,
+        vec![
+            "seahelm.guidance.frontal_disabled",
+            "seahelm.guidance.flight_depth",
+            "seahelm.guidance.track_following",
+            "acme.guidance.spiral"
+        ]
+    );
+}

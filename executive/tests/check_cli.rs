@@ -1,0 +1,255 @@
+//! `seahelm check`, `tree` and `schema` through the real binary: the malformed-mission corpus
+//! (exit 2, a `file:line:column` location, the expected message, no panic), hostile inputs
+//! generated on the fly, and every mission in `missions/` passing.
+
+use std::path::{Path, PathBuf};
+use std::process::{Command, Output};
+
+fn root() -> PathBuf {
+    Path::new(env!("CARGO_MANIFEST_DIR")).join("..")
+}
+
+fn vehicles() -> PathBuf {
+    Path::new(env!("CARGO_MANIFEST_DIR")).join("tests/vehicles")
+}
+
+fn seahelm(args: &[&std::ffi::OsStr]) -> Output {
+    match Command::new(env!("CARGO_BIN_EXE_seahelm"))
+        .args(args)
+        .output()
+    {
+        Ok(o) => o,
+        Err(e) => panic!("cannot run seahelm: {e}"),
+    }
+}
+
+fn check(file: &Path) -> Output {
+    seahelm(&[
+        "check".as_ref(),
+        file.as_os_str(),
+        "--vehicle-dir".as_ref(),
+        vehicles().as_os_str(),
+    ])
+}
+
+/// The `line:column` right after `file:` on the first line of stderr.
+fn location(stderr: &str, file: &Path) -> Option<(u64, u64)> {
+    let first = stderr.lines().next()?;
+    let rest = first.strip_prefix(&format!("{}:", file.display()))?;
+    let mut it = rest.splitn(3, ':');
+    let line = it.next()?.parse().ok()?;
+    let col = it.next()?.parse().ok()?;
+    Some((line, col))
+}
+
+fn assert_rejected(file: &Path, expect: &str) {
+    let out = check(file);
+    let stderr = String::from_utf8_lossy(&out.stderr);
+    assert_eq!(
+        out.status.code(),
+        Some(2),
+        "{}: exit status\n{stderr}",
+        file.display()
+    );
+    assert!(
+        !stderr.contains("panicked"),
+        "{}: panic\n{stderr}",
+        file.display()
+    );
+    let loc = location(&stderr, file);
+    assert!(
+        matches!(loc, Some((l, c)) if l >= 1 && c >= 1),
+        "{}: no file:line:column in\n{stderr}",
+        file.display()
+    );
+    assert!(
+        stderr.contains(expect),
+        "{}: expected `{expect}` in\n{stderr}",
+        file.display()
+    );
+}
+
+#[test]
+fn malformed_corpus_is_rejected_with_located_errors() {
+    let dir = Path::new(env!("CARGO_MANIFEST_DIR")).join("tests/malformed");
+    let mut n = 0;
+    let mut entries: Vec<PathBuf> = std::fs::read_dir(&dir)
+        .expect("the corpus folder exists")
+        .filter_map(|e| e.ok().map(|e| e.path()))
+        .filter(|p| p.extension().is_some_and(|x| x == "yaml"))
+        .collect();
+    entries.sort();
+    for p in entries {
+        let text = std::fs::read_to_string(&p).expect("corpus files are text");
+        let expect = text
+            .lines()
+            .next()
+            .and_then(|l| l.strip_prefix("# expect:"))
+            .unwrap_or_else(|| panic!("{}: first line must be `# expect: <message>`", p.display()))
+            .trim();
+        assert_rejected(&p, expect);
+        n += 1;
+    }
+    assert!(
+        n >= 30,
+        "the corpus has {n} files, the acceptance list asks for at least 30"
+    );
+}
+
+fn scratch(name: &str, bytes: &[u8]) -> PathBuf {
+    let dir = std::env::temp_dir().join(format!("seahelm-check-{}", std::process::id()));
+    std::fs::create_dir_all(&dir).expect("temp dir");
+    let p = dir.join(name);
+    std::fs::write(&p, bytes).expect("write scratch file");
+    p
+}
+
+#[test]
+fn hostile_inputs_never_panic() {
+    // Nesting thousands deep, as flow and as block collections.
+    let deep_flow = format!("name: x\ntree: {}{}\n", "[".repeat(5000), "]".repeat(5000));
+    assert_rejected(&scratch("deep-flow.yaml", deep_flow.as_bytes()), "");
+    let mut deep_block = String::from("name: x\ntree:\n");
+    for i in 0..1000 {
+        deep_block.push_str(&" ".repeat(2 * i + 2));
+        deep_block.push_str("sequence:\n");
+    }
+    assert_rejected(&scratch("deep-block.yaml", deep_block.as_bytes()), "");
+    // A 20 MB string.
+    let big = format!("name: \"{}\"\n", "x".repeat(20 * 1024 * 1024));
+    let out = check(&scratch("big.yaml", big.as_bytes()));
+    assert_eq!(out.status.code(), Some(2));
+    assert_rejected(&scratch("big.yaml", big.as_bytes()), "larger than");
+    // Binary bytes: invalid UTF-8 on line 3.
+    let mut bin = b"name: x\nvehicle: y\n".to_vec();
+    bin.extend_from_slice(&[0xff, 0xfe, 0x00, 0x9c, 0x80, 0x01]);
+    assert_rejected(&scratch("binary.yaml", &bin), "not UTF-8");
+    let loc = location(
+        &String::from_utf8_lossy(&check(&scratch("binary2.yaml", &bin)).stderr),
+        &scratch("binary2.yaml", &bin),
+    );
+    assert_eq!(loc, Some((3, 1)));
+    // NUL and control characters in otherwise valid UTF-8.
+    assert_rejected(
+        &scratch("nul.yaml", b"name: \x00\x01\x02\nvehicle: \x07\n"),
+        "",
+    );
+    // A billion-laughs bomb in a vehicle file (read as untyped YAML, so the aliases would
+    // really expand without the budget).
+    let mut bomb = String::from("a: &a [lol,lol,lol,lol,lol,lol,lol,lol,lol]\n");
+    for i in 0..8u8 {
+        let (p, c) = ((b'a' + i) as char, (b'b' + i) as char);
+        bomb.push_str(&format!(
+            "{c}: &{c} [*{p},*{p},*{p},*{p},*{p},*{p},*{p},*{p},*{p}]\n"
+        ));
+    }
+    let vehicle = scratch("bomb-vehicle.yaml", bomb.as_bytes());
+    let mission = root().join("missions/as5m062.yaml");
+    let out = seahelm(&[
+        "check".as_ref(),
+        mission.as_os_str(),
+        "--vehicle".as_ref(),
+        vehicle.as_os_str(),
+    ]);
+    assert_eq!(
+        out.status.code(),
+        Some(2),
+        "{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+    assert!(!String::from_utf8_lossy(&out.stderr).contains("panicked"));
+}
+
+fn missions() -> Vec<PathBuf> {
+    let mut v = Vec::new();
+    for d in ["missions", "missions/faults"] {
+        for e in std::fs::read_dir(root().join(d))
+            .expect("missions folder")
+            .flatten()
+        {
+            if e.path().extension().is_some_and(|x| x == "yaml") {
+                v.push(e.path());
+            }
+        }
+    }
+    v.sort();
+    v
+}
+
+#[test]
+fn every_mission_passes_check() {
+    let all = missions();
+    for name in [
+        "as5m062.yaml",
+        "alr4m130.yaml",
+        "ah1m007.yaml",
+        "as5-plane-loss.yaml",
+        "alr-depth-sensor.yaml",
+        "ah1-thruster-loss.yaml",
+        "plugin-fault.yaml",
+    ] {
+        assert!(
+            all.iter().any(|p| p.ends_with(name)),
+            "missing mission {name}"
+        );
+    }
+    for p in all {
+        let out = check(&p);
+        assert_eq!(
+            out.status.code(),
+            Some(0),
+            "{}:\n{}",
+            p.display(),
+            String::from_utf8_lossy(&out.stderr)
+        );
+        let text = std::fs::read_to_string(&p).expect("mission text");
+        let depth = p
+            .strip_prefix(root().join("missions"))
+            .map(|r| r.components().count())
+            .unwrap_or(1);
+        let want = format!(
+            "# yaml-language-server: $schema={}schemas/mission.schema.json",
+            "../".repeat(depth)
+        );
+        assert!(
+            text.starts_with(&want),
+            "{} must start with `{want}`",
+            p.display()
+        );
+    }
+}
+
+#[test]
+fn tree_prints_the_expanded_lawnmower_as_dot() {
+    let out = seahelm(&[
+        "tree".as_ref(),
+        root().join("missions/as5m062.yaml").as_os_str(),
+    ]);
+    assert_eq!(out.status.code(), Some(0));
+    let dot = String::from_utf8_lossy(&out.stdout);
+    assert!(dot.starts_with("digraph {"));
+    // Five legs and the four crossing tracks between them.
+    assert_eq!(dot.matches("track: leg ").count(), 5);
+    assert_eq!(dot.matches("track: turn ").count(), 4);
+    let bad = seahelm(&[
+        "tree".as_ref(),
+        Path::new(env!("CARGO_MANIFEST_DIR"))
+            .join("tests/malformed/subtree-cycle.yaml")
+            .as_os_str(),
+    ]);
+    assert_eq!(bad.status.code(), Some(2));
+}
+
+#[test]
+fn committed_schema_matches_seahelm_schema_mission() {
+    let out = seahelm(&["schema".as_ref(), "mission".as_ref()]);
+    assert_eq!(out.status.code(), Some(0));
+    let committed =
+        std::fs::read_to_string(root().join("schemas/mission.schema.json")).expect("schema file");
+    assert!(
+        committed == String::from_utf8_lossy(&out.stdout),
+        "schemas/mission.schema.json is stale: run `seahelm schema mission > schemas/mission.schema.json`"
+    );
+    let v: serde_json::Value = serde_json::from_slice(&out.stdout).expect("the schema is JSON");
+    assert_eq!(v["$schema"], "http://json-schema.org/draft-07/schema#");
+}
