@@ -4,6 +4,8 @@
 pub mod cli;
 pub mod events;
 pub mod gnc;
+pub mod helm;
+pub mod mission;
 pub mod plugins;
 pub mod report;
 pub mod telemetry;
