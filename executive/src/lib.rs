@@ -2,3 +2,6 @@
 //! plugin loading, the simulator and telemetry. `main.rs` is the command line only.
 
 pub mod cli;
+pub mod navigation;
+pub mod sim;
+pub mod vehicle;

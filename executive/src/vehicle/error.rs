@@ -1,0 +1,49 @@
+//! Errors from loading a vehicle file. Every message names the file, and the line and column
+//! (parse errors) or the key path with its unit and range (validation errors).
+
+/// Why a vehicle file was rejected.
+#[derive(Debug, thiserror::Error)]
+pub enum VehicleError {
+    #[error("{path}: cannot read the vehicle file: {source}")]
+    Io {
+        path: String,
+        #[source]
+        source: std::io::Error,
+    },
+    /// YAML syntax, a wrong type, a missing or an unknown key.
+    #[error("{path}:{line}:{column}: {message}")]
+    Parse {
+        path: String,
+        line: u64,
+        column: u64,
+        message: String,
+    },
+    /// A value out of range or inconsistent with the rest of the file.
+    #[error("{path}: `{field}` {message}")]
+    Invalid {
+        path: String,
+        field: String,
+        message: String,
+    },
+}
+
+impl VehicleError {
+    pub(crate) fn parse(path: &str, e: &serde_saphyr::Error) -> VehicleError {
+        let (line, column) = e
+            .location()
+            .map(|l| (l.line(), l.column()))
+            .unwrap_or((0, 0));
+        // The plain message, without serde-saphyr's own position suffix and snippet.
+        let mut message = e.without_snippet().render();
+        let suffix = format!(" at line {line}, column {column}");
+        if let Some(stripped) = message.strip_suffix(&suffix) {
+            message = stripped.to_string();
+        }
+        VehicleError::Parse {
+            path: path.to_string(),
+            line,
+            column,
+            message,
+        }
+    }
+}

@@ -1,0 +1,464 @@
+//! Vehicle files (`vehicles/*.yaml`): the parsed model [`VehicleSpec`], its validation, and
+//! the derived quantities the simulator, navigation and the TCM builder use.
+//!
+//! Body frame {b}: SNAME (x forward, y starboard, z down), origin at the CG. Internally all
+//! angles are radians; the file's `_deg` keys are converted once, here.
+
+mod error;
+mod spec;
+
+pub use error::VehicleError;
+pub use spec::*;
+
+use seahelm_gnc::effector::{ControlSurface, Thruster};
+use seahelm_plugin_api::MAX_EFFECTORS;
+use std::path::{Path, PathBuf};
+
+/// Plugin id of the standard thruster model.
+pub const THRUSTER_MODEL: &str = "seahelm.effector.thruster";
+/// Plugin id of the standard control-surface model.
+pub const CONTROL_SURFACE_MODEL: &str = "seahelm.effector.control_surface";
+/// The modeline every vehicle file starts with.
+pub const MODELINE: &str = "# yaml-language-server: $schema=../schemas/vehicle.schema.json";
+
+/// The physics of one effector as the simulator sees it: f = h(u) (16).
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub enum EffectorPhysics {
+    /// u is shaft speed n, rad/s.
+    Thruster(Thruster),
+    /// u is deflection δ, rad.
+    ControlSurface(ControlSurface),
+}
+
+/// One effector with SI units resolved (rad, rad/s).
+#[derive(Debug, Clone, PartialEq)]
+pub struct Effector {
+    pub name: String,
+    pub model_id: String,
+    pub physics: EffectorPhysics,
+    /// r_i from the CG, m, {b}.
+    pub position_m: [f64; 3],
+    /// Unit f̄_i, {b}.
+    pub direction: [f64; 3],
+    /// [u_min, u_max], rad/s or rad.
+    pub bounds: [f64; 2],
+    /// |u̇| limit, rad/s² or rad/s.
+    pub rate_limit: f64,
+    /// First-order lag T, s.
+    pub time_constant_s: f64,
+    pub weight: f64,
+}
+
+impl Effector {
+    /// Column t_i = [f̄_i; r_i × f̄_i] of the TCM (17).
+    pub fn tcm_column(&self) -> [f64; 6] {
+        let [fx, fy, fz] = self.direction;
+        let [rx, ry, rz] = self.position_m;
+        [
+            fx,
+            fy,
+            fz,
+            ry * fz - rz * fy,
+            rz * fx - rx * fz,
+            rx * fy - ry * fx,
+        ]
+    }
+
+    pub fn is_thruster(&self) -> bool {
+        matches!(self.physics, EffectorPhysics::Thruster(_))
+    }
+}
+
+/// A validated vehicle.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Vehicle {
+    /// The file as parsed (angles still in degrees).
+    pub spec: VehicleSpec,
+    /// Where it was loaded from, when it was.
+    pub path: Option<PathBuf>,
+    /// Effectors, in file order (index = actuator command index), ≤ MAX_EFFECTORS.
+    pub effectors: Vec<Effector>,
+    /// E_DOF as flags over [X, Y, Z, K, M, N].
+    pub dof_selected: [bool; 6],
+}
+
+impl Vehicle {
+    /// Reads, parses and validates a vehicle file.
+    pub fn load(path: impl AsRef<Path>) -> Result<Vehicle, VehicleError> {
+        let path = path.as_ref();
+        let text = std::fs::read_to_string(path).map_err(|source| VehicleError::Io {
+            path: path.display().to_string(),
+            source,
+        })?;
+        let mut v = Vehicle::from_yaml(&text, &path.display().to_string())?;
+        v.path = Some(path.to_path_buf());
+        Ok(v)
+    }
+
+    /// Parses and validates YAML text; `origin` names the source in messages.
+    pub fn from_yaml(text: &str, origin: &str) -> Result<Vehicle, VehicleError> {
+        let spec: VehicleSpec =
+            serde_saphyr::from_str(text).map_err(|e| VehicleError::parse(origin, &e))?;
+        Vehicle::from_spec(spec, origin)
+    }
+
+    /// Validates a parsed spec.
+    pub fn from_spec(spec: VehicleSpec, origin: &str) -> Result<Vehicle, VehicleError> {
+        let bad = |field: String, message: String| VehicleError::Invalid {
+            path: origin.to_string(),
+            field,
+            message,
+        };
+        let positive = |field: &str, x: f64, unit: &str| {
+            if x.is_finite() && x > 0.0 {
+                Ok(())
+            } else {
+                Err(bad(field.into(), format!("must be > 0 {unit}, got {x}")))
+            }
+        };
+        let non_negative = |field: &str, x: f64, unit: &str| {
+            if x.is_finite() && x >= 0.0 {
+                Ok(())
+            } else {
+                Err(bad(field.into(), format!("must be ≥ 0 {unit}, got {x}")))
+            }
+        };
+        let probability = |field: &str, x: f64| {
+            if (0.0..=1.0).contains(&x) {
+                Ok(())
+            } else {
+                Err(bad(field.into(), format!("must be in [0, 1], got {x}")))
+            }
+        };
+        let d = &spec.dimensions;
+        positive("dimensions.length_m", d.length_m, "m")?;
+        positive("dimensions.diameter_m", d.diameter_m, "m")?;
+        positive("dimensions.displacement_m3", d.displacement_m3, "m³")?;
+        positive("dimensions.depth_rating_m", d.depth_rating_m, "m")?;
+        positive("water_density_kgpm3", spec.water_density_kgpm3, "kg/m³")?;
+        positive("gravity_mps2", spec.gravity_mps2, "m/s²")?;
+        positive("mass.mass_kg", spec.mass.mass_kg, "kg")?;
+        for (i, x) in spec.mass.inertia_kgm2.iter().enumerate() {
+            positive(&format!("mass.inertia_kgm2[{i}]"), *x, "kg·m²")?;
+        }
+        for (name, v) in [("mass.cg_m", spec.mass.cg_m), ("mass.cb_m", spec.mass.cb_m)] {
+            if v.iter().any(|x| !x.is_finite()) {
+                return Err(bad(name.into(), "must be finite".into()));
+            }
+        }
+        for (i, x) in spec.added_mass.diagonal.iter().enumerate() {
+            non_negative(&format!("added_mass.diagonal[{i}]"), *x, "kg or kg·m²")?;
+        }
+        for (i, c) in spec.added_mass.coupling.iter().enumerate() {
+            if c.row == c.col || !c.value.is_finite() {
+                return Err(bad(
+                    format!("added_mass.coupling[{i}]"),
+                    "must be off-diagonal (row ≠ col) and finite".into(),
+                ));
+            }
+        }
+        for (i, x) in spec.damping.linear.iter().enumerate() {
+            non_negative(&format!("damping.linear[{i}]"), *x, "N·s/m or N·m·s/rad")?;
+        }
+        for (i, x) in spec.damping.quadratic.iter().enumerate() {
+            non_negative(
+                &format!("damping.quadratic[{i}]"),
+                *x,
+                "N·s²/m² or N·m·s²/rad²",
+            )?;
+        }
+        if let Some(h) = &spec.hull {
+            non_negative("hull.lift_area_m2", h.lift_area_m2, "m²")?;
+            non_negative("hull.lift_slope_per_rad", h.lift_slope_per_rad, "1/rad")?;
+            non_negative(
+                "hull.cross_flow_drag_coefficient",
+                h.cross_flow_drag_coefficient,
+                "",
+            )?;
+        }
+        if spec.effectors.is_empty() || spec.effectors.len() > MAX_EFFECTORS {
+            return Err(bad(
+                "effectors".into(),
+                format!(
+                    "a vehicle has 1 to {MAX_EFFECTORS} effectors, got {}",
+                    spec.effectors.len()
+                ),
+            ));
+        }
+        let mut effectors = Vec::with_capacity(spec.effectors.len());
+        for (i, e) in spec.effectors.iter().enumerate() {
+            let f = |k: &str| format!("effectors[{i}] ({}).{k}", e.name);
+            if spec.effectors[..i].iter().any(|o| o.name == e.name) {
+                return Err(bad(f("name"), "duplicate effector name".into()));
+            }
+            let norm = e.direction.iter().map(|x| x * x).sum::<f64>().sqrt();
+            if !norm.is_finite() || (norm - 1.0).abs() > 1e-3 {
+                return Err(bad(
+                    f("direction"),
+                    format!("must be a unit vector, its length is {norm}"),
+                ));
+            }
+            if e.position_m.iter().any(|x| !x.is_finite()) {
+                return Err(bad(f("position_m"), "must be finite".into()));
+            }
+            non_negative(&f("time_constant_s"), e.time_constant_s, "s")?;
+            positive(&f("weight"), e.weight, "")?;
+            let number = |k: &str, default: Option<f64>| -> Result<f64, VehicleError> {
+                match e.params.get(k) {
+                    Some(v) => v.as_f64().ok_or_else(|| {
+                        bad(
+                            f(&format!("params.{k}")),
+                            format!("must be a number, got {v}"),
+                        )
+                    }),
+                    None => {
+                        default.ok_or_else(|| bad(f("params"), format!("missing parameter `{k}`")))
+                    }
+                }
+            };
+            let rad = (e.input_min_rad_s, e.input_max_rad_s, e.rate_limit_rad_s2);
+            let deg = (e.input_min_deg, e.input_max_deg, e.rate_limit_deg_s);
+            let (physics, bounds, rate) = match e.model.as_str() {
+                THRUSTER_MODEL => {
+                    let k = number("thrust_coefficient_n_s2", None)?;
+                    positive(&f("params.thrust_coefficient_n_s2"), k, "N·s²/rad²")?;
+                    let dz = number("dead_zone_rad_s", Some(0.0))?;
+                    non_negative(&f("params.dead_zone_rad_s"), dz, "rad/s")?;
+                    let (lo, hi, rate) =
+                        pick(&f, rad, deg, "rad_s", "rad_s2").map_err(|(k, m)| bad(k, m))?;
+                    (
+                        EffectorPhysics::Thruster(Thruster { k, dead_zone: dz }),
+                        [lo, hi],
+                        rate,
+                    )
+                }
+                CONTROL_SURFACE_MODEL => {
+                    let area = number("area_m2", None)?;
+                    positive(&f("params.area_m2"), area, "m²")?;
+                    let slope = number("lift_slope_per_rad", None)?;
+                    positive(&f("params.lift_slope_per_rad"), slope, "1/rad")?;
+                    let vmin = number("min_speed_m_s", Some(0.2))?;
+                    positive(&f("params.min_speed_m_s"), vmin, "m/s")?;
+                    let (lo, hi, rate) =
+                        pick(&f, deg, rad, "deg", "deg_s").map_err(|(k, m)| bad(k, m))?;
+                    (
+                        EffectorPhysics::ControlSurface(ControlSurface {
+                            area,
+                            lift_slope: slope,
+                            min_speed: vmin,
+                        }),
+                        [lo.to_radians(), hi.to_radians()],
+                        rate.to_radians(),
+                    )
+                }
+                other => {
+                    return Err(bad(
+                        f("model"),
+                        format!(
+                            "the built-in simulator models `{THRUSTER_MODEL}` and \
+                             `{CONTROL_SURFACE_MODEL}`, not `{other}`"
+                        ),
+                    ))
+                }
+            };
+            effectors.push(Effector {
+                name: e.name.clone(),
+                model_id: e.model.clone(),
+                physics,
+                position_m: e.position_m,
+                direction: e.direction.map(|x| x / norm),
+                bounds,
+                rate_limit: rate,
+                time_constant_s: e.time_constant_s,
+                weight: e.weight,
+            });
+        }
+        let s = &spec.sensors;
+        positive("sensors.depth.rate_hz", s.depth.rate_hz, "Hz")?;
+        non_negative("sensors.depth.noise_std_m", s.depth.noise_std_m, "m")?;
+        non_negative("sensors.depth.latency_s", s.depth.latency_s, "s")?;
+        probability(
+            "sensors.depth.dropout_probability",
+            s.depth.dropout_probability,
+        )?;
+        positive("sensors.ahrs.rate_hz", s.ahrs.rate_hz, "Hz")?;
+        non_negative("sensors.ahrs.latency_s", s.ahrs.latency_s, "s")?;
+        probability(
+            "sensors.ahrs.dropout_probability",
+            s.ahrs.dropout_probability,
+        )?;
+        if let Some(d) = &s.dvl {
+            positive("sensors.dvl.rate_hz", d.rate_hz, "Hz")?;
+            positive("sensors.dvl.max_range_m", d.max_range_m, "m")?;
+            non_negative("sensors.dvl.latency_s", d.latency_s, "s")?;
+            probability("sensors.dvl.dropout_probability", d.dropout_probability)?;
+        }
+        if let Some(d) = &s.ins {
+            positive("sensors.ins.rate_hz", d.rate_hz, "Hz")?;
+            non_negative("sensors.ins.latency_s", d.latency_s, "s")?;
+            probability("sensors.ins.dropout_probability", d.dropout_probability)?;
+        }
+        if let Some(d) = &s.gps {
+            positive("sensors.gps.rate_hz", d.rate_hz, "Hz")?;
+            non_negative("sensors.gps.acquisition_time_s", d.acquisition_time_s, "s")?;
+            non_negative("sensors.gps.latency_s", d.latency_s, "s")?;
+            probability("sensors.gps.dropout_probability", d.dropout_probability)?;
+        }
+        if let Some(d) = &s.usbl {
+            positive("sensors.usbl.period_s", d.period_s, "s")?;
+            non_negative("sensors.usbl.latency_s", d.latency_s, "s")?;
+            probability("sensors.usbl.dropout_probability", d.dropout_probability)?;
+        }
+        probability(
+            "navigation.complementary_gain",
+            spec.navigation.complementary_gain,
+        )?;
+        positive(
+            "navigation.sensor_timeout_s",
+            spec.navigation.sensor_timeout_s,
+            "s",
+        )?;
+        let mut dof_selected = [false; 6];
+        for (i, d) in spec.e_dof.iter().enumerate() {
+            if dof_selected[d.index()] {
+                return Err(bad(format!("e_dof[{i}]"), format!("{d:?} is listed twice")));
+            }
+            dof_selected[d.index()] = true;
+        }
+        if spec.e_dof.is_empty() {
+            return Err(bad("e_dof".into(), "select at least one DOF".into()));
+        }
+        for (i, c) in spec.emergency.actuators.iter().enumerate() {
+            let f = format!("emergency.actuators[{i}]");
+            let Some(e) = effectors.iter().find(|e| e.name == c.effector) else {
+                return Err(bad(f, format!("no effector named `{}`", c.effector)));
+            };
+            let value =
+                match (e.physics, c.command_rad_s, c.command_deg) {
+                    (EffectorPhysics::Thruster(_), Some(v), None) => v,
+                    (EffectorPhysics::ControlSurface(_), None, Some(v)) => v.to_radians(),
+                    _ => {
+                        return Err(bad(
+                            f,
+                            format!(
+                            "give `command_rad_s` for a thruster or `command_deg` for a control \
+                             surface (`{}` is a {})",
+                            e.name,
+                            if e.is_thruster() { "thruster" } else { "control surface" }
+                        ),
+                        ))
+                    }
+                };
+            if !(e.bounds[0]..=e.bounds[1]).contains(&value) {
+                return Err(bad(
+                    f,
+                    format!("command is outside the bounds of `{}`", e.name),
+                ));
+            }
+        }
+        for (id, pin) in &spec.plugin_pins {
+            if pin.len() != 64 || !pin.bytes().all(|b| b.is_ascii_hexdigit()) {
+                return Err(bad(
+                    format!("plugin_pins.{id}"),
+                    "must be 64 hexadecimal digits (SHA-256)".into(),
+                ));
+            }
+        }
+        Ok(Vehicle {
+            spec,
+            path: None,
+            effectors,
+            dof_selected,
+        })
+    }
+
+    /// Weight W = m·g, N.
+    pub fn weight_n(&self) -> f64 {
+        self.spec.mass.mass_kg * self.spec.gravity_mps2
+    }
+
+    /// Buoyancy B = ρ·g·V, N.
+    pub fn buoyancy_n(&self) -> f64 {
+        self.spec.water_density_kgpm3
+            * self.spec.gravity_mps2
+            * self.spec.dimensions.displacement_m3
+    }
+
+    /// r_b = CB − CG, m, {b}: the buoyancy's lever arm about the body origin.
+    pub fn cb_from_cg_m(&self) -> [f64; 3] {
+        let (g, b) = (self.spec.mass.cg_m, self.spec.mass.cb_m);
+        [b[0] - g[0], b[1] - g[1], b[2] - g[2]]
+    }
+
+    /// Emergency actuator commands, SI (rad/s, rad), by effector index; `None` where the file
+    /// gives none (the caller keeps its neutral value).
+    pub fn emergency_commands(&self) -> [Option<f64>; MAX_EFFECTORS] {
+        let mut out = [None; MAX_EFFECTORS];
+        for c in &self.spec.emergency.actuators {
+            if let Some(i) = self.effectors.iter().position(|e| e.name == c.effector) {
+                out[i] = c.command_rad_s.or(c.command_deg.map(f64::to_radians));
+            }
+        }
+        out
+    }
+
+    /// Steady surge speed through the water at which the summed thruster force along +x
+    /// balances the surge damping: X_u·u + X_uu·u² = Σ h(n_i)·f̄_i,x. This is the navigation's
+    /// steady-state model (Sec. 4.1) and the physics' own balance (no hull lift at α = 0).
+    /// Negative thrust gives the negative root.
+    pub fn steady_surge_speed(&self, commands: &[f64]) -> f64 {
+        let mut thrust = 0.0;
+        for (e, &u) in self.effectors.iter().zip(commands) {
+            if let EffectorPhysics::Thruster(t) = e.physics {
+                thrust += t.force(u) * e.direction[0];
+            }
+        }
+        let (a, b) = (self.spec.damping.quadratic[0], self.spec.damping.linear[0]);
+        let t = thrust.abs();
+        let u = if a > 0.0 {
+            (-b + (b * b + 4.0 * a * t).sqrt()) / (2.0 * a)
+        } else if b > 0.0 {
+            t / b
+        } else {
+            0.0
+        };
+        u * thrust.signum()
+    }
+}
+
+/// Picks one effector's bounds and rate limit from the optional keys of its unit family;
+/// an error is (field, message).
+fn pick(
+    f: &dyn Fn(&str) -> String,
+    given: (Option<f64>, Option<f64>, Option<f64>),
+    other: (Option<f64>, Option<f64>, Option<f64>),
+    unit: &str,
+    rate_unit: &str,
+) -> Result<(f64, f64, f64), (String, String)> {
+    if other.0.is_some() || other.1.is_some() || other.2.is_some() {
+        return Err((
+            f("input_min"),
+            format!("this effector model takes bounds in `_{unit}` keys, not the other unit's"),
+        ));
+    }
+    let need = |v: Option<f64>, k: String| v.ok_or((k, "missing for this effector model".into()));
+    let lo = need(given.0, f(&format!("input_min_{unit}")))?;
+    let hi = need(given.1, f(&format!("input_max_{unit}")))?;
+    let rate = need(given.2, f(&format!("rate_limit_{rate_unit}")))?;
+    if !(lo.is_finite() && hi.is_finite() && lo < hi) {
+        return Err((
+            f(&format!("input_min_{unit}")),
+            format!("need input_min < input_max, got [{lo}, {hi}]"),
+        ));
+    }
+    if !(rate.is_finite() && rate > 0.0) {
+        return Err((
+            f(&format!("rate_limit_{rate_unit}")),
+            format!("must be > 0, got {rate}"),
+        ));
+    }
+    Ok((lo, hi, rate))
+}
+
+#[cfg(test)]
+mod tests;

@@ -1,0 +1,408 @@
+//! The vehicle file, as written by an operator: `vehicles/*.yaml`.
+//!
+//! Conventions: body frame {b} is SNAME (x forward, y starboard, z down) with its origin at the
+//! centre of gravity (CG); effector positions are metres from the CG. SI units everywhere
+//! except angles, which are degrees in keys ending `_deg` (`_deg_s` for rates). Every struct
+//! denies unknown keys, so a misspelt key is an error with its line and column.
+
+use schemars::JsonSchema;
+use serde::{Deserialize, Serialize};
+use serde_json::{Map, Value};
+use std::collections::BTreeMap;
+
+/// One of the six degrees of freedom, named as the wrench component it carries
+/// (SNAME: X, Y, Z forces; K, M, N moments).
+#[derive(
+    Debug, Clone, Copy, PartialEq, Eq, Hash, PartialOrd, Ord, Serialize, Deserialize, JsonSchema,
+)]
+pub enum Dof {
+    X,
+    Y,
+    Z,
+    K,
+    M,
+    N,
+}
+
+impl Dof {
+    /// Index into [X, Y, Z, K, M, N].
+    pub fn index(self) -> usize {
+        self as usize
+    }
+}
+
+/// A whole vehicle file.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize, JsonSchema)]
+#[serde(deny_unknown_fields)]
+pub struct VehicleSpec {
+    /// Short name, e.g. "ALR".
+    pub name: String,
+    #[serde(default)]
+    pub description: String,
+    pub dimensions: Dimensions,
+    /// Sea-water density ρ, kg/m³.
+    #[serde(default = "default_density")]
+    pub water_density_kgpm3: f64,
+    /// Gravity g, m/s².
+    #[serde(default = "default_gravity")]
+    pub gravity_mps2: f64,
+    pub mass: MassProperties,
+    pub added_mass: AddedMass,
+    pub damping: Damping,
+    /// Hull lift and cross-flow drag of a slender (torpedo) hull; omit for box-shaped hovering
+    /// vehicles, whose damping is then entirely `damping`.
+    #[serde(default)]
+    pub hull: Option<HullHydrodynamics>,
+    pub effectors: Vec<EffectorSpec>,
+    pub sensors: SensorSuite,
+    #[serde(default)]
+    pub navigation: NavigationSpec,
+    /// DOF selection E_DOF of (22): the wrench components allocated.
+    pub e_dof: Vec<Dof>,
+    pub guidance: GuidanceSlots,
+    pub regulators: RegulatorSlots,
+    pub allocation: PluginSlot,
+    /// Avoidance strategies, reactive and deliberative, in order.
+    #[serde(default)]
+    pub avoidance: Vec<PluginSlot>,
+    pub emergency: Emergency,
+    /// Optional SHA-256 pins, plugin id → 64 hex digits of the `.so` file that must provide it.
+    #[serde(default)]
+    pub plugin_pins: BTreeMap<String, String>,
+}
+
+fn default_density() -> f64 {
+    1025.0
+}
+fn default_gravity() -> f64 {
+    9.81
+}
+
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize, JsonSchema)]
+#[serde(deny_unknown_fields)]
+pub struct Dimensions {
+    /// Overall length, m.
+    pub length_m: f64,
+    /// Hull diameter (or height for a box hull), m.
+    pub diameter_m: f64,
+    /// Displaced volume V, m³. Buoyancy is B = ρ·g·V.
+    pub displacement_m3: f64,
+    /// Depth rating, m.
+    pub depth_rating_m: f64,
+}
+
+/// Rigid-body mass properties. The CG and CB are given from the hull's geometric centre (CO)
+/// in {b} axes; the dynamics use the CG as origin, so only r_b = CB − CG enters g(η).
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize, JsonSchema)]
+#[serde(deny_unknown_fields)]
+pub struct MassProperties {
+    /// Dry mass m including entrained water, kg.
+    pub mass_kg: f64,
+    /// Principal moments of inertia about the CG [I_x, I_y, I_z], kg·m².
+    pub inertia_kgm2: [f64; 3],
+    /// Centre of gravity from the CO, m, {b}.
+    pub cg_m: [f64; 3],
+    /// Centre of buoyancy from the CO, m, {b}. Below-CB means cg_m[2] > cb_m[2].
+    pub cb_m: [f64; 3],
+}
+
+/// Added mass M_A (positive definite: M_A = −diag(X_u̇, Y_v̇, Z_ẇ, K_ṗ, M_q̇, N_ṙ) plus the
+/// symmetric couplings), in the order [X, Y, Z, K, M, N]; kg for forces, kg·m² for moments.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize, JsonSchema)]
+#[serde(deny_unknown_fields)]
+pub struct AddedMass {
+    pub diagonal: [f64; 6],
+    /// Off-diagonal terms, each entered once and mirrored (M_A is symmetric).
+    #[serde(default)]
+    pub coupling: Vec<Coupling>,
+}
+
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize, JsonSchema)]
+#[serde(deny_unknown_fields)]
+pub struct Coupling {
+    /// Force/moment row, e.g. Y.
+    pub row: Dof,
+    /// Velocity column, given as the DOF of that velocity (X=u, Y=v, Z=w, K=p, M=q, N=r).
+    pub col: Dof,
+    pub value: f64,
+}
+
+/// Hydrodynamic damping D(ν_r)ν_r = D_l·ν_r + D_q·|ν_r|∘ν_r (element-wise), [X, Y, Z, K, M, N].
+/// Both vectors are ≥ 0 (damping opposes motion). Units: D_l N·s/m or N·m·s/rad,
+/// D_q N·s²/m² or N·m·s²/rad².
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize, JsonSchema)]
+#[serde(deny_unknown_fields)]
+pub struct Damping {
+    pub linear: [f64; 6],
+    pub quadratic: [f64; 6],
+}
+
+/// Hull lift and cross-flow drag of a torpedo hull (Fossen 2021, Sec. 8.4).
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize, JsonSchema)]
+#[serde(deny_unknown_fields)]
+pub struct HullHydrodynamics {
+    /// Reference (planform) area S for hull lift, m².
+    pub lift_area_m2: f64,
+    /// Hull lift-curve slope C_Lα, 1/rad.
+    pub lift_slope_per_rad: f64,
+    /// 2-D cross-flow drag coefficient C_dc of the hull section (≈ 1.0–1.2 for a cylinder).
+    pub cross_flow_drag_coefficient: f64,
+}
+
+/// One effector: geometry, model and actuator dynamics (paper (15)–(17)).
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize, JsonSchema)]
+#[serde(deny_unknown_fields)]
+pub struct EffectorSpec {
+    pub name: String,
+    /// Effector-model plugin id: `seahelm.effector.thruster` or
+    /// `seahelm.effector.control_surface` (or a third party's).
+    pub model: String,
+    /// Parameters handed to the model plugin as JSON. For the thruster:
+    /// `thrust_coefficient_n_s2` (k of f = k|n|n, N/(rad/s)²) and `dead_zone_rad_s`; for the
+    /// control surface: `area_m2`, `lift_slope_per_rad`, `min_speed_m_s`.
+    #[serde(default)]
+    #[schemars(with = "BTreeMap<String, Value>")]
+    pub params: Map<String, Value>,
+    /// Position r_i from the CG, m, {b}.
+    pub position_m: [f64; 3],
+    /// Positive force direction f̄_i, {b}, unit length.
+    pub direction: [f64; 3],
+    /// Thruster input bounds, rad/s (give these or the `_deg` ones).
+    #[serde(default)]
+    pub input_min_rad_s: Option<f64>,
+    #[serde(default)]
+    pub input_max_rad_s: Option<f64>,
+    /// Thruster acceleration limit, rad/s².
+    #[serde(default)]
+    pub rate_limit_rad_s2: Option<f64>,
+    /// Control-surface deflection bounds, degrees.
+    #[serde(default)]
+    pub input_min_deg: Option<f64>,
+    #[serde(default)]
+    pub input_max_deg: Option<f64>,
+    /// Control-surface slew limit, deg/s.
+    #[serde(default)]
+    pub rate_limit_deg_s: Option<f64>,
+    /// First-order actuator time constant, s (0: no lag).
+    pub time_constant_s: f64,
+    /// Allocation weight W_ii of (20), > 0.
+    #[serde(default = "one")]
+    pub weight: f64,
+}
+
+fn one() -> f64 {
+    1.0
+}
+
+/// The navigation sensors fitted. Depth and AHRS are mandatory.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize, JsonSchema)]
+#[serde(deny_unknown_fields)]
+pub struct SensorSuite {
+    pub depth: DepthSensorSpec,
+    pub ahrs: AhrsSpec,
+    #[serde(default)]
+    pub dvl: Option<DvlSpec>,
+    #[serde(default)]
+    pub ins: Option<InsSpec>,
+    #[serde(default)]
+    pub gps: Option<GpsSpec>,
+    #[serde(default)]
+    pub usbl: Option<UsblSpec>,
+}
+
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize, JsonSchema)]
+#[serde(deny_unknown_fields)]
+pub struct DepthSensorSpec {
+    pub model: String,
+    pub rate_hz: f64,
+    pub noise_std_m: f64,
+    #[serde(default)]
+    pub bias_m: f64,
+    #[serde(default)]
+    pub latency_s: f64,
+    #[serde(default)]
+    pub dropout_probability: f64,
+}
+
+/// Attitude and heading reference (compass): roll, pitch, heading and body rates.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize, JsonSchema)]
+#[serde(deny_unknown_fields)]
+pub struct AhrsSpec {
+    pub model: String,
+    pub rate_hz: f64,
+    /// Roll and pitch noise, 1σ, degrees.
+    pub attitude_noise_std_deg: f64,
+    /// Heading noise, 1σ, degrees.
+    pub heading_noise_std_deg: f64,
+    /// Constant heading bias (uncompensated magnetic deviation), degrees.
+    #[serde(default)]
+    pub heading_bias_deg: f64,
+    /// Body-rate noise, 1σ, deg/s.
+    pub rate_noise_std_deg_s: f64,
+    #[serde(default)]
+    pub latency_s: f64,
+    #[serde(default)]
+    pub dropout_probability: f64,
+}
+
+/// Downward-looking DVL: bottom-track velocity and altitude.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize, JsonSchema)]
+#[serde(deny_unknown_fields)]
+pub struct DvlSpec {
+    pub model: String,
+    pub rate_hz: f64,
+    /// No bottom lock beyond this altitude, m.
+    pub max_range_m: f64,
+    /// No bottom lock below this altitude, m.
+    #[serde(default = "half")]
+    pub min_range_m: f64,
+    /// Velocity noise, 1σ per axis, m/s.
+    pub velocity_noise_std_m_s: f64,
+    /// Constant velocity bias per body axis, m/s.
+    #[serde(default)]
+    pub velocity_bias_m_s: [f64; 3],
+    pub altitude_noise_std_m: f64,
+    #[serde(default)]
+    pub latency_s: f64,
+    #[serde(default)]
+    pub dropout_probability: f64,
+}
+
+fn half() -> f64 {
+    0.5
+}
+
+/// Integrated DVL-aided INS (SPRINT-Nav): position, attitude, body velocity.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize, JsonSchema)]
+#[serde(deny_unknown_fields)]
+pub struct InsSpec {
+    pub model: String,
+    pub rate_hz: f64,
+    /// White position noise, 1σ, m.
+    pub position_noise_std_m: f64,
+    /// Horizontal position random walk, m/√s (the drift between fixes).
+    pub position_random_walk_m_sqrt_s: f64,
+    pub velocity_noise_std_m_s: f64,
+    pub attitude_noise_std_deg: f64,
+    pub heading_noise_std_deg: f64,
+    pub rate_noise_std_deg_s: f64,
+    #[serde(default)]
+    pub latency_s: f64,
+    #[serde(default)]
+    pub dropout_probability: f64,
+}
+
+/// GPS receiver: fixes only at the surface, after an acquisition time.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize, JsonSchema)]
+#[serde(deny_unknown_fields)]
+pub struct GpsSpec {
+    pub model: String,
+    pub rate_hz: f64,
+    /// Time continuously at the surface before the first fix, s.
+    pub acquisition_time_s: f64,
+    /// Antenna clear of the water while the depth is at most this, m.
+    #[serde(default = "half")]
+    pub max_depth_m: f64,
+    /// Horizontal noise, 1σ per axis, m.
+    pub noise_std_m: f64,
+    #[serde(default)]
+    pub latency_s: f64,
+    #[serde(default)]
+    pub dropout_probability: f64,
+}
+
+/// Periodic USBL fixes relayed from a support vessel over the acoustic modem.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize, JsonSchema)]
+#[serde(deny_unknown_fields)]
+pub struct UsblSpec {
+    pub model: String,
+    pub period_s: f64,
+    /// Noise floor, 1σ per horizontal axis, m.
+    pub noise_std_m: f64,
+    /// Additional noise proportional to slant range from the origin, 1σ as a fraction.
+    #[serde(default)]
+    pub range_noise_fraction: f64,
+    /// Fix age when it arrives (acoustic travel + relay), s.
+    #[serde(default)]
+    pub latency_s: f64,
+    #[serde(default)]
+    pub dropout_probability: f64,
+}
+
+/// Navigation settings (Sec. 4.1).
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize, JsonSchema)]
+#[serde(deny_unknown_fields)]
+pub struct NavigationSpec {
+    /// Complementary filter gain α of (5), in [0, 1]: weight on the dead-reckoned position.
+    #[serde(default = "default_alpha")]
+    pub complementary_gain: f64,
+    /// A DVL or INS sample older than this is stale, s.
+    #[serde(default = "default_timeout")]
+    pub sensor_timeout_s: f64,
+}
+
+fn default_alpha() -> f64 {
+    0.9
+}
+fn default_timeout() -> f64 {
+    2.0
+}
+
+impl Default for NavigationSpec {
+    fn default() -> Self {
+        NavigationSpec {
+            complementary_gain: default_alpha(),
+            sensor_timeout_s: default_timeout(),
+        }
+    }
+}
+
+/// A plugin chosen for one slot, with its parameters (passed to the plugin as JSON).
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize, JsonSchema)]
+#[serde(deny_unknown_fields)]
+pub struct PluginSlot {
+    pub plugin: String,
+    #[serde(default)]
+    #[schemars(with = "BTreeMap<String, Value>")]
+    pub params: Map<String, Value>,
+    /// Plugin id to use if this one faults.
+    #[serde(default)]
+    pub fallback: Option<String>,
+}
+
+/// Default guidance mode per plane (Sec. 4.3).
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize, JsonSchema)]
+#[serde(deny_unknown_fields)]
+pub struct GuidanceSlots {
+    pub frontal: PluginSlot,
+    pub vertical: PluginSlot,
+    pub horizontal: PluginSlot,
+}
+
+/// The two 3-DOF regulators of Sec. 4.4: linear velocity (13) and orientation (14).
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize, JsonSchema)]
+#[serde(deny_unknown_fields)]
+pub struct RegulatorSlots {
+    pub velocity: PluginSlot,
+    pub orientation: PluginSlot,
+}
+
+/// What the helm's emergency drives directly, bypassing the chain.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize, JsonSchema)]
+#[serde(deny_unknown_fields)]
+pub struct Emergency {
+    #[serde(default)]
+    pub description: String,
+    pub actuators: Vec<EmergencyCommand>,
+}
+
+/// One effector's emergency command: `command_rad_s` for thrusters, `command_deg` for surfaces.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize, JsonSchema)]
+#[serde(deny_unknown_fields)]
+pub struct EmergencyCommand {
+    pub effector: String,
+    #[serde(default)]
+    pub command_rad_s: Option<f64>,
+    #[serde(default)]
+    pub command_deg: Option<f64>,
+}

@@ -1,0 +1,220 @@
+use super::*;
+use approx::assert_relative_eq;
+
+fn vehicles_dir() -> std::path::PathBuf {
+    Path::new(env!("CARGO_MANIFEST_DIR")).join("../vehicles")
+}
+
+fn load(name: &str) -> Vehicle {
+    match Vehicle::load(vehicles_dir().join(name)) {
+        Ok(v) => v,
+        Err(e) => panic!("{e}"),
+    }
+}
+
+#[test]
+fn every_shipped_vehicle_loads_and_starts_with_the_modeline() {
+    for f in ["alr.yaml", "autosub5.yaml", "ah1.yaml", "remus100.yaml"] {
+        let text = std::fs::read_to_string(vehicles_dir().join(f)).unwrap();
+        assert_eq!(text.lines().next(), Some(MODELINE), "{f}");
+        load(f);
+    }
+}
+
+#[test]
+fn alr_tcm_columns_match_the_geometry() {
+    let v = load("alr.yaml");
+    let cols: Vec<[f64; 6]> = v.effectors.iter().map(Effector::tcm_column).collect();
+    // propeller at [-1.8,0,0] along +x: pure surge
+    assert_eq!(cols[0], [1.0, 0.0, 0.0, 0.0, 0.0, 0.0]);
+    // rudder at [-1.7,0,0] along +y: N = x·f_y = -1.7 (bow to port for positive force)
+    assert_eq!(cols[1], [0.0, 1.0, 0.0, 0.0, 0.0, -1.7]);
+    // sternplanes at [-1.7,0,0] along +z: M = -x·f_z = +1.7 (nose up)
+    assert_eq!(cols[2], [0.0, 0.0, 1.0, 0.0, 1.7, 0.0]);
+    assert_eq!(v.dof_selected, [true, false, false, false, true, true]);
+}
+
+#[test]
+fn autosub5_x_planes_are_at_radius_0_6_and_tangential() {
+    let v = load("autosub5.yaml");
+    assert_eq!(v.effectors.len(), 6);
+    for (e, a_deg) in v.effectors[2..].iter().zip([-45.0f64, 45.0, 135.0, 225.0]) {
+        let a = a_deg.to_radians();
+        assert_relative_eq!(e.position_m[1], 0.6 * a.cos(), epsilon = 1e-12);
+        assert_relative_eq!(e.position_m[2], 0.6 * a.sin(), epsilon = 1e-12);
+        assert_relative_eq!(e.direction[1], -a.sin(), epsilon = 1e-12);
+        assert_relative_eq!(e.direction[2], a.cos(), epsilon = 1e-12);
+        let t = e.tcm_column();
+        // K = y f_z − z f_y = 0.6 (cos²a + sin²a) = 0.6: every plane rolls the same way
+        assert_relative_eq!(t[3], 0.6, epsilon = 1e-12);
+        assert_relative_eq!(t[4], 2.6 * a.cos(), epsilon = 1e-12);
+        assert_relative_eq!(t[5], 2.6 * a.sin(), epsilon = 1e-12);
+    }
+    // propellers at y = ∓0.25: differential thrust yaws, N = −y·f_x
+    assert_relative_eq!(v.effectors[0].tcm_column()[5], 0.25);
+    assert_relative_eq!(v.effectors[1].tcm_column()[5], -0.25);
+}
+
+#[test]
+fn ah1_tcm_is_full_rank_with_the_stated_geometry() {
+    let v = load("ah1.yaml");
+    let t = nalgebra::SMatrix::<f64, 6, 6>::from_fn(|r, c| v.effectors[c].tcm_column()[r]);
+    let expected = nalgebra::SMatrix::<f64, 6, 6>::from_row_slice(&[
+        0.0, 0.0, 0.0, 0.0, 1.0, 1.0, //
+        0.0, 0.0, 0.0, 1.0, 0.0, 0.0, //
+        1.0, 1.0, 1.0, 0.0, 0.0, 0.0, //
+        0.0, -0.3, 0.3, 0.0, 0.0, 0.0, //
+        -0.6, 0.5, 0.5, 0.0, 0.0, 0.0, //
+        0.0, 0.0, 0.0, 0.7, 0.3, -0.3,
+    ]);
+    assert_relative_eq!(t, expected, epsilon = 1e-12);
+    assert!(t.determinant().abs() > 1e-3);
+}
+
+#[test]
+fn mass_and_buoyancy_follow_from_displacement() {
+    let v = load("alr.yaml");
+    // B = ρ g V = 1025 · 9.81 · 1.2
+    assert_relative_eq!(v.buoyancy_n(), 12066.3, epsilon = 1e-9);
+    assert!(
+        v.buoyancy_n() > v.weight_n(),
+        "ALR is trimmed positively buoyant"
+    );
+    assert!(v.cb_from_cg_m()[2] < 0.0, "CB above CG");
+}
+
+#[test]
+fn steady_speed_solves_the_surge_balance() {
+    let v = load("alr.yaml");
+    // 0.1·30² = 90 N = 13.3 u + 65.21 u²  →  u = (−13.3 + √(13.3² + 4·65.21·90)) / (2·65.21)
+    let u = v.steady_surge_speed(&[30.0, 0.0, 0.0]);
+    let expected = (-13.3 + (13.3f64.powi(2) + 4.0 * 65.21 * 90.0).sqrt()) / (2.0 * 65.21);
+    assert_relative_eq!(u, expected, epsilon = 1e-12);
+    assert_relative_eq!(
+        v.steady_surge_speed(&[-30.0, 0.0, 0.0]),
+        -expected,
+        epsilon = 1e-12
+    );
+}
+
+#[test]
+fn emergency_commands_are_converted_to_si() {
+    let v = load("alr.yaml");
+    let e = v.emergency_commands();
+    assert_eq!(e[0], Some(0.0));
+    assert_relative_eq!(e[2].unwrap(), 20f64.to_radians());
+    assert_eq!(e[3], None);
+}
+
+fn alr_text() -> String {
+    std::fs::read_to_string(vehicles_dir().join("alr.yaml")).unwrap()
+}
+
+#[test]
+fn unknown_key_is_an_error_with_line_and_column() {
+    let text = alr_text().replacen("  length_m: 3.6", "  lenght_m: 3.6", 1);
+    let line = text.lines().position(|l| l.contains("lenght_m")).unwrap() + 1;
+    let e = Vehicle::from_yaml(&text, "alr.yaml")
+        .unwrap_err()
+        .to_string();
+    assert!(
+        e.starts_with(&format!("alr.yaml:{line}:3: unknown field `lenght_m`")),
+        "{e}"
+    );
+    assert!(!e.contains("at line"), "position is given once: {e}");
+}
+
+#[test]
+fn wrong_type_is_an_error_with_line_and_column() {
+    let text = alr_text().replacen("mass_kg: 1226.0", "mass_kg: heavy", 1);
+    let line = text
+        .lines()
+        .position(|l| l.contains("mass_kg: heavy"))
+        .unwrap()
+        + 1;
+    let e = Vehicle::from_yaml(&text, "v.yaml").unwrap_err();
+    match e {
+        VehicleError::Parse {
+            line: l, column, ..
+        } => {
+            assert_eq!(l as usize, line);
+            assert_eq!(column, 12);
+        }
+        other => panic!("expected a parse error, got {other}"),
+    }
+}
+
+#[test]
+fn invalid_values_name_the_field_and_range() {
+    let cases = [
+        (
+            "mass_kg: 1226.0",
+            "mass_kg: -1.0",
+            "`mass.mass_kg` must be > 0 kg",
+        ),
+        (
+            "direction: [0.0, 1.0, 0.0]",
+            "direction: [0.0, 2.0, 0.0]",
+            "effectors[1] (rudder).direction",
+        ),
+        (
+            "input_min_deg: -20.0",
+            "input_min_deg: 30.0",
+            "need input_min < input_max",
+        ),
+        (
+            "e_dof: [X, M, N]",
+            "e_dof: [X, M, M]",
+            "`e_dof[2]` M is listed twice",
+        ),
+        (
+            "complementary_gain: 0.9",
+            "complementary_gain: 1.5",
+            "must be in [0, 1]",
+        ),
+        (
+            "{ effector: rudder, command_deg: 0.0 }",
+            "{ effector: rudder, command_rad_s: 0.0 }",
+            "give `command_rad_s` for a thruster",
+        ),
+        (
+            "{ effector: rudder, command_deg: 0.0 }",
+            "{ effector: rudderr, command_deg: 0.0 }",
+            "no effector named `rudderr`",
+        ),
+        (
+            "model: seahelm.effector.thruster",
+            "model: acme.effector.jet",
+            "not `acme.effector.jet`",
+        ),
+        (
+            "thrust_coefficient_n_s2: 0.1 ",
+            "thrust_coefficient: 0.1 ",
+            "missing parameter `thrust_coefficient_n_s2`",
+        ),
+    ];
+    for (from, to, needle) in cases {
+        let text = alr_text();
+        assert!(text.contains(from), "{from}");
+        let e = Vehicle::from_yaml(&text.replacen(from, to, 1), "alr.yaml")
+            .unwrap_err()
+            .to_string();
+        assert!(e.starts_with("alr.yaml: "), "{e}");
+        assert!(e.contains(needle), "{needle:?} not in {e:?}");
+    }
+}
+
+#[test]
+fn missing_file_is_an_io_error_naming_it() {
+    let e = Vehicle::load("/nonexistent/v.yaml")
+        .unwrap_err()
+        .to_string();
+    assert!(e.starts_with("/nonexistent/v.yaml: cannot read"), "{e}");
+}
+
+#[test]
+fn schema_derives() {
+    let s = schemars::schema_for!(VehicleSpec);
+    let j = serde_json::to_string(&s).unwrap();
+    assert!(j.contains("rate_limit_deg_s") && j.contains("e_dof"));
+}
