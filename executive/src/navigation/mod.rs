@@ -1,1 +1,2 @@
-//! Navigation
+//! Navigation (Sec. 4.1).
+pub mod geodesy;

@@ -175,6 +175,21 @@ impl Vehicle {
                 h.cross_flow_drag_coefficient,
                 "",
             )?;
+            for (i, fin) in h.fixed_fins.iter().enumerate() {
+                let n = fin.normal.iter().map(|x| x * x).sum::<f64>().sqrt();
+                if !n.is_finite() || (n - 1.0).abs() > 1e-3 {
+                    return Err(bad(
+                        format!("hull.fixed_fins[{i}] ({}).normal", fin.name),
+                        format!("must be a unit vector, its length is {n}"),
+                    ));
+                }
+                non_negative(&format!("hull.fixed_fins[{i}].area_m2"), fin.area_m2, "m²")?;
+                non_negative(
+                    &format!("hull.fixed_fins[{i}].lift_slope_per_rad"),
+                    fin.lift_slope_per_rad,
+                    "1/rad",
+                )?;
+            }
         }
         if spec.effectors.is_empty() || spec.effectors.len() > MAX_EFFECTORS {
             return Err(bad(

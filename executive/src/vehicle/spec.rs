@@ -147,6 +147,24 @@ pub struct HullHydrodynamics {
     pub lift_slope_per_rad: f64,
     /// 2-D cross-flow drag coefficient C_dc of the hull section (≈ 1.0–1.2 for a cylinder).
     pub cross_flow_drag_coefficient: f64,
+    /// Fixed (unactuated) fins: passive lifting surfaces that give the hull its weathervane
+    /// stability.
+    #[serde(default)]
+    pub fixed_fins: Vec<FixedFin>,
+}
+
+/// A fixed fin: lift f = −½ρ·A·C_Lα·u_r·v_n along `normal`, with v_n the water-relative
+/// velocity of the fin along its normal (the incidence term, as for control surfaces).
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize, JsonSchema)]
+#[serde(deny_unknown_fields)]
+pub struct FixedFin {
+    pub name: String,
+    /// Position from the CG, m, {b}.
+    pub position_m: [f64; 3],
+    /// Unit normal of the fin, {b}.
+    pub normal: [f64; 3],
+    pub area_m2: f64,
+    pub lift_slope_per_rad: f64,
 }
 
 /// One effector: geometry, model and actuator dynamics (paper (15)–(17)).
