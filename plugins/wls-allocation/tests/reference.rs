@@ -1,0 +1,274 @@
+//! The WLS allocator against independent references: an interior-point QP solver on random
+//! problems, the weighted pseudo-inverse (20) on feasible demands, and the pseudo-inverse plus
+//! clamp (20)–(21) under saturation on the AH-1 and Autosub5 geometries.
+
+mod common;
+
+use common::*;
+use seahelm_plugin_api::{AllocationProblem, AllocationResult, Allocator, MAX_EFFECTORS};
+use seahelm_wls_allocation::{WlsAllocation, WlsSettings};
+
+fn solve_with(settings: WlsSettings, p: &AllocationProblem) -> AllocationResult {
+    let mut a = WlsAllocation::with_settings(settings);
+    let mut out = AllocationResult::ZERO;
+    a.solve(p, &mut out).expect("valid problem");
+    assert!(a.last_outcome().converged, "did not converge on {p:?}");
+    out
+}
+
+fn solve(p: &AllocationProblem, gamma: f64) -> AllocationResult {
+    solve_with(
+        WlsSettings {
+            gamma,
+            max_iterations: 100,
+            ..WlsSettings::default()
+        },
+        p,
+    )
+}
+
+#[test]
+fn matches_an_interior_point_qp_solution_on_random_problems() {
+    let mut rng = Rng::new(0x5eed_a110c);
+    let mut worst: f64 = 0.0;
+    let mut saturated = 0;
+    let mut checked = 0;
+    for trial in 0..300 {
+        let n = 1 + trial % 8;
+        let p = random_problem(&mut rng, n);
+        if !p.available[..n].iter().any(|&a| a) {
+            continue;
+        }
+        let gamma = [1.0, 1e2, 1e4, 1e6][trial % 4];
+        let wls = solve(&p, gamma);
+        let qp = qp_reference(&p, gamma);
+        for i in 0..n {
+            let err = (wls.forces_n[i] - qp[i]).abs();
+            worst = worst.max(err);
+            assert!(
+                err <= 1e-6,
+                "trial {trial} (n = {n}, γ = {gamma}), effector {i}: WLS {} N, QP {} N",
+                wls.forces_n[i],
+                qp[i]
+            );
+        }
+        saturated += wls.saturated as usize;
+        checked += 1;
+    }
+    // The comparison must have exercised the constrained case, not only the interior one.
+    assert!(
+        saturated > checked / 4 && saturated < checked,
+        "{saturated} of {checked}"
+    );
+    eprintln!("largest |f_WLS − f_QP| over {checked} problems: {worst:.2e} N");
+}
+
+#[test]
+fn a_feasible_demand_is_reproduced_as_the_weighted_pseudo_inverse_does() {
+    let mut rng = Rng::new(42);
+    for (name, base) in [("AH-1", ah1()), ("Autosub5", autosub5())] {
+        for _ in 0..20 {
+            let mut p = base;
+            // A demand made from forces well inside the bounds is feasible.
+            let mut f = [0.0; MAX_EFFECTORS];
+            for i in 0..p.n as usize {
+                f[i] = 0.5 * rng.uniform(p.force_min_n[i], p.force_max_n[i]);
+            }
+            for d in 0..6 {
+                p.demand[d] = (0..p.n as usize).map(|i| p.tcm_columns[i][d] * f[i]).sum();
+            }
+            let out = solve(&p, 1e8);
+            let reference = pinv_clamp(&p);
+            for d in (0..6).filter(|&d| p.dof_selected[d]) {
+                assert!(
+                    (out.achieved[d] - p.demand[d]).abs() < 1e-5,
+                    "{name} DOF {d}: achieved {} for {}",
+                    out.achieved[d],
+                    p.demand[d]
+                );
+            }
+            for i in 0..p.n as usize {
+                assert!(
+                    (out.forces_n[i] - reference[i]).abs() < 1e-5,
+                    "{name} effector {i}: {} vs (20) {}",
+                    out.forces_n[i],
+                    reference[i]
+                );
+            }
+            assert!(!out.saturated, "{name}: feasible demand flagged saturated");
+        }
+    }
+}
+
+#[test]
+fn an_unavailable_effector_gets_zero_and_its_only_dof_is_reported_lost() {
+    // AH-1 without its lateral thruster (index 3): nothing else pushes in Y.
+    let mut p = ah1();
+    p.available[3] = false;
+    p.demand = [30.0, 20.0, -10.0, 2.0, 1.0, 5.0];
+    let out = solve(&p, 1e6);
+    assert_eq!(out.forces_n[3], 0.0);
+    assert_eq!(out.dof_lost, [false, true, false, false, false, false]);
+    // Sway is not produced at all; yaw comes from the forward pair alone: with r × f̄ =
+    // [0, 0, −r_y] for f̄ = [1, 0, 0], N = 0.3 f₄ − 0.3 f₅.
+    assert!(out.achieved[1].abs() < 1e-12);
+    assert!((0.3 * (out.forces_n[4] - out.forces_n[5]) - out.achieved[5]).abs() < 1e-12);
+    assert!((out.achieved[5] - 5.0).abs() < 1e-4, "{:?}", out.achieved);
+}
+
+#[test]
+fn achieved_is_t_times_f_over_all_six_dofs() {
+    // Autosub5 allocates {X, M, N} only, yet the roll moment its planes make is reported.
+    let mut p = autosub5();
+    p.demand = [60.0, 0.0, 0.0, 0.0, 20.0, -10.0];
+    let out = solve(&p, 1e6);
+    for d in 0..6 {
+        let t: f64 = (0..6).map(|i| p.tcm_columns[i][d] * out.forces_n[i]).sum();
+        assert!((out.achieved[d] - t).abs() < 1e-12);
+    }
+    // Each plane's roll arm is 0.6 m (r × f̄ = [0.6, 2.6 cos a, 2.6 sin a]).
+    let k: f64 = 0.6 * out.forces_n[2..6].iter().sum::<f64>();
+    assert!((out.achieved[3] - k).abs() < 1e-12);
+}
+
+/// Demands uniform in ±`amplitude` per DOF: chosen at about twice what the effectors can
+/// give in each DOF, so that most are infeasible in several DOFs at once.
+fn saturating_demands(amplitude: [f64; 6], rng: &mut Rng) -> Vec<[f64; 6]> {
+    (0..200)
+        .map(|_| amplitude.map(|a| rng.uniform(-a, a)))
+        .collect()
+}
+
+/// AH-1 capacities (±40 N each): X 80 N, Y 40 N, Z 120 N, K 24 N·m, M 64 N·m, N 52 N·m.
+const AH1_AMPLITUDE: [f64; 6] = [160.0, 80.0, 240.0, 50.0, 130.0, 100.0];
+/// Autosub5 capacities: X −40…240 N; M and N from the planes, 4 × 30 N × 2.6 m × cos 45°
+/// ≈ 220 N·m each, shared.
+const AS5_AMPLITUDE: [f64; 6] = [400.0, 0.0, 0.0, 0.0, 400.0, 400.0];
+
+#[test]
+fn under_saturation_wls_has_no_more_priority_weighted_error_than_pseudo_inverse_and_clamp() {
+    let mut rng = Rng::new(7);
+    for (name, mut base, amplitude) in [
+        ("AH-1", ah1(), AH1_AMPLITUDE),
+        ("Autosub5", autosub5(), AS5_AMPLITUDE),
+    ] {
+        // Priorities: forces matter less than moments (attitude first).
+        base.dof_priority = [1.0, 1.0, 1.0, 3.0, 3.0, 3.0];
+        let gamma = 1e6;
+        let (mut strictly_better, mut saturated, mut sum_wls, mut sum_pc) = (0, 0, 0.0, 0.0);
+        for demand in saturating_demands(amplitude, &mut rng) {
+            let mut p = base;
+            p.demand = demand;
+            let out = solve(&p, gamma);
+            let pc = pinv_clamp(&p);
+            let (e_wls, e_pc) = (weighted_error(&p, &out.forces_n), weighted_error(&p, &pc));
+            // WLS minimises fᵀWf + γe², and pseudo-inverse-plus-clamp is feasible, so
+            // e_wls² ≤ e_pc² + f_pcᵀ W f_pc / γ: "lower or equal" up to the effort term.
+            assert!(
+                e_wls * e_wls <= e_pc * e_pc + effort(&p, &pc) / gamma + 1e-9,
+                "{name} demand {demand:?}: WLS {e_wls}, pinv+clamp {e_pc}"
+            );
+            if out.saturated {
+                saturated += 1;
+                if e_wls < 0.99 * e_pc {
+                    strictly_better += 1;
+                }
+                sum_wls += e_wls;
+                sum_pc += e_pc;
+            }
+        }
+        eprintln!(
+            "{name}: {saturated} saturated demands; WLS better by >1 % on {strictly_better}; \
+             mean ‖Q(Bf − v)‖ WLS {:.3}, pinv+clamp {:.3}",
+            sum_wls / saturated as f64,
+            sum_pc / saturated as f64
+        );
+        assert!(saturated > 150, "{name}: the demands should saturate");
+        assert!(
+            strictly_better > saturated / 2,
+            "{name}: WLS clearly better on only {strictly_better} of {saturated}"
+        );
+    }
+}
+
+#[test]
+fn a_warm_start_converges_in_fewer_iterations_than_a_cold_one() {
+    for (name, base, amplitude) in [
+        ("AH-1", ah1(), AH1_AMPLITUDE),
+        ("Autosub5", autosub5(), AS5_AMPLITUDE),
+    ] {
+        let settings = WlsSettings {
+            max_iterations: 100,
+            ..WlsSettings::default()
+        };
+        let mut warm = WlsAllocation::with_settings(settings);
+        let mut cold = WlsAllocation::with_settings(settings);
+        let (mut it_warm, mut it_cold) = (0, 0);
+        let mut out = AllocationResult::ZERO;
+        for k in 0..200 {
+            // A slowly turning demand, large enough to keep several bounds active.
+            let t = k as f64 * 0.01;
+            let wave = [
+                t.sin(),
+                t.cos(),
+                (0.7 * t).sin(),
+                1.0,
+                (1.3 * t).cos(),
+                (0.5 * t).sin(),
+            ];
+            let mut p = base;
+            for d in 0..6 {
+                p.demand[d] = 0.6 * amplitude[d] * wave[d];
+            }
+            warm.solve(&p, &mut out).expect("valid problem");
+            let warm_f = out.forces_n;
+            assert!(warm.last_outcome().converged);
+            it_warm += warm.last_outcome().iterations;
+            cold.reset();
+            cold.solve(&p, &mut out).expect("valid problem");
+            assert!(cold.last_outcome().converged);
+            it_cold += cold.last_outcome().iterations;
+            // Same optimum either way.
+            for i in 0..MAX_EFFECTORS {
+                assert!((warm_f[i] - out.forces_n[i]).abs() < 1e-6);
+            }
+        }
+        eprintln!("{name}: iterations over 200 ticks, warm {it_warm}, cold {it_cold}");
+        assert!(
+            2 * it_warm < it_cold,
+            "{name}: warm {it_warm} vs cold {it_cold}"
+        );
+    }
+}
+
+#[test]
+fn the_iteration_limit_still_gives_a_feasible_answer() {
+    let mut p = ah1();
+    p.demand = [200.0, 150.0, -200.0, 30.0, -40.0, 60.0];
+    let out = solve_with(
+        WlsSettings {
+            max_iterations: 100,
+            ..WlsSettings::default()
+        },
+        &p,
+    );
+    let mut a = WlsAllocation::with_settings(WlsSettings {
+        max_iterations: 1,
+        ..WlsSettings::default()
+    });
+    let mut limited = AllocationResult::ZERO;
+    a.solve(&p, &mut limited).expect("valid problem");
+    assert!(!a.last_outcome().converged);
+    for i in 0..6 {
+        let f = limited.forces_n[i];
+        assert!(f.is_finite() && (p.force_min_n[i]..=p.force_max_n[i]).contains(&f));
+    }
+    // The truncated answer is worse than the optimum but still moves toward the demand.
+    let e0 = weighted_error(&p, &[0.0; MAX_EFFECTORS]);
+    let e1 = weighted_error(&p, &limited.forces_n);
+    let e_opt = weighted_error(&p, &out.forces_n);
+    assert!(
+        e_opt <= e1 && e1 < e0,
+        "optimum {e_opt}, limited {e1}, zero {e0}"
+    );
+}
