@@ -1,1 +1,111 @@
-fn main() {}
+//! Time per WLS solve for 3, 6 and 8 effectors, on saturating demands that change a little
+//! every tick (the warm-started case the executive runs). Criterion reports the median; the
+//! p50/p99 lines come from timing `SAMPLES` single solves with `Instant`.
+// Parallel per-effector arrays are indexed by effector number, as in the problem type.
+#![allow(clippy::needless_range_loop)]
+
+use criterion::{criterion_group, criterion_main, BenchmarkId, Criterion};
+use seahelm_plugin_api::{AllocationProblem, AllocationResult, Allocator};
+use seahelm_wls_allocation::{WlsAllocation, WlsSettings};
+use std::hint::black_box;
+use std::time::Instant;
+
+const SAMPLES: usize = 100_000;
+
+/// TCM column t = [f̄; r × f̄].
+fn column(r: [f64; 3], f: [f64; 3]) -> [f64; 6] {
+    [
+        f[0],
+        f[1],
+        f[2],
+        r[1] * f[2] - r[2] * f[1],
+        r[2] * f[0] - r[0] * f[2],
+        r[0] * f[1] - r[1] * f[0],
+    ]
+}
+
+/// 3: AH-1's vertical thrusters (Z, K, M); 6: all of AH-1 (six DOFs); 8: AH-1 plus two
+/// more lateral thrusters aft (six DOFs, redundant). Thrusters ±40 N.
+fn problem(n: usize) -> AllocationProblem {
+    let all = [
+        column([0.6, 0.0, 0.0], [0.0, 0.0, 1.0]),
+        column([-0.5, -0.3, 0.0], [0.0, 0.0, 1.0]),
+        column([-0.5, 0.3, 0.0], [0.0, 0.0, 1.0]),
+        column([0.7, 0.0, 0.0], [0.0, 1.0, 0.0]),
+        column([-0.6, -0.3, 0.0], [1.0, 0.0, 0.0]),
+        column([-0.6, 0.3, 0.0], [1.0, 0.0, 0.0]),
+        column([-0.7, 0.0, 0.1], [0.0, 1.0, 0.0]),
+        column([0.0, 0.0, -0.2], [0.0, 1.0, 0.0]),
+    ];
+    let mut p = AllocationProblem::EMPTY;
+    p.n = n as u32;
+    for i in 0..n {
+        p.tcm_columns[i] = all[i];
+        p.available[i] = true;
+        p.force_min_n[i] = -40.0;
+        p.force_max_n[i] = 40.0;
+    }
+    if n == 3 {
+        p.dof_selected = [false, false, true, true, true, false];
+    }
+    p
+}
+
+/// Demand at tick k: about 1.5× capacity, slowly turning.
+fn demand(k: usize) -> [f64; 6] {
+    let t = k as f64 * 0.01;
+    [
+        120.0 * t.sin(),
+        60.0 * t.cos(),
+        180.0 * (0.7 * t).sin(),
+        35.0 * (0.3 * t).cos(),
+        100.0 * (1.3 * t).cos(),
+        80.0 * (0.5 * t).sin(),
+    ]
+}
+
+fn percentiles(c: &mut Criterion) {
+    let mut group = c.benchmark_group("wls_solve");
+    for n in [3, 6, 8] {
+        let base = problem(n);
+        let mut a = WlsAllocation::with_settings(WlsSettings::default());
+        let mut out = AllocationResult::ZERO;
+        let demands: Vec<[f64; 6]> = (0..SAMPLES).map(demand).collect();
+        let mut k = 0;
+        group.bench_with_input(BenchmarkId::from_parameter(n), &n, |b, _| {
+            b.iter(|| {
+                let mut p = base;
+                p.demand = demands[k % SAMPLES];
+                k += 1;
+                a.solve(black_box(&p), &mut out).unwrap();
+                black_box(&out);
+            })
+        });
+
+        let mut a = WlsAllocation::with_settings(WlsSettings::default());
+        let mut ns = Vec::with_capacity(SAMPLES);
+        let mut iterations = 0u64;
+        for d in &demands {
+            let mut p = base;
+            p.demand = *d;
+            let t0 = Instant::now();
+            a.solve(black_box(&p), &mut out).unwrap();
+            ns.push(t0.elapsed().as_nanos() as u64);
+            iterations += a.last_outcome().iterations as u64;
+        }
+        ns.sort_unstable();
+        let pct = |q: f64| ns[((ns.len() - 1) as f64 * q) as usize];
+        println!(
+            "wls n={n}: p50 {} ns, p99 {} ns, max {} ns over {SAMPLES} warm-started solves \
+             ({:.2} iterations per solve)",
+            pct(0.5),
+            pct(0.99),
+            ns[ns.len() - 1],
+            iterations as f64 / SAMPLES as f64
+        );
+    }
+    group.finish();
+}
+
+criterion_group!(benches, percentiles);
+criterion_main!(benches);

@@ -21,6 +21,9 @@
 //! Everything lives in fixed-size stack arrays of [`N`] = `MAX_EFFECTORS`; the cost of an
 //! iteration scales with the number of free variables k (a k×k Cholesky), not with N.
 
+// Index loops mirror the matrix notation (H_ij, L_ab) of the method; iterators would hide it.
+#![allow(clippy::needless_range_loop)]
+
 use seahelm_plugin_api::MAX_EFFECTORS;
 
 /// Capacity of every array here.
@@ -273,7 +276,7 @@ impl BoxQp {
                     s -= l[a][m] * l[b][m];
                 }
                 if a == b {
-                    if !(s > 0.0) || !s.is_finite() {
+                    if s.is_nan() || s <= 0.0 || s.is_infinite() {
                         return false;
                     }
                     l[a][a] = s.sqrt();

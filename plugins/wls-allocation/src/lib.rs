@@ -41,6 +41,9 @@
 //! returned instead; if even that fails, zero clamped to the bounds. No heap allocation:
 //! everything is in stack arrays of `MAX_EFFECTORS`.
 
+// Index loops mirror the matrix notation (H_ab, t_di) of the formulas in the docs.
+#![allow(clippy::needless_range_loop)]
+
 pub mod active_set;
 
 use active_set::{Bound, BoxQp, Outcome, N};

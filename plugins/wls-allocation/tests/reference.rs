@@ -1,6 +1,8 @@
 //! The WLS allocator against independent references: an interior-point QP solver on random
 //! problems, the weighted pseudo-inverse (20) on feasible demands, and the pseudo-inverse plus
 //! clamp (20)–(21) under saturation on the AH-1 and Autosub5 geometries.
+// Parallel per-effector arrays are indexed by effector number, as in the problem type.
+#![allow(clippy::needless_range_loop)]
 
 mod common;
 

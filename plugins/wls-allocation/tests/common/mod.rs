@@ -1,6 +1,8 @@
 //! Shared test material: the two vehicle geometries, seeded random problems, and two
 //! references computed independently of the plugin: the paper's pseudo-inverse plus clamp
 //! (20)–(21), and the WLS problem handed to an interior-point QP solver (Clarabel).
+// Parallel per-effector arrays are indexed by effector number, as in the problem type.
+#![allow(clippy::needless_range_loop)]
 #![allow(dead_code)]
 
 use nalgebra::{DMatrix, DVector};
