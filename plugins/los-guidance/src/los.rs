@@ -1,0 +1,113 @@
+//! What the two LOS modes share: the track bookkeeping, the S = D fallback, the heading-rate
+//! limit and the outputs. Each mode supplies only its correction law.
+
+use crate::track::{track_error, wrap_pi, HeadingLimiter, TrackError};
+use seahelm_plugin_api::abi_stable::std_types::ROption;
+use seahelm_plugin_api::*;
+
+/// The correction a LOS variant adds to plain LOS, and its internal state.
+pub trait Correction {
+    /// Heading demand before rate limiting, rad, from the track error and look-ahead Δ (m).
+    fn heading(&self, e: &TrackError, look_ahead_m: f64) -> f64;
+    /// Advances the internal state by dt (explicit Euler), after `heading` was evaluated.
+    fn integrate(&mut self, e: &TrackError, look_ahead_m: f64, dt_s: f64);
+    /// Forgets the state: it belongs to one track.
+    fn reset(&mut self);
+}
+
+/// A LOS guidance mode for the horizontal plane.
+#[derive(Debug, Clone)]
+pub struct LosMode<C> {
+    pub look_ahead_m: f64,
+    pub limiter: HeadingLimiter,
+    pub correction: C,
+    /// The track the correction state belongs to, as (S, D).
+    track: Option<([f64; 2], [f64; 2])>,
+}
+
+impl<C: Correction> LosMode<C> {
+    pub fn new(look_ahead_m: f64, max_heading_rate_degps: f64, correction: C) -> LosMode<C> {
+        LosMode {
+            look_ahead_m,
+            limiter: HeadingLimiter::new(max_heading_rate_degps.to_radians()),
+            correction,
+            track: None,
+        }
+    }
+
+    /// Clears the correction state; keeps the limiter's last output so that the next demand
+    /// stays within the rate bound of the last one.
+    pub fn reset(&mut self) {
+        self.correction.reset();
+        self.track = None;
+    }
+
+    pub fn step(
+        &mut self,
+        input: &GuidanceInput,
+        out: &mut PlaneOutput,
+    ) -> Result<(), PluginError> {
+        check(input)?;
+        let goal = &input.goal;
+        let (s, d) = (goal.start_ne_m, goal.destination_ne_m);
+        // The host calls reset() on a track change; a change it did not announce is caught
+        // here, so that an integral never carries over to another track.
+        if self.track != Some((s, d)) {
+            self.reset();
+            self.track = Some((s, d));
+        }
+        let p = input.nav.ne_m();
+        let psi = input.nav.euler_rad[2];
+        let to_go = (d[0] - p[0]).hypot(d[1] - p[1]);
+        let (target, cross) = match track_error(s, d, p) {
+            Some(e) => {
+                let t = self.correction.heading(&e, self.look_ahead_m);
+                self.correction.integrate(&e, self.look_ahead_m, input.dt_s);
+                (t, ROption::RSome(e.cross_track_m))
+            }
+            // S = D: no track, so plain LOS towards D with the correction held (neither
+            // used nor integrated), and no cross-track error to report. At D itself the
+            // bearing is undefined and the last demand is held.
+            None if to_go > 1e-9 => ((d[1] - p[1]).atan2(d[0] - p[0]), ROption::RNone),
+            None => (self.limiter.last().unwrap_or(psi), ROption::RNone),
+        };
+        let psi_d = self.limiter.step(wrap_pi(target), psi, input.dt_s);
+        *out = PlaneOutput::INACTIVE;
+        out.setpoints.linear[0] = Setpoint::active(goal.cruise_speed_mps);
+        out.setpoints.angular[2] = Setpoint::active(psi_d);
+        out.feedback.range_to_go_m = ROption::RSome(to_go);
+        out.feedback.cross_track_m = cross;
+        Ok(())
+    }
+}
+
+/// Rejects inputs that would poison the state; the message names the field.
+fn check(input: &GuidanceInput) -> Result<(), PluginError> {
+    let bad = |what: &str, v: f64| {
+        Err(PluginError::invalid_input(format!(
+            "guidance input: {what} = {v} is not finite"
+        )))
+    };
+    if !(input.dt_s > 0.0 && input.dt_s.is_finite()) {
+        return Err(PluginError::invalid_input(format!(
+            "guidance input: dt_s = {} s must be finite and > 0",
+            input.dt_s
+        )));
+    }
+    let g = &input.goal;
+    for (what, v) in [
+        ("nav.position_ned_m[0]", input.nav.position_ned_m[0]),
+        ("nav.position_ned_m[1]", input.nav.position_ned_m[1]),
+        ("nav.euler_rad[2]", input.nav.euler_rad[2]),
+        ("goal.start_ne_m[0]", g.start_ne_m[0]),
+        ("goal.start_ne_m[1]", g.start_ne_m[1]),
+        ("goal.destination_ne_m[0]", g.destination_ne_m[0]),
+        ("goal.destination_ne_m[1]", g.destination_ne_m[1]),
+        ("goal.cruise_speed_mps", g.cruise_speed_mps),
+    ] {
+        if !v.is_finite() {
+            return bad(what, v);
+        }
+    }
+    Ok(())
+}
