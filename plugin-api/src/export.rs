@@ -248,10 +248,28 @@ macro_rules! export_plugins {
                 .leak_into_prefix()
             }
 
-            #[$crate::abi_stable::export_root_module]
             pub fn seahelm_root_module() -> $crate::SeahelmModuleRef {
                 module()
             }
+
+            // What `#[abi_stable::export_root_module]` generates, spelled with `$crate` paths
+            // so that a plugin crate needs no direct dependency on abi_stable. The symbol
+            // name is abi_stable 0.11's `ROOT_MODULE_LOADER_NAME` (a test pins it).
+            #[no_mangle]
+            #[allow(non_upper_case_globals)]
+            pub static _1as_0lib_1header_0root_bmodule_bloader: $crate::abi_stable::library::LibHeader = {
+                extern "C" fn erased_module() -> $crate::abi_stable::library::RootModuleResult {
+                    $crate::abi_stable::library::__call_root_module_loader(seahelm_root_module)
+                }
+                // SAFETY: the constructor returns exactly the `SeahelmModuleRef` whose layout
+                // is recorded here, as the attribute macro would generate.
+                unsafe {
+                    $crate::abi_stable::library::LibHeader::from_constructor::<$crate::SeahelmModuleRef>(
+                        erased_module,
+                        $crate::abi_stable::library::CheckTypeLayout::Yes,
+                    )
+                }
+            };
         }
     };
 }

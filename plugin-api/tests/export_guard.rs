@@ -138,3 +138,11 @@ fn a_panic_comes_back_as_an_error_and_poisons_the_instance() {
     let again = r.step(&input(1.0), &mut out).unwrap_err();
     assert!(again.message.contains("earlier panic"));
 }
+
+#[test]
+fn the_exported_symbol_is_the_one_abi_stable_looks_up() {
+    assert_eq!(
+        seahelm_plugin_api::abi_stable::library::ROOT_MODULE_LOADER_NAME,
+        "_1as_0lib_1header_0root_bmodule_bloader"
+    );
+}
