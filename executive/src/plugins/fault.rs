@@ -331,7 +331,7 @@ impl CheckedEffector {
     pub fn input_bounds(&mut self) -> Result<[f64; 2], Fault> {
         let r = self.inner.input_bounds();
         let b = self.check("input_bounds", r)?;
-        if !(b[0] <= b[1]) {
+        if b[0].is_nan() || b[1].is_nan() || b[0] > b[1] {
             return Err(self.fault("input_bounds", FaultCause::Invalid("input bounds")));
         }
         Ok(b)

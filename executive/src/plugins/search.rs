@@ -210,7 +210,7 @@ mod tests {
     #[test]
     fn a_missing_explicit_folder_is_an_error_a_missing_default_is_not() {
         let missing = PathBuf::from("/nonexistent/seahelm/plugins");
-        let err = SearchPath::only(&[missing.clone()])
+        let err = SearchPath::only(std::slice::from_ref(&missing))
             .candidates()
             .unwrap_err();
         assert!(

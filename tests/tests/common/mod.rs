@@ -1,0 +1,128 @@
+//! Shared helpers for the workspace tests: building the fixture plugins, finding the
+//! `seahelm` binary, and scratch folders.
+//!
+//! Fixture plugins (tests/fixtures/*) are separate workspaces. They are built here, by the
+//! tests themselves, with
+//! `cargo build --manifest-path tests/fixtures/NAME/Cargo.toml --target-dir target/fixtures`,
+//! so a fresh clone needs no extra step, and their `.so` files land in `target/fixtures`,
+//! where the default plugin search path never looks.
+
+#![allow(dead_code)] // each test file uses a different subset
+
+use std::path::{Path, PathBuf};
+use std::process::{Command, Output};
+use std::sync::Mutex;
+
+/// The workspace root (the parent of the `tests` crate).
+pub fn root() -> PathBuf {
+    let here = Path::new(env!("CARGO_MANIFEST_DIR"));
+    here.parent()
+        .expect("the tests crate sits in the workspace root")
+        .to_path_buf()
+}
+
+/// Folder the fixtures are built into.
+pub fn fixtures_target() -> PathBuf {
+    root().join("target").join("fixtures")
+}
+
+static BUILT: Mutex<Vec<String>> = Mutex::new(Vec::new());
+
+/// Builds fixture `name` (a folder of tests/fixtures) once per test process and returns the
+/// path of its `.so`. The lock serialises builds between the threads of one test binary;
+/// cargo's own lock on the target folder serialises them between processes.
+pub fn fixture(name: &str) -> PathBuf {
+    let mut built = BUILT.lock().unwrap_or_else(|p| p.into_inner());
+    let manifest = root().join("tests/fixtures").join(name).join("Cargo.toml");
+    let lib = lib_name(&manifest);
+    let so = fixtures_target().join("debug").join(&lib);
+    if !built.iter().any(|b| b == name) {
+        let cargo = std::env::var_os("CARGO").unwrap_or_else(|| "cargo".into());
+        let out = Command::new(cargo)
+            .arg("build")
+            .arg("--quiet")
+            .arg("--manifest-path")
+            .arg(&manifest)
+            .arg("--target-dir")
+            .arg(fixtures_target())
+            .output()
+            .expect("cargo can be run");
+        assert!(
+            out.status.success(),
+            "building fixture {name} failed:\n{}",
+            String::from_utf8_lossy(&out.stderr)
+        );
+        assert!(
+            so.is_file(),
+            "fixture {name} built but {} is missing",
+            so.display()
+        );
+        built.push(name.to_string());
+    }
+    so
+}
+
+/// `lib<crate_name>.so` from the `name = "..."` line of a fixture manifest.
+fn lib_name(manifest: &Path) -> String {
+    let text = std::fs::read_to_string(manifest).expect("fixture manifest is readable");
+    let name = text
+        .lines()
+        .find_map(|l| l.trim().strip_prefix("name = \""))
+        .and_then(|r| r.strip_suffix('"'))
+        .expect("fixture manifest has a package name");
+    format!("lib{}.so", name.replace('-', "_"))
+}
+
+/// A fresh scratch folder (mode 0700, removed on drop) holding copies of `files`.
+pub fn folder_with(files: &[&Path]) -> tempfile::TempDir {
+    let dir = tempfile::tempdir().expect("a temp folder can be made");
+    for f in files {
+        std::fs::copy(f, dir.path().join(f.file_name().expect("a file name")))
+            .expect("the fixture can be copied");
+    }
+    dir
+}
+
+/// The `seahelm` binary built beside this test (target/<profile>/seahelm).
+pub fn seahelm_bin() -> PathBuf {
+    let exe = std::env::current_exe().expect("the test knows its own path");
+    // target/<profile>/deps/<test> → target/<profile>/seahelm
+    let profile_dir = exe
+        .parent()
+        .and_then(Path::parent)
+        .expect("the test executable is in target/<profile>/deps");
+    let bin = profile_dir.join("seahelm");
+    assert!(
+        bin.is_file(),
+        "{} is missing: build it first, as the README says \
+         (`cargo build --release --workspace && cargo test --release --workspace`)",
+        bin.display()
+    );
+    bin
+}
+
+/// Runs `seahelm ARGS` with no `SEAHELM_PLUGIN_PATH` and no `RUST_LOG` from the caller.
+pub fn seahelm(args: &[&str]) -> Output {
+    seahelm_cmd(args).output().expect("seahelm runs")
+}
+
+pub fn seahelm_cmd(args: &[&str]) -> Command {
+    let mut c = Command::new(seahelm_bin());
+    c.args(args)
+        .env_remove("SEAHELM_PLUGIN_PATH")
+        .env_remove("RUST_LOG");
+    c
+}
+
+pub fn stderr(o: &Output) -> String {
+    String::from_utf8_lossy(&o.stderr).into_owned()
+}
+
+pub fn stdout(o: &Output) -> String {
+    String::from_utf8_lossy(&o.stdout).into_owned()
+}
+
+/// `--plugin-path DIR` as two arguments.
+pub fn plugin_path(dir: &Path) -> [String; 2] {
+    ["--plugin-path".to_string(), dir.display().to_string()]
+}
