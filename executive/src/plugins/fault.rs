@@ -337,3 +337,159 @@ impl CheckedEffector {
         Ok(b)
     }
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use abi_stable::sabi_trait::TD_Opaque;
+    use seahelm_plugin_api::traits::{AllocatorFfi_TO, EffectorFfi_TO, Guarded, GuidanceFfi_TO};
+    use seahelm_plugin_api::*;
+
+    /// A plugin whose output is chosen at construction by the `mode` parameter.
+    struct Scripted {
+        mode: String,
+    }
+
+    impl Plugin for Scripted {
+        const ID: &'static str = "test.scripted";
+        const ROLE: PluginRole = PluginRole::GuidanceVertical;
+        const VERSION: &'static str = "0.0.0";
+        const DESCRIPTION: &'static str = "writes what it is told to";
+        const PARAMS: &'static [ParamSpec] = &[ParamSpec {
+            name: "mode",
+            unit: "1",
+            description: "what to write",
+            ty: ParamType::Choice {
+                default: "ok",
+                choices: &["ok", "nan", "inactive_nan", "inf", "bad_bounds"],
+            },
+        }];
+        fn new(params: &Params, _: &Context) -> Result<Self, PluginError> {
+            Ok(Scripted {
+                mode: params.str("mode").to_string(),
+            })
+        }
+    }
+
+    impl Scripted {
+        fn value(&self) -> f64 {
+            match self.mode.as_str() {
+                "nan" | "inactive_nan" => f64::NAN,
+                "inf" => f64::INFINITY,
+                _ => 0.25,
+            }
+        }
+    }
+
+    impl Guidance for Scripted {
+        fn step(&mut self, _: &GuidanceInput, out: &mut PlaneOutput) -> Result<(), PluginError> {
+            *out = PlaneOutput::INACTIVE;
+            out.setpoints.angular[1] = Setpoint {
+                value: self.value(),
+                active: self.mode != "inactive_nan",
+            };
+            Ok(())
+        }
+    }
+
+    impl Allocator for Scripted {
+        fn solve(
+            &mut self,
+            _: &AllocationProblem,
+            out: &mut AllocationResult,
+        ) -> Result<(), PluginError> {
+            *out = AllocationResult::ZERO;
+            out.forces_n[3] = self.value();
+            Ok(())
+        }
+    }
+
+    impl Effector for Scripted {
+        fn force(&self, u: f64, _: &FlowState) -> Result<f64, PluginError> {
+            Ok(u * self.value())
+        }
+        fn command(&self, f: f64, _: &FlowState) -> Result<f64, PluginError> {
+            Ok(f / self.value())
+        }
+        fn input_bounds(&self) -> [f64; 2] {
+            if self.mode == "bad_bounds" {
+                [1.0, -1.0]
+            } else {
+                [-1.0, 1.0]
+            }
+        }
+    }
+
+    fn scripted(mode: &str) -> Scripted {
+        let p = Params::parse(&format!(r#"{{"mode": "{mode}"}}"#), Scripted::PARAMS).unwrap();
+        let ctx = Context {
+            log: Logger::new(HostServices::SILENT, Scripted::ID),
+        };
+        Scripted::new(&p, &ctx).unwrap()
+    }
+
+    fn log() -> Logger {
+        Logger::new(HostServices::SILENT, Scripted::ID)
+    }
+
+    fn guidance(mode: &str) -> CheckedGuidance {
+        let b = GuidanceFfi_TO::from_value(Guarded::new(scripted(mode), log()), TD_Opaque);
+        CheckedGuidance::new(Scripted::ID, b)
+    }
+
+    const INPUT: GuidanceInput = GuidanceInput {
+        nav: NavState::AT_ORIGIN,
+        goal: Goal::IDLE,
+        constraints: Constraints::DEFAULT,
+        dt_s: 0.1,
+    };
+
+    #[test]
+    fn a_nan_in_an_active_set_point_is_a_fault_naming_the_dof() {
+        let mut out = PlaneOutput::INACTIVE;
+        guidance("ok").step(&INPUT, &mut out).unwrap();
+        assert_eq!(out.setpoints.angular[1].value, 0.25);
+        let f = guidance("nan").step(&INPUT, &mut out).unwrap_err();
+        assert_eq!(f.cause, FaultCause::NonFinite("pitch set-point"));
+        assert_eq!(&*f.plugin_id, "test.scripted");
+        assert_eq!(
+            f.to_string(),
+            "plugin `test.scripted` returned a non-finite pitch set-point from step"
+        );
+    }
+
+    #[test]
+    fn a_nan_in_an_inactive_set_point_is_ignored() {
+        let mut out = PlaneOutput::INACTIVE;
+        guidance("inactive_nan").step(&INPUT, &mut out).unwrap();
+    }
+
+    #[test]
+    fn an_infinite_force_from_an_allocator_is_a_fault() {
+        let b = AllocatorFfi_TO::from_value(Guarded::new(scripted("inf"), log()), TD_Opaque);
+        let mut a = CheckedAllocator::new(Scripted::ID, b);
+        let mut out = AllocationResult::ZERO;
+        let f = a.solve(&AllocationProblem::EMPTY, &mut out).unwrap_err();
+        assert_eq!(f.cause, FaultCause::NonFinite("effector force"));
+    }
+
+    #[test]
+    fn effector_outputs_and_bounds_are_checked() {
+        let flow = FlowState {
+            speed_mps: 1.0,
+            density_kgpm3: 1025.0,
+        };
+        let mk = |mode| {
+            let b = EffectorFfi_TO::from_value(Guarded::new(scripted(mode), log()), TD_Opaque);
+            CheckedEffector::new(Scripted::ID, b)
+        };
+        let mut ok = mk("ok");
+        assert_eq!(ok.force(2.0, &flow).unwrap(), 0.5);
+        assert_eq!(ok.command(0.5, &flow).unwrap(), 2.0);
+        assert_eq!(ok.input_bounds().unwrap(), [-1.0, 1.0]);
+        let f = mk("nan").force(2.0, &flow).unwrap_err();
+        assert_eq!(f.cause, FaultCause::NonFinite("force"));
+        let f = mk("bad_bounds").input_bounds().unwrap_err();
+        assert_eq!(f.cause, FaultCause::Invalid("input bounds"));
+    }
+}
