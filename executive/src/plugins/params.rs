@@ -154,10 +154,13 @@ impl ParamValidator {
             };
             problems.push(line);
         }
-        if problems.is_empty() {
-            Ok(())
-        } else {
-            Err(problems.join("\n"))
+        match problems.len() {
+            0 => Ok(()),
+            1 => Err(problems.remove(0)),
+            n => Err(format!(
+                "{n} problems with the parameters:\n  - {}",
+                problems.join("\n  - ")
+            )),
         }
     }
 
@@ -166,10 +169,12 @@ impl ParamValidator {
         let near = suggest::nearest(name, names.clone(), 1);
         let all: Vec<&str> = names.collect();
         match near.first() {
-            Some(n) if suggest::edit_distance(name, n) <= 3 => format!(
-                "unknown parameter `{name}`; did you mean `{n}`? (parameters: {})",
-                all.join(", ")
-            ),
+            Some(n) if suggest::edit_distance(name, n) <= (name.len().max(n.len()) / 3).max(1) => {
+                format!(
+                    "unknown parameter `{name}`; did you mean `{n}`? (parameters: {})",
+                    all.join(", ")
+                )
+            }
             _ if all.is_empty() => format!("unknown parameter `{name}`; this plugin takes none"),
             _ => format!(
                 "unknown parameter `{name}` (parameters: {})",
@@ -256,6 +261,24 @@ mod tests {
         let v = validator();
         let e = v.check(&serde_json::json!({"look_ahead": 5})).unwrap_err();
         assert!(e.contains("did you mean `look_ahead_m`"), "{e}");
+        // Nothing is near "zz": list the parameters instead of guessing.
+        let e = v.check(&serde_json::json!({"zz": 5})).unwrap_err();
+        assert_eq!(
+            e,
+            "unknown parameter `zz` (parameters: gains, integral, look_ahead_m)"
+        );
+    }
+
+    #[test]
+    fn several_problems_are_listed_one_per_line() {
+        let v = validator();
+        let e = v
+            .check(&serde_json::json!({"look_ahead_m": -5, "integral": 3}))
+            .unwrap_err();
+        let lines: Vec<&str> = e.lines().collect();
+        assert_eq!(lines[0], "2 problems with the parameters:");
+        assert!(lines[1].starts_with("  - parameter `integral`"), "{e}");
+        assert!(lines[2].starts_with("  - parameter `look_ahead_m`"), "{e}");
     }
 
     #[test]
