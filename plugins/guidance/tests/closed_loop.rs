@@ -6,6 +6,7 @@
 //!
 //! Vehicle: heading follows ψ_d at once (a perfect heading loop), ground velocity
 //! u·[cos ψ, sin ψ] + c with u = 1.1 m/s (Autosub5's cruise) and a current c = 0.2 m/s east.
+//! The two depth modes are flown the same way, to pin their signs in closed loop.
 
 use seahelm_guidance::TrackFollowing;
 use seahelm_plugin_api::*;
@@ -69,4 +70,54 @@ fn with_the_integral_the_offset_goes_to_zero() {
         6000.0,
     );
     assert!(e.abs() < 0.05, "cross-track {e} m after 6000 s");
+}
+
+/// Depth after `duration_s` of a vehicle whose pitch (flight) or heave (hover) follows the
+/// guidance demand at once: ḋ = −u·sin θ_d + w_d (level otherwise, u = 1.5 m/s for flight).
+fn dive<T: Guidance>(target_m: f64, duration_s: f64, surge_mps: f64) -> f64 {
+    let ctx = Context {
+        log: Logger::new(HostServices::SILENT, "test"),
+    };
+    let mut g = T::new(&Params::parse("", T::PARAMS).unwrap(), &ctx).unwrap();
+    let mut input = GuidanceInput {
+        nav: NavState::AT_ORIGIN,
+        goal: Goal::IDLE,
+        constraints: Constraints::DEFAULT,
+        dt_s: 0.5,
+    };
+    input.goal.target_depth_m = target_m;
+    input.nav.velocity_body_mps = [surge_mps, 0.0, 0.0];
+    let mut out = PlaneOutput::INACTIVE;
+    for _ in 0..(duration_s / input.dt_s) as usize {
+        g.step(&input, &mut out).unwrap();
+        let theta = if out.setpoints.angular[1].active {
+            out.setpoints.angular[1].value
+        } else {
+            0.0
+        };
+        let w = if out.setpoints.linear[2].active {
+            out.setpoints.linear[2].value
+        } else {
+            0.0
+        };
+        input.nav.euler_rad[1] = theta;
+        input.nav.velocity_body_mps[2] = w;
+        let d_rate = -surge_mps * theta.sin() + theta.cos() * w;
+        input.nav.position_ned_m[2] += d_rate * input.dt_s;
+    }
+    input.nav.depth_m()
+}
+
+#[test]
+fn flight_depth_dives_to_the_target_with_default_gains() {
+    // Nose-down for a deeper target (θ_d = −PID(d̄)): from the surface to 50 m at 1.5 m/s.
+    let d = dive::<seahelm_guidance::FlightDepth>(50.0, 1500.0, 1.5);
+    assert!((d - 50.0).abs() < 0.1, "depth {d} m");
+}
+
+#[test]
+fn hover_depth_descends_to_the_target_with_default_gains() {
+    // Heave down for a deeper target (w_d = +PID(d̄)), AH-1 at 2 m, no forward speed.
+    let d = dive::<seahelm_guidance::HoverDepth>(2.0, 120.0, 0.0);
+    assert!((d - 2.0).abs() < 0.01, "depth {d} m");
 }
