@@ -40,6 +40,11 @@
 //! regularised weighted pseudo-inverse (the unconstrained minimiser) clamped to the bounds is
 //! returned instead; if even that fails, zero clamped to the bounds. No heap allocation:
 //! everything is in stack arrays of `MAX_EFFECTORS`.
+//!
+//! `reset` forgets the previous solution: the next solve starts cold and, having no previous
+//! force, applies no rate window. A problem the executive should never send (non-finite
+//! demand, bounds with min > max, weights ≤ 0, n > `MAX_EFFECTORS`) is an `InvalidInput`
+//! error naming the field, so that the executive's fallback allocator takes over.
 
 // Index loops mirror the matrix notation (H_ab, t_di) of the formulas in the docs.
 #![allow(clippy::needless_range_loop)]
