@@ -4,5 +4,11 @@
 pub mod cli;
 pub mod events;
 pub mod gnc;
+pub mod helm;
+pub mod mission;
+pub mod navigation;
+pub mod plugins;
 pub mod report;
+pub mod sim;
 pub mod telemetry;
+pub mod vehicle;

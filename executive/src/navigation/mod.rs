@@ -1,0 +1,2 @@
+//! Navigation (Sec. 4.1).
+pub mod geodesy;
