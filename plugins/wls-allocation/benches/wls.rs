@@ -1,6 +1,8 @@
 //! Time per WLS solve for 3, 6 and 8 effectors, on saturating demands that change a little
-//! every tick (the warm-started case the executive runs). Criterion reports the median; the
-//! p50/p99 lines come from timing `SAMPLES` single solves with `Instant`.
+//! every tick (the warm-started case the executive runs). Criterion reports its estimate of
+//! the mean; the p50/p99 lines come from timing `SAMPLES` single solves with `Instant`, both
+//! warm-started and cold (reset before every solve: the worst case, when every active bound
+//! has to be found again).
 // Parallel per-effector arrays are indexed by effector number, as in the problem type.
 #![allow(clippy::needless_range_loop)]
 
@@ -82,27 +84,33 @@ fn percentiles(c: &mut Criterion) {
             })
         });
 
-        let mut a = WlsAllocation::with_settings(WlsSettings::default());
-        let mut ns = Vec::with_capacity(SAMPLES);
-        let mut iterations = 0u64;
-        for d in &demands {
-            let mut p = base;
-            p.demand = *d;
-            let t0 = Instant::now();
-            a.solve(black_box(&p), &mut out).unwrap();
-            ns.push(t0.elapsed().as_nanos() as u64);
-            iterations += a.last_outcome().iterations as u64;
+        for cold in [false, true] {
+            let mut a = WlsAllocation::with_settings(WlsSettings::default());
+            let mut ns = Vec::with_capacity(SAMPLES);
+            let mut iterations = 0u64;
+            for d in &demands {
+                let mut p = base;
+                p.demand = *d;
+                if cold {
+                    a.reset();
+                }
+                let t0 = Instant::now();
+                a.solve(black_box(&p), &mut out).unwrap();
+                ns.push(t0.elapsed().as_nanos() as u64);
+                iterations += a.last_outcome().iterations as u64;
+            }
+            ns.sort_unstable();
+            let pct = |q: f64| ns[((ns.len() - 1) as f64 * q) as usize];
+            println!(
+                "wls n={n} {}: p50 {} ns, p99 {} ns, max {} ns over {SAMPLES} solves \
+                 ({:.2} iterations per solve)",
+                if cold { "cold" } else { "warm" },
+                pct(0.5),
+                pct(0.99),
+                ns[ns.len() - 1],
+                iterations as f64 / SAMPLES as f64
+            );
         }
-        ns.sort_unstable();
-        let pct = |q: f64| ns[((ns.len() - 1) as f64 * q) as usize];
-        println!(
-            "wls n={n}: p50 {} ns, p99 {} ns, max {} ns over {SAMPLES} warm-started solves \
-             ({:.2} iterations per solve)",
-            pct(0.5),
-            pct(0.99),
-            ns[ns.len() - 1],
-            iterations as f64 / SAMPLES as f64
-        );
     }
     group.finish();
 }
