@@ -71,6 +71,11 @@ fn a_feasible_demand_is_reproduced_as_the_weighted_pseudo_inverse_does() {
     for (name, base) in [("AH-1", ah1()), ("Autosub5", autosub5())] {
         for _ in 0..20 {
             let mut p = base;
+            // Unequal weights: Autosub5 is redundant in {X, M, N}, so (20) depends on them,
+            // and the match below pins the convention W_u² = W.
+            for i in 0..p.n as usize {
+                p.weights[i] = rng.uniform(0.2, 5.0);
+            }
             // A demand made from forces well inside the bounds is feasible.
             let mut f = [0.0; MAX_EFFECTORS];
             for i in 0..p.n as usize {
@@ -116,6 +121,32 @@ fn an_unavailable_effector_gets_zero_and_its_only_dof_is_reported_lost() {
     assert!(out.achieved[1].abs() < 1e-12);
     assert!((0.3 * (out.forces_n[4] - out.forces_n[5]) - out.achieved[5]).abs() < 1e-12);
     assert!((out.achieved[5] - 5.0).abs() < 1e-4, "{:?}", out.achieved);
+}
+
+#[test]
+fn a_lost_plane_is_covered_by_the_other_three() {
+    // Autosub5 without the plane at a = −45° (index 2). The others give
+    // M = c (f₃ − f₄ − f₅) and N = c (f₃ + f₄ − f₅) with c = 2.6 m × cos 45° = 1.838 m; the
+    // propellers add no M and N = 0.25 (f₀ − f₁). M = 50 N·m with N = 0 is within reach
+    // (f₄ ≈ −13.6 N, f₃ − f₅ ≈ 13.6 N).
+    let mut p = autosub5();
+    p.available[2] = false;
+    p.demand = [100.0, 0.0, 0.0, 0.0, 50.0, 0.0];
+    let out = solve(&p, 1e8);
+    let f = out.forces_n;
+    assert_eq!(f[2], 0.0);
+    assert_eq!(out.dof_lost, [false; 6]);
+    assert!(!out.saturated);
+    let c = 2.6 * std::f64::consts::FRAC_1_SQRT_2;
+    assert!((f[0] + f[1] - 100.0).abs() < 1e-4, "{f:?}");
+    assert!((c * (f[3] - f[4] - f[5]) - 50.0).abs() < 1e-4, "{f:?}");
+    assert!(
+        (c * (f[3] + f[4] - f[5]) + 0.25 * (f[0] - f[1])).abs() < 1e-4,
+        "{f:?}"
+    );
+    for (d, want) in [(0, 100.0), (4, 50.0), (5, 0.0)] {
+        assert!((out.achieved[d] - want).abs() < 1e-4, "{:?}", out.achieved);
+    }
 }
 
 #[test]
