@@ -15,14 +15,6 @@ fn json_list(out: &std::process::Output) -> Vec<Value> {
 #[test]
 fn the_default_catalogue_is_the_standard_plugins_and_nothing_else() {
     let list = json_list(&common::seahelm(&["plugins", "--json"]));
-    if list.is_empty() {
-        // The standard plugins live on another branch until the lead merges them.
-        eprintln!(
-            "NOTICE: skipped: no standard plugins beside {} (build the workspace first)",
-            common::seahelm_bin().display()
-        );
-        return;
-    }
     let bin_dir = common::seahelm_bin().parent().unwrap().to_path_buf();
     let kinds: BTreeSet<&str> = list.iter().filter_map(|p| p["kind"].as_str()).collect();
     assert!(list.len() >= 10, "{} plugins: {list:#?}", list.len());
