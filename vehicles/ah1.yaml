@@ -27,10 +27,12 @@ damping:
   # C_D = 1.0 on each face (½ρC_D·A); rotation by strip theory over the swept faces
   quadratic: [369.0, 738.0, 830.2, 30.7, 163.1, 142.9]
 effectors:
-  # Tecnadyne Model 540 tunnel thrusters: ≈ 100 N at 250 rad/s, symmetric (estimate).
+  # Tecnadyne Model 540 tunnel thrusters: ≈ 150 N at 250 rad/s, symmetric (estimate; it must
+  # cover the yaw moment of the bow lateral thruster, 0.7·Y, with the forward pair at ±0.3 m
+  # while strafing at 0.3 m/s against ≈ 90 N of sway drag).
   - name: vertical_bow
     model: seahelm.effector.thruster
-    params: { thrust_coefficient_n_s2: 0.0016, dead_zone_rad_s: 5.0 }
+    params: { thrust_coefficient_n_s2: 0.0024, dead_zone_rad_s: 5.0 }
     position_m: [0.6, 0.0, 0.0]
     direction: [0.0, 0.0, 1.0]
     input_min_rad_s: -250.0
@@ -39,7 +41,7 @@ effectors:
     time_constant_s: 0.15
   - name: vertical_stern_port
     model: seahelm.effector.thruster
-    params: { thrust_coefficient_n_s2: 0.0016, dead_zone_rad_s: 5.0 }
+    params: { thrust_coefficient_n_s2: 0.0024, dead_zone_rad_s: 5.0 }
     position_m: [-0.5, -0.3, 0.0]
     direction: [0.0, 0.0, 1.0]
     input_min_rad_s: -250.0
@@ -48,7 +50,7 @@ effectors:
     time_constant_s: 0.15
   - name: vertical_stern_starboard
     model: seahelm.effector.thruster
-    params: { thrust_coefficient_n_s2: 0.0016, dead_zone_rad_s: 5.0 }
+    params: { thrust_coefficient_n_s2: 0.0024, dead_zone_rad_s: 5.0 }
     position_m: [-0.5, 0.3, 0.0]
     direction: [0.0, 0.0, 1.0]
     input_min_rad_s: -250.0
@@ -57,7 +59,7 @@ effectors:
     time_constant_s: 0.15
   - name: lateral_bow
     model: seahelm.effector.thruster
-    params: { thrust_coefficient_n_s2: 0.0016, dead_zone_rad_s: 5.0 }
+    params: { thrust_coefficient_n_s2: 0.0024, dead_zone_rad_s: 5.0 }
     position_m: [0.7, 0.0, 0.0]
     direction: [0.0, 1.0, 0.0]
     input_min_rad_s: -250.0
@@ -66,7 +68,7 @@ effectors:
     time_constant_s: 0.15
   - name: forward_port
     model: seahelm.effector.thruster
-    params: { thrust_coefficient_n_s2: 0.0016, dead_zone_rad_s: 5.0 }
+    params: { thrust_coefficient_n_s2: 0.0024, dead_zone_rad_s: 5.0 }
     position_m: [-0.6, -0.3, 0.0]
     direction: [1.0, 0.0, 0.0]
     input_min_rad_s: -250.0
@@ -75,7 +77,7 @@ effectors:
     time_constant_s: 0.15
   - name: forward_starboard
     model: seahelm.effector.thruster
-    params: { thrust_coefficient_n_s2: 0.0016, dead_zone_rad_s: 5.0 }
+    params: { thrust_coefficient_n_s2: 0.0024, dead_zone_rad_s: 5.0 }
     position_m: [-0.6, 0.3, 0.0]
     direction: [1.0, 0.0, 0.0]
     input_min_rad_s: -250.0

@@ -1,2 +1,279 @@
-//! Navigation (Sec. 4.1).
+//! Navigation (Sec. 4.1): a hierarchy of sources and a complementary filter for fixes.
+//!
+//! On every [`Navigator::update`] the source is chosen, highest first:
+//! 1. [`NavSource::Ins`]: the INS solution, when the vehicle has an INS and its latest
+//!    sample is valid, finite and fresher than `navigation.sensor_timeout_s`. Used directly
+//!    (the INS does its own aiding, so GPS/USBL fixes are not fused on top of it).
+//! 2. [`NavSource::DeadReckoningDvl`]: dead reckoning (4), p̂(t+1) = p̂(t) + R(Θ̂(t))·v̂(t)·dt,
+//!    with AHRS attitude and DVL bottom-track velocity, while the DVL is locked and fresh.
+//! 3. [`NavSource::DeadReckoningModel`]: dead reckoning (4) with the vehicle's steady-state
+//!    surge speed for the measured propeller speed ([`Vehicle::steady_surge_speed`]), v = w = 0.
+//!    That is speed through the water: an unknown current shows up as drift.
+//! 4. [`NavSource::Invalid`]: no fresh, finite attitude. The estimate is held, not propagated.
+//!
+//! In the dead-reckoning modes a GPS or USBL fix is fused by the complementary filter (5),
+//! p̂ = α·p̂_dr + (1 − α)·p_fix, on the horizontal position; depth always comes from the
+//! depth sensor (or the INS). Non-finite readings are rejected (treated as missing). Every
+//! change of source is a [`NavEvent::SourceChanged`]; fused fixes are events too.
+
 pub mod geodesy;
+
+use crate::sim::sensors::{wrap_pi, AhrsReading, DvlReading, InsReading};
+use crate::sim::SensorReadings;
+use crate::vehicle::Vehicle;
+use abi_stable::std_types::ROption;
+use geodesy::{GeoPoint, TangentPlane};
+pub use seahelm_plugin_api::{NavSource, NavState};
+
+/// The most events one update can produce (a switch and two fixes).
+pub const MAX_EVENTS: usize = 4;
+
+/// Which fix the complementary filter fused.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum FixKind {
+    Gps,
+    Usbl,
+}
+
+/// Something the navigation did that telemetry and the helm should know about.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub enum NavEvent {
+    /// The source of the solution changed.
+    SourceChanged {
+        time_s: f64,
+        from: NavSource,
+        to: NavSource,
+    },
+    /// A fix was fused with (5). `innovation_m` = p_fix − p̂_dr, [north, east] m.
+    FixFused {
+        time_s: f64,
+        kind: FixKind,
+        innovation_m: [f64; 2],
+    },
+}
+
+/// The navigation filter of one vehicle.
+pub struct Navigator {
+    vehicle: Vehicle,
+    plane: TangentPlane,
+    alpha: f64,
+    timeout: f64,
+    has_ins: bool,
+    state: NavState,
+    last_t: Option<f64>,
+    ahrs: Option<(f64, AhrsReading)>,
+    depth: Option<(f64, f64)>,
+    dvl: Option<(f64, DvlReading)>,
+    ins: Option<(f64, InsReading)>,
+    events: [NavEvent; MAX_EVENTS],
+    n_events: usize,
+}
+
+fn finite(xs: &[f64]) -> bool {
+    xs.iter().all(|x| x.is_finite())
+}
+
+impl Navigator {
+    /// A navigator for `vehicle` with {n} tangent at `origin`, starting at the origin, at the
+    /// surface, with an `Invalid` solution until the first attitude arrives.
+    pub fn new(vehicle: &Vehicle, origin: GeoPoint) -> Navigator {
+        let plane = TangentPlane::new(origin);
+        let mut state = NavState::AT_ORIGIN;
+        state.lat_deg = origin.lat_deg;
+        state.lon_deg = origin.lon_deg;
+        state.source = NavSource::Invalid;
+        Navigator {
+            vehicle: vehicle.clone(),
+            plane,
+            alpha: vehicle.spec.navigation.complementary_gain,
+            timeout: vehicle.spec.navigation.sensor_timeout_s,
+            has_ins: vehicle.spec.sensors.ins.is_some(),
+            state,
+            last_t: None,
+            ahrs: None,
+            depth: None,
+            dvl: None,
+            ins: None,
+            events: [NavEvent::SourceChanged {
+                time_s: 0.0,
+                from: NavSource::Invalid,
+                to: NavSource::Invalid,
+            }; MAX_EVENTS],
+            n_events: 0,
+        }
+    }
+
+    /// Overrides the position estimate, [north, east, depth] m in {n} (e.g. the launch point).
+    pub fn set_position(&mut self, ned: [f64; 3]) {
+        self.state.position_ned_m = ned;
+        self.fill_geodetic();
+    }
+
+    /// The tangent plane used for geodetic ⇄ NED.
+    pub fn plane(&self) -> &TangentPlane {
+        &self.plane
+    }
+
+    /// The latest estimate.
+    pub fn state(&self) -> &NavState {
+        &self.state
+    }
+
+    /// Events of the latest update, oldest first.
+    pub fn events(&self) -> &[NavEvent] {
+        &self.events[..self.n_events]
+    }
+
+    fn push(&mut self, e: NavEvent) {
+        if self.n_events < MAX_EVENTS {
+            self.events[self.n_events] = e;
+            self.n_events += 1;
+        }
+    }
+
+    fn fresh<T>(&self, s: &Option<(f64, T)>, t: f64) -> bool {
+        s.as_ref().is_some_and(|(at, _)| t - at <= self.timeout)
+    }
+
+    fn fill_geodetic(&mut self) {
+        let (lat, lon, _) = self.plane.to_geodetic(self.state.position_ned_m);
+        self.state.lat_deg = lat;
+        self.state.lon_deg = lon;
+    }
+
+    /// One navigation step at time t (s, non-decreasing) with the readings that arrived since
+    /// the last call. Returns the new estimate; [`Navigator::events`] lists what happened.
+    pub fn update(&mut self, r: &SensorReadings, t: f64) -> NavState {
+        self.n_events = 0;
+        let dt = self.last_t.map_or(0.0, |l| (t - l).max(0.0));
+        self.last_t = Some(t);
+
+        // accept finite readings only (a NaN sensor is a missing sensor)
+        if let Some(a) = r
+            .ahrs
+            .filter(|a| finite(&a.euler_rad) && finite(&a.rates_radps))
+        {
+            self.ahrs = Some((t, a));
+        }
+        if let Some(d) = r.depth.filter(|d| d.depth_m.is_finite()) {
+            self.depth = Some((t, d.depth_m));
+        }
+        if let Some(d) = r.dvl {
+            if !d.bottom_lock {
+                self.dvl = None;
+            } else if finite(&d.velocity_body_mps) && d.altitude_m.is_finite() {
+                self.dvl = Some((t, d));
+            }
+        }
+        if let Some(i) = r.ins.filter(|i| {
+            i.valid
+                && finite(&[i.lat_deg, i.lon_deg, i.depth_m])
+                && finite(&i.euler_rad)
+                && finite(&i.velocity_body_mps)
+                && finite(&i.rates_radps)
+        }) {
+            self.ins = Some((t, i));
+        }
+
+        let source = if self.has_ins && self.fresh(&self.ins, t) {
+            NavSource::Ins
+        } else if self.fresh(&self.ahrs, t) {
+            if self.fresh(&self.dvl, t) {
+                NavSource::DeadReckoningDvl
+            } else {
+                NavSource::DeadReckoningModel
+            }
+        } else {
+            NavSource::Invalid
+        };
+        if source != self.state.source {
+            self.push(NavEvent::SourceChanged {
+                time_s: t,
+                from: self.state.source,
+                to: source,
+            });
+        }
+
+        let s = &mut self.state;
+        match source {
+            NavSource::Ins => {
+                // the match above guarantees a fresh INS sample
+                if let Some((_, i)) = self.ins {
+                    s.position_ned_m = self.plane.to_ned(i.lat_deg, i.lon_deg, i.depth_m);
+                    s.euler_rad = i.euler_rad;
+                    s.euler_rad[2] = wrap_pi(s.euler_rad[2]);
+                    s.velocity_body_mps = i.velocity_body_mps;
+                    s.angular_velocity_body_radps = i.rates_radps;
+                }
+            }
+            NavSource::DeadReckoningDvl | NavSource::DeadReckoningModel => {
+                // (4): propagate with the attitude and velocity estimated at the previous tick
+                if s.source != NavSource::Invalid {
+                    let [phi, theta, psi] = s.euler_rad;
+                    let rot = crate::sim::dynamics::rotation(phi, theta, psi);
+                    let d = rot * nalgebra::Vector3::from(s.velocity_body_mps) * dt;
+                    s.position_ned_m[0] += d[0];
+                    s.position_ned_m[1] += d[1];
+                    s.position_ned_m[2] += d[2];
+                }
+                if let Some((_, a)) = self.ahrs {
+                    s.euler_rad = a.euler_rad;
+                    s.euler_rad[2] = wrap_pi(s.euler_rad[2]);
+                    s.angular_velocity_body_radps = a.rates_radps;
+                }
+                s.velocity_body_mps = match (source, self.dvl) {
+                    (NavSource::DeadReckoningDvl, Some((_, d))) => d.velocity_body_mps,
+                    _ => {
+                        let n = self.vehicle.effectors.len().min(r.actuator_positions.len());
+                        let u = self.vehicle.steady_surge_speed(&r.actuator_positions[..n]);
+                        [u, 0.0, 0.0]
+                    }
+                };
+            }
+            NavSource::Invalid => {}
+        }
+        if source != NavSource::Ins {
+            if let Some((at, d)) = self.depth {
+                if t - at <= self.timeout {
+                    s.position_ned_m[2] = d;
+                }
+            }
+        }
+        s.source = source;
+
+        // (5): fuse fixes in the dead-reckoning modes
+        if matches!(
+            source,
+            NavSource::DeadReckoningDvl | NavSource::DeadReckoningModel
+        ) {
+            for (kind, fix) in [(FixKind::Gps, r.gps), (FixKind::Usbl, r.usbl)] {
+                let Some(f) = fix.filter(|f| f.lat_deg.is_finite() && f.lon_deg.is_finite()) else {
+                    continue;
+                };
+                let p = self.plane.to_ned(f.lat_deg, f.lon_deg, 0.0);
+                let s = &mut self.state;
+                let innovation = [p[0] - s.position_ned_m[0], p[1] - s.position_ned_m[1]];
+                s.position_ned_m[0] = self.alpha * s.position_ned_m[0] + (1.0 - self.alpha) * p[0];
+                s.position_ned_m[1] = self.alpha * s.position_ned_m[1] + (1.0 - self.alpha) * p[1];
+                self.push(NavEvent::FixFused {
+                    time_s: t,
+                    kind,
+                    innovation_m: innovation,
+                });
+            }
+        }
+
+        self.state.altitude_m = match self.dvl {
+            Some((at, d)) if t - at <= self.timeout => ROption::RSome(d.altitude_m),
+            _ => ROption::RNone,
+        };
+        self.state.time_s = t;
+        self.fill_geodetic();
+        self.state
+    }
+}
+
+#[cfg(test)]
+mod geodesy_tests;
+#[cfg(test)]
+mod tests;

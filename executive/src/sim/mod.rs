@@ -482,4 +482,10 @@ impl Simulator {
 }
 
 #[cfg(test)]
-mod tests;
+mod closed_loop_tests;
+#[cfg(test)]
+pub(crate) mod harness;
+#[cfg(test)]
+mod sensor_tests;
+#[cfg(test)]
+pub(crate) mod tests;
