@@ -7,13 +7,15 @@
 //! or in a buffer owned here). Every plugin call goes through a [`Slot`], so an error, a
 //! caught panic or a non-finite output switches to the fallback or fails the stage safely.
 
-use super::slot::{check_finite, Slot, SlotState};
+use super::slot::{Slot, SlotState};
 use crate::events::EventLog;
+use crate::plugins::{
+    CheckedAllocator, CheckedAvoidance, CheckedEffector, CheckedGuidance, CheckedRegulator,
+};
 use seahelm_plugin_api::{
-    AllocationProblem, AllocationResult, AllocatorBox, AvoidanceBox, AvoidanceInput,
-    AvoidanceOutput, AvoidanceStatus, Constraints, EffectorBox, EffectorGeometry, FlowState, Goal,
-    GuidanceBox, GuidanceFeedback, GuidanceInput, NavState, Path, PlaneOutput, RegulatorBox,
-    RegulatorInput, Setpoints, Wrench, MAX_EFFECTORS,
+    AllocationProblem, AllocationResult, AvoidanceInput, AvoidanceOutput, AvoidanceStatus,
+    Constraints, EffectorGeometry, FlowState, Goal, GuidanceFeedback, GuidanceInput, NavState,
+    Path, PlaneOutput, RegulatorInput, Setpoints, Wrench, MAX_EFFECTORS,
 };
 
 /// The three guidance planes, in the order of [`ChainInput::modes`].
@@ -23,7 +25,7 @@ pub const PLANES: [&str; 3] = ["frontal", "vertical", "horizontal"];
 pub struct EffectorSlot {
     pub name: String,
     pub geometry: EffectorGeometry,
-    pub model: Slot<EffectorBox>,
+    pub model: Slot<CheckedEffector>,
 }
 
 /// Vehicle-level allocation settings.
@@ -41,14 +43,14 @@ pub struct AllocationConfig {
 
 /// Everything the chain is built from.
 pub struct ChainParts {
-    /// Guidance modes per plane (frontal, vertical, horizontal); the helm picks one per plane
-    /// by index.
-    pub planes: [Vec<Slot<GuidanceBox>>; 3],
-    pub velocity: Slot<RegulatorBox>,
-    pub orientation: Slot<RegulatorBox>,
-    pub reactive: Vec<Slot<AvoidanceBox>>,
-    pub deliberative: Vec<Slot<AvoidanceBox>>,
-    pub allocator: Slot<AllocatorBox>,
+    /// Every guidance mode the mission may select, in the helm's mode-table order; the helm
+    /// picks one per plane by index.
+    pub modes: Vec<Slot<CheckedGuidance>>,
+    pub velocity: Slot<CheckedRegulator>,
+    pub orientation: Slot<CheckedRegulator>,
+    pub reactive: Vec<Slot<CheckedAvoidance>>,
+    pub deliberative: Vec<Slot<CheckedAvoidance>>,
+    pub allocator: Slot<CheckedAllocator>,
     pub effectors: Vec<EffectorSlot>,
     pub allocation: AllocationConfig,
 }
@@ -59,7 +61,8 @@ pub struct ChainInput {
     pub nav: NavState,
     pub goal: Goal,
     pub constraints: Constraints,
-    /// Index of the active mode in each plane's list (frontal, vertical, horizontal).
+    /// Index into the mode table of the active mode of each plane (frontal, vertical,
+    /// horizontal).
     pub modes: [usize; 3],
     /// Availability ε_i of each effector from the actuators' health monitors (Sec. 4.5).
     pub available: [bool; MAX_EFFECTORS],
@@ -123,48 +126,42 @@ impl Chain {
         }
     }
 
-    /// Ids of the modes of one plane, in index order.
-    pub fn mode_ids(&self, plane: usize) -> impl Iterator<Item = &str> {
-        self.parts.planes[plane].iter().map(|s| s.active_id())
+    /// Ids of the modes in the mode table, in index order.
+    pub fn mode_ids(&self) -> impl Iterator<Item = &str> {
+        self.parts.modes.iter().map(|s| s.active_id())
     }
 
     pub fn effector_names(&self) -> impl Iterator<Item = &str> {
         self.parts.effectors.iter().map(|e| e.name.as_str())
     }
 
-    /// Injects a plugin fault at `t_s` into the slot called `role` (simulation only).
-    /// Returns false when no slot has that role.
-    pub fn inject_fault(&mut self, role: &str, t_s: f64) -> bool {
+    /// Injects a plugin fault at `t_s` into every slot whose primary plugin is `plugin` (an
+    /// id, or its last dotted word). Simulation only. Returns how many slots were armed.
+    pub fn inject_fault(&mut self, plugin: &str, t_s: f64) -> usize {
         let p = &mut self.parts;
-        let mut found = false;
-        let hit = |r: &str| r == role;
-        for plane in p.planes.iter_mut() {
-            for s in plane.iter_mut().filter(|s| hit(&s.role)) {
-                s.inject_fault_at(t_s);
-                found = true;
-            }
+        let matches = |id: &str| id == plugin || id.rsplit('.').next() == Some(plugin);
+        let mut armed = 0;
+        for s in p.modes.iter_mut().filter(|s| matches(s.primary_id())) {
+            s.inject_fault_at(t_s);
+            armed += 1;
         }
         for s in [&mut p.velocity, &mut p.orientation]
             .into_iter()
-            .filter(|s| hit(&s.role))
+            .filter(|s| matches(s.primary_id()))
         {
             s.inject_fault_at(t_s);
-            found = true;
+            armed += 1;
         }
-        for s in p
-            .reactive
-            .iter_mut()
-            .chain(p.deliberative.iter_mut())
-            .filter(|s| hit(&s.role))
-        {
-            s.inject_fault_at(t_s);
-            found = true;
-        }
-        if hit(&p.allocator.role) {
+        if matches(p.allocator.primary_id()) {
             p.allocator.inject_fault_at(t_s);
-            found = true;
+            armed += 1;
         }
-        found
+        let avoidance = p.reactive.iter_mut().chain(p.deliberative.iter_mut());
+        for s in avoidance.filter(|s| matches(s.primary_id())) {
+            s.inject_fault_at(t_s);
+            armed += 1;
+        }
+        armed
     }
 
     /// Emergency bypass: pass the vehicle's emergency commands straight to the actuators.
@@ -192,6 +189,7 @@ impl Chain {
 
     pub fn tick(&mut self, input: &ChainInput) -> ChainOutput {
         let t = input.nav.time_s;
+        let events = &mut self.events;
         let mut failed = false;
 
         // Avoidance (Sec. 4.2): reactive strategies in order, each on the previous one's
@@ -207,25 +205,20 @@ impl Chain {
                 goal: av.goal,
                 constraints: av.constraints,
             };
-            let r = s.call(t, &mut self.events, |b| {
+            let r = s.call(t, events, |b| {
                 let mut out = AvoidanceOutput {
-                    goal: ain.goal,
-                    constraints: ain.constraints,
                     status: AvoidanceStatus::Clear,
+                    ..av
                 };
-                b.react(&ain, &mut out)
-                    .into_result()
-                    .map_err(|e| e.to_string())?;
-                check_finite(
-                    "goal",
-                    &[out.goal.target_depth_m, out.goal.cruise_speed_mps],
-                )?;
+                b.react(&ain, &mut out).map_err(|e| e.to_string())?;
                 Ok(out)
             });
             match r {
                 Some(out) => {
-                    let status = worst(av.status, out.status);
-                    av = AvoidanceOutput { status, ..out };
+                    av = AvoidanceOutput {
+                        status: worst(av.status, out.status),
+                        ..out
+                    }
                 }
                 None => failed = true,
             }
@@ -238,15 +231,9 @@ impl Chain {
                 constraints: av.constraints,
             };
             for s in self.parts.deliberative.iter_mut() {
-                let r = s.call(t, &mut self.events, |b| {
+                let r = s.call(t, events, |b| {
                     let mut path = Path::EMPTY;
-                    let has = b
-                        .propose(&ain, &mut path)
-                        .into_result()
-                        .map_err(|e| e.to_string())?;
-                    for p in path.points() {
-                        check_finite("path", p)?;
-                    }
+                    let has = b.propose(&ain, &mut path).map_err(|e| e.to_string())?;
                     Ok(has.then_some(path))
                 });
                 match r {
@@ -275,37 +262,24 @@ impl Chain {
         };
         let mut setpoints = Setpoints::INACTIVE;
         let mut feedback = GuidanceFeedback::NONE;
-        for (p, modes) in self.parts.planes.iter_mut().enumerate() {
-            let Some(slot) = modes.get_mut(input.modes[p]) else {
+        for p in 0..PLANES.len() {
+            let Some(slot) = self.parts.modes.get_mut(input.modes[p]) else {
                 continue;
             };
             let reset = input.modes[p] != self.active_modes[p] || (p == 2 && track_changed);
             self.active_modes[p] = input.modes[p];
-            let r = slot.call(t, &mut self.events, |b| {
+            let r = slot.call(t, events, |b| {
                 if reset {
-                    b.reset().into_result().map_err(|e| e.to_string())?;
+                    b.reset().map_err(|e| e.to_string())?;
                 }
                 let mut out = PlaneOutput::INACTIVE;
-                b.step(&gin, &mut out)
-                    .into_result()
-                    .map_err(|e| e.to_string())?;
-                for sp in out
-                    .setpoints
-                    .linear
-                    .iter()
-                    .chain(out.setpoints.angular.iter())
-                {
-                    if sp.active {
-                        check_finite("set-point", &[sp.value])?;
-                    }
-                }
+                b.step(&gin, &mut out).map_err(|e| e.to_string())?;
                 Ok(out)
             });
-            let Some(out) = r else {
-                failed = true;
-                continue;
-            };
-            merge_plane(p, &out, &mut setpoints, &mut feedback);
+            match r {
+                Some(out) => merge_plane(p, &out, &mut setpoints, &mut feedback),
+                None => failed = true,
+            }
         }
 
         // Regulators (Sec. 4.4): forces from velocity errors (13), moments from attitude (14).
@@ -319,12 +293,9 @@ impl Chain {
             (&mut self.parts.velocity, &mut demand.force_n),
             (&mut self.parts.orientation, &mut demand.moment_nm),
         ] {
-            let r = slot.call(t, &mut self.events, |b| {
+            let r = slot.call(t, events, |b| {
                 let mut out = [0.0; 3];
-                b.step(&rin, &mut out)
-                    .into_result()
-                    .map_err(|e| e.to_string())?;
-                check_finite("wrench", &out)?;
+                b.step(&rin, &mut out).map_err(|e| e.to_string())?;
                 Ok(out)
             });
             match r {
@@ -334,7 +305,8 @@ impl Chain {
         }
 
         // Allocation (Sec. 4.5): the TCM keeps only the available effectors (18); the force
-        // bounds come from the effector models at the current flow.
+        // bounds come from the effector models at the current flow, so control-surface
+        // authority is scheduled on speed.
         let flow = FlowState {
             speed_mps: input.nav.velocity_body_mps[0],
             density_kgpm3: self.parts.allocation.density_kgpm3,
@@ -346,16 +318,9 @@ impl Chain {
         }
         for (i, e) in self.parts.effectors.iter_mut().enumerate().take(n) {
             let g = e.geometry;
-            let r = e.model.call(t, &mut self.events, |b| {
-                let lo = b
-                    .force(g.input_min, &flow)
-                    .into_result()
-                    .map_err(|e| e.to_string())?;
-                let hi = b
-                    .force(g.input_max, &flow)
-                    .into_result()
-                    .map_err(|e| e.to_string())?;
-                check_finite("force bound", &[lo, hi])?;
+            let r = e.model.call(t, events, |b| {
+                let lo = b.force(g.input_min, &flow).map_err(|e| e.to_string())?;
+                let hi = b.force(g.input_max, &flow).map_err(|e| e.to_string())?;
                 Ok((lo.min(hi), lo.max(hi)))
             });
             let (lo, hi) = r.unwrap_or((0.0, 0.0));
@@ -372,12 +337,9 @@ impl Chain {
         let allocation = self
             .parts
             .allocator
-            .call(t, &mut self.events, |b| {
+            .call(t, events, |b| {
                 let mut out = AllocationResult::ZERO;
-                b.solve(&problem, &mut out)
-                    .into_result()
-                    .map_err(|e| e.to_string())?;
-                check_finite("force", &out.forces_n[..n])?;
+                b.solve(&problem, &mut out).map_err(|e| e.to_string())?;
                 Ok(out)
             })
             .unwrap_or_else(|| {
@@ -385,32 +347,30 @@ impl Chain {
                 AllocationResult::ZERO
             });
 
-        // Effector inverses and the clamp of (21), on actuator commands.
+        // Effector inverses and the clamp of (21), on actuator commands; the wrench actually
+        // commanded is T·h(u*), (18).
         let mut commands = [0.0; MAX_EFFECTORS];
         let mut allocated = [0.0; 6];
         for (i, e) in self.parts.effectors.iter_mut().enumerate().take(n) {
-            if !self.problem.available[i] {
+            if !problem.available[i] {
                 continue;
             }
             let g = e.geometry;
             let f = allocation.forces_n[i];
-            let r = e.model.call(t, &mut self.events, |b| {
-                let u = b
-                    .command(f, &flow)
-                    .into_result()
-                    .map_err(|e| e.to_string())?;
-                check_finite("command", &[u])?;
+            let r = e.model.call(t, events, |b| {
+                let u = b.command(f, &flow).map_err(|e| e.to_string())?;
                 let u = u.clamp(g.input_min, g.input_max);
-                let f_real = b.force(u, &flow).into_result().map_err(|e| e.to_string())?;
+                let f_real = b.force(u, &flow).map_err(|e| e.to_string())?;
                 Ok((u, f_real))
             });
-            if let Some((u, f_real)) = r {
-                commands[i] = u;
-                for (a, c) in allocated.iter_mut().zip(problem.tcm_columns[i]) {
-                    *a += c * f_real;
+            match r {
+                Some((u, f_real)) => {
+                    commands[i] = u;
+                    for (a, c) in allocated.iter_mut().zip(problem.tcm_columns[i]) {
+                        *a += c * f_real;
+                    }
                 }
-            } else {
-                failed = true;
+                None => failed = true,
             }
         }
 

@@ -1,7 +1,7 @@
 //! Fault containment around one plugin instance in the tick chain.
 //!
 //! A call that returns an error, panics (caught inside the plugin and returned as an error)
-//! or produces a non-finite output is a *fault*. The slot then switches to its configured
+//! or produces a non-finite output (checked by [`crate::plugins::fault`]) is a *fault*. The slot then switches to its configured
 //! fallback instance, if any, and retries the same call once on it; without a fallback, or
 //! when the fallback faults too, the slot is *failed*: the chain uses the stage's safe output
 //! and reports the failure, so the helm can take its countermeasure. Every switch is an event.
@@ -51,6 +51,11 @@ impl<B> Slot<B> {
     /// Makes every call from `t_s` on fail, as a plugin fault would.
     pub fn inject_fault_at(&mut self, t_s: f64) {
         self.inject_fault_at_s = t_s;
+    }
+
+    /// Id of the configured (primary) plugin.
+    pub fn primary_id(&self) -> &str {
+        &self.primary_id
     }
 
     pub fn state(&self) -> SlotState {
@@ -124,14 +129,6 @@ impl<B> Slot<B> {
     }
 }
 
-/// `Err` naming the first non-finite value, for output checks.
-pub fn check_finite(what: &str, values: &[f64]) -> Result<(), String> {
-    match values.iter().position(|v| !v.is_finite()) {
-        None => Ok(()),
-        Some(i) => Err(format!("non-finite {what}[{i}] = {}", values[i])),
-    }
-}
-
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -176,14 +173,5 @@ mod tests {
         s.inject_fault_at(10.0);
         assert_eq!(s.call(9.9, &mut events, |b| Ok(*b)), Some(1));
         assert_eq!(s.call(10.0, &mut events, |b| Ok(*b)), Some(2));
-    }
-
-    #[test]
-    fn finite_check_names_the_element() {
-        assert!(check_finite("force", &[1.0, 2.0]).is_ok());
-        assert_eq!(
-            check_finite("force", &[1.0, f64::NAN]).unwrap_err(),
-            "non-finite force[1] = NaN"
-        );
     }
 }
