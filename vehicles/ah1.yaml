@@ -128,20 +128,20 @@ navigation:
 e_dof: [X, Y, Z, K, M, N]   # all six (Sec. 5.3)
 guidance:
   frontal:
-    plugin: seahelm.guidance.frontal.roll_hold      # roll demand 0 (Sec. 5.3)
+    plugin: seahelm.guidance.roll_passthrough      # roll demand 0 (Sec. 5.3)
   vertical:
-    plugin: seahelm.guidance.vertical.hover_depth
-    params: { kp_per_s: 0.3, heave_limit_m_s: 0.3 }
+    plugin: seahelm.guidance.hover_depth
+    params: { kp: 0.3 }
   horizontal:
-    plugin: seahelm.guidance.horizontal.track_following_strafe
-    params: { look_ahead_m: 5.0, cross_track_integral_gain_per_s: 0.0, integral_limit_m: 5.0 }  # look-ahead 5 m (Sec. 5.3)
+    plugin: seahelm.guidance.track_following_strafe
+    params: { look_ahead_m: 5.0, integral_gain_per_s: 0.0, integral_limit_m: 5.0 }  # look-ahead 5 m (Sec. 5.3)
 regulators:
   velocity:
     plugin: seahelm.regulator.velocity_pid
-    params: { kp: [400.0, 600.0, 700.0], ki: [20.0, 30.0, 40.0], kd: [0.0, 0.0, 0.0], integral_limit: [5.0, 5.0, 5.0] }   # diagonal (Sec. 5.3)
+    params: { kp: [400.0, 600.0, 700.0], ki: [20.0, 30.0, 40.0], kd: [0.0, 0.0, 0.0], integral_limit_m: [5.0, 5.0, 5.0] }   # diagonal (Sec. 5.3)
   orientation:
     plugin: seahelm.regulator.orientation_pid
-    params: { kp: [150.0, 300.0, 200.0], ki: [5.0, 10.0, 5.0], kd: [30.0, 60.0, 60.0], integral_limit: [0.2, 0.2, 0.3] }  # diagonal (Sec. 5.3)
+    params: { kp: [150.0, 300.0, 200.0], ki: [5.0, 10.0, 5.0], kd: [30.0, 60.0, 60.0], integral_limit_rad_s: [0.2, 0.2, 0.3] }  # diagonal (Sec. 5.3)
 allocation:
   plugin: seahelm.allocation.pseudo_inverse
 avoidance:

@@ -113,23 +113,23 @@ navigation:
 e_dof: [X, M, N]          # fx, my, mz (Sec. 4.5, ALR rudder/sternplanes)
 guidance:
   frontal:
-    plugin: seahelm.guidance.frontal.disabled
+    plugin: seahelm.guidance.frontal_disabled
   vertical:
-    plugin: seahelm.guidance.vertical.flight_depth
-    params: { kp_rad_per_m: 0.05, ti_s: 0.0, td_s: 0.0, pitch_limit_deg: 30.0 }
+    plugin: seahelm.guidance.flight_depth
+    params: { kp: 0.05, ti_s: 0.0, td_s: 0.0 }
   horizontal:
-    plugin: seahelm.guidance.horizontal.track_following
-    params: { look_ahead_m: 50.0, cross_track_integral_gain_per_s: 0.001, integral_limit_m: 50.0 }
+    plugin: seahelm.guidance.track_following
+    params: { look_ahead_m: 50.0, integral_gain_per_s: 0.001, integral_limit_m: 50.0 }
 regulators:
   velocity:
     plugin: seahelm.regulator.velocity_pid
     # surge PI only; sway and heave inactive (no effector in E_DOF)
-    params: { kp: [200.0, 0.0, 0.0], ki: [10.0, 0.0, 0.0], kd: [0.0, 0.0, 0.0], integral_limit: [20.0, 0.0, 0.0] }
+    params: { kp: [200.0, 0.0, 0.0], ki: [10.0, 0.0, 0.0], kd: [0.0, 0.0, 0.0], integral_limit_m: [20.0, 0.0, 0.0] }
   orientation:
     plugin: seahelm.regulator.orientation_pid
     # roll disabled; pitch PI with Ti = 125 s (Sec. 5.2): ki = kp/Ti = 600/125 = 4.8;
     # heading P only (Sec. 5.2).
-    params: { kp: [0.0, 600.0, 300.0], ki: [0.0, 4.8, 0.0], kd: [0.0, 0.0, 0.0], integral_limit: [0.0, 0.3, 0.0] }
+    params: { kp: [0.0, 600.0, 300.0], ki: [0.0, 4.8, 0.0], kd: [0.0, 0.0, 0.0], integral_limit_rad_s: [0.0, 0.3, 0.0], decoupled: true }
 allocation:
   plugin: seahelm.allocation.pseudo_inverse
 avoidance:

@@ -134,21 +134,21 @@ navigation:
 e_dof: [X, M, N]          # (23)
 guidance:
   frontal:
-    plugin: seahelm.guidance.frontal.disabled      # roll left free (Sec. 5.1)
+    plugin: seahelm.guidance.frontal_disabled      # roll left free (Sec. 5.1)
   vertical:
-    plugin: seahelm.guidance.vertical.flight_depth
+    plugin: seahelm.guidance.flight_depth
     # depth PID, Ti = 135 s, Td = 0.74 s (Sec. 5.1); pitch demand limited to ±15°
-    params: { kp_rad_per_m: 0.05, ti_s: 135.0, td_s: 0.74, pitch_limit_deg: 15.0 }
+    params: { kp: 0.05, ti_s: 135.0, td_s: 0.74 }
   horizontal:
-    plugin: seahelm.guidance.horizontal.track_following
-    params: { look_ahead_m: 50.0, cross_track_integral_gain_per_s: 0.0, integral_limit_m: 50.0 }   # look-ahead 50 m (Sec. 5.1); ICT off in AS5M062
+    plugin: seahelm.guidance.track_following
+    params: { look_ahead_m: 50.0, integral_gain_per_s: 0.0, integral_limit_m: 50.0 }   # look-ahead 50 m (Sec. 5.1); ICT off in AS5M062
 regulators:
   velocity:
     plugin: seahelm.regulator.velocity_pid
-    params: { kp: [300.0, 0.0, 0.0], ki: [15.0, 0.0, 0.0], kd: [0.0, 0.0, 0.0], integral_limit: [20.0, 0.0, 0.0] }   # surge PI; sway, heave inactive (Sec. 5.1)
+    params: { kp: [300.0, 0.0, 0.0], ki: [15.0, 0.0, 0.0], kd: [0.0, 0.0, 0.0], integral_limit_m: [20.0, 0.0, 0.0] }   # surge PI; sway, heave inactive (Sec. 5.1)
   orientation:
     plugin: seahelm.regulator.orientation_pid
-    params: { kp: [0.0, 2000.0, 1200.0], ki: [0.0, 20.0, 5.0], kd: [0.0, 0.0, 0.0], integral_limit: [0.0, 0.3, 0.3] }  # diagonal PI, roll disabled (Sec. 5.1)
+    params: { kp: [0.0, 2000.0, 1200.0], ki: [0.0, 20.0, 5.0], kd: [0.0, 0.0, 0.0], integral_limit_rad_s: [0.0, 0.3, 0.3] }  # diagonal PI, roll disabled (Sec. 5.1)
 allocation:
   plugin: seahelm.allocation.pseudo_inverse
 avoidance:

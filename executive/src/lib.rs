@@ -12,3 +12,4 @@ pub mod report;
 pub mod sim;
 pub mod telemetry;
 pub mod vehicle;
+pub mod run;

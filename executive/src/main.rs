@@ -10,6 +10,8 @@ fn main() -> ExitCode {
     let cli = Cli::parse();
     seahelm::cli::init_logging(cli.verbose, cli.quiet);
     let status = match &cli.command {
+        Command::Run(args) => seahelm::cli::run::run(&cli, args),
+        Command::Report(args) => seahelm::cli::report::run(&cli, args),
         Command::Plugins(args) => seahelm::cli::plugins::run(&cli, args),
         Command::Check(args) => seahelm::cli::check::run(&cli, args),
         Command::Tree(args) => seahelm::cli::tree::run(&cli, args),

@@ -2,6 +2,8 @@
 
 pub mod check;
 pub mod plugins;
+pub mod report;
+pub mod run;
 pub mod schema;
 pub mod tree;
 
@@ -27,6 +29,10 @@ pub struct Cli {
 
 #[derive(Debug, Subcommand)]
 pub enum Command {
+    /// Fly a mission in the built-in simulator; writes telemetry and a summary with --out.
+    Run(run::Args),
+    /// Write SVG figures and index.html for a run folder.
+    Report(report::Args),
     /// List the plugins found on the search path, from their own self-description.
     Plugins(plugins::Args),
     /// Check a mission before launch: schema, units, vehicle, plugins, abort path.

@@ -452,6 +452,11 @@ impl Helm {
             .unwrap_or("")
     }
 
+    /// Every node's path, indexed by node id (for telemetry's name table).
+    pub fn node_paths(&self) -> &[String] {
+        &self.paths
+    }
+
     /// Path of the running behaviour.
     pub fn active_path(&self) -> Option<&str> {
         self.sh.out.active.map(|id| self.node_path(id))

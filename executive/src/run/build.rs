@@ -1,0 +1,166 @@
+//! Building the tick chain for a vehicle and a mission from the plugin registry.
+//!
+//! Where parameters come from, in order (later wins):
+//! 1. the plugin's own defaults;
+//! 2. the vehicle file's slot for that plugin (guidance mode, regulator, allocation,
+//!    avoidance), or, for effectors, the vehicle's effector model resolved to the standard
+//!    models' parameter names;
+//! 3. the mission's guidance settings, for the modes that declare them: `look_ahead_m`, and
+//!    the integral cross-track gain of (9) (`integral_gain_per_s`), which the mission switches
+//!    on or off. When the mission turns it on and the vehicle gives no gain,
+//!    [`DEFAULT_K_ICT`] is used.
+
+use super::RunError;
+use crate::gnc::{AllocationConfig, Chain, ChainParts, EffectorSlot, Slot};
+use crate::mission::plan::Plan;
+use crate::plugins::Registry;
+use crate::vehicle::{EffectorPhysics, Vehicle};
+use seahelm_plugin_api::{EffectorGeometry, PluginKind, PluginRole, MAX_EFFECTORS};
+use serde_json::{json, Map, Value};
+
+/// k_ICT of (9) used when a mission enables the integral term and the vehicle names no gain,
+/// 1/s. With a 50 m look-ahead it removes a 0.3 m/s cross-current offset in a few minutes
+/// without overshooting (see the cross-current scenario test).
+pub const DEFAULT_K_ICT: f64 = 0.002;
+
+fn declares(registry: &Registry, id: &str, param: &str) -> bool {
+    registry.get(id).is_some_and(|d| d.params.iter().any(|p| p.name == param))
+}
+
+/// Parameters of guidance mode `id` for this vehicle and mission.
+pub fn mode_params(vehicle: &Vehicle, plan: &Plan, registry: &Registry, id: &str) -> Value {
+    let g = &vehicle.spec.guidance;
+    let mut p = [&g.frontal, &g.vertical, &g.horizontal]
+        .into_iter()
+        .find(|s| s.plugin == id)
+        .map(|s| s.params.clone())
+        .unwrap_or_default();
+    if declares(registry, id, "look_ahead_m") {
+        p.insert("look_ahead_m".into(), json!(plan.guidance.look_ahead_m));
+    }
+    if declares(registry, id, "integral_gain_per_s") {
+        let given = p.get("integral_gain_per_s").and_then(Value::as_f64).unwrap_or(0.0);
+        let k = match (plan.guidance.integral_cross_track, given > 0.0) {
+            (false, _) => 0.0,
+            (true, true) => given,
+            (true, false) => DEFAULT_K_ICT,
+        };
+        p.insert("integral_gain_per_s".into(), json!(k));
+    }
+    Value::Object(p)
+}
+
+/// Parameters of an effector's model plugin. The standard models get the physics the
+/// simulator uses, so the allocation side and the plant see the same h(u); a third party's
+/// model gets the vehicle file's `params` as written.
+fn effector_params(e: &crate::vehicle::Effector, spec_params: &Map<String, Value>) -> Value {
+    let standard = e.model_id == crate::vehicle::THRUSTER_MODEL || e.model_id == crate::vehicle::CONTROL_SURFACE_MODEL;
+    if !standard {
+        return Value::Object(spec_params.clone());
+    }
+    let [lo, hi] = e.bounds;
+    match e.physics {
+        EffectorPhysics::Thruster(t) => json!({ "k": t.k, "dead_zone": t.dead_zone, "input_min": lo, "input_max": hi }),
+        EffectorPhysics::ControlSurface(c) => json!({
+            "area_m2": c.area, "lift_slope_per_rad": c.lift_slope, "min_speed_mps": c.min_speed,
+            "input_min": lo, "input_max": hi,
+        }),
+    }
+}
+
+fn slot_params(s: &crate::vehicle::PluginSlot) -> Value {
+    Value::Object(s.params.clone())
+}
+
+/// The chain for `vehicle` flying `plan`, every plugin constructed and checked.
+pub fn chain(vehicle: &Vehicle, plan: &Plan, registry: &Registry) -> Result<Chain, RunError> {
+    for (id, hex) in &vehicle.spec.plugin_pins {
+        registry.verify_pin(id, hex)?;
+    }
+    let mut modes = Vec::with_capacity(plan.modes.len());
+    for id in &plan.modes {
+        let role = registry.get(id).map(|d| d.role);
+        let plane = match role {
+            Some(PluginRole::GuidanceFrontal) => "guidance.frontal",
+            Some(PluginRole::GuidanceVertical) => "guidance.vertical",
+            Some(PluginRole::GuidanceHorizontal) => "guidance.horizontal",
+            _ => "guidance",
+        };
+        let m = registry.new_guidance(id, &mode_params(vehicle, plan, registry, id))?;
+        modes.push(Slot::new(plane, id.clone(), m));
+    }
+    let regs = &vehicle.spec.regulators;
+    let regulator = |role: &str, s: &crate::vehicle::PluginSlot| -> Result<_, RunError> {
+        let mut slot = Slot::new(role, s.plugin.clone(), registry.new_regulator(&s.plugin, &slot_params(s))?);
+        if let Some(fb) = &s.fallback {
+            slot = slot.with_fallback(fb.clone(), registry.new_regulator(fb, &slot_params(s))?);
+        }
+        Ok(slot)
+    };
+    let velocity = regulator("regulator.velocity", &regs.velocity)?;
+    let orientation = regulator("regulator.orientation", &regs.orientation)?;
+
+    let mut reactive = Vec::new();
+    let mut deliberative = Vec::new();
+    for s in &vehicle.spec.avoidance {
+        let inst = registry.new_avoidance(&s.plugin, &slot_params(s))?;
+        let deliberate = registry.get(&s.plugin).is_some_and(|d| d.role == PluginRole::AvoidanceDeliberative);
+        let role = if deliberate { "avoidance.deliberative" } else { "avoidance.reactive" };
+        let mut slot = Slot::new(role, s.plugin.clone(), inst);
+        if let Some(fb) = &s.fallback {
+            slot = slot.with_fallback(fb.clone(), registry.new_avoidance(fb, &Value::Null)?);
+        }
+        if deliberate {
+            deliberative.push(slot);
+        } else {
+            reactive.push(slot);
+        }
+    }
+
+    let a = &vehicle.spec.allocation;
+    let mut allocator = Slot::new("allocation", a.plugin.clone(), registry.new_allocator(&a.plugin, &slot_params(a))?);
+    if let Some(fb) = &a.fallback {
+        // The fallback takes its own defaults: the primary's parameters may not fit it.
+        allocator = allocator.with_fallback(fb.clone(), registry.new_allocator(fb, &Value::Null)?);
+    }
+
+    if vehicle.effectors.len() > MAX_EFFECTORS {
+        return Err(RunError::Config(format!(
+            "{}: {} effectors, at most {MAX_EFFECTORS} are supported",
+            vehicle.spec.name,
+            vehicle.effectors.len()
+        )));
+    }
+    let mut effectors = Vec::with_capacity(vehicle.effectors.len());
+    let mut weights = [1.0; MAX_EFFECTORS];
+    for (i, (e, spec)) in vehicle.effectors.iter().zip(&vehicle.spec.effectors).enumerate() {
+        if registry.get(&e.model_id).map(|d| d.kind) != Some(PluginKind::Effector) {
+            // Let the registry produce its located "unknown id / wrong kind" error.
+            registry.new_effector(&e.model_id, &Value::Null)?;
+        }
+        let mut model = registry.new_effector(&e.model_id, &effector_params(e, &spec.params))?;
+        let [input_min, input_max] = model.input_bounds().map_err(|f| RunError::Config(f.to_string()))?;
+        let geometry = EffectorGeometry { position_m: e.position_m, direction: e.direction, input_min, input_max };
+        weights[i] = e.weight;
+        effectors.push(EffectorSlot {
+            name: e.name.clone(),
+            geometry,
+            model: Slot::new(format!("effector.{}", e.name), e.model_id.clone(), model),
+        });
+    }
+    Ok(Chain::new(ChainParts {
+        modes,
+        velocity,
+        orientation,
+        reactive,
+        deliberative,
+        allocator,
+        effectors,
+        allocation: AllocationConfig {
+            dof_selected: vehicle.dof_selected,
+            weights,
+            dof_priority: [1.0; 6],
+            density_kgpm3: vehicle.spec.water_density_kgpm3,
+        },
+    }))
+}
