@@ -2,6 +2,7 @@
 //! plugin loading, the simulator and telemetry. `main.rs` is the command line only.
 
 pub mod cli;
+pub mod conformance;
 pub mod events;
 pub mod gnc;
 pub mod plugins;

@@ -11,6 +11,8 @@ fn main() -> ExitCode {
     seahelm::cli::init_logging(cli.verbose, cli.quiet);
     let status = match &cli.command {
         Command::Plugins(args) => seahelm::cli::plugins::run(&cli, args),
+        Command::Conformance(args) => seahelm::cli::conformance::run(&cli, args),
+        Command::ConformanceChild(args) => seahelm::conformance::child::run(args),
     };
     ExitCode::from(status as u8)
 }

@@ -1,5 +1,6 @@
 //! Subcommands of the `seahelm` binary, one file each.
 
+pub mod conformance;
 pub mod plugins;
 
 use clap::{ArgAction, Parser, Subcommand};
@@ -26,6 +27,11 @@ pub struct Cli {
 pub enum Command {
     /// List the plugins found on the search path, from their own self-description.
     Plugins(plugins::Args),
+    /// Run the plugin conformance suite on a plugin file (docs/CONFORMANCE.md).
+    Conformance(conformance::Args),
+    /// Internal: runs one plugin's checks in a child process for `conformance`.
+    #[command(name = "__conformance-child", hide = true)]
+    ConformanceChild(crate::conformance::child::ChildArgs),
 }
 
 /// Process exit status, as documented in the README.

@@ -463,4 +463,3 @@ fn merge_plane(plane: usize, out: &PlaneOutput, sp: &mut Setpoints, fb: &mut Gui
         }
     }
 }
-

@@ -1,0 +1,230 @@
+//! The conformance child: `seahelm __conformance-child FILE ...`, started by the suite
+//! ([`super::runner`]) once per plugin, so that a plugin that crashes or hangs takes only
+//! this process down. It writes one JSON object per line on stdout:
+//!
+//! - `{"type":"loaded", "api_version", "build_info", "plugins":[...]}` or
+//!   `{"type":"load_error", "abi": bool, "message"}` (with `--list`);
+//! - `{"type":"start","check"}` before each check, so the parent knows which check a crash
+//!   interrupted; `{"type":"result", "check", "outcome", "reason"}` after it;
+//! - `{"type":"panic","check","message"}` for each panic the plugin's export layer caught;
+//! - `{"type":"done"}` at the end.
+//!
+//! On SIGSEGV, SIGBUS, SIGILL, SIGFPE and SIGABRT a handler writes
+//! `seahelm-conformance-child: fatal signal NAME` and a backtrace to stderr, then re-raises
+//! the signal so the parent sees the real cause.
+
+use super::checks::{allocation, avoidance, common, effector, guidance, regulator};
+use super::report::CheckResult;
+use super::subject::*;
+use crate::plugins::{LoadedModule, PluginLoadError};
+use seahelm_plugin_api::{PluginKind, PluginRole};
+use serde_json::{json, Value};
+use std::io::Write;
+use std::path::PathBuf;
+use std::sync::Mutex;
+
+/// Arguments of the hidden `__conformance-child` subcommand.
+#[derive(Debug, clap::Args)]
+pub struct ChildArgs {
+    /// The plugin file.
+    pub file: PathBuf,
+    /// Print the file's catalogue and exit.
+    #[arg(long)]
+    pub list: bool,
+    /// The plugin id to check.
+    #[arg(long)]
+    pub plugin: Option<String>,
+    #[arg(long, default_value_t = 0)]
+    pub seed: u64,
+    #[arg(long, default_value_t = 5)]
+    pub strictness: u8,
+    /// Checks to run, in order, comma-separated.
+    #[arg(long, value_delimiter = ',')]
+    pub checks: Vec<String>,
+}
+
+/// What a check needs to know about the plugin under test.
+pub struct Ctx<'a> {
+    pub module: &'a LoadedModule,
+    pub id: &'a str,
+    pub role: PluginRole,
+    pub schema: &'a str,
+    pub seed: u64,
+    pub strictness: u8,
+    /// Sweep size: 50 × strictness calls.
+    pub sweep: usize,
+}
+
+static PANICS: Mutex<Vec<String>> = Mutex::new(Vec::new());
+
+/// Notes a panic the plugin's export layer caught (error path only: allocates).
+pub fn record_panic(message: &str) {
+    if let Ok(mut p) = PANICS.lock() {
+        p.push(message.to_string());
+    }
+}
+
+fn emit(v: Value) {
+    let mut out = std::io::stdout().lock();
+    let _ = writeln!(out, "{v}");
+    let _ = out.flush();
+}
+
+/// Every role, for turning the catalogue's role names back into roles.
+pub const ROLES: [PluginRole; 9] = [
+    PluginRole::GuidanceFrontal,
+    PluginRole::GuidanceVertical,
+    PluginRole::GuidanceHorizontal,
+    PluginRole::RegulatorVelocity,
+    PluginRole::RegulatorOrientation,
+    PluginRole::AvoidanceReactive,
+    PluginRole::AvoidanceDeliberative,
+    PluginRole::Allocation,
+    PluginRole::Effector,
+];
+
+/// Runs the child. Always exits 0 when it gets to the end; the results are on stdout.
+pub fn run(args: &ChildArgs) -> crate::cli::Status {
+    super::signals::install();
+    let module = match LoadedModule::load(&args.file) {
+        Ok(m) => m,
+        Err(e) => {
+            let abi = matches!(
+                e,
+                PluginLoadError::MajorMismatch { .. } | PluginLoadError::AbiIncompatible { .. }
+            );
+            emit(json!({"type": "load_error", "abi": abi, "message": e.to_string()}));
+            emit(json!({"type": "done"}));
+            return crate::cli::Status::Success;
+        }
+    };
+    let catalogue = match module.catalogue() {
+        Ok(c) => c,
+        Err(e) => {
+            emit(
+                json!({"type": "load_error", "abi": true, "message": format!("its catalogue call failed: {e}")}),
+            );
+            emit(json!({"type": "done"}));
+            return crate::cli::Status::Success;
+        }
+    };
+    let (a, b, c) = module.api_version();
+    if args.list {
+        let plugins: Vec<Value> = catalogue
+            .iter()
+            .map(|i| {
+                json!({
+                    "id": i.id.as_str(),
+                    "kind": i.role.kind().as_str(),
+                    "role": i.role.as_str(),
+                    "version": i.version.as_str(),
+                    "description": i.description.as_str(),
+                    "params_schema": i.params_schema.as_str(),
+                })
+            })
+            .collect();
+        emit(json!({
+            "type": "loaded",
+            "api_version": format!("{a}.{b}.{c}"),
+            "build_info": module.build_info(),
+            "plugins": plugins,
+        }));
+        emit(json!({"type": "done"}));
+        return crate::cli::Status::Success;
+    }
+    let Some(info) = catalogue
+        .iter()
+        .find(|i| Some(i.id.as_str()) == args.plugin.as_deref())
+    else {
+        emit(
+            json!({"type": "load_error", "abi": false, "message": format!("no plugin {:?} in this file", args.plugin)}),
+        );
+        emit(json!({"type": "done"}));
+        return crate::cli::Status::Success;
+    };
+    let strictness = args.strictness.clamp(1, 10);
+    let ctx = Ctx {
+        module: &module,
+        id: info.id.as_str(),
+        role: info.role,
+        schema: info.params_schema.as_str(),
+        seed: args.seed,
+        strictness,
+        sweep: 50 * usize::from(strictness),
+    };
+    for name in &args.checks {
+        emit(json!({"type": "start", "check": name}));
+        let result = run_check(name, &ctx);
+        let drained: Vec<String> = PANICS
+            .lock()
+            .map(|mut p| std::mem::take(&mut *p))
+            .unwrap_or_default();
+        for m in drained {
+            emit(json!({"type": "panic", "check": name, "message": m}));
+        }
+        let mut v = serde_json::to_value(&result).unwrap_or(Value::Null);
+        if let Value::Object(o) = &mut v {
+            o.insert("type".into(), "result".into());
+        }
+        emit(v);
+    }
+    emit(json!({"type": "done"}));
+    crate::cli::Status::Success
+}
+
+fn generic<S: Subject>(name: &str, ctx: &Ctx) -> Option<CheckResult> {
+    Some(match name {
+        "constructs_with_defaults" => common::constructs_with_defaults::<S>(ctx),
+        "rejects_invalid_parameters" => common::rejects_invalid_parameters::<S>(ctx),
+        "deterministic" => common::deterministic::<S>(ctx),
+        "finite_outputs" => common::finite_outputs::<S>(ctx),
+        "non_finite_inputs" => common::non_finite_inputs::<S>(ctx),
+        "time_budget" => common::time_budget::<S>(ctx),
+        "no_tick_allocation" => common::no_tick_allocation::<S>(ctx),
+        _ => return None,
+    })
+}
+
+fn run_check(name: &str, ctx: &Ctx) -> CheckResult {
+    let kind = ctx.role.kind();
+    let found = match kind {
+        PluginKind::Guidance => generic::<GuidanceSubject>(name, ctx),
+        PluginKind::Regulator => generic::<RegulatorSubject>(name, ctx),
+        PluginKind::Avoidance => generic::<AvoidanceSubject>(name, ctx),
+        PluginKind::Allocation => generic::<AllocatorSubject>(name, ctx),
+        PluginKind::Effector => generic::<EffectorSubject>(name, ctx),
+    };
+    if let Some(r) = found {
+        return r;
+    }
+    match (kind, name) {
+        (PluginKind::Guidance, "guidance_heading_along_track") => {
+            guidance::heading_along_track(ctx)
+        }
+        (PluginKind::Guidance, "guidance_range_to_go_falls") => guidance::range_to_go_falls(ctx),
+        (PluginKind::Guidance, "guidance_respects_limits") => guidance::respects_limits(ctx),
+        (PluginKind::Guidance, "guidance_writes_own_plane") => guidance::writes_own_plane(ctx),
+        (PluginKind::Regulator, "regulator_zero_error_zero_effort") => {
+            regulator::zero_error_zero_effort(ctx)
+        }
+        (PluginKind::Regulator, "regulator_sign") => regulator::sign(ctx),
+        (PluginKind::Regulator, "regulator_integral_bounded") => regulator::integral_bounded(ctx),
+        (PluginKind::Avoidance, "avoidance_never_less_safe") => avoidance::never_less_safe(ctx),
+        (PluginKind::Avoidance, "avoidance_proposes_only_when_asked") => {
+            avoidance::proposes_only_when_asked(ctx)
+        }
+        (PluginKind::Allocation, "allocation_feasible_reproduced") => {
+            allocation::feasible_reproduced(ctx)
+        }
+        (PluginKind::Allocation, "allocation_infeasible_bounded") => {
+            allocation::infeasible_bounded(ctx)
+        }
+        (PluginKind::Allocation, "allocation_unavailable_zero") => {
+            allocation::unavailable_zero(ctx)
+        }
+        (PluginKind::Allocation, "allocation_dof_selection") => allocation::dof_selection(ctx),
+        (PluginKind::Effector, "effector_inverse_roundtrip") => effector::inverse_roundtrip(ctx),
+        (PluginKind::Effector, "effector_bounds") => effector::bounds(ctx),
+        _ => CheckResult::skip(name, format!("not a check for a {} plugin", kind.as_str())),
+    }
+}

@@ -1,0 +1,214 @@
+//! The plugin conformance suite (issue 6; docs/CONFORMANCE.md): `seahelm conformance FILE`
+//! and the same suite as a library call for a plugin author's `cargo test`:
+//!
+//! ```no_run
+//! use seahelm::conformance::{run_suite, Options};
+//! let report = run_suite("target/debug/libacme_guidance.so".as_ref(), &Options::default());
+//! assert!(report.passed(), "{}", report.to_text());
+//! ```
+//!
+//! Every plugin of the file is exercised in a child process (the `seahelm` executable,
+//! re-run with a hidden subcommand), so that a segfault, an abort or a hang is a reported
+//! failure and never ends the suite. [`CHECKS`] lists every check, in the order they run.
+
+pub mod checks;
+pub mod child;
+pub mod describe;
+pub mod probe;
+pub mod report;
+pub mod rng;
+mod runner;
+pub mod signals;
+pub mod subject;
+
+pub use report::{CheckResult, Outcome, PluginReport, Report};
+pub use runner::{locate_seahelm, run_suite};
+
+use seahelm_plugin_api::{PluginKind, PluginRole};
+use std::path::PathBuf;
+use std::time::Duration;
+
+/// How to run the suite.
+#[derive(Debug, Clone)]
+pub struct Options {
+    /// Only this plugin id of the file (default: every plugin in it).
+    pub plugin: Option<String>,
+    /// 1..=10: sweep sizes are 50 × strictness calls, robustness checks run from 3, the time
+    /// budget fails (rather than warns) from 5.
+    pub strictness: u8,
+    /// Seed of every random input; `None` picks one (and the report prints it).
+    pub seed: Option<u64>,
+    /// A child that has not finished its checks after this long is killed and reported.
+    pub timeout: Duration,
+    /// The `seahelm` executable that runs the children (default: see [`locate_seahelm`]).
+    pub seahelm: Option<PathBuf>,
+}
+
+impl Default for Options {
+    fn default() -> Options {
+        Options {
+            plugin: None,
+            strictness: DEFAULT_STRICTNESS,
+            seed: None,
+            timeout: Duration::from_secs(60),
+            seahelm: None,
+        }
+    }
+}
+
+pub const DEFAULT_STRICTNESS: u8 = 5;
+
+/// Which plugins a check applies to.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum Applies {
+    /// The file as a whole.
+    File,
+    /// Every plugin.
+    All,
+    Kind(PluginKind),
+    Role(PluginRole),
+}
+
+/// One check of the suite.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub struct CheckSpec {
+    pub name: &'static str,
+    pub applies: Applies,
+    /// The lowest strictness it runs at.
+    pub min_strictness: u8,
+    /// What passing proves, in one line (docs/CONFORMANCE.md says more).
+    pub proves: &'static str,
+    /// Run by the parent (from the catalogue, or from how the children ended) rather than
+    /// inside a child.
+    pub parent_side: bool,
+}
+
+const fn check(
+    name: &'static str,
+    applies: Applies,
+    min_strictness: u8,
+    proves: &'static str,
+) -> CheckSpec {
+    CheckSpec {
+        name,
+        applies,
+        min_strictness,
+        proves,
+        parent_side: false,
+    }
+}
+
+const fn parent(name: &'static str, applies: Applies, proves: &'static str) -> CheckSpec {
+    CheckSpec {
+        name,
+        applies,
+        min_strictness: 1,
+        proves,
+        parent_side: true,
+    }
+}
+
+/// Every check, in the order it runs and is reported.
+pub const CHECKS: &[CheckSpec] = &[
+    parent("abi", Applies::File, "the file loads and its root module passes the ABI layout check for its API version"),
+    parent("self_description", Applies::All, "id syntax, semantic version, a valid draft-07 parameter schema whose defaults satisfy it"),
+    check("constructs_with_defaults", Applies::All, 1, "the plugin constructs from `{}`"),
+    check("rejects_invalid_parameters", Applies::All, 3, "out-of-range, wrong-type and unknown parameters are rejected with an error naming them"),
+    check("deterministic", Applies::All, 3, "the same inputs after reset(), and on a fresh instance, give bit-identical outputs"),
+    check("finite_outputs", Applies::All, 1, "finite inputs give finite outputs over a seeded random sweep"),
+    check("non_finite_inputs", Applies::All, 3, "a NaN or ±inf input gives an error or a finite output, and the next valid call is finite"),
+    check("time_budget", Applies::All, 3, "p99 of the tick-path call ≤ 50 µs (advisory below strictness 5)"),
+    check("no_tick_allocation", Applies::All, 3, "no heap allocation or free in steady-state tick-path calls"),
+    check("guidance_heading_along_track", Applies::Role(PluginRole::GuidanceHorizontal), 1, "a vehicle on the track is given a course along it"),
+    check("guidance_range_to_go_falls", Applies::Role(PluginRole::GuidanceHorizontal), 1, "moving towards D the range to go falls, and equals ‖p_D − p̂‖ (3)"),
+    check("guidance_respects_limits", Applies::Kind(PluginKind::Guidance), 1, "pitch and heave demands stay within the behaviour's limits"),
+    check("guidance_writes_own_plane", Applies::Kind(PluginKind::Guidance), 1, "a mode sets only the DOFs of its plane"),
+    check("regulator_zero_error_zero_effort", Applies::Kind(PluginKind::Regulator), 1, "zero error with a zero integral gives zero effort"),
+    check("regulator_sign", Applies::Kind(PluginKind::Regulator), 1, "effort has the sign of the error on each DOF; inactive DOFs give 0; yaw error wrapped"),
+    check("regulator_integral_bounded", Applies::Kind(PluginKind::Regulator), 1, "under a sustained error the output settles (anti-windup)"),
+    check("avoidance_never_less_safe", Applies::Kind(PluginKind::Avoidance), 1, "the reactive output is never deeper, nor with a smaller minimum altitude"),
+    check("avoidance_proposes_only_when_asked", Applies::Kind(PluginKind::Avoidance), 1, "deliberative: reactive pass unchanged, paths valid; reactive: never proposes"),
+    check("allocation_feasible_reproduced", Applies::Kind(PluginKind::Allocation), 1, "a feasible demand on the AH-1 is reproduced within 1e-6 relative"),
+    check("allocation_infeasible_bounded", Applies::Kind(PluginKind::Allocation), 1, "an infeasible demand gives forces within bounds, flagged saturated"),
+    check("allocation_unavailable_zero", Applies::Kind(PluginKind::Allocation), 1, "an unavailable effector gets exactly 0; a DOF left without effectors is reported lost"),
+    check("allocation_dof_selection", Applies::Kind(PluginKind::Allocation), 1, "unselected DOFs are ignored, selected ones reproduced (22)"),
+    check("effector_inverse_roundtrip", Applies::Kind(PluginKind::Effector), 1, "h(h⁻¹(f)) = f across the force range (16)"),
+    check("effector_bounds", Applies::Kind(PluginKind::Effector), 1, "h over the input bounds stays in [h(u_min), h(u_max)], h⁻¹ of that range within the bounds"),
+    parent("no_panic", Applies::All, "no call panicked (a panic caught by the export layer is still a failure)"),
+    parent("no_crash", Applies::All, "the child process was never killed by a signal nor timed out"),
+];
+
+impl CheckSpec {
+    /// Whether this check concerns a plugin of `role`.
+    pub fn applies_to(&self, role: PluginRole) -> bool {
+        match self.applies {
+            Applies::File => false,
+            Applies::All => true,
+            Applies::Kind(k) => role.kind() == k,
+            Applies::Role(r) => role == r,
+        }
+    }
+}
+
+/// The check named `name`.
+pub fn check_spec(name: &str) -> Option<&'static CheckSpec> {
+    CHECKS.iter().find(|c| c.name == name)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn check_names_are_unique_snake_case_and_documented() {
+        let doc = include_str!("../../../docs/CONFORMANCE.md");
+        for (i, c) in CHECKS.iter().enumerate() {
+            assert!(
+                CHECKS[..i].iter().all(|o| o.name != c.name),
+                "duplicate {}",
+                c.name
+            );
+            assert!(
+                c.name.bytes().all(|b| b.is_ascii_lowercase() || b == b'_'),
+                "{}",
+                c.name
+            );
+            assert!(
+                doc.contains(&format!("`{}`", c.name)),
+                "docs/CONFORMANCE.md does not describe `{}`",
+                c.name
+            );
+        }
+    }
+
+    #[test]
+    fn every_kind_has_its_own_checks_and_the_common_ones() {
+        for role in child::ROLES {
+            let mine: Vec<&str> = CHECKS
+                .iter()
+                .filter(|c| c.applies_to(role))
+                .map(|c| c.name)
+                .collect();
+            let prefix = match role.kind() {
+                PluginKind::Guidance => "guidance_",
+                PluginKind::Regulator => "regulator_",
+                PluginKind::Avoidance => "avoidance_",
+                PluginKind::Allocation => "allocation_",
+                PluginKind::Effector => "effector_",
+            };
+            assert!(
+                mine.iter().any(|n| n.starts_with(prefix)),
+                "{role:?}: {mine:?}"
+            );
+            for common in [
+                "self_description",
+                "deterministic",
+                "no_tick_allocation",
+                "no_crash",
+            ] {
+                assert!(mine.contains(&common), "{role:?} lacks {common}");
+            }
+            assert!(!mine.contains(&"abi"));
+        }
+    }
+}
