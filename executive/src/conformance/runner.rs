@@ -115,7 +115,12 @@ impl ChildRun {
         if lines.is_empty() {
             return None;
         }
-        Some(lines[lines.len().saturating_sub(80)..].join("\n"))
+        // From the crash report on, when there is one; otherwise the end of the output.
+        let kept = match lines.iter().position(|l| l.starts_with(signals::MARKER)) {
+            Some(i) => &lines[i..lines.len().min(i + 80)],
+            None => &lines[lines.len().saturating_sub(80)..],
+        };
+        Some(kept.join("\n"))
     }
 }
 
