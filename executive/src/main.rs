@@ -13,6 +13,9 @@ fn main() -> ExitCode {
         Command::Plugins(args) => seahelm::cli::plugins::run(&cli, args),
         Command::Conformance(args) => seahelm::cli::conformance::run(&cli, args),
         Command::ConformanceChild(args) => seahelm::conformance::child::run(args),
+        Command::Check(args) => seahelm::cli::check::run(&cli, args),
+        Command::Tree(args) => seahelm::cli::tree::run(&cli, args),
+        Command::Schema(args) => seahelm::cli::schema::run(&cli, args),
     };
     ExitCode::from(status as u8)
 }
