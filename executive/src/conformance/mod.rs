@@ -128,7 +128,7 @@ pub const CHECKS: &[CheckSpec] = &[
     check("regulator_integral_bounded", Applies::Kind(PluginKind::Regulator), 1, "under a sustained error the output settles (anti-windup)"),
     check("avoidance_never_less_safe", Applies::Kind(PluginKind::Avoidance), 1, "the reactive output is never deeper, nor with a smaller minimum altitude"),
     check("avoidance_proposes_only_when_asked", Applies::Kind(PluginKind::Avoidance), 1, "deliberative: reactive pass unchanged, paths valid; reactive: never proposes"),
-    check("allocation_feasible_reproduced", Applies::Kind(PluginKind::Allocation), 1, "a feasible demand on the AH-1 is reproduced within 1e-6 relative"),
+    check("allocation_feasible_reproduced", Applies::Kind(PluginKind::Allocation), 1, "a feasible demand on the AH-1 is reproduced within 1e-4 relative"),
     check("allocation_infeasible_bounded", Applies::Kind(PluginKind::Allocation), 1, "an infeasible demand gives forces within bounds, flagged saturated"),
     check("allocation_unavailable_zero", Applies::Kind(PluginKind::Allocation), 1, "an unavailable effector gets exactly 0; a DOF left without effectors is reported lost"),
     check("allocation_dof_selection", Applies::Kind(PluginKind::Allocation), 1, "unselected DOFs are ignored, selected ones reproduced (22)"),

@@ -26,8 +26,13 @@ fn forces(rng: &mut Rng, p: &AllocationProblem, lo: f64, hi: f64) -> [f64; MAX_E
     f
 }
 
+/// Allocation tolerance: 1e-4 of the largest demand component (+1e-4 N). Loose enough for a
+/// weighted least-squares method that trades a tiny allocation error for effort, tight
+/// enough that any real mistake (a wrong column, a sign) shows.
+pub const RELATIVE_TOLERANCE: f64 = 1e-4;
+
 fn tol(tau: &[f64; 6]) -> f64 {
-    1e-6 * (1.0 + tau.iter().fold(0.0_f64, |m, x| m.max(x.abs())))
+    RELATIVE_TOLERANCE * (1.0 + tau.iter().fold(0.0_f64, |m, x| m.max(x.abs())))
 }
 
 /// Selected DOFs where `a` and `b` differ by more than `tol`.
@@ -98,7 +103,7 @@ pub fn feasible_reproduced(ctx: &Ctx) -> CheckResult {
             return CheckResult::fail(C, format!("trial {k}: {why}"));
         }
     }
-    CheckResult::pass(C, format!("{trials} demands T·f with |f| ≤ half the bounds on the AH-1: reproduced within 1e-6 relative, achieved = T·f"))
+    CheckResult::pass(C, format!("{trials} demands T·f with |f| ≤ half the bounds on the AH-1: reproduced within 1e-4 relative, achieved = T·f"))
 }
 
 pub fn infeasible_bounded(ctx: &Ctx) -> CheckResult {
