@@ -36,7 +36,11 @@ fn the_third_party_example_builds_alone_passes_conformance_loads_and_flies() {
         .arg(&target)
         .output()
         .expect("cargo runs");
-    assert!(out.status.success(), "the example does not build:\n{}", support::text(&out.stderr));
+    assert!(
+        out.status.success(),
+        "the example does not build:\n{}",
+        support::text(&out.stderr)
+    );
     let so = target.join("release/libacme_pure_pursuit.so");
     assert!(so.is_file(), "{} missing", so.display());
 
@@ -108,5 +112,9 @@ fn the_third_party_example_builds_alone_passes_conformance_loads_and_flies() {
         assert!(out_dir.join("summary.json").is_file());
     }
 
-    assert_eq!(before, fingerprint(&bin), "the executive was rebuilt or modified");
+    assert_eq!(
+        before,
+        fingerprint(&bin),
+        "the executive was rebuilt or modified"
+    );
 }

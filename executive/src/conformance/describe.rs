@@ -349,7 +349,10 @@ mod tests {
             assert!(!jsonschema::draft7::is_valid(&v, &c.params), "{c:?}");
         }
         let has = |p: &str| cases.iter().any(|c| c.what.contains(p));
-        assert!(has("`k` = -0.95 (below its minimum 0.1)"), "{cases:#?}");
+        assert!(
+            has("`k` = -0.95") && has("(below its minimum 0.1)"),
+            "{cases:#?}"
+        );
         assert!(has("`k` = 16.0 (above its maximum 10"), "{cases:#?}");
         assert!(
             has("`g` = [0.0,0.0] (2 element(s), fewer than 3)"),

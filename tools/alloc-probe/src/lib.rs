@@ -90,7 +90,8 @@ pub unsafe extern "C" fn aligned_alloc(align: usize, size: usize) -> *mut c_void
 #[no_mangle]
 pub unsafe extern "C" fn posix_memalign(out: *mut *mut c_void, align: usize, size: usize) -> c_int {
     note(&ALLOCATIONS);
-    if !align.is_power_of_two() || align % std::mem::size_of::<*mut c_void>() != 0 {
+    // A power of two is a multiple of the (power-of-two) pointer size iff it is at least as large.
+    if !align.is_power_of_two() || align < std::mem::size_of::<*mut c_void>() {
         return EINVAL;
     }
     // SAFETY: forwards to glibc with an alignment it accepts.
