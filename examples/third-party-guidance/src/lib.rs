@@ -50,7 +50,10 @@ impl Guidance for PurePursuit {
         let speed = input.goal.cruise_speed_mps;
         let yaw = input.nav.euler_rad[2];
         // Error path only: the message allocates, the success path does not.
-        if ![pn, pe, sn, se, dn, de, speed, yaw].iter().all(|x| x.is_finite()) {
+        if ![pn, pe, sn, se, dn, de, speed, yaw]
+            .iter()
+            .all(|x| x.is_finite())
+        {
             return Err(PluginError::invalid_input(
                 "position, track, cruise speed and yaw must be finite",
             ));
@@ -69,7 +72,11 @@ impl Guidance for PurePursuit {
             ([dn, de], ROption::RNone)
         };
         let (bn, be) = (target[0] - pn, target[1] - pe);
-        let heading = if bn == 0.0 && be == 0.0 { yaw } else { be.atan2(bn) };
+        let heading = if bn == 0.0 && be == 0.0 {
+            yaw
+        } else {
+            be.atan2(bn)
+        };
         *out = PlaneOutput::INACTIVE;
         out.setpoints.linear[0] = Setpoint::active(speed);
         out.setpoints.angular[2] = Setpoint::active(heading);
