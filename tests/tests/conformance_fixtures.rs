@@ -132,6 +132,38 @@ fn a_segfault_is_a_reported_failure_with_the_signal_and_a_backtrace() {
 }
 
 #[test]
+fn a_hanging_plugin_is_killed_after_the_timeout_and_reported() {
+    let so = support::fixture("broken-hanging");
+    let opts = Options {
+        seed: Some(SEED),
+        seahelm: Some(support::seahelm_bin()),
+        timeout: std::time::Duration::from_secs(3),
+        ..Options::default()
+    };
+    let r = run_suite(&so, &opts);
+    let p = &r.plugins[0];
+    let crash = p.check("no_crash").expect("no_crash reported");
+    assert!(
+        crash.failed() && crash.reason.contains("timed out after 3 s"),
+        "{}",
+        r.to_text()
+    );
+    // The check that hung failed; the suite did not wait again for the others, and said so.
+    let hung = p.check("deterministic").expect("deterministic reported");
+    assert!(
+        hung.failed() && hung.reason.contains("timed out"),
+        "{}",
+        r.to_text()
+    );
+    let skipped = p.check("finite_outputs").expect("finite_outputs reported");
+    assert!(skipped.reason.contains("not run"), "{}", r.to_text());
+    assert!(p
+        .check("constructs_with_defaults")
+        .is_some_and(|c| !c.failed()));
+    assert_eq!(r.status(), Status::Failed);
+}
+
+#[test]
 fn a_wrong_abi_major_fails_the_abi_check_naming_both_versions() {
     let r = suite("major-2-plugin");
     assert!(r.input_error.is_none(), "{:?}", r.input_error);
