@@ -13,6 +13,8 @@ fn main() -> ExitCode {
         Command::Run(args) => seahelm::cli::run::run(&cli, args),
         Command::Report(args) => seahelm::cli::report::run(&cli, args),
         Command::Plugins(args) => seahelm::cli::plugins::run(&cli, args),
+        Command::Conformance(args) => seahelm::cli::conformance::run(&cli, args),
+        Command::ConformanceChild(args) => seahelm::conformance::child::run(args),
         Command::Check(args) => seahelm::cli::check::run(&cli, args),
         Command::Tree(args) => seahelm::cli::tree::run(&cli, args),
         Command::Schema(args) => seahelm::cli::schema::run(&cli, args),

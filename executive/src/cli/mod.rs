@@ -1,6 +1,7 @@
 //! Subcommands of the `seahelm` binary, one file each.
 
 pub mod check;
+pub mod conformance;
 pub mod plugins;
 pub mod report;
 pub mod run;
@@ -35,6 +36,11 @@ pub enum Command {
     Report(report::Args),
     /// List the plugins found on the search path, from their own self-description.
     Plugins(plugins::Args),
+    /// Run the plugin conformance suite on a plugin file (docs/CONFORMANCE.md).
+    Conformance(conformance::Args),
+    /// Internal: runs one plugin's checks in a child process for `conformance`.
+    #[command(name = "__conformance-child", hide = true)]
+    ConformanceChild(crate::conformance::child::ChildArgs),
     /// Check a mission before launch: schema, units, vehicle, plugins, abort path.
     Check(check::Args),
     /// Print the expanded behaviour tree of a mission as Graphviz DOT.
