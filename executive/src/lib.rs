@@ -10,7 +10,7 @@ pub mod mission;
 pub mod navigation;
 pub mod plugins;
 pub mod report;
+pub mod run;
 pub mod sim;
 pub mod telemetry;
 pub mod vehicle;
-pub mod run;

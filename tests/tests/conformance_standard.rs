@@ -43,20 +43,6 @@ fn the_default_catalogue_holds_standard_plugins_only() {
     }
 }
 
-/// Defects the suite found in standard plugins, reported to the lead (issue 6); each entry is
-/// (plugin id, check). The owner fixes the plugin, then removes the entry. A listed check that
-/// passes again only prints a notice, so a fix never breaks this test.
-const KNOWN_FAILURES: &[(&str, &str)] = &[
-    // A NaN depth demand is passed through unchanged when the constraint is off or there is
-    // no altitude: neither an error nor a finite safe output.
-    ("seahelm.avoidance.min_altitude", "non_finite_inputs"),
-    // reset() keeps the heading-rate limiter's last output, so the same inputs after a
-    // reset give a different first demand than a fresh instance (traits.rs: reset forgets
-    // all state, "integrators, filters").
-    ("seahelm.guidance.integral_los", "deterministic"),
-    ("seahelm.guidance.adaptive_los", "deterministic"),
-];
-
 #[test]
 fn every_standard_plugin_file_passes_conformance() {
     let files: BTreeSet<String> = catalogue()
@@ -81,18 +67,8 @@ fn every_standard_plugin_file_passes_conformance() {
             let id = p["id"].as_str().unwrap_or("");
             for c in p["checks"].as_array().into_iter().flatten() {
                 let name = c["check"].as_str().unwrap_or("");
-                let known = KNOWN_FAILURES.contains(&(id, name));
-                match (c["outcome"].as_str(), known) {
-                    (Some("fail"), false) => {
-                        failed.push(format!("{id} {name} (seed {seed}): {}", c["reason"]))
-                    }
-                    (Some("fail"), true) => {
-                        eprintln!("known failure, reported to the lead: {id} {name}")
-                    }
-                    (_, true) => {
-                        eprintln!("notice: {id} {name} now passes: remove it from KNOWN_FAILURES")
-                    }
-                    _ => {}
+                if c["outcome"].as_str() == Some("fail") {
+                    failed.push(format!("{id} {name} (seed {seed}): {}", c["reason"]));
                 }
             }
         }

@@ -97,8 +97,6 @@ pub struct Chain {
     parts: ChainParts,
     problem: AllocationProblem,
     active_modes: [usize; 3],
-    last_track: [[f64; 2]; 2],
-    started: bool,
     pub events: EventLog,
 }
 
@@ -120,8 +118,6 @@ impl Chain {
             parts,
             problem,
             active_modes: [usize::MAX; 3],
-            last_track: [[f64::NAN; 2]; 2],
-            started: false,
             events: EventLog::with_capacity(256),
         }
     }
@@ -247,13 +243,10 @@ impl Chain {
             }
         }
 
-        // Guidance (Sec. 4.3): one mode per plane. The integral of (9) belongs to one track:
-        // the horizontal mode is reset whenever the track changes, and a mode is reset when
-        // it becomes active, so no state leaks from an earlier use.
-        let track = [av.goal.start_ne_m, av.goal.destination_ne_m];
-        let track_changed = !self.started || track != self.last_track;
-        self.last_track = track;
-        self.started = true;
+        // Guidance (Sec. 4.3): one mode per plane. A mode is reset when it becomes active, so
+        // no state leaks from an earlier use. Track changes are the mode's own business: the
+        // integral of (9) belongs to one track, and the standard modes clear it when S or D
+        // changes while keeping whatever smooths the heading demand across the switch.
         let gin = GuidanceInput {
             nav: input.nav,
             goal: av.goal,
@@ -266,7 +259,7 @@ impl Chain {
             let Some(slot) = self.parts.modes.get_mut(input.modes[p]) else {
                 continue;
             };
-            let reset = input.modes[p] != self.active_modes[p] || (p == 2 && track_changed);
+            let reset = input.modes[p] != self.active_modes[p];
             self.active_modes[p] = input.modes[p];
             let r = slot.call(t, events, |b| {
                 if reset {

@@ -24,7 +24,9 @@ use serde_json::{json, Map, Value};
 pub const DEFAULT_K_ICT: f64 = 0.002;
 
 fn declares(registry: &Registry, id: &str, param: &str) -> bool {
-    registry.get(id).is_some_and(|d| d.params.iter().any(|p| p.name == param))
+    registry
+        .get(id)
+        .is_some_and(|d| d.params.iter().any(|p| p.name == param))
 }
 
 /// Parameters of guidance mode `id` for this vehicle and mission.
@@ -39,7 +41,10 @@ pub fn mode_params(vehicle: &Vehicle, plan: &Plan, registry: &Registry, id: &str
         p.insert("look_ahead_m".into(), json!(plan.guidance.look_ahead_m));
     }
     if declares(registry, id, "integral_gain_per_s") {
-        let given = p.get("integral_gain_per_s").and_then(Value::as_f64).unwrap_or(0.0);
+        let given = p
+            .get("integral_gain_per_s")
+            .and_then(Value::as_f64)
+            .unwrap_or(0.0);
         let k = match (plan.guidance.integral_cross_track, given > 0.0) {
             (false, _) => 0.0,
             (true, true) => given,
@@ -54,13 +59,16 @@ pub fn mode_params(vehicle: &Vehicle, plan: &Plan, registry: &Registry, id: &str
 /// simulator uses, so the allocation side and the plant see the same h(u); a third party's
 /// model gets the vehicle file's `params` as written.
 fn effector_params(e: &crate::vehicle::Effector, spec_params: &Map<String, Value>) -> Value {
-    let standard = e.model_id == crate::vehicle::THRUSTER_MODEL || e.model_id == crate::vehicle::CONTROL_SURFACE_MODEL;
+    let standard = e.model_id == crate::vehicle::THRUSTER_MODEL
+        || e.model_id == crate::vehicle::CONTROL_SURFACE_MODEL;
     if !standard {
         return Value::Object(spec_params.clone());
     }
     let [lo, hi] = e.bounds;
     match e.physics {
-        EffectorPhysics::Thruster(t) => json!({ "k": t.k, "dead_zone": t.dead_zone, "input_min": lo, "input_max": hi }),
+        EffectorPhysics::Thruster(t) => {
+            json!({ "k": t.k, "dead_zone": t.dead_zone, "input_min": lo, "input_max": hi })
+        }
         EffectorPhysics::ControlSurface(c) => json!({
             "area_m2": c.area, "lift_slope_per_rad": c.lift_slope, "min_speed_mps": c.min_speed,
             "input_min": lo, "input_max": hi,
@@ -91,7 +99,11 @@ pub fn chain(vehicle: &Vehicle, plan: &Plan, registry: &Registry) -> Result<Chai
     }
     let regs = &vehicle.spec.regulators;
     let regulator = |role: &str, s: &crate::vehicle::PluginSlot| -> Result<_, RunError> {
-        let mut slot = Slot::new(role, s.plugin.clone(), registry.new_regulator(&s.plugin, &slot_params(s))?);
+        let mut slot = Slot::new(
+            role,
+            s.plugin.clone(),
+            registry.new_regulator(&s.plugin, &slot_params(s))?,
+        );
         if let Some(fb) = &s.fallback {
             slot = slot.with_fallback(fb.clone(), registry.new_regulator(fb, &slot_params(s))?);
         }
@@ -104,8 +116,14 @@ pub fn chain(vehicle: &Vehicle, plan: &Plan, registry: &Registry) -> Result<Chai
     let mut deliberative = Vec::new();
     for s in &vehicle.spec.avoidance {
         let inst = registry.new_avoidance(&s.plugin, &slot_params(s))?;
-        let deliberate = registry.get(&s.plugin).is_some_and(|d| d.role == PluginRole::AvoidanceDeliberative);
-        let role = if deliberate { "avoidance.deliberative" } else { "avoidance.reactive" };
+        let deliberate = registry
+            .get(&s.plugin)
+            .is_some_and(|d| d.role == PluginRole::AvoidanceDeliberative);
+        let role = if deliberate {
+            "avoidance.deliberative"
+        } else {
+            "avoidance.reactive"
+        };
         let mut slot = Slot::new(role, s.plugin.clone(), inst);
         if let Some(fb) = &s.fallback {
             slot = slot.with_fallback(fb.clone(), registry.new_avoidance(fb, &Value::Null)?);
@@ -118,7 +136,11 @@ pub fn chain(vehicle: &Vehicle, plan: &Plan, registry: &Registry) -> Result<Chai
     }
 
     let a = &vehicle.spec.allocation;
-    let mut allocator = Slot::new("allocation", a.plugin.clone(), registry.new_allocator(&a.plugin, &slot_params(a))?);
+    let mut allocator = Slot::new(
+        "allocation",
+        a.plugin.clone(),
+        registry.new_allocator(&a.plugin, &slot_params(a))?,
+    );
     if let Some(fb) = &a.fallback {
         // The fallback takes its own defaults: the primary's parameters may not fit it.
         allocator = allocator.with_fallback(fb.clone(), registry.new_allocator(fb, &Value::Null)?);
@@ -133,14 +155,26 @@ pub fn chain(vehicle: &Vehicle, plan: &Plan, registry: &Registry) -> Result<Chai
     }
     let mut effectors = Vec::with_capacity(vehicle.effectors.len());
     let mut weights = [1.0; MAX_EFFECTORS];
-    for (i, (e, spec)) in vehicle.effectors.iter().zip(&vehicle.spec.effectors).enumerate() {
+    for (i, (e, spec)) in vehicle
+        .effectors
+        .iter()
+        .zip(&vehicle.spec.effectors)
+        .enumerate()
+    {
         if registry.get(&e.model_id).map(|d| d.kind) != Some(PluginKind::Effector) {
             // Let the registry produce its located "unknown id / wrong kind" error.
             registry.new_effector(&e.model_id, &Value::Null)?;
         }
         let mut model = registry.new_effector(&e.model_id, &effector_params(e, &spec.params))?;
-        let [input_min, input_max] = model.input_bounds().map_err(|f| RunError::Config(f.to_string()))?;
-        let geometry = EffectorGeometry { position_m: e.position_m, direction: e.direction, input_min, input_max };
+        let [input_min, input_max] = model
+            .input_bounds()
+            .map_err(|f| RunError::Config(f.to_string()))?;
+        let geometry = EffectorGeometry {
+            position_m: e.position_m,
+            direction: e.direction,
+            input_min,
+            input_max,
+        };
         weights[i] = e.weight;
         effectors.push(EffectorSlot {
             name: e.name.clone(),

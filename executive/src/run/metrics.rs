@@ -103,7 +103,11 @@ impl MetricsAccumulator {
             cross_track_max_m: self.xt_max,
             depth_error_rms_m: rms(self.depth_sq, self.depth_n),
             heading_error_rms_deg: rms(self.heading_sq, self.heading_n),
-            min_altitude_m: if self.min_alt.is_finite() { self.min_alt } else { 0.0 },
+            min_altitude_m: if self.min_alt.is_finite() {
+                self.min_alt
+            } else {
+                0.0
+            },
             max_depth_m: self.max_depth,
             distance_m: self.distance,
         }
@@ -136,6 +140,9 @@ mod tests {
         assert!((f.depth_error_rms_m - 3.125f64.sqrt()).abs() < 1e-12);
         // 179° − (−179°) wraps to −2°, not 358°.
         assert!((f.heading_error_rms_deg - 2.0).abs() < 1e-9);
-        assert_eq!((f.min_altitude_m, f.max_depth_m, f.distance_m), (70.0, 30.0, 5.0));
+        assert_eq!(
+            (f.min_altitude_m, f.max_depth_m, f.distance_m),
+            (70.0, 30.0, 5.0)
+        );
     }
 }

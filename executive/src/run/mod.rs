@@ -76,7 +76,10 @@ pub enum RunError {
     #[error("{0}")]
     Config(String),
     #[error("cannot write {path}: {source}")]
-    Io { path: PathBuf, source: std::io::Error },
+    Io {
+        path: PathBuf,
+        source: std::io::Error,
+    },
 }
 
 /// One entry of `behaviours` in `summary.json`.
@@ -128,7 +131,12 @@ fn end_status(s: crate::helm::EndStatus) -> &'static str {
 }
 
 /// Flies an already loaded mission.
-pub fn fly(mission: &Mission, vehicle: &Vehicle, registry: &Registry, opts: &RunOptions) -> Result<RunSummary, RunError> {
+pub fn fly(
+    mission: &Mission,
+    vehicle: &Vehicle,
+    registry: &Registry,
+    opts: &RunOptions,
+) -> Result<RunSummary, RunError> {
     let started = Instant::now();
     let mut chain = build::chain(vehicle, &mission.plan, registry)?;
     let (environment, faults, inj) = scenario::world(mission, vehicle).map_err(RunError::Config)?;
@@ -156,7 +164,10 @@ pub fn fly(mission: &Mission, vehicle: &Vehicle, registry: &Registry, opts: &Run
     let behaviour_names: Vec<String> = helm.node_paths().to_vec();
     let mut telemetry = match &opts.out {
         Some(dir) => {
-            std::fs::create_dir_all(dir).map_err(|source| RunError::Io { path: dir.clone(), source })?;
+            std::fs::create_dir_all(dir).map_err(|source| RunError::Io {
+                path: dir.clone(),
+                source,
+            })?;
             Some(Telemetry::start(
                 dir,
                 TelemetryMeta {
@@ -202,7 +213,9 @@ pub fn fly(mission: &Mission, vehicle: &Vehicle, registry: &Registry, opts: &Run
         let inputs = HelmInputs {
             t,
             nav: state,
-            feedback: last.map(|o| o.feedback).unwrap_or(seahelm_plugin_api::GuidanceFeedback::NONE),
+            feedback: last
+                .map(|o| o.feedback)
+                .unwrap_or(seahelm_plugin_api::GuidanceFeedback::NONE),
             depth_sensor_m: readings.depth.map_or(f64::NAN, |d| d.depth_m),
             depth_sensor_valid: readings.depth.is_some_and(|d| d.depth_m.is_finite()),
             actuators_available: available,
@@ -214,7 +227,15 @@ pub fn fly(mission: &Mission, vehicle: &Vehicle, registry: &Registry, opts: &Run
         let out = *helm.tick(&inputs);
         for e in helm.drain_events().collect::<Vec<_>>() {
             let detail = helm.event_detail(&e);
-            emit(Event { t: e.t, kind: e.kind.name(), detail }, &mut events, &mut telemetry);
+            emit(
+                Event {
+                    t: e.t,
+                    kind: e.kind.name(),
+                    detail,
+                },
+                &mut events,
+                &mut telemetry,
+            );
         }
         for b in helm.drain_behaviour_log().collect::<Vec<_>>() {
             behaviours.push(BehaviourSummary {
@@ -230,7 +251,11 @@ pub fn fly(mission: &Mission, vehicle: &Vehicle, registry: &Registry, opts: &Run
         }
         if t >= max_time {
             emit(
-                Event { t, kind: "time_limit", detail: format!("simulation stopped at {max_time} s before the mission ended") },
+                Event {
+                    t,
+                    kind: "time_limit",
+                    detail: format!("simulation stopped at {max_time} s before the mission ended"),
+                },
                 &mut events,
                 &mut telemetry,
             );
@@ -242,11 +267,19 @@ pub fn fly(mission: &Mission, vehicle: &Vehicle, registry: &Registry, opts: &Run
             nav: state,
             goal: out.goal,
             constraints: out.constraints,
-            modes: [out.modes.frontal as usize, out.modes.vertical as usize, out.modes.horizontal as usize],
+            modes: [
+                out.modes.frontal as usize,
+                out.modes.vertical as usize,
+                out.modes.horizontal as usize,
+            ],
             available,
             dt_s: CONTROL_PERIOD_S,
         };
-        let cout = if out.emergency { chain.emergency_output(emergency_cmds, &cin) } else { chain.tick(&cin) };
+        let cout = if out.emergency {
+            chain.emergency_output(emergency_cmds, &cin)
+        } else {
+            chain.tick(&cin)
+        };
         for e in chain.events.drain().collect::<Vec<_>>() {
             emit(e, &mut events, &mut telemetry);
         }
@@ -254,11 +287,18 @@ pub fn fly(mission: &Mission, vehicle: &Vehicle, registry: &Registry, opts: &Run
             sim.step(&cout.commands[..n], dt_sim);
         }
         let truth = sim.truth();
-        let horizontal_running = cout.setpoints.linear[0].active || cout.setpoints.angular[2].active;
+        let horizontal_running =
+            cout.setpoints.linear[0].active || cout.setpoints.angular[2].active;
         metrics.add(&MetricsSample {
-            cross_track_m: cout.feedback.cross_track_m.into_option().filter(|_| horizontal_running),
+            cross_track_m: cout
+                .feedback
+                .cross_track_m
+                .into_option()
+                .filter(|_| horizontal_running),
             depth_error_m: cout.feedback.depth_error_m.into_option(),
-            heading_rad: cout.setpoints.angular[2].active.then_some((cout.setpoints.angular[2].value, state.euler_rad[2])),
+            heading_rad: cout.setpoints.angular[2]
+                .active
+                .then_some((cout.setpoints.angular[2].value, state.euler_rad[2])),
             true_ned_m: truth.position_ned_m,
             true_altitude_m: truth.altitude_m,
         });
@@ -278,7 +318,9 @@ pub fn fly(mission: &Mission, vehicle: &Vehicle, registry: &Registry, opts: &Run
                     allocated: cout.allocated,
                     commands: cout.commands,
                     available,
-                    behaviour: out.active.map_or(u16::MAX, |a| a.min(u16::MAX as u32) as u16),
+                    behaviour: out
+                        .active
+                        .map_or(u16::MAX, |a| a.min(u16::MAX as u32) as u16),
                     emergency: out.emergency,
                 });
             }
@@ -300,7 +342,11 @@ pub fn fly(mission: &Mission, vehicle: &Vehicle, registry: &Registry, opts: &Run
         None => TelemetryStats::default(),
     };
     if stats.dropped > 0 {
-        events.push(Event { t, kind: "telemetry_dropped", detail: format!("{} telemetry records dropped (queue full)", stats.dropped) });
+        events.push(Event {
+            t,
+            kind: "telemetry_dropped",
+            detail: format!("{} telemetry records dropped (queue full)", stats.dropped),
+        });
     }
     let summary = RunSummary {
         mission: mission.spec.name.clone(),
@@ -331,7 +377,11 @@ fn nav_event(e: &crate::navigation::NavEvent) -> Event {
             kind: "nav_source",
             detail: format!("{} → {}", source_name(from), source_name(to)),
         },
-        NavEvent::FixFused { time_s, kind, innovation_m } => Event {
+        NavEvent::FixFused {
+            time_s,
+            kind,
+            innovation_m,
+        } => Event {
             t: time_s,
             kind: "nav_fix",
             detail: format!(

@@ -25,21 +25,35 @@ pub struct Injections {
 }
 
 fn si(q: Option<f64>, what: &str) -> Result<f64, String> {
-    q.filter(|v| v.is_finite()).ok_or_else(|| format!("simulation: `{what}` must be a finite number"))
+    q.filter(|v| v.is_finite())
+        .ok_or_else(|| format!("simulation: `{what}` must be a finite number"))
 }
 
 fn current(spec: &CurrentSpec) -> Result<Current, String> {
     let vec = |speed: f64, towards: f64| [speed * towards.cos(), speed * towards.sin()];
     Ok(match spec {
         CurrentSpec::Constant(c) => {
-            let [n, e] = vec(si(c.speed.get(), "current.speed")?, si(c.towards.get(), "current.towards")?);
-            Current::Constant { north_m_s: n, east_m_s: e }
+            let [n, e] = vec(
+                si(c.speed.get(), "current.speed")?,
+                si(c.towards.get(), "current.towards")?,
+            );
+            Current::Constant {
+                north_m_s: n,
+                east_m_s: e,
+            }
         }
         CurrentSpec::Profile(layers) => {
             let mut pts = Vec::with_capacity(layers.len());
             for l in layers {
-                let [n, e] = vec(si(l.speed.get(), "current.speed")?, si(l.towards.get(), "current.towards")?);
-                pts.push(CurrentPoint { depth_m: si(l.depth.get(), "current.depth")?, north_m_s: n, east_m_s: e });
+                let [n, e] = vec(
+                    si(l.speed.get(), "current.speed")?,
+                    si(l.towards.get(), "current.towards")?,
+                );
+                pts.push(CurrentPoint {
+                    depth_m: si(l.depth.get(), "current.depth")?,
+                    north_m_s: n,
+                    east_m_s: e,
+                });
             }
             Current::Profile(pts)
         }
@@ -57,17 +71,27 @@ fn sensor(s: SensorName) -> SensorId {
 }
 
 /// Builds the simulator's environment and faults from the mission.
-pub fn world(mission: &Mission, vehicle: &Vehicle) -> Result<(Environment, Vec<Fault>, Injections), String> {
+pub fn world(
+    mission: &Mission,
+    vehicle: &Vehicle,
+) -> Result<(Environment, Vec<Fault>, Injections), String> {
     let spec = &mission.spec;
     let sim = spec.simulation.clone().unwrap_or_default();
-    let SimulationSpec { current: cur, seabed, faults, max_time } = sim;
+    let SimulationSpec {
+        current: cur,
+        seabed,
+        faults,
+        max_time,
+    } = sim;
     let origin = GeoPoint {
         lat_deg: si(spec.origin.lat.get(), "origin.lat")?,
         lon_deg: si(spec.origin.lon.get(), "origin.lon")?,
     };
     let seabed = match seabed {
         None => env::SeabedSpec::default(),
-        Some(SeabedSpec::Flat(f)) => env::SeabedSpec::Flat { depth_m: si(f.depth.get(), "seabed.depth")? },
+        Some(SeabedSpec::Flat(f)) => env::SeabedSpec::Flat {
+            depth_m: si(f.depth.get(), "seabed.depth")?,
+        },
         Some(SeabedSpec::Slope(s)) => {
             let g = si(s.gradient.get(), "seabed.gradient")?;
             let dir = si(s.downhill.get(), "seabed.downhill")?;
@@ -88,7 +112,10 @@ pub fn world(mission: &Mission, vehicle: &Vehicle) -> Result<(Environment, Vec<F
     let environment = Environment::from_spec(&env_spec, base)?;
 
     let mut out = Vec::new();
-    let mut inj = Injections { max_time_s: max_time.and_then(|d| d.get()), ..Default::default() };
+    let mut inj = Injections {
+        max_time_s: max_time.and_then(|d| d.get()),
+        ..Default::default()
+    };
     for (i, f) in faults.iter().enumerate() {
         let at_s = si(f.at.get(), "faults.at")?;
         let effector = |index: u8| {
@@ -102,25 +129,46 @@ pub fn world(mission: &Mission, vehicle: &Vehicle) -> Result<(Environment, Vec<F
             })
         };
         let kind = match &f.fault {
-            ms::FaultKind::ActuatorDead(a) => FaultKind::ActuatorDead { effector: effector(a.index)?.name.clone() },
+            ms::FaultKind::ActuatorDead(a) => FaultKind::ActuatorDead {
+                effector: effector(a.index)?.name.clone(),
+            },
             ms::FaultKind::ActuatorStuck(a) => {
                 let e = effector(a.index)?;
                 let v = a.value.as_ref().and_then(|v| v.get());
-                let (value_deg, value_rad_s) = if e.is_thruster() { (None, v) } else { (v, None) };
-                FaultKind::ActuatorStuck { effector: e.name.clone(), value_deg, value_rad_s }
+                let (value_deg, value_rad_s) = if e.is_thruster() {
+                    (None, v)
+                } else {
+                    (v, None)
+                };
+                FaultKind::ActuatorStuck {
+                    effector: e.name.clone(),
+                    value_deg,
+                    value_rad_s,
+                }
             }
             ms::FaultKind::ActuatorReduced(a) => FaultKind::ActuatorReduced {
                 effector: effector(a.index)?.name.clone(),
                 factor: si(a.factor.get(), "faults.factor")?,
             },
-            ms::FaultKind::SensorFrozen(s) => FaultKind::SensorFrozen { sensor: sensor(s.sensor) },
-            ms::FaultKind::SensorNan(s) => FaultKind::SensorNan { sensor: sensor(s.sensor) },
-            ms::FaultKind::SensorDropout(s) => FaultKind::SensorDropout { sensor: sensor(s.sensor) },
+            ms::FaultKind::SensorFrozen(s) => FaultKind::SensorFrozen {
+                sensor: sensor(s.sensor),
+            },
+            ms::FaultKind::SensorNan(s) => FaultKind::SensorNan {
+                sensor: sensor(s.sensor),
+            },
+            ms::FaultKind::SensorDropout(s) => FaultKind::SensorDropout {
+                sensor: sensor(s.sensor),
+            },
             ms::FaultKind::SensorJump(s) => {
                 let off = si(s.offset.get(), "faults.offset")?;
-                FaultKind::SensorJump { sensor: sensor(s.sensor), offset: [off, 0.0, 0.0] }
+                FaultKind::SensorJump {
+                    sensor: sensor(s.sensor),
+                    offset: [off, 0.0, 0.0],
+                }
             }
-            ms::FaultKind::CurrentChange(c) => FaultKind::CurrentChange { current: current(c)? },
+            ms::FaultKind::CurrentChange(c) => FaultKind::CurrentChange {
+                current: current(c)?,
+            },
             ms::FaultKind::Leak(_) => {
                 inj.leak_at_s = Some(inj.leak_at_s.map_or(at_s, |t: f64| t.min(at_s)));
                 continue;
@@ -130,7 +178,11 @@ pub fn world(mission: &Mission, vehicle: &Vehicle) -> Result<(Environment, Vec<F
                 continue;
             }
         };
-        out.push(Fault { at_s, duration_s: None, kind });
+        out.push(Fault {
+            at_s,
+            duration_s: None,
+            kind,
+        });
     }
     Ok((environment, out, inj))
 }

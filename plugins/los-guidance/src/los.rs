@@ -35,11 +35,15 @@ impl<C: Correction> LosMode<C> {
         }
     }
 
-    /// Clears the correction state; keeps the limiter's last output so that the next demand
-    /// stays within the rate bound of the last one.
+    /// Forgets all state, the heading limiter included, as the plugin contract requires:
+    /// after a reset the same inputs give the same outputs. The first demand after a reset
+    /// starts from the vehicle's own heading. Waypoint switches do not need a reset: the
+    /// mode sees the track change itself, clears its correction and keeps the limiter, so
+    /// the heading demand stays within its rate bound across the switch.
     pub fn reset(&mut self) {
         self.correction.reset();
         self.track = None;
+        self.limiter = HeadingLimiter::new(self.limiter.max_rate_radps);
     }
 
     pub fn step(

@@ -62,5 +62,6 @@ fn stepping_allocates_nothing() {
     run(&mut a);
     let after = ALLOCATIONS.load(Ordering::SeqCst);
     assert_eq!(after - before, 0);
-    assert!(i.0.limiter.last().is_some());
+    // The last call of `run` is a reset, which forgets the limiter too.
+    assert!(i.0.limiter.last().is_none());
 }
