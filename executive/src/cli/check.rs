@@ -191,7 +191,13 @@ pub fn check_mission(
         }
         // Strafe and hovering need sway authority.
         let strafe = m.plan.modes[b.modes.horizontal as usize].ends_with("track_following_strafe");
-        if strafe && !facts.sway_authority {
+        let station_keeping = matches!(b.kind, BehaviourKind::Hover { .. });
+        if station_keeping && !facts.sway_authority {
+            errors.push(err(
+                n.at,
+                format!("{}: hover and hold_position need a strafe-capable vehicle, and no effector of {} pushes sideways", n.path, facts.path.display()),
+            ));
+        } else if strafe && !facts.sway_authority {
             errors.push(err(
                 n.at,
                 format!("{}: track_following_strafe needs sway authority, and no effector of {} pushes sideways", n.path, facts.path.display()),

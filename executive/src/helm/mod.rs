@@ -19,6 +19,7 @@ pub mod decorators;
 pub mod dot;
 pub mod events;
 pub mod health;
+pub mod reference;
 mod status;
 mod tree;
 
