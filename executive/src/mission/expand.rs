@@ -885,7 +885,7 @@ impl Expander<'_> {
         );
         let point = |i: u32, end: bool| {
             let off = i as f64 * spacing;
-            let a = if (i % 2 == 0) == end { length } else { 0.0 };
+            let a = if (i & 1 == 0) == end { length } else { 0.0 };
             [
                 start[0] + along[0] * a + across[0] * off,
                 start[1] + along[1] * a + across[1] * off,
