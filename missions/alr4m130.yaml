@@ -56,6 +56,7 @@ tree:
           pitch: 30 deg
       - surface:
           name: surface for fix
+          depth_tolerance: 1 m
           timeout: 2 h
       - wait_gps_fix:
           name: GPS fix
@@ -70,6 +71,7 @@ tree:
           pitch: 30 deg
       - surface:
           name: surface at end
+          depth_tolerance: 1 m
           timeout: 2 h
 simulation:
   seabed:

@@ -39,7 +39,7 @@ tree:
           lower: 1500 m
           hold: 300 s
           pitch: 30 deg
-      - surface: {name: surface at end, timeout: 2 h}
+      - surface: {name: surface at end, depth_tolerance: 1 m, timeout: 2 h}
 simulation:
   seabed:
     flat: {depth: 3000 m}

@@ -170,8 +170,11 @@ pub(crate) fn expand(file: &Path, m: &MissionFile) -> Result<Plan, MissionError>
             kind: PlanKind::Behaviour(Behaviour {
                 kind: BehaviourKind::Surface,
                 depth_m: 0.0,
+                // At the surface means within 1 m, whatever tolerance the mission flies with
+                // (ALR4M130 uses 50 m for its profiles).
                 constraints: Constraints {
                     pitch_min_rad: 0.0_f64.max(x.defaults.constraints.pitch_min_rad),
+                    depth_tolerance_m: x.defaults.constraints.depth_tolerance_m.min(1.0),
                     ..x.defaults.constraints
                 },
                 ..x.defaults.clone()

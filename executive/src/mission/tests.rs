@@ -100,3 +100,16 @@ fn mode_short_names_map_to_standard_ids() {
         ]
     );
 }
+
+#[test]
+fn default_abort_surfaces_within_one_metre_nose_level_or_up() {
+    let src = HEADER.replace("depth_tolerance: 1", "depth_tolerance: 50") + "tree: {surface: {}}\n";
+    let m = Mission::from_str(&src, Path::new("t.yaml")).expect("parses");
+    let PlanKind::Behaviour(b) = &m.plan.abort.kind else {
+        panic!("abort is a behaviour")
+    };
+    assert_eq!(b.kind, BehaviourKind::Surface);
+    assert_eq!(b.constraints.depth_tolerance_m, 1.0);
+    assert_eq!(b.constraints.pitch_min_rad, 0.0);
+    assert_eq!(b.depth_m, 0.0);
+}
