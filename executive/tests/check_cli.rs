@@ -253,3 +253,26 @@ fn committed_schema_matches_seahelm_schema_mission() {
     let v: serde_json::Value = serde_json::from_slice(&out.stdout).expect("the schema is JSON");
     assert_eq!(v["$schema"], "http://json-schema.org/draft-07/schema#");
 }
+
+#[test]
+fn every_mission_validates_against_the_published_schema() {
+    let schema: serde_json::Value = serde_json::from_str(
+        &std::fs::read_to_string(root().join("schemas/mission.schema.json")).expect("schema"),
+    )
+    .expect("schema is JSON");
+    let validator = jsonschema::validator_for(&schema).expect("the schema compiles");
+    for p in missions() {
+        let text = std::fs::read_to_string(&p).expect("mission text");
+        let doc: serde_json::Value = serde_saphyr::from_str(&text).expect("missions are YAML");
+        let errors: Vec<String> = validator
+            .iter_errors(&doc)
+            .map(|e| format!("{} at {}", e, e.instance_path))
+            .collect();
+        assert!(errors.is_empty(), "{}: {errors:#?}", p.display());
+    }
+    // And the schema rejects what the loader rejects, e.g. an angle without a unit.
+    let bad = serde_json::json!({"name": "x", "vehicle": "v", "origin": {"lat": 1, "lon": 2},
+        "defaults": {"speed": 1, "depth_tolerance": 1, "acceptance_radius": 1, "pitch_min": -15,
+        "pitch_max": "15 deg", "modes": {}}, "tree": {"surface": {}}});
+    assert!(!validator.is_valid(&bad));
+}

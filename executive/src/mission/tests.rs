@@ -113,3 +113,20 @@ fn default_abort_surfaces_within_one_metre_nose_level_or_up() {
     assert_eq!(b.constraints.pitch_min_rad, 0.0);
     assert_eq!(b.depth_m, 0.0);
 }
+
+#[test]
+fn simulation_section_reads_every_environment_and_fault_kind() {
+    use super::simulation::{CurrentSpec, FaultKind, SeabedSpec};
+    let m = load(
+        "tree: {surface: {}}\nsimulation:\n  current:\n    profile:\n      - {depth: 0 m, speed: 0.3 m/s, towards: 180 deg}\n      - {depth: 100 m, speed: 0.1 m/s, towards: 170 deg}\n  seabed: {slope: {depth: 80 m, gradient: 0.02, downhill: 0 deg}}\n  max_time: 3 h\n  faults:\n    - {at: 10 s, fault: {actuator_dead: {index: 1}}}\n    - {at: 20 s, fault: {actuator_stuck: {index: 2, value: 0.1}}}\n    - {at: 30 s, fault: {actuator_reduced: {index: 3, factor: 0.5}}}\n    - {at: 40 s, fault: {sensor_frozen: {sensor: depth}}}\n    - {at: 50 s, fault: {sensor_nan: {sensor: dvl}}}\n    - {at: 1 min, fault: {sensor_dropout: {sensor: gps}}}\n    - {at: 70 s, fault: {sensor_jump: {sensor: depth, offset: 12}}}\n    - {at: 80 s, fault: {current_change: {constant: {speed: 1 kn, towards: 90 deg}}}}\n    - {at: 90 s, fault: {leak: {}}}\n    - {at: 100 s, fault: {plugin_fault: {plugin: track_following}}}\n",
+    );
+    let sim = m.spec.simulation.expect("simulation section");
+    assert!(matches!(sim.current, Some(CurrentSpec::Profile(ref l)) if l.len() == 2));
+    assert!(matches!(sim.seabed, Some(SeabedSpec::Slope(_))));
+    assert_eq!(sim.max_time.and_then(|q| q.get()), Some(10_800.0));
+    assert_eq!(sim.faults.len(), 10);
+    assert_eq!(sim.faults[5].at.get(), Some(60.0));
+    assert!(
+        matches!(sim.faults[7].fault, FaultKind::CurrentChange(CurrentSpec::Constant(ref c)) if (c.speed.get().unwrap() - 0.514_444).abs() < 1e-5)
+    );
+}
