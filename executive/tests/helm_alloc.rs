@@ -6,18 +6,29 @@ use seahelm::helm::{reference, Helm, HelmInputs, Outcome};
 use seahelm::mission::Mission;
 use seahelm_plugin_api::{NavState, Path as NePath};
 use std::alloc::{GlobalAlloc, Layout, System};
+use std::cell::Cell;
 use std::path::Path;
-use std::sync::atomic::{AtomicBool, AtomicUsize, Ordering};
 
 struct Counting;
-static COUNT: AtomicUsize = AtomicUsize::new(0);
-static ON: AtomicBool = AtomicBool::new(false);
+
+// Per thread, so that tests running in parallel do not count each other's allocations.
+thread_local! {
+    static ON: Cell<bool> = const { Cell::new(false) };
+    static COUNT: Cell<usize> = const { Cell::new(0) };
+}
+
+fn note() {
+    // `try_with`: the allocator may run while a thread's locals are being torn down.
+    let _ = ON.try_with(|on| {
+        if on.get() {
+            let _ = COUNT.try_with(|c| c.set(c.get() + 1));
+        }
+    });
+}
 
 unsafe impl GlobalAlloc for Counting {
     unsafe fn alloc(&self, l: Layout) -> *mut u8 {
-        if ON.load(Ordering::Relaxed) {
-            COUNT.fetch_add(1, Ordering::Relaxed);
-        }
+        note();
         // SAFETY: forwarded unchanged to the system allocator.
         unsafe { System.alloc(l) }
     }
@@ -26,9 +37,7 @@ unsafe impl GlobalAlloc for Counting {
         unsafe { System.dealloc(p, l) }
     }
     unsafe fn realloc(&self, p: *mut u8, l: Layout, n: usize) -> *mut u8 {
-        if ON.load(Ordering::Relaxed) {
-            COUNT.fetch_add(1, Ordering::Relaxed);
-        }
+        note();
         // SAFETY: forwarded unchanged to the system allocator.
         unsafe { System.realloc(p, l, n) }
     }
@@ -38,11 +47,11 @@ unsafe impl GlobalAlloc for Counting {
 static GLOBAL: Counting = Counting;
 
 fn counted<R>(f: impl FnOnce() -> R) -> (R, usize) {
-    COUNT.store(0, Ordering::SeqCst);
-    ON.store(true, Ordering::SeqCst);
+    COUNT.with(|c| c.set(0));
+    ON.with(|on| on.set(true));
     let r = f();
-    ON.store(false, Ordering::SeqCst);
-    (r, COUNT.load(Ordering::SeqCst))
+    ON.with(|on| on.set(false));
+    (r, COUNT.with(|c| c.get()))
 }
 
 fn tick_and_drain(h: &mut Helm, inp: &HelmInputs) -> Option<Outcome> {
@@ -54,6 +63,12 @@ fn tick_and_drain(h: &mut Helm, inp: &HelmInputs) -> Option<Outcome> {
         std::hint::black_box(r);
     }
     o
+}
+
+#[test]
+fn the_counter_sees_an_allocation() {
+    let (v, n) = counted(|| std::hint::black_box(Vec::<u64>::with_capacity(4)));
+    assert_eq!((v.capacity() >= 4, n), (true, 1));
 }
 
 #[test]

@@ -29,7 +29,7 @@ pub fn mission_yaml(n_legs: usize, k_conditions: usize) -> String {
             CONDITIONS[k % CONDITIONS.len()]
         ));
     }
-    s.push_str("      - sequence:\n          name: legs\n          children:\n");
+    s.push_str("      - memory_sequence:\n          name: legs\n          children:\n");
     let hold = 1000.0 * DT_S;
     for i in 0..n_legs {
         s.push_str(&format!(

@@ -213,6 +213,35 @@ fn parallel_default_needs_all_and_fails_on_the_first_failure() {
     assert_eq!(log(&mut h)[0], ("a".into(), EndStatus::Halted, 0.0, 0.0));
 }
 
+#[test]
+fn memory_sequence_resumes_at_the_interrupted_leg_after_a_guard_recovers() {
+    for (kind, second_run_of) in [("memory_sequence", "b"), ("sequence", "a")] {
+        let body = format!(
+            "tree: {{reactive_fallback: {{children: [\
+             {{reactive_sequence: {{children: [{{depth: {{max: 10}}}}, {{{kind}: {{children: [{}, {}]}}}}]}}}}, {}]}}}}\n",
+            hold("a", 1.0),
+            hold("b", 10.0),
+            hold("recover", 100.0)
+        );
+        let mut h = helm(&body);
+        at(&mut h, 0.0, 0.0, 0.0, 5.0);
+        at(&mut h, 1.0, 0.0, 0.0, 5.0); // a done, b starts
+        at(&mut h, 2.0, 0.0, 0.0, 20.0); // guard fails: b halted, recover runs
+        assert!(h.active_path().unwrap().ends_with("/recover"));
+        at(&mut h, 3.0, 0.0, 0.0, 5.0); // guard passes again
+        assert!(
+            h.active_path()
+                .unwrap()
+                .ends_with(&format!("/{second_run_of}")),
+            "{kind}"
+        );
+        let l = log(&mut h);
+        assert_eq!(l[0], ("a".into(), EndStatus::Success, 0.0, 1.0));
+        assert_eq!(l[1], ("b".into(), EndStatus::Halted, 1.0, 2.0));
+        assert_eq!(l[2], ("recover".into(), EndStatus::Halted, 2.0, 3.0));
+    }
+}
+
 // ---------------------------------------------------------------- decorators
 
 #[test]

@@ -11,6 +11,7 @@ use crate::mission::plan::{Behaviour, Condition, NavSourceName, PlanKind, PlanNo
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub(crate) enum Kind {
     Sequence,
+    MemorySequence,
     Fallback,
     ReactiveSequence,
     ReactiveFallback,
@@ -142,6 +143,7 @@ impl Tree {
     fn push(&mut self, pn: &PlanNode, paths: &mut Vec<String>) -> usize {
         let kind = match &pn.kind {
             PlanKind::Sequence => Kind::Sequence,
+            PlanKind::MemorySequence => Kind::MemorySequence,
             PlanKind::Fallback => Kind::Fallback,
             PlanKind::ReactiveSequence => Kind::ReactiveSequence,
             PlanKind::ReactiveFallback => Kind::ReactiveFallback,
@@ -219,6 +221,7 @@ impl Tree {
     pub fn tick(&mut self, i: usize, ctx: &mut Ctx) -> Status {
         match self.nodes[i].kind {
             Kind::Sequence => controls::sequence::tick(self, i, ctx),
+            Kind::MemorySequence => controls::memory_sequence::tick(self, i, ctx),
             Kind::Fallback => controls::fallback::tick(self, i, ctx),
             Kind::ReactiveSequence => controls::reactive_sequence::tick(self, i, ctx),
             Kind::ReactiveFallback => controls::reactive_fallback::tick(self, i, ctx),
@@ -274,6 +277,20 @@ impl Tree {
                 self.halt(c, ctx);
             }
         }
+        let keep = match self.nodes[i].kind {
+            // Keeps its place across a halt; only completing resets it.
+            Kind::MemorySequence => self.nodes[i].state.cursor,
+            _ => 0,
+        };
+        self.nodes[i].state = NodeState {
+            cursor: keep,
+            ..NodeState::default()
+        };
+    }
+
+    /// Forgets everything about node `i` (which must not be running), including the place
+    /// of a memory sequence.
+    pub fn reset(&mut self, i: usize) {
         self.nodes[i].state = NodeState::default();
     }
 

@@ -481,11 +481,13 @@ impl Expander<'_> {
         };
         Ok(match &n.spec {
             NodeSpec::Sequence(c)
+            | NodeSpec::MemorySequence(c)
             | NodeSpec::Fallback(c)
             | NodeSpec::ReactiveSequence(c)
             | NodeSpec::ReactiveFallback(c) => {
                 let (kind, k) = match &n.spec {
                     NodeSpec::Sequence(_) => (PlanKind::Sequence, "sequence"),
+                    NodeSpec::MemorySequence(_) => (PlanKind::MemorySequence, "memory_sequence"),
                     NodeSpec::Fallback(_) => (PlanKind::Fallback, "fallback"),
                     NodeSpec::ReactiveSequence(_) => {
                         (PlanKind::ReactiveSequence, "reactive_sequence")
@@ -926,9 +928,10 @@ impl Expander<'_> {
             });
             self.bump(at)?;
         }
+        // A memory sequence: interrupted by a guard, the survey resumes at the current leg.
         Ok(PlanNode {
             path,
-            kind: PlanKind::Sequence,
+            kind: PlanKind::MemorySequence,
             children,
             at,
         })

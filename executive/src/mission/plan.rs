@@ -36,6 +36,7 @@ pub struct PlanNode {
 #[derive(Debug, Clone, PartialEq)]
 pub enum PlanKind {
     Sequence,
+    MemorySequence,
     Fallback,
     ReactiveSequence,
     ReactiveFallback,
@@ -64,6 +65,7 @@ impl PlanKind {
     pub fn name(&self) -> &'static str {
         match self {
             PlanKind::Sequence => "sequence",
+            PlanKind::MemorySequence => "memory_sequence",
             PlanKind::Fallback => "fallback",
             PlanKind::ReactiveSequence => "reactive_sequence",
             PlanKind::ReactiveFallback => "reactive_fallback",

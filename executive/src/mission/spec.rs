@@ -207,6 +207,8 @@ impl JsonSchema for Node {
 pub enum NodeSpec {
     // Controls.
     Sequence(ControlSpec),
+    /// A sequence that keeps its place when halted (BehaviorTree.CPP's SequenceWithMemory).
+    MemorySequence(ControlSpec),
     Fallback(ControlSpec),
     ReactiveSequence(ControlSpec),
     ReactiveFallback(ControlSpec),
