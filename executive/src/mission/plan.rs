@@ -246,6 +246,19 @@ pub struct Plan {
 }
 
 impl Plan {
+    /// Adds vehicle-level default health checks: each default whose kind of check the mission
+    /// does not declare itself (the mission's own threshold wins).
+    pub fn merge_health_defaults(&mut self, defaults: &[HealthCheck]) {
+        for d in defaults {
+            let same = |h: &HealthCheck| {
+                std::mem::discriminant(&h.kind) == std::mem::discriminant(&d.kind)
+            };
+            if !self.health.iter().any(same) {
+                self.health.push(d.clone());
+            }
+        }
+    }
+
     /// Every behaviour in the main tree and the abort branch, depth first.
     pub fn behaviours(&self) -> Vec<(&PlanNode, &Behaviour)> {
         fn walk<'a>(n: &'a PlanNode, out: &mut Vec<(&'a PlanNode, &'a Behaviour)>) {

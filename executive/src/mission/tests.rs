@@ -130,3 +130,32 @@ fn simulation_section_reads_every_environment_and_fault_kind() {
         matches!(sim.faults[7].fault, FaultKind::CurrentChange(CurrentSpec::Constant(ref c)) if (c.speed.get().unwrap() - 0.514_444).abs() < 1e-5)
     );
 }
+
+#[test]
+fn vehicle_health_defaults_fill_in_what_the_mission_does_not_declare() {
+    use super::plan::{Action, CheckKind, HealthCheck};
+    let mut m = load(
+        "health:\n  - {check: {max_depth: {limit: 100 m}}, action: abort}\ntree: {surface: {}}\n",
+    );
+    let check = |kind: CheckKind| HealthCheck {
+        name: "vehicle".into(),
+        kind,
+        action: Action::Emergency,
+        debounce_s: 0.0,
+        clear_after_s: 10.0,
+        escalate_after_s: None,
+        at: serde_saphyr::Location::UNKNOWN,
+    };
+    m.plan.merge_health_defaults(&[
+        check(CheckKind::MaxDepth {
+            limit_m: 1500.0,
+            hysteresis_m: 1.0,
+        }),
+        check(CheckKind::Leak),
+    ]);
+    assert_eq!(m.plan.health.len(), 2);
+    assert!(
+        matches!(m.plan.health[0].kind, CheckKind::MaxDepth { limit_m, .. } if limit_m == 100.0)
+    );
+    assert_eq!(m.plan.health[1].kind, CheckKind::Leak);
+}
