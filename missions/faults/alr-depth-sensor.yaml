@@ -20,7 +20,7 @@ defaults:
     horizontal: track_following
 health:
   - name: depth sensor
-    check: {depth_sensor: {stale_after: 5 s, frozen_after: 2 min, max_jump: 50 m}}
+    check: {depth_sensor: {stale_after: 5 s, max_jump: 50 m}}
     action: emergency
   - check: {max_depth: {limit: 1600 m, hysteresis: 20 m}}
     action: abort
