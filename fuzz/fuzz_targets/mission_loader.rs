@@ -9,7 +9,9 @@ use seahelm_plugin_api::NavState;
 use std::path::Path;
 
 fuzz_target!(|data: &[u8]| {
-    let Ok(text) = std::str::from_utf8(data) else { return };
+    let Ok(text) = std::str::from_utf8(data) else {
+        return;
+    };
     if let Ok(m) = Mission::from_str(text, Path::new("fuzz.yaml")) {
         let mut h = Helm::new(&m);
         h.tick(&HelmInputs::nominal(0.0, NavState::AT_ORIGIN));
