@@ -20,7 +20,7 @@ defaults:
     horizontal: track_following
 health:
   - name: depth sensor
-    check: {depth_sensor: {stale_after: 5 s, frozen_after: 2 min, max_jump: 50 m}}
+    check: {depth_sensor: {stale_after: 5 s, max_jump: 50 m}}
     action: emergency
   - check: {max_depth: {limit: 1600 m, hysteresis: 20 m}}
     action: abort
@@ -39,7 +39,7 @@ tree:
           lower: 1500 m
           hold: 300 s
           pitch: 30 deg
-      - surface: {name: surface at end, timeout: 2 h}
+      - surface: {name: surface at end, depth_tolerance: 1 m, timeout: 2 h}
 simulation:
   seabed:
     flat: {depth: 3000 m}

@@ -170,8 +170,11 @@ pub(crate) fn expand(file: &Path, m: &MissionFile) -> Result<Plan, MissionError>
             kind: PlanKind::Behaviour(Behaviour {
                 kind: BehaviourKind::Surface,
                 depth_m: 0.0,
+                // At the surface means within 1 m, whatever tolerance the mission flies with
+                // (ALR4M130 uses 50 m for its profiles).
                 constraints: Constraints {
                     pitch_min_rad: 0.0_f64.max(x.defaults.constraints.pitch_min_rad),
+                    depth_tolerance_m: x.defaults.constraints.depth_tolerance_m.min(1.0),
                     ..x.defaults.constraints
                 },
                 ..x.defaults.clone()
@@ -478,11 +481,13 @@ impl Expander<'_> {
         };
         Ok(match &n.spec {
             NodeSpec::Sequence(c)
+            | NodeSpec::MemorySequence(c)
             | NodeSpec::Fallback(c)
             | NodeSpec::ReactiveSequence(c)
             | NodeSpec::ReactiveFallback(c) => {
                 let (kind, k) = match &n.spec {
                     NodeSpec::Sequence(_) => (PlanKind::Sequence, "sequence"),
+                    NodeSpec::MemorySequence(_) => (PlanKind::MemorySequence, "memory_sequence"),
                     NodeSpec::Fallback(_) => (PlanKind::Fallback, "fallback"),
                     NodeSpec::ReactiveSequence(_) => {
                         (PlanKind::ReactiveSequence, "reactive_sequence")
@@ -885,7 +890,7 @@ impl Expander<'_> {
         );
         let point = |i: u32, end: bool| {
             let off = i as f64 * spacing;
-            let a = if (i % 2 == 0) == end { length } else { 0.0 };
+            let a = if (i & 1 == 0) == end { length } else { 0.0 };
             [
                 start[0] + along[0] * a + across[0] * off,
                 start[1] + along[1] * a + across[1] * off,
@@ -923,9 +928,10 @@ impl Expander<'_> {
             });
             self.bump(at)?;
         }
+        // A memory sequence: interrupted by a guard, the survey resumes at the current leg.
         Ok(PlanNode {
             path,
-            kind: PlanKind::Sequence,
+            kind: PlanKind::MemorySequence,
             children,
             at,
         })
