@@ -31,7 +31,7 @@ health:
     debounce: 30 s
   - check: {leak: {}}
     action: abort
-  - check: {mission_timeout: {limit: 12 h}}
+  - check: {mission_timeout: {limit: 16 h}}
     action: abort
   - check:
       geofence:
@@ -76,4 +76,4 @@ tree:
 simulation:
   seabed:
     flat: {depth: 3000 m}
-  max_time: 12 h
+  max_time: 16 h

@@ -120,6 +120,7 @@ guidance:
   horizontal:
     plugin: seahelm.guidance.track_following
     params: { look_ahead_m: 50.0, integral_gain_per_s: 0.001, integral_limit_m: 50.0 }
+    fallback: seahelm.guidance.integral_los   # takes over if track following faults
 regulators:
   velocity:
     plugin: seahelm.regulator.velocity_pid

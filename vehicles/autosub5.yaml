@@ -142,6 +142,7 @@ guidance:
   horizontal:
     plugin: seahelm.guidance.track_following
     params: { look_ahead_m: 50.0, integral_gain_per_s: 0.0, integral_limit_m: 50.0 }   # look-ahead 50 m (Sec. 5.1); ICT off in AS5M062
+    fallback: seahelm.guidance.integral_los   # takes over if track following faults
 regulators:
   velocity:
     plugin: seahelm.regulator.velocity_pid

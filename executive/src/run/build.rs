@@ -95,7 +95,20 @@ pub fn chain(vehicle: &Vehicle, plan: &Plan, registry: &Registry) -> Result<Chai
             _ => "guidance",
         };
         let m = registry.new_guidance(id, &mode_params(vehicle, plan, registry, id))?;
-        modes.push(Slot::new(plane, id.clone(), m));
+        let mut slot = Slot::new(plane, id.clone(), m);
+        let g = &vehicle.spec.guidance;
+        let fallback = [&g.frontal, &g.vertical, &g.horizontal].into_iter().find(|s| &s.plugin == id).and_then(|s| s.fallback.clone());
+        if let Some(fb) = fallback {
+            if registry.get(&fb).map(|d| d.role) != role {
+                return Err(RunError::Config(format!(
+                    "{}: guidance fallback `{fb}` of `{id}` must serve the same plane",
+                    vehicle.spec.name
+                )));
+            }
+            let f = registry.new_guidance(&fb, &mode_params(vehicle, plan, registry, &fb))?;
+            slot = slot.with_fallback(fb, f);
+        }
+        modes.push(slot);
     }
     let regs = &vehicle.spec.regulators;
     let regulator = |role: &str, s: &crate::vehicle::PluginSlot| -> Result<_, RunError> {

@@ -30,6 +30,11 @@ use std::time::Instant;
 pub const CONTROL_PERIOD_S: f64 = 0.1;
 /// Physics steps per control period (RK4 at 0.01 s).
 pub const PHYSICS_STEPS: usize = 10;
+/// A vehicle shallower than this is at the surface, m.
+pub const SURFACED_DEPTH_M: f64 = 0.5;
+/// How long emergency commands may drive the vehicle towards the surface before the run
+/// stops anyway, s.
+pub const EMERGENCY_LIMIT_S: f64 = 3.0 * 3600.0;
 /// Hard stop when neither the mission nor its `simulation.max_time` ends the run, s.
 pub const DEFAULT_MAX_TIME_S: f64 = 48.0 * 3600.0;
 
@@ -191,6 +196,7 @@ pub fn fly(
     let mut next_record_t = 0.0;
     let mut ticks: u64 = 0;
     let outcome;
+    let mut emergency_since: Option<f64> = None;
     let dt_sim = CONTROL_PERIOD_S / PHYSICS_STEPS as f64;
     let mut t = 0.0;
     let emit = |e: Event, events: &mut Vec<Event>, telemetry: &mut Option<Telemetry>| {
@@ -246,8 +252,34 @@ pub fn fly(
             });
         }
         if let Some(o) = out.outcome {
-            outcome = o;
-            break;
+            if o != Outcome::Emergency {
+                outcome = o;
+                break;
+            }
+            // An emergency ends the mission but not the run: the vehicle file's direct
+            // actuator commands keep driving it until it is at the surface, so the summary
+            // shows where the vehicle ended up.
+            if emergency_since.is_none() {
+                emergency_since = Some(t);
+            }
+            if sim.truth().position_ned_m[2] <= SURFACED_DEPTH_M {
+                emit(
+                    Event { t, kind: "emergency_surfaced", detail: format!("at the surface {:.0} s after the emergency", t - emergency_since.unwrap_or(t)) },
+                    &mut events,
+                    &mut telemetry,
+                );
+                outcome = o;
+                break;
+            }
+            if t - emergency_since.unwrap_or(t) >= EMERGENCY_LIMIT_S {
+                emit(
+                    Event { t, kind: "emergency_not_surfaced", detail: format!("still at {:.1} m after {EMERGENCY_LIMIT_S} s of emergency commands", sim.truth().position_ned_m[2]) },
+                    &mut events,
+                    &mut telemetry,
+                );
+                outcome = o;
+                break;
+            }
         }
         if t >= max_time {
             emit(
@@ -275,7 +307,7 @@ pub fn fly(
             available,
             dt_s: CONTROL_PERIOD_S,
         };
-        let cout = if out.emergency {
+        let cout = if out.emergency || emergency_since.is_some() {
             chain.emergency_output(emergency_cmds, &cin)
         } else {
             chain.tick(&cin)
