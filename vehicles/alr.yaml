@@ -36,6 +36,14 @@ hull:
   lift_area_m2: 2.268               # S = 0.7·L·D (Fossen 2021, Sec. 8.4.2)
   lift_slope_per_rad: 0.557         # C_Lα = π·AR/(1 + √(1 + (AR/2)²)), AR = D²/S = 0.357
   cross_flow_drag_coefficient: 1.1  # circular cylinder, subcritical Re (Hoerner)
+  fixed_fins:
+    # "a fixed vertical fin which houses secondary relocation beacons" (Sec. 2.2): upper aft,
+    # area and lift slope are estimates
+    - name: vertical_fin
+      position_m: [-1.6, 0.0, -0.35]
+      normal: [0.0, 1.0, 0.0]
+      area_m2: 0.12
+      lift_slope_per_rad: 3.0
 effectors:
   - name: propeller
     model: seahelm.effector.thruster

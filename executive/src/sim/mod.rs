@@ -349,7 +349,7 @@ impl Simulator {
     }
 
     fn apply_due_faults(&mut self) {
-        while let Some((at, action)) = self.actions.get(self.next_action) {
+        while let Some((at, action)) = self.actions.get_mut(self.next_action) {
             if *at > self.time + 1e-12 {
                 break;
             }
@@ -360,7 +360,8 @@ impl Simulator {
                     a.fault = ActuatorFault::Stuck(v.unwrap_or(a.position));
                 }
                 Action::Reduced(i, f) => self.actuators.a[*i].effectiveness = *f,
-                Action::Current(c) => self.current = c.clone(),
+                // taken, not cloned: a profile's Vec moves without allocating
+                Action::Current(c) => self.current = std::mem::take(c),
             }
             self.next_action += 1;
         }

@@ -5,6 +5,7 @@
 //! angles are radians; the file's `_deg` keys are converted once, here.
 
 mod error;
+mod locate;
 mod spec;
 
 pub use error::VehicleError;
@@ -18,6 +19,8 @@ use std::path::{Path, PathBuf};
 pub const THRUSTER_MODEL: &str = "seahelm.effector.thruster";
 /// Plugin id of the standard control-surface model.
 pub const CONTROL_SURFACE_MODEL: &str = "seahelm.effector.control_surface";
+/// The most fixed fins a hull may carry (the plant keeps them in a fixed-size array).
+pub const MAX_FIXED_FINS: usize = 8;
 /// The modeline every vehicle file starts with.
 pub const MODELINE: &str = "# yaml-language-server: $schema=../schemas/vehicle.schema.json";
 
@@ -99,7 +102,26 @@ impl Vehicle {
     pub fn from_yaml(text: &str, origin: &str) -> Result<Vehicle, VehicleError> {
         let spec: VehicleSpec =
             serde_saphyr::from_str(text).map_err(|e| VehicleError::parse(origin, &e))?;
-        Vehicle::from_spec(spec, origin)
+        Vehicle::from_spec(spec, origin).map_err(|e| match e {
+            // name the line and column of the offending key, as parse errors do
+            VehicleError::Invalid {
+                path,
+                field,
+                message,
+            } => match locate::locate(text, &field) {
+                Some((line, column)) => VehicleError::Invalid {
+                    path: format!("{path}:{line}:{column}"),
+                    field,
+                    message,
+                },
+                None => VehicleError::Invalid {
+                    path,
+                    field,
+                    message,
+                },
+            },
+            other => other,
+        })
     }
 
     /// Validates a parsed spec.
@@ -175,6 +197,15 @@ impl Vehicle {
                 h.cross_flow_drag_coefficient,
                 "",
             )?;
+            if h.fixed_fins.len() > MAX_FIXED_FINS {
+                return Err(bad(
+                    "hull.fixed_fins".into(),
+                    format!(
+                        "at most {MAX_FIXED_FINS} fixed fins, got {}",
+                        h.fixed_fins.len()
+                    ),
+                ));
+            }
             for (i, fin) in h.fixed_fins.iter().enumerate() {
                 let n = fin.normal.iter().map(|x| x * x).sum::<f64>().sqrt();
                 if !n.is_finite() || (n - 1.0).abs() > 1e-3 {

@@ -145,62 +145,76 @@ fn wrong_type_is_an_error_with_line_and_column() {
 }
 
 #[test]
-fn invalid_values_name_the_field_and_range() {
+fn invalid_values_name_file_line_column_the_field_and_range() {
+    // (from, to, expected message, line of the reported key relative to the changed line)
     let cases = [
         (
             "mass_kg: 1226.0",
             "mass_kg: -1.0",
             "`mass.mass_kg` must be > 0 kg",
+            0,
         ),
         (
             "direction: [0.0, 1.0, 0.0]",
             "direction: [0.0, 2.0, 0.0]",
             "effectors[1] (rudder).direction",
+            0,
         ),
         (
             "input_min_deg: -20.0",
             "input_min_deg: 30.0",
             "need input_min < input_max",
+            0,
         ),
         (
             "e_dof: [X, M, N]",
             "e_dof: [X, M, M]",
             "`e_dof[2]` M is listed twice",
+            0,
         ),
         (
             "complementary_gain: 0.9",
             "complementary_gain: 1.5",
             "must be in [0, 1]",
+            0,
         ),
         (
             "{ effector: rudder, command_deg: 0.0 }",
             "{ effector: rudder, command_rad_s: 0.0 }",
             "give `command_rad_s` for a thruster",
+            0,
         ),
         (
             "{ effector: rudder, command_deg: 0.0 }",
             "{ effector: rudderr, command_deg: 0.0 }",
             "no effector named `rudderr`",
+            0,
         ),
         (
             "model: seahelm.effector.thruster",
             "model: acme.effector.jet",
             "not `acme.effector.jet`",
+            0,
         ),
+        // a missing parameter points at its parent, `params:`, on the line above
         (
             "thrust_coefficient_n_s2: 0.1 ",
             "thrust_coefficient: 0.1 ",
             "missing parameter `thrust_coefficient_n_s2`",
+            -1,
         ),
     ];
-    for (from, to, needle) in cases {
+    for (from, to, needle, offset) in cases {
         let text = alr_text();
         assert!(text.contains(from), "{from}");
-        let e = Vehicle::from_yaml(&text.replacen(from, to, 1), "alr.yaml")
+        let changed = text.replacen(from, to, 1);
+        let e = Vehicle::from_yaml(&changed, "alr.yaml")
             .unwrap_err()
             .to_string();
-        assert!(e.starts_with("alr.yaml: "), "{e}");
         assert!(e.contains(needle), "{needle:?} not in {e:?}");
+        let line = changed.lines().position(|l| l.contains(to)).unwrap() as i64 + 1 + offset;
+        let prefix = format!("alr.yaml:{line}:");
+        assert!(e.starts_with(&prefix), "{prefix} expected: {e}");
     }
 }
 

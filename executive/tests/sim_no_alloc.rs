@@ -1,0 +1,85 @@
+//! The simulator's tick path allocates nothing: `Simulator::step`, `Simulator::sensors` and
+//! `Navigator::update` are run under a counting global allocator after warm-up.
+
+use seahelm::navigation::Navigator;
+use seahelm::sim::{Environment, Fault, FaultKind, Seabed, SensorId, Simulator};
+use seahelm::vehicle::Vehicle;
+use std::alloc::{GlobalAlloc, Layout, System};
+use std::cell::Cell;
+use std::path::Path;
+
+struct Counting;
+
+thread_local! {
+    static ALLOCS: Cell<usize> = const { Cell::new(0) };
+}
+
+unsafe impl GlobalAlloc for Counting {
+    unsafe fn alloc(&self, l: Layout) -> *mut u8 {
+        ALLOCS.with(|a| a.set(a.get() + 1));
+        unsafe { System.alloc(l) }
+    }
+    unsafe fn dealloc(&self, p: *mut u8, l: Layout) {
+        unsafe { System.dealloc(p, l) }
+    }
+    unsafe fn realloc(&self, p: *mut u8, l: Layout, n: usize) -> *mut u8 {
+        ALLOCS.with(|a| a.set(a.get() + 1));
+        unsafe { System.realloc(p, l, n) }
+    }
+}
+
+#[global_allocator]
+static GLOBAL: Counting = Counting;
+
+#[test]
+fn step_sensors_and_navigation_do_not_allocate() {
+    for name in ["alr.yaml", "autosub5.yaml", "ah1.yaml"] {
+        let p = Path::new(env!("CARGO_MANIFEST_DIR"))
+            .join("../vehicles")
+            .join(name);
+        let v = Vehicle::load(&p).unwrap();
+        let env = Environment {
+            seabed: Seabed::Flat(100.0),
+            ..Environment::still_water()
+        };
+        // fault paths run too: a sensor NaN window and an actuator dying mid-run
+        let faults = vec![
+            Fault {
+                at_s: 1.0,
+                duration_s: Some(1.0),
+                kind: FaultKind::SensorNan {
+                    sensor: SensorId::Depth,
+                },
+            },
+            Fault {
+                at_s: 2.0,
+                duration_s: None,
+                kind: FaultKind::ActuatorDead {
+                    effector: v.effectors[0].name.clone(),
+                },
+            },
+        ];
+        let mut s = Simulator::new(&v, env.clone(), faults, 1).unwrap();
+        let mut nav = Navigator::new(&v, env.origin);
+        s.set_state(
+            [0.0, 0.0, 0.1, 0.0, 0.0, 0.0],
+            [0.5, 0.0, 0.0, 0.0, 0.0, 0.0],
+        );
+        let cmd = [20.0, 0.05, 0.05, 10.0, 10.0, 10.0];
+        for _ in 0..10 {
+            s.step(&cmd, 0.01);
+            let r = s.sensors(s.time());
+            nav.update(&r, s.time());
+        }
+        let before = ALLOCS.with(|a| a.get());
+        for _ in 0..4000 {
+            s.step(&cmd, 0.01);
+            let r = s.sensors(s.time());
+            let _ = nav.update(&r, s.time());
+            let _ = s.truth();
+            let _ = s.actuator_availability();
+        }
+        let after = ALLOCS.with(|a| a.get());
+        assert_eq!(after - before, 0, "{name}: allocations in 4000 ticks");
+    }
+}
