@@ -418,6 +418,26 @@ impl Vehicle {
         })
     }
 
+    /// The thrust configuration matrix T of (17)–(18) as fixed-size columns t_i = [f̄_i; r_i ×
+    /// f̄_i], one per effector in file order; columns beyond the vehicle's effectors are zero.
+    /// Availability is not applied here: the allocation leaves unavailable columns out.
+    pub fn tcm_columns(&self) -> [[f64; 6]; MAX_EFFECTORS] {
+        let mut out = [[0.0; 6]; MAX_EFFECTORS];
+        for (o, e) in out.iter_mut().zip(&self.effectors) {
+            *o = e.tcm_column();
+        }
+        out
+    }
+
+    /// The `params` of effector i as the JSON text its model plugin is constructed with
+    /// (`None` beyond the vehicle's effectors).
+    pub fn effector_params_json(&self, i: usize) -> Option<String> {
+        self.spec
+            .effectors
+            .get(i)
+            .map(|e| serde_json::Value::Object(e.params.clone()).to_string())
+    }
+
     /// Weight W = m·g, N.
     pub fn weight_n(&self) -> f64 {
         self.spec.mass.mass_kg * self.spec.gravity_mps2

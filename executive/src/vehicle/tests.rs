@@ -232,3 +232,14 @@ fn schema_derives() {
     let j = serde_json::to_string(&s).unwrap();
     assert!(j.contains("rate_limit_deg_s") && j.contains("e_dof"));
 }
+
+#[test]
+fn tcm_and_plugin_params_for_the_chain() {
+    let v = load("alr.yaml");
+    let t = v.tcm_columns();
+    assert_eq!(t[1], [0.0, 1.0, 0.0, 0.0, 0.0, -1.7]);
+    assert_eq!(t[3], [0.0; 6]);
+    let p: serde_json::Value = serde_json::from_str(&v.effector_params_json(0).unwrap()).unwrap();
+    assert_eq!(p["thrust_coefficient_n_s2"], 0.1);
+    assert_eq!(v.effector_params_json(3), None);
+}
