@@ -38,6 +38,9 @@ pub(crate) struct Actuator {
     pub effectiveness: f64,
     pub mismatch_s: f64,
     pub available: bool,
+    /// Cached lag gain and the dt it is for.
+    pub gain: f64,
+    pub gain_dt: f64,
 }
 
 impl Actuator {
@@ -54,16 +57,27 @@ impl Actuator {
             effectiveness: 1.0,
             mismatch_s: 0.0,
             available: true,
+            gain: 0.0,
+            gain_dt: f64::NAN,
         }
     }
 
-    fn follow(&self, from: f64, cmd: f64, dt: f64) -> f64 {
+    /// 1 − e^(−dt/T), cached for the last dt (the physics step is normally constant).
+    fn lag_gain(&mut self, dt: f64) -> f64 {
+        if dt != self.gain_dt {
+            self.gain_dt = dt;
+            self.gain = if self.tau > 0.0 {
+                1.0 - (-dt / self.tau).exp()
+            } else {
+                1.0
+            };
+        }
+        self.gain
+    }
+
+    fn follow(&self, from: f64, cmd: f64, dt: f64, gain: f64) -> f64 {
         let target = cmd.clamp(self.bounds[0], self.bounds[1]);
-        let step = if self.tau > 0.0 {
-            (target - from) * (1.0 - (-dt / self.tau).exp())
-        } else {
-            target - from
-        };
+        let step = (target - from) * gain;
         let max = self.rate * dt;
         (from + step.clamp(-max, max)).clamp(self.bounds[0], self.bounds[1])
     }
@@ -72,10 +86,11 @@ impl Actuator {
     /// holds its command-side state, as a driver rejecting a bad packet would).
     pub fn step(&mut self, cmd: f64, dt: f64) {
         let cmd = if cmd.is_finite() { cmd } else { self.reference };
-        self.reference = self.follow(self.reference, cmd, dt);
+        let g = self.lag_gain(dt);
+        self.reference = self.follow(self.reference, cmd, dt, g);
         self.position = match self.fault {
-            ActuatorFault::None => self.follow(self.position, cmd, dt),
-            ActuatorFault::Dead if self.thruster => self.follow(self.position, 0.0, dt),
+            ActuatorFault::None => self.follow(self.position, cmd, dt, g),
+            ActuatorFault::Dead if self.thruster => self.follow(self.position, 0.0, dt, g),
             ActuatorFault::Dead => self.position,
             ActuatorFault::Stuck(v) => v,
         };
@@ -111,6 +126,8 @@ impl Actuators {
             effectiveness: 0.0,
             mismatch_s: 0.0,
             available: false,
+            gain: 0.0,
+            gain_dt: f64::NAN,
         };
         let mut a = [blank; MAX_EFFECTORS];
         for (slot, e) in a.iter_mut().zip(effectors) {
@@ -139,6 +156,8 @@ mod tests {
             effectiveness: 1.0,
             mismatch_s: 0.0,
             available: true,
+            gain: 0.0,
+            gain_dt: f64::NAN,
         }
     }
 

@@ -82,6 +82,11 @@ pub fn rotation(phi: f64, theta: f64, psi: f64) -> Matrix3<f64> {
     let (sf, cf) = phi.sin_cos();
     let (st, ct) = theta.sin_cos();
     let (ss, cs) = psi.sin_cos();
+    rotation_from(sf, cf, st, ct, ss, cs)
+}
+
+/// R(Θ) from the sines and cosines of φ, θ, ψ.
+fn rotation_from(sf: f64, cf: f64, st: f64, ct: f64, ss: f64, cs: f64) -> Matrix3<f64> {
     Matrix3::new(
         cs * ct,
         -ss * cf + cs * st * sf,
@@ -341,8 +346,10 @@ impl Plant {
 
     /// ẋ = f(x, u): the state derivative, and τ of the effectors into `forces`.
     pub fn derivative(&self, x: &State, inp: &Inputs, forces: &mut [f64]) -> State {
-        let (phi, theta, psi) = (x[3], x[4], x[5]);
-        let r = rotation(phi, theta, psi);
+        let (sf, cf) = x[3].sin_cos();
+        let (st, ct) = x[4].sin_cos();
+        let (ss, cs) = x[5].sin_cos();
+        let r = rotation_from(sf, cf, st, ct, ss, cs);
         let nu: Vec6 = x.fixed_rows::<6>(6).into_owned();
         let (nr, nu_c_dot) = self.relative(x, &r, inp);
         let tau = self.effector_wrench(&nr, x[2], inp, forces);
@@ -360,14 +367,12 @@ impl Plant {
         // η̇ = J(η)ν: ṗ = R·v, Θ̇ = T(Θ)·ω, T singular at θ = ±90° (cos θ guarded).
         let v = Vector3::new(nu[0], nu[1], nu[2]);
         let p_dot = r * v;
-        let (sf, cf) = phi.sin_cos();
-        let ct = theta.cos();
         let ct = if ct.abs() < 1e-6 {
             1e-6f64.copysign(ct)
         } else {
             ct
         };
-        let tt = theta.sin() / ct;
+        let tt = st / ct;
         let (p, q, rr) = (nu[3], nu[4], nu[5]);
         let mut dx = State::zeros();
         dx[0] = p_dot[0];
