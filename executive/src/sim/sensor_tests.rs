@@ -340,3 +340,24 @@ fn a_gps_jump_offsets_the_fix_for_its_duration() {
         }
     }
 }
+
+#[test]
+fn a_gps_bias_shifts_every_fix() {
+    let mut spec = quiet_alr().spec;
+    if let Some(g) = spec.sensors.gps.as_mut() {
+        g.bias_m = [3.0, -4.0];
+    }
+    let v = Vehicle::from_spec(spec, "biased").unwrap();
+    let mut s = Simulator::new(&v, env(100.0), vec![], 1).unwrap();
+    let plane = TangentPlane::new(s.environment().origin);
+    let mut n = 0;
+    collect(&mut s, &[], 35.0, |sim, r| {
+        if let Some(g) = r.gps {
+            let p = plane.to_ned(g.lat_deg, g.lon_deg, 0.0);
+            let t = sim.truth().position_ned_m;
+            assert!((p[0] - t[0] - 3.0).abs() < 1e-3 && (p[1] - t[1] + 4.0).abs() < 1e-3);
+            n += 1;
+        }
+    });
+    assert!(n >= 5);
+}

@@ -366,8 +366,8 @@ impl SensorModels {
                     ins_error[1] += r.gauss(step);
                 }
                 let pn = spec.position_noise_std_m;
-                let n = s.eta[0] + ins_error[0] + r.gauss(pn) + jump[0];
-                let e = s.eta[1] + ins_error[1] + r.gauss(pn) + jump[1];
+                let n = s.eta[0] + spec.position_bias_m[0] + ins_error[0] + r.gauss(pn) + jump[0];
+                let e = s.eta[1] + spec.position_bias_m[1] + ins_error[1] + r.gauss(pn) + jump[1];
                 let (lat, lon, _) = plane.to_geodetic([n, e, 0.0]);
                 let att = spec.attitude_noise_std_deg.to_radians();
                 let sv = spec.velocity_noise_std_m_s;
@@ -418,8 +418,8 @@ impl SensorModels {
                 let (frozen, nan, drop, jump) = active(SensorId::Gps);
                 let s = history(t - spec.latency_s);
                 let r = &mut rng[SensorId::Gps.index()];
-                let n = s.eta[0] + r.gauss(spec.noise_std_m) + jump[0];
-                let e = s.eta[1] + r.gauss(spec.noise_std_m) + jump[1];
+                let n = s.eta[0] + spec.bias_m[0] + r.gauss(spec.noise_std_m) + jump[0];
+                let e = s.eta[1] + spec.bias_m[1] + r.gauss(spec.noise_std_m) + jump[1];
                 let lost = r.chance(spec.dropout_probability);
                 let (lat, lon, _) = plane.to_geodetic([n, e, 0.0]);
                 let mut fix = PositionFix {
@@ -453,9 +453,9 @@ impl SensorModels {
                 let r = &mut rng[SensorId::Usbl.index()];
                 let range = (s.eta[0].powi(2) + s.eta[1].powi(2) + s.eta[2].powi(2)).sqrt();
                 let sigma = spec.noise_std_m + spec.range_noise_fraction * range;
-                let n = s.eta[0] + r.gauss(sigma) + jump[0];
-                let e = s.eta[1] + r.gauss(sigma) + jump[1];
-                let d = s.eta[2] + r.gauss(sigma) + jump[2];
+                let n = s.eta[0] + spec.bias_m[0] + r.gauss(sigma) + jump[0];
+                let e = s.eta[1] + spec.bias_m[1] + r.gauss(sigma) + jump[1];
+                let d = s.eta[2] + spec.bias_m[2] + r.gauss(sigma) + jump[2];
                 let lost = r.chance(spec.dropout_probability);
                 let (lat, lon, _) = plane.to_geodetic([n, e, 0.0]);
                 let mut fix = PositionFix {

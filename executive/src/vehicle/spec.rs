@@ -300,6 +300,9 @@ pub struct InsSpec {
     pub position_noise_std_m: f64,
     /// Horizontal position random walk, m/√s (the drift between fixes).
     pub position_random_walk_m_sqrt_s: f64,
+    /// Constant position bias [north, east], m.
+    #[serde(default)]
+    pub position_bias_m: [f64; 2],
     pub velocity_noise_std_m_s: f64,
     pub attitude_noise_std_deg: f64,
     pub heading_noise_std_deg: f64,
@@ -323,6 +326,9 @@ pub struct GpsSpec {
     pub max_depth_m: f64,
     /// Horizontal noise, 1σ per axis, m.
     pub noise_std_m: f64,
+    /// Constant horizontal bias [north, east], m.
+    #[serde(default)]
+    pub bias_m: [f64; 2],
     #[serde(default)]
     pub latency_s: f64,
     #[serde(default)]
@@ -340,6 +346,9 @@ pub struct UsblSpec {
     /// Additional noise proportional to slant range from the origin, 1σ as a fraction.
     #[serde(default)]
     pub range_noise_fraction: f64,
+    /// Constant bias [north, east, down], m (e.g. a transducer alignment error).
+    #[serde(default)]
+    pub bias_m: [f64; 3],
     /// Fix age when it arrives (acoustic travel + relay), s.
     #[serde(default)]
     pub latency_s: f64,
