@@ -243,3 +243,12 @@ fn tcm_and_plugin_params_for_the_chain() {
     assert_eq!(p["thrust_coefficient_n_s2"], 0.1);
     assert_eq!(v.effector_params_json(3), None);
 }
+
+#[test]
+fn remus100_reaches_fossens_2_5_m_s_at_1525_rpm() {
+    // MSS remus100.m: "The maximum speed of 2.5 m/s is obtained when the propeller runs at
+    // 1525 rpm in zero currents." k·n² = X_u·u + X_uu·u² with n = 1525·2π/60 = 159.7 rad/s.
+    let v = load("remus100.yaml");
+    let u = v.steady_surge_speed(&[1525.0 * std::f64::consts::TAU / 60.0]);
+    assert!((u - 2.5).abs() < 0.05, "{u}");
+}
