@@ -382,3 +382,55 @@ fn dead_reckoning_drift_over_one_hour_with_dvl() {
     // the compass bias turns the estimate to starboard of the truth: east error positive
     assert!(e[1] - t.position_ned_m[1] > 0.8 * cross);
 }
+
+#[test]
+fn a_usbl_fix_is_fused_like_gps_and_ignored_under_the_ins() {
+    let v = vehicle("autosub5.yaml");
+    let mut nav = Navigator::new(&v, ORIGIN);
+    nav.update(&dr_readings(0.0, 0.0, [0.0; 3]), 0.0);
+    nav.set_position([0.0, 0.0, 30.0]);
+    let (lat, lon, _) = nav.plane().to_geodetic([-40.0, 10.0, 0.0]);
+    let usbl = PositionFix {
+        time_s: 1.0,
+        lat_deg: lat,
+        lon_deg: lon,
+        depth_m: 30.0,
+    };
+    let mut r = dr_readings(1.0, 0.0, [0.0; 3]);
+    r.usbl = Some(usbl);
+    let s = nav.update(&r, 1.0);
+    // 0.9·(0, 0) + 0.1·(−40, 10) = (−4, 1)
+    assert_relative_eq!(s.position_ned_m[0], -4.0, epsilon = 1e-6);
+    assert_relative_eq!(s.position_ned_m[1], 1.0, epsilon = 1e-6);
+    assert!(matches!(
+        nav.events(),
+        [NavEvent::FixFused {
+            kind: FixKind::Usbl,
+            ..
+        }]
+    ));
+    // with a valid INS the INS position is used directly and fixes are not fused on top
+    let (ilat, ilon, _) = nav.plane().to_geodetic([7.0, 8.0, 0.0]);
+    let mut r = dr_readings(2.0, 0.0, [0.0; 3]);
+    r.ins = Some(crate::sim::InsReading {
+        time_s: 2.0,
+        valid: true,
+        lat_deg: ilat,
+        lon_deg: ilon,
+        depth_m: 31.0,
+        euler_rad: [0.0, 0.0, 0.1],
+        velocity_body_mps: [1.0, 0.0, 0.0],
+        rates_radps: [0.0; 3],
+    });
+    r.usbl = Some(usbl);
+    let s = nav.update(&r, 2.0);
+    assert_eq!(s.source, NavSource::Ins);
+    assert_relative_eq!(s.position_ned_m[0], 7.0, epsilon = 1e-6);
+    assert_relative_eq!(s.position_ned_m[1], 8.0, epsilon = 1e-6);
+    assert_eq!(s.position_ned_m[2], 31.0);
+    assert_eq!(
+        switches(&nav),
+        vec![(NavSource::DeadReckoningDvl, NavSource::Ins)]
+    );
+    assert_eq!(nav.events().len(), 1, "no fix fused under the INS");
+}

@@ -252,3 +252,66 @@ fn remus100_reaches_fossens_2_5_m_s_at_1525_rpm() {
     let u = v.steady_surge_speed(&[1525.0 * std::f64::consts::TAU / 60.0]);
     assert!((u - 2.5).abs() < 0.05, "{u}");
 }
+
+/// Lamb's k-factors of a prolate spheroid (Fossen 2021, Sec. 8.4.2), recomputed here so the
+/// vehicle files' added mass and inertia are checked against their stated derivation.
+fn lamb(a: f64, b: f64) -> (f64, f64, f64) {
+    let e = (1.0 - (b / a).powi(2)).sqrt();
+    let l = ((1.0 + e) / (1.0 - e)).ln();
+    let a0 = 2.0 * (1.0 - e * e) / e.powi(3) * (0.5 * l - e);
+    let b0 = 1.0 / (e * e) - (1.0 - e * e) / (2.0 * e.powi(3)) * l;
+    let kp = e.powi(4) * (b0 - a0) / ((2.0 - e * e) * (2.0 * e * e - (2.0 - e * e) * (b0 - a0)));
+    (a0 / (2.0 - a0), b0 / (2.0 - b0), kp)
+}
+
+#[test]
+fn torpedo_files_match_their_documented_derivation() {
+    for f in ["alr.yaml", "autosub5.yaml"] {
+        let s = load(f).spec;
+        let (l, d, v) = (
+            s.dimensions.length_m,
+            s.dimensions.diameter_m,
+            s.dimensions.displacement_m3,
+        );
+        let r = d / 2.0;
+        let m = s.mass.mass_kg;
+        let disp = s.water_density_kgpm3 * v;
+        // solid cylinder inertia
+        let i = s.mass.inertia_kgm2;
+        assert!((i[0] - 0.5 * m * r * r).abs() < 0.06, "{f} Ix");
+        assert!(
+            (i[1] - m * (3.0 * r * r + l * l) / 12.0).abs() < 0.06,
+            "{f} Iy"
+        );
+        // added mass from Lamb's k-factors on the displaced water
+        let (k1, k2, kp) = lamb(l / 2.0, r);
+        let iy_w = disp * (3.0 * r * r + l * l) / 12.0;
+        let expect = [
+            k1 * disp,
+            k2 * disp,
+            k2 * disp,
+            0.3 * i[0],
+            kp * iy_w,
+            kp * iy_w,
+        ];
+        for (k, (got, want)) in s.added_mass.diagonal.iter().zip(expect).enumerate() {
+            assert!(
+                (got - want).abs() < 0.06,
+                "{f} added mass [{k}]: {got} vs {want}"
+            );
+        }
+        // surge drag ½ρC_D·πR² with the documented C_D
+        let cd = if f == "alr.yaml" { 0.2 } else { 0.25 };
+        let xuu = 0.5 * s.water_density_kgpm3 * cd * std::f64::consts::PI * r * r;
+        assert!((s.damping.quadratic[0] - xuu).abs() < 0.006, "{f} X_uu");
+        // hull lift slope from AR = D²/S, S = 0.7LD
+        let h = s.hull.as_ref().unwrap();
+        let sref = 0.7 * l * d;
+        let ar = d * d / sref;
+        let cla = std::f64::consts::PI * ar / (1.0 + (1.0 + (ar / 2.0).powi(2)).sqrt());
+        assert!(
+            (h.lift_area_m2 - sref).abs() < 6e-4 && (h.lift_slope_per_rad - cla).abs() < 6e-4,
+            "{f} hull"
+        );
+    }
+}
