@@ -1,7 +1,7 @@
 //! The plant flown by hand-written controllers (sim::harness, not the GNC plugins): evidence
 //! that the physics supports the closed-loop acceptance figures.
 
-use super::harness::{Ah1Autopilot, AlrAutopilot};
+use super::harness::{Ah1Autopilot, AlrAutopilot, Autosub5Autopilot};
 use super::tests::vehicle;
 use super::*;
 
@@ -75,4 +75,49 @@ fn ah1_holds_2_m_and_heading_while_strafing_at_0_3_m_s() {
         worst_heading.to_degrees()
     );
     assert!((sway - 0.3).abs() < 0.05, "strafing at {sway} m/s");
+}
+
+#[test]
+fn autosub5_at_1_1_m_s_holds_50_m_altitude_over_a_sloping_seabed() {
+    let v = vehicle("autosub5.yaml");
+    // seabed deepening 2 % towards the north, the direction of travel
+    let env = Environment {
+        seabed: Seabed::Sloping {
+            depth_m: 200.0,
+            slope_north: 0.02,
+            slope_east: 0.0,
+        },
+        ..Environment::still_water()
+    };
+    let mut s = Simulator::new(&v, env, vec![], 1).unwrap();
+    // 1.1 m/s: X_u·u + X_uu·u² = 26.7·1.1 + 81.51·1.21 = 128 N, 64 N per propeller
+    let n = (64.0f64 / 0.05).sqrt();
+    assert!((v.steady_surge_speed(&[n, n]) - 1.1).abs() < 0.01);
+    s.set_state(
+        [0.0, 0.0, 150.0, 0.0, 0.0, 0.0],
+        [1.1, 0.0, 0.0, 0.0, 0.0, 0.0],
+    );
+    s.set_actuator_positions(&[n, n]);
+    let ap = Autosub5Autopilot {
+        propeller_rad_s: n,
+        altitude_m: 50.0,
+        heading_rad: 0.0,
+    };
+    let dt = 0.02;
+    let mut worst: f64 = 0.0;
+    for k in 0..(1500.0 / dt) as usize {
+        let t = s.truth();
+        s.step(&ap.commands(&t), dt);
+        if k as f64 * dt > 300.0 {
+            worst = worst.max((s.truth().altitude_m - 50.0).abs());
+        }
+    }
+    let t = s.truth();
+    assert!(
+        t.position_ned_m[0] > 1300.0,
+        "travelled {} m north",
+        t.position_ned_m[0]
+    );
+    println!("Autosub5 hand autopilot: worst altitude error {worst:.2} m over 1200 s");
+    assert!(worst < 5.0, "altitude error {worst} m");
 }

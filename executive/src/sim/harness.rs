@@ -79,3 +79,37 @@ impl Ah1Autopilot {
         out
     }
 }
+
+/// Autosub5 autopilot: both propellers at one speed; altitude → depth demand (like (6)) →
+/// pitch (P, ±15°) → X planes (PD); heading → X planes (PD). The planes are mixed so that
+/// plane i at angle a_i carries f_i = (M_d cos a_i + N_d sin a_i)/(2·2.6): pure pitch and yaw
+/// moments, no roll (Σ cos a = Σ sin a = 0).
+pub struct Autosub5Autopilot {
+    pub propeller_rad_s: f64,
+    pub altitude_m: f64,
+    pub heading_rad: f64,
+}
+
+impl Autosub5Autopilot {
+    pub fn commands(&self, t: &Truth) -> [f64; MAX_EFFECTORS] {
+        let mut u = [0.0; MAX_EFFECTORS];
+        let [_, theta, psi] = t.euler_rad;
+        let [_, q, r] = t.angular_velocity_body_radps;
+        let speed = t.velocity_water_body_mps[0].max(0.3);
+        let k_plane = 0.5 * 1025.0 * speed * speed * 0.15 * 3.0;
+        let depth_d = t.seabed_depth_m - self.altitude_m;
+        let lim15 = 15f64.to_radians();
+        let theta_d = (-0.05 * (depth_d - t.position_ned_m[2])).clamp(-lim15, lim15);
+        let m_d = 6000.0 * (theta_d - theta) - 15000.0 * q;
+        let n_d = 3000.0 * wrap_pi(self.heading_rad - psi) - 8000.0 * r;
+        let lim = 20f64.to_radians();
+        for (k, a_deg) in [-45.0f64, 45.0, 135.0, 225.0].iter().enumerate() {
+            let a = a_deg.to_radians();
+            let f = (m_d * a.cos() + n_d * a.sin()) / (2.0 * 2.6);
+            u[2 + k] = (f / k_plane).clamp(-lim, lim);
+        }
+        u[0] = self.propeller_rad_s;
+        u[1] = self.propeller_rad_s;
+        u
+    }
+}
