@@ -145,62 +145,76 @@ fn wrong_type_is_an_error_with_line_and_column() {
 }
 
 #[test]
-fn invalid_values_name_the_field_and_range() {
+fn invalid_values_name_file_line_column_the_field_and_range() {
+    // (from, to, expected message, line of the reported key relative to the changed line)
     let cases = [
         (
             "mass_kg: 1226.0",
             "mass_kg: -1.0",
             "`mass.mass_kg` must be > 0 kg",
+            0,
         ),
         (
             "direction: [0.0, 1.0, 0.0]",
             "direction: [0.0, 2.0, 0.0]",
             "effectors[1] (rudder).direction",
+            0,
         ),
         (
             "input_min_deg: -20.0",
             "input_min_deg: 30.0",
             "need input_min < input_max",
+            0,
         ),
         (
             "e_dof: [X, M, N]",
             "e_dof: [X, M, M]",
             "`e_dof[2]` M is listed twice",
+            0,
         ),
         (
             "complementary_gain: 0.9",
             "complementary_gain: 1.5",
             "must be in [0, 1]",
+            0,
         ),
         (
             "{ effector: rudder, command_deg: 0.0 }",
             "{ effector: rudder, command_rad_s: 0.0 }",
             "give `command_rad_s` for a thruster",
+            0,
         ),
         (
             "{ effector: rudder, command_deg: 0.0 }",
             "{ effector: rudderr, command_deg: 0.0 }",
             "no effector named `rudderr`",
+            0,
         ),
         (
             "model: seahelm.effector.thruster",
             "model: acme.effector.jet",
             "not `acme.effector.jet`",
+            0,
         ),
+        // a missing parameter points at its parent, `params:`, on the line above
         (
             "thrust_coefficient_n_s2: 0.1 ",
             "thrust_coefficient: 0.1 ",
             "missing parameter `thrust_coefficient_n_s2`",
+            -1,
         ),
     ];
-    for (from, to, needle) in cases {
+    for (from, to, needle, offset) in cases {
         let text = alr_text();
         assert!(text.contains(from), "{from}");
-        let e = Vehicle::from_yaml(&text.replacen(from, to, 1), "alr.yaml")
+        let changed = text.replacen(from, to, 1);
+        let e = Vehicle::from_yaml(&changed, "alr.yaml")
             .unwrap_err()
             .to_string();
-        assert!(e.starts_with("alr.yaml: "), "{e}");
         assert!(e.contains(needle), "{needle:?} not in {e:?}");
+        let line = changed.lines().position(|l| l.contains(to)).unwrap() as i64 + 1 + offset;
+        let prefix = format!("alr.yaml:{line}:");
+        assert!(e.starts_with(&prefix), "{prefix} expected: {e}");
     }
 }
 
@@ -217,4 +231,87 @@ fn schema_derives() {
     let s = schemars::schema_for!(VehicleSpec);
     let j = serde_json::to_string(&s).unwrap();
     assert!(j.contains("rate_limit_deg_s") && j.contains("e_dof"));
+}
+
+#[test]
+fn tcm_and_plugin_params_for_the_chain() {
+    let v = load("alr.yaml");
+    let t = v.tcm_columns();
+    assert_eq!(t[1], [0.0, 1.0, 0.0, 0.0, 0.0, -1.7]);
+    assert_eq!(t[3], [0.0; 6]);
+    let p: serde_json::Value = serde_json::from_str(&v.effector_params_json(0).unwrap()).unwrap();
+    assert_eq!(p["thrust_coefficient_n_s2"], 0.1);
+    assert_eq!(v.effector_params_json(3), None);
+}
+
+#[test]
+fn remus100_reaches_fossens_2_5_m_s_at_1525_rpm() {
+    // MSS remus100.m: "The maximum speed of 2.5 m/s is obtained when the propeller runs at
+    // 1525 rpm in zero currents." k·n² = X_u·u + X_uu·u² with n = 1525·2π/60 = 159.7 rad/s.
+    let v = load("remus100.yaml");
+    let u = v.steady_surge_speed(&[1525.0 * std::f64::consts::TAU / 60.0]);
+    assert!((u - 2.5).abs() < 0.05, "{u}");
+}
+
+/// Lamb's k-factors of a prolate spheroid (Fossen 2021, Sec. 8.4.2), recomputed here so the
+/// vehicle files' added mass and inertia are checked against their stated derivation.
+fn lamb(a: f64, b: f64) -> (f64, f64, f64) {
+    let e = (1.0 - (b / a).powi(2)).sqrt();
+    let l = ((1.0 + e) / (1.0 - e)).ln();
+    let a0 = 2.0 * (1.0 - e * e) / e.powi(3) * (0.5 * l - e);
+    let b0 = 1.0 / (e * e) - (1.0 - e * e) / (2.0 * e.powi(3)) * l;
+    let kp = e.powi(4) * (b0 - a0) / ((2.0 - e * e) * (2.0 * e * e - (2.0 - e * e) * (b0 - a0)));
+    (a0 / (2.0 - a0), b0 / (2.0 - b0), kp)
+}
+
+#[test]
+fn torpedo_files_match_their_documented_derivation() {
+    for f in ["alr.yaml", "autosub5.yaml"] {
+        let s = load(f).spec;
+        let (l, d, v) = (
+            s.dimensions.length_m,
+            s.dimensions.diameter_m,
+            s.dimensions.displacement_m3,
+        );
+        let r = d / 2.0;
+        let m = s.mass.mass_kg;
+        let disp = s.water_density_kgpm3 * v;
+        // solid cylinder inertia
+        let i = s.mass.inertia_kgm2;
+        assert!((i[0] - 0.5 * m * r * r).abs() < 0.06, "{f} Ix");
+        assert!(
+            (i[1] - m * (3.0 * r * r + l * l) / 12.0).abs() < 0.06,
+            "{f} Iy"
+        );
+        // added mass from Lamb's k-factors on the displaced water
+        let (k1, k2, kp) = lamb(l / 2.0, r);
+        let iy_w = disp * (3.0 * r * r + l * l) / 12.0;
+        let expect = [
+            k1 * disp,
+            k2 * disp,
+            k2 * disp,
+            0.3 * i[0],
+            kp * iy_w,
+            kp * iy_w,
+        ];
+        for (k, (got, want)) in s.added_mass.diagonal.iter().zip(expect).enumerate() {
+            assert!(
+                (got - want).abs() < 0.06,
+                "{f} added mass [{k}]: {got} vs {want}"
+            );
+        }
+        // surge drag ½ρC_D·πR² with the documented C_D
+        let cd = if f == "alr.yaml" { 0.2 } else { 0.25 };
+        let xuu = 0.5 * s.water_density_kgpm3 * cd * std::f64::consts::PI * r * r;
+        assert!((s.damping.quadratic[0] - xuu).abs() < 0.006, "{f} X_uu");
+        // hull lift slope from AR = D²/S, S = 0.7LD
+        let h = s.hull.as_ref().unwrap();
+        let sref = 0.7 * l * d;
+        let ar = d * d / sref;
+        let cla = std::f64::consts::PI * ar / (1.0 + (1.0 + (ar / 2.0).powi(2)).sqrt());
+        assert!(
+            (h.lift_area_m2 - sref).abs() < 6e-4 && (h.lift_slope_per_rad - cla).abs() < 6e-4,
+            "{f} hull"
+        );
+    }
 }
