@@ -361,7 +361,7 @@ pub fn fly(
         ticks += 1;
         t = ticks as f64 * CONTROL_PERIOD_S;
         if let Some(pb) = &progress {
-            if ticks % 600 == 0 {
+            if ticks.is_multiple_of(600) {
                 pb.set_position(t as u64);
             }
         }
