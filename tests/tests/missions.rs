@@ -10,23 +10,49 @@ use std::path::PathBuf;
 fn fly(mission: &str) -> (Option<i32>, Value, tempfile::TempDir) {
     let out = tempfile::tempdir().expect("temp dir");
     let path: PathBuf = common::root().join(mission);
-    let o = common::seahelm(&["run", path.to_str().unwrap(), "--out", out.path().to_str().unwrap()]);
-    let text = std::fs::read_to_string(out.path().join("summary.json"))
-        .unwrap_or_else(|e| panic!("{mission}: no summary.json ({e}); stderr: {}", common::stderr(&o)));
+    let o = common::seahelm(&[
+        "run",
+        path.to_str().unwrap(),
+        "--out",
+        out.path().to_str().unwrap(),
+    ]);
+    let text = std::fs::read_to_string(out.path().join("summary.json")).unwrap_or_else(|e| {
+        panic!(
+            "{mission}: no summary.json ({e}); stderr: {}",
+            common::stderr(&o)
+        )
+    });
     let summary: Value = serde_json::from_str(&text).expect("summary.json is JSON");
     (o.status.code(), summary, out)
 }
 
 fn metric(s: &Value, name: &str) -> f64 {
-    s["metrics"][name].as_f64().unwrap_or_else(|| panic!("metrics.{name} missing: {s}"))
+    s["metrics"][name]
+        .as_f64()
+        .unwrap_or_else(|| panic!("metrics.{name} missing: {s}"))
 }
 
 fn kinds(s: &Value) -> Vec<String> {
-    s["events"].as_array().unwrap().iter().map(|e| e["kind"].as_str().unwrap().to_string()).collect()
+    s["events"]
+        .as_array()
+        .unwrap()
+        .iter()
+        .map(|e| e["kind"].as_str().unwrap().to_string())
+        .collect()
 }
 
 fn check_summary_shape(s: &Value) {
-    for key in ["mission", "vehicle", "outcome", "sim_time_s", "wall_time_s", "ticks", "behaviours", "events", "metrics"] {
+    for key in [
+        "mission",
+        "vehicle",
+        "outcome",
+        "sim_time_s",
+        "wall_time_s",
+        "ticks",
+        "behaviours",
+        "events",
+        "metrics",
+    ] {
         assert!(!s[key].is_null(), "summary.json lacks `{key}`");
     }
     for m in [
@@ -69,7 +95,10 @@ fn alr4m130_profiles_between_500_and_1500_m_and_completes() {
     assert_eq!(s["outcome"], "completed", "{s}");
     assert_eq!(code, Some(0));
     let max_depth = metric(&s, "max_depth_m");
-    assert!((1450.0..=1560.0).contains(&max_depth), "max depth {max_depth}");
+    assert!(
+        (1450.0..=1560.0).contains(&max_depth),
+        "max depth {max_depth}"
+    );
     // The integral cross-track term keeps the profiling legs on their tracks.
     assert!(metric(&s, "cross_track_rms_m") < 10.0, "{}", s["metrics"]);
     // The surfacing between the transects fused a GPS fix with (5).
@@ -90,7 +119,10 @@ fn as5_plane_loss_completes_on_the_remaining_planes() {
     let (code, s, _dir) = fly("missions/faults/as5-plane-loss.yaml");
     assert_eq!(s["outcome"], "completed", "{s}");
     assert_eq!(code, Some(0));
-    assert!(kinds(&s).iter().any(|k| k == "health_tripped"), "the lost plane was not noticed");
+    assert!(
+        kinds(&s).iter().any(|k| k == "health_tripped"),
+        "the lost plane was not noticed"
+    );
 }
 
 #[test]
@@ -100,7 +132,11 @@ fn alr_depth_sensor_fault_ends_in_an_emergency_at_the_surface() {
     assert_eq!(code, Some(1));
     let k = kinds(&s);
     assert!(k.iter().any(|k| k == "emergency_surfaced"), "{k:?}");
-    assert!(s["final_position_ned_m"][2].as_f64().unwrap() <= 0.5, "{}", s["final_position_ned_m"]);
+    assert!(
+        s["final_position_ned_m"][2].as_f64().unwrap() <= 0.5,
+        "{}",
+        s["final_position_ned_m"]
+    );
 }
 
 #[test]
@@ -116,8 +152,14 @@ fn plugin_fault_is_contained_by_the_fallback_and_the_mission_completes() {
     assert_eq!(s["outcome"], "completed", "{s}");
     assert_eq!(code, Some(0));
     let ev = s["events"].as_array().unwrap();
-    let fault = ev.iter().find(|e| e["kind"] == "plugin_fault").expect("a plugin_fault event");
-    assert!(fault["detail"].as_str().unwrap().contains("fallback"), "{fault}");
+    let fault = ev
+        .iter()
+        .find(|e| e["kind"] == "plugin_fault")
+        .expect("a plugin_fault event");
+    assert!(
+        fault["detail"].as_str().unwrap().contains("fallback"),
+        "{fault}"
+    );
 }
 
 #[test]
@@ -133,7 +175,11 @@ fn the_same_seed_gives_the_same_run() {
 fn a_mission_that_does_not_parse_is_exit_2_with_its_location() {
     let dir = tempfile::tempdir().unwrap();
     let bad = dir.path().join("bad.yaml");
-    std::fs::write(&bad, "name: X\nvehicle: alr\norigin: {lat: 50, lon: 0}\ndefaults: {speed: fast}\ntree: {}\n").unwrap();
+    std::fs::write(
+        &bad,
+        "name: X\nvehicle: alr\norigin: {lat: 50, lon: 0}\ndefaults: {speed: fast}\ntree: {}\n",
+    )
+    .unwrap();
     let o = common::seahelm(&["run", bad.to_str().unwrap()]);
     assert_eq!(o.status.code(), Some(2), "{}", common::stderr(&o));
     let err = common::stderr(&o);

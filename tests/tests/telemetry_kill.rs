@@ -27,7 +27,9 @@ fn sigkill_mid_run_loses_at_most_the_last_second() {
     // Let it write for a while: until the CSV has a few thousand rows (or 3 s pass).
     while started.elapsed() < Duration::from_secs(3) {
         std::thread::sleep(Duration::from_millis(100));
-        let rows = std::fs::read_to_string(&csv_path).map(|t| t.lines().count()).unwrap_or(0);
+        let rows = std::fs::read_to_string(&csv_path)
+            .map(|t| t.lines().count())
+            .unwrap_or(0);
         if rows > 5000 {
             break;
         }
@@ -36,11 +38,16 @@ fn sigkill_mid_run_loses_at_most_the_last_second() {
     // SIGKILL: no destructor, no flush, no MCAP summary section.
     unsafe { libc::kill(child.id() as i32, libc::SIGKILL) };
     let status = child.wait().unwrap();
-    assert!(status.code().is_none(), "the run ended before it could be killed: {status:?}");
+    assert!(
+        status.code().is_none(),
+        "the run ended before it could be killed: {status:?}"
+    );
     assert!(!out.path().join("summary.json").exists());
 
     let csv_text = std::fs::read_to_string(&csv_path).unwrap();
-    let mut rd = csv::ReaderBuilder::new().flexible(true).from_reader(csv_text.as_bytes());
+    let mut rd = csv::ReaderBuilder::new()
+        .flexible(true)
+        .from_reader(csv_text.as_bytes());
     let header = rd.headers().unwrap().clone();
     let rows: Vec<csv::StringRecord> = rd
         .records()
@@ -55,13 +62,20 @@ fn sigkill_mid_run_loses_at_most_the_last_second() {
     for m in mcap::MessageStream::new(&bytes).unwrap() {
         // The stream ends in the chunk being written when the process died.
         let Ok(m) = m else { break };
-        assert!(m.channel.schema.is_some(), "{} has no schema", m.channel.topic);
+        assert!(
+            m.channel.schema.is_some(),
+            "{} has no schema",
+            m.channel.topic
+        );
         topics.insert(m.channel.topic.clone());
         if m.channel.topic == "/navigation" {
             nav += 1;
         }
     }
-    assert!(topics.contains("/navigation") && topics.contains("/actuators"), "{topics:?}");
+    assert!(
+        topics.contains("/navigation") && topics.contains("/actuators"),
+        "{topics:?}"
+    );
     // The writer produced rows.len() records in `elapsed` seconds; the MCAP may miss at most
     // what it wrote in the last ~second (chunks are closed and flushed every 0.5 s).
     let per_second = rows.len() as f64 / elapsed.max(0.1);

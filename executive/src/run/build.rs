@@ -97,7 +97,10 @@ pub fn chain(vehicle: &Vehicle, plan: &Plan, registry: &Registry) -> Result<Chai
         let m = registry.new_guidance(id, &mode_params(vehicle, plan, registry, id))?;
         let mut slot = Slot::new(plane, id.clone(), m);
         let g = &vehicle.spec.guidance;
-        let fallback = [&g.frontal, &g.vertical, &g.horizontal].into_iter().find(|s| &s.plugin == id).and_then(|s| s.fallback.clone());
+        let fallback = [&g.frontal, &g.vertical, &g.horizontal]
+            .into_iter()
+            .find(|s| &s.plugin == id)
+            .and_then(|s| s.fallback.clone());
         if let Some(fb) = fallback {
             if registry.get(&fb).map(|d| d.role) != role {
                 return Err(RunError::Config(format!(

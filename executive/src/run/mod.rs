@@ -264,7 +264,14 @@ pub fn fly(
             }
             if sim.truth().position_ned_m[2] <= SURFACED_DEPTH_M {
                 emit(
-                    Event { t, kind: "emergency_surfaced", detail: format!("at the surface {:.0} s after the emergency", t - emergency_since.unwrap_or(t)) },
+                    Event {
+                        t,
+                        kind: "emergency_surfaced",
+                        detail: format!(
+                            "at the surface {:.0} s after the emergency",
+                            t - emergency_since.unwrap_or(t)
+                        ),
+                    },
                     &mut events,
                     &mut telemetry,
                 );
@@ -273,7 +280,14 @@ pub fn fly(
             }
             if t - emergency_since.unwrap_or(t) >= EMERGENCY_LIMIT_S {
                 emit(
-                    Event { t, kind: "emergency_not_surfaced", detail: format!("still at {:.1} m after {EMERGENCY_LIMIT_S} s of emergency commands", sim.truth().position_ned_m[2]) },
+                    Event {
+                        t,
+                        kind: "emergency_not_surfaced",
+                        detail: format!(
+                            "still at {:.1} m after {EMERGENCY_LIMIT_S} s of emergency commands",
+                            sim.truth().position_ned_m[2]
+                        ),
+                    },
                     &mut events,
                     &mut telemetry,
                 );
