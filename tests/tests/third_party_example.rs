@@ -71,46 +71,60 @@ fn the_third_party_example_builds_alone_passes_conformance_loads_and_flies() {
     assert_eq!(entry["role"], "horizontal");
     assert_eq!(entry["file"], installed.display().to_string());
 
-    // Selected in a vehicle file, it flies a mission.
-    let help = support::seahelm(&["run", "--help"]);
-    if !help.status.success() {
-        eprintln!(
-            "NOTICE: `seahelm run` is not available yet; skipping the mission flown with {ID} \
-             (remove this skip when `run` lands)"
+    // Selected in a vehicle file (the horizontal slot) and by the mission (its horizontal
+    // mode), it flies AH1M007 without the executive being rebuilt.
+    let vehicle_text = std::fs::read_to_string(support::root().join("vehicles/ah1.yaml"))
+        .expect("vehicles/ah1.yaml is readable");
+    let mut lines: Vec<String> = vehicle_text.lines().map(str::to_string).collect();
+    let h = lines
+        .iter()
+        .position(|l| l.trim_start().starts_with("horizontal:"))
+        .expect("the AH-1 vehicle file has a horizontal guidance plane");
+    lines[h + 1] = format!("    plugin: {ID}");
+    lines[h + 2] = "    params: { look_ahead_m: 5.0 }".to_string();
+    let vehicle = dir.join("ah1-pure-pursuit.yaml");
+    std::fs::write(&vehicle, lines.join("\n") + "\n").expect("vehicle file written");
+    let mission_text = std::fs::read_to_string(support::root().join("missions/ah1m007.yaml"))
+        .expect("missions/ah1m007.yaml is readable")
+        .replace(
+            "horizontal: track_following_strafe",
+            &format!("horizontal: {ID}"),
         );
-    } else {
-        let vehicle_text = std::fs::read_to_string(support::root().join("vehicles/ah1.yaml"))
-            .expect("vehicles/ah1.yaml is readable");
-        let mut lines: Vec<String> = vehicle_text.lines().map(str::to_string).collect();
-        let h = lines
+    assert!(
+        mission_text.contains(ID),
+        "the mission's horizontal mode was not replaced"
+    );
+    let mission = dir.join("ah1m007-pure-pursuit.yaml");
+    std::fs::write(&mission, mission_text).expect("mission written");
+    let out_dir = support::scratch("third-party-run");
+    let run = support::seahelm(&[
+        "run",
+        &mission.display().to_string(),
+        "--vehicle",
+        &vehicle.display().to_string(),
+        "--plugin-path",
+        &dir_arg,
+        "--out",
+        &out_dir.display().to_string(),
+    ]);
+    assert_eq!(
+        run.status.code(),
+        Some(0),
+        "the mission did not complete with {ID}:\n{}{}",
+        support::text(&run.stdout),
+        support::text(&run.stderr)
+    );
+    let summary: Value = serde_json::from_str(
+        &std::fs::read_to_string(out_dir.join("summary.json")).expect("summary.json written"),
+    )
+    .expect("summary.json is JSON");
+    assert!(
+        summary["plugins"].as_array().is_some_and(|p| p
             .iter()
-            .position(|l| l.trim_start().starts_with("horizontal:"))
-            .expect("the AH-1 vehicle file has a horizontal guidance plane");
-        lines[h + 1] = format!("    plugin: {ID}");
-        lines[h + 2] = "    params: { look_ahead_m: 5.0 }".to_string();
-        let vehicle = dir.join("ah1-pure-pursuit.yaml");
-        std::fs::write(&vehicle, lines.join("\n") + "\n").expect("vehicle file written");
-        let out_dir = support::scratch("third-party-run");
-        let mission = support::root().join("missions/ah1m007.yaml");
-        let run = support::seahelm(&[
-            "run",
-            &mission.display().to_string(),
-            "--vehicle",
-            &vehicle.display().to_string(),
-            "--plugin-path",
-            &dir_arg,
-            "--out",
-            &out_dir.display().to_string(),
-        ]);
-        assert_eq!(
-            run.status.code(),
-            Some(0),
-            "the mission did not complete with {ID}:\n{}{}",
-            support::text(&run.stdout),
-            support::text(&run.stderr)
-        );
-        assert!(out_dir.join("summary.json").is_file());
-    }
+            .any(|u| u["id"] == ID && u["role"] == "guidance.horizontal")),
+        "{ID} did not fly: {}",
+        summary["plugins"]
+    );
 
     assert_eq!(
         before,

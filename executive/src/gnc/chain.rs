@@ -127,6 +127,26 @@ impl Chain {
         self.parts.modes.iter().map(|s| s.active_id())
     }
 
+    /// Every slot as `(role, plugin id)`, the primary plugin, in chain order.
+    pub fn plugins(&self) -> Vec<(String, String)> {
+        let p = &self.parts;
+        let mut out: Vec<(String, String)> = Vec::new();
+        let mut add = |role: &str, id: &str| out.push((role.to_string(), id.to_string()));
+        for s in p.reactive.iter().chain(&p.deliberative) {
+            add(&s.role, s.primary_id());
+        }
+        for s in &p.modes {
+            add(&s.role, s.primary_id());
+        }
+        add(&p.velocity.role, p.velocity.primary_id());
+        add(&p.orientation.role, p.orientation.primary_id());
+        add(&p.allocator.role, p.allocator.primary_id());
+        for e in &p.effectors {
+            add(&e.model.role, e.model.primary_id());
+        }
+        out
+    }
+
     pub fn effector_names(&self) -> impl Iterator<Item = &str> {
         self.parts.effectors.iter().map(|e| e.name.as_str())
     }

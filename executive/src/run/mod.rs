@@ -96,6 +96,13 @@ pub struct BehaviourSummary {
     pub end_s: f64,
 }
 
+/// One slot of the chain in `summary.json`.
+#[derive(Debug, Clone, Serialize)]
+pub struct PluginUse {
+    pub role: String,
+    pub id: String,
+}
+
 /// `summary.json`.
 #[derive(Debug, Clone, Serialize)]
 pub struct RunSummary {
@@ -111,6 +118,8 @@ pub struct RunSummary {
     pub events: Vec<Event>,
     pub metrics: Metrics,
     pub telemetry: TelemetryStats,
+    /// The plugin in each slot of the chain, as `{role, id}`.
+    pub plugins: Vec<PluginUse>,
     /// Final true state, for scenario tests: [north, east, depth] m.
     pub final_position_ned_m: [f64; 3],
 }
@@ -406,6 +415,11 @@ pub fn fly(
         events,
         metrics: metrics.finish(),
         telemetry: stats,
+        plugins: chain
+            .plugins()
+            .into_iter()
+            .map(|(role, id)| PluginUse { role, id })
+            .collect(),
         final_position_ned_m: sim.truth().position_ned_m,
     };
     if let Some(dir) = &opts.out {
