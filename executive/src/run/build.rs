@@ -19,9 +19,9 @@ use seahelm_plugin_api::{EffectorGeometry, PluginKind, PluginRole, MAX_EFFECTORS
 use serde_json::{json, Map, Value};
 
 /// k_ICT of (9) used when a mission enables the integral term and the vehicle names no gain,
-/// 1/s. With a 50 m look-ahead it removes a 0.3 m/s cross-current offset in a few minutes
-/// without overshooting (see the cross-current scenario test).
-pub const DEFAULT_K_ICT: f64 = 0.002;
+/// 1/s. On Autosub5 with a 50 m look-ahead it takes a 0.3 m/s cross current's 13 m offset
+/// down to under 0.5 m within the first kilometre of a track (tests/tests/closed_loop.rs).
+pub const DEFAULT_K_ICT: f64 = 0.005;
 
 fn declares(registry: &Registry, id: &str, param: &str) -> bool {
     registry
