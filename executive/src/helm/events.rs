@@ -163,6 +163,11 @@ impl<T> Ring<T> {
         self.q.drain(..)
     }
 
+    /// The oldest entry, removed.
+    pub fn pop(&mut self) -> Option<T> {
+        self.q.pop_front()
+    }
+
     pub fn len(&self) -> usize {
         self.q.len()
     }

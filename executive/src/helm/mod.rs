@@ -436,6 +436,17 @@ impl Helm {
     }
 
     /// Finished behaviours since the last drain, oldest first.
+    /// The oldest queued event, removed (lets the caller format it with [`Helm::event_detail`]
+    /// while draining).
+    pub fn pop_event(&mut self) -> Option<Event> {
+        self.sh.logs.events.pop()
+    }
+
+    /// The oldest finished behaviour, removed.
+    pub fn pop_behaviour(&mut self) -> Option<BehaviourRecord> {
+        self.sh.logs.behaviours.pop()
+    }
+
     pub fn drain_behaviour_log(&mut self) -> impl Iterator<Item = BehaviourRecord> + '_ {
         self.sh.logs.behaviours.drain()
     }

@@ -144,87 +144,132 @@ fn end_status(s: crate::helm::EndStatus) -> &'static str {
     }
 }
 
-/// Flies an already loaded mission.
-pub fn fly(
-    mission: &Mission,
-    vehicle: &Vehicle,
-    registry: &Registry,
-    opts: &RunOptions,
-) -> Result<RunSummary, RunError> {
-    let started = Instant::now();
-    let mut chain = build::chain(vehicle, &mission.plan, registry)?;
-    let (environment, faults, inj) = scenario::world(mission, vehicle).map_err(RunError::Config)?;
-    let origin = environment.origin;
-    let mut sim = Simulator::new(vehicle, environment, faults, opts.seed)?;
-    let mut nav = Navigator::new(vehicle, origin);
-    let mut helm = Helm::new(mission);
-    for (plugin, at) in &inj.plugins {
-        if chain.inject_fault(plugin, *at) == 0 {
-            return Err(RunError::Config(format!(
-                "{}: simulation: plugin fault for `{plugin}`, which this vehicle and mission do not use",
-                mission.file.display()
-            )));
+/// Everything that flies: the plant, navigation, the helm and the chain, advanced one control
+/// period at a time by [`Flight::step`]. `fly` wraps it with telemetry and the summary; the
+/// benchmarks and the allocation test drive it directly.
+pub struct Flight {
+    chain: crate::gnc::Chain,
+    sim: Simulator,
+    nav: Navigator,
+    helm: Helm,
+    inj: scenario::Injections,
+    n: usize,
+    emergency_cmds: [f64; MAX_EFFECTORS],
+    last: Option<ChainOutput>,
+    last_fix_t: f64,
+    emergency_since: Option<f64>,
+    max_time_s: f64,
+    ticks: u64,
+}
+
+/// What one control period did.
+#[derive(Debug, Clone, Copy)]
+pub struct TickReport {
+    /// Mission time at the start of the period, s.
+    pub t: f64,
+    pub nav: NavState,
+    pub helm: crate::helm::HelmOutput,
+    pub chain: ChainOutput,
+    pub available: [bool; MAX_EFFECTORS],
+    /// The plant after the period.
+    pub truth: crate::sim::Truth,
+    /// The emergency bypass drove the actuators.
+    pub emergency: bool,
+}
+
+/// The result of [`Flight::step`].
+#[derive(Debug, Clone, Copy)]
+pub enum Step {
+    Flying(TickReport),
+    Finished(Outcome),
+}
+
+impl Flight {
+    pub fn new(
+        mission: &Mission,
+        vehicle: &Vehicle,
+        registry: &Registry,
+        seed: u64,
+    ) -> Result<Flight, RunError> {
+        let mut chain = build::chain(vehicle, &mission.plan, registry)?;
+        let (environment, faults, inj) =
+            scenario::world(mission, vehicle).map_err(RunError::Config)?;
+        let origin = environment.origin;
+        let sim = Simulator::new(vehicle, environment, faults, seed)?;
+        let nav = Navigator::new(vehicle, origin);
+        let helm = Helm::new(mission);
+        for (plugin, at) in &inj.plugins {
+            if chain.inject_fault(plugin, *at) == 0 {
+                return Err(RunError::Config(format!(
+                    "{}: simulation: plugin fault for `{plugin}`, which this vehicle and mission do not use",
+                    mission.file.display()
+                )));
+            }
         }
-    }
-    let n = vehicle.effectors.len();
-    let emergency_cmds = {
-        let e = vehicle.emergency_commands();
-        let mut out = [0.0; MAX_EFFECTORS];
-        for (o, c) in out.iter_mut().zip(e) {
+        let mut emergency_cmds = [0.0; MAX_EFFECTORS];
+        for (o, c) in emergency_cmds.iter_mut().zip(vehicle.emergency_commands()) {
             *o = c.unwrap_or(0.0);
         }
-        out
-    };
-    let behaviour_names: Vec<String> = helm.node_paths().to_vec();
-    let mut telemetry = match &opts.out {
-        Some(dir) => {
-            std::fs::create_dir_all(dir).map_err(|source| RunError::Io {
-                path: dir.clone(),
-                source,
-            })?;
-            Some(Telemetry::start(
-                dir,
-                TelemetryMeta {
-                    mission: mission.spec.name.clone(),
-                    vehicle: vehicle.spec.name.clone(),
-                    effectors: vehicle.effectors.iter().map(|e| e.name.clone()).collect(),
-                    behaviours: behaviour_names,
-                },
-            )?)
-        }
-        None => None,
-    };
-    let max_time = inj.max_time_s.unwrap_or(DEFAULT_MAX_TIME_S);
-    let progress = opts.progress.then(|| progress_bar(max_time));
+        Ok(Flight {
+            chain,
+            sim,
+            nav,
+            helm,
+            max_time_s: inj.max_time_s.unwrap_or(DEFAULT_MAX_TIME_S),
+            inj,
+            n: vehicle.effectors.len(),
+            emergency_cmds,
+            last: None,
+            last_fix_t: f64::NEG_INFINITY,
+            emergency_since: None,
+            ticks: 0,
+        })
+    }
 
-    let mut events: Vec<Event> = Vec::with_capacity(256);
-    let mut behaviours: Vec<BehaviourSummary> = Vec::new();
-    let mut metrics = MetricsAccumulator::default();
-    let mut last: Option<ChainOutput> = None;
-    let mut last_fix_t = f64::NEG_INFINITY;
-    let mut next_record_t = 0.0;
-    let mut ticks: u64 = 0;
-    let outcome;
-    let mut emergency_since: Option<f64> = None;
-    let dt_sim = CONTROL_PERIOD_S / PHYSICS_STEPS as f64;
-    let mut t = 0.0;
-    let emit = |e: Event, events: &mut Vec<Event>, telemetry: &mut Option<Telemetry>| {
-        if let Some(tel) = telemetry.as_mut() {
-            tel.event(&e);
-        }
-        events.push(e);
-    };
+    pub fn helm(&self) -> &Helm {
+        &self.helm
+    }
 
-    loop {
-        let readings = sim.sensors(t);
-        let state: NavState = nav.update(&readings, t);
-        for e in nav.events() {
-            emit(nav_event(e), &mut events, &mut telemetry);
+    pub fn chain(&self) -> &crate::gnc::Chain {
+        &self.chain
+    }
+
+    pub fn truth(&self) -> crate::sim::Truth {
+        self.sim.truth()
+    }
+
+    /// Mission time of the next step, s.
+    pub fn time(&self) -> f64 {
+        self.ticks as f64 * CONTROL_PERIOD_S
+    }
+
+    pub fn ticks(&self) -> u64 {
+        self.ticks
+    }
+
+    pub fn max_time_s(&self) -> f64 {
+        self.max_time_s
+    }
+
+    /// One control period: sensors → navigation → helm → chain (or the emergency bypass) →
+    /// actuators, then `PHYSICS_STEPS` RK4 steps. Events and finished behaviours go to the
+    /// callbacks (they allocate only when something happens).
+    pub fn step(
+        &mut self,
+        on_event: &mut dyn FnMut(Event),
+        on_behaviour: &mut dyn FnMut(BehaviourSummary),
+    ) -> Step {
+        let t = self.time();
+        let readings = self.sim.sensors(t);
+        let state: NavState = self.nav.update(&readings, t);
+        for e in self.nav.events() {
+            on_event(nav_event(e));
         }
         if readings.gps.is_some() {
-            last_fix_t = t;
+            self.last_fix_t = t;
         }
-        let available = sim.actuator_availability();
+        let available = self.sim.actuator_availability();
+        let last = self.last;
         let inputs = HelmInputs {
             t,
             nav: state,
@@ -235,26 +280,22 @@ pub fn fly(
             depth_sensor_valid: readings.depth.is_some_and(|d| d.depth_m.is_finite()),
             actuators_available: available,
             plugin_faulted: last.is_some_and(|o| o.plugin_failed),
-            gps_fix_age_s: t - last_fix_t,
-            leak: inj.leak_at_s.is_some_and(|at| t >= at),
+            gps_fix_age_s: t - self.last_fix_t,
+            leak: self.inj.leak_at_s.is_some_and(|at| t >= at),
             recommendation: last.as_ref().and_then(|o| o.recommendation.as_ref()),
         };
-        let out = *helm.tick(&inputs);
-        for e in helm.drain_events().collect::<Vec<_>>() {
-            let detail = helm.event_detail(&e);
-            emit(
-                Event {
-                    t: e.t,
-                    kind: e.kind.name(),
-                    detail,
-                },
-                &mut events,
-                &mut telemetry,
-            );
+        let out = *self.helm.tick(&inputs);
+        while let Some(e) = self.helm.pop_event() {
+            let detail = self.helm.event_detail(&e);
+            on_event(Event {
+                t: e.t,
+                kind: e.kind.name(),
+                detail,
+            });
         }
-        for b in helm.drain_behaviour_log().collect::<Vec<_>>() {
-            behaviours.push(BehaviourSummary {
-                name: helm.node_path(b.node).to_string(),
+        while let Some(b) = self.helm.pop_behaviour() {
+            on_behaviour(BehaviourSummary {
+                name: self.helm.node_path(b.node).to_string(),
                 status: end_status(b.status),
                 start_s: b.start_s,
                 end_s: b.end_s,
@@ -262,60 +303,42 @@ pub fn fly(
         }
         if let Some(o) = out.outcome {
             if o != Outcome::Emergency {
-                outcome = o;
-                break;
+                return Step::Finished(o);
             }
             // An emergency ends the mission but not the run: the vehicle file's direct
             // actuator commands keep driving it until it is at the surface, so the summary
             // shows where the vehicle ended up.
-            if emergency_since.is_none() {
-                emergency_since = Some(t);
+            let since = *self.emergency_since.get_or_insert(t);
+            let depth = self.sim.truth().position_ned_m[2];
+            if depth <= SURFACED_DEPTH_M {
+                on_event(Event {
+                    t,
+                    kind: "emergency_surfaced",
+                    detail: format!("at the surface {:.0} s after the emergency", t - since),
+                });
+                return Step::Finished(o);
             }
-            if sim.truth().position_ned_m[2] <= SURFACED_DEPTH_M {
-                emit(
-                    Event {
-                        t,
-                        kind: "emergency_surfaced",
-                        detail: format!(
-                            "at the surface {:.0} s after the emergency",
-                            t - emergency_since.unwrap_or(t)
-                        ),
-                    },
-                    &mut events,
-                    &mut telemetry,
-                );
-                outcome = o;
-                break;
-            }
-            if t - emergency_since.unwrap_or(t) >= EMERGENCY_LIMIT_S {
-                emit(
-                    Event {
-                        t,
-                        kind: "emergency_not_surfaced",
-                        detail: format!(
-                            "still at {:.1} m after {EMERGENCY_LIMIT_S} s of emergency commands",
-                            sim.truth().position_ned_m[2]
-                        ),
-                    },
-                    &mut events,
-                    &mut telemetry,
-                );
-                outcome = o;
-                break;
+            if t - since >= EMERGENCY_LIMIT_S {
+                on_event(Event {
+                    t,
+                    kind: "emergency_not_surfaced",
+                    detail: format!(
+                        "still at {depth:.1} m after {EMERGENCY_LIMIT_S} s of emergency commands"
+                    ),
+                });
+                return Step::Finished(o);
             }
         }
-        if t >= max_time {
-            emit(
-                Event {
-                    t,
-                    kind: "time_limit",
-                    detail: format!("simulation stopped at {max_time} s before the mission ended"),
-                },
-                &mut events,
-                &mut telemetry,
-            );
-            outcome = Outcome::Failed;
-            break;
+        if t >= self.max_time_s {
+            on_event(Event {
+                t,
+                kind: "time_limit",
+                detail: format!(
+                    "simulation stopped at {} s before the mission ended",
+                    self.max_time_s
+                ),
+            });
+            return Step::Finished(Outcome::Failed);
         }
 
         let cin = ChainInput {
@@ -330,68 +353,128 @@ pub fn fly(
             available,
             dt_s: CONTROL_PERIOD_S,
         };
-        let cout = if out.emergency || emergency_since.is_some() {
-            chain.emergency_output(emergency_cmds, &cin)
+        let emergency = out.emergency || self.emergency_since.is_some();
+        let cout = if emergency {
+            self.chain.emergency_output(self.emergency_cmds, &cin)
         } else {
-            chain.tick(&cin)
+            self.chain.tick(&cin)
         };
-        for e in chain.events.drain().collect::<Vec<_>>() {
-            emit(e, &mut events, &mut telemetry);
+        for e in self.chain.events.drain() {
+            on_event(e);
         }
+        let dt_sim = CONTROL_PERIOD_S / PHYSICS_STEPS as f64;
         for _ in 0..PHYSICS_STEPS {
-            sim.step(&cout.commands[..n], dt_sim);
+            self.sim.step(&cout.commands[..self.n], dt_sim);
         }
-        let truth = sim.truth();
-        let horizontal_running =
-            cout.setpoints.linear[0].active || cout.setpoints.angular[2].active;
+        self.last = Some(cout);
+        self.ticks += 1;
+        Step::Flying(TickReport {
+            t,
+            nav: state,
+            helm: out,
+            chain: cout,
+            available,
+            truth: self.sim.truth(),
+            emergency,
+        })
+    }
+}
+
+/// Flies an already loaded mission: [`Flight`] plus telemetry, metrics and the summary.
+pub fn fly(
+    mission: &Mission,
+    vehicle: &Vehicle,
+    registry: &Registry,
+    opts: &RunOptions,
+) -> Result<RunSummary, RunError> {
+    let started = Instant::now();
+    let mut flight = Flight::new(mission, vehicle, registry, opts.seed)?;
+    let mut telemetry = match &opts.out {
+        Some(dir) => {
+            std::fs::create_dir_all(dir).map_err(|source| RunError::Io {
+                path: dir.clone(),
+                source,
+            })?;
+            Some(Telemetry::start(
+                dir,
+                TelemetryMeta {
+                    mission: mission.spec.name.clone(),
+                    vehicle: vehicle.spec.name.clone(),
+                    effectors: vehicle.effectors.iter().map(|e| e.name.clone()).collect(),
+                    behaviours: flight.helm().node_paths().to_vec(),
+                },
+            )?)
+        }
+        None => None,
+    };
+    let progress = opts.progress.then(|| progress_bar(flight.max_time_s()));
+    let mut events: Vec<Event> = Vec::with_capacity(256);
+    let mut behaviours: Vec<BehaviourSummary> = Vec::new();
+    let mut metrics = MetricsAccumulator::default();
+    let mut next_record_t = 0.0;
+    let outcome = loop {
+        let step = flight.step(
+            &mut |e| {
+                if let Some(tel) = telemetry.as_mut() {
+                    tel.event(&e);
+                }
+                events.push(e);
+            },
+            &mut |b| behaviours.push(b),
+        );
+        let r = match step {
+            Step::Finished(o) => break o,
+            Step::Flying(r) => r,
+        };
+        let c = &r.chain;
+        let horizontal_running = c.setpoints.linear[0].active || c.setpoints.angular[2].active;
         metrics.add(&MetricsSample {
-            cross_track_m: cout
+            cross_track_m: c
                 .feedback
                 .cross_track_m
                 .into_option()
                 .filter(|_| horizontal_running),
-            depth_error_m: cout.feedback.depth_error_m.into_option(),
-            heading_rad: cout.setpoints.angular[2]
+            depth_error_m: c.feedback.depth_error_m.into_option(),
+            heading_rad: c.setpoints.angular[2]
                 .active
-                .then_some((cout.setpoints.angular[2].value, state.euler_rad[2])),
-            true_ned_m: truth.position_ned_m,
-            true_altitude_m: truth.altitude_m,
+                .then_some((c.setpoints.angular[2].value, r.nav.euler_rad[2])),
+            true_ned_m: r.truth.position_ned_m,
+            true_altitude_m: r.truth.altitude_m,
         });
         if let Some(tel) = telemetry.as_mut() {
-            if t >= next_record_t {
-                next_record_t = t + opts.telemetry_period_s.max(CONTROL_PERIOD_S) - 1e-9;
+            if r.t >= next_record_t {
+                next_record_t = r.t + opts.telemetry_period_s.max(CONTROL_PERIOD_S) - 1e-9;
                 tel.record(&TickRecord {
-                    nav: state,
-                    truth_ned_m: truth.position_ned_m,
-                    truth_altitude_m: truth.altitude_m,
-                    goal: out.goal,
-                    safe_depth_m: cout.goal.target_depth_m,
-                    constraints: cout.constraints,
-                    setpoints: cout.setpoints,
-                    feedback: cout.feedback,
-                    demand: cout.demand,
-                    allocated: cout.allocated,
-                    commands: cout.commands,
-                    available,
-                    behaviour: out
+                    nav: r.nav,
+                    truth_ned_m: r.truth.position_ned_m,
+                    truth_altitude_m: r.truth.altitude_m,
+                    goal: r.helm.goal,
+                    safe_depth_m: c.goal.target_depth_m,
+                    constraints: c.constraints,
+                    setpoints: c.setpoints,
+                    feedback: c.feedback,
+                    demand: c.demand,
+                    allocated: c.allocated,
+                    commands: c.commands,
+                    available: r.available,
+                    behaviour: r
+                        .helm
                         .active
                         .map_or(u16::MAX, |a| a.min(u16::MAX as u32) as u16),
-                    emergency: out.emergency,
+                    emergency: r.emergency,
                 });
             }
         }
-        last = Some(cout);
-        ticks += 1;
-        t = ticks as f64 * CONTROL_PERIOD_S;
         if let Some(pb) = &progress {
-            if ticks.is_multiple_of(600) {
-                pb.set_position(t as u64);
+            if flight.ticks().is_multiple_of(600) {
+                pb.set_position(flight.time() as u64);
             }
         }
-    }
+    };
     if let Some(pb) = progress {
         pb.finish_and_clear();
     }
+    let t = flight.time();
     let stats = match telemetry {
         Some(tel) => tel.finish()?,
         None => TelemetryStats::default(),
@@ -410,17 +493,18 @@ pub fn fly(
         seed: opts.seed,
         sim_time_s: t,
         wall_time_s: started.elapsed().as_secs_f64(),
-        ticks,
+        ticks: flight.ticks(),
         behaviours,
         events,
         metrics: metrics.finish(),
         telemetry: stats,
-        plugins: chain
+        plugins: flight
+            .chain()
             .plugins()
             .into_iter()
             .map(|(role, id)| PluginUse { role, id })
             .collect(),
-        final_position_ned_m: sim.truth().position_ned_m,
+        final_position_ned_m: flight.truth().position_ned_m,
     };
     if let Some(dir) = &opts.out {
         write_summary(dir, &summary)?;
