@@ -1,0 +1,79 @@
+//! One full tick: the helm plus the GNC chain through the standard `.so` plugins (target:
+//! median ≤ 2 µs), and one whole control period including ten RK4 physics steps, on AS5M062
+//! while its first leg runs. Run after `cargo build --release --workspace`:
+//! `cargo bench -p seahelm --bench full_tick`.
+
+use criterion::{criterion_group, criterion_main, Criterion};
+use seahelm::gnc::ChainInput;
+use seahelm::helm::{Helm, HelmInputs};
+use seahelm::mission::Mission;
+use seahelm::plugins::{Registry, SearchPath};
+use seahelm::run::{build, Flight, Step, CONTROL_PERIOD_S};
+use seahelm::vehicle::Vehicle;
+use seahelm_plugin_api::{NavState, MAX_EFFECTORS};
+use std::hint::black_box;
+use std::path::Path;
+
+fn setup() -> (Mission, Vehicle, Registry) {
+    let root = Path::new(env!("CARGO_MANIFEST_DIR")).join("..");
+    let m = Mission::load(&root.join("missions/as5m062.yaml")).expect("mission");
+    let v = Vehicle::load(root.join("vehicles/autosub5.yaml")).expect("vehicle");
+    let exe = Path::new(env!("CARGO_BIN_EXE_seahelm"));
+    let r = Registry::load(&SearchPath::from_parts(&[], None, Some(exe))).expect("plugins");
+    (m, v, r)
+}
+
+fn bench(c: &mut Criterion) {
+    let (m, v, r) = setup();
+
+    let mut helm = Helm::new(&m);
+    let mut chain = build::chain(&v, &m.plan, &r).expect("chain");
+    let mut nav = NavState::AT_ORIGIN;
+    nav.position_ned_m = [100.0, 2.0, 30.0];
+    nav.velocity_body_mps = [1.1, 0.0, 0.0];
+    let mut t = 0.0;
+    c.bench_function(
+        "helm + chain through the .so plugins (AS5M062, first leg)",
+        |b| {
+            b.iter(|| {
+                t += CONTROL_PERIOD_S;
+                nav.time_s = t;
+                let out = *helm.tick(&HelmInputs::nominal(t, nav));
+                let cin = ChainInput {
+                    nav,
+                    goal: out.goal,
+                    constraints: out.constraints,
+                    modes: [
+                        out.modes.frontal as usize,
+                        out.modes.vertical as usize,
+                        out.modes.horizontal as usize,
+                    ],
+                    available: [true; MAX_EFFECTORS],
+                    dt_s: CONTROL_PERIOD_S,
+                };
+                black_box(chain.tick(&cin));
+                while helm.pop_event().is_some() {}
+                for _ in chain.events.drain() {}
+            })
+        },
+    );
+
+    let mut flight = Flight::new(&m, &v, &r, 1).expect("flight");
+    for _ in 0..600 {
+        flight.step(&mut |_| {}, &mut |_| {});
+    }
+    // The mission ends after ~88,000 periods; a finished flight is replaced by a fresh one
+    // (its construction, amortised over a whole mission, adds ~10 ns per period).
+    c.bench_function("control period with 10 RK4 steps (AS5M062)", |b| {
+        b.iter(|| match flight.step(&mut |_| {}, &mut |_| {}) {
+            Step::Flying(r) => black_box(r.t),
+            Step::Finished(_) => {
+                flight = Flight::new(&m, &v, &r, 1).expect("flight");
+                0.0
+            }
+        })
+    });
+}
+
+criterion_group!(benches, bench);
+criterion_main!(benches);
