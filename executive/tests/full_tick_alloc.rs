@@ -4,8 +4,7 @@
 //! own (their `.so` has its own allocator) are counted by the conformance suite's
 //! `no_tick_allocation` check, which every standard plugin passes.
 
-#[path = "common/alloc.rs"]
-mod alloc;
+seahelm_testkit::counting_allocator!();
 
 use seahelm::mission::Mission;
 use seahelm::plugins::{Registry, SearchPath};
@@ -49,8 +48,9 @@ fn a_steady_control_period_allocates_nothing() {
         let mut allocating = Vec::new();
         for _ in 0..2000 {
             let (mut event, mut ended) = (false, false);
-            let (n, step) =
-                alloc::allocations(|| flight.step(&mut |_| event = true, &mut |_| ended = true));
+            let before = seahelm_testkit::allocations();
+            let step = flight.step(&mut |_| event = true, &mut |_| ended = true);
+            let n = seahelm_testkit::allocations() - before;
             let happened = event || ended;
             assert!(
                 matches!(step, Step::Flying(_)),

@@ -5,53 +5,15 @@
 use seahelm::helm::{reference, Helm, HelmInputs, Outcome};
 use seahelm::mission::Mission;
 use seahelm_plugin_api::{NavState, Path as NePath};
-use std::alloc::{GlobalAlloc, Layout, System};
-use std::cell::Cell;
 use std::path::Path;
 
-struct Counting;
+seahelm_testkit::counting_allocator!();
 
-// Per thread, so that tests running in parallel do not count each other's allocations.
-thread_local! {
-    static ON: Cell<bool> = const { Cell::new(false) };
-    static COUNT: Cell<usize> = const { Cell::new(0) };
-}
-
-fn note() {
-    // `try_with`: the allocator may run while a thread's locals are being torn down.
-    let _ = ON.try_with(|on| {
-        if on.get() {
-            let _ = COUNT.try_with(|c| c.set(c.get() + 1));
-        }
-    });
-}
-
-unsafe impl GlobalAlloc for Counting {
-    unsafe fn alloc(&self, l: Layout) -> *mut u8 {
-        note();
-        // SAFETY: forwarded unchanged to the system allocator.
-        unsafe { System.alloc(l) }
-    }
-    unsafe fn dealloc(&self, p: *mut u8, l: Layout) {
-        // SAFETY: forwarded unchanged to the system allocator.
-        unsafe { System.dealloc(p, l) }
-    }
-    unsafe fn realloc(&self, p: *mut u8, l: Layout, n: usize) -> *mut u8 {
-        note();
-        // SAFETY: forwarded unchanged to the system allocator.
-        unsafe { System.realloc(p, l, n) }
-    }
-}
-
-#[global_allocator]
-static GLOBAL: Counting = Counting;
-
+/// Runs `f` and returns its result with the heap allocations it made on this thread.
 fn counted<R>(f: impl FnOnce() -> R) -> (R, usize) {
-    COUNT.with(|c| c.set(0));
-    ON.with(|on| on.set(true));
+    let before = seahelm_testkit::allocations();
     let r = f();
-    ON.with(|on| on.set(false));
-    (r, COUNT.with(|c| c.get()))
+    (r, seahelm_testkit::allocations() - before)
 }
 
 fn tick_and_drain(h: &mut Helm, inp: &HelmInputs) -> Option<Outcome> {

@@ -4,32 +4,9 @@
 use seahelm::navigation::Navigator;
 use seahelm::sim::{Environment, Fault, FaultKind, Seabed, SensorId, Simulator};
 use seahelm::vehicle::Vehicle;
-use std::alloc::{GlobalAlloc, Layout, System};
-use std::cell::Cell;
 use std::path::Path;
 
-struct Counting;
-
-thread_local! {
-    static ALLOCS: Cell<usize> = const { Cell::new(0) };
-}
-
-unsafe impl GlobalAlloc for Counting {
-    unsafe fn alloc(&self, l: Layout) -> *mut u8 {
-        ALLOCS.with(|a| a.set(a.get() + 1));
-        unsafe { System.alloc(l) }
-    }
-    unsafe fn dealloc(&self, p: *mut u8, l: Layout) {
-        unsafe { System.dealloc(p, l) }
-    }
-    unsafe fn realloc(&self, p: *mut u8, l: Layout, n: usize) -> *mut u8 {
-        ALLOCS.with(|a| a.set(a.get() + 1));
-        unsafe { System.realloc(p, l, n) }
-    }
-}
-
-#[global_allocator]
-static GLOBAL: Counting = Counting;
+seahelm_testkit::counting_allocator!();
 
 #[test]
 fn step_sensors_and_navigation_do_not_allocate() {
@@ -71,7 +48,7 @@ fn step_sensors_and_navigation_do_not_allocate() {
             let r = s.sensors(s.time());
             nav.update(&r, s.time());
         }
-        let before = ALLOCS.with(|a| a.get());
+        let before = seahelm_testkit::allocations();
         for _ in 0..4000 {
             s.step(&cmd, 0.01);
             let r = s.sensors(s.time());
@@ -79,7 +56,7 @@ fn step_sensors_and_navigation_do_not_allocate() {
             let _ = s.truth();
             let _ = s.actuator_availability();
         }
-        let after = ALLOCS.with(|a| a.get());
+        let after = seahelm_testkit::allocations();
         assert_eq!(after - before, 0, "{name}: allocations in 4000 ticks");
     }
 }

@@ -179,6 +179,8 @@ pub struct TickReport {
 
 /// The result of [`Flight::step`].
 #[derive(Debug, Clone, Copy)]
+// Boxing the report would allocate on every tick; it is returned by value on the stack.
+#[allow(clippy::large_enum_variant)]
 pub enum Step {
     Flying(TickReport),
     Finished(Outcome),

@@ -1,33 +1,9 @@
 //! The tick path allocates nothing: after construction and a first call, every mode steps
 //! through the exported module (the FFI box and panic guard included) without a heap allocation.
 
-use std::alloc::{GlobalAlloc, Layout, System};
-use std::sync::atomic::{AtomicUsize, Ordering};
+seahelm_testkit::counting_allocator!();
 
-/// Counts every heap allocation of this test binary (one test per binary, so no other thread
-/// allocates while it runs).
-struct Counting;
-
-static ALLOCATIONS: AtomicUsize = AtomicUsize::new(0);
-
-unsafe impl GlobalAlloc for Counting {
-    unsafe fn alloc(&self, layout: Layout) -> *mut u8 {
-        ALLOCATIONS.fetch_add(1, Ordering::SeqCst);
-        // SAFETY: forwarded unchanged to the system allocator.
-        unsafe { System.alloc(layout) }
-    }
-    unsafe fn dealloc(&self, ptr: *mut u8, layout: Layout) {
-        // SAFETY: forwarded unchanged to the system allocator.
-        unsafe { System.dealloc(ptr, layout) }
-    }
-}
-
-#[global_allocator]
-static GLOBAL: Counting = Counting;
-
-fn allocations() -> usize {
-    ALLOCATIONS.load(Ordering::SeqCst)
-}
+use seahelm_testkit::allocations;
 
 use seahelm_plugin_api::abi_stable::std_types::{ROption, RStr};
 use seahelm_plugin_api::*;

@@ -1,20 +1,11 @@
 //! The real `.so` this crate builds (cargo puts it beside the test binary in `deps/`), loaded
 //! with abi_stable's layout check as the executive loads it, and one call through it.
 
-use seahelm_plugin_api::abi_stable::library::lib_header_from_path;
 use seahelm_plugin_api::abi_stable::std_types::RStr;
 use seahelm_plugin_api::*;
 
 fn module() -> SeahelmModuleRef {
-    let exe = std::env::current_exe().unwrap();
-    let path = exe.parent().unwrap().join(format!(
-        "{}seahelm_guidance{}",
-        std::env::consts::DLL_PREFIX,
-        std::env::consts::DLL_SUFFIX
-    ));
-    lib_header_from_path(&path)
-        .and_then(|h| h.init_root_module::<SeahelmModuleRef>())
-        .unwrap_or_else(|e| panic!("{}: {e}", path.display()))
+    seahelm_testkit::load_own_so("seahelm_guidance")
 }
 
 #[test]

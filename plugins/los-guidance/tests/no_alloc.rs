@@ -3,27 +3,8 @@
 
 use seahelm_los_guidance::{AdaptiveLos, IntegralLos};
 use seahelm_plugin_api::*;
-use std::alloc::{GlobalAlloc, Layout, System};
-use std::sync::atomic::{AtomicUsize, Ordering};
-
-struct Counting;
-
-static ALLOCATIONS: AtomicUsize = AtomicUsize::new(0);
-
-unsafe impl GlobalAlloc for Counting {
-    unsafe fn alloc(&self, layout: Layout) -> *mut u8 {
-        ALLOCATIONS.fetch_add(1, Ordering::SeqCst);
-        // SAFETY: forwarded unchanged to the system allocator.
-        unsafe { System.alloc(layout) }
-    }
-    unsafe fn dealloc(&self, ptr: *mut u8, layout: Layout) {
-        // SAFETY: `ptr` came from `System.alloc` with this layout.
-        unsafe { System.dealloc(ptr, layout) }
-    }
-}
-
-#[global_allocator]
-static GLOBAL: Counting = Counting;
+seahelm_testkit::counting_allocator!();
+use seahelm_testkit::allocations;
 
 fn run<G: Guidance>(g: &mut G) {
     let mut out = PlaneOutput::INACTIVE;
@@ -57,10 +38,10 @@ fn run<G: Guidance>(g: &mut G) {
 fn stepping_allocates_nothing() {
     let mut i = IntegralLos::with(50.0, 0.3, 10.0);
     let mut a = AdaptiveLos::with(50.0, 2e-4, 30.0, 10.0);
-    let before = ALLOCATIONS.load(Ordering::SeqCst);
+    let before = allocations();
     run(&mut i);
     run(&mut a);
-    let after = ALLOCATIONS.load(Ordering::SeqCst);
+    let after = allocations();
     assert_eq!(after - before, 0);
     // The last call of `run` is a reset, which forgets the limiter too.
     assert!(i.0.limiter.last().is_none());

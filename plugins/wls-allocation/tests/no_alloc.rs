@@ -7,27 +7,8 @@ mod common;
 
 use seahelm_plugin_api::{AllocationResult, Allocator};
 use seahelm_wls_allocation::{WlsAllocation, WlsSettings};
-use std::alloc::{GlobalAlloc, Layout, System};
-use std::sync::atomic::{AtomicUsize, Ordering};
-
-struct Counting;
-
-static ALLOCATIONS: AtomicUsize = AtomicUsize::new(0);
-
-unsafe impl GlobalAlloc for Counting {
-    unsafe fn alloc(&self, layout: Layout) -> *mut u8 {
-        ALLOCATIONS.fetch_add(1, Ordering::SeqCst);
-        // SAFETY: forwarded unchanged to the system allocator.
-        unsafe { System.alloc(layout) }
-    }
-    unsafe fn dealloc(&self, ptr: *mut u8, layout: Layout) {
-        // SAFETY: `ptr` came from `System.alloc` with this layout.
-        unsafe { System.dealloc(ptr, layout) }
-    }
-}
-
-#[global_allocator]
-static GLOBAL: Counting = Counting;
+seahelm_testkit::counting_allocator!();
+use seahelm_testkit::allocations;
 
 #[test]
 fn solving_allocates_nothing() {
@@ -44,7 +25,7 @@ fn solving_allocates_nothing() {
         ..WlsSettings::default()
     });
     let mut out = AllocationResult::ZERO;
-    let before = ALLOCATIONS.load(Ordering::SeqCst);
+    let before = allocations();
     for p in &problems {
         for d in demands {
             let mut p = *p;
@@ -53,7 +34,7 @@ fn solving_allocates_nothing() {
         }
     }
     a.reset();
-    let after = ALLOCATIONS.load(Ordering::SeqCst);
+    let after = allocations();
     assert_eq!(
         after - before,
         0,
