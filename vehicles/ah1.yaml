@@ -125,7 +125,7 @@ sensors:
 navigation:
   complementary_gain: 0.9
   sensor_timeout_s: 1.0
-e_dof: [X, Y, Z, K, M, N]   # all six (Sec. 5.3)
+e_dof: ["X", "Y", "Z", "K", "M", "N"]   # all six (Sec. 5.3)
 guidance:
   frontal:
     plugin: seahelm.guidance.roll_passthrough      # roll demand 0 (Sec. 5.3)

@@ -118,7 +118,7 @@ sensors:
 navigation:
   complementary_gain: 0.9
   sensor_timeout_s: 3.0
-e_dof: [X, M, N]          # fx, my, mz (Sec. 4.5, ALR rudder/sternplanes)
+e_dof: ["X", "M", "N"]        # quoted: YAML 1.1 readers take bare Y and N for booleans; fx, my, mz (Sec. 4.5, ALR rudder/sternplanes)
 guidance:
   frontal:
     plugin: seahelm.guidance.frontal_disabled

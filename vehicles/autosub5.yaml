@@ -131,7 +131,7 @@ sensors:
 navigation:
   complementary_gain: 0.9
   sensor_timeout_s: 2.0
-e_dof: [X, M, N]          # (23)
+e_dof: ["X", "M", "N"]        # quoted: YAML 1.1 readers take bare Y and N for booleans; (23)
 guidance:
   frontal:
     plugin: seahelm.guidance.frontal_disabled      # roll left free (Sec. 5.1)

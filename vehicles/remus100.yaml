@@ -75,7 +75,7 @@ sensors:   # not part of the MSS model: a plausible REMUS 100 fit (estimates)
   ahrs: { model: AHRS, rate_hz: 20.0, attitude_noise_std_deg: 0.1, heading_noise_std_deg: 0.5, rate_noise_std_deg_s: 0.05 }
   dvl: { model: 1200 kHz DVL, rate_hz: 3.0, max_range_m: 30.0, velocity_noise_std_m_s: 0.005, altitude_noise_std_m: 0.05 }
   gps: { model: GPS, rate_hz: 1.0, acquisition_time_s: 20.0, noise_std_m: 3.0 }
-e_dof: [X, M, N]
+e_dof: ["X", "M", "N"]
 guidance:
   frontal: { plugin: seahelm.guidance.frontal.disabled }
   vertical: { plugin: seahelm.guidance.vertical.flight_depth, params: { kp_rad_per_m: 0.1, ti_s: 0.0, td_s: 0.0, pitch_limit_deg: 20.0 } }

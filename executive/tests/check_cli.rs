@@ -255,6 +255,35 @@ fn committed_schema_matches_seahelm_schema_mission() {
 }
 
 #[test]
+fn committed_vehicle_schema_matches_and_every_vehicle_validates() {
+    let out = seahelm(&["schema".as_ref(), "vehicle".as_ref()]);
+    assert_eq!(out.status.code(), Some(0));
+    let committed =
+        std::fs::read_to_string(root().join("schemas/vehicle.schema.json")).expect("schema file");
+    assert!(
+        committed == String::from_utf8_lossy(&out.stdout),
+        "schemas/vehicle.schema.json is stale: run `seahelm schema vehicle > schemas/vehicle.schema.json`"
+    );
+    let schema: serde_json::Value = serde_json::from_str(&committed).unwrap();
+    let validator = jsonschema::draft7::new(&schema).expect("a valid draft-07 schema");
+    for entry in std::fs::read_dir(root().join("vehicles")).unwrap() {
+        let path = entry.unwrap().path();
+        if path.extension().and_then(|e| e.to_str()) != Some("yaml") {
+            continue;
+        }
+        let text = std::fs::read_to_string(&path).unwrap();
+        assert!(
+            text.starts_with("# yaml-language-server: $schema=../schemas/vehicle.schema.json"),
+            "{} lacks the schema modeline",
+            path.display()
+        );
+        let value: serde_json::Value = serde_saphyr::from_str(&text).unwrap();
+        let errors: Vec<String> = validator.iter_errors(&value).map(|e| e.to_string()).collect();
+        assert!(errors.is_empty(), "{}: {errors:?}", path.display());
+    }
+}
+
+#[test]
 fn every_mission_validates_against_the_published_schema() {
     let schema: serde_json::Value = serde_json::from_str(
         &std::fs::read_to_string(root().join("schemas/mission.schema.json")).expect("schema"),

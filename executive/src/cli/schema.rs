@@ -1,5 +1,5 @@
-//! `seahelm schema mission`: the JSON Schema (draft-07) of mission files, for editor
-//! completion (yaml-language-server). `schemas/mission.schema.json` is this output.
+//! `seahelm schema mission|vehicle`: the JSON Schema (draft-07) of mission and vehicle files,
+//! for editor completion (yaml-language-server). `schemas/*.schema.json` are this output.
 
 use super::{Cli, Status};
 
@@ -7,6 +7,8 @@ use super::{Cli, Status};
 pub enum Which {
     /// Mission files.
     Mission,
+    /// Vehicle files.
+    Vehicle,
 }
 
 #[derive(Debug, clap::Args)]
@@ -19,6 +21,7 @@ pub struct Args {
 pub fn text(which: Which) -> String {
     let v = match which {
         Which::Mission => crate::mission::schema(),
+        Which::Vehicle => crate::vehicle::schema(),
     };
     let mut s = serde_json::to_string_pretty(&v).unwrap_or_default();
     s.push('\n');

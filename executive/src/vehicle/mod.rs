@@ -528,3 +528,10 @@ fn pick(
 
 #[cfg(test)]
 mod tests;
+
+/// The JSON Schema (draft-07) of vehicle files, `schemas/vehicle.schema.json`.
+pub fn schema() -> serde_json::Value {
+    let generator = schemars::generate::SchemaSettings::draft07().into_generator();
+    let schema = generator.into_root_schema_for::<VehicleSpec>();
+    serde_json::to_value(schema).unwrap_or(serde_json::Value::Null)
+}
