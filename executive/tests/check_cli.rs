@@ -194,7 +194,8 @@ fn every_mission_passes_check() {
         );
     }
     for p in all {
-        let out = check(&p);
+        // The real vehicle files: check builds every plugin of the chain.
+        let out = seahelm(&["check".as_ref(), p.as_os_str()]);
         assert_eq!(
             out.status.code(),
             Some(0),
@@ -278,7 +279,10 @@ fn committed_vehicle_schema_matches_and_every_vehicle_validates() {
             path.display()
         );
         let value: serde_json::Value = serde_saphyr::from_str(&text).unwrap();
-        let errors: Vec<String> = validator.iter_errors(&value).map(|e| e.to_string()).collect();
+        let errors: Vec<String> = validator
+            .iter_errors(&value)
+            .map(|e| e.to_string())
+            .collect();
         assert!(errors.is_empty(), "{}: {errors:?}", path.display());
     }
 }
@@ -304,4 +308,40 @@ fn every_mission_validates_against_the_published_schema() {
         "defaults": {"speed": 1, "depth_tolerance": 1, "acceptance_radius": 1, "pitch_min": -15,
         "pitch_max": "15 deg", "modes": {}}, "tree": {"surface": {}}});
     assert!(!validator.is_valid(&bad));
+}
+
+#[test]
+fn check_builds_every_plugin_and_names_a_rejected_parameter() {
+    let dir = tempfile_dir();
+    let text = std::fs::read_to_string(root().join("vehicles/autosub5.yaml")).unwrap();
+    let bad = text.replace(
+        "integral_limit_rad_s: [0.0, 0.3, 0.3]",
+        "integral_limit_rads: [0.0, 0.3, 0.3]",
+    );
+    assert_ne!(
+        bad, text,
+        "the vehicle file changed shape; update this test"
+    );
+    let vehicle = dir.join("autosub5-typo.yaml");
+    std::fs::write(&vehicle, bad).unwrap();
+    let mission = root().join("missions/as5m062.yaml");
+    let out = seahelm(&[
+        "check".as_ref(),
+        mission.as_os_str(),
+        "--vehicle".as_ref(),
+        vehicle.as_os_str(),
+    ]);
+    assert_eq!(out.status.code(), Some(2));
+    let err = String::from_utf8_lossy(&out.stderr);
+    assert!(
+        err.contains("integral_limit_rads") && err.contains("integral_limit_rad_s"),
+        "{err}"
+    );
+    std::fs::remove_dir_all(&dir).ok();
+}
+
+fn tempfile_dir() -> PathBuf {
+    let d = std::env::temp_dir().join(format!("seahelm-check-{}", std::process::id()));
+    std::fs::create_dir_all(&d).unwrap();
+    d
 }

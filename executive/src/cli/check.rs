@@ -9,6 +9,9 @@ use super::{Cli, Status};
 use crate::helm::conditions::inside_polygon::contains;
 use crate::mission::plan::{BehaviourKind, CheckKind, PlanNode, Plane};
 use crate::mission::{Mission, MissionError};
+use crate::plugins::{Registry, SearchPath};
+use crate::vehicle::Vehicle;
+use seahelm_plugin_api::PluginRole;
 use serde_saphyr::Location;
 use std::path::{Path, PathBuf};
 
@@ -256,16 +259,44 @@ pub fn check_mission(
     }
 }
 
-pub fn run(_cli: &Cli, args: &Args) -> Status {
+pub fn run(cli: &Cli, args: &Args) -> Status {
+    // Guidance-mode planes come from the plugins' own self-description when the registry
+    // loads; a registry error is itself a configuration error.
+    let registry = match Registry::load(&SearchPath::standard(&cli.plugin_path)) {
+        Ok(r) => r,
+        Err(e) => {
+            eprintln!("error: {e}");
+            return Status::BadInput;
+        }
+    };
+    let plane_of = |id: &str| match registry.get(id).map(|d| d.role) {
+        Some(PluginRole::GuidanceFrontal) => Some(Plane::Frontal),
+        Some(PluginRole::GuidanceVertical) => Some(Plane::Vertical),
+        Some(PluginRole::GuidanceHorizontal) => Some(Plane::Horizontal),
+        _ => None,
+    };
     match check_mission(
         &args.mission,
         args.vehicle.as_deref(),
         &args.vehicle_dirs,
-        &standard_plane,
+        &plane_of,
     ) {
         Ok((m, facts)) => {
+            // The plugins exist and accept their parameters: build the whole chain as
+            // `seahelm run` would, without flying it.
+            let built = Vehicle::load(&facts.path)
+                .map_err(|e| e.to_string())
+                .and_then(|v| {
+                    crate::run::build::chain(&v, &m.plan, &registry)
+                        .map(|_| ())
+                        .map_err(|e| e.to_string())
+                });
+            if let Err(e) = built {
+                eprintln!("{}: error: {e}", args.mission.display());
+                return Status::BadInput;
+            }
             super::print_stdout(&format!(
-                "{}: mission {} on {} is ready: {} behaviours, {} health checks",
+                "{}: mission {} on {} is ready: {} behaviours, {} health checks, every plugin constructed",
                 args.mission.display(),
                 m.spec.name,
                 facts.path.display(),
