@@ -167,8 +167,8 @@ fn invalid_values_name_file_line_column_the_field_and_range() {
             0,
         ),
         (
-            "e_dof: [X, M, N]",
-            "e_dof: [X, M, M]",
+            r#"e_dof: ["X", "M", "N"]"#,
+            r#"e_dof: ["X", "M", "M"]"#,
             "`e_dof[2]` M is listed twice",
             0,
         ),
