@@ -1,6 +1,7 @@
 //! `seahelm conformance` on the command line: exit status 0 / 1 / 2, `--json`, `--seed`
 //! reproducing a run, `--plugin` selecting one plugin (issue 6, item 1).
 
+mod common;
 mod conformance_support;
 
 use conformance_support as support;

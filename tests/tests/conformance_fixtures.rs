@@ -2,6 +2,7 @@
 //! acceptance). Each fixture is correct except for one defect, so the test pins the set of
 //! failing checks, not only that something failed.
 
+mod common;
 mod conformance_support;
 
 use conformance_support as support;

@@ -5,6 +5,7 @@
 //! Needs the README's build first (`cargo build --release --workspace`), which puts the
 //! standard plugins beside `seahelm` in target/<profile>.
 
+mod common;
 mod conformance_support;
 
 use conformance_support as support;

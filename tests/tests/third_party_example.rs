@@ -3,6 +3,7 @@
 //! executive; passes `seahelm conformance`; shows up in `seahelm plugins --plugin-path DIR`;
 //! flies a mission selected by a vehicle file; and the executive is never rebuilt.
 
+mod common;
 mod conformance_support;
 
 use conformance_support as support;

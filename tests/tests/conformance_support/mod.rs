@@ -6,15 +6,10 @@
 
 use std::path::{Path, PathBuf};
 use std::process::{Command, Output};
-use std::sync::Mutex;
 
-/// The workspace root.
-pub fn root() -> PathBuf {
-    Path::new(env!("CARGO_MANIFEST_DIR"))
-        .parent()
-        .expect("the tests crate sits in the workspace root")
-        .to_path_buf()
-}
+// The workspace root and the fixture builder are the loader tests' own (tests/common).
+#[allow(unused_imports)] // each test file uses a different subset
+pub use super::common::{fixture, root};
 
 /// target/<profile> of this test run (the test executable is in target/<profile>/deps).
 pub fn profile_dir() -> PathBuf {
@@ -59,47 +54,6 @@ pub fn seahelm(args: &[&str]) -> Output {
 
 pub fn text(b: &[u8]) -> String {
     String::from_utf8_lossy(b).into_owned()
-}
-
-static BUILT: Mutex<Vec<String>> = Mutex::new(Vec::new());
-
-/// Builds fixture `name` (a folder of tests/fixtures) once per test process into
-/// target/fixtures and returns its `.so`.
-pub fn fixture(name: &str) -> PathBuf {
-    let mut built = BUILT.lock().unwrap_or_else(|p| p.into_inner());
-    let manifest = root().join("tests/fixtures").join(name).join("Cargo.toml");
-    let manifest_text = std::fs::read_to_string(&manifest).expect("fixture manifest is readable");
-    let crate_name = manifest_text
-        .lines()
-        .find_map(|l| l.trim().strip_prefix("name = \""))
-        .and_then(|r| r.strip_suffix('"'))
-        .expect("fixture manifest has a package name");
-    let target = root().join("target").join("fixtures");
-    let so = target
-        .join("debug")
-        .join(format!("lib{}.so", crate_name.replace('-', "_")));
-    if !built.iter().any(|b| b == name) {
-        let cargo = std::env::var_os("CARGO").unwrap_or_else(|| "cargo".into());
-        let out = Command::new(cargo)
-            .args(["build", "--quiet", "--manifest-path"])
-            .arg(&manifest)
-            .arg("--target-dir")
-            .arg(&target)
-            .output()
-            .expect("cargo can be run");
-        assert!(
-            out.status.success(),
-            "building fixture {name} failed:\n{}",
-            text(&out.stderr)
-        );
-        assert!(
-            so.is_file(),
-            "fixture {name} built but {} is missing",
-            so.display()
-        );
-        built.push(name.to_string());
-    }
-    so
 }
 
 /// A scratch folder under target/ (removed first if it exists), mode 0700.
