@@ -63,7 +63,18 @@ impl<C: Correction> LosMode<C> {
         let p = input.nav.ne_m();
         let psi = input.nav.euler_rad[2];
         let to_go = (d[0] - p[0]).hypot(d[1] - p[1]);
+        let bearing = |q: [f64; 2]| (q[1] - p[1]).atan2(q[0] - p[0]);
         let (target, cross) = match track_error(s, d, p) {
+            // The ends of the track, as the paper's (10) clamps the track-following target:
+            // once the look-ahead point would lie past D the mode steers straight at D (and
+            // turns back to it after an overshoot, instead of flying on along the extended
+            // line); while it would lie behind S it steers at S. The correction is held.
+            Some(e) if e.along_track_m + self.look_ahead_m > e.length_m => {
+                (bearing(d), ROption::RSome(e.cross_track_m))
+            }
+            Some(e) if e.along_track_m + self.look_ahead_m < 0.0 => {
+                (bearing(s), ROption::RSome(e.cross_track_m))
+            }
             Some(e) => {
                 let t = self.correction.heading(&e, self.look_ahead_m);
                 self.correction.integrate(&e, self.look_ahead_m, input.dt_s);
@@ -72,7 +83,7 @@ impl<C: Correction> LosMode<C> {
             // S = D: no track, so plain LOS towards D with the correction held (neither
             // used nor integrated), and no cross-track error to report. At D itself the
             // bearing is undefined and the last demand is held.
-            None if to_go > 1e-9 => ((d[1] - p[1]).atan2(d[0] - p[0]), ROption::RNone),
+            None if to_go > 1e-9 => (bearing(d), ROption::RNone),
             None => (self.limiter.last().unwrap_or(psi), ROption::RNone),
         };
         let psi_d = self.limiter.step(wrap_pi(target), psi, input.dt_s);

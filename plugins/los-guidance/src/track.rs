@@ -22,6 +22,8 @@ pub struct TrackError {
     pub path_angle_rad: f64,
     /// Along-track distance from S towards D, m: (p − S)·t̂.
     pub along_track_m: f64,
+    /// Track length ‖D − S‖, m.
+    pub length_m: f64,
     /// Cross-track error y_e = −(p_n − S_n) sin π_p + (p_e − S_e) cos π_p, m: positive when the
     /// vehicle is to starboard (right) of the track looking from S to D.
     pub cross_track_m: f64,
@@ -31,7 +33,8 @@ pub struct TrackError {
 /// m); `None` when S = D, where neither is defined.
 pub fn track_error(s: [f64; 2], d: [f64; 2], p: [f64; 2]) -> Option<TrackError> {
     let (dn, de) = (d[0] - s[0], d[1] - s[1]);
-    if dn.hypot(de) < MIN_TRACK_LENGTH_M {
+    let length_m = dn.hypot(de);
+    if length_m < MIN_TRACK_LENGTH_M {
         return None;
     }
     let pi_p = de.atan2(dn);
@@ -40,6 +43,7 @@ pub fn track_error(s: [f64; 2], d: [f64; 2], p: [f64; 2]) -> Option<TrackError> 
     Some(TrackError {
         path_angle_rad: pi_p,
         along_track_m: xn * cos + xe * sin,
+        length_m,
         cross_track_m: -xn * sin + xe * cos,
     })
 }

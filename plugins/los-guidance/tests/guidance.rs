@@ -152,6 +152,38 @@ fn with_s_equal_to_d_it_steers_at_d_and_holds_the_integral() {
     assert!((o.setpoints.angular[2].value - PI / 4.0).abs() < 1e-12);
 }
 
+// The ends of the track mirror (10). Track S = (0, 0) → D = (1000, 0), Δ = 50 m.
+// At P = (980, 30) the look-ahead point (1030) lies past D: steer at D, bearing
+// atan2(0 − 30, 1000 − 980) = −56.3099°. After an overshoot to P = (1100, 10) the bearing is
+// atan2(−10, −100) = −174.2894°: the mode turns back to D instead of flying on along the line.
+// Behind S, at P = (−80, 0), the look-ahead point (−30) lies behind S: steer at S, 0°.
+#[test]
+fn at_the_ends_of_the_track_it_steers_at_d_or_s_and_holds_the_integral() {
+    let (s, d) = ([0.0, 0.0], [1000.0, 0.0]);
+    let mut g = IntegralLos::with(50.0, 0.5, FREE);
+    for _ in 0..10 {
+        step(&mut g, &input(s, d, [500.0, 20.0], 0.0, 1.0));
+    }
+    let held = g.0.correction.y_int;
+    assert!(held > 0.0);
+    for (p, want_deg) in [
+        ([980.0, 30.0], -56.309_932),
+        ([1100.0, 10.0], -174.289_407),
+        ([-80.0, 0.0], 0.0),
+    ] {
+        let o = step(&mut g, &input(s, d, p, 0.0, 1.0));
+        let got = o.setpoints.angular[2].value.to_degrees();
+        assert!(
+            (got - want_deg).abs() < 1e-5,
+            "at {p:?}: {got}° vs {want_deg}°"
+        );
+        assert_eq!(g.0.correction.y_int, held, "the integral is held at {p:?}");
+    }
+    let mut a = AdaptiveLos::with(50.0, 2e-4, 30.0, FREE);
+    let o = step(&mut a, &input(s, d, [1100.0, 10.0], 0.0, 1.0));
+    assert!((o.setpoints.angular[2].value.to_degrees() - -174.289_407).abs() < 1e-5);
+}
+
 #[test]
 fn bad_input_is_an_error_not_a_panic() {
     let mut g = AdaptiveLos::with(50.0, 2e-4, 30.0, 10.0);
