@@ -18,6 +18,7 @@ fn main() -> ExitCode {
         Command::Check(args) => seahelm::cli::check::run(&cli, args),
         Command::Tree(args) => seahelm::cli::tree::run(&cli, args),
         Command::Schema(args) => seahelm::cli::schema::run(&cli, args),
+        Command::Reference(args) => seahelm::cli::reference::run(&cli, args),
     };
     ExitCode::from(status as u8)
 }

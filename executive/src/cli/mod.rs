@@ -3,6 +3,7 @@
 pub mod check;
 pub mod conformance;
 pub mod plugins;
+pub mod reference;
 pub mod report;
 pub mod run;
 pub mod schema;
@@ -47,6 +48,9 @@ pub enum Command {
     Tree(tree::Args),
     /// Print a JSON Schema (draft-07), e.g. `seahelm schema mission`.
     Schema(schema::Args),
+    /// Print the Markdown reference of every mission element and standard plugin
+    /// (docs/REFERENCE.md).
+    Reference(reference::Args),
 }
 
 /// Process exit status, as documented in the README.

@@ -16,8 +16,10 @@ use std::collections::BTreeMap;
 pub struct MissionFile {
     /// Short mission name, e.g. "AS5M062".
     pub name: String,
+    /// Free text: what the mission is for.
     #[serde(default)]
     pub description: Option<String>,
+    /// Who wrote it.
     #[serde(default)]
     pub author: Option<String>,
     /// Vehicle file: a name resolved as `vehicles/<name>.yaml` (searched from the mission's
@@ -26,21 +28,23 @@ pub struct MissionFile {
     pub vehicle: Spanned<String>,
     /// Origin of the local North-East-Down frame (tangent plane).
     pub origin: Origin,
+    /// Values every behaviour uses unless it gives its own.
     pub defaults: Defaults,
-    /// Health checks, run every tick before the mission tree.
+    /// Health checks, run every tick before the mission tree (default: none).
     #[serde(default)]
     #[schemars(with = "Vec<HealthSpec>")]
     pub health: Vec<Spanned<HealthSpec>>,
-    /// What to do with a path recommended by a deliberative avoidance strategy (Sec. 4.2).
+    /// What to do with a path recommended by a deliberative avoidance strategy (Sec. 4.2)
+    /// (default: accept it).
     #[serde(default)]
     pub avoidance: AvoidancePolicySpec,
     /// The mission tree.
     pub tree: Node,
     /// The safe abort branch: flown through the normal chain when a countermeasure aborts
-    /// or the mission tree fails. Default: `surface` with the mission defaults.
+    /// or the mission tree fails (default: `surface` with the mission defaults).
     #[serde(default)]
     pub abort: Option<Node>,
-    /// Reusable subtrees, called with `subtree: {name, args}`.
+    /// Reusable subtrees, called with `subtree: {ref, args}` (default: none).
     #[serde(default)]
     pub subtrees: BTreeMap<String, SubtreeDef>,
     /// Environment and fault injection for `seahelm run` (ignored on a real vehicle).
@@ -63,12 +67,18 @@ pub struct Origin {
 #[derive(Debug, Clone, Default, Deserialize, JsonSchema)]
 #[serde(deny_unknown_fields)]
 pub struct ModesSpec {
+    /// Frontal-plane mode m_front (roll), e.g. `frontal_disabled`,
+    /// `roll_passthrough` (required in `defaults`; in a behaviour, default: the mission's).
     #[serde(default)]
     #[schemars(with = "Option<String>")]
     pub frontal: Option<Spanned<String>>,
+    /// Vertical-plane mode m_vert (depth), e.g. `flight_depth`, `hover_depth`
+    /// (required in `defaults`; in a behaviour, default: the mission's).
     #[serde(default)]
     #[schemars(with = "Option<String>")]
     pub vertical: Option<Spanned<String>>,
+    /// Horizontal-plane mode m_horz (track), e.g. `track_following`,
+    /// `track_following_strafe` (required in `defaults`; in a behaviour, default: the mission's).
     #[serde(default)]
     #[schemars(with = "Option<String>")]
     pub horizontal: Option<Spanned<String>>,
@@ -78,30 +88,33 @@ pub struct ModesSpec {
 #[derive(Debug, Clone, Deserialize, JsonSchema)]
 #[serde(deny_unknown_fields)]
 pub struct Defaults {
-    /// Cruise speed s_cr, m/s.
+    /// Cruise speed s_cr through the water.
     pub speed: Speed,
-    /// Target depth when a behaviour gives none, m (default 0).
+    /// Target depth d_des when a behaviour gives none, positive down (default 0 m).
     #[serde(default)]
     pub depth: Option<Distance>,
-    /// Depth tolerance d_tol of (2), m.
+    /// Depth tolerance d_tol of (2): the depth counts as achieved within ±this.
     pub depth_tolerance: Distance,
-    /// Acceptance radius R_tol of (3), m.
+    /// Acceptance radius R_tol of (3) around a track's destination.
     pub acceptance_radius: Distance,
-    /// Pitch limits θ_min, θ_max (negative nose down).
+    /// Lower pitch limit θ_min (negative nose down).
     pub pitch_min: Angle,
+    /// Upper pitch limit θ_max (positive nose up).
     pub pitch_max: Angle,
-    /// Heave limits w_min (negative up), w_max, m/s. Default ±0.5 m/s.
+    /// Lower heave-rate limit w_min (NED, negative up) (default -0.5 m/s).
     #[serde(default)]
     pub heave_min: Option<Speed>,
+    /// Upper heave-rate limit w_max (NED, positive down) (default 0.5 m/s).
     #[serde(default)]
     pub heave_max: Option<Speed>,
-    /// Minimum altitude h_des of (6), m. Default 0 (off).
+    /// Minimum altitude h_des of (6) above the seabed (default 0 m: off).
     #[serde(default)]
     pub min_altitude: Option<Distance>,
-    /// Roll demand φ_des (default 0 deg).
+    /// Roll demand φ_des, positive starboard side down (default 0 deg).
     #[serde(default)]
     pub roll: Option<Angle>,
-    /// Guidance look-ahead distance l of (8), m. Passed to the horizontal mode.
+    /// Guidance look-ahead distance l of (8), passed to the horizontal mode (default: the
+    /// mode's own parameter).
     #[serde(default)]
     pub look_ahead: Option<Distance>,
     /// Integral cross-track term of (9) on or off (default off).
@@ -205,55 +218,122 @@ impl JsonSchema for Node {
 #[derive(Debug, Clone, Deserialize, JsonSchema)]
 #[serde(rename_all = "snake_case")]
 pub enum NodeSpec {
-    // Controls.
+    /// Ticks its children in order, remembering the running one: SUCCESS when the last
+    /// succeeds, FAILURE as soon as one fails (the next run starts again from the first child).
+    /// Earlier children are not re-ticked while a later one runs: a list of legs advances.
+    #[schemars(extend("x-category" = "control"))]
     Sequence(ControlSpec),
-    /// A sequence that keeps its place when halted (BehaviorTree.CPP's SequenceWithMemory).
+    /// A sequence that keeps its place when halted (BehaviorTree.CPP's SequenceWithMemory):
+    /// under a reactive guard, a survey interrupted at leg 3 resumes at leg 3 (the leg starts
+    /// afresh). After a FAILURE the failed child is retried first when the sequence runs again.
+    #[schemars(extend("x-category" = "control"))]
     MemorySequence(ControlSpec),
+    /// Tries its children in order until one succeeds (a list of alternatives): SUCCESS on the
+    /// first success, FAILURE when the last child fails; remembers the running child.
+    #[schemars(extend("x-category" = "control"))]
     Fallback(ControlSpec),
+    /// Re-checks every child from the first on every tick: the guards before a running
+    /// behaviour are evaluated again each time, and a failing guard halts it (FAILURE).
+    #[schemars(extend("x-category" = "control"))]
     ReactiveSequence(ControlSpec),
+    /// Re-tries every child from the first on every tick: a higher-priority child that starts
+    /// to succeed pre-empts (halts) a lower one that was running.
+    #[schemars(extend("x-category" = "control"))]
     ReactiveFallback(ControlSpec),
+    /// Ticks every child that has not completed yet, every tick; SUCCESS and FAILURE by the
+    /// thresholds. Children still running are halted when it completes.
+    #[schemars(extend("x-category" = "control"))]
     Parallel(ParallelSpec),
-    // Decorators.
+    /// Lets its child run for at most `after` of mission time from its first tick, then halts
+    /// it: FAILURE (unlike a behaviour's own `timeout:`, which ends it per (1) as a success).
+    #[schemars(extend("x-category" = "decorator"))]
     Timeout(TimeoutSpec),
+    /// Gives its child up to `times` attempts: after a FAILURE with attempts left the child
+    /// starts afresh on the next tick; FAILURE after the last attempt.
+    #[schemars(extend("x-category" = "decorator"))]
     Retry(CountSpec),
+    /// Runs its child to SUCCESS `times` times (starting it again on the next tick); FAILURE
+    /// as soon as the child fails.
+    #[schemars(extend("x-category" = "decorator"))]
     Repeat(CountSpec),
+    /// Swaps SUCCESS and FAILURE of its child; RUNNING passes through.
+    #[schemars(extend("x-category" = "decorator"))]
     Invert(DecoratorSpec),
+    /// SUCCESS whenever its child completes (SUCCESS or FAILURE); RUNNING passes through.
+    #[schemars(extend("x-category" = "decorator"))]
     ForceSuccess(DecoratorSpec),
+    /// FAILURE whenever its child completes (SUCCESS or FAILURE); RUNNING passes through.
+    #[schemars(extend("x-category" = "decorator"))]
     ForceFailure(DecoratorSpec),
-    // Conditions.
+    /// SUCCESS when min ≤ d̂ ≤ max: navigation depth, m, positive down (NED z). A NaN depth
+    /// is FAILURE.
+    #[schemars(extend("x-category" = "condition"))]
     Depth(RangeSpec),
+    /// SUCCESS when min ≤ ĥ ≤ max: altitude above the seabed, m, positive up. FAILURE when
+    /// the DVL has no bottom lock: an unknown altitude is never assumed safe.
+    #[schemars(extend("x-category" = "condition"))]
     Altitude(RangeSpec),
+    /// SUCCESS when the horizontal position (north, east in {n}) is inside the polygon
+    /// (even–odd rule; points exactly on an edge may fall either way).
+    #[schemars(extend("x-category" = "condition"))]
     InsidePolygon(PolygonSpec),
+    /// SUCCESS when the horizontal distance from the vehicle to `point` is at most `max`
+    /// (a circular geofence).
+    #[schemars(extend("x-category" = "condition"))]
     DistanceFrom(DistanceFromSpec),
+    /// SUCCESS when at_least ≤ t − t_start < less_than, t_start being the helm's first tick
+    /// (either bound optional).
+    #[schemars(extend("x-category" = "condition"))]
     Elapsed(ElapsedSpec),
+    /// SUCCESS when the navigation solution comes from one of the listed levels of the
+    /// hierarchy (Sec. 4.1).
+    #[schemars(extend("x-category" = "condition"))]
     NavSource(NavSourceSpec),
+    /// SUCCESS when the last GPS fix is at most `max` old; with no fix yet the age is +∞
+    /// and the condition fails.
+    #[schemars(extend("x-category" = "condition"))]
     GpsFixAge(GpsFixAgeSpec),
+    /// SUCCESS when every listed effector (vehicle-file order, 0-based) is available.
+    #[schemars(extend("x-category" = "condition"))]
     ActuatorsAvailable(ActuatorsSpec),
-    // Behaviours.
+    #[schemars(extend("x-category" = "behaviour"))]
     Track(TrackSpec),
+    #[schemars(extend("x-category" = "behaviour"))]
     Waypoint(WaypointSpec),
+    #[schemars(extend("x-category" = "behaviour"))]
     Lawnmower(LawnmowerSpec),
+    #[schemars(extend("x-category" = "behaviour"))]
     Profile(ProfileSpec),
+    #[schemars(extend("x-category" = "behaviour"))]
     Hover(HoverSpec),
+    #[schemars(extend("x-category" = "behaviour"))]
     HoldPosition(HoldPositionSpec),
+    #[schemars(extend("x-category" = "behaviour"))]
     Dive(DiveSpec),
+    #[schemars(extend("x-category" = "behaviour"))]
     Surface(SurfaceSpec),
+    #[schemars(extend("x-category" = "behaviour"))]
     WaitGpsFix(WaitGpsFixSpec),
-    // Reuse.
+    /// Calls a reusable subtree from `subtrees:`, its `$name` parameters replaced by `args`
+    /// (expanded at load; cycles are errors).
+    #[schemars(extend("x-category" = "reuse"))]
     Subtree(SubtreeCall),
 }
 
 #[derive(Debug, Clone, Deserialize, JsonSchema)]
 #[serde(deny_unknown_fields)]
 pub struct ControlSpec {
+    /// Name shown in logs and the tree (default: the kind and its index).
     #[serde(default)]
     pub name: Option<String>,
+    /// The child nodes, in order.
     pub children: Vec<Node>,
 }
 
 #[derive(Debug, Clone, Deserialize, JsonSchema)]
 #[serde(deny_unknown_fields)]
 pub struct ParallelSpec {
+    /// Name shown in logs and the tree (default: the kind and its index).
     #[serde(default)]
     pub name: Option<String>,
     /// SUCCESS once this many children succeeded (default: all).
@@ -262,33 +342,41 @@ pub struct ParallelSpec {
     /// FAILURE once this many children failed (default: 1).
     #[serde(default)]
     pub failure_threshold: Option<Num>,
+    /// The child nodes, in order.
     pub children: Vec<Node>,
 }
 
 #[derive(Debug, Clone, Deserialize, JsonSchema)]
 #[serde(deny_unknown_fields)]
 pub struct TimeoutSpec {
+    /// Name shown in logs and the tree (default: the kind and its index).
     #[serde(default)]
     pub name: Option<String>,
+    /// Longest run of the child, mission time.
     pub after: Duration,
+    /// The decorated node.
     pub child: Box<Node>,
 }
 
 #[derive(Debug, Clone, Deserialize, JsonSchema)]
 #[serde(deny_unknown_fields)]
 pub struct CountSpec {
+    /// Name shown in logs and the tree (default: the kind and its index).
     #[serde(default)]
     pub name: Option<String>,
     /// Number of attempts (retry) or of successful runs (repeat), ≥ 1.
     pub times: Num,
+    /// The decorated node.
     pub child: Box<Node>,
 }
 
 #[derive(Debug, Clone, Deserialize, JsonSchema)]
 #[serde(deny_unknown_fields)]
 pub struct DecoratorSpec {
+    /// Name shown in logs and the tree (default: the kind and its index).
     #[serde(default)]
     pub name: Option<String>,
+    /// The decorated node.
     pub child: Box<Node>,
 }
 
@@ -296,10 +384,13 @@ pub struct DecoratorSpec {
 #[derive(Debug, Clone, Deserialize, JsonSchema)]
 #[serde(deny_unknown_fields)]
 pub struct RangeSpec {
+    /// Name shown in logs and the tree (default: the kind and its index).
     #[serde(default)]
     pub name: Option<String>,
+    /// Lower bound (default: none).
     #[serde(default)]
     pub min: Option<Distance>,
+    /// Upper bound (default: none).
     #[serde(default)]
     pub max: Option<Distance>,
 }
@@ -307,17 +398,20 @@ pub struct RangeSpec {
 #[derive(Debug, Clone, Deserialize, JsonSchema)]
 #[serde(deny_unknown_fields)]
 pub struct PolygonSpec {
+    /// Name shown in logs and the tree (default: the kind and its index).
     #[serde(default)]
     pub name: Option<String>,
-    /// At least three vertices, in order.
+    /// At least three vertices, in order (either winding).
     pub points: Vec<Position>,
 }
 
 #[derive(Debug, Clone, Deserialize, JsonSchema)]
 #[serde(deny_unknown_fields)]
 pub struct DistanceFromSpec {
+    /// Name shown in logs and the tree (default: the kind and its index).
     #[serde(default)]
     pub name: Option<String>,
+    /// Centre of the circle.
     pub point: Position,
     /// SUCCESS while the horizontal distance is at most this.
     pub max: Distance,
@@ -326,12 +420,13 @@ pub struct DistanceFromSpec {
 #[derive(Debug, Clone, Deserialize, JsonSchema)]
 #[serde(deny_unknown_fields)]
 pub struct ElapsedSpec {
+    /// Name shown in logs and the tree (default: the kind and its index).
     #[serde(default)]
     pub name: Option<String>,
-    /// SUCCESS while mission time is below this.
+    /// SUCCESS while mission time is below this (default: no upper bound).
     #[serde(default)]
     pub less_than: Option<Duration>,
-    /// SUCCESS once mission time reaches this.
+    /// SUCCESS once mission time reaches this (default 0 s).
     #[serde(default)]
     pub at_least: Option<Duration>,
 }
@@ -340,15 +435,20 @@ pub struct ElapsedSpec {
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Deserialize, JsonSchema)]
 #[serde(rename_all = "snake_case")]
 pub enum NavSourceName {
+    /// The inertial navigation system, aided by DVL, GPS and USBL.
     Ins,
+    /// Dead reckoning on DVL velocity over ground and the heading.
     DeadReckoningDvl,
+    /// Dead reckoning on the vehicle model's speed through the water and the heading.
     DeadReckoningModel,
+    /// No usable navigation.
     Invalid,
 }
 
 #[derive(Debug, Clone, Deserialize, JsonSchema)]
 #[serde(deny_unknown_fields)]
 pub struct NavSourceSpec {
+    /// Name shown in logs and the tree (default: the kind and its index).
     #[serde(default)]
     pub name: Option<String>,
     /// SUCCESS when the navigation source is one of these.
@@ -358,6 +458,7 @@ pub struct NavSourceSpec {
 #[derive(Debug, Clone, Deserialize, JsonSchema)]
 #[serde(deny_unknown_fields)]
 pub struct GpsFixAgeSpec {
+    /// Name shown in logs and the tree (default: the kind and its index).
     #[serde(default)]
     pub name: Option<String>,
     /// SUCCESS when the last GPS fix is at most this old.
@@ -367,6 +468,7 @@ pub struct GpsFixAgeSpec {
 #[derive(Debug, Clone, Deserialize, JsonSchema)]
 #[serde(deny_unknown_fields)]
 pub struct ActuatorsSpec {
+    /// Name shown in logs and the tree (default: the kind and its index).
     #[serde(default)]
     pub name: Option<String>,
     /// Effector indices (0-based, in vehicle-file order); SUCCESS when all are available.
@@ -394,22 +496,32 @@ macro_rules! behaviour {
             $($(#[$fm])* pub $field: $ty,)*
             /// Name shown in logs (default: the kind and its index).
             #[serde(default)] pub name: Option<String>,
-            /// Cruise speed s_cr.
+            /// Cruise speed s_cr, through the water.
             #[serde(default)] pub speed: Option<Speed>,
-            /// Behaviour timeout (1); default none.
+            /// Behaviour timeout t_out of (1) (default none).
             #[serde(default)] pub timeout: Option<Duration>,
-            /// Whether an expired timeout counts as success (default) or failure.
+            /// What an expired `timeout` counts as (default success).
             #[serde(default)] pub on_timeout: OnTimeout,
+            /// Depth tolerance d_tol of (2): the depth counts as achieved within ±this.
             #[serde(default)] pub depth_tolerance: Option<Distance>,
+            /// Acceptance radius R_tol of (3) around the destination.
             #[serde(default)] pub acceptance_radius: Option<Distance>,
+            /// Lower pitch limit θ_min (negative nose down).
             #[serde(default)] pub pitch_min: Option<Angle>,
+            /// Upper pitch limit θ_max (positive nose up).
             #[serde(default)] pub pitch_max: Option<Angle>,
+            /// Lower heave-rate limit w_min (NED, negative up).
             #[serde(default)] pub heave_min: Option<Speed>,
+            /// Upper heave-rate limit w_max (NED, positive down).
             #[serde(default)] pub heave_max: Option<Speed>,
+            /// Minimum altitude h_des of (6) above the seabed; 0 turns the constraint off.
             #[serde(default)] pub min_altitude: Option<Distance>,
+            /// Roll demand φ_des (positive starboard side down).
             #[serde(default)] pub roll: Option<Angle>,
-            /// Desired steady-state heading ψ_des (optional).
+            /// Desired steady-state heading ψ_des from north, clockwise (default: none, the
+            /// guidance mode chooses).
             #[serde(default)] pub heading: Option<Angle>,
+            /// Guidance modes for this behaviour; an absent plane keeps the mission's.
             #[serde(default)] pub modes: Option<ModesSpec>,
         }
     };
@@ -418,29 +530,42 @@ macro_rules! behaviour {
 behaviour!(
     /// Follow the track S→D at a depth (Sec. 4, (8)–(12)). Completes per (1)–(3).
     TrackSpec {
-        /// S; default: the previous behaviour's destination, else the position at start.
+        /// Track start S (default: the previous behaviour's destination, else the position at
+        /// start).
         #[serde(default)] from: Option<Position>,
+        /// Track destination D.
         to: Position,
+        /// Target depth d_des, positive down.
         #[serde(default)] depth: Option<Distance>,
     }
 );
 behaviour!(
     /// Go to a point: a track with S = D.
-    WaypointSpec { at: Position, #[serde(default)] depth: Option<Distance> }
+    WaypointSpec {
+        /// The point to reach (S = D).
+        at: Position,
+        /// Target depth d_des, positive down.
+        #[serde(default)] depth: Option<Distance>,
+    }
 );
 behaviour!(
-    /// A survey pattern, expanded at load into tracks: `legs` parallel legs of `length` at
-    /// `heading`, `spacing` apart, joined by short crossing tracks.
+    /// A survey pattern, expanded at load into tracks: `legs` parallel legs of `length`, the
+    /// first at `leg_heading`, each next one flown the opposite way `spacing` further to `side`,
+    /// joined by short crossing tracks.
     LawnmowerSpec {
         /// First point of the first leg.
         start: Position,
+        /// Number of parallel legs, ≥ 1.
         legs: Num,
+        /// Length of each leg.
         length: Distance,
+        /// Distance between neighbouring legs.
         spacing: Distance,
-        /// Heading of the first leg.
+        /// Heading of the first leg, from north, clockwise.
         leg_heading: Angle,
-        /// Side towards which the pattern grows (default starboard).
+        /// Side towards which the pattern grows, seen along the first leg (default starboard).
         #[serde(default)] side: Option<Side>,
+        /// Target depth d_des, positive down.
         #[serde(default)] depth: Option<Distance>,
     }
 );
@@ -449,10 +574,16 @@ behaviour!(
     /// a depth is achieved (2) hold it for `hold`, then switch. While ascending the pitch limits
     /// are both +`pitch`, while descending both −`pitch`. Completes when the track does (3).
     ProfileSpec {
+        /// Track start S (default: the previous behaviour's destination, else the position at
+        /// start).
         #[serde(default)] from: Option<Position>,
+        /// Track destination D.
         to: Position,
+        /// Shallower depth of the profile, positive down.
         upper: Distance,
+        /// Deeper depth of the profile, positive down.
         lower: Distance,
+        /// How long each depth is held once achieved (2).
         hold: Duration,
         /// Magnitude of the constant pitch during ascents and descents.
         pitch: Angle,
@@ -461,18 +592,29 @@ behaviour!(
 behaviour!(
     /// Hover at a point and depth for a duration (strafe-capable vehicles).
     HoverSpec {
+        /// Where to hover (default: the position where the behaviour starts).
         #[serde(default)] at: Option<Position>,
+        /// Target depth d_des, positive down.
         #[serde(default)] depth: Option<Distance>,
+        /// How long to hover.
         duration: Duration,
     }
 );
 behaviour!(
     /// Hold the position where the behaviour starts, at a depth, for a duration.
-    HoldPositionSpec { #[serde(default)] depth: Option<Distance>, duration: Duration }
+    HoldPositionSpec {
+        /// Target depth d_des, positive down.
+        #[serde(default)] depth: Option<Distance>,
+        /// How long to hold.
+        duration: Duration,
+    }
 );
 behaviour!(
     /// Dive (or climb) on the spot to a depth; completes when the depth is achieved (2).
-    DiveSpec { depth: Distance }
+    DiveSpec {
+        /// Target depth d_des, positive down.
+        depth: Distance,
+    }
 );
 behaviour!(
     /// Go to the surface; completes when the depth (0 m) is achieved (2).
@@ -489,7 +631,9 @@ behaviour!(
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Deserialize, JsonSchema)]
 #[serde(rename_all = "snake_case")]
 pub enum Side {
+    /// To the left of the first leg.
     Port,
+    /// To the right of the first leg.
     Starboard,
 }
 
@@ -501,6 +645,7 @@ pub struct SubtreeCall {
     #[serde(rename = "ref")]
     #[schemars(with = "String")]
     pub reference: Spanned<String>,
+    /// Name shown in logs and the tree (default: the kind and its index).
     #[serde(default)]
     pub name: Option<String>,
     /// Values of the subtree's parameters (numbers or strings with units, or `$outer`).
@@ -560,6 +705,7 @@ pub enum RecommendationPolicy {
 #[derive(Debug, Clone, Default, Deserialize, JsonSchema)]
 #[serde(deny_unknown_fields)]
 pub struct AvoidancePolicySpec {
+    /// What to do with a recommended path (default accept).
     #[serde(default)]
     pub on_recommendation: RecommendationPolicy,
 }
@@ -585,7 +731,9 @@ pub struct HealthSpec {
     /// Name in logs (default: the kind).
     #[serde(default)]
     pub name: Option<String>,
+    /// What it watches.
     pub check: CheckSpec,
+    /// The countermeasure when it trips.
     pub action: Action,
     /// The condition must hold this long before the check trips (default 0 s: next tick).
     #[serde(default)]
@@ -593,7 +741,8 @@ pub struct HealthSpec {
     /// A tripped check clears after the condition has been absent this long (default 10 s).
     #[serde(default)]
     pub clear_after: Option<Duration>,
-    /// If still tripped this long after its countermeasure, escalate to the next one.
+    /// If still tripped this long after its countermeasure, escalate to the next one
+    /// (default: never).
     #[serde(default)]
     pub escalate_after: Option<Duration>,
 }
@@ -625,7 +774,9 @@ pub enum CheckSpec {
 #[derive(Debug, Clone, Deserialize, JsonSchema)]
 #[serde(deny_unknown_fields)]
 pub struct LimitSpec {
+    /// The threshold (depth positive down, or altitude above the seabed).
     pub limit: Distance,
+    /// Band the value must move back past before the check clears (default 1 m).
     #[serde(default)]
     pub hysteresis: Option<Distance>,
 }
@@ -633,6 +784,7 @@ pub struct LimitSpec {
 #[derive(Debug, Clone, Deserialize, JsonSchema)]
 #[serde(deny_unknown_fields)]
 pub struct DurationLimitSpec {
+    /// Longest mission time, from the start of the run.
     pub limit: Duration,
 }
 
@@ -657,6 +809,7 @@ pub struct DepthSensorSpec {
 #[derive(Debug, Clone, Deserialize, JsonSchema)]
 #[serde(deny_unknown_fields)]
 pub struct NavigationCheckSpec {
+    /// Navigation sources that are acceptable.
     pub allowed: Vec<NavSourceName>,
 }
 

@@ -25,6 +25,9 @@ pub trait Kind: 'static {
     const PATTERN: &'static str;
     /// Whether a bare number is accepted (in SI units).
     const BARE_NUMBER: bool;
+    /// The units a value may be written in, SI first (`x-units` in the JSON Schema; empty
+    /// for plain numbers).
+    const UNITS: &'static [&'static str];
     /// Parses the string form into SI units.
     fn parse(s: &str) -> Result<f64, String>;
 }
@@ -59,6 +62,7 @@ impl Kind for Seconds {
     const EXAMPLES: &'static str = "\"300 s\", \"5 min\", \"3 h\"";
     const PATTERN: &'static str = r"^\s*[+-]?[0-9.]+([eE][+-]?[0-9]+)?\s*(s|sec|secs|seconds?|min|mins|minutes?|h|hours?)\s*$|^\$[A-Za-z_][A-Za-z0-9_]*$";
     const BARE_NUMBER: bool = false;
+    const UNITS: &'static [&'static str] = &["s", "min", "h"];
     fn parse(s: &str) -> Result<f64, String> {
         let (v, unit) = split_unit(s)?;
         let scale = match unit {
@@ -79,6 +83,7 @@ impl Kind for Radians {
     const EXAMPLES: &'static str = "\"15 deg\", \"-30 deg\", \"0.2 rad\"";
     const PATTERN: &'static str = r"^\s*[+-]?[0-9.]+([eE][+-]?[0-9]+)?\s*(deg|degrees?|°|rad|radians?)\s*$|^\$[A-Za-z_][A-Za-z0-9_]*$";
     const BARE_NUMBER: bool = false;
+    const UNITS: &'static [&'static str] = &["rad", "deg"];
     fn parse(s: &str) -> Result<f64, String> {
         let (v, unit) = split_unit(s)?;
         match unit {
@@ -98,6 +103,7 @@ impl Kind for Metres {
     const PATTERN: &'static str =
         r"^\s*[+-]?[0-9.]+([eE][+-]?[0-9]+)?\s*(m|km)?\s*$|^\$[A-Za-z_][A-Za-z0-9_]*$";
     const BARE_NUMBER: bool = true;
+    const UNITS: &'static [&'static str] = &["m", "km"];
     fn parse(s: &str) -> Result<f64, String> {
         let (v, unit) = split_unit(s)?;
         match unit {
@@ -116,6 +122,7 @@ impl Kind for MetresPerSecond {
     const PATTERN: &'static str =
         r"^\s*[+-]?[0-9.]+([eE][+-]?[0-9]+)?\s*(m/s|kn|knots?)?\s*$|^\$[A-Za-z_][A-Za-z0-9_]*$";
     const BARE_NUMBER: bool = true;
+    const UNITS: &'static [&'static str] = &["m/s", "kn"];
     fn parse(s: &str) -> Result<f64, String> {
         let (v, unit) = split_unit(s)?;
         match unit {
@@ -134,6 +141,7 @@ impl Kind for Number {
     const PATTERN: &'static str =
         r"^\s*[+-]?[0-9.]+([eE][+-]?[0-9]+)?\s*$|^\$[A-Za-z_][A-Za-z0-9_]*$";
     const BARE_NUMBER: bool = true;
+    const UNITS: &'static [&'static str] = &[];
     fn parse(s: &str) -> Result<f64, String> {
         let (v, unit) = split_unit(s)?;
         if unit.is_empty() {
@@ -310,21 +318,28 @@ impl<K: Kind> JsonSchema for Q<K> {
         }
     }
     fn json_schema(_: &mut SchemaGenerator) -> Schema {
+        let article = if K::NAME.starts_with(['a', 'e', 'i', 'o', 'u']) {
+            "An"
+        } else {
+            "A"
+        };
         let description = format!(
-            "A {}, e.g. {}; or a subtree parameter \"$name\"",
+            "{article} {}, e.g. {}; or a subtree parameter \"$name\"",
             K::NAME,
             K::EXAMPLES
         );
         if K::BARE_NUMBER {
             json_schema!({
                 "description": description,
-                "anyOf": [ { "type": "number" }, { "type": "string", "pattern": K::PATTERN } ]
+                "anyOf": [ { "type": "number" }, { "type": "string", "pattern": K::PATTERN } ],
+                "x-units": K::UNITS
             })
         } else {
             json_schema!({
                 "description": description,
                 "type": "string",
-                "pattern": K::PATTERN
+                "pattern": K::PATTERN,
+                "x-units": K::UNITS
             })
         }
     }
