@@ -162,7 +162,7 @@ fn hostile_inputs_never_panic() {
 
 fn missions() -> Vec<PathBuf> {
     let mut v = Vec::new();
-    for d in ["missions", "missions/faults"] {
+    for d in ["missions", "missions/faults", "missions/tutorial"] {
         for e in std::fs::read_dir(root().join(d))
             .expect("missions folder")
             .flatten()

@@ -299,7 +299,7 @@ pub fn run(cli: &Cli, args: &Args) -> Status {
                 "{}: mission {} on {} is ready: {} behaviours, {} health checks, every plugin constructed",
                 args.mission.display(),
                 m.spec.name,
-                facts.path.display(),
+                shown(&facts.path).display(),
                 m.plan.behaviours().len(),
                 m.plan.health.len()
             ));
@@ -313,4 +313,17 @@ pub fn run(cli: &Cli, args: &Args) -> Status {
             Status::BadInput
         }
     }
+}
+
+/// `path` relative to the working folder when it lies below it (what the operator typed is
+/// usually relative too), else as it is.
+fn shown(path: &std::path::Path) -> std::path::PathBuf {
+    std::env::current_dir()
+        .ok()
+        .and_then(|cwd| {
+            path.strip_prefix(&cwd)
+                .ok()
+                .map(std::path::Path::to_path_buf)
+        })
+        .unwrap_or_else(|| path.to_path_buf())
 }

@@ -1,0 +1,185 @@
+//! docs/TUTORIAL.md stays true (issue 5, item 5): its mission is the committed file, the file
+//! checks and flies to completion through the real plugins, and the outputs it quotes are what
+//! `seahelm check` prints.
+
+mod common;
+
+use serde_json::Value;
+use std::path::PathBuf;
+
+const MISSION: &str = "missions/tutorial/three-legs.yaml";
+
+fn tutorial() -> String {
+    std::fs::read_to_string(common::root().join("docs/TUTORIAL.md")).expect("docs/TUTORIAL.md")
+}
+
+fn mission_text() -> String {
+    std::fs::read_to_string(common::root().join(MISSION)).expect("the tutorial mission")
+}
+
+/// The fenced block that follows `marker` (its body, without the fences).
+fn block_after(doc: &str, marker: &str) -> String {
+    let after = doc
+        .split_once(marker)
+        .unwrap_or_else(|| panic!("docs/TUTORIAL.md has no `{marker}`"))
+        .1;
+    let open = after.find("```").expect("a fenced block after the marker");
+    let body_start = open + after[open..].find('\n').expect("a fence line") + 1;
+    let body_len = after[body_start..].find("\n```").expect("a closing fence") + 1;
+    after[body_start..body_start + body_len].to_string()
+}
+
+/// The broken variant the tutorial makes with `sed`: `pitch_min` without its unit.
+const SED: &str =
+    "sed 's/  pitch_min: -15 deg/  pitch_min: -15/' missions/tutorial/three-legs.yaml > broken.yaml";
+
+fn broken_variant() -> String {
+    let m = mission_text();
+    assert_eq!(m.matches("  pitch_min: -15 deg\n").count(), 1, "{MISSION}");
+    m.replace("  pitch_min: -15 deg\n", "  pitch_min: -15\n")
+}
+
+#[test]
+fn tutorial_yaml_block_is_the_committed_mission_byte_for_byte() {
+    let block = block_after(&tutorial(), "<!-- BEGIN missions/tutorial/three-legs.yaml");
+    assert!(
+        block == mission_text(),
+        "the YAML block of docs/TUTORIAL.md differs from {MISSION}; copy the file into the block"
+    );
+    assert!(
+        block.starts_with("# yaml-language-server: $schema=../../schemas/mission.schema.json\n"),
+        "the mission starts with the schema modeline"
+    );
+}
+
+#[test]
+fn tutorial_check_output_is_what_seahelm_check_prints() {
+    let o = common::seahelm_cmd(&["check", MISSION])
+        .current_dir(common::root())
+        .output()
+        .expect("seahelm runs");
+    assert_eq!(o.status.code(), Some(0), "{}", common::stderr(&o));
+    let doc = tutorial();
+    let quoted = block_after(&doc, &format!("seahelm check {MISSION}\n```"));
+    assert_eq!(
+        quoted,
+        common::stdout(&o),
+        "the tutorial quotes a stale `check` output"
+    );
+    assert!(quoted.contains("5 health checks"), "{quoted}");
+}
+
+#[test]
+fn tutorial_broken_variant_fails_with_the_located_error_it_quotes() {
+    let doc = tutorial();
+    assert!(
+        doc.contains(SED),
+        "the tutorial makes broken.yaml with `{SED}`"
+    );
+    let dir = tempfile::tempdir().expect("temp dir");
+    std::fs::write(dir.path().join("broken.yaml"), broken_variant()).expect("write");
+    let o = common::seahelm_cmd(&["check", "broken.yaml"])
+        .current_dir(dir.path())
+        .output()
+        .expect("seahelm runs");
+    assert_eq!(o.status.code(), Some(2), "bad input is exit code 2");
+    let err = common::stderr(&o);
+    // The unit-less angle is on line 16, column 14 of the file (after `  pitch_min: `).
+    let line = broken_variant().lines().nth(15).unwrap_or("").to_string();
+    assert_eq!(line, "  pitch_min: -15");
+    assert!(
+        err.starts_with("broken.yaml:16:14: error: angle `-15` needs a unit"),
+        "{err}"
+    );
+    let quoted = block_after(&doc, "<!-- BEGIN check broken.yaml");
+    assert_eq!(
+        quoted,
+        format!("{err}exit code 2\n"),
+        "the tutorial quotes a stale error; paste what `seahelm check broken.yaml` prints"
+    );
+}
+
+#[test]
+fn tutorial_mission_flies_its_three_legs_and_completes() {
+    let out = tempfile::tempdir().expect("temp dir");
+    let path: PathBuf = common::root().join(MISSION);
+    let o = common::seahelm(&[
+        "run",
+        path.to_str().expect("a UTF-8 path"),
+        "--out",
+        out.path().to_str().expect("a UTF-8 path"),
+    ]);
+    assert_eq!(o.status.code(), Some(0), "{}", common::stderr(&o));
+    let text = std::fs::read_to_string(out.path().join("summary.json")).expect("summary.json");
+    let s: Value = serde_json::from_str(&text).expect("JSON");
+    assert_eq!(s["outcome"], "completed", "{s}");
+    let names: Vec<&str> = s["behaviours"]
+        .as_array()
+        .expect("behaviours")
+        .iter()
+        .map(|b| {
+            assert_eq!(b["status"], "success", "{b}");
+            b["name"].as_str().expect("a name")
+        })
+        .collect();
+    assert_eq!(
+        names,
+        [
+            "tree/triangle/leg 1 north",
+            "tree/triangle/leg 2 south-east",
+            "tree/triangle/leg 3 home, climbing",
+            "tree/triangle/fix"
+        ]
+    );
+    // The legs are 300 m, 300·√2 m and 300 m (1024 m); each may end up to R_tol = 20 m short
+    // of its corner (3). The 30 m leg depth is reached within the 2 m tolerance of (2)
+    // (plus a metre of overshoot), far from the 60 m max_depth check.
+    let m = &s["metrics"];
+    let distance = m["distance_m"].as_f64().expect("distance_m");
+    assert!(
+        distance > 300.0 * (2.0 + 2f64.sqrt()) - 3.0 * 20.0,
+        "{distance}"
+    );
+    let max_depth = m["max_depth_m"].as_f64().expect("max_depth_m");
+    assert!((28.0..=33.0).contains(&max_depth), "{max_depth}");
+    let events: Vec<&str> = s["events"]
+        .as_array()
+        .expect("events")
+        .iter()
+        .filter_map(|e| e["kind"].as_str())
+        .collect();
+    assert!(
+        !events.iter().any(|k| {
+            k.starts_with("health_")
+                || k.starts_with("abort")
+                || *k == "emergency"
+                || *k == "warning"
+        }),
+        "{events:?}"
+    );
+    // The report the tutorial opens: index.html and its ten figures.
+    let r = common::seahelm(&["report", out.path().to_str().expect("a UTF-8 path")]);
+    assert_eq!(r.status.code(), Some(0), "{}", common::stderr(&r));
+    let doc = tutorial();
+    for f in [
+        "index.html",
+        "track.svg",
+        "depth.svg",
+        "pitch.svg",
+        "range_to_go.svg",
+        "cross_track.svg",
+        "heading.svg",
+        "surge_sway.svg",
+        "forces.svg",
+        "moments.svg",
+        "actuators.svg",
+        "telemetry.mcap",
+        "telemetry.csv",
+    ] {
+        assert!(out.path().join(f).is_file(), "{f} missing");
+        assert!(
+            doc.contains(&format!("`{f}`")),
+            "the tutorial does not explain {f}"
+        );
+    }
+}
