@@ -68,17 +68,17 @@ pub struct Origin {
 #[serde(deny_unknown_fields)]
 pub struct ModesSpec {
     /// Frontal-plane mode m_front (roll), e.g. `frontal_disabled`,
-    /// `roll_passthrough` (required in `defaults`; in a behaviour, default: the mission's).
+    /// `roll_passthrough` (default: the mission's; required in `defaults`).
     #[serde(default)]
     #[schemars(with = "Option<String>")]
     pub frontal: Option<Spanned<String>>,
     /// Vertical-plane mode m_vert (depth), e.g. `flight_depth`, `hover_depth`
-    /// (required in `defaults`; in a behaviour, default: the mission's).
+    /// (default: the mission's; required in `defaults`).
     #[serde(default)]
     #[schemars(with = "Option<String>")]
     pub vertical: Option<Spanned<String>>,
     /// Horizontal-plane mode m_horz (track), e.g. `track_following`,
-    /// `track_following_strafe` (required in `defaults`; in a behaviour, default: the mission's).
+    /// `track_following_strafe` (default: the mission's; required in `defaults`).
     #[serde(default)]
     #[schemars(with = "Option<String>")]
     pub horizontal: Option<Spanned<String>>,
