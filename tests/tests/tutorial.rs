@@ -110,6 +110,24 @@ fn tutorial_mission_flies_its_three_legs_and_completes() {
         out.path().to_str().expect("a UTF-8 path"),
     ]);
     assert_eq!(o.status.code(), Some(0), "{}", common::stderr(&o));
+    // The result line the tutorial quotes, but for the wall time (machine-dependent).
+    let doc = tutorial();
+    let quoted = block_after(&doc, "--out runs/tutorial\n```");
+    let err = common::stderr(&o);
+    let printed = err
+        .lines()
+        .find(|l| l.starts_with("TUTORIAL: "))
+        .unwrap_or_else(|| panic!("no result line in:\n{err}"));
+    let without_wall_time = |l: &str| -> (String, String) {
+        let (head, rest) = l.split_once(" simulated in ").unwrap_or((l, ""));
+        let tail = rest.split_once(" s (").map_or("", |(_, t)| t);
+        (head.to_string(), tail.to_string())
+    };
+    assert_eq!(
+        without_wall_time(quoted.lines().next().unwrap_or("")),
+        without_wall_time(printed),
+        "the tutorial quotes a stale run result"
+    );
     let text = std::fs::read_to_string(out.path().join("summary.json")).expect("summary.json");
     let s: Value = serde_json::from_str(&text).expect("JSON");
     assert_eq!(s["outcome"], "completed", "{s}");
@@ -160,7 +178,6 @@ fn tutorial_mission_flies_its_three_legs_and_completes() {
     // The report the tutorial opens: index.html and its ten figures.
     let r = common::seahelm(&["report", out.path().to_str().expect("a UTF-8 path")]);
     assert_eq!(r.status.code(), Some(0), "{}", common::stderr(&r));
-    let doc = tutorial();
     for f in [
         "index.html",
         "track.svg",
