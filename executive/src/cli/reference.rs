@@ -711,4 +711,84 @@ mod tests {
             "{track}"
         );
     }
+
+    /// The default a doc comment states, e.g. "10 s" from "… (default 10 s).", parsed with
+    /// the field's unit; text after a colon ("0 m: off") is commentary.
+    fn documented<K: crate::mission::units::Kind>(schema: &Value, def: &str, field: &str) -> f64 {
+        let d = schema["definitions"][def]["properties"][field]["description"]
+            .as_str()
+            .unwrap_or_else(|| panic!("{def}.{field} has no description"));
+        let (_, value) = split_default(d);
+        let value = value.unwrap_or_else(|| panic!("{def}.{field} states no default: {d}"));
+        let value = value.split(':').next().unwrap_or("");
+        K::parse(value).unwrap_or_else(|e| panic!("{def}.{field}: {e}"))
+    }
+
+    #[test]
+    fn documented_defaults_are_the_ones_the_mission_expander_applies() {
+        use crate::mission::plan::{BehaviourKind, CheckKind};
+        use crate::mission::units::{Metres, MetresPerSecond, Radians, Seconds};
+        let text = "name: d\nvehicle: none\norigin: {lat: 50, lon: -4}\n\
+            defaults: {speed: 1, depth_tolerance: 1, acceptance_radius: 10, pitch_min: -15 deg, \
+            pitch_max: 15 deg, modes: {frontal: frontal_disabled, vertical: flight_depth, \
+            horizontal: track_following}}\n\
+            health:\n\
+            - {check: {max_depth: {limit: 100}}, action: abort}\n\
+            - {check: {min_altitude: {limit: 5}}, action: warn}\n\
+            - {check: {depth_sensor: {}}, action: emergency}\n\
+            tree: {wait_gps_fix: {}}\n";
+        let m = crate::mission::Mission::from_str(text, std::path::Path::new("d.yaml"))
+            .expect("a valid mission");
+        let schema = crate::mission::schema();
+        let plan = &m.plan;
+        let h = &plan.health;
+        assert_eq!(
+            h[0].debounce_s,
+            documented::<Seconds>(&schema, "HealthSpec", "debounce")
+        );
+        assert_eq!(
+            h[0].clear_after_s,
+            documented::<Seconds>(&schema, "HealthSpec", "clear_after")
+        );
+        let hysteresis = documented::<Metres>(&schema, "LimitSpec", "hysteresis");
+        assert!(
+            matches!(h[0].kind, CheckKind::MaxDepth { hysteresis_m, .. } if hysteresis_m == hysteresis)
+        );
+        assert!(
+            matches!(h[1].kind, CheckKind::MinAltitude { hysteresis_m, .. } if hysteresis_m == hysteresis)
+        );
+        let stale = documented::<Seconds>(&schema, "DepthSensorSpec", "stale_after");
+        assert!(
+            matches!(h[2].kind, CheckKind::DepthSensor { stale_after_s, .. } if stale_after_s == stale)
+        );
+        let b = &plan.default_behaviour;
+        assert_eq!(
+            b.depth_m,
+            documented::<Metres>(&schema, "Defaults", "depth")
+        );
+        assert_eq!(
+            b.roll_rad,
+            documented::<Radians>(&schema, "Defaults", "roll")
+        );
+        let c = &b.constraints;
+        assert_eq!(
+            c.heave_min_mps,
+            documented::<MetresPerSecond>(&schema, "Defaults", "heave_min")
+        );
+        assert_eq!(
+            c.heave_max_mps,
+            documented::<MetresPerSecond>(&schema, "Defaults", "heave_max")
+        );
+        assert_eq!(
+            c.min_altitude_m,
+            documented::<Metres>(&schema, "Defaults", "min_altitude")
+        );
+        let behaviours = plan.behaviours();
+        let max_age = documented::<Seconds>(&schema, "WaitGpsFixSpec", "max_age");
+        assert!(
+            matches!(behaviours[0].1.kind, BehaviourKind::WaitGpsFix { max_age_s } if max_age_s == max_age),
+            "{:?}",
+            behaviours[0].1.kind
+        );
+    }
 }
