@@ -14,6 +14,7 @@ pub mod pid;
 pub mod pinv;
 pub mod tcm;
 pub mod track;
+pub mod zones;
 
 pub use nalgebra;
 pub use seahelm_plugin_api::MAX_EFFECTORS;
