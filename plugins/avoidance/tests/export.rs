@@ -7,7 +7,7 @@ use seahelm_plugin_api::*;
 fn catalogue_and_one_reactive_step() {
     let m = seahelm_avoidance::__seahelm_export::module();
     let cat = m.catalogue()().unwrap();
-    assert_eq!(cat.len(), 1);
+    assert_eq!(cat.len(), 3);
     assert_eq!(cat[0].id.as_str(), "seahelm.avoidance.min_altitude");
     assert_eq!(cat[0].role, PluginRole::AvoidanceReactive);
 
