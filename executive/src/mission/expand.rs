@@ -195,11 +195,17 @@ pub(crate) fn expand(file: &Path, m: &MissionFile) -> Result<Plan, MissionError>
         },
         integral_cross_track: d.integral_cross_track.unwrap_or(false),
     };
+    let mut no_go_zones = Vec::with_capacity(m.avoidance.no_go_zones.len());
+    for (i, z) in m.avoidance.no_go_zones.iter().enumerate() {
+        no_go_zones.push(x.zone(i, &z.value, z.referenced)?);
+    }
     Ok(Plan {
         tree,
         abort,
         health,
         recommendation_policy: m.avoidance.on_recommendation,
+        no_go_zones,
+        avoidance_strategies: m.avoidance.strategies.clone(),
         modes: x.modes,
         guidance,
         default_behaviour: x.defaults,
@@ -841,6 +847,36 @@ impl Expander<'_> {
             ));
         }
         pts.iter().map(|p| self.pos(p, args)).collect()
+    }
+
+    /// A no-go zone: at least 3 finite vertices forming a simple polygon.
+    fn zone(&self, i: usize, z: &spec::ZoneSpec, at: Location) -> Result<NoGoZone, MissionError> {
+        let name = z.name.clone().unwrap_or_else(|| format!("zone {i}"));
+        let what = format!("avoidance.no_go_zones `{name}`");
+        if z.polygon.len() < 3 {
+            return Err(self.err(
+                at,
+                format!(
+                    "{what}: a polygon needs at least 3 vertices, not {}",
+                    z.polygon.len()
+                ),
+            ));
+        }
+        let none = Args::new();
+        let mut polygon = Vec::with_capacity(z.polygon.len());
+        for p in &z.polygon {
+            polygon.push(self.pos(p, &none)?);
+        }
+        if let Some(e) = seahelm_gnc::zones::polygon_error(&polygon) {
+            // Point at the first vertex the message names, else at the zone.
+            let vertex = e
+                .split(|c: char| !c.is_ascii_digit())
+                .find_map(|w| w.parse::<usize>().ok())
+                .and_then(|k| z.polygon.get(k))
+                .map_or(at, |p| p.at);
+            return Err(self.err(vertex, format!("{what}: {e} (vertices in m)")));
+        }
+        Ok(NoGoZone { name, polygon })
     }
 
     fn indices(&self, idx: &[u8], at: Location) -> Result<(), MissionError> {

@@ -231,6 +231,27 @@ pub struct GuidanceSettings {
     pub integral_cross_track: bool,
 }
 
+/// A no-go zone (Sec. 4.2): a simple polygon in the horizontal plane of {n}.
+#[derive(Debug, Clone, PartialEq)]
+pub struct NoGoZone {
+    pub name: String,
+    /// Vertices [north, east], m, in the order written.
+    pub polygon: Vec<[f64; 2]>,
+}
+
+impl NoGoZone {
+    /// The zones as the plugins' `no_go_zones` JSON parameter:
+    /// `[{"name": .., "polygon": [[north_m, east_m], ..]}, ..]`.
+    pub fn to_param(zones: &[NoGoZone]) -> serde_json::Value {
+        serde_json::Value::Array(
+            zones
+                .iter()
+                .map(|z| serde_json::json!({"name": z.name, "polygon": z.polygon}))
+                .collect(),
+        )
+    }
+}
+
 /// The whole expanded mission.
 #[derive(Debug, Clone)]
 pub struct Plan {
@@ -238,6 +259,10 @@ pub struct Plan {
     pub abort: PlanNode,
     pub health: Vec<HealthCheck>,
     pub recommendation_policy: RecommendationPolicy,
+    /// No-go zones of `avoidance.no_go_zones`, validated simple polygons in {n}.
+    pub no_go_zones: Vec<NoGoZone>,
+    /// Avoidance strategies the mission adds after the vehicle's (`avoidance.strategies`).
+    pub avoidance_strategies: Vec<crate::vehicle::PluginSlot>,
     /// Guidance-mode plugin ids (`seahelm.guidance.*`); [`ModeIds`] index this table.
     pub modes: Vec<String>,
     pub guidance: GuidanceSettings,

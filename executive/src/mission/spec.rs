@@ -557,11 +557,35 @@ pub enum RecommendationPolicy {
     Abort,
 }
 
+/// Avoidance settings of the mission (Sec. 4.2).
 #[derive(Debug, Clone, Default, Deserialize, JsonSchema)]
 #[serde(deny_unknown_fields)]
 pub struct AvoidancePolicySpec {
+    /// What to do with a path recommended by a deliberative strategy.
     #[serde(default)]
     pub on_recommendation: RecommendationPolicy,
+    /// Areas the vehicle must never enter: simple polygons in the horizontal plane, handed to
+    /// every avoidance strategy that declares the `no_go_zones` parameter.
+    #[serde(default)]
+    #[schemars(with = "Vec<ZoneSpec>")]
+    pub no_go_zones: Vec<Spanned<ZoneSpec>>,
+    /// Avoidance strategies this mission adds after the vehicle file's own `avoidance` list,
+    /// e.g. `seahelm.avoidance.no_go_zones` and `seahelm.avoidance.visibility_graph`. Zones
+    /// and the margins kept from them belong to the operating area, so they live here.
+    #[serde(default)]
+    pub strategies: Vec<crate::vehicle::PluginSlot>,
+}
+
+/// One no-go zone as written.
+#[derive(Debug, Clone, Deserialize, JsonSchema)]
+#[serde(deny_unknown_fields)]
+pub struct ZoneSpec {
+    /// Name in logs and errors (default `zone N`).
+    #[serde(default)]
+    pub name: Option<String>,
+    /// Vertices in order, at least 3, forming a simple polygon (edges meet only at shared
+    /// vertices); `{north, east}` with units or `{lat, lon}`.
+    pub polygon: Vec<Position>,
 }
 
 /// Countermeasures in escalating order.

@@ -5,7 +5,10 @@
 //! 2. the vehicle file's slot for that plugin (guidance mode, regulator, allocation,
 //!    avoidance), or, for effectors, the vehicle's effector model resolved to the standard
 //!    models' parameter names;
-//! 3. the mission's guidance settings, for the modes that declare them: `look_ahead_m`, and
+//! 3. for avoidance strategies, the mission's `avoidance.no_go_zones` as the JSON parameter
+//!    `no_go_zones`, for the plugins that declare it; the mission's `avoidance.strategies`
+//!    are built after the vehicle's `avoidance` list, in order;
+//! 4. the mission's guidance settings, for the modes that declare them: `look_ahead_m`, and
 //!    the integral cross-track gain of (9) (`integral_gain_per_s`), which the mission switches
 //!    on or off. When the mission turns it on and the vehicle gives no gain,
 //!    [`DEFAULT_K_ICT`] is used.
@@ -76,6 +79,25 @@ fn effector_params(e: &crate::vehicle::Effector, spec_params: &Map<String, Value
     }
 }
 
+/// Parameters of avoidance strategy `id` in slot `s`: the slot's own, plus the mission's
+/// no-go zones as `no_go_zones` when the plugin declares that parameter and the slot does not
+/// set it (a slot's own zones win, for a vehicle that carries a permanent exclusion area).
+pub fn avoidance_params(
+    plan: &Plan,
+    registry: &Registry,
+    id: &str,
+    s: &crate::vehicle::PluginSlot,
+) -> Value {
+    let mut p = s.params.clone();
+    if declares(registry, id, "no_go_zones") && !p.contains_key("no_go_zones") {
+        p.insert(
+            "no_go_zones".into(),
+            crate::mission::plan::NoGoZone::to_param(&plan.no_go_zones),
+        );
+    }
+    Value::Object(p)
+}
+
 fn slot_params(s: &crate::vehicle::PluginSlot) -> Value {
     Value::Object(s.params.clone())
 }
@@ -130,8 +152,14 @@ pub fn chain(vehicle: &Vehicle, plan: &Plan, registry: &Registry) -> Result<Chai
 
     let mut reactive = Vec::new();
     let mut deliberative = Vec::new();
-    for s in &vehicle.spec.avoidance {
-        let inst = registry.new_avoidance(&s.plugin, &slot_params(s))?;
+    for s in vehicle
+        .spec
+        .avoidance
+        .iter()
+        .chain(&plan.avoidance_strategies)
+    {
+        let inst =
+            registry.new_avoidance(&s.plugin, &avoidance_params(plan, registry, &s.plugin, s))?;
         let deliberate = registry
             .get(&s.plugin)
             .is_some_and(|d| d.role == PluginRole::AvoidanceDeliberative);
@@ -142,7 +170,13 @@ pub fn chain(vehicle: &Vehicle, plan: &Plan, registry: &Registry) -> Result<Chai
         };
         let mut slot = Slot::new(role, s.plugin.clone(), inst);
         if let Some(fb) = &s.fallback {
-            slot = slot.with_fallback(fb.clone(), registry.new_avoidance(fb, &Value::Null)?);
+            let own = crate::vehicle::PluginSlot {
+                plugin: fb.clone(),
+                params: Map::new(),
+                fallback: None,
+            };
+            let p = avoidance_params(plan, registry, fb, &own);
+            slot = slot.with_fallback(fb.clone(), registry.new_avoidance(fb, &p)?);
         }
         if deliberate {
             deliberative.push(slot);
