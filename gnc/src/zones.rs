@@ -143,7 +143,10 @@ pub fn polygon_error(poly: &[Point]) -> Option<String> {
     if n < 3 {
         return Some(format!("a polygon needs at least 3 vertices, not {n}"));
     }
-    if let Some(i) = poly.iter().position(|p| !p[0].is_finite() || !p[1].is_finite()) {
+    if let Some(i) = poly
+        .iter()
+        .position(|p| !p[0].is_finite() || !p[1].is_finite())
+    {
         return Some(format!("vertex {i} is not finite: {:?}", poly[i]));
     }
     for i in 0..n {
@@ -192,11 +195,20 @@ mod tests {
     #[test]
     fn distances_on_hand_worked_numbers() {
         // (3, 4) to the origin segment of length 0: 5.
-        assert_eq!(point_segment_distance([3.0, 4.0], [0.0, 0.0], [0.0, 0.0]), 5.0);
+        assert_eq!(
+            point_segment_distance([3.0, 4.0], [0.0, 0.0], [0.0, 0.0]),
+            5.0
+        );
         // Perpendicular foot inside the segment.
-        assert_eq!(point_segment_distance([5.0, 3.0], [0.0, 0.0], [10.0, 0.0]), 3.0);
+        assert_eq!(
+            point_segment_distance([5.0, 3.0], [0.0, 0.0], [10.0, 0.0]),
+            3.0
+        );
         // Beyond the end: distance to the end point, hypot(3, 4) = 5.
-        assert_eq!(point_segment_distance([13.0, 4.0], [0.0, 0.0], [10.0, 0.0]), 5.0);
+        assert_eq!(
+            point_segment_distance([13.0, 4.0], [0.0, 0.0], [10.0, 0.0]),
+            5.0
+        );
         // A segment passing 2 m north of the square's north edge (north = 10).
         let d = segment_polygon_distance([12.0, -5.0], [12.0, 15.0], &SQUARE);
         assert!((d - 2.0).abs() < 1e-12, "{d}");
@@ -210,16 +222,42 @@ mod tests {
     #[test]
     fn crossings_touches_and_containment() {
         // Straight through the middle.
-        assert_eq!(segment_polygon_distance([-5.0, 5.0], [15.0, 5.0], &SQUARE), 0.0);
+        assert_eq!(
+            segment_polygon_distance([-5.0, 5.0], [15.0, 5.0], &SQUARE),
+            0.0
+        );
         // Wholly inside: no edge crossed, still 0.
-        assert_eq!(segment_polygon_distance([2.0, 2.0], [8.0, 8.0], &SQUARE), 0.0);
+        assert_eq!(
+            segment_polygon_distance([2.0, 2.0], [8.0, 8.0], &SQUARE),
+            0.0
+        );
         // Grazing a vertex and running along an edge.
-        assert!(segments_intersect([-1.0, -1.0], [1.0, 1.0], [0.0, 0.0], [0.0, 10.0]));
-        assert!(segments_intersect([0.0, -5.0], [0.0, 5.0], [0.0, 0.0], [0.0, 10.0]));
+        assert!(segments_intersect(
+            [-1.0, -1.0],
+            [1.0, 1.0],
+            [0.0, 0.0],
+            [0.0, 10.0]
+        ));
+        assert!(segments_intersect(
+            [0.0, -5.0],
+            [0.0, 5.0],
+            [0.0, 0.0],
+            [0.0, 10.0]
+        ));
         // Collinear but disjoint.
-        assert!(!segments_intersect([0.0, 11.0], [0.0, 12.0], [0.0, 0.0], [0.0, 10.0]));
+        assert!(!segments_intersect(
+            [0.0, 11.0],
+            [0.0, 12.0],
+            [0.0, 0.0],
+            [0.0, 10.0]
+        ));
         // Parallel, 1 m apart.
-        assert!(!segments_intersect([1.0, 0.0], [1.0, 10.0], [0.0, 0.0], [0.0, 10.0]));
+        assert!(!segments_intersect(
+            [1.0, 0.0],
+            [1.0, 10.0],
+            [0.0, 0.0],
+            [0.0, 10.0]
+        ));
         assert_eq!(
             segment_segment_distance([1.0, 0.0], [1.0, 10.0], [0.0, 0.0], [0.0, 10.0]),
             1.0
