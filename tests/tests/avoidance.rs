@@ -44,7 +44,7 @@ fn distance_to_zone(p: [f64; 2], poly: &[[f64; 2]]) -> f64 {
 
 fn load(path: &Path) -> (Mission, Vehicle, Registry) {
     let mission = Mission::load(path).unwrap_or_else(|e| panic!("{}", e.render()));
-    let vehicle = Vehicle::load(&mission.vehicle_path(&[]).unwrap()).unwrap();
+    let vehicle = Vehicle::load(mission.vehicle_path(&[]).unwrap()).unwrap();
     // As `seahelm run` finds its plugins: the folder of the executable.
     let exe = common::seahelm_bin();
     let registry = Registry::load(&SearchPath::from_parts(&[], None, Some(&exe))).unwrap();

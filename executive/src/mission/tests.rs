@@ -159,3 +159,47 @@ fn vehicle_health_defaults_fill_in_what_the_mission_does_not_declare() {
     );
     assert_eq!(m.plan.health[1].kind, CheckKind::Leak);
 }
+
+#[test]
+fn no_go_zones_expand_with_units_and_strategies_are_kept_in_order() {
+    let m = load(
+        "avoidance:\n  on_recommendation: skip\n  no_go_zones:\n\
+         \x20   - name: wreck\n      polygon: [{north: 1 km, east: 0 m}, {north: 1 km, east: 200 m}, {north: 1200, east: 100 m}]\n\
+         \x20   - polygon: [{north: 0, east: 0}, {north: 0, east: 10}, {north: 10, east: 10}, {north: 10, east: 0}]\n\
+         \x20 strategies:\n    - plugin: seahelm.avoidance.no_go_zones\n      params: {margin_m: 30}\n\
+         \x20   - plugin: seahelm.avoidance.visibility_graph\n\
+         tree: {track: {to: {north: 2 km, east: 0}}}\n",
+    );
+    let z = &m.plan.no_go_zones;
+    assert_eq!(z.len(), 2);
+    assert_eq!(z[0].name, "wreck");
+    assert_eq!(z[0].polygon, vec![[1000.0, 0.0], [1000.0, 200.0], [1200.0, 100.0]]);
+    assert_eq!(z[1].name, "zone 1");
+    let ids: Vec<_> = m
+        .plan
+        .avoidance_strategies
+        .iter()
+        .map(|s| s.plugin.as_str())
+        .collect();
+    assert_eq!(
+        ids,
+        ["seahelm.avoidance.no_go_zones", "seahelm.avoidance.visibility_graph"]
+    );
+    assert_eq!(m.plan.avoidance_strategies[0].params["margin_m"], 30);
+    // The parameter the plugins receive.
+    let p = super::plan::NoGoZone::to_param(z);
+    assert_eq!(p[0]["name"], "wreck");
+    assert_eq!(p[0]["polygon"][2][0], 1200.0);
+    assert_eq!(p[1]["polygon"].as_array().unwrap().len(), 4);
+}
+
+#[test]
+fn a_zone_vertex_in_lat_lon_lands_on_the_tangent_plane() {
+    // 0.001° of latitude north of the origin at 50° N is ≈ 111.2 m (WGS-84 meridian arc).
+    let m = load(
+        "avoidance:\n  no_go_zones:\n    - polygon: [{lat: 50.001, lon: -4}, {north: 0, east: 50}, {north: 0, east: -50}]\n\
+         tree: {track: {to: {north: 2 km, east: 0}}}\n",
+    );
+    let v = m.plan.no_go_zones[0].polygon[0];
+    assert!((v[0] - 111.2).abs() < 0.3 && v[1].abs() < 1e-6, "{v:?}");
+}
