@@ -304,6 +304,7 @@ pub fn path_length(s: Point, path: &Path) -> f64 {
 #[cfg(test)]
 mod tests {
     use super::*;
+    use proptest::prelude::*;
 
     fn graph(zones: &str, margin: f64) -> VisibilityGraph {
         let json = format!(r#"{{"no_go_zones": {zones}, "margin_m": {margin}}}"#);
@@ -418,5 +419,71 @@ mod tests {
         // Into the U's mouth (north 200, east 150, between the arms) from the north.
         assert!(g.shortest([400.0, 150.0], [250.0, 150.0], &mut path));
         assert_eq!(path.points(), &[[250.0, 150.0]]);
+    }
+
+    const TWO: &str = r#"[{"polygon": [[300, -100], [300, 80], [420, 80], [420, -100]]},
+                          {"polygon": [[600, -20], [650, 150], [760, 60]]}]"#;
+
+    /// Shortest s → g over the same nodes by a plain Dijkstra written here, with s and g as
+    /// nodes and every edge tested directly: an independent check of the precomputed
+    /// Floyd–Warshall matrices and the endpoint composition.
+    fn reference_length(g: &VisibilityGraph, s: Point, d: Point) -> f64 {
+        let mut pts = vec![s, d];
+        pts.extend_from_slice(&g.nodes);
+        let n = pts.len();
+        let m = g.margin_m;
+        let edge = |i: usize, j: usize| -> Option<f64> {
+            (zones::clearance(pts[i], pts[j], &g.zones) >= m)
+                .then(|| zones::dist_ne(pts[i], pts[j]))
+        };
+        let mut dist = vec![f64::INFINITY; n];
+        let mut done = vec![false; n];
+        dist[0] = 0.0;
+        for _ in 0..n {
+            let Some(u) = (0..n)
+                .filter(|&i| !done[i] && dist[i].is_finite())
+                .min_by(|&a, &b| dist[a].total_cmp(&dist[b]))
+            else {
+                break;
+            };
+            done[u] = true;
+            for v in 0..n {
+                if !done[v] {
+                    if let Some(w) = edge(u, v) {
+                        dist[v] = dist[v].min(dist[u] + w);
+                    }
+                }
+            }
+        }
+        dist[1]
+    }
+
+    proptest! {
+        #![proptest_config(ProptestConfig::with_cases(64))]
+        /// For endpoints clear of the margin: a path is found, ends at D, every leg keeps
+        /// the margin, and its length equals the independent shortest path.
+        #[test]
+        fn paths_keep_the_margin_and_are_shortest(
+            s in prop::array::uniform2(-300.0f64..1100.0),
+            d in prop::array::uniform2(-300.0f64..1100.0),
+        ) {
+            let mut g = graph(TWO, 25.0);
+            let m = 25.0;
+            prop_assume!(g.zones.iter().all(|z| {
+                point_polygon_distance(s, &z.polygon) >= m && point_polygon_distance(d, &z.polygon) >= m
+            }));
+            let mut path = Path::EMPTY;
+            prop_assert!(g.shortest(s, d, &mut path));
+            prop_assert_eq!(*path.points().last().unwrap(), d);
+            let mut at = s;
+            for &p in path.points() {
+                prop_assert!(zones::clearance(at, p, &g.zones) >= m - 1e-9);
+                at = p;
+            }
+            let l = path_length(s, &path);
+            let r = reference_length(&g, s, d);
+            prop_assert!((l - r).abs() < 1e-6 * (1.0 + r), "{} vs reference {}", l, r);
+            prop_assert!(l >= zones::dist_ne(s, d) - 1e-9);
+        }
     }
 }
