@@ -173,7 +173,10 @@ fn no_go_zones_expand_with_units_and_strategies_are_kept_in_order() {
     let z = &m.plan.no_go_zones;
     assert_eq!(z.len(), 2);
     assert_eq!(z[0].name, "wreck");
-    assert_eq!(z[0].polygon, vec![[1000.0, 0.0], [1000.0, 200.0], [1200.0, 100.0]]);
+    assert_eq!(
+        z[0].polygon,
+        vec![[1000.0, 0.0], [1000.0, 200.0], [1200.0, 100.0]]
+    );
     assert_eq!(z[1].name, "zone 1");
     let ids: Vec<_> = m
         .plan
@@ -183,7 +186,10 @@ fn no_go_zones_expand_with_units_and_strategies_are_kept_in_order() {
         .collect();
     assert_eq!(
         ids,
-        ["seahelm.avoidance.no_go_zones", "seahelm.avoidance.visibility_graph"]
+        [
+            "seahelm.avoidance.no_go_zones",
+            "seahelm.avoidance.visibility_graph"
+        ]
     );
     assert_eq!(m.plan.avoidance_strategies[0].params["margin_m"], 30);
     // The parameter the plugins receive.
