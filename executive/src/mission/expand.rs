@@ -199,6 +199,11 @@ pub(crate) fn expand(file: &Path, m: &MissionFile) -> Result<Plan, MissionError>
     for (i, z) in m.avoidance.no_go_zones.iter().enumerate() {
         no_go_zones.push(x.zone(i, &z.value, z.referenced)?);
     }
+    // A destination inside a zone can never be reached without entering it: no strategy
+    // could help, so the mission is refused before launch.
+    for n in [&tree, &abort] {
+        x.zones_exclude(n, &no_go_zones)?;
+    }
     Ok(Plan {
         tree,
         abort,
@@ -847,6 +852,37 @@ impl Expander<'_> {
             ));
         }
         pts.iter().map(|p| self.pos(p, args)).collect()
+    }
+
+    /// Refuses a behaviour whose destination, start or station lies inside a no-go zone.
+    fn zones_exclude(&self, n: &PlanNode, zones: &[NoGoZone]) -> Result<(), MissionError> {
+        if let PlanKind::Behaviour(b) = &n.kind {
+            let points = match b.kind {
+                BehaviourKind::Track { from, to } | BehaviourKind::Profile { from, to, .. } => {
+                    [from, Some(to)]
+                }
+                BehaviourKind::Hover { at, .. } => [at, None],
+                _ => [None, None],
+            };
+            for p in points.into_iter().flatten() {
+                if let Some(z) = zones
+                    .iter()
+                    .find(|z| seahelm_gnc::zones::point_polygon_distance(p, &z.polygon) == 0.0)
+                {
+                    return Err(self.err(
+                        n.at,
+                        format!(
+                            "{}: the point (north {:.1} m, east {:.1} m) is inside the no-go zone `{}`",
+                            n.path, p[0], p[1], z.name
+                        ),
+                    ));
+                }
+            }
+        }
+        for c in &n.children {
+            self.zones_exclude(c, zones)?;
+        }
+        Ok(())
     }
 
     /// A no-go zone: at least 3 finite vertices forming a simple polygon.

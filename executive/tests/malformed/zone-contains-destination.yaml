@@ -1,0 +1,21 @@
+# expect: is inside the no-go zone `wreck`
+name: base
+vehicle: autosub5
+origin: {lat: 50.0, lon: -7.0}
+defaults:
+  speed: 1.1 m/s
+  depth: 30 m
+  depth_tolerance: 5 m
+  acceptance_radius: 50 m
+  pitch_min: -15 deg
+  pitch_max: 15 deg
+  modes:
+    frontal: frontal_disabled
+    vertical: flight_depth
+    horizontal: track_following
+avoidance:
+  no_go_zones:
+    - name: wreck
+      polygon: [{north: 400 m, east: 400 m}, {north: 400 m, east: 600 m}, {north: 600 m, east: 600 m}, {north: 600 m, east: 400 m}]
+tree:
+  track: {to: {north: 500 m, east: 500 m}}
