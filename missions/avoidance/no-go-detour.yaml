@@ -5,7 +5,10 @@
 # by 30 m, is within its 300 m look-ahead; the deliberative strategy
 # seahelm.avoidance.visibility_graph then proposes the shortest path around the zone
 # inflated by 60 m; the helm accepts it (on_recommendation: accept), flies the detour and
-# resumes the track. Expected outcome: completed, never inside the zone.
+# resumes the track. A 0.2 m/s current setting west pushes the vehicle towards the zone on
+# the detour's east side (no integral term (9): it drifts a few metres off each leg), which
+# the 30 m between the two margins absorbs. Expected outcome: completed, never inside the
+# zone (51 m at the closest, in the test's run).
 # Switch avoidance off (the comparison row) with `strategies: []`: the zones are still
 # declared, but no strategy acts on them, and the vehicle flies straight through.
 name: NO-GO-DETOUR
@@ -53,6 +56,8 @@ tree:
       - track: {name: northbound, from: {north: 0 m, east: 0 m}, to: {north: 2000 m, east: 0 m}, timeout: 1 h}
       - track: {name: surface, to: {north: 2100 m, east: 0 m}, depth: 0 m, pitch_min: 0 deg}
 simulation:
+  current:
+    constant: {speed: 0.2 m/s, towards: 270 deg}
   seabed:
     flat: {depth: 200 m}
   max_time: 2 h
