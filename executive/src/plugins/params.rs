@@ -27,6 +27,8 @@ pub struct ParamDescription {
     pub maximum: Option<Value>,
     /// Allowed words, for a choice.
     pub choices: Option<Vec<Value>>,
+    /// JSON Schema type of the elements, for arrays.
+    pub item_ty: Option<String>,
 }
 
 impl ParamDescription {
@@ -47,6 +49,11 @@ impl ParamDescription {
             minimum: bounds.get("minimum").cloned(),
             maximum: bounds.get("maximum").cloned(),
             choices: s.get("enum").and_then(Value::as_array).cloned(),
+            item_ty: s
+                .get("items")
+                .and_then(|i| i.get("type"))
+                .and_then(Value::as_str)
+                .map(str::to_string),
         }
     }
 
@@ -68,7 +75,13 @@ impl ParamDescription {
                 format!("one of {}", words.join(", "))
             }
             (Some("boolean"), _) => "true or false".to_string(),
-            (Some("array"), _) => format!("an array of numbers{range}{unit}"),
+            (Some("array"), _) => match self.item_ty.as_deref() {
+                None | Some("number") | Some("integer") => {
+                    format!("an array of numbers{range}{unit}")
+                }
+                Some(t) if unit.is_empty() => format!("an array of {t}s"),
+                Some(t) => format!("an array of {t}s (unit{unit})"),
+            },
             (Some("integer"), _) => format!("an integer{range}{unit}"),
             (Some("number"), _) => format!("a number{range}{unit}"),
             (Some(t), _) => format!("a {t}{range}{unit}"),
@@ -240,6 +253,20 @@ mod tests {
             v.params()[0].expected(),
             "an array of numbers in [0.0, 10.0] 1/s"
         );
+        // A JSON parameter whose elements are objects (the no-go zones) is not "numbers".
+        let zones = ParamSpec {
+            name: "no_go_zones",
+            unit: "m",
+            description: "zones",
+            ty: ParamType::Json {
+                default: "[]",
+                schema: r#"{"type": "array", "items": {"type": "object"}}"#,
+            },
+        };
+        let schema: Value =
+            serde_json::from_str(&seahelm_plugin_api::schema_json(&[zones])).unwrap();
+        let v = ParamValidator::new(&schema).unwrap();
+        assert_eq!(v.params()[0].expected(), "an array of objects (unit m)");
     }
 
     #[test]
