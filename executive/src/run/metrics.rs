@@ -1,4 +1,7 @@
 //! Whole-mission figures for `summary.json`, accumulated tick by tick without allocation.
+//! [`comparison`]: the steady-state figures of docs/GNC.md's comparison.
+
+pub mod comparison;
 
 use seahelm_gnc::angle::wrap_pi;
 use serde::Serialize;

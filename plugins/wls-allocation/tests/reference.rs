@@ -164,63 +164,40 @@ fn achieved_is_t_times_f_over_all_six_dofs() {
     assert!((out.achieved[3] - k).abs() < 1e-12);
 }
 
-/// Demands uniform in ±`amplitude` per DOF: chosen at about twice what the effectors can
-/// give in each DOF, so that most are infeasible in several DOFs at once.
-fn saturating_demands(amplitude: [f64; 6], rng: &mut Rng) -> Vec<[f64; 6]> {
-    (0..200)
-        .map(|_| amplitude.map(|a| rng.uniform(-a, a)))
-        .collect()
-}
-
-/// AH-1 capacities (±40 N each): X 80 N, Y 40 N, Z 120 N, K 24 N·m, M 64 N·m, N 52 N·m.
-const AH1_AMPLITUDE: [f64; 6] = [160.0, 80.0, 240.0, 50.0, 130.0, 100.0];
-/// Autosub5 capacities: X −40…240 N; M and N from the planes, 4 × 30 N × 2.6 m × cos 45°
-/// ≈ 220 N·m each, shared.
-const AS5_AMPLITUDE: [f64; 6] = [400.0, 0.0, 0.0, 0.0, 400.0, 400.0];
-
 #[test]
 fn under_saturation_wls_has_no_more_priority_weighted_error_than_pseudo_inverse_and_clamp() {
+    // One generator for both geometries, in this order: docs/GNC.md reports the same trial.
     let mut rng = Rng::new(7);
-    for (name, mut base, amplitude) in [
+    for (name, base, amplitude) in [
         ("AH-1", ah1(), AH1_AMPLITUDE),
         ("Autosub5", autosub5(), AS5_AMPLITUDE),
     ] {
-        // Priorities: forces matter less than moments (attitude first).
-        base.dof_priority = [1.0, 1.0, 1.0, 3.0, 3.0, 3.0];
-        let gamma = 1e6;
-        let (mut strictly_better, mut saturated, mut sum_wls, mut sum_pc) = (0, 0, 0.0, 0.0);
-        for demand in saturating_demands(amplitude, &mut rng) {
-            let mut p = base;
-            p.demand = demand;
-            let out = solve(&p, gamma);
-            let pc = pinv_clamp(&p);
-            let (e_wls, e_pc) = (weighted_error(&p, &out.forces_n), weighted_error(&p, &pc));
-            // WLS minimises fᵀWf + γe², and pseudo-inverse-plus-clamp is feasible, so
-            // e_wls² ≤ e_pc² + f_pcᵀ W f_pc / γ: "lower or equal" up to the effort term.
-            assert!(
-                e_wls * e_wls <= e_pc * e_pc + effort(&p, &pc) / gamma + 1e-9,
-                "{name} demand {demand:?}: WLS {e_wls}, pinv+clamp {e_pc}"
-            );
-            if out.saturated {
-                saturated += 1;
-                if e_wls < 0.99 * e_pc {
-                    strictly_better += 1;
-                }
-                sum_wls += e_wls;
-                sum_pc += e_pc;
-            }
-        }
+        let gamma = SATURATION_GAMMA;
+        let s = saturation_trial(
+            &base,
+            amplitude,
+            SATURATION_DEMANDS,
+            gamma,
+            &mut rng,
+            &mut |p| Some(solve(p, gamma)),
+        );
         eprintln!(
-            "{name}: {saturated} saturated demands; WLS better by >1 % on {strictly_better}; \
+            "{name}: {} saturated demands; WLS better by >1 % on {}; \
              mean ‖Q(Bf − v)‖ WLS {:.3}, pinv+clamp {:.3}",
-            sum_wls / saturated as f64,
-            sum_pc / saturated as f64
+            s.saturated, s.strictly_better, s.mean_error, s.mean_error_pinv_clamp
         );
-        assert!(saturated > 150, "{name}: the demands should saturate");
+        // WLS minimises fᵀWf + γe², and pseudo-inverse-plus-clamp is feasible, so
+        // e_wls² ≤ e_pc² + f_pcᵀ W f_pc / γ: "lower or equal" up to the effort term.
+        assert!(s.worst_excess <= 1e-9, "{name}: {s:?}");
+        assert_eq!(s.demands, SATURATION_DEMANDS);
+        assert!(s.saturated > 150, "{name}: the demands should saturate");
         assert!(
-            strictly_better > saturated / 2,
-            "{name}: WLS clearly better on only {strictly_better} of {saturated}"
+            s.strictly_better > s.saturated / 2,
+            "{name}: WLS clearly better on only {} of {}",
+            s.strictly_better,
+            s.saturated
         );
+        assert!(s.mean_error < s.mean_error_pinv_clamp, "{name}: {s:?}");
     }
 }
 

@@ -4,6 +4,10 @@
 //!   abi_stable's header and layout check, never `RootModule::load_from_file`.
 //! - [`counting_allocator!`] installs a global allocator in a test binary that counts heap
 //!   allocations per thread; [`allocations`] reads the count.
+//! - [`allocation`]: the allocation-under-saturation experiment (geometries, seeded demands,
+//!   the pseudo-inverse plus clamp reference), shared by the WLS tests and tools/gnc-compare.
+
+pub mod allocation;
 
 use seahelm_plugin_api::abi_stable::library::lib_header_from_path;
 use seahelm_plugin_api::SeahelmModuleRef;
