@@ -1,0 +1,59 @@
+# The comparison of docs/GNC.md, as data. Regenerate the tables with
+#   cargo run --release -p seahelm-gnc-compare
+# (`-- --check` only checks that the doc is up to date). Paths are relative to this file.
+#
+# A variant is a list of patches on the vehicle file and/or the mission file; a patch replaces
+# the value at a dotted path (`effectors.2.params.area_m2`; add `create: true` to add a key
+# to an existing mapping). A misspelt path is an error naming the keys that exist.
+seed: 1
+scenarios:
+  - name: AS5M062
+    mission: ../missions/as5m062.yaml
+  - name: CROSS-CURRENT
+    mission: ../tests/scenarios/cross-current.yaml
+  - name: AH1M007
+    mission: ../missions/ah1m007.yaml
+  - name: ALR4M130
+    mission: ../missions/alr4m130.yaml
+variants:
+  - name: paper
+    description: "the paper's defaults, as the vehicle and mission files have them: track following (8)–(11), pseudo-inverse plus clamp (20)–(21)"
+  - name: paper, (9) off
+    description: "track following without the integral cross-track term (9)"
+    mission:
+      - path: defaults.integral_cross_track
+        value: false
+  - name: integral LOS
+    description: "seahelm.guidance.integral_los as the horizontal mode (Børhaug 2008; Caharija 2016)"
+    mission:
+      - path: defaults.modes.horizontal
+        value: integral_los
+  - name: adaptive LOS
+    description: "seahelm.guidance.adaptive_los as the horizontal mode (Fossen 2023)"
+    mission:
+      - path: defaults.modes.horizontal
+        value: adaptive_los
+  - name: WLS
+    description: "seahelm.allocation.wls (Härkegård's active set) instead of the pseudo-inverse"
+    vehicle:
+      - path: allocation.plugin
+        value: seahelm.allocation.wls
+runs:
+  - scenario: AS5M062
+    variants: [paper, integral LOS, adaptive LOS, WLS]
+  - scenario: CROSS-CURRENT
+    variants: [paper, "paper, (9) off", integral LOS, adaptive LOS]
+  - scenario: AH1M007
+    variants: [paper, WLS]
+  - scenario: ALR4M130
+    variants: [paper]
+# The offline trial of plugins/wls-allocation/tests/reference.rs (seed 7, AH-1 then Autosub5),
+# through the plugins' .so files.
+allocation_saturation:
+  seed: 7
+  demands: 200
+  geometries: [ah1, autosub5]
+  solvers:
+    - plugin: seahelm.allocation.wls
+      params: {gamma: 1.0e6, max_iterations: 100}
+    - plugin: seahelm.allocation.pseudo_inverse
