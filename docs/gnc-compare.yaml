@@ -15,6 +15,15 @@ scenarios:
     mission: ../missions/ah1m007.yaml
   - name: ALR4M130
     mission: ../missions/alr4m130.yaml
+  # The same profiles at ±15°, a pitch the ALR model can hold (at ±30° its planes cannot:
+  # see docs/GNC.md), so that a regulator's steady pitch error shows.
+  - name: ALR4M130 at 15°
+    mission: ../missions/alr4m130.yaml
+    mission_patches:
+      - path: tree.sequence.children.0.profile.pitch
+        value: 15 deg
+      - path: tree.sequence.children.3.profile.pitch
+        value: 15 deg
 variants:
   - name: paper
     description: "the paper's defaults, as the vehicle and mission files have them: track following (8)–(11), pseudo-inverse plus clamp (20)–(21)"
@@ -46,6 +55,8 @@ runs:
   - scenario: AH1M007
     variants: [paper, WLS]
   - scenario: ALR4M130
+    variants: [paper]
+  - scenario: ALR4M130 at 15°
     variants: [paper]
 # The offline trial of plugins/wls-allocation/tests/reference.rs (seed 7, AH-1 then Autosub5),
 # through the plugins' .so files.

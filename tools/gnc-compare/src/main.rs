@@ -22,8 +22,9 @@ struct Args {
 }
 
 fn root() -> PathBuf {
-    // tools/gnc-compare → the workspace root.
-    Path::new(env!("CARGO_MANIFEST_DIR")).join("../..")
+    // tools/gnc-compare → the workspace root (as written when it cannot be resolved).
+    let r = Path::new(env!("CARGO_MANIFEST_DIR")).join("../..");
+    r.canonicalize().unwrap_or(r)
 }
 
 fn args() -> Result<Args, String> {
