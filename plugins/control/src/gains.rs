@@ -1,7 +1,7 @@
 //! Reading 3×3 gain matrices and per-DOF limits from parameters, and input checks.
 
 use seahelm_gnc::nalgebra::{Matrix3, Vector3};
-use seahelm_gnc::pid::Pid3;
+use seahelm_gnc::pid::{AntiWindup, Pid3};
 use seahelm_plugin_api::{ParamSpec, ParamType, Params, PluginError, Setpoint};
 
 /// A gain parameter: 3 numbers (the diagonal) or 9 (the full matrix, row-major).
@@ -61,21 +61,76 @@ pub fn matrix(p: &Params, name: &str) -> Result<Matrix3<f64>, PluginError> {
     }
 }
 
-/// The PID of a regulator from its `kp`, `ki`, `kd` and limit parameter.
-pub fn pid(p: &Params, limit_name: &str) -> Result<Pid3, PluginError> {
-    let l = p.numbers(limit_name);
-    if l.len() != 3 {
-        return Err(PluginError::invalid_parameter(format!(
-            "parameter `{limit_name}`: expected 3 numbers, found {}",
-            l.len()
-        )));
-    }
+/// "No saturation" for an output limit: the default of the `output_limit_*` parameters.
+pub const NO_OUTPUT_LIMIT: f64 = 1.0e12;
+
+/// The anti-windup modes, as the `anti_windup` parameter spells them.
+pub const ANTI_WINDUP_MODES: &[&str] = &["clamp", "conditional", "back_calculation"];
+
+/// `anti_windup`: how the integral is protected while the output is saturated.
+pub const ANTI_WINDUP: ParamSpec = ParamSpec {
+    name: "anti_windup",
+    unit: "1",
+    description: "clamp: integral clamp only, the paper's default (Sec. 4.4); conditional: \
+        hold the integral of a saturated DOF whose error would drive it further; \
+        back_calculation: bleed the integral term back to the limit with time `tracking_time_s`",
+    ty: ParamType::Choice {
+        default: "clamp",
+        choices: ANTI_WINDUP_MODES,
+    },
+};
+
+/// `tracking_time_s`: T_t of back-calculation.
+pub const TRACKING_TIME: ParamSpec = ParamSpec::number(
+    "tracking_time_s",
+    "s",
+    10.0,
+    1.0e-3,
+    1.0e6,
+    "back-calculation tracking time T_t (anti_windup: back_calculation only)",
+);
+
+/// The PID of a regulator from its `kp`, `ki`, `kd`, integral-limit, `output_limit_name`,
+/// `anti_windup` and `tracking_time_s` parameters.
+pub fn pid(p: &Params, limit_name: &str, output_limit_name: &str) -> Result<Pid3, PluginError> {
+    let three = |name: &str| -> Result<Vector3<f64>, PluginError> {
+        let l = p.numbers(name);
+        if l.len() != 3 {
+            return Err(PluginError::invalid_parameter(format!(
+                "parameter `{name}`: expected 3 numbers, found {}",
+                l.len()
+            )));
+        }
+        Ok(Vector3::new(l[0], l[1], l[2]))
+    };
+    let anti_windup = match p.str("anti_windup") {
+        "clamp" => AntiWindup::Clamp,
+        "conditional" => AntiWindup::Conditional,
+        "back_calculation" => AntiWindup::BackCalculation {
+            tracking_time_s: p.f64("tracking_time_s"),
+        },
+        other => {
+            return Err(PluginError::invalid_parameter(format!(
+                "parameter `anti_windup`: `{other}` is not one of {ANTI_WINDUP_MODES:?}"
+            )))
+        }
+    };
+    // The limit at its default means no saturation at all: +∞, so that a vehicle file
+    // without it flies exactly the paper's PID.
+    let out = three(output_limit_name)?.map(|l| {
+        if l >= NO_OUTPUT_LIMIT {
+            f64::INFINITY
+        } else {
+            l
+        }
+    });
     Ok(Pid3::new(
         matrix(p, "kp")?,
         matrix(p, "ki")?,
         matrix(p, "kd")?,
-        Vector3::new(l[0], l[1], l[2]),
-    ))
+        three(limit_name)?,
+    )
+    .with_saturation(out, anti_windup))
 }
 
 /// Active flags and values of three set-points; an active non-finite value is an input error.

@@ -9,6 +9,8 @@
 //! flag of each set-point (an inactive DOF outputs 0 and its integral is reset), clamp the
 //! integral element-wise (the anti-windup of Sec. 4.4), and put the derivative on the
 //! *measurement*, not the error, so that a step in a set-point does not kick the output.
+//! Optionally (`output_limit_*`, `anti_windup`) they saturate their output at the vehicle's
+//! nominal authority and integrate conditionally or by back-calculation instead.
 
 pub mod gains;
 pub mod orientation_pid;

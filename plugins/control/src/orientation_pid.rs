@@ -15,6 +15,13 @@
 //!   output itself, i.e. (13) applied to angles — independent pitch and heading loops.
 //! - Gains `kp` N·m/rad, `ki` N·m/(rad·s), `kd` N·m·s/rad; 3 values = diagonal, 9 = full.
 //!   ∫Θ̃ dt (rad·s) clamped element-wise to ±`integral_limit_rad_s`.
+//! - Saturation and anti-windup (beyond the paper): the PID output y is clamped to
+//!   ±`output_limit_nm` per DOF, and `anti_windup` (clamp | conditional | back_calculation,
+//!   see `seahelm_gnc::pid::AntiWindup`) keeps the integral from winding up against that
+//!   limit. The regulator does not see the actuators: the limit is the vehicle's nominal
+//!   moment authority (e.g. fin lift at cruise speed × lever arm), set in the vehicle file.
+//!   It applies to y, before J2ᵀ: with `decoupled: true`, or level (J2 = I), y is the body
+//!   moment itself. The default (1e12 N·m, clamp) is no saturation: the paper's PID exactly.
 //! - An inactive set-point (Autosub5 and ALR: roll) has its error and integral zeroed, and its
 //!   moment component is 0, as the Regulator contract asks. With a rolled vehicle this drops
 //!   the share of the other loops that J2ᵀ would put on that axis.
@@ -40,7 +47,7 @@ impl OrientationPid {
 impl Plugin for OrientationPid {
     const ID: &'static str = "seahelm.regulator.orientation_pid";
     const ROLE: PluginRole = PluginRole::RegulatorOrientation;
-    const VERSION: &'static str = "1.0.0";
+    const VERSION: &'static str = "1.1.0";
     const DESCRIPTION: &'static str =
         "3-DOF PID (14): body moments from roll, pitch and heading errors through J2 transpose, or decoupled (ALR)";
     const PARAMS: &'static [ParamSpec] = &[
@@ -68,6 +75,14 @@ impl Plugin for OrientationPid {
             1.0,
             "element-wise clamp on the integral of the attitude error",
         ),
+        gains::limit_spec(
+            "output_limit_nm",
+            "N·m",
+            gains::NO_OUTPUT_LIMIT,
+            "saturation of the moment demand per DOF (before J2 transpose); 1e12 = none",
+        ),
+        gains::ANTI_WINDUP,
+        gains::TRACKING_TIME,
         ParamSpec::boolean(
             "decoupled",
             false,
@@ -77,7 +92,7 @@ impl Plugin for OrientationPid {
 
     fn new(params: &Params, _: &Context) -> Result<Self, PluginError> {
         Ok(OrientationPid {
-            pid: gains::pid(params, "integral_limit_rad_s")?,
+            pid: gains::pid(params, "integral_limit_rad_s", "output_limit_nm")?,
             decoupled: params.bool("decoupled"),
         })
     }
@@ -199,5 +214,43 @@ mod tests {
         let mut i = input(0.1);
         i.nav.euler_rad = [0.3, 0.2, 0.1];
         assert_eq!(r.step(&i).unwrap(), [0.0; 3]);
+    }
+
+    #[test]
+    fn saturated_pitch_conditional_integration_against_clamp() {
+        // Decoupled, K_p,θ = 100 N·m/rad, K_i,θ = 10 N·m/(rad·s), |m_y| ≤ 50 N·m, Δt = 1 s,
+        // level. θ_d = 30° (0.5235988 rad): v = 52.36 ≥ 50 → m_y = 50 both times.
+        //   clamp:       ∫θ̃ = 0.5235988, 1.0471976 rad·s (winds up);
+        //   conditional: held at 0.
+        // Then θ_d = 20° (θ̃ = 0.3490659): conditional v = 34.907 < 50 → ∫ = 0.3490659,
+        // m_y = 34.906585 + 3.490659 = 38.397244 N·m; clamp ∫ = 1.3962634,
+        // m_y = 34.906585 + 13.962634 = 48.869219 N·m, still almost saturated.
+        let cfg = |mode: &str| {
+            format!(
+                r#"{{"kp": [0, 100, 0], "ki": [0, 10, 0], "integral_limit_rad_s": [0, 100, 0],
+                    "output_limit_nm": [0, 50, 0], "anti_windup": "{mode}", "decoupled": true}}"#
+            )
+        };
+        let mut i = demand(30.0, 0.0);
+        i.setpoints.angular[2] = Setpoint::INACTIVE;
+        i.dt_s = 1.0;
+        let mut cond = make::<OrientationPid>(&cfg("conditional"));
+        let mut clamp = make::<OrientationPid>(&cfg("clamp"));
+        for _ in 0..2 {
+            assert_eq!(cond.step(&i).unwrap(), [0.0, 50.0, 0.0]);
+            assert_eq!(clamp.step(&i).unwrap(), [0.0, 50.0, 0.0]);
+        }
+        assert_eq!(cond.integral()[1], 0.0);
+        assert_relative_eq!(clamp.integral()[1], 1.047_197_6, epsilon = 1e-7);
+        i.setpoints.angular[1] = Setpoint::active(20f64.to_radians());
+        assert_relative_eq!(cond.step(&i).unwrap()[1], 38.397_244, epsilon = 1e-6);
+        assert_relative_eq!(clamp.step(&i).unwrap()[1], 48.869_219, epsilon = 1e-6);
+    }
+
+    #[test]
+    fn an_unknown_anti_windup_mode_is_rejected_by_name() {
+        let p = Params::parse(r#"{"anti_windup": "freeze"}"#, OrientationPid::PARAMS);
+        let e = p.err().expect("rejected");
+        assert!(e.to_string().contains("anti_windup"), "{e}");
     }
 }

@@ -6,6 +6,11 @@
 //!
 //! - Gains: `kp` N·s/m, `ki` N/m, `kd` N·s²/m; 3 values = diagonal, 9 = full, row-major.
 //! - The integral ∫ṽ dt (m) is clamped element-wise to ±`integral_limit_m`.
+//! - Saturation and anti-windup (beyond the paper): f_d is clamped to ±`output_limit_n` per
+//!   DOF (the vehicle's nominal force authority, e.g. maximum thrust; the regulator does not
+//!   see the actuators), and `anti_windup` (clamp | conditional | back_calculation, see
+//!   `seahelm_gnc::pid::AntiWindup`) keeps the integral from winding up against it. The
+//!   default (1e12 N, clamp) is no saturation: the paper's PID exactly.
 //! - Derivative on the measurement: dṽ/dt is taken as −dν̂₁/dt, the backward difference of the
 //!   measured body velocity over Δt (NavState carries no acceleration). It is 0 on the first
 //!   step after construction or reset. Autosub5 runs (13) as a PI (K_d = 0, the default).
@@ -32,7 +37,7 @@ impl VelocityPid {
 impl Plugin for VelocityPid {
     const ID: &'static str = "seahelm.regulator.velocity_pid";
     const ROLE: PluginRole = PluginRole::RegulatorVelocity;
-    const VERSION: &'static str = "1.0.0";
+    const VERSION: &'static str = "1.1.0";
     const DESCRIPTION: &'static str =
         "3-DOF PID (13): body forces from surge, sway and heave velocity errors, with anti-windup";
     const PARAMS: &'static [ParamSpec] = &[
@@ -60,11 +65,19 @@ impl Plugin for VelocityPid {
             10.0,
             "element-wise clamp on the integral of the velocity error",
         ),
+        gains::limit_spec(
+            "output_limit_n",
+            "N",
+            gains::NO_OUTPUT_LIMIT,
+            "saturation of the force demand per DOF; 1e12 = none",
+        ),
+        gains::ANTI_WINDUP,
+        gains::TRACKING_TIME,
     ];
 
     fn new(params: &Params, _: &Context) -> Result<Self, PluginError> {
         Ok(VelocityPid {
-            pid: gains::pid(params, "integral_limit_m")?,
+            pid: gains::pid(params, "integral_limit_m", "output_limit_n")?,
             previous: None,
         })
     }
@@ -173,5 +186,19 @@ mod tests {
             "{}",
             e.message
         );
+    }
+
+    #[test]
+    fn back_calculation_on_a_saturated_surge_demand() {
+        // K_p = 100 N·s/m, K_i = 10 N/m, |f_x| ≤ 50 N, T_t = 2 s, Δt = 1 s; ṽ = 1 m/s.
+        // v = 100 N → sat 50; ∫ṽ = 0 + 1 + (1/2)·(50 − 100)/10 = −1.5 m; f_x = sat(85) = 50 N.
+        let mut r = make::<VelocityPid>(
+            r#"{"kp": [100, 0, 0], "ki": [10, 0, 0], "output_limit_n": [50, 0, 0],
+                "anti_windup": "back_calculation", "tracking_time_s": 2.0}"#,
+        );
+        let mut i = input(1.0);
+        i.setpoints.linear[0] = Setpoint::active(1.0);
+        assert_eq!(r.step(&i).unwrap(), [50.0, 0.0, 0.0]);
+        assert_relative_eq!(r.integral()[0], -1.5, epsilon = 1e-12);
     }
 }
