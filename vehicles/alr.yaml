@@ -18,8 +18,15 @@ mass:
   mass_kg: 1226.0
   # solid cylinder of mass m, R = 0.45 m, L = 3.6 m: Ix = m R²/2, Iy = Iz = m (3R² + L²)/12
   inertia_kgm2: [124.1, 1386.1, 1386.1]
-  # CG 4 cm below CB (estimate): righting moment B·BG = 483 N·m/rad, roll period 3.6 s
-  cg_m: [0.0, 0.0, 0.04]
+  # CG 4 cm below CB (estimate): righting moment B·BG = 483 N·m/rad, roll period 3.6 s.
+  # CG 3 mm aft of the CB (estimate, issue 7 item 4): the constant nose-up moment
+  # B·x_BG·cos θ = 12066 N × 0.003 m = 36 N·m (31 N·m at ±30°) that Sec. 5.2 blames for ALR's
+  # asymmetric pitch error, "aiding/contrasting the control action on the ascents/descents".
+  # The paper names hydrodynamic effects; this longitudinal trim offset is their simplest
+  # equivalent here, on top of what the simulated hull already gives (the 39 N reserve
+  # buoyancy is carried by hull and fin lift at an incidence, whose Munk moment is nose-up
+  # in both climbs and dives). A 3 mm trim error is well inside what ballasting achieves.
+  cg_m: [-0.003, 0.0, 0.04]
   cb_m: [0.0, 0.0, 0.0]
 added_mass:
   # Prolate spheroid a = 1.8, b = 0.45 (L/D = 4): Lamb k1 = 0.0816, k2 = 0.8598, k' = 0.6079
@@ -75,7 +82,10 @@ effectors:
     # gives pitch moment −x·f = +1.7·f: positive deflection is nose UP (rise).
     model: seahelm.effector.control_surface
     params:
-      area_m2: 0.24
+      # 0.36 m² for the pair (estimate; 0.24 before issue 7): enough authority to hold the
+      # paper's ±30° profiling pitch at 1 m/s against B·BG·sin 30° = 241 N·m and the nose-up
+      # trim. With 0.24 m² a 30° dive saturated the planes at 20° and settled at −27.5°.
+      area_m2: 0.36
       lift_slope_per_rad: 3.0
       min_speed_m_s: 0.2
     position_m: [-1.7, 0.0, 0.0]
@@ -138,7 +148,15 @@ regulators:
     plugin: seahelm.regulator.orientation_pid
     # roll disabled; pitch PI with Ti = 125 s (Sec. 5.2): ki = kp/Ti = 600/125 = 4.8;
     # heading P only (Sec. 5.2).
-    params: { kp: [0.0, 600.0, 300.0], ki: [0.0, 4.8, 0.0], kd: [0.0, 0.0, 0.0], integral_limit_rad_s: [0.0, 0.3, 0.0], decoupled: true }
+    # Anti-windup (issue 7 item 4): the moment demand saturates at the planes' authority at the
+    # 1 m/s cruise speed, h(u_max)·lever arm with h = ½ρU²·A·C_Lδ·δ_max (seahelm_gnc::effector):
+    #   pitch: ½·1025·1.0²·0.36·3.0·0.3491 rad = 193.2 N × 1.7 m = 328.5 N·m
+    #   yaw:   ½·1025·1.0²·0.12·3.0·0.3491 rad =  64.4 N × 1.7 m = 109.5 N·m
+    # and the pitch integral is held while that saturation is being driven further
+    # (conditional integration). ∫θ̃ is clamped at 328.5/4.8 = 68.4 rad·s, so the integral
+    # term alone can still reach the full authority. The paper default is
+    # `integral_limit_rad_s: [0.0, 0.3, 0.0], anti_windup: clamp` and no output limit.
+    params: { kp: [0.0, 600.0, 300.0], ki: [0.0, 4.8, 0.0], kd: [0.0, 0.0, 0.0], integral_limit_rad_s: [0.0, 68.4, 0.0], output_limit_nm: [0.0, 328.5, 109.5], anti_windup: conditional, decoupled: true }
 allocation:
   plugin: seahelm.allocation.pseudo_inverse
 avoidance:

@@ -4,7 +4,8 @@
 mod common;
 
 use serde_json::Value;
-use std::path::PathBuf;
+use std::path::{Path, PathBuf};
+use std::sync::OnceLock;
 
 /// Runs `seahelm run MISSION --out DIR` and returns (exit code, summary.json).
 fn fly(mission: &str) -> (Option<i32>, Value, tempfile::TempDir) {
@@ -24,6 +25,17 @@ fn fly(mission: &str) -> (Option<i32>, Value, tempfile::TempDir) {
     });
     let summary: Value = serde_json::from_str(&text).expect("summary.json is JSON");
     (o.status.code(), summary, out)
+}
+
+/// ALR4M130 with the committed vehicle file, flown once and shared by the tests that judge it.
+fn alr4m130() -> &'static Value {
+    static RUN: OnceLock<(Option<i32>, Value)> = OnceLock::new();
+    let (code, s) = RUN.get_or_init(|| {
+        let (code, s, _dir) = fly("missions/alr4m130.yaml");
+        (code, s)
+    });
+    assert_eq!(*code, Some(0), "{s}");
+    s
 }
 
 fn metric(s: &Value, name: &str) -> f64 {
@@ -91,18 +103,100 @@ fn as5m062_flies_the_lawnmower_at_50_m_altitude_and_completes() {
 
 #[test]
 fn alr4m130_profiles_between_500_and_1500_m_and_completes() {
-    let (code, s, _dir) = fly("missions/alr4m130.yaml");
+    let s = alr4m130();
     assert_eq!(s["outcome"], "completed", "{s}");
-    assert_eq!(code, Some(0));
+    let s = s.clone();
     let max_depth = metric(&s, "max_depth_m");
     assert!(
         (1450.0..=1560.0).contains(&max_depth),
         "max depth {max_depth}"
     );
-    // The integral cross-track term keeps the profiling legs on their tracks.
-    assert!(metric(&s, "cross_track_rms_m") < 10.0, "{}", s["metrics"]);
+    // The integral cross-track term keeps the profiling legs on their tracks (< 0.7 m on
+    // transect 1). The RMS is dominated by the return to transect 2 after the GPS fix: with
+    // the pitch held at ±30° (issue 7 item 4) the model-based dead reckoning drifts 786 m over
+    // transect 1 (179 m with the paper's clamp and ≈ 18° of pitch), the fix moves the
+    // estimate up to 438 m off the new track, and the RMS measures 32.9 m (2.8 m before).
+    assert!(metric(&s, "cross_track_rms_m") < 40.0, "{}", s["metrics"]);
     // The surfacing between the transects fused a GPS fix with (5).
     assert!(kinds(&s).iter().any(|k| k == "nav_fix"));
+}
+
+/// The orientation regulator of the committed ALR file, as one line of it: PI on pitch with
+/// conditional integration against the sternplane authority (issue 7 item 4).
+const ALR_ANTI_WINDUP: &str = "integral_limit_rad_s: [0.0, 68.4, 0.0], output_limit_nm: [0.0, 328.5, 109.5], anti_windup: conditional";
+/// The paper's default in its place (Sec. 4.4): the element-wise clamp of ∫θ̃ only, with
+/// the clamp this project's ALR file had before anti-windup (0.3 rad·s).
+const ALR_PAPER_CLAMP: &str = "integral_limit_rad_s: [0.0, 0.3, 0.0], anti_windup: clamp";
+
+/// `mission` flown with the ALR file whose orientation regulator line has `from` replaced by
+/// `to`.
+fn fly_alr_variant(mission: &str, from: &str, to: &str) -> (Option<i32>, Value, tempfile::TempDir) {
+    let dir = tempfile::tempdir().expect("temp dir");
+    let vehicle_text = std::fs::read_to_string(common::root().join("vehicles/alr.yaml")).unwrap();
+    let variant = vehicle_text.replace(from, to);
+    assert_ne!(
+        variant, vehicle_text,
+        "vehicles/alr.yaml changed shape; update this test"
+    );
+    let vehicle = dir.path().join("alr-variant.yaml");
+    std::fs::write(&vehicle, variant).unwrap();
+    let mission_text = std::fs::read_to_string(common::root().join(mission)).unwrap();
+    let m = mission_text.replace(
+        "vehicle: alr\n",
+        &format!("vehicle: {}\n", vehicle.display()),
+    );
+    assert_ne!(m, mission_text, "{mission} does not fly `vehicle: alr`");
+    let path = dir.path().join(Path::new(mission).file_name().unwrap());
+    std::fs::write(&path, m).unwrap();
+    let (code, s, _out) = fly(path.to_str().unwrap());
+    (code, s, dir)
+}
+
+/// Steady pitch error, as `seahelm::run::metrics` defines it (θ_d held within
+/// ±`STEADY_PITCH_BAND_DEG` for `STEADY_PITCH_SETTLE_S`, ascents and descents apart).
+fn steady_pitch(s: &Value) -> (f64, f64, f64) {
+    (
+        metric(s, "steady_pitch_error_ascent_deg"),
+        metric(s, "steady_pitch_error_descent_deg"),
+        metric(s, "steady_pitch_error_worst_window_deg"),
+    )
+}
+
+#[test]
+fn alr4m130_anti_windup_holds_the_steady_pitch_error_under_half_a_degree_both_ways() {
+    // Issue 7 item 4 acceptance; paper Sec. 5.2 reports an asymmetric error here. Measured
+    // with the committed file: +0.13° ascending, −0.10° descending (worst window 0.25°, the
+    // last climb to the surface, where the planes lose authority near the free surface).
+    let s = alr4m130();
+    let (asc, desc, worst) = steady_pitch(s);
+    assert!(asc.abs() < 0.5, "ascending steady pitch error {asc:.3}°");
+    assert!(desc.abs() < 0.5, "descending steady pitch error {desc:.3}°");
+    assert!(worst < 0.5, "one steady window averages {worst:.3}°");
+}
+
+#[test]
+fn alr4m130_with_the_paper_clamp_shows_the_asymmetric_pitch_error_of_sec_5_2() {
+    let (code, s, _dir) =
+        fly_alr_variant("missions/alr4m130.yaml", ALR_ANTI_WINDUP, ALR_PAPER_CLAMP);
+    assert_eq!(code, Some(0), "{s}");
+    assert_eq!(s["outcome"], "completed", "{s}");
+    let (asc, desc, _) = steady_pitch(&s);
+    // Measured: +11.07° ascending, −15.57° descending. The integral clamp (0.3 rad·s ×
+    // 4.8 = 1.4 N·m) leaves a P-only loop, whose offset is the trim moment over the
+    // stiffness: the nose-up moment lowers it on the climbs and raises it on the dives.
+    assert!(
+        asc > 0.5 && desc < -0.5,
+        "no steady error: {asc:.2}°, {desc:.2}°"
+    );
+    assert!(
+        -desc > 1.5 * asc,
+        "not asymmetric: ascending {asc:.2}°, descending {desc:.2}°"
+    );
+    let max_depth = metric(&s, "max_depth_m");
+    assert!(
+        (1450.0..=1560.0).contains(&max_depth),
+        "max depth {max_depth}"
+    );
 }
 
 #[test]

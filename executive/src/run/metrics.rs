@@ -1,4 +1,13 @@
 //! Whole-mission figures for `summary.json`, accumulated tick by tick without allocation.
+//!
+//! Steady pitch error (issue 7 item 4; the asymmetry of paper Sec. 5.2, Fig. 19(a)): a
+//! *steady window* starts when the pitch demand θ_d becomes active or leaves the band
+//! ±[`STEADY_PITCH_BAND_DEG`] around the value it had when the current window started;
+//! ticks count as steady once θ_d has stayed in that band for [`STEADY_PITCH_SETTLE_S`].
+//! A window whose demand is ≥ +[`CLIMB_PITCH_MIN_DEG`] is an ascent (θ > 0 is nose up,
+//! SNAME), ≤ −[`CLIMB_PITCH_MIN_DEG`] a descent; level windows are not counted. The error is
+//! e_θ = θ_d − θ̂ in degrees, with θ̂ the navigation estimate the regulator sees: positive
+//! when the vehicle pitches less nose-up than demanded.
 
 use seahelm_gnc::angle::wrap_pi;
 use serde::Serialize;
@@ -20,6 +29,47 @@ pub struct Metrics {
     pub max_depth_m: f64,
     /// Horizontal distance travelled (true track), m.
     pub distance_m: f64,
+    /// Mean θ_d − θ̂ over the steady ticks of ascents, deg; null without one.
+    pub steady_pitch_error_ascent_deg: Option<f64>,
+    /// Mean θ_d − θ̂ over the steady ticks of descents, deg; null without one.
+    pub steady_pitch_error_descent_deg: Option<f64>,
+    /// Largest |mean θ_d − θ̂| of one steady ascent or descent window, deg; null without one.
+    pub steady_pitch_error_worst_window_deg: Option<f64>,
+}
+
+/// Time θ_d must hold within its band before the pitch error counts as steady, s.
+///
+/// The slow pole of a PI pitch loop against the hydrostatic stiffness B·BG is
+/// τ ≈ (K_p + B·BG)/K_i; on ALR (K_p = 600 N·m/rad, B·BG = 483 N·m/rad, K_i = 4.8 N·m/(rad·s))
+/// τ = 226 s, so after a climb/dive reversal the integral needs a few τ to move its
+/// ≈ 500 N·m of trim. 600 s ≈ 2.7 τ leaves < 7 % of that transient, and is short against the
+/// 2000–4500 s profiling legs of ALR4M130.
+pub const STEADY_PITCH_SETTLE_S: f64 = 600.0;
+/// Half-width of the band θ_d must stay in, deg.
+pub const STEADY_PITCH_BAND_DEG: f64 = 0.5;
+/// Smallest |θ_d| of an ascent or descent window, deg.
+pub const CLIMB_PITCH_MIN_DEG: f64 = 5.0;
+
+/// The running sums of one kind of steady window (ascent or descent).
+#[derive(Debug, Clone, Copy, Default)]
+struct Steady {
+    sum: f64,
+    n: u64,
+}
+
+impl Steady {
+    fn mean(&self) -> Option<f64> {
+        (self.n > 0).then(|| self.sum / self.n as f64)
+    }
+}
+
+/// The pitch-demand window being tracked.
+#[derive(Debug, Clone, Copy)]
+struct PitchWindow {
+    start_s: f64,
+    anchor_deg: f64,
+    sum: f64,
+    n: u64,
 }
 
 /// Running sums behind [`Metrics`].
@@ -36,6 +86,10 @@ pub struct MetricsAccumulator {
     max_depth: f64,
     distance: f64,
     last_ne: Option<[f64; 2]>,
+    ascent: Steady,
+    descent: Steady,
+    window: Option<PitchWindow>,
+    worst_window: Option<f64>,
 }
 
 impl Default for MetricsAccumulator {
@@ -52,6 +106,10 @@ impl Default for MetricsAccumulator {
             max_depth: 0.0,
             distance: 0.0,
             last_ne: None,
+            ascent: Steady::default(),
+            descent: Steady::default(),
+            window: None,
+            worst_window: None,
         }
     }
 }
@@ -59,10 +117,14 @@ impl Default for MetricsAccumulator {
 /// One tick's worth of inputs to the metrics.
 #[derive(Debug, Clone, Copy)]
 pub struct MetricsSample {
+    /// Mission time, s.
+    pub t_s: f64,
     pub cross_track_m: Option<f64>,
     pub depth_error_m: Option<f64>,
     /// (demand, actual) heading, rad, when a heading demand is active.
     pub heading_rad: Option<(f64, f64)>,
+    /// (demand, estimate) pitch, rad, when a pitch demand is active.
+    pub pitch_rad: Option<(f64, f64)>,
     pub true_ned_m: [f64; 3],
     pub true_altitude_m: f64,
 }
@@ -94,6 +156,50 @@ impl MetricsAccumulator {
             self.distance += ((ne[0] - last[0]).powi(2) + (ne[1] - last[1]).powi(2)).sqrt();
         }
         self.last_ne = Some(ne);
+        self.add_pitch(s.t_s, s.pitch_rad);
+    }
+
+    /// Steady windows of the pitch demand: see the module doc.
+    fn add_pitch(&mut self, t: f64, pitch: Option<(f64, f64)>) {
+        let Some((want, got)) = pitch.filter(|(w, g)| w.is_finite() && g.is_finite()) else {
+            self.close_window();
+            return;
+        };
+        let (want, e) = (want.to_degrees(), wrap_pi(want - got).to_degrees());
+        match self.window {
+            Some(w) if (want - w.anchor_deg).abs() <= STEADY_PITCH_BAND_DEG => {}
+            _ => {
+                self.close_window();
+                self.window = Some(PitchWindow {
+                    start_s: t,
+                    anchor_deg: want,
+                    sum: 0.0,
+                    n: 0,
+                });
+            }
+        }
+        let Some(w) = self.window.as_mut() else {
+            return;
+        };
+        if t - w.start_s < STEADY_PITCH_SETTLE_S || w.anchor_deg.abs() < CLIMB_PITCH_MIN_DEG {
+            return;
+        }
+        w.sum += e;
+        w.n += 1;
+        let kind = if w.anchor_deg > 0.0 {
+            &mut self.ascent
+        } else {
+            &mut self.descent
+        };
+        kind.sum += e;
+        kind.n += 1;
+    }
+
+    fn close_window(&mut self) {
+        if let Some(w) = self.window.take().filter(|w| w.n > 0) {
+            let m = (w.sum / w.n as f64).abs();
+            self.worst_window = Some(self.worst_window.map_or(m, |x| x.max(m)));
+        }
     }
 
     pub fn finish(&self) -> Metrics {
@@ -110,6 +216,14 @@ impl MetricsAccumulator {
             },
             max_depth_m: self.max_depth,
             distance_m: self.distance,
+            steady_pitch_error_ascent_deg: self.ascent.mean(),
+            steady_pitch_error_descent_deg: self.descent.mean(),
+            steady_pitch_error_worst_window_deg: {
+                // The open window counts too; `finish` does not close it.
+                let mut copy = *self;
+                copy.close_window();
+                copy.worst_window
+            },
         }
     }
 }
@@ -120,6 +234,8 @@ mod tests {
 
     fn sample(xt: f64, ne: [f64; 2], depth: f64) -> MetricsSample {
         MetricsSample {
+            t_s: 0.0,
+            pitch_rad: None,
             cross_track_m: Some(xt),
             depth_error_m: Some(xt / 2.0),
             heading_rad: Some((179f64.to_radians(), (-179f64).to_radians())),
@@ -144,5 +260,66 @@ mod tests {
             (f.min_altitude_m, f.max_depth_m, f.distance_m),
             (70.0, 30.0, 5.0)
         );
+    }
+
+    fn pitch(t_s: f64, want_deg: f64, got_deg: f64) -> MetricsSample {
+        MetricsSample {
+            t_s,
+            pitch_rad: Some((want_deg.to_radians(), got_deg.to_radians())),
+            ..sample(0.0, [0.0, 0.0], 0.0)
+        }
+    }
+
+    #[test]
+    fn steady_pitch_error_counts_only_settled_climbs_on_worked_numbers() {
+        assert_eq!(
+            STEADY_PITCH_SETTLE_S, 600.0,
+            "the sample counts below assume 600 s"
+        );
+        let mut m = MetricsAccumulator::default();
+        // Ascent θ_d = 30°, 1 Hz for 800 s; θ̂ = 20° while settling (t < 600 s: not counted),
+        // then 29° (e = +1°) for t = 600..=799: 200 samples of +1°.
+        for k in 0..800 {
+            let t = k as f64;
+            m.add(&pitch(t, 30.0, if t < 600.0 { 20.0 } else { 29.0 }));
+        }
+        // A demand wobble inside the ±0.5° band does not restart the window: 30.4° at 800 s,
+        // θ̂ = 29.4 → e = +1°, one more steady sample.
+        m.add(&pitch(800.0, 30.4, 29.4));
+        // Level (θ_d = 1°) for 300 s: never counted.
+        for k in 0..300 {
+            m.add(&pitch(801.0 + k as f64, 1.0, -5.0));
+        }
+        // Descent θ_d = −30° from 1101 s for 700 s: steady from 1701 s (100 samples),
+        // θ̂ = −27° → e = −3°.
+        for k in 0..700 {
+            m.add(&pitch(1101.0 + k as f64, -30.0, -27.0));
+        }
+        // Pitch demand inactive: closes the window.
+        m.add(&MetricsSample {
+            pitch_rad: None,
+            ..pitch(1801.0, 0.0, 0.0)
+        });
+        // A second, shorter ascent that never settles adds nothing.
+        for k in 0..500 {
+            m.add(&pitch(1802.0 + k as f64, 30.0, 0.0));
+        }
+        let f = m.finish();
+        assert!((f.steady_pitch_error_ascent_deg.unwrap() - 1.0).abs() < 1e-9);
+        assert!((f.steady_pitch_error_descent_deg.unwrap() + 3.0).abs() < 1e-9);
+        assert!((f.steady_pitch_error_worst_window_deg.unwrap() - 3.0).abs() < 1e-9);
+    }
+
+    #[test]
+    fn a_demand_that_keeps_moving_is_never_steady() {
+        // θ_d steps 1° every second (leaves the band every step): no steady sample, all null.
+        let mut m = MetricsAccumulator::default();
+        for k in 0..2000 {
+            m.add(&pitch(k as f64, -30.0 + (k % 60) as f64, 0.0));
+        }
+        let f = m.finish();
+        assert_eq!(f.steady_pitch_error_ascent_deg, None);
+        assert_eq!(f.steady_pitch_error_descent_deg, None);
+        assert_eq!(f.steady_pitch_error_worst_window_deg, None);
     }
 }

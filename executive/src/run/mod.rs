@@ -431,6 +431,7 @@ pub fn fly(
         let c = &r.chain;
         let horizontal_running = c.setpoints.linear[0].active || c.setpoints.angular[2].active;
         metrics.add(&MetricsSample {
+            t_s: r.t,
             cross_track_m: c
                 .feedback
                 .cross_track_m
@@ -440,6 +441,9 @@ pub fn fly(
             heading_rad: c.setpoints.angular[2]
                 .active
                 .then_some((c.setpoints.angular[2].value, r.nav.euler_rad[2])),
+            pitch_rad: c.setpoints.angular[1]
+                .active
+                .then_some((c.setpoints.angular[1].value, r.nav.euler_rad[1])),
             true_ned_m: r.truth.position_ned_m,
             true_altitude_m: r.truth.altitude_m,
         });
