@@ -146,17 +146,20 @@ regulators:
     params: { kp: [200.0, 0.0, 0.0], ki: [10.0, 0.0, 0.0], kd: [0.0, 0.0, 0.0], integral_limit_m: [20.0, 0.0, 0.0] }
   orientation:
     plugin: seahelm.regulator.orientation_pid
-    # roll disabled; pitch PI with Ti = 125 s (Sec. 5.2): ki = kp/Ti = 600/125 = 4.8;
-    # heading P only (Sec. 5.2).
+    # roll disabled; pitch PI with Ti = 125 s (Sec. 5.2): ki = kp/Ti = 1200/125 = 9.6;
+    # heading P only (Sec. 5.2). kp (not in the paper) is 1200 N·m/rad rather than 600: with
+    # the integral now able to hold the dive's ≈ 300 N·m, the depth overshoot when levelling
+    # off is about that integral over (kp + B·BG)·k_depth, 3.7 m at 600, 1.3 m at 1200
+    # (tests/scenarios/alr-dive-500.yaml holds 500 m within 2 m).
     # Anti-windup (issue 7 item 4): the moment demand saturates at the planes' authority at the
     # 1 m/s cruise speed, h(u_max)·lever arm with h = ½ρU²·A·C_Lδ·δ_max (seahelm_gnc::effector):
     #   pitch: ½·1025·1.0²·0.36·3.0·0.3491 rad = 193.2 N × 1.7 m = 328.5 N·m
     #   yaw:   ½·1025·1.0²·0.12·3.0·0.3491 rad =  64.4 N × 1.7 m = 109.5 N·m
     # and the pitch integral is held while that saturation is being driven further
-    # (conditional integration). ∫θ̃ is clamped at 328.5/4.8 = 68.4 rad·s, so the integral
+    # (conditional integration). ∫θ̃ is clamped at 328.5/9.6 = 34.2 rad·s, so the integral
     # term alone can still reach the full authority. The paper default is
     # `integral_limit_rad_s: [0.0, 0.3, 0.0], anti_windup: clamp` and no output limit.
-    params: { kp: [0.0, 600.0, 300.0], ki: [0.0, 4.8, 0.0], kd: [0.0, 0.0, 0.0], integral_limit_rad_s: [0.0, 68.4, 0.0], output_limit_nm: [0.0, 328.5, 109.5], anti_windup: conditional, decoupled: true }
+    params: { kp: [0.0, 1200.0, 300.0], ki: [0.0, 9.6, 0.0], kd: [0.0, 0.0, 0.0], integral_limit_rad_s: [0.0, 34.2, 0.0], output_limit_nm: [0.0, 328.5, 109.5], anti_windup: conditional, decoupled: true }
 allocation:
   plugin: seahelm.allocation.pseudo_inverse
 avoidance:

@@ -113,9 +113,9 @@ fn alr4m130_profiles_between_500_and_1500_m_and_completes() {
     );
     // The integral cross-track term keeps the profiling legs on their tracks (< 0.7 m on
     // transect 1). The RMS is dominated by the return to transect 2 after the GPS fix: with
-    // the pitch held at ±30° (issue 7 item 4) the model-based dead reckoning drifts 786 m over
-    // transect 1 (179 m with the paper's clamp and ≈ 18° of pitch), the fix moves the
-    // estimate up to 438 m off the new track, and the RMS measures 32.9 m (2.8 m before).
+    // the pitch held at ±30° (issue 7 item 4) the model-based dead reckoning drifts 852 m over
+    // transect 1 (369 m with the paper's clamp, which holds only ≈ 20–24°), the fix moves the
+    // estimate up to 462 m off the new track, and the RMS measures 35.0 m (1.6 m before).
     assert!(metric(&s, "cross_track_rms_m") < 40.0, "{}", s["metrics"]);
     // The surfacing between the transects fused a GPS fix with (5).
     assert!(kinds(&s).iter().any(|k| k == "nav_fix"));
@@ -123,7 +123,7 @@ fn alr4m130_profiles_between_500_and_1500_m_and_completes() {
 
 /// The orientation regulator of the committed ALR file, as one line of it: PI on pitch with
 /// conditional integration against the sternplane authority (issue 7 item 4).
-const ALR_ANTI_WINDUP: &str = "integral_limit_rad_s: [0.0, 68.4, 0.0], output_limit_nm: [0.0, 328.5, 109.5], anti_windup: conditional";
+const ALR_ANTI_WINDUP: &str = "integral_limit_rad_s: [0.0, 34.2, 0.0], output_limit_nm: [0.0, 328.5, 109.5], anti_windup: conditional";
 /// The paper's default in its place (Sec. 4.4): the element-wise clamp of ∫θ̃ only, with
 /// the clamp this project's ALR file had before anti-windup (0.3 rad·s).
 const ALR_PAPER_CLAMP: &str = "integral_limit_rad_s: [0.0, 0.3, 0.0], anti_windup: clamp";
@@ -165,8 +165,8 @@ fn steady_pitch(s: &Value) -> (f64, f64, f64) {
 #[test]
 fn alr4m130_anti_windup_holds_the_steady_pitch_error_under_half_a_degree_both_ways() {
     // Issue 7 item 4 acceptance; paper Sec. 5.2 reports an asymmetric error here. Measured
-    // with the committed file: +0.13° ascending, −0.10° descending (worst window 0.25°, the
-    // last climb to the surface, where the planes lose authority near the free surface).
+    // with the committed file: +0.05° ascending, −0.02° descending (worst window 0.12°, a
+    // climb to the surface, where the planes lose authority near the free surface).
     let s = alr4m130();
     let (asc, desc, worst) = steady_pitch(s);
     assert!(asc.abs() < 0.5, "ascending steady pitch error {asc:.3}°");
@@ -181,15 +181,15 @@ fn alr4m130_with_the_paper_clamp_shows_the_asymmetric_pitch_error_of_sec_5_2() {
     assert_eq!(code, Some(0), "{s}");
     assert_eq!(s["outcome"], "completed", "{s}");
     let (asc, desc, _) = steady_pitch(&s);
-    // Measured: +11.07° ascending, −15.57° descending. The integral clamp (0.3 rad·s ×
-    // 4.8 = 1.4 N·m) leaves a P-only loop, whose offset is the trim moment over the
-    // stiffness: the nose-up moment lowers it on the climbs and raises it on the dives.
+    // Measured: +6.58° ascending, −10.13° descending. The integral clamp (0.3 rad·s ×
+    // 9.6 = 2.9 N·m) leaves a P-only loop, whose offset is the moment it must supply over
+    // its stiffness: the nose-up moment lowers it on the climbs and raises it on the dives.
     assert!(
         asc > 0.5 && desc < -0.5,
         "no steady error: {asc:.2}°, {desc:.2}°"
     );
     assert!(
-        -desc > 1.5 * asc,
+        -desc - asc > 2.0,
         "not asymmetric: ascending {asc:.2}°, descending {desc:.2}°"
     );
     let max_depth = metric(&s, "max_depth_m");

@@ -40,10 +40,10 @@ pub struct Metrics {
 /// Time θ_d must hold within its band before the pitch error counts as steady, s.
 ///
 /// The slow pole of a PI pitch loop against the hydrostatic stiffness B·BG is
-/// τ ≈ (K_p + B·BG)/K_i; on ALR (K_p = 600 N·m/rad, B·BG = 483 N·m/rad, K_i = 4.8 N·m/(rad·s))
-/// τ = 226 s, so after a climb/dive reversal the integral needs a few τ to move its
-/// ≈ 500 N·m of trim. 600 s ≈ 2.7 τ leaves < 7 % of that transient, and is short against the
-/// 2000–4500 s profiling legs of ALR4M130.
+/// τ ≈ (K_p + B·BG)/K_i; on ALR (K_p = 1200 N·m/rad, B·BG = 483 N·m/rad,
+/// K_i = 9.6 N·m/(rad·s)) τ = 175 s, and after a climb/dive reversal the integral has to move
+/// ≈ 450 N·m of trim. 600 s ≈ 3.4 τ leaves ≈ 3 % of that transient, and is short against the
+/// 1900–4500 s profiling legs of ALR4M130.
 pub const STEADY_PITCH_SETTLE_S: f64 = 600.0;
 /// Half-width of the band θ_d must stay in, deg.
 pub const STEADY_PITCH_BAND_DEG: f64 = 0.5;

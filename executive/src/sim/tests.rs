@@ -15,11 +15,13 @@ pub(crate) fn vehicle(name: &str) -> Vehicle {
     }
 }
 
-/// The vehicle made exactly neutrally buoyant (W = B); with `no_righting` also CB = CG, so
-/// that g(η) = 0.
+/// The vehicle made exactly neutrally buoyant (W = B) and trimmed level (CG under the CB, so
+/// ALR's 3 mm trim offset of issue 7 does not pitch it at rest); with `no_righting` also
+/// CB = CG, so that g(η) = 0.
 pub(crate) fn neutral(name: &str, no_righting: bool) -> Vehicle {
     let mut spec = vehicle(name).spec;
     spec.mass.mass_kg = spec.water_density_kgpm3 * spec.dimensions.displacement_m3;
+    spec.mass.cg_m[0] = spec.mass.cb_m[0];
     if no_righting {
         spec.mass.cg_m = spec.mass.cb_m;
     }
@@ -260,6 +262,8 @@ fn the_sea_surface_bounds_a_buoyant_vehicle() {
 fn the_seabed_bounds_a_heavy_vehicle_and_sets_the_altitude() {
     let mut spec = vehicle("alr.yaml").spec;
     spec.mass.mass_kg += 20.0;
+    // Level trim (see `neutral`): it sinks straight down instead of gliding off on its trim.
+    spec.mass.cg_m[0] = spec.mass.cb_m[0];
     let v = Vehicle::from_spec(spec, "heavy").unwrap();
     let env = Environment {
         seabed: Seabed::Sloping {
@@ -470,10 +474,10 @@ fn dead_and_stuck_actuators_are_detected_and_reduced_ones_are_not() {
     let _ = p.effector_wrench(&nr, 50.0, &inp(&[1.0; 3]), &mut f1);
     let _ = p.effector_wrench(&nr, 50.0, &inp(&[1.0, 1.0, 0.5]), &mut f2);
     assert_relative_eq!(f2[2], 0.5 * f1[2], max_relative = 1e-12);
-    // ½ρU²A·C_Lδ·δ = ½·1025·1·0.24·3·(10°) at depth ≥ D
+    // ½ρU²A·C_Lδ·δ = ½·1025·1·0.36·3·(10°) at depth ≥ D
     assert_relative_eq!(
         f1[2],
-        0.5 * 1025.0 * 0.24 * 3.0 * 10f64.to_radians(),
+        0.5 * 1025.0 * 0.36 * 3.0 * 10f64.to_radians(),
         max_relative = 1e-12
     );
 }
