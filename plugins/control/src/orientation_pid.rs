@@ -241,7 +241,12 @@ mod tests {
             assert_eq!(clamp.step(&i).unwrap(), [0.0, 50.0, 0.0]);
         }
         assert_eq!(cond.integral()[1], 0.0);
-        assert_relative_eq!(clamp.integral()[1], 1.047_197_6, epsilon = 1e-7);
+        // 2 × 0.5235988 = 1.0471976 rad·s (π/3: two 30° steps of 1 s).
+        assert_relative_eq!(
+            clamp.integral()[1],
+            2.0 * 30f64.to_radians(),
+            epsilon = 1e-12
+        );
         i.setpoints.angular[1] = Setpoint::active(20f64.to_radians());
         assert_relative_eq!(cond.step(&i).unwrap()[1], 38.397_244, epsilon = 1e-6);
         assert_relative_eq!(clamp.step(&i).unwrap()[1], 48.869_219, epsilon = 1e-6);
@@ -250,7 +255,7 @@ mod tests {
     #[test]
     fn an_unknown_anti_windup_mode_is_rejected_by_name() {
         let p = Params::parse(r#"{"anti_windup": "freeze"}"#, OrientationPid::PARAMS);
-        let e = p.err().expect("rejected");
+        let e = p.expect_err("rejected");
         assert!(e.to_string().contains("anti_windup"), "{e}");
     }
 }
