@@ -15,15 +15,6 @@ scenarios:
     mission: ../missions/ah1m007.yaml
   - name: ALR4M130
     mission: ../missions/alr4m130.yaml
-  # The same profiles at ±15°, a pitch the ALR model can hold (at ±30° its planes cannot:
-  # see docs/GNC.md), so that a regulator's steady pitch error shows.
-  - name: ALR4M130 at 15°
-    mission: ../missions/alr4m130.yaml
-    mission_patches:
-      - path: tree.sequence.children.0.profile.pitch
-        value: 15 deg
-      - path: tree.sequence.children.3.profile.pitch
-        value: 15 deg
 variants:
   - name: paper
     description: "the paper's defaults, as the vehicle and mission files have them: track following (8)–(11), pseudo-inverse plus clamp (20)–(21)"
@@ -42,6 +33,24 @@ variants:
     mission:
       - path: defaults.modes.horizontal
         value: adaptive_los
+  - name: paper PI clamp
+    description: "the paper's pitch/heading PI (14) with its integral clamped at 0.3 rad·s and no output limit: anti_windup clamp"
+    vehicle:
+      - path: regulators.orientation.params.anti_windup
+        value: clamp
+      - path: regulators.orientation.params.integral_limit_rad_s
+        value: [0.0, 0.3, 0.0]
+      - path: regulators.orientation.params.output_limit_nm
+        value: [1.0e12, 1.0e12, 1.0e12]
+  - name: anti-windup
+    description: "conditional integration against the planes' authority at cruise speed (output_limit_nm 328.5/109.5 N·m), integral clamp opened to 34.2 rad·s"
+    vehicle:
+      - path: regulators.orientation.params.anti_windup
+        value: conditional
+      - path: regulators.orientation.params.integral_limit_rad_s
+        value: [0.0, 34.2, 0.0]
+      - path: regulators.orientation.params.output_limit_nm
+        value: [0.0, 328.5, 109.5]
   - name: WLS
     description: "seahelm.allocation.wls (Härkegård's active set) instead of the pseudo-inverse"
     vehicle:
@@ -55,9 +64,7 @@ runs:
   - scenario: AH1M007
     variants: [paper, WLS]
   - scenario: ALR4M130
-    variants: [paper]
-  - scenario: ALR4M130 at 15°
-    variants: [paper]
+    variants: [paper PI clamp, anti-windup]
 # The offline trial of plugins/wls-allocation/tests/reference.rs (seed 7, AH-1 then Autosub5),
 # through the plugins' .so files.
 allocation_saturation:
