@@ -89,10 +89,7 @@ pub struct MetricsAccumulator {
     max_depth: f64,
     distance: f64,
     last_ne: Option<[f64; 2]>,
-    ascent: Steady,
-    descent: Steady,
-    window: Option<PitchWindow>,
-    worst_window: Option<f64>,
+    pitch: SteadyPitch,
 }
 
 impl Default for MetricsAccumulator {
@@ -109,10 +106,7 @@ impl Default for MetricsAccumulator {
             max_depth: 0.0,
             distance: 0.0,
             last_ne: None,
-            ascent: Steady::default(),
-            descent: Steady::default(),
-            window: None,
-            worst_window: None,
+            pitch: SteadyPitch::default(),
         }
     }
 }
@@ -159,11 +153,55 @@ impl MetricsAccumulator {
             self.distance += ((ne[0] - last[0]).powi(2) + (ne[1] - last[1]).powi(2)).sqrt();
         }
         self.last_ne = Some(ne);
-        self.add_pitch(s.t_s, s.pitch_rad);
+        self.pitch.add(s.t_s, s.pitch_rad);
     }
 
-    /// Steady windows of the pitch demand: see the module doc.
-    fn add_pitch(&mut self, t: f64, pitch: Option<(f64, f64)>) {
+    pub fn finish(&self) -> Metrics {
+        let rms = |sq: f64, n: u64| if n == 0 { 0.0 } else { (sq / n as f64).sqrt() };
+        let pitch = self.pitch.figures();
+        Metrics {
+            cross_track_rms_m: rms(self.xt_sq, self.xt_n),
+            cross_track_max_m: self.xt_max,
+            depth_error_rms_m: rms(self.depth_sq, self.depth_n),
+            heading_error_rms_deg: rms(self.heading_sq, self.heading_n),
+            min_altitude_m: if self.min_alt.is_finite() {
+                self.min_alt
+            } else {
+                0.0
+            },
+            max_depth_m: self.max_depth,
+            distance_m: self.distance,
+            steady_pitch_error_ascent_deg: pitch.ascent_deg,
+            steady_pitch_error_descent_deg: pitch.descent_deg,
+            steady_pitch_error_worst_window_deg: pitch.worst_window_deg,
+        }
+    }
+}
+
+/// The steady pitch error of the module doc, accumulated tick by tick; shared by
+/// `summary.json` and docs/GNC.md's comparison.
+#[derive(Debug, Clone, Copy, Default)]
+pub struct SteadyPitch {
+    ascent: Steady,
+    descent: Steady,
+    window: Option<PitchWindow>,
+    worst_window: Option<f64>,
+}
+
+/// What [`SteadyPitch`] reports, deg; `None` without a steady tick of that kind.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct SteadyPitchFigures {
+    /// Mean θ_d − θ̂ over the steady ticks of ascents.
+    pub ascent_deg: Option<f64>,
+    /// Mean θ_d − θ̂ over the steady ticks of descents.
+    pub descent_deg: Option<f64>,
+    /// Largest |mean θ_d − θ̂| of one steady window.
+    pub worst_window_deg: Option<f64>,
+}
+
+impl SteadyPitch {
+    /// One tick: mission time, s, and (θ_d, θ̂), rad, when a pitch demand is active.
+    pub fn add(&mut self, t: f64, pitch: Option<(f64, f64)>) {
         let Some((want, got)) = pitch.filter(|(w, g)| w.is_finite() && g.is_finite()) else {
             self.close_window();
             return;
@@ -205,28 +243,14 @@ impl MetricsAccumulator {
         }
     }
 
-    pub fn finish(&self) -> Metrics {
-        let rms = |sq: f64, n: u64| if n == 0 { 0.0 } else { (sq / n as f64).sqrt() };
-        Metrics {
-            cross_track_rms_m: rms(self.xt_sq, self.xt_n),
-            cross_track_max_m: self.xt_max,
-            depth_error_rms_m: rms(self.depth_sq, self.depth_n),
-            heading_error_rms_deg: rms(self.heading_sq, self.heading_n),
-            min_altitude_m: if self.min_alt.is_finite() {
-                self.min_alt
-            } else {
-                0.0
-            },
-            max_depth_m: self.max_depth,
-            distance_m: self.distance,
-            steady_pitch_error_ascent_deg: self.ascent.mean(),
-            steady_pitch_error_descent_deg: self.descent.mean(),
-            steady_pitch_error_worst_window_deg: {
-                // The open window counts too; `finish` does not close it.
-                let mut copy = *self;
-                copy.close_window();
-                copy.worst_window
-            },
+    /// The figures so far; the open window counts too (it is not closed by this).
+    pub fn figures(&self) -> SteadyPitchFigures {
+        let mut copy = *self;
+        copy.close_window();
+        SteadyPitchFigures {
+            ascent_deg: self.ascent.mean(),
+            descent_deg: self.descent.mean(),
+            worst_window_deg: copy.worst_window,
         }
     }
 }

@@ -7,8 +7,9 @@ use crate::patch::{apply, Patch};
 use seahelm::mission::Mission;
 use seahelm::plugins::Registry;
 use seahelm::run::metrics::comparison::{
-    Activity, HeldDepth, SaturatedAllocation, SettledCrossTrack, SteadyPitch,
+    Activity, HeldDepth, SaturatedAllocation, SettledCrossTrack,
 };
+use seahelm::run::metrics::SteadyPitch;
 use seahelm::run::{Flight, Step};
 use seahelm::vehicle::Vehicle;
 use serde_json::Value;
@@ -30,7 +31,8 @@ pub struct Figures {
     pub cross_track_rms_m: Option<f64>,
     pub cross_track_max_m: Option<f64>,
     pub depth_rms_m: Option<f64>,
-    /// Mean θ̂ − θ_d, deg: [ascending, descending].
+    /// Mean θ_d − θ̂ over the steady ticks, deg: [ascending, descending]
+    /// ([`SteadyPitch`], the figure of `summary.json`).
     pub steady_pitch_deg: [Option<f64>; 2],
     /// Σ|Δu| / range per actuator, full strokes, with the actuator names.
     pub activity: Vec<(String, f64)>,
@@ -133,7 +135,7 @@ pub fn fly(
         .map_err(|e| FlyError(format!("{}: {e}", mission.file.display())))?;
     let mut xt = SettledCrossTrack::new(CROSS_TRACK_SETTLE_S);
     let mut depth = HeldDepth::new(DEPTH_REACHED_M);
-    let mut pitch = SteadyPitch::standard();
+    let mut pitch = SteadyPitch::default();
     let bounds: Vec<[f64; 2]> = vehicle.effectors.iter().map(|e| e.bounds).collect();
     let mut activity = Activity::new(&bounds);
     let mut alloc = SaturatedAllocation::new(vehicle.dof_selected);
@@ -197,7 +199,10 @@ pub fn fly(
         cross_track_rms_m: some(xt.samples(), xt.rms_m()),
         cross_track_max_m: some(xt.samples(), xt.max_m()),
         depth_rms_m: some(depth.samples(), depth.rms_m()),
-        steady_pitch_deg: pitch.finish().map(|e| e.map(f64::to_degrees)),
+        steady_pitch_deg: {
+            let f = pitch.figures();
+            [f.ascent_deg, f.descent_deg]
+        },
         activity: vehicle
             .effectors
             .iter()

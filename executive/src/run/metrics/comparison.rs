@@ -129,89 +129,6 @@ impl HeldDepth {
     }
 }
 
-/// Steady pitch error in climbs and dives, the figure of the paper's Sec. 5.2 (ALR's
-/// asymmetric pitch error). A *steady segment* is a maximal run of consecutive ticks with the
-/// pitch demand θ_d active, |θ_d| ≥ `min_pitch_rad` and θ_d within `tolerance_rad` of the
-/// run's first θ_d; it counts if it lasts at least `min_duration_s` (last tick − first tick).
-/// In a counted segment, the ticks at least `settle_s` after its start contribute the error
-/// θ̂ − θ_d (rad; SNAME pitch positive nose up). Segments with θ_d > 0 are ascending, θ_d < 0
-/// descending; the figure is the mean error over each direction's ticks.
-#[derive(Debug, Clone, Copy)]
-pub struct SteadyPitch {
-    pub tolerance_rad: f64,
-    pub min_pitch_rad: f64,
-    pub min_duration_s: f64,
-    pub settle_s: f64,
-    /// Current run: (first t, first θ_d, last t, Σ error, count).
-    run: Option<(f64, f64, f64, f64, u64)>,
-    /// [ascending, descending]: (Σ error, count).
-    sums: [(f64, u64); 2],
-}
-
-impl SteadyPitch {
-    pub fn new(
-        tolerance_rad: f64,
-        min_pitch_rad: f64,
-        min_duration_s: f64,
-        settle_s: f64,
-    ) -> SteadyPitch {
-        SteadyPitch {
-            tolerance_rad,
-            min_pitch_rad,
-            min_duration_s,
-            settle_s,
-            run: None,
-            sums: [(0.0, 0); 2],
-        }
-    }
-
-    /// The defaults of docs/GNC.md: demand constant within 0.1°, at least 5° nose up or
-    /// down, for at least 120 s; the first 60 s of each segment are settling.
-    pub fn standard() -> SteadyPitch {
-        SteadyPitch::new(0.1f64.to_radians(), 5f64.to_radians(), 120.0, 60.0)
-    }
-
-    /// One tick: mission time and (θ_d, θ̂) in rad when a pitch demand is active.
-    pub fn add(&mut self, t_s: f64, pitch_rad: Option<(f64, f64)>) {
-        let sample = pitch_rad
-            .filter(|(d, p)| d.is_finite() && p.is_finite() && d.abs() >= self.min_pitch_rad);
-        match (sample, self.run) {
-            (Some((d, _)), Some((_, d0, ..))) if (d - d0).abs() <= self.tolerance_rad => {}
-            _ => {
-                self.close();
-                if let Some((d, _)) = sample {
-                    self.run = Some((t_s, d, t_s, 0.0, 0));
-                }
-            }
-        }
-        if let (Some((d, p)), Some(run)) = (sample, self.run.as_mut()) {
-            run.2 = t_s;
-            if t_s - run.0 >= self.settle_s {
-                run.3 += p - d;
-                run.4 += 1;
-            }
-        }
-    }
-
-    fn close(&mut self) {
-        if let Some((t0, d0, t1, sum, n)) = self.run.take() {
-            if t1 - t0 >= self.min_duration_s {
-                let k = if d0 > 0.0 { 0 } else { 1 };
-                self.sums[k].0 += sum;
-                self.sums[k].1 += n;
-            }
-        }
-    }
-
-    /// Mean θ̂ − θ_d over the counted ticks, [ascending, descending], rad; `None` for a
-    /// direction with no counted tick. Closes the current segment first.
-    pub fn finish(&mut self) -> [Option<f64>; 2] {
-        self.close();
-        self.sums
-            .map(|(s, n)| if n == 0 { None } else { Some(s / n as f64) })
-    }
-}
-
 /// Actuator activity Σ|Δu|: for each actuator, the sum over consecutive ticks of the change
 /// of its command |u_k − u_{k−1}|, divided by its range u_max − u_min, so that 1 is one full
 /// stroke from stop to stop. A tick where the actuator is unavailable or the emergency
@@ -370,47 +287,6 @@ mod tests {
         // Counted: 0.5, −2, −1, 1.5 → Σe² = 0.25 + 4 + 1 + 2.25 = 7.5, RMS √(7.5/4).
         assert_eq!(d.samples(), 4);
         assert!((d.rms_m() - (7.5f64 / 4.0).sqrt()).abs() < 1e-12);
-    }
-
-    fn deg(x: f64) -> f64 {
-        x.to_radians()
-    }
-
-    #[test]
-    fn steady_pitch_averages_settled_ticks_of_long_constant_climbs_and_dives() {
-        let mut p = SteadyPitch::new(deg(0.1), deg(5.0), 120.0, 60.0);
-        let mut t = 0.0;
-        // A 150 s climb at θ_d = 30°, pitch 29° until 60 s, then 29.5°: the ticks at
-        // 60…150 s (every 10 s: 10 ticks) count, each −0.5°.
-        while t <= 150.0 {
-            let pitch = if t < 60.0 { 29.0 } else { 29.5 };
-            p.add(t, Some((deg(30.0), deg(pitch))));
-            t += 10.0;
-        }
-        // Level flight (|θ_d| < 5°) ends the climb.
-        p.add(160.0, Some((0.0, 0.0)));
-        // A 100 s dive at −30°: too short, not counted even though settled ticks exist.
-        for k in 0..=10 {
-            p.add(170.0 + 10.0 * k as f64, Some((deg(-30.0), deg(-20.0))));
-        }
-        // The demand moves by 1° (> 0.1°): a new segment starts at 280 s, −29°, 130 s long,
-        // pitch −28°: ticks 340…410 (8 ticks) count, +1° each. Then the run ends (no demand).
-        for k in 0..=13 {
-            p.add(280.0 + 10.0 * k as f64, Some((deg(-29.0), deg(-28.0))));
-        }
-        p.add(420.0, None);
-        let [up, down] = p.finish();
-        assert!((up.unwrap().to_degrees() + 0.5).abs() < 1e-9);
-        assert!((down.unwrap().to_degrees() - 1.0).abs() < 1e-9);
-    }
-
-    #[test]
-    fn steady_pitch_reports_nothing_without_a_long_enough_segment() {
-        let mut p = SteadyPitch::standard();
-        for k in 0..100 {
-            p.add(k as f64, Some((deg(15.0), deg(14.0))));
-        }
-        assert_eq!(p.finish(), [None, None]);
     }
 
     #[test]
