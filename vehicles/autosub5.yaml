@@ -128,6 +128,9 @@ sensors:
     noise_std_m: 1.0
     range_noise_fraction: 0.005
     latency_s: 2.0
+  actuator_feedback:                         # shaft encoders, plane potentiometers (estimate)
+    surface_noise_std_deg: 0.1
+    thruster_noise_std_rad_s: 0.2
 navigation:
   complementary_gain: 0.9
   sensor_timeout_s: 2.0
@@ -154,6 +157,11 @@ allocation:
   plugin: seahelm.allocation.pseudo_inverse
 avoidance:
   - plugin: seahelm.avoidance.min_altitude
+fault_detection:             # executive-side FDI, executive/src/gnc/fdi.rs (docs/VEHICLES.md)
+  enabled: true
+  compensate_stuck: true     # a stuck plane's wrench is subtracted from the demand
+  threshold_fraction: 0.05   # of the input range: 2° for the planes, 5 rad/s for the propellers
+  debounce_s: 1.0
 emergency:
   description: propellers off, all planes to full rise (positive pitch moment); positive buoyancy surfaces it
   actuators:

@@ -49,6 +49,7 @@ fn bench(c: &mut Criterion) {
                         out.modes.horizontal as usize,
                     ],
                     available: [true; MAX_EFFECTORS],
+                    fixed_inputs: [f64::NAN; MAX_EFFECTORS],
                     dt_s: CONTROL_PERIOD_S,
                 };
                 black_box(chain.tick(&cin));

@@ -66,6 +66,9 @@ pub struct ChainInput {
     pub modes: [usize; 3],
     /// Availability ε_i of each effector from the actuators' health monitors (Sec. 4.5).
     pub available: [bool; MAX_EFFECTORS],
+    /// Input (rad, rad/s) at which an isolated effector is known to be stuck, NaN for none:
+    /// its force is subtracted from τ_d before allocating ([`super::fdi`]).
+    pub fixed_inputs: [f64; MAX_EFFECTORS],
     /// Control period, s.
     pub dt_s: f64,
 }
@@ -87,6 +90,8 @@ pub struct ChainOutput {
     pub allocation: AllocationResult,
     /// Wrench T·h(u*) of the commands actually sent, (18).
     pub allocated: Wrench,
+    /// Wrench τ_f of the stuck effectors, subtracted from τ_d before allocating (fdi.rs).
+    pub fixed: Wrench,
     /// Actuator commands u* after h⁻¹ and the clamp of (21); 0 for unavailable effectors.
     pub commands: [f64; MAX_EFFECTORS],
     /// A stage has no working plugin left (its safe output was used).
@@ -198,6 +203,7 @@ impl Chain {
             demand: Wrench::ZERO,
             allocation: AllocationResult::ZERO,
             allocated: Wrench::ZERO,
+            fixed: Wrench::ZERO,
             commands,
             plugin_failed: false,
         }
@@ -345,7 +351,17 @@ impl Chain {
                 failed = true;
             }
         }
-        self.problem.demand = demand.as_array();
+        // A stuck effector still pushes: the others are asked for τ_d − τ_f (fdi.rs).
+        let fixed = super::fdi::fixed_wrench(
+            &mut self.parts.effectors,
+            &self.problem.tcm_columns,
+            &input.fixed_inputs,
+            &flow,
+            t,
+            events,
+        );
+        let d = demand.as_array();
+        self.problem.demand = [0, 1, 2, 3, 4, 5].map(|k| d[k] - fixed[k]);
         let problem = self.problem;
         let allocation = self
             .parts
@@ -397,6 +413,7 @@ impl Chain {
             demand,
             allocation,
             allocated: Wrench::from_array(allocated),
+            fixed: Wrench::from_array(fixed),
             commands,
             plugin_failed: failed,
         }

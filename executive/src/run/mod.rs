@@ -122,6 +122,8 @@ pub struct RunSummary {
     pub plugins: Vec<PluginUse>,
     /// Final true state, for scenario tests: [north, east, depth] m.
     pub final_position_ned_m: [f64; 3],
+    /// Actuators the fault detection isolated (gnc/fdi.rs), with their classification.
+    pub actuator_faults: Vec<crate::gnc::FaultReport>,
 }
 
 /// Loads everything, flies the mission, writes the outputs.
@@ -149,6 +151,7 @@ fn end_status(s: crate::helm::EndStatus) -> &'static str {
 /// benchmarks and the allocation test drive it directly.
 pub struct Flight {
     chain: crate::gnc::Chain,
+    fdi: crate::gnc::Fdi,
     sim: Simulator,
     nav: Navigator,
     helm: Helm,
@@ -171,6 +174,8 @@ pub struct TickReport {
     pub helm: crate::helm::HelmOutput,
     pub chain: ChainOutput,
     pub available: [bool; MAX_EFFECTORS],
+    /// Measured actuator positions at the start of the period (rad, rad/s).
+    pub measured: [f64; MAX_EFFECTORS],
     /// The plant after the period.
     pub truth: crate::sim::Truth,
     /// The emergency bypass drove the actuators.
@@ -212,8 +217,13 @@ impl Flight {
         for (o, c) in emergency_cmds.iter_mut().zip(vehicle.emergency_commands()) {
             *o = c.unwrap_or(0.0);
         }
+        let fdi = crate::gnc::Fdi::new(
+            &vehicle.effectors,
+            crate::gnc::FdiConfig::from(&vehicle.spec.fault_detection),
+        );
         Ok(Flight {
             chain,
+            fdi,
             sim,
             nav,
             helm,
@@ -234,6 +244,11 @@ impl Flight {
 
     pub fn chain(&self) -> &crate::gnc::Chain {
         &self.chain
+    }
+
+    /// The actuator fault detection (gnc/fdi.rs).
+    pub fn fdi(&self) -> &crate::gnc::Fdi {
+        &self.fdi
     }
 
     pub fn truth(&self) -> crate::sim::Truth {
@@ -270,7 +285,19 @@ impl Flight {
         if readings.gps.is_some() {
             self.last_fix_t = t;
         }
-        let available = self.sim.actuator_availability();
+        // Fault detection on the measured actuator positions against the commands sent
+        // last period (gnc/fdi.rs); its availability ε_i feeds the helm and the chain.
+        let changed = self
+            .fdi
+            .update(t, &readings.actuator_positions, CONTROL_PERIOD_S);
+        for i in (0..MAX_EFFECTORS).filter(|i| changed & (1 << i) != 0) {
+            on_event(Event {
+                t,
+                kind: "actuator_fault",
+                detail: self.fdi.describe(i),
+            });
+        }
+        let available = self.fdi.available();
         let last = self.last;
         let inputs = HelmInputs {
             t,
@@ -353,6 +380,7 @@ impl Flight {
                 out.modes.horizontal as usize,
             ],
             available,
+            fixed_inputs: self.fdi.fixed_inputs(),
             dt_s: CONTROL_PERIOD_S,
         };
         let emergency = out.emergency || self.emergency_since.is_some();
@@ -364,6 +392,7 @@ impl Flight {
         for e in self.chain.events.drain() {
             on_event(e);
         }
+        self.fdi.commanded(&cout.commands);
         let dt_sim = CONTROL_PERIOD_S / PHYSICS_STEPS as f64;
         for _ in 0..PHYSICS_STEPS {
             self.sim.step(&cout.commands[..self.n], dt_sim);
@@ -376,6 +405,7 @@ impl Flight {
             helm: out,
             chain: cout,
             available,
+            measured: readings.actuator_positions,
             truth: self.sim.truth(),
             emergency,
         })
@@ -459,6 +489,8 @@ pub fn fly(
                     allocated: c.allocated,
                     commands: c.commands,
                     available: r.available,
+                    measured: r.measured,
+                    fixed: c.fixed,
                     behaviour: r
                         .helm
                         .active
@@ -507,6 +539,7 @@ pub fn fly(
             .map(|(role, id)| PluginUse { role, id })
             .collect(),
         final_position_ned_m: flight.truth().position_ned_m,
+        actuator_faults: flight.fdi().report(),
     };
     if let Some(dir) = &opts.out {
         write_summary(dir, &summary)?;

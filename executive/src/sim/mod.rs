@@ -1,5 +1,5 @@
-//! The built-in 6-DOF simulator (issue 3, items 1–3): plant dynamics, actuators with health
-//! monitors, environment (current, seabed, sea surface), sensors and fault injection.
+//! The built-in 6-DOF simulator (issue 3, items 1–3): plant dynamics, actuators with
+//! position feedback, environment (current, seabed, sea surface), sensors and fault injection.
 //!
 //! Integration is fixed-step RK4 over x = [η; ν] ([`dynamics`]); actuator positions advance
 //! before each step ([`actuators`]) and are held over it. The default physics step is
@@ -111,6 +111,9 @@ pub struct Simulator {
     history_len: usize,
     forces: [f64; MAX_EFFECTORS],
     wrench: Vec6,
+    /// Actuator position feedback: its own random stream and 1σ per effector (rad, rad/s).
+    feedback_rng: rng::Rng,
+    feedback_std: [f64; MAX_EFFECTORS],
 }
 
 impl Simulator {
@@ -225,6 +228,15 @@ impl Simulator {
         let plane = TangentPlane::new(env.origin);
         let sensors = SensorModels::new(vehicle, plane, seed);
         let capacity = (sensors.max_latency() / MIN_DT_S).ceil() as usize + 8;
+        let fb = &vehicle.spec.sensors.actuator_feedback;
+        let mut feedback_std = [0.0; MAX_EFFECTORS];
+        for (s, e) in feedback_std.iter_mut().zip(&vehicle.effectors) {
+            *s = if e.is_thruster() {
+                fb.thruster_noise_std_rad_s
+            } else {
+                fb.surface_noise_std_deg.to_radians()
+            };
+        }
         let mut sim = Simulator {
             vehicle: vehicle.clone(),
             plant,
@@ -244,6 +256,9 @@ impl Simulator {
             history_len: 0,
             forces: [0.0; MAX_EFFECTORS],
             wrench: Vec6::zeros(),
+            // stream after the six navigation sensors' (0x5E50 + index)
+            feedback_rng: rng::Rng::new(seed, 0x5E50 + SensorId::ALL.len() as u64),
+            feedback_std,
         };
         sim.record();
         Ok(sim)
@@ -267,7 +282,6 @@ impl Simulator {
             .zip(positions)
         {
             a.position = p.clamp(a.bounds[0], a.bounds[1]);
-            a.reference = a.position;
         }
     }
 
@@ -426,18 +440,11 @@ impl Simulator {
         let lookup = |tq: f64| Simulator::snapshot_at(history, head, len, tq);
         self.sensors
             .sample(t, &lookup, self.surface_time, &self.sensor_faults, &mut out);
+        // Position feedback: every actuator, every call, with white noise (the executive's
+        // fault detection reads these; availability is its decision, not the simulator's).
         for i in 0..self.actuators.n {
-            out.actuator_positions[i] = self.actuators.a[i].position;
-        }
-        out
-    }
-
-    /// Availability ε_i of each effector as its health monitor sees it (Sec. 4.5); false
-    /// beyond the vehicle's effectors.
-    pub fn actuator_availability(&self) -> [bool; MAX_EFFECTORS] {
-        let mut out = [false; MAX_EFFECTORS];
-        for (o, a) in out.iter_mut().zip(&self.actuators.a[..self.actuators.n]) {
-            *o = a.available;
+            out.actuator_positions[i] =
+                self.actuators.a[i].position + self.feedback_rng.gauss(self.feedback_std[i]);
         }
         out
     }

@@ -78,8 +78,9 @@ pub struct SensorReadings {
     pub ins: Option<InsReading>,
     pub gps: Option<PositionFix>,
     pub usbl: Option<PositionFix>,
-    /// Measured actuator positions (shaft speed rad/s, deflection rad), by effector index:
-    /// the propeller speed that the navigation's steady-state model uses.
+    /// Measured actuator positions (shaft speed rad/s, deflection rad), by effector index,
+    /// with the noise of `sensors.actuator_feedback`: the propeller speed that the
+    /// navigation's steady-state model uses, and what the fault detection (gnc/fdi.rs) checks.
     pub actuator_positions: [f64; MAX_EFFECTORS],
 }
 

@@ -42,6 +42,10 @@ pub struct TickRecord {
     pub allocated: Wrench,
     pub commands: [f64; MAX_EFFECTORS],
     pub available: [bool; MAX_EFFECTORS],
+    /// Measured actuator positions the fault detection saw (rad, rad/s).
+    pub measured: [f64; MAX_EFFECTORS],
+    /// Wrench of the stuck actuators subtracted from the demand (gnc/fdi.rs).
+    pub fixed: Wrench,
     /// Index into `TelemetryMeta::behaviours`, `u16::MAX` when none is running.
     pub behaviour: u16,
     pub emergency: bool,
@@ -168,6 +172,7 @@ pub fn messages(r: &TickRecord, meta: &TelemetryMeta) -> [Value; 7] {
     });
     let d = r.demand.as_array();
     let a = r.allocated.as_array();
+    let fx = r.fixed.as_array();
     let mut wrench = Map::new();
     wrench.insert("t".into(), num(n.time_s));
     for (i, name) in ["x_n", "y_n", "z_n", "k_nm", "m_nm", "n_nm"]
@@ -176,11 +181,13 @@ pub fn messages(r: &TickRecord, meta: &TelemetryMeta) -> [Value; 7] {
     {
         wrench.insert(format!("demand_{name}"), num(d[i]));
         wrench.insert(format!("allocated_{name}"), num(a[i]));
+        wrench.insert(format!("stuck_{name}"), num(fx[i]));
     }
     let mut act = Map::new();
     act.insert("t".into(), num(n.time_s));
     for (i, name) in meta.effectors.iter().enumerate().take(MAX_EFFECTORS) {
         act.insert(format!("{name}_command"), num(r.commands[i]));
+        act.insert(format!("{name}_measured"), num(r.measured[i]));
         act.insert(format!("{name}_available"), Value::Bool(r.available[i]));
     }
     let behaviour = meta
@@ -265,6 +272,8 @@ pub(crate) fn sample(t: f64) -> TickRecord {
         allocated: Wrench::ZERO,
         commands: [t.sin(); MAX_EFFECTORS],
         available: [true; MAX_EFFECTORS],
+        measured: [t.sin(); MAX_EFFECTORS],
+        fixed: Wrench::ZERO,
         behaviour: 0,
         emergency: false,
     }

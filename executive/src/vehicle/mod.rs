@@ -355,6 +355,28 @@ impl Vehicle {
             non_negative("sensors.usbl.latency_s", d.latency_s, "s")?;
             probability("sensors.usbl.dropout_probability", d.dropout_probability)?;
         }
+        let fb = &s.actuator_feedback;
+        non_negative(
+            "sensors.actuator_feedback.surface_noise_std_deg",
+            fb.surface_noise_std_deg,
+            "deg",
+        )?;
+        non_negative(
+            "sensors.actuator_feedback.thruster_noise_std_rad_s",
+            fb.thruster_noise_std_rad_s,
+            "rad/s",
+        )?;
+        let fd = &spec.fault_detection;
+        if !(fd.threshold_fraction > 0.0 && fd.threshold_fraction <= 1.0) {
+            return Err(bad(
+                "fault_detection.threshold_fraction".into(),
+                format!(
+                    "must be in (0, 1] (a fraction of the input range), got {}",
+                    fd.threshold_fraction
+                ),
+            ));
+        }
+        positive("fault_detection.debounce_s", fd.debounce_s, "s")?;
         probability(
             "navigation.complementary_gain",
             spec.navigation.complementary_gain,

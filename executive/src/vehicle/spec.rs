@@ -66,6 +66,11 @@ pub struct VehicleSpec {
     #[serde(default)]
     pub avoidance: Vec<PluginSlot>,
     pub emergency: Emergency,
+    /// Actuator fault detection and isolation in the executive (issue 7 item 2): a reference
+    /// model of each healthy actuator against its measured position. Omitted: on, with the
+    /// defaults below.
+    #[serde(default)]
+    pub fault_detection: FaultDetectionSpec,
     /// Optional SHA-256 pins, plugin id → 64 hex digits of the `.so` file that must provide it.
     #[serde(default)]
     pub plugin_pins: BTreeMap<String, String>,
@@ -226,6 +231,90 @@ pub struct SensorSuite {
     pub gps: Option<GpsSpec>,
     #[serde(default)]
     pub usbl: Option<UsblSpec>,
+    /// Actuator position feedback (shaft encoders, fin potentiometers): what the executive's
+    /// fault detection compares with its reference model. Omitted: the defaults below.
+    #[serde(default)]
+    pub actuator_feedback: ActuatorFeedbackSpec,
+}
+
+/// Measured actuator positions, one reading per actuator every control tick, with seeded
+/// white noise (its own random stream, like every sensor).
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize, JsonSchema)]
+#[serde(deny_unknown_fields)]
+pub struct ActuatorFeedbackSpec {
+    /// Control-surface deflection noise, 1σ, degrees.
+    #[serde(default = "default_surface_noise")]
+    pub surface_noise_std_deg: f64,
+    /// Shaft-speed noise, 1σ, rad/s.
+    #[serde(default = "default_shaft_noise")]
+    pub thruster_noise_std_rad_s: f64,
+}
+
+fn default_surface_noise() -> f64 {
+    0.1
+}
+fn default_shaft_noise() -> f64 {
+    0.2
+}
+
+impl Default for ActuatorFeedbackSpec {
+    fn default() -> Self {
+        ActuatorFeedbackSpec {
+            surface_noise_std_deg: default_surface_noise(),
+            thruster_noise_std_rad_s: default_shaft_noise(),
+        }
+    }
+}
+
+/// Executive-side actuator fault detection and isolation (`executive/src/gnc/fdi.rs`).
+///
+/// Each control tick the executive advances a reference model of every healthy actuator
+/// (the lag, rate limit and bounds of its `effectors` entry) on the commands it sent, and
+/// compares it with the measured position. A residual |u_measured − u_model| above
+/// `threshold_fraction` of the actuator's input range for `debounce_s` isolates the
+/// actuator: its availability ε_i becomes 0 (latched) and the allocation is rebuilt without
+/// it (18). An isolated actuator that holds still is classified `stuck` at the mean measured
+/// position (or `dead` at its neutral input); with `compensate_stuck` its force
+/// t_i·h(u_stuck) is subtracted from the demanded wrench so that the healthy effectors cancel
+/// it.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize, JsonSchema)]
+#[serde(deny_unknown_fields)]
+pub struct FaultDetectionSpec {
+    /// Run the detector. Off: every actuator stays available whatever it does (no fault
+    /// management at all; for comparisons).
+    #[serde(default = "yes")]
+    pub enabled: bool,
+    /// Subtract a stuck actuator's wrench from the demand before allocating. Off: a stuck
+    /// actuator is only marked unavailable, and its force is an unmodelled disturbance.
+    #[serde(default = "yes")]
+    pub compensate_stuck: bool,
+    /// Residual threshold as a fraction of the input range (u_max − u_min), in (0, 1].
+    #[serde(default = "default_threshold_fraction")]
+    pub threshold_fraction: f64,
+    /// How long the residual must stay above the threshold, s, > 0.
+    #[serde(default = "default_debounce")]
+    pub debounce_s: f64,
+}
+
+fn yes() -> bool {
+    true
+}
+fn default_threshold_fraction() -> f64 {
+    0.05
+}
+fn default_debounce() -> f64 {
+    1.0
+}
+
+impl Default for FaultDetectionSpec {
+    fn default() -> Self {
+        FaultDetectionSpec {
+            enabled: true,
+            compensate_stuck: true,
+            threshold_fraction: default_threshold_fraction(),
+            debounce_s: default_debounce(),
+        }
+    }
 }
 
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize, JsonSchema)]

@@ -1,0 +1,477 @@
+//! Actuator fault detection, isolation and classification (FDI) in the executive, and the
+//! compensation of a stuck actuator's force: the "active management of actuator faults"
+//! the paper names as future work (Sec. 6), on top of the availability ε_i of Sec. 4.5.
+//!
+//! **Detection.** Every control tick, for each actuator i still healthy, a reference model
+//! of the healthy actuator (the vehicle file's lag T, rate limit ρ and bounds) is advanced
+//! on the command the executive sent over the last period,
+//!
+//! ```text
+//! u̇_ref = clamp((clamp(u_cmd, u_min, u_max) − u_ref)/T, −ρ, ρ),   u_ref ∈ [u_min, u_max]
+//! ```
+//!
+//! discretised exactly for the lag (u += (u_cmd − u)(1 − e^(−h/T))) then rate-clamped, in
+//! sub-steps h ≤ [`MODEL_STEP_S`]. The residual r_i = u_measured − u_ref is compared with a
+//! threshold r̄_i = `threshold_fraction`·(u_max − u_min); |r_i| > r̄_i continuously for
+//! `debounce_s` isolates the actuator. Because the model saturates and rate-limits as the
+//! actuator does, a healthy actuator slewing at its rate limit or parked on a bound leaves
+//! only the feedback noise in r_i (σ ≪ r̄_i), so neither raises an alarm; a single noisy
+//! sample over the threshold resets nothing but cannot isolate (the debounce needs every
+//! sample of `debounce_s` over it).
+//!
+//! **Isolation.** Latched: ε_i = 0 for the rest of the run, so the TCM (18) and the
+//! allocation are rebuilt over the others.
+//!
+//! **Classification.** From the last [`WINDOW`] measured positions (1 s at the 10 Hz control
+//! rate): an isolated actuator whose measured positions span at most r̄_i/2 is holding
+//! still, at û_i = the mean of its measured positions since it stopped moving (the noise
+//! averages out as 1/√N). At its neutral input (|û_i − u_0| ≤ r̄_i/2, u_0 = 0 clamped into
+//! the bounds) it produces no force: **dead** (a thruster that spun down). Elsewhere it is
+//! **stuck at û_i** and still produces f_i = h(û_i) at the current flow. Otherwise it is
+//! **unresponsive** (moving, but not as commanded) until it stops.
+//!
+//! **Compensation** ([`fixed_wrench`]): a stuck actuator's wrench τ_f = Σ t_i·h_i(û_i) (t_i
+//! the TCM column (17), h_i the effector model (16) at the current flow speed, the same
+//! plugin the allocation inverts) is subtracted from the demand before allocating:
+//! the healthy effectors are asked for τ_d − τ_f, so that together with the stuck one the
+//! vehicle gets τ_d. The ABI's `AllocationProblem` (frozen) has no field for a known fixed
+//! force, so the subtraction is done here, on `demand`.
+//!
+//! Units: inputs u in rad (control surfaces) or rad/s (thrusters), as the vehicle's
+//! effectors; time in s. The tick path allocates nothing (fixed-size arrays); the text of an
+//! event is formatted by the caller only when a diagnosis changes.
+
+use super::chain::EffectorSlot;
+use crate::events::EventLog;
+use crate::vehicle::{Effector, FaultDetectionSpec};
+use seahelm_plugin_api::{FlowState, MAX_EFFECTORS};
+
+/// Largest sub-step of the reference model, s.
+pub const MODEL_STEP_S: f64 = 0.01;
+/// Measured positions kept for the classification (one per control tick).
+pub const WINDOW: usize = 10;
+
+/// What the FDI concludes about one actuator.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub enum Diagnosis {
+    /// Follows its reference model.
+    Healthy,
+    /// Isolated; not following its command and still moving.
+    Unresponsive,
+    /// Isolated; holding still at its neutral input: no force.
+    Dead,
+    /// Isolated; holding still at this input (rad or rad/s): it still produces h(u).
+    Stuck(f64),
+}
+
+impl Diagnosis {
+    /// Stable name for events and `summary.json`.
+    pub fn name(&self) -> &'static str {
+        match self {
+            Diagnosis::Healthy => "healthy",
+            Diagnosis::Unresponsive => "unresponsive",
+            Diagnosis::Dead => "dead",
+            Diagnosis::Stuck(_) => "stuck",
+        }
+    }
+}
+
+/// The reference model of one healthy actuator: first-order lag with a rate limit, within
+/// its bounds (the same law as the simulator's actuators, from the same vehicle file).
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct ActuatorModel {
+    /// [u_min, u_max], rad or rad/s.
+    pub bounds: [f64; 2],
+    /// ρ, rad/s or rad/s².
+    pub rate: f64,
+    /// T, s (0: no lag).
+    pub tau: f64,
+}
+
+impl ActuatorModel {
+    pub fn from_effector(e: &Effector) -> ActuatorModel {
+        ActuatorModel {
+            bounds: e.bounds,
+            rate: e.rate_limit,
+            tau: e.time_constant_s,
+        }
+    }
+
+    /// u after `dt` s under `cmd` from `from`, in sub-steps h ≤ [`MODEL_STEP_S`]; a
+    /// non-finite command holds the position (as the actuator's driver rejects it).
+    pub fn advance(&self, from: f64, cmd: f64, dt: f64) -> f64 {
+        if !(dt.is_finite() && dt > 0.0) {
+            return from;
+        }
+        let cmd = if cmd.is_finite() { cmd } else { from };
+        let steps = (dt / MODEL_STEP_S - 1e-9).ceil().max(1.0);
+        let h = dt / steps;
+        let gain = if self.tau > 0.0 {
+            1.0 - (-h / self.tau).exp()
+        } else {
+            1.0
+        };
+        let target = cmd.clamp(self.bounds[0], self.bounds[1]);
+        let max = self.rate * h;
+        let mut u = from;
+        for _ in 0..steps as usize {
+            u = (u + ((target - u) * gain).clamp(-max, max)).clamp(self.bounds[0], self.bounds[1]);
+        }
+        u
+    }
+
+    pub fn range(&self) -> f64 {
+        self.bounds[1] - self.bounds[0]
+    }
+
+    /// u₀: zero clamped into the bounds.
+    pub fn neutral(&self) -> f64 {
+        0.0f64.clamp(self.bounds[0], self.bounds[1])
+    }
+}
+
+/// Detector settings (from the vehicle file's `fault_detection`).
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct FdiConfig {
+    pub enabled: bool,
+    pub compensate_stuck: bool,
+    /// r̄ / (u_max − u_min).
+    pub threshold_fraction: f64,
+    /// s.
+    pub debounce_s: f64,
+}
+
+impl From<&FaultDetectionSpec> for FdiConfig {
+    fn from(s: &FaultDetectionSpec) -> FdiConfig {
+        FdiConfig {
+            enabled: s.enabled,
+            compensate_stuck: s.compensate_stuck,
+            threshold_fraction: s.threshold_fraction,
+            debounce_s: s.debounce_s,
+        }
+    }
+}
+
+impl Default for FdiConfig {
+    fn default() -> Self {
+        FdiConfig::from(&FaultDetectionSpec::default())
+    }
+}
+
+/// The detector of one actuator.
+#[derive(Debug, Clone, Copy)]
+pub struct Channel {
+    pub model: ActuatorModel,
+    /// r̄, rad or rad/s.
+    pub threshold: f64,
+    /// u_ref.
+    pub reference: f64,
+    /// Last residual r = u_measured − u_ref.
+    pub residual: f64,
+    /// How long |r| has been over r̄, s.
+    pub over_s: f64,
+    pub diagnosis: Diagnosis,
+    /// Time of isolation, s (NaN while healthy).
+    pub isolated_at_s: f64,
+    window: [f64; WINDOW],
+    window_len: usize,
+    window_head: usize,
+    /// Running sum and count of measured positions since the actuator stopped moving.
+    still_sum: f64,
+    still_n: u64,
+}
+
+impl Channel {
+    pub fn new(model: ActuatorModel, cfg: &FdiConfig) -> Channel {
+        Channel {
+            model,
+            threshold: cfg.threshold_fraction * model.range(),
+            reference: f64::NAN,
+            residual: 0.0,
+            over_s: 0.0,
+            diagnosis: Diagnosis::Healthy,
+            isolated_at_s: f64::NAN,
+            window: [0.0; WINDOW],
+            window_len: 0,
+            window_head: 0,
+            still_sum: 0.0,
+            still_n: 0,
+        }
+    }
+
+    pub fn isolated(&self) -> bool {
+        self.diagnosis != Diagnosis::Healthy
+    }
+
+    /// One control tick: `measured` now, after `cmd` was applied for `dt` s (`cmd` NaN on
+    /// the first tick, which only initialises the model at the measurement). Returns true
+    /// when the diagnosis changed class (healthy → isolated, unresponsive → dead, or a stuck
+    /// estimate moving by more than r̄/2).
+    pub fn update(&mut self, t: f64, measured: f64, cmd: f64, debounce_s: f64, dt: f64) -> bool {
+        if !measured.is_finite() {
+            return false; // no reading: nothing to compare; timers hold
+        }
+        self.window[self.window_head] = measured;
+        self.window_head = (self.window_head + 1) % WINDOW;
+        self.window_len = (self.window_len + 1).min(WINDOW);
+        if !self.isolated() {
+            if !self.reference.is_finite() {
+                self.reference = measured.clamp(self.model.bounds[0], self.model.bounds[1]);
+                return false;
+            }
+            self.reference = self.model.advance(self.reference, cmd, dt);
+            self.residual = measured - self.reference;
+            if self.residual.abs() > self.threshold {
+                self.over_s += dt;
+            } else {
+                self.over_s = 0.0;
+            }
+            if self.over_s < debounce_s - 1e-9 {
+                return false;
+            }
+            self.isolated_at_s = t;
+        }
+        let before = self.diagnosis;
+        self.diagnosis = self.classify();
+        match (before, self.diagnosis) {
+            (Diagnosis::Stuck(a), Diagnosis::Stuck(b)) => (a - b).abs() > self.threshold / 2.0,
+            (a, b) => std::mem::discriminant(&a) != std::mem::discriminant(&b),
+        }
+    }
+
+    /// Dead, stuck at the running mean, or unresponsive, from the measured window.
+    fn classify(&mut self) -> Diagnosis {
+        let band = self.threshold / 2.0;
+        let w = &self.window[..self.window_len];
+        let (lo, hi) = w
+            .iter()
+            .fold((f64::INFINITY, f64::NEG_INFINITY), |(lo, hi), &x| {
+                (lo.min(x), hi.max(x))
+            });
+        if self.window_len < WINDOW || hi - lo > band {
+            self.still_n = 0;
+            self.still_sum = 0.0;
+            return Diagnosis::Unresponsive;
+        }
+        if self.still_n == 0 {
+            self.still_sum = w.iter().sum();
+            self.still_n = WINDOW as u64;
+        } else {
+            let newest = self.window[(self.window_head + WINDOW - 1) % WINDOW];
+            self.still_sum += newest;
+            self.still_n += 1;
+        }
+        let u = self.still_sum / self.still_n as f64;
+        if (u - self.model.neutral()).abs() <= band {
+            Diagnosis::Dead
+        } else {
+            Diagnosis::Stuck(u)
+        }
+    }
+}
+
+/// One entry of `actuator_faults` in `summary.json`.
+#[derive(Debug, Clone, PartialEq, serde::Serialize)]
+pub struct FaultReport {
+    pub effector: String,
+    /// Index in vehicle-file order.
+    pub index: usize,
+    /// `dead`, `stuck` or `unresponsive`.
+    pub classification: &'static str,
+    /// The estimated stuck input: degrees for a control surface, rad/s for a thruster
+    /// (`null` unless stuck).
+    pub value: Option<f64>,
+    /// `deg` or `rad_s`.
+    pub unit: &'static str,
+    /// Mission time of the isolation, s.
+    pub isolated_at_s: f64,
+    /// Its force is subtracted from the demand (stuck, with `compensate_stuck`).
+    pub compensated: bool,
+}
+
+/// The FDI of one vehicle: one [`Channel`] per actuator.
+#[derive(Debug, Clone)]
+pub struct Fdi {
+    pub config: FdiConfig,
+    n: usize,
+    channels: [Channel; MAX_EFFECTORS],
+    thruster: [bool; MAX_EFFECTORS],
+    names: Vec<String>,
+    /// The commands sent at the last tick (NaN before the first).
+    last_commands: [f64; MAX_EFFECTORS],
+}
+
+impl Fdi {
+    pub fn new(effectors: &[Effector], config: FdiConfig) -> Fdi {
+        let blank = Channel::new(
+            ActuatorModel {
+                bounds: [0.0, 0.0],
+                rate: 0.0,
+                tau: 0.0,
+            },
+            &config,
+        );
+        let mut channels = [blank; MAX_EFFECTORS];
+        let mut thruster = [false; MAX_EFFECTORS];
+        for (i, e) in effectors.iter().take(MAX_EFFECTORS).enumerate() {
+            channels[i] = Channel::new(ActuatorModel::from_effector(e), &config);
+            thruster[i] = e.is_thruster();
+        }
+        Fdi {
+            config,
+            n: effectors.len().min(MAX_EFFECTORS),
+            channels,
+            thruster,
+            names: effectors.iter().map(|e| e.name.clone()).collect(),
+            last_commands: [f64::NAN; MAX_EFFECTORS],
+        }
+    }
+
+    pub fn channel(&self, i: usize) -> Option<&Channel> {
+        self.channels[..self.n].get(i)
+    }
+
+    /// One control tick at mission time `t`, with the measured positions now (after the
+    /// last commands acted for `dt` s). Returns a bit mask of the actuators whose diagnosis
+    /// changed (bit i: effector i); [`Fdi::describe`] gives the event text.
+    pub fn update(&mut self, t: f64, measured: &[f64; MAX_EFFECTORS], dt: f64) -> u16 {
+        if !self.config.enabled {
+            return 0;
+        }
+        let mut changed = 0u16;
+        for i in 0..self.n {
+            let cmd = self.last_commands[i];
+            if self.channels[i].update(t, measured[i], cmd, self.config.debounce_s, dt) {
+                changed |= 1 << i;
+            }
+        }
+        changed
+    }
+
+    /// Records the commands sent this tick (they act until the next update).
+    pub fn commanded(&mut self, commands: &[f64; MAX_EFFECTORS]) {
+        self.last_commands = *commands;
+    }
+
+    /// Availability ε_i (Sec. 4.5): false once isolated, and beyond the vehicle's effectors.
+    pub fn available(&self) -> [bool; MAX_EFFECTORS] {
+        let mut out = [false; MAX_EFFECTORS];
+        for (o, c) in out.iter_mut().zip(&self.channels[..self.n]) {
+            *o = !c.isolated();
+        }
+        out
+    }
+
+    /// The input at which each isolated, stuck actuator is held, for [`fixed_wrench`]; NaN
+    /// for the others, and for all when compensation is off.
+    pub fn fixed_inputs(&self) -> [f64; MAX_EFFECTORS] {
+        let mut out = [f64::NAN; MAX_EFFECTORS];
+        if self.config.compensate_stuck {
+            for (o, c) in out.iter_mut().zip(&self.channels[..self.n]) {
+                if let Diagnosis::Stuck(u) = c.diagnosis {
+                    *o = u;
+                }
+            }
+        }
+        out
+    }
+
+    /// The event text for effector i: name, index, classification, estimated position.
+    pub fn describe(&self, i: usize) -> String {
+        let c = &self.channels[i];
+        let name = self.names.get(i).map_or("?", String::as_str);
+        let what = match c.diagnosis {
+            Diagnosis::Healthy => "healthy".to_string(),
+            Diagnosis::Unresponsive => format!(
+                "unresponsive: not following its command (residual {:.1} {}), still moving",
+                self.display(i, c.residual),
+                self.unit(i)
+            ),
+            Diagnosis::Dead => "dead: holding still at its neutral input, no force".to_string(),
+            Diagnosis::Stuck(u) => format!(
+                "stuck at {:+.1} {}; its force is {}",
+                self.display(i, u),
+                self.unit(i),
+                if self.config.compensate_stuck {
+                    "subtracted from the demand"
+                } else {
+                    "not compensated"
+                }
+            ),
+        };
+        format!(
+            "{name} (effector {i}) isolated at {:.1} s: {what}",
+            c.isolated_at_s
+        )
+    }
+
+    fn unit(&self, i: usize) -> &'static str {
+        if self.thruster[i] {
+            "rad/s"
+        } else {
+            "deg"
+        }
+    }
+
+    fn display(&self, i: usize, u: f64) -> f64 {
+        if self.thruster[i] {
+            u
+        } else {
+            u.to_degrees()
+        }
+    }
+
+    /// The isolated actuators, for `summary.json`.
+    pub fn report(&self) -> Vec<FaultReport> {
+        (0..self.n)
+            .filter(|&i| self.channels[i].isolated())
+            .map(|i| {
+                let c = &self.channels[i];
+                let value = match c.diagnosis {
+                    Diagnosis::Stuck(u) => Some(self.display(i, u)),
+                    _ => None,
+                };
+                FaultReport {
+                    effector: self.names.get(i).cloned().unwrap_or_default(),
+                    index: i,
+                    classification: c.diagnosis.name(),
+                    value,
+                    unit: if self.thruster[i] { "rad_s" } else { "deg" },
+                    isolated_at_s: c.isolated_at_s,
+                    compensated: value.is_some() && self.config.compensate_stuck,
+                }
+            })
+            .collect()
+    }
+}
+
+/// τ_f = Σ t_i·h_i(u_i, flow) over the effectors with a finite `fixed_inputs[i]` (the
+/// wrench of the stuck actuators, [X, Y, Z, K, M, N] in {b}, N and N·m), through each
+/// effector's own model plugin. A model that fails contributes nothing.
+pub fn fixed_wrench(
+    effectors: &mut [EffectorSlot],
+    tcm_columns: &[[f64; 6]; MAX_EFFECTORS],
+    fixed_inputs: &[f64; MAX_EFFECTORS],
+    flow: &FlowState,
+    t: f64,
+    events: &mut EventLog,
+) -> [f64; 6] {
+    let mut w = [0.0; 6];
+    for (i, e) in effectors.iter_mut().enumerate().take(MAX_EFFECTORS) {
+        let u = fixed_inputs[i];
+        if !u.is_finite() {
+            continue;
+        }
+        let f = e
+            .model
+            .call(t, events, |b| b.force(u, flow).map_err(|e| e.to_string()))
+            .unwrap_or(0.0);
+        for (a, c) in w.iter_mut().zip(tcm_columns[i]) {
+            *a += c * f;
+        }
+    }
+    w
+}
+
+#[cfg(test)]
+mod tests;

@@ -1,0 +1,102 @@
+# yaml-language-server: $schema=../../schemas/mission.schema.json
+# Fault scenario (issue 7 item 2): AS5M062 with the upper starboard plane (effector 2,
+# plane_a_minus45) stuck at +10° from t = 1800 s, during the first turn of the lawnmower, so
+# that legs 2 to 5 are all flown with it.
+#
+# Why this plane and this value: at the cruise speed of 1.1 m/s a plane at +10° lifts about
+# ½·1025·1.1²·0.15·3.0·0.175 = 49 N along its normal [0, 0.71, 0.71], i.e. a yaw moment of
+# −90 N·m and a pitch moment of +90 N·m about the CG (2.6 m aft): half of what one plane
+# gives at full deflection (20°), so the three others can cancel it, but far from
+# negligible (the yaw P gain of 1200 N·m/rad alone would hold it with a heading error of
+# about 4°).
+#
+# Expected: the executive's fault detection (executive/src/gnc/fdi.rs) isolates it about
+# 1 s after it sticks, classifies it `stuck` at +10° (±1°), and subtracts its wrench from
+# the demand so the three healthy planes cancel it; the lawnmower completes with the same
+# steady cross-track error as the healthy run (tests/tests/fdi_missions.rs).
+name: AS5-PLANE-STUCK
+description: >
+  An initial diving track to the first point of a five-leg lawnmower (legs about 1.6 km,
+  200 m apart) flown at 50 m altitude through the minimum-altitude constraint (6), then two
+  legs back to a recovery waypoint at the surface.
+author: Seahelm (after Fenucci et al. 2024, Sec. 5.1)
+vehicle: autosub5
+origin: {lat: 50.1667, lon: -7.0833}
+defaults:
+  speed: 1.1 m/s
+  # Deeper than the seabed everywhere: the depth demand is saturated by (6) to follow
+  # the terrain at min_altitude.
+  depth: 200 m
+  min_altitude: 50 m
+  depth_tolerance: 5 m
+  acceptance_radius: 50 m
+  pitch_min: -15 deg
+  pitch_max: 15 deg
+  look_ahead: 50 m
+  integral_cross_track: false
+  modes:
+    frontal: frontal_disabled
+    vertical: flight_depth
+    horizontal: track_following
+health:
+  - name: lost plane
+    check: {actuators: {indices: [2, 3, 4, 5]}}
+    action: warn
+  - check: {max_depth: {limit: 150 m, hysteresis: 5 m}}
+    action: abort
+    debounce: 5 s
+  - check: {min_altitude: {limit: 20 m, hysteresis: 5 m}}
+    action: warn
+    debounce: 10 s
+    escalate_after: 2 min
+  - check: {depth_sensor: {stale_after: 5 s, max_jump: 20 m}}
+    action: emergency
+  - check: {leak: {}}
+    action: abort
+  - check: {mission_timeout: {limit: 4 h}}
+    action: abort
+  - check:
+      geofence:
+        polygon:
+          - {north: -1000 m, east: -1000 m}
+          - {north: 3500 m, east: -1000 m}
+          - {north: 3500 m, east: 2500 m}
+          - {north: -1000 m, east: 2500 m}
+    action: abort
+    debounce: 30 s
+tree:
+  sequence:
+    name: AS5M062
+    children:
+      - track:
+          name: dive to survey start
+          to: {north: 300 m, east: 0 m}
+      - lawnmower:
+          name: survey
+          start: {north: 300 m, east: 0 m}
+          legs: 5
+          length: 1.6 km
+          spacing: 200 m
+          leg_heading: 0 deg
+          side: starboard
+      - track:
+          name: return leg
+          to: {north: 1900 m, east: 1200 m}
+          min_altitude: 50 m
+      - track:
+          name: surface at recovery
+          to: {north: 2000 m, east: 1300 m}
+          depth: 0 m
+          min_altitude: 0 m
+          pitch_min: 0 deg
+      - wait_gps_fix:
+          name: recovery fix
+          timeout: 10 min
+simulation:
+  current:
+    constant: {speed: 0.3 m/s, towards: 180 deg}
+  seabed:
+    slope: {depth: 80 m, gradient: 0.02, downhill: 0 deg}
+  faults:
+    - {at: 1800 s, fault: {actuator_stuck: {index: 2, value: 10}}}   # degrees for a plane
+  max_time: 4 h
