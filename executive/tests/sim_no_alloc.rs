@@ -1,9 +1,12 @@
 //! The simulator's tick path allocates nothing: `Simulator::step`, `Simulator::sensors` and
-//! `Navigator::update` are run under a counting global allocator after warm-up.
+//! `Navigator::update`, with the executive's actuator fault detection reading the measured
+//! positions (`Fdi::update`, which isolates the dying actuator here), are run under a counting global allocator after warm-up.
 
+use seahelm::gnc::{Fdi, FdiConfig};
 use seahelm::navigation::Navigator;
 use seahelm::sim::{Environment, Fault, FaultKind, Seabed, SensorId, Simulator};
 use seahelm::vehicle::Vehicle;
+use seahelm_plugin_api::MAX_EFFECTORS;
 use std::path::Path;
 
 seahelm_testkit::counting_allocator!();
@@ -38,11 +41,14 @@ fn step_sensors_and_navigation_do_not_allocate() {
         ];
         let mut s = Simulator::new(&v, env.clone(), faults, 1).unwrap();
         let mut nav = Navigator::new(&v, env.origin);
+        let mut fdi = Fdi::new(&v.effectors, FdiConfig::default());
+        let mut sent = [0.0; MAX_EFFECTORS];
         s.set_state(
             [0.0, 0.0, 0.1, 0.0, 0.0, 0.0],
             [0.5, 0.0, 0.0, 0.0, 0.0, 0.0],
         );
         let cmd = [20.0, 0.05, 0.05, 10.0, 10.0, 10.0];
+        sent[..6].copy_from_slice(&cmd);
         for _ in 0..10 {
             s.step(&cmd, 0.01);
             let r = s.sensors(s.time());
@@ -54,8 +60,15 @@ fn step_sensors_and_navigation_do_not_allocate() {
             let r = s.sensors(s.time());
             let _ = nav.update(&r, s.time());
             let _ = s.truth();
-            let _ = s.actuator_availability();
+            let _ = fdi.update(s.time(), &r.actuator_positions, 0.01);
+            fdi.commanded(&sent);
+            let _ = fdi.available();
+            let _ = fdi.fixed_inputs();
         }
+        assert!(
+            !fdi.available()[0],
+            "{name}: the dead actuator was isolated"
+        );
         let after = seahelm_testkit::allocations();
         assert_eq!(after - before, 0, "{name}: allocations in 4000 ticks");
     }

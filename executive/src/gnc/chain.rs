@@ -64,7 +64,7 @@ pub struct ChainInput {
     /// Index into the mode table of the active mode of each plane (frontal, vertical,
     /// horizontal).
     pub modes: [usize; 3],
-    /// Availability ε_i of each effector from the actuators' health monitors (Sec. 4.5).
+    /// Availability ε_i of each effector from the fault detection, gnc/fdi.rs (Sec. 4.5).
     pub available: [bool; MAX_EFFECTORS],
     /// Input (rad, rad/s) at which an isolated effector is known to be stuck, NaN for none:
     /// its force is subtracted from τ_d before allocating ([`super::fdi`]).

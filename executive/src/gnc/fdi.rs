@@ -339,9 +339,10 @@ impl Fdi {
             return 0;
         }
         let mut changed = 0u16;
-        for i in 0..self.n {
-            let cmd = self.last_commands[i];
-            if self.channels[i].update(t, measured[i], cmd, self.config.debounce_s, dt) {
+        let debounce = self.config.debounce_s;
+        let inputs = measured.iter().zip(&self.last_commands);
+        for (i, (c, (&m, &cmd))) in self.channels[..self.n].iter_mut().zip(inputs).enumerate() {
+            if c.update(t, m, cmd, debounce, dt) {
                 changed |= 1 << i;
             }
         }

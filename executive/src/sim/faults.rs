@@ -61,7 +61,8 @@ pub enum FaultKind {
         value_rad_s: Option<f64>,
     },
     /// The actuator follows its command but produces `factor` (0..1) of its force (fouled
-    /// propeller, damaged fin). Its health monitor cannot see this: it stays available.
+    /// propeller, damaged fin). It moves normally, so the fault detection (gnc/fdi.rs), which
+    /// watches positions, cannot see it: it stays available.
     ActuatorReduced { effector: String, factor: f64 },
     /// The sensor keeps reporting its last value.
     SensorFrozen { sensor: SensorId },
