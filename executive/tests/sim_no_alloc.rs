@@ -65,9 +65,15 @@ fn step_sensors_and_navigation_do_not_allocate() {
             let _ = fdi.available();
             let _ = fdi.fixed_inputs();
         }
-        assert!(
+        // The dead actuator spins down from its 20 rad/s command: a residual of 20 rad/s,
+        // over the threshold (5 % of the range) on ALR (±40 rad/s) and Autosub5 (±50 rad/s), under it on
+        // AH-1 (±250 rad/s, r̄ = 25 rad/s).
+        let e = &v.effectors[0];
+        let detectable = cmd[0] > 0.05 * (e.bounds[1] - e.bounds[0]);
+        assert_eq!(
             !fdi.available()[0],
-            "{name}: the dead actuator was isolated"
+            detectable,
+            "{name}: isolation of the dead actuator"
         );
         let after = seahelm_testkit::allocations();
         assert_eq!(after - before, 0, "{name}: allocations in 4000 ticks");
