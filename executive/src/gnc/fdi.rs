@@ -15,9 +15,9 @@
 //! threshold r̄_i = `threshold_fraction`·(u_max − u_min); |r_i| > r̄_i continuously for
 //! `debounce_s` isolates the actuator. Because the model saturates and rate-limits as the
 //! actuator does, a healthy actuator slewing at its rate limit or parked on a bound leaves
-//! only the feedback noise in r_i (σ ≪ r̄_i), so neither raises an alarm; a single noisy
-//! sample over the threshold resets nothing but cannot isolate (the debounce needs every
-//! sample of `debounce_s` over it).
+//! only the feedback noise in r_i (σ ≪ r̄_i), so neither raises an alarm; scattered samples
+//! over the threshold cannot isolate either (the debounce needs every tick of `debounce_s`
+//! over it, and one tick under resets it).
 //!
 //! **Isolation.** Latched: ε_i = 0 for the rest of the run, so the TCM (18) and the
 //! allocation are rebuilt over the others.
