@@ -15,6 +15,12 @@ scenarios:
     mission: ../missions/ah1m007.yaml
   - name: ALR4M130
     mission: ../missions/alr4m130.yaml
+  # Autosub5's plane_a_minus45 stuck at +10° from 1800 s (the file says why).
+  - name: AS5 plane stuck
+    mission: ../missions/faults/as5-plane-stuck.yaml
+  # A northbound track through a no-go zone, with the two avoidance strategies.
+  - name: NO-GO DETOUR
+    mission: ../missions/avoidance/no-go-detour.yaml
 variants:
   - name: paper
     description: "the paper's defaults, as the vehicle and mission files have them: track following (8)–(11), pseudo-inverse plus clamp (20)–(21)"
@@ -51,6 +57,32 @@ variants:
         value: [0.0, 34.2, 0.0]
       - path: regulators.orientation.params.output_limit_nm
         value: [0.0, 328.5, 109.5]
+  - name: FDI, compensated
+    description: "executive-side fault detection and isolation; the stuck plane's wrench is subtracted from the demand before allocating (as the vehicle file has it)"
+    vehicle:
+      - path: fault_detection.enabled
+        value: true
+      - path: fault_detection.compensate_stuck
+        value: true
+  - name: FDI, not compensated
+    description: "the stuck plane is isolated (its column leaves the TCM) but its force is ignored"
+    vehicle:
+      - path: fault_detection.enabled
+        value: true
+      - path: fault_detection.compensate_stuck
+        value: false
+  - name: no fault management
+    description: "no FDI: every actuator stays available, the allocation keeps commanding the stuck plane"
+    vehicle:
+      - path: fault_detection.enabled
+        value: false
+  - name: deliberative avoidance
+    description: "seahelm.avoidance.no_go_zones (reactive) and seahelm.avoidance.visibility_graph (deliberative) as the mission has them; the helm accepts the detour"
+  - name: no avoidance
+    description: "the zones declared but no strategy acting on them"
+    mission:
+      - path: avoidance.strategies
+        value: []
   - name: WLS
     description: "seahelm.allocation.wls (Härkegård's active set) instead of the pseudo-inverse"
     vehicle:
@@ -65,6 +97,10 @@ runs:
     variants: [paper, WLS]
   - scenario: ALR4M130
     variants: [paper PI clamp, anti-windup]
+  - scenario: AS5 plane stuck
+    variants: ["FDI, compensated", "FDI, not compensated", no fault management]
+  - scenario: NO-GO DETOUR
+    variants: [deliberative avoidance, no avoidance]
 # The offline trial of plugins/wls-allocation/tests/reference.rs (seed 7, AH-1 then Autosub5),
 # through the plugins' .so files.
 allocation_saturation:

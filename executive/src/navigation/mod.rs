@@ -7,8 +7,12 @@
 //! 2. [`NavSource::DeadReckoningDvl`]: dead reckoning (4), p̂(t+1) = p̂(t) + R(Θ̂(t))·v̂(t)·dt,
 //!    with AHRS attitude and DVL bottom-track velocity, while the DVL is locked and fresh.
 //! 3. [`NavSource::DeadReckoningModel`]: dead reckoning (4) with the vehicle's steady-state
-//!    surge speed for the measured propeller speed ([`Vehicle::steady_surge_speed`]), v = w = 0.
-//!    That is speed through the water: an unknown current shows up as drift.
+//!    surge speed for the measured propeller speed ([`Vehicle::steady_surge_speed`]), v = w = 0,
+//!    passed through a first-order lag with the hull's own surge time constant
+//!    ([`Vehicle::surge_time_constant_s`], ≈ 9 s on ALR): the hull does not reach a new steady
+//!    speed at once, and the lag keeps the propeller tachometer's noise out of the speed
+//!    estimate (and so out of the surge regulator). It starts at the steady speed when the
+//!    mode is entered. That is speed through the water: an unknown current shows up as drift.
 //! 4. [`NavSource::Invalid`]: no fresh, finite attitude. The estimate is held, not propagated.
 //!
 //! In the dead-reckoning modes a GPS or USBL fix is fused by the complementary filter (5),
@@ -61,6 +65,8 @@ pub struct Navigator {
     has_ins: bool,
     state: NavState,
     last_t: Option<f64>,
+    /// The lagged model surge speed of DR(model), m/s; `None` outside that mode.
+    model_surge_mps: Option<f64>,
     ahrs: Option<(f64, AhrsReading)>,
     depth: Option<(f64, f64)>,
     dvl: Option<(f64, DvlReading)>,
@@ -90,6 +96,7 @@ impl Navigator {
             has_ins: vehicle.spec.sensors.ins.is_some(),
             state,
             last_t: None,
+            model_surge_mps: None,
             ahrs: None,
             depth: None,
             dvl: None,
@@ -225,7 +232,20 @@ impl Navigator {
                     (NavSource::DeadReckoningDvl, Some((_, d))) => d.velocity_body_mps,
                     _ => {
                         let n = self.vehicle.effectors.len().min(r.actuator_positions.len());
-                        let u = self.vehicle.steady_surge_speed(&r.actuator_positions[..n]);
+                        let target = self.vehicle.steady_surge_speed(&r.actuator_positions[..n]);
+                        let u = match self.model_surge_mps.filter(|u| u.is_finite()) {
+                            Some(u0) => {
+                                let tau = self.vehicle.surge_time_constant_s(u0);
+                                let k = if tau > 0.0 {
+                                    1.0 - (-dt / tau).exp()
+                                } else {
+                                    1.0
+                                };
+                                u0 + (target - u0) * k
+                            }
+                            None => target,
+                        };
+                        self.model_surge_mps = Some(u);
                         [u, 0.0, 0.0]
                     }
                 };
@@ -240,6 +260,9 @@ impl Navigator {
             }
         }
         s.source = source;
+        if source != NavSource::DeadReckoningModel {
+            self.model_surge_mps = None;
+        }
 
         // (5): fuse fixes in the dead-reckoning modes
         if matches!(

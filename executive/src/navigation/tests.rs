@@ -341,6 +341,33 @@ fn model_dead_reckoning_uses_the_steady_speed_of_the_measured_propeller() {
     assert_relative_eq!(s.position_ned_m[0], 10.0 * 1.07724, epsilon = 1e-4);
 }
 
+// ALR: m + X_u̇ = 1226 + 100.3 = 1326.3 kg, d_l = 13.3, d_q = 65.21, k_T = 0.1 N·s².
+// Steady speeds u = (−d_l + √(d_l² + 4·d_q·k_T·n²))/(2·d_q): 1.077240 m/s at 30 rad/s,
+// 1.467739 m/s at 40 rad/s. τ_u at 1.077240 m/s = 1326.3/(13.3 + 2·65.21·1.077240) =
+// 8.623893 s; one second later u = 1.077240 + (1.467739 − 1.077240)·(1 − e^(−1/8.623893))
+// = 1.077240 + 0.390499·0.109486 = 1.119994 m/s.
+#[test]
+fn model_dead_reckoning_lags_a_propeller_step_with_the_hull_surge_time_constant() {
+    let v = vehicle("alr.yaml");
+    assert_relative_eq!(
+        v.surge_time_constant_s(1.077_240_15),
+        8.623_893,
+        epsilon = 1e-5
+    );
+    let mut nav = Navigator::new(&v, ORIGIN);
+    let mut r = SensorReadings {
+        ahrs: Some(ahrs(0.0, 0.0)),
+        ..SensorReadings::EMPTY
+    };
+    r.actuator_positions[0] = 30.0;
+    let s = nav.update(&r, 0.0);
+    assert_relative_eq!(s.velocity_body_mps[0], 1.077_240, epsilon = 1e-6);
+    r.actuator_positions[0] = 40.0;
+    r.ahrs = Some(ahrs(1.0, 0.0));
+    let s = nav.update(&r, 1.0);
+    assert_relative_eq!(s.velocity_body_mps[0], 1.119_994, epsilon = 1e-6);
+}
+
 #[test]
 fn dead_reckoning_drift_over_one_hour_with_dvl() {
     // ALR at 100 m over a 150 m seabed, 1 h straight north with the hand autopilot on truth,

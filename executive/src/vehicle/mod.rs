@@ -490,6 +490,21 @@ impl Vehicle {
         out
     }
 
+    /// Time constant of the surge speed about `u_mps`, s: the surge equation
+    /// (m + X_u̇)·u̇ = X − d_l·u − d_q·|u|·u linearised, τ_u = (m + X_u̇)/(d_l + 2·d_q·|u|)
+    /// (mass, added mass and damping of the vehicle file; X_u̇ taken as the positive diagonal
+    /// entry as written). 0 when there is no damping to define it.
+    pub fn surge_time_constant_s(&self, u_mps: f64) -> f64 {
+        let inertia = self.spec.mass.mass_kg + self.spec.added_mass.diagonal[0];
+        let damping =
+            self.spec.damping.linear[0] + 2.0 * self.spec.damping.quadratic[0] * u_mps.abs();
+        if damping > 0.0 && inertia > 0.0 {
+            inertia / damping
+        } else {
+            0.0
+        }
+    }
+
     /// Steady surge speed through the water at which the summed thruster force along +x
     /// balances the surge damping: X_u·u + X_uu·u² = Σ h(n_i)·f̄_i,x. This is the navigation's
     /// steady-state model (Sec. 4.1) and the physics' own balance (no hull lift at α = 0).

@@ -42,13 +42,13 @@ pub fn render_flights(cfg: &Loaded, rows: &[FlightRow]) -> String {
     s.push_str(
         "| scenario | variant | outcome | time (s) | XT RMS (m) | XT max (m) | depth RMS (m) \
          | pitch err. ascending (°) | pitch err. descending (°) | Σ\\|Δu\\| (strokes) \
-         | saturated ticks | alloc. error saturated |\n",
+         | saturated ticks | alloc. error saturated | no-go clearance (m) |\n",
     );
-    s.push_str("|---|---|---|--:|--:|--:|--:|--:|--:|--:|--:|--:|\n");
+    s.push_str("|---|---|---|--:|--:|--:|--:|--:|--:|--:|--:|--:|--:|\n");
     for (scenario, variant, f) in rows {
         let total: f64 = f.activity.iter().map(|(_, a)| a).sum();
         s.push_str(&format!(
-            "| {scenario} | {variant} | {} | {:.0} | {} | {} | {} | {} | {} | {:.1} | {:.1} % | {} |\n",
+            "| {scenario} | {variant} | {} | {:.0} | {} | {} | {} | {} | {} | {:.1} | {:.1} % | {} | {} |\n",
             match &f.reason {
                 Some(r) => format!("{} ({r})", f.outcome),
                 None => f.outcome.to_string(),
@@ -65,6 +65,11 @@ pub fn render_flights(cfg: &Loaded, rows: &[FlightRow]) -> String {
                 format!("{:.1}", f.saturated_error)
             } else {
                 "—".to_string()
+            },
+            match f.no_go {
+                Some((true, _)) => "**entered**".to_string(),
+                Some((false, m)) => format!("{m:.1}"),
+                None => "—".to_string(),
             },
         ));
     }

@@ -7,7 +7,7 @@ use crate::patch::{apply, Patch};
 use seahelm::mission::Mission;
 use seahelm::plugins::Registry;
 use seahelm::run::metrics::comparison::{
-    Activity, HeldDepth, SaturatedAllocation, SettledCrossTrack,
+    Activity, HeldDepth, NoGoClearance, SaturatedAllocation, SettledCrossTrack,
 };
 use seahelm::run::metrics::SteadyPitch;
 use seahelm::run::{Flight, Step};
@@ -34,6 +34,9 @@ pub struct Figures {
     /// Mean θ_d − θ̂ over the steady ticks, deg: [ascending, descending]
     /// ([`SteadyPitch`], the figure of `summary.json`).
     pub steady_pitch_deg: [Option<f64>; 2],
+    /// Closest true approach to a no-go zone, m, and whether a zone was entered; `None`
+    /// when the mission declares none.
+    pub no_go: Option<(bool, f64)>,
     /// Σ|Δu| / range per actuator, full strokes, with the actuator names.
     pub activity: Vec<(String, f64)>,
     pub saturated_fraction: f64,
@@ -136,6 +139,14 @@ pub fn fly(
     let mut xt = SettledCrossTrack::new(CROSS_TRACK_SETTLE_S);
     let mut depth = HeldDepth::new(DEPTH_REACHED_M);
     let mut pitch = SteadyPitch::default();
+    let mut no_go = NoGoClearance::new(
+        mission
+            .plan
+            .no_go_zones
+            .iter()
+            .map(|z| z.polygon.clone())
+            .collect(),
+    );
     let bounds: Vec<[f64; 2]> = vehicle.effectors.iter().map(|e| e.bounds).collect();
     let mut activity = Activity::new(&bounds);
     let mut alloc = SaturatedAllocation::new(vehicle.dof_selected);
@@ -181,6 +192,7 @@ pub fn fly(
             r.t,
             (theta.active && live).then_some((theta.value, r.nav.euler_rad[1])),
         );
+        no_go.add([r.truth.position_ned_m[0], r.truth.position_ned_m[1]]);
         activity.add(&c.commands, &r.available, r.emergency);
         alloc.add(
             c.demand.as_array(),
@@ -199,6 +211,7 @@ pub fn fly(
         cross_track_rms_m: some(xt.samples(), xt.rms_m()),
         cross_track_max_m: some(xt.samples(), xt.max_m()),
         depth_rms_m: some(depth.samples(), depth.rms_m()),
+        no_go: no_go.result(),
         steady_pitch_deg: {
             let f = pitch.figures();
             [f.ascent_deg, f.descent_deg]

@@ -35,7 +35,15 @@ fn the_configuration_covers_the_comparisons_issue_7_asks_for() {
     for s in ["AS5M062", "AH1M007"] {
         assert!(has(s, "paper") && has(s, "WLS"), "{s}: pinv vs WLS missing");
     }
-    assert!(has("ALR4M130", "paper"));
+    assert!(has("ALR4M130", "paper PI clamp") && has("ALR4M130", "anti-windup"));
+    for v in [
+        "FDI, compensated",
+        "FDI, not compensated",
+        "no fault management",
+    ] {
+        assert!(has("AS5 plane stuck", v), "AS5 plane stuck × {v} missing");
+    }
+    assert!(has("NO-GO DETOUR", "deliberative avoidance") && has("NO-GO DETOUR", "no avoidance"));
     let sat = cfg.config.allocation_saturation.as_ref().unwrap();
     assert_eq!(sat.geometries, ["ah1", "autosub5"]);
 }

@@ -5,6 +5,7 @@
 //! Kept apart from [`super::Metrics`] (the whole-mission figures of `summary.json`): these
 //! drop the transients a comparison of steady behaviour must not count.
 
+use seahelm_gnc::zones::{point_in_polygon, point_polygon_distance};
 use seahelm_plugin_api::MAX_EFFECTORS;
 
 /// RMS of a running sum of squares over `n` samples; 0 when there are none.
@@ -248,9 +249,58 @@ impl SaturatedAllocation {
     }
 }
 
+/// Clearance from the mission's no-go zones: the smallest horizontal distance, over every
+/// tick, from the TRUE vehicle position [north, east] (m, {n}) to any zone polygon (the zone as
+/// written, not a strategy's inflated margin). A tick inside a zone makes it 0 and marks the
+/// run as having entered one.
+#[derive(Debug, Clone)]
+pub struct NoGoClearance {
+    zones: Vec<Vec<[f64; 2]>>,
+    min_m: f64,
+    entered: bool,
+}
+
+impl NoGoClearance {
+    /// `zones`: the polygons, vertices [north, east] in m.
+    pub fn new(zones: Vec<Vec<[f64; 2]>>) -> NoGoClearance {
+        NoGoClearance {
+            zones,
+            min_m: f64::INFINITY,
+            entered: false,
+        }
+    }
+
+    pub fn add(&mut self, true_ne_m: [f64; 2]) {
+        for z in &self.zones {
+            self.entered |= point_in_polygon(true_ne_m, z);
+            self.min_m = self.min_m.min(point_polygon_distance(true_ne_m, z));
+        }
+    }
+
+    /// `None` when the mission has no zone (or no tick was seen); else (entered, closest m).
+    pub fn result(&self) -> Option<(bool, f64)> {
+        self.min_m.is_finite().then_some((self.entered, self.min_m))
+    }
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    #[test]
+    fn no_go_clearance_is_the_closest_true_approach_and_flags_an_entry() {
+        // The square 100 ≤ n ≤ 200, −50 ≤ e ≤ 50.
+        let sq = vec![[100.0, -50.0], [200.0, -50.0], [200.0, 50.0], [100.0, 50.0]];
+        let mut c = NoGoClearance::new(vec![sq.clone()]);
+        assert_eq!(c.result(), None);
+        c.add([0.0, 0.0]); // 100 m south of the south edge
+        c.add([150.0, 80.0]); // 30 m east of the east edge
+        c.add([230.0, 90.0]); // corner (200, 50): hypot(30, 40) = 50 m
+        assert_eq!(c.result(), Some((false, 30.0)));
+        c.add([150.0, 0.0]); // inside
+        assert_eq!(c.result(), Some((true, 0.0)));
+        assert_eq!(NoGoClearance::new(vec![]).result(), None);
+    }
 
     #[test]
     fn cross_track_counts_only_settle_seconds_after_each_track_change() {
