@@ -43,11 +43,7 @@ fn bench(c: &mut Criterion) {
                     nav,
                     goal: out.goal,
                     constraints: out.constraints,
-                    modes: [
-                        out.modes.frontal as usize,
-                        out.modes.vertical as usize,
-                        out.modes.horizontal as usize,
-                    ],
+                    modes: out.modes.indices(),
                     available: [true; MAX_EFFECTORS],
                     fixed_inputs: [f64::NAN; MAX_EFFECTORS],
                     dt_s: CONTROL_PERIOD_S,

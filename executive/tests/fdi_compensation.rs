@@ -45,11 +45,7 @@ fn tick(compensate: bool) -> ChainOutput {
         nav,
         goal: out.goal,
         constraints: out.constraints,
-        modes: [
-            out.modes.frontal as usize,
-            out.modes.vertical as usize,
-            out.modes.horizontal as usize,
-        ],
+        modes: out.modes.indices(),
         available,
         fixed_inputs,
         dt_s: CONTROL_PERIOD_S,

@@ -14,6 +14,18 @@ pub struct ModeIds {
     pub horizontal: u16,
 }
 
+impl ModeIds {
+    /// The mode table indices in plane order [frontal, vertical, horizontal], as the chain's
+    /// `ChainInput::modes` takes them.
+    pub fn indices(&self) -> [usize; 3] {
+        [
+            self.frontal as usize,
+            self.vertical as usize,
+            self.horizontal as usize,
+        ]
+    }
+}
+
 /// The guidance plane a mode serves (Sec. 4.3).
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
 pub enum Plane {

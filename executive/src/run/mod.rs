@@ -374,11 +374,7 @@ impl Flight {
             nav: state,
             goal: out.goal,
             constraints: out.constraints,
-            modes: [
-                out.modes.frontal as usize,
-                out.modes.vertical as usize,
-                out.modes.horizontal as usize,
-            ],
+            modes: out.modes.indices(),
             available,
             fixed_inputs: self.fdi.fixed_inputs(),
             dt_s: CONTROL_PERIOD_S,
