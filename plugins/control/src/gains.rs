@@ -49,16 +49,30 @@ pub const fn limit_spec(
 }
 
 /// The matrix of a gain parameter: 3 values → diag, 9 → row-major; any other count is
-/// rejected naming the parameter.
+/// rejected naming the parameter. A negative diagonal entry is rejected too: on the error
+/// convention of (13)/(14) (e = demand − estimate) it is positive feedback on that DOF.
+/// Off-diagonal entries (cross-coupling) may have either sign.
 pub fn matrix(p: &Params, name: &str) -> Result<Matrix3<f64>, PluginError> {
     let v = p.numbers(name);
-    match v.len() {
-        3 => Ok(Matrix3::from_diagonal(&Vector3::new(v[0], v[1], v[2]))),
-        9 => Ok(Matrix3::from_row_slice(&v)),
-        n => Err(PluginError::invalid_parameter(format!(
-            "parameter `{name}`: expected 3 numbers (diagonal) or 9 (full 3×3, row-major), found {n}"
-        ))),
+    let m = match v.len() {
+        3 => Matrix3::from_diagonal(&Vector3::new(v[0], v[1], v[2])),
+        9 => Matrix3::from_row_slice(&v),
+        n => {
+            return Err(PluginError::invalid_parameter(format!(
+                "parameter `{name}`: expected 3 numbers (diagonal) or 9 (full 3×3, row-major), found {n}"
+            )))
+        }
+    };
+    for i in 0..3 {
+        if m[(i, i)] < 0.0 {
+            return Err(PluginError::invalid_parameter(format!(
+                "parameter `{name}`: diagonal entry {i} is {}, expected ≥ 0 (a negative gain on \
+                 the error demand − estimate is positive feedback)",
+                m[(i, i)]
+            )));
+        }
     }
+    Ok(m)
 }
 
 /// "No saturation" for an output limit: the default of the `output_limit_*` parameters.

@@ -67,3 +67,22 @@ fn steps_through_the_boundary() {
         RResult::ROk(_) => panic!("4 gains accepted"),
     }
 }
+
+#[test]
+fn a_negative_diagonal_gain_is_refused_naming_the_parameter_but_coupling_may_be_negative() {
+    for id in [
+        "seahelm.regulator.velocity_pid",
+        "seahelm.regulator.orientation_pid",
+    ] {
+        let e = match new(id, r#"{"ki": [0, -4.8, 0]}"#) {
+            RResult::RErr(e) => e.to_string(),
+            RResult::ROk(_) => panic!("{id}: a negative ki was accepted"),
+        };
+        assert!(
+            e.contains("`ki`") && e.contains("diagonal entry 1 is -4.8"),
+            "{id}: {e}"
+        );
+        // Full matrix, positive diagonal, negative coupling: accepted.
+        assert!(new(id, r#"{"kp": [10, -2, 0, 0, 10, 0, 0, 0, 10]}"#).is_ok());
+    }
+}
