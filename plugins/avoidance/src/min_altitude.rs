@@ -51,35 +51,7 @@ impl Avoidance for MinAltitude {
         out.status = AvoidanceStatus::Clear;
         // A non-finite goal or constraint is refused whether or not (6) applies: passing it on would hand
         // guidance a NaN track or depth.
-        let g = &input.goal;
-        let fields = [
-            ("goal.start_ne_m[0]", g.start_ne_m[0]),
-            ("goal.start_ne_m[1]", g.start_ne_m[1]),
-            ("goal.destination_ne_m[0]", g.destination_ne_m[0]),
-            ("goal.destination_ne_m[1]", g.destination_ne_m[1]),
-            ("goal.target_depth_m", g.target_depth_m),
-            ("goal.cruise_speed_mps", g.cruise_speed_mps),
-            ("goal.roll_rad", g.roll_rad),
-            (
-                "constraints.min_altitude_m",
-                input.constraints.min_altitude_m,
-            ),
-            (
-                "constraints.depth_tolerance_m",
-                input.constraints.depth_tolerance_m,
-            ),
-            ("constraints.pitch_min_rad", input.constraints.pitch_min_rad),
-            ("constraints.pitch_max_rad", input.constraints.pitch_max_rad),
-            (
-                "constraints.acceptance_radius_m",
-                input.constraints.acceptance_radius_m,
-            ),
-            ("constraints.heave_min_mps", input.constraints.heave_min_mps),
-            ("constraints.heave_max_mps", input.constraints.heave_max_mps),
-        ];
-        if let Some((name, x)) = fields.iter().find(|(_, x)| !x.is_finite()) {
-            return Err(PluginError::invalid_input(format!("{name} is {x}")));
-        }
+        crate::zones::check_goal_finite(input)?;
         let h_des = input.constraints.min_altitude_m;
         let altitude = input.nav.altitude_m.into_option();
         let (Some(h_hat), true) = (altitude, h_des > 0.0) else {

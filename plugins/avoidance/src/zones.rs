@@ -103,14 +103,12 @@ pub fn parse(params: &Params) -> Result<Vec<Zone>, PluginError> {
     Ok(zones)
 }
 
-/// Refuses a non-finite goal, constraint or horizontal position: passing one on would hand
-/// guidance a NaN track, and no geometry can be judged on it.
-pub fn check_finite(input: &AvoidanceInput) -> Result<(), PluginError> {
+/// Refuses a non-finite goal or constraint (heading aside): passing one on would hand
+/// guidance a NaN track or depth. The message names the field.
+pub fn check_goal_finite(input: &AvoidanceInput) -> Result<(), PluginError> {
     let g = &input.goal;
     let c = &input.constraints;
     let fields = [
-        ("nav.position_ned_m[0]", input.nav.position_ned_m[0]),
-        ("nav.position_ned_m[1]", input.nav.position_ned_m[1]),
         ("goal.start_ne_m[0]", g.start_ne_m[0]),
         ("goal.start_ne_m[1]", g.start_ne_m[1]),
         ("goal.destination_ne_m[0]", g.destination_ne_m[0]),
@@ -126,10 +124,30 @@ pub fn check_finite(input: &AvoidanceInput) -> Result<(), PluginError> {
         ("constraints.heave_min_mps", c.heave_min_mps),
         ("constraints.heave_max_mps", c.heave_max_mps),
     ];
-    if let Some((name, x)) = fields.iter().find(|(_, x)| !x.is_finite()) {
-        return Err(PluginError::invalid_input(format!("{name} is {x}")));
+    match fields.iter().find(|(_, x)| !x.is_finite()) {
+        Some((name, x)) => Err(PluginError::invalid_input(format!("{name} is {x}"))),
+        None => Ok(()),
     }
-    if let Some(h) = g.heading_rad.into_option().filter(|h| !h.is_finite()) {
+}
+
+/// Refuses a non-finite horizontal position, goal (heading included) or constraint: no
+/// geometry can be judged on it.
+pub fn check_finite(input: &AvoidanceInput) -> Result<(), PluginError> {
+    for (name, x) in [
+        ("nav.position_ned_m[0]", input.nav.position_ned_m[0]),
+        ("nav.position_ned_m[1]", input.nav.position_ned_m[1]),
+    ] {
+        if !x.is_finite() {
+            return Err(PluginError::invalid_input(format!("{name} is {x}")));
+        }
+    }
+    check_goal_finite(input)?;
+    if let Some(h) = input
+        .goal
+        .heading_rad
+        .into_option()
+        .filter(|h| !h.is_finite())
+    {
         return Err(PluginError::invalid_input(format!(
             "goal.heading_rad is {h}"
         )));
