@@ -8,23 +8,12 @@
 
 use criterion::{criterion_group, criterion_main, BenchmarkId, Criterion};
 use seahelm_plugin_api::{AllocationProblem, AllocationResult, Allocator};
+use seahelm_testkit::allocation::{self, column};
 use seahelm_wls_allocation::{WlsAllocation, WlsSettings};
 use std::hint::black_box;
 use std::time::Instant;
 
 const SAMPLES: usize = 100_000;
-
-/// TCM column t = [f̄; r × f̄].
-fn column(r: [f64; 3], f: [f64; 3]) -> [f64; 6] {
-    [
-        f[0],
-        f[1],
-        f[2],
-        r[1] * f[2] - r[2] * f[1],
-        r[2] * f[0] - r[0] * f[2],
-        r[0] * f[1] - r[1] * f[0],
-    ]
-}
 
 /// 3: AH-1's vertical thrusters (Z, K, M); 6: all of AH-1 (six DOFs); 8: AH-1 plus two
 /// more lateral thrusters aft (six DOFs, redundant). Thrusters ±40 N.
@@ -39,18 +28,12 @@ fn problem(n: usize) -> AllocationProblem {
         column([-0.7, 0.0, 0.1], [0.0, 1.0, 0.0]),
         column([0.0, 0.0, -0.2], [0.0, 1.0, 0.0]),
     ];
-    let mut p = AllocationProblem::EMPTY;
-    p.n = n as u32;
-    for i in 0..n {
-        p.tcm_columns[i] = all[i];
-        p.available[i] = true;
-        p.force_min_n[i] = -40.0;
-        p.force_max_n[i] = 40.0;
-    }
-    if n == 3 {
-        p.dof_selected = [false, false, true, true, true, false];
-    }
-    p
+    let dofs = if n == 3 {
+        [false, false, true, true, true, false]
+    } else {
+        [true; 6]
+    };
+    allocation::problem(&all[..n], &[-40.0; 8], &[40.0; 8], dofs)
 }
 
 /// Demand at tick k: about 1.5× capacity, slowly turning.

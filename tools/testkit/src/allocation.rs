@@ -24,7 +24,9 @@ pub fn column(r: [f64; 3], f: [f64; 3]) -> [f64; 6] {
     ]
 }
 
-fn problem(cols: &[[f64; 6]], lo: &[f64], hi: &[f64], dofs: [bool; 6]) -> AllocationProblem {
+/// An allocation problem over `cols` (all available, unit weights and priorities), force
+/// bounds `lo`..`hi` by effector, N, and the DOF selection `dofs`.
+pub fn problem(cols: &[[f64; 6]], lo: &[f64], hi: &[f64], dofs: [bool; 6]) -> AllocationProblem {
     let mut p = AllocationProblem::EMPTY;
     p.n = cols.len() as u32;
     for (i, c) in cols.iter().enumerate() {
