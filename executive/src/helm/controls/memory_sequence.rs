@@ -13,21 +13,12 @@
 use crate::helm::tree::{Ctx, Tree};
 use crate::helm::Status;
 
+/// The walk is the plain sequence's; what differs is the halt (which keeps the place, see
+/// `Tree::halt`) and that a completed run goes back to the first child.
 pub(crate) fn tick(t: &mut Tree, i: usize, ctx: &mut Ctx) -> Status {
-    t.state(i).running = true;
-    while t.state(i).cursor < t.len_children(i) {
-        let k = t.state(i).cursor;
-        let c = t.child(i, k);
-        match t.tick(c, ctx) {
-            Status::Running => return Status::Running,
-            Status::Failure => {
-                t.halt(i, ctx);
-                return Status::Failure;
-            }
-            Status::Success => t.state(i).cursor += 1,
-        }
+    let s = super::sequence::tick(t, i, ctx);
+    if s == Status::Success {
+        t.reset(i);
     }
-    t.halt(i, ctx);
-    t.reset(i);
-    Status::Success
+    s
 }
