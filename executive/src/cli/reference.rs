@@ -222,6 +222,16 @@ impl Writer {
         self.defs.get(name).cloned().unwrap_or(Value::Null)
     }
 
+    /// One externally tagged `oneOf` variant `{kind: {$ref: Spec}}`: its kind and the
+    /// definition of Spec, which is marked documented.
+    fn variant(&mut self, v: &Value) -> Option<(String, Value)> {
+        let (kind, body) = v.get("properties")?.as_object()?.iter().next()?;
+        let spec = ref_name(body).unwrap_or("").to_string();
+        let def = self.def(&spec);
+        self.done.insert(spec);
+        Some((kind.clone(), def))
+    }
+
     /// The type of a property schema, as a reader would say it.
     fn type_of(&self, s: &Value) -> String {
         if let Some(name) = ref_name(s) {
@@ -472,16 +482,9 @@ impl Writer {
                 .iter()
                 .filter(|v| text(v, "x-category") == Some(category))
             {
-                let Some((kind, body)) = v
-                    .get("properties")
-                    .and_then(Value::as_object)
-                    .and_then(|p| p.iter().next())
-                else {
+                let Some((kind, def)) = self.variant(v) else {
                     continue;
                 };
-                let spec = ref_name(body).unwrap_or("").to_string();
-                let def = self.def(&spec);
-                self.done.insert(spec.clone());
                 self.line(&format!("### `{kind}`"));
                 self.line("");
                 for d in [text(v, "description"), text(&def, "description")]
@@ -522,16 +525,9 @@ impl Writer {
             .unwrap_or_default();
         self.done.insert("CheckSpec".to_string());
         for c in checks {
-            let Some((kind, body)) = c
-                .get("properties")
-                .and_then(Value::as_object)
-                .and_then(|p| p.iter().next())
-            else {
+            let Some((kind, def)) = self.variant(&c) else {
                 continue;
             };
-            let spec = ref_name(body).unwrap_or("").to_string();
-            let def = self.def(&spec);
-            self.done.insert(spec);
             self.line(&format!("### check `{kind}`"));
             self.line("");
             if let Some(d) = text(&c, "description") {
