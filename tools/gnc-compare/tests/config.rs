@@ -41,6 +41,17 @@ runs:
     variants: [paper, tuned]
 ";
 
+/// The binary on `cfg` and `doc`, without building the plugins.
+fn compare(cfg: &Path, doc: &Path) -> std::process::Output {
+    Command::new(env!("CARGO_BIN_EXE_gnc-compare"))
+        .args(["--no-build", "--config"])
+        .arg(cfg)
+        .arg("--doc")
+        .arg(doc)
+        .output()
+        .unwrap()
+}
+
 fn load(text: &str) -> Result<Loaded, String> {
     Loaded::from_str(&config(text), Path::new("cmp.yaml")).map_err(|e| e.to_string())
 }
@@ -169,13 +180,7 @@ fn the_binary_exits_2_on_a_bad_configuration() {
     .unwrap();
     let doc = dir.path().join("GNC.md");
     std::fs::write(&doc, "no markers\n").unwrap();
-    let out = Command::new(env!("CARGO_BIN_EXE_gnc-compare"))
-        .args(["--no-build", "--config"])
-        .arg(&cfg)
-        .arg("--doc")
-        .arg(&doc)
-        .output()
-        .unwrap();
+    let out = compare(&cfg, &doc);
     assert_eq!(out.status.code(), Some(2));
     let err = String::from_utf8_lossy(&out.stderr);
     assert!(
@@ -184,13 +189,7 @@ fn the_binary_exits_2_on_a_bad_configuration() {
     );
     // A good configuration but a doc without markers: also 2, naming the doc.
     std::fs::write(&cfg, config(GOOD)).unwrap();
-    let out = Command::new(env!("CARGO_BIN_EXE_gnc-compare"))
-        .args(["--no-build", "--config"])
-        .arg(&cfg)
-        .arg("--doc")
-        .arg(&doc)
-        .output()
-        .unwrap();
+    let out = compare(&cfg, &doc);
     assert_eq!(out.status.code(), Some(2));
     let err = String::from_utf8_lossy(&out.stderr);
     assert!(
