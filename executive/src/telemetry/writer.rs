@@ -157,6 +157,8 @@ fn write_loop(
     let mut dirty = false;
     let mut seq = 0u32;
     let no_meta = BTreeMap::new();
+    // Events logged before the first record (the first tick's) wait for the channels.
+    let mut early: Vec<Event> = Vec::new();
 
     // Channels are declared with the first record, whose fields define the schemas.
     let ensure_channels = |mcap: &mut mcap::Writer<BufWriter<File>>,
@@ -189,7 +191,12 @@ fn write_loop(
             Some(Msg::Tick(r)) => {
                 let msgs = messages(&r, &meta);
                 if channels.is_none() {
-                    channels = Some(ensure_channels(&mut mcap, &msgs).map_err(mcap_err)?);
+                    let ids = ensure_channels(&mut mcap, &msgs).map_err(mcap_err)?;
+                    for e in early.drain(..) {
+                        write_event(&mut mcap, ids[TOPICS.len() - 1], &mut seq, &e)
+                            .map_err(mcap_err)?;
+                    }
+                    channels = Some(ids);
                     csv_header = flat_header(&msgs);
                     writeln!(csv, "{}", csv_header.join(",")).map_err(csv_err)?;
                 }
@@ -213,19 +220,13 @@ fn write_loop(
                 let _ = pool.try_send(r);
             }
             Some(Msg::Event(e)) => {
-                if let Some(ids) = channels.as_deref() {
-                    let time_ns = (e.t.max(0.0) * 1e9) as u64;
-                    seq = seq.wrapping_add(1);
-                    let header = mcap::records::MessageHeader {
-                        channel_id: ids[TOPICS.len() - 1],
-                        sequence: seq,
-                        log_time: time_ns,
-                        publish_time: time_ns,
-                    };
-                    let body = serde_json::json!({ "t": e.t, "kind": e.kind, "detail": e.detail });
-                    mcap.write_to_known_channel(&header, body.to_string().as_bytes())
-                        .map_err(mcap_err)?;
-                    dirty = true;
+                match channels.as_deref() {
+                    Some(ids) => {
+                        write_event(&mut mcap, ids[TOPICS.len() - 1], &mut seq, &e)
+                            .map_err(mcap_err)?;
+                        dirty = true;
+                    }
+                    None => early.push(e),
                 }
                 stats.events += 1;
             }
@@ -239,6 +240,24 @@ fn write_loop(
     }
     mcap.finish().map_err(mcap_err)?;
     Ok(stats)
+}
+
+fn write_event(
+    mcap: &mut mcap::Writer<BufWriter<File>>,
+    channel_id: u16,
+    seq: &mut u32,
+    e: &Event,
+) -> Result<(), mcap::McapError> {
+    let time_ns = (e.t.max(0.0) * 1e9) as u64;
+    *seq = seq.wrapping_add(1);
+    let header = mcap::records::MessageHeader {
+        channel_id,
+        sequence: *seq,
+        log_time: time_ns,
+        publish_time: time_ns,
+    };
+    let body = serde_json::json!({ "t": e.t, "kind": e.kind, "detail": e.detail });
+    mcap.write_to_known_channel(&header, body.to_string().as_bytes())
 }
 
 /// CSV columns: `topic.field` for every field of every per-tick topic, `t` once.
