@@ -89,16 +89,9 @@ fn fly(mission: &Mission, vehicle: &Vehicle, registry: &Registry, stop_inside: b
         accepted_events: 0,
     };
     let mut last_recommendation = None;
-    let mut accepted = 0;
+    let mut events = Vec::new();
     loop {
-        let step = f.step(
-            &mut |e| {
-                if e.kind == "recommendation_accepted" {
-                    accepted += 1;
-                }
-            },
-            &mut |_| {},
-        );
+        let step = f.step(&mut |e| events.push(e), &mut |_| {});
         match step {
             Step::Finished(o) => {
                 r.outcome = Some(o);
@@ -136,7 +129,11 @@ fn fly(mission: &Mission, vehicle: &Vehicle, registry: &Registry, stop_inside: b
             }
         }
     }
-    r.accepted_events = accepted;
+    common::assert_no_timeout_events(&events, &mission.file.display().to_string());
+    r.accepted_events = events
+        .iter()
+        .filter(|e| e.kind == "recommendation_accepted")
+        .count();
     r
 }
 
@@ -215,6 +212,7 @@ fn summary_json_records_the_recommendation_event() {
         serde_json::from_str(&std::fs::read_to_string(out.path().join("summary.json")).unwrap())
             .unwrap();
     assert_eq!(s["outcome"], "completed");
+    common::assert_no_timeouts(&s, MISSION);
     let events = s["events"].as_array().unwrap();
     let accepted: Vec<_> = events
         .iter()

@@ -58,6 +58,7 @@ fn fly(mission: &Path, extra: &[&str]) -> (Table, serde_json::Value, tempfile::T
     let summary =
         serde_json::from_str(&std::fs::read_to_string(out.path().join("summary.json")).unwrap())
             .unwrap();
+    common::assert_no_timeouts(&summary, &mission.display().to_string());
     (Table { cols, behaviour }, summary, out)
 }
 

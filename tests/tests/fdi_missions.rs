@@ -56,6 +56,7 @@ fn fly(mission: &str, vehicle: Option<&Path>) -> Run {
         )
     });
     let summary: Value = serde_json::from_str(&text).expect("summary.json is JSON");
+    common::assert_no_timeouts(&summary, mission);
     let legs: Vec<(f64, f64)> = summary["behaviours"]
         .as_array()
         .expect("behaviours")

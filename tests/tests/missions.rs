@@ -24,6 +24,7 @@ fn fly(mission: &str) -> (Option<i32>, Value, tempfile::TempDir) {
         )
     });
     let summary: Value = serde_json::from_str(&text).expect("summary.json is JSON");
+    common::assert_no_timeouts(&summary, mission);
     (o.status.code(), summary, out)
 }
 
@@ -263,6 +264,60 @@ fn the_same_seed_gives_the_same_run() {
     assert_eq!(a["metrics"], b["metrics"]);
     assert_eq!(a["final_position_ned_m"], b["final_position_ned_m"]);
     assert_eq!(a["ticks"], b["ticks"]);
+}
+
+#[test]
+fn a_behaviour_that_times_out_still_lets_the_mission_complete_and_only_its_event_shows_it() {
+    // AH1M007 with its dive given 1 s instead of 2 min: the dive's timeout counts as success
+    // (the default `on_timeout`), the tracks that follow start from the surface and the
+    // mission completes with exit 0; only the event tells that the dive never reached 2 m.
+    let dir = tempfile::tempdir().expect("temp dir");
+    let text = std::fs::read_to_string(common::root().join("missions/ah1m007.yaml")).unwrap();
+    let short = text
+        .replace(
+            "{name: dive to 2 m, depth: 2 m, timeout: 2 min}",
+            "{name: dive to 2 m, depth: 2 m, timeout: 1 s}",
+        )
+        .replace(
+            "vehicle: ah1\n",
+            &format!(
+                "vehicle: {}\n",
+                common::root().join("vehicles/ah1.yaml").display()
+            ),
+        );
+    assert_eq!(
+        short.matches("timeout: 1 s").count(),
+        1,
+        "missions/ah1m007.yaml changed shape; update this test"
+    );
+    assert!(
+        short.contains("vehicles/ah1.yaml"),
+        "the vehicle line moved"
+    );
+    let path = dir.path().join("ah1m007-short-dive.yaml");
+    std::fs::write(&path, short).unwrap();
+    let out = dir.path().join("run");
+    let o = common::seahelm(&[
+        "run",
+        path.to_str().unwrap(),
+        "--out",
+        out.to_str().unwrap(),
+    ]);
+    let s: Value =
+        serde_json::from_str(&std::fs::read_to_string(out.join("summary.json")).unwrap()).unwrap();
+    assert_eq!(s["outcome"], "completed", "{s}");
+    assert_eq!(o.status.code(), Some(0));
+    let found = common::timeouts(s["events"].as_array().unwrap().iter().map(|e| {
+        (
+            e["kind"].as_str().unwrap_or(""),
+            e["detail"].as_str().unwrap_or(""),
+        )
+    }));
+    assert_eq!(found.len(), 1, "{found:?}");
+    assert!(
+        found[0].starts_with("behaviour_timeout: ") && found[0].contains("/dive to 2 m"),
+        "{found:?}"
+    );
 }
 
 #[test]

@@ -119,6 +119,7 @@ fn the_third_party_example_builds_alone_passes_conformance_loads_and_flies() {
         &std::fs::read_to_string(out_dir.join("summary.json")).expect("summary.json written"),
     )
     .expect("summary.json is JSON");
+    common::assert_no_timeouts(&summary, "AH1M007 on the third-party guidance");
     assert!(
         summary["plugins"].as_array().is_some_and(|p| p
             .iter()

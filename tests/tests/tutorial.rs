@@ -131,6 +131,7 @@ fn tutorial_mission_flies_its_three_legs_and_completes() {
     let text = std::fs::read_to_string(out.path().join("summary.json")).expect("summary.json");
     let s: Value = serde_json::from_str(&text).expect("JSON");
     assert_eq!(s["outcome"], "completed", "{s}");
+    common::assert_no_timeouts(&s, MISSION);
     let names: Vec<&str> = s["behaviours"]
         .as_array()
         .expect("behaviours")

@@ -126,3 +126,56 @@ pub fn stdout(o: &Output) -> String {
 pub fn plugin_path(dir: &Path) -> [String; 2] {
     ["--plugin-path".to_string(), dir.display().to_string()]
 }
+
+/// Event kinds that mean a behaviour ran out of time: its own `timeout` of (1)
+/// (`behaviour_timeout`, which counts as success unless `on_timeout: failure`, so the
+/// mission's outcome alone does not show it) and a `timeout` decorator halting its child.
+/// Taken from the helm's own names, not copied.
+pub fn timeout_kinds() -> [&'static str; 2] {
+    use seahelm::helm::EventKind;
+    [
+        EventKind::BehaviourTimeout.name(),
+        EventKind::TimeoutExpired.name(),
+    ]
+}
+
+/// `(kind, detail)` of every event in `events` that says a behaviour timed out.
+pub fn timeouts<'a>(events: impl IntoIterator<Item = (&'a str, &'a str)>) -> Vec<String> {
+    let kinds = timeout_kinds();
+    events
+        .into_iter()
+        .filter(|(k, _)| kinds.contains(k))
+        .map(|(k, d)| format!("{k}: {d}"))
+        .collect()
+}
+
+/// Asserts that no behaviour of the run whose `summary.json` is `summary` timed out. Every
+/// test that flies a whole mission calls this: a leg that times out still lets the mission
+/// complete, so only the events show that it never reached its goal.
+pub fn assert_no_timeouts(summary: &serde_json::Value, what: &str) {
+    let events = summary["events"]
+        .as_array()
+        .unwrap_or_else(|| panic!("{what}: summary.json has no events list: {summary}"));
+    let found = timeouts(events.iter().map(|e| {
+        (
+            e["kind"].as_str().unwrap_or(""),
+            e["detail"].as_str().unwrap_or(""),
+        )
+    }));
+    assert!(
+        found.is_empty(),
+        "{what}: behaviours timed out instead of reaching their goals:\n{}",
+        found.join("\n")
+    );
+}
+
+/// [`assert_no_timeouts`] for a flight driven in process ([`seahelm::run::Flight`]), on the
+/// events its step callback received.
+pub fn assert_no_timeout_events(events: &[seahelm::events::Event], what: &str) {
+    let found = timeouts(events.iter().map(|e| (e.kind, e.detail.as_str())));
+    assert!(
+        found.is_empty(),
+        "{what}: behaviours timed out instead of reaching their goals:\n{}",
+        found.join("\n")
+    );
+}
