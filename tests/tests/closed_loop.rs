@@ -3,25 +3,67 @@
 
 mod common;
 
-use std::collections::HashMap;
+use seahelm::mission::Mission;
+use seahelm::plugins::{Registry, SearchPath};
+use seahelm::run::{Flight, Step};
+use seahelm::vehicle::Vehicle;
 use std::path::Path;
 
-/// The telemetry table of a run: column name → values (NaN where empty), plus the behaviour
-/// name of each row.
-struct Table {
-    cols: HashMap<String, Vec<f64>>,
-    behaviour: Vec<String>,
+/// One control tick of an in-process flight, for what `telemetry.csv` does not carry: the
+/// simulator's true attitude.
+struct Attitude {
+    t: f64,
+    /// The simulator's [north, east], m.
+    true_ne_m: [f64; 2],
+    /// Node path of the running behaviour ("" when none).
+    behaviour: String,
+    true_heading_deg: f64,
+    nav_heading_deg: f64,
+    /// ψ_d, when the horizontal guidance holds one.
+    heading_demand_deg: Option<f64>,
 }
 
-impl Table {
-    fn col(&self, name: &str) -> &[f64] {
-        self.cols
-            .get(name)
-            .unwrap_or_else(|| panic!("no column {name}"))
+/// Flies `mission` in process, as `seahelm run` would with the same seed (seed 1, the
+/// plugins beside the binary), and keeps every tick's heading, true and estimated.
+fn fly_attitude(mission: &Path) -> Vec<Attitude> {
+    let m = Mission::load(mission).unwrap_or_else(|e| panic!("{}", e.render()));
+    let v = Vehicle::load(m.vehicle_path(&[]).expect("the vehicle")).expect("vehicle");
+    let exe = common::seahelm_bin();
+    let registry =
+        Registry::load(&SearchPath::from_parts(&[], None, Some(&exe))).expect("standard plugins");
+    let mut flight = Flight::new(&m, &v, &registry, 1).expect("flight");
+    let mut ticks = Vec::new();
+    let mut events = Vec::new();
+    while let Step::Flying(r) = flight.step(&mut |e| events.push(e), &mut |_| {}) {
+        let psi_d = r.chain.setpoints.angular[2];
+        ticks.push(Attitude {
+            t: r.t,
+            true_ne_m: [r.truth.position_ned_m[0], r.truth.position_ned_m[1]],
+            behaviour: r
+                .helm
+                .active
+                .map(|id| flight.helm().node_path(id).to_string())
+                .unwrap_or_default(),
+            true_heading_deg: r.truth.euler_rad[2].to_degrees(),
+            nav_heading_deg: r.nav.euler_rad[2].to_degrees(),
+            heading_demand_deg: psi_d.active.then(|| psi_d.value.to_degrees()),
+        });
+    }
+    common::assert_no_timeout_events(&events, &mission.display().to_string());
+    ticks
+}
+
+/// a − b wrapped to (−180°, 180°], deg.
+fn angle_diff_deg(a: f64, b: f64) -> f64 {
+    let d = (a - b).rem_euclid(360.0);
+    if d > 180.0 {
+        d - 360.0
+    } else {
+        d
     }
 }
 
-fn fly(mission: &Path, extra: &[&str]) -> (Table, serde_json::Value, tempfile::TempDir) {
+fn fly(mission: &Path, extra: &[&str]) -> (common::Table, serde_json::Value, tempfile::TempDir) {
     let out = tempfile::tempdir().unwrap();
     let mut args = vec![
         "run",
@@ -40,34 +82,45 @@ fn fly(mission: &Path, extra: &[&str]) -> (Table, serde_json::Value, tempfile::T
         mission.display(),
         common::stderr(&o)
     );
-    let mut rd = csv::Reader::from_path(out.path().join("telemetry.csv")).unwrap();
-    let headers: Vec<String> = rd.headers().unwrap().iter().map(str::to_string).collect();
-    let b = headers.iter().position(|h| h == "helm.behaviour").unwrap();
-    let mut cols: HashMap<String, Vec<f64>> =
-        headers.iter().map(|h| (h.clone(), Vec::new())).collect();
-    let mut behaviour = Vec::new();
-    for r in rd.records() {
-        let r = r.unwrap();
-        for (h, cell) in headers.iter().zip(r.iter()) {
-            cols.get_mut(h)
-                .unwrap()
-                .push(cell.parse().unwrap_or(f64::NAN));
-        }
-        behaviour.push(r[b].to_string());
-    }
+    let table = common::Table::read(&out.path().join("telemetry.csv"));
     let summary =
         serde_json::from_str(&std::fs::read_to_string(out.path().join("summary.json")).unwrap())
             .unwrap();
     common::assert_no_timeouts(&summary, &mission.display().to_string());
-    (Table { cols, behaviour }, summary, out)
+    (table, summary, out)
 }
 
 fn scenario(name: &str) -> std::path::PathBuf {
     common::root().join("tests/scenarios").join(name)
 }
 
+/// Rows of the steady part of the 2 km track (north 1.2–1.95 km by the estimate).
+fn steady_rows(t: &common::Table) -> Vec<usize> {
+    let north = t.col("navigation.north_m");
+    let xt = t.col("guidance.cross_track_m");
+    (0..north.len())
+        .filter(|&i| (1200.0..1950.0).contains(&north[i]) && xt[i].is_finite())
+        .collect()
+}
+
+/// The largest |ψ − ψ_d| of the true heading, and the largest |ψ̂ − ψ| of the estimate, over
+/// `ticks` (those with a heading demand for the first), deg.
+fn heading_errors<'a>(ticks: impl Iterator<Item = &'a Attitude>) -> (f64, f64) {
+    let mut n = 0;
+    let (mut to_demand, mut to_nav) = (0.0f64, 0.0f64);
+    for a in ticks {
+        n += 1;
+        if let Some(d) = a.heading_demand_deg {
+            to_demand = to_demand.max(angle_diff_deg(a.true_heading_deg, d).abs());
+        }
+        to_nav = to_nav.max(angle_diff_deg(a.nav_heading_deg, a.true_heading_deg).abs());
+    }
+    assert!(n > 100, "only {n} ticks to judge the heading on");
+    (to_demand, to_nav)
+}
+
 /// |cross-track| over the steady part of the 2 km track (north 1.2–1.95 km).
-fn steady_cross_track(t: &Table) -> Vec<f64> {
+fn steady_cross_track(t: &common::Table) -> Vec<f64> {
     let north = t.col("navigation.north_m");
     let xt = t.col("guidance.cross_track_m");
     north
@@ -88,6 +141,30 @@ fn the_integral_cross_track_term_removes_the_steady_error_of_a_cross_current() {
         worst_on < 1.0,
         "with (9) on, steady |cross-track| reaches {worst_on:.2} m"
     );
+    // The same stretch judged on the simulator's truth. Measured: true |cross-track| ≤ 1.32 m,
+    // estimate ≤ 1.69 m from the truth (the INS's position random walk, 0.02 m/√s, ≈ 1 m
+    // after half an hour), true depth ≤ 0.014 m from the 30 m demand.
+    let steady: Vec<usize> = steady_rows(&on);
+    let true_xt = common::largest_abs(&on.true_cross_track(), steady.iter().copied());
+    let nav_err = common::largest_abs(&on.position_error(), steady.iter().copied());
+    let depth_err = common::largest_abs(&on.true_depth_error(), steady.iter().copied());
+    assert!(true_xt < 2.5, "true steady |cross-track| {true_xt:.2} m");
+    assert!(nav_err < 3.0, "estimate {nav_err:.2} m from the truth");
+    assert!(
+        depth_err < 0.25,
+        "true depth {depth_err:.3} m off the demand"
+    );
+    // Heading (not in telemetry.csv): the same run in process. ψ_d carries the crab angle
+    // into the current (≈ −14.7°); before the last look-ahead distance, where (10) makes D
+    // itself the target and drops it, the true heading stays within 0.54° of ψ_d and the
+    // estimate within 0.16° of the truth (measured).
+    let att = fly_attitude(&scenario("cross-current.yaml"));
+    let (to_demand, to_nav) = heading_errors(
+        att.iter()
+            .filter(|a| (1200.0..1940.0).contains(&a.true_ne_m[0])),
+    );
+    assert!(to_demand < 1.0, "true heading {to_demand:.2}° off ψ_d");
+    assert!(to_nav < 0.5, "estimated heading {to_nav:.2}° off the truth");
 
     // The same track with the term off: plain track following settles off the track, where
     // the look-ahead geometry balances the current (50 m · tan(asin(0.3/1.1)) ≈ 14 m).
@@ -130,6 +207,54 @@ fn alr_dives_from_the_surface_to_500_m_and_holds_it_within_2_m() {
         "after reaching 500 m the depth strays {worst:.2} m"
     );
     assert!(s["metrics"]["max_depth_m"].as_f64().unwrap() < 502.0);
+
+    // The hold, judged on the truth. 300 s after first reaching 500 ± 2 m (the levelling
+    // off is over within 100 s), the true depth stays within 1.09 m of the demand (measured):
+    // ALR's depth loop is proportional only (`ti_s: 0`), and holding the 39 N of reserve
+    // buoyancy takes a −3° pitch demand, which it earns 1.07 m shallow of 500 m.
+    let t_reached = t.col("t")[reached];
+    let times = t.col("t");
+    let held: Vec<usize> = (reached..depth.len())
+        .filter(|&i| times[i] >= t_reached + 300.0)
+        .collect();
+    assert!(held.len() > 1000, "{} records of the hold", held.len());
+    let true_depth = common::largest_abs(&t.true_depth_error(), held.iter().copied());
+    assert!(
+        true_depth <= 1.5,
+        "true depth {true_depth:.2} m off the demand"
+    );
+    // Depth is measured (0.21 m at most between estimate and truth); the horizontal position
+    // is dead-reckoned on the propeller model, with no DVL lock under 2500 m of water. The
+    // guidance holds the *estimate* on the track (≤ 0.022 m), while the truth drifts off it:
+    // ≤ 26.0 m of true cross-track and ≤ 39.7 m between estimate and truth after 5 km
+    // (measured; about 0.8 % of the distance run).
+    let nav_depth: Vec<f64> = t
+        .col("navigation.depth_m")
+        .iter()
+        .zip(depth)
+        .map(|(n, z)| n - z)
+        .collect();
+    let nav_depth = common::largest_abs(&nav_depth, held.iter().copied());
+    let nav_xt = common::largest_abs(t.col("guidance.cross_track_m"), held.iter().copied());
+    let true_xt = common::largest_abs(&t.true_cross_track(), held.iter().copied());
+    let nav_err = common::largest_abs(&t.position_error(), held.iter().copied());
+    assert!(
+        nav_depth <= 0.5,
+        "estimated depth {nav_depth:.2} m off the truth"
+    );
+    assert!(nav_xt <= 0.1, "estimated |cross-track| {nav_xt:.3} m");
+    assert!(true_xt <= 40.0, "true |cross-track| {true_xt:.1} m");
+    assert!(nav_err <= 60.0, "estimate {nav_err:.1} m from the truth");
+    // Heading: the compass reads 0.3° biased with 0.5° of noise (vehicles/alr.yaml), so the
+    // estimate strays up to 2.5° from the truth, while the true heading, filtered by the
+    // slow yaw loop, stays within 0.53° of ψ_d (measured).
+    let att = fly_attitude(&scenario("alr-dive-500.yaml"));
+    let (to_demand, to_nav) = heading_errors(att.iter().filter(|a| a.t >= t_reached + 300.0));
+    assert!(to_demand <= 1.0, "true heading {to_demand:.2}° off ψ_d");
+    assert!(
+        to_nav <= 3.5,
+        "estimated heading {to_nav:.2}° off the truth"
+    );
 }
 
 #[test]
@@ -158,6 +283,24 @@ fn ah1_holds_2_m_and_its_heading_while_strafing_at_0_3_m_s() {
             heading[i]
         );
     }
+    // On the truth (measured): |cross-track| ≤ 0.19 m, estimate ≤ 0.23 m from the truth,
+    // heading ≤ 1.17° from the 60° demand (it settles about 1° to starboard, as the
+    // estimate does) and the estimate ≤ 0.36° from the truth.
+    let true_xt = common::largest_abs(&t.true_cross_track(), steady.iter().copied());
+    let nav_err = common::largest_abs(&t.position_error(), steady.iter().copied());
+    assert!(true_xt <= 0.5, "true |cross-track| {true_xt:.2} m");
+    assert!(nav_err <= 0.5, "estimate {nav_err:.2} m from the truth");
+    let t0 = t.col("t")[steady[0]];
+    let att = fly_attitude(&scenario("ah1-strafe.yaml"));
+    let (to_demand, to_nav) = heading_errors(
+        att.iter()
+            .filter(|a| a.t >= t0 && a.behaviour.ends_with("strafe north")),
+    );
+    assert!(to_demand <= 2.0, "true heading {to_demand:.2}° off 60°");
+    assert!(
+        to_nav <= 0.75,
+        "estimated heading {to_nav:.2}° off the truth"
+    );
     // Moving north while pointing 60° east of north: mostly sway, at about 0.3 m/s.
     let last = *steady.last().unwrap();
     let speed = (u[last].powi(2) + v[last].powi(2)).sqrt();
@@ -180,4 +323,30 @@ fn autosub5_holds_50_m_altitude_over_a_sloping_seabed() {
     for a in &steady {
         assert!((a - 50.0).abs() <= 5.0, "altitude {a:.2} m");
     }
+    let rows: Vec<usize> = (0..north.len())
+        .filter(|&i| (800.0..2900.0).contains(&north[i]))
+        .collect();
+    // The depth demand of (6) that makes the altitude, and the track, on the truth
+    // (measured): true depth ≤ 0.49 m from the demand, |cross-track| ≤ 2.11 m, estimate
+    // ≤ 2.56 m from the truth (the INS's random walk), heading ≤ 0.57° from ψ_d, estimated
+    // heading ≤ 0.16° from the truth.
+    let true_depth = common::largest_abs(&t.true_depth_error(), rows.iter().copied());
+    let true_xt = common::largest_abs(&t.true_cross_track(), rows.iter().copied());
+    let nav_err = common::largest_abs(&t.position_error(), rows.iter().copied());
+    assert!(
+        true_depth <= 1.0,
+        "true depth {true_depth:.2} m off the demand"
+    );
+    assert!(true_xt <= 3.5, "true |cross-track| {true_xt:.2} m");
+    assert!(nav_err <= 4.0, "estimate {nav_err:.2} m from the truth");
+    let att = fly_attitude(&scenario("as5-altitude.yaml"));
+    let (to_demand, to_nav) = heading_errors(
+        att.iter()
+            .filter(|a| (800.0..2900.0).contains(&a.true_ne_m[0])),
+    );
+    assert!(to_demand <= 1.5, "true heading {to_demand:.2}° off ψ_d");
+    assert!(
+        to_nav <= 0.5,
+        "estimated heading {to_nav:.2}° off the truth"
+    );
 }

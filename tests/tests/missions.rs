@@ -28,15 +28,96 @@ fn fly(mission: &str) -> (Option<i32>, Value, tempfile::TempDir) {
     (o.status.code(), summary, out)
 }
 
+/// The telemetry of a run flown by [`fly`].
+fn table(dir: &tempfile::TempDir) -> common::Table {
+    common::Table::read(&dir.path().join("telemetry.csv"))
+}
+
+/// Rows of `t` flown by a behaviour whose name ends with one of `names`, from `settle_s`
+/// after that behaviour's first row on.
+fn rows_of(t: &common::Table, names: &[&str], settle_s: f64) -> Vec<usize> {
+    let time = t.col("t");
+    let mut start: Option<(&str, f64)> = None;
+    let mut rows = Vec::new();
+    for (i, b) in t.behaviour.iter().enumerate() {
+        if !names.iter().any(|n| b.ends_with(n)) {
+            continue;
+        }
+        let t0 = match start {
+            Some((name, t0)) if name == b.as_str() => t0,
+            _ => {
+                start = Some((b.as_str(), time[i]));
+                time[i]
+            }
+        };
+        if time[i] >= t0 + settle_s {
+            rows.push(i);
+        }
+    }
+    rows
+}
+
+/// What ALR4M130's telemetry shows of the truth, m.
+struct AlrTruth {
+    /// Largest |estimate − truth| horizontally over transect 1, and just before the first
+    /// GPS fix was fused.
+    drift_transect_1: f64,
+    before_fix: f64,
+    /// |estimate − truth| once the last fix of the surfacing was fused.
+    after_fix: f64,
+    /// Largest |estimate − truth| over transect 2.
+    drift_transect_2: f64,
+    /// Largest true |cross-track| over transect 1.
+    true_cross_track_1: f64,
+    /// Largest |estimated − true depth| over the whole mission.
+    depth_estimate: f64,
+}
+
 /// ALR4M130 with the committed vehicle file, flown once and shared by the tests that judge it.
-fn alr4m130() -> &'static Value {
-    static RUN: OnceLock<(Option<i32>, Value)> = OnceLock::new();
-    let (code, s) = RUN.get_or_init(|| {
-        let (code, s, _dir) = fly("missions/alr4m130.yaml");
-        (code, s)
+fn alr4m130() -> (&'static Value, &'static AlrTruth) {
+    static RUN: OnceLock<(Option<i32>, Value, AlrTruth)> = OnceLock::new();
+    let (code, s, truth) = RUN.get_or_init(|| {
+        let (code, s, dir) = fly("missions/alr4m130.yaml");
+        let t = table(&dir);
+        let fixes: Vec<f64> = s["events"]
+            .as_array()
+            .expect("events")
+            .iter()
+            .filter(|e| e["kind"] == "nav_fix")
+            .map(|e| e["t"].as_f64().expect("t"))
+            .collect();
+        let (first, last) = (
+            fixes.iter().cloned().fold(f64::INFINITY, f64::min),
+            fixes.iter().cloned().fold(f64::NEG_INFINITY, f64::max),
+        );
+        let time = t.col("t");
+        let err = t.position_error();
+        let at_or_after = |at: f64| {
+            time.iter()
+                .position(|x| *x >= at)
+                .unwrap_or_else(|| panic!("no record at {at} s"))
+        };
+        let before = at_or_after(first) - 1;
+        let transect_1 = rows_of(&t, &["/transect 1 (north-east)"], 0.0);
+        let transect_2 = rows_of(&t, &["/transect 2 (north)"], 0.0);
+        let depth_estimate: Vec<f64> = t
+            .col("navigation.depth_m")
+            .iter()
+            .zip(t.col("truth.depth_m"))
+            .map(|(n, z)| n - z)
+            .collect();
+        let truth = AlrTruth {
+            drift_transect_1: common::largest_abs(&err, transect_1.iter().copied()),
+            before_fix: err[before],
+            after_fix: err[at_or_after(last)],
+            drift_transect_2: common::largest_abs(&err, transect_2.iter().copied()),
+            true_cross_track_1: common::largest_abs(&t.true_cross_track(), transect_1),
+            depth_estimate: common::largest_abs(&depth_estimate, 0..time.len()),
+        };
+        (code, s, truth)
     });
     assert_eq!(*code, Some(0), "{s}");
-    s
+    (s, truth)
 }
 
 fn metric(s: &Value, name: &str) -> f64 {
@@ -88,7 +169,7 @@ fn check_summary_shape(s: &Value) {
 
 #[test]
 fn as5m062_flies_the_lawnmower_at_50_m_altitude_and_completes() {
-    let (code, s, _dir) = fly("missions/as5m062.yaml");
+    let (code, s, dir) = fly("missions/as5m062.yaml");
     check_summary_shape(&s);
     assert_eq!(s["outcome"], "completed", "{s}");
     assert_eq!(code, Some(0));
@@ -100,11 +181,28 @@ fn as5m062_flies_the_lawnmower_at_50_m_altitude_and_completes() {
     // Ends at the surface at the recovery waypoint.
     let end = &s["final_position_ned_m"];
     assert!(end[2].as_f64().unwrap() < 1.0, "not at the surface: {end}");
+    // The survey legs on the simulator's truth, 300 s into each (past the turn onto it).
+    // Measured (1 s records): true depth ≤ 0.42 m from the demand of (6); true |cross-track| ≤ 3.24 m
+    // while the estimate's is ≤ 0.54 m: the INS position drifts (0.02 m/√s random walk)
+    // and the estimate ends up ≤ 4.92 m from the truth by leg 5, about 2.2 h in.
+    let t = table(&dir);
+    let legs = rows_of(
+        &t,
+        &["/leg 1", "/leg 2", "/leg 3", "/leg 4", "/leg 5"],
+        300.0,
+    );
+    assert!(legs.len() > 5000, "{} survey records", legs.len());
+    let depth = common::largest_abs(&t.true_depth_error(), legs.iter().copied());
+    let xt = common::largest_abs(&t.true_cross_track(), legs.iter().copied());
+    let nav = common::largest_abs(&t.position_error(), legs.iter().copied());
+    assert!(depth <= 1.0, "true depth {depth:.2} m off the demand");
+    assert!(xt <= 5.0, "true |cross-track| {xt:.2} m");
+    assert!(nav <= 8.0, "estimate {nav:.2} m from the truth");
 }
 
 #[test]
 fn alr4m130_profiles_between_500_and_1500_m_and_completes() {
-    let s = alr4m130();
+    let (s, _) = alr4m130();
     assert_eq!(s["outcome"], "completed", "{s}");
     let s = s.clone();
     let max_depth = metric(&s, "max_depth_m");
@@ -120,6 +218,41 @@ fn alr4m130_profiles_between_500_and_1500_m_and_completes() {
     assert!(metric(&s, "cross_track_rms_m") < 40.0, "{}", s["metrics"]);
     // The surfacing between the transects fused a GPS fix with (5).
     assert!(kinds(&s).iter().any(|k| k == "nav_fix"));
+}
+
+#[test]
+fn alr4m130_dead_reckoning_drift_and_the_gps_fix_on_the_truth() {
+    let (_, truth) = alr4m130();
+    let figures = format!(
+        "estimate − truth: ≤ {:.0} m over transect 1, {:.0} m before the fix, {:.0} m after it, \
+         ≤ {:.0} m over transect 2; true |cross-track| ≤ {:.1} m on transect 1; depth \
+         estimate ≤ {:.2} m off",
+        truth.drift_transect_1,
+        truth.before_fix,
+        truth.after_fix,
+        truth.drift_transect_2,
+        truth.true_cross_track_1,
+        truth.depth_estimate
+    );
+    // Depth is measured throughout (the pressure sensor): measured ≤ 0.30 m off the
+    // truth on the 1 s records.
+    assert!(truth.depth_estimate <= 1.0, "{figures}");
+    // The horizontal position is dead-reckoned on the propeller model (no DVL lock at
+    // 500–1500 m over a 3000 m seabed). Measured: the estimate drifts ≤ 870 m from the truth
+    // over transect 1's 14.2 km, and the vehicle is ≤ 84.4 m off the track (while the
+    // estimate says ≤ 3.3 m).
+    assert!(
+        (500.0..=1100.0).contains(&truth.drift_transect_1),
+        "{figures}"
+    );
+    assert!(truth.true_cross_track_1 <= 120.0, "{figures}");
+    // The fix: each 1 Hz GPS fix of (5) with α = 0.9 removes a tenth of the error, and the
+    // "GPS fix" behaviour ends on the first one, so the vehicle dives again after about 21
+    // fixes with 0.9²¹ ≈ 11 % of it left: measured 872 m before, 98 m after.
+    assert!(truth.after_fix < 0.15 * truth.before_fix, "{figures}");
+    assert!(truth.after_fix <= 150.0, "{figures}");
+    // Transect 2 starts from that residual and drifts again: measured ≤ 1040 m.
+    assert!(truth.drift_transect_2 <= 1300.0, "{figures}");
 }
 
 /// The orientation regulator of the committed ALR file, as one line of it: PI on pitch with
@@ -168,7 +301,7 @@ fn alr4m130_anti_windup_holds_the_steady_pitch_error_under_half_a_degree_both_wa
     // Issue 7 item 4 acceptance; paper Sec. 5.2 reports an asymmetric error here. Measured
     // with the committed file: +0.05° ascending, −0.02° descending (worst window 0.12°, a
     // climb to the surface, where the planes lose authority near the free surface).
-    let s = alr4m130();
+    let (s, _) = alr4m130();
     let (asc, desc, worst) = steady_pitch(s);
     assert!(asc.abs() < 0.5, "ascending steady pitch error {asc:.3}°");
     assert!(desc.abs() < 0.5, "descending steady pitch error {desc:.3}°");
@@ -202,11 +335,34 @@ fn alr4m130_with_the_paper_clamp_shows_the_asymmetric_pitch_error_of_sec_5_2() {
 
 #[test]
 fn ah1m007_strafes_six_tracks_at_2_m_and_completes() {
-    let (code, s, _dir) = fly("missions/ah1m007.yaml");
+    let (code, s, dir) = fly("missions/ah1m007.yaml");
     assert_eq!(s["outcome"], "completed", "{s}");
     assert_eq!(code, Some(0));
     assert!(metric(&s, "max_depth_m") < 2.5, "{}", s["metrics"]);
     assert!(metric(&s, "cross_track_rms_m") < 1.5, "{}", s["metrics"]);
+    // The six legs on the simulator's truth, whole legs (turns included). Measured (1 s records): true
+    // depth ≤ 0.22 m from 2 m (the start of leg 1, just after the dive), true |cross-track|
+    // ≤ 1.70 m (the turn onto leg 2), the INS estimate ≤ 0.44 m from the truth.
+    let t = table(&dir);
+    let legs = rows_of(
+        &t,
+        &[
+            "/leg 1",
+            "/leg 2",
+            "/leg 3",
+            "/leg 4 (reciprocal of 3)",
+            "/leg 5 (reciprocal of 2)",
+            "/leg 6",
+        ],
+        0.0,
+    );
+    assert!(legs.len() > 450, "{} leg records", legs.len());
+    let depth = common::largest_abs(&t.true_depth_error(), legs.iter().copied());
+    let xt = common::largest_abs(&t.true_cross_track(), legs.iter().copied());
+    let nav = common::largest_abs(&t.position_error(), legs.iter().copied());
+    assert!(depth <= 0.5, "true depth {depth:.2} m off the demand");
+    assert!(xt <= 2.5, "true |cross-track| {xt:.2} m");
+    assert!(nav <= 1.0, "estimate {nav:.2} m from the truth");
 }
 
 #[test]

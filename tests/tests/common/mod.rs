@@ -179,3 +179,89 @@ pub fn assert_no_timeout_events(events: &[seahelm::events::Event], what: &str) {
         found.join("\n")
     );
 }
+
+/// A run's `telemetry.csv`: column name → values (NaN where empty), plus the behaviour name
+/// of each row.
+pub struct Table {
+    pub cols: std::collections::HashMap<String, Vec<f64>>,
+    pub behaviour: Vec<String>,
+}
+
+impl Table {
+    pub fn read(csv_path: &Path) -> Table {
+        let mut rd = csv::Reader::from_path(csv_path)
+            .unwrap_or_else(|e| panic!("{}: {e}", csv_path.display()));
+        let headers: Vec<String> = rd
+            .headers()
+            .expect("a header")
+            .iter()
+            .map(str::to_string)
+            .collect();
+        let b = headers
+            .iter()
+            .position(|h| h == "helm.behaviour")
+            .expect("a helm.behaviour column");
+        let mut cols: std::collections::HashMap<String, Vec<f64>> =
+            headers.iter().map(|h| (h.clone(), Vec::new())).collect();
+        let mut behaviour = Vec::new();
+        for r in rd.records() {
+            let r = r.expect("a complete row");
+            for (h, cell) in headers.iter().zip(r.iter()) {
+                if let Some(c) = cols.get_mut(h) {
+                    c.push(cell.parse().unwrap_or(f64::NAN));
+                }
+            }
+            behaviour.push(r[b].to_string());
+        }
+        Table { cols, behaviour }
+    }
+
+    pub fn col(&self, name: &str) -> &[f64] {
+        self.cols
+            .get(name)
+            .unwrap_or_else(|| panic!("no column {name}"))
+    }
+
+    /// The simulator's cross-track error on each row: its true position against the row's
+    /// track S→D, m, with the sign of `guidance.cross_track_m` (positive to starboard).
+    pub fn true_cross_track(&self) -> Vec<f64> {
+        let (n, e) = (self.col("truth.north_m"), self.col("truth.east_m"));
+        let (sn, se) = (
+            self.col("goal.start_north_m"),
+            self.col("goal.start_east_m"),
+        );
+        let (dn, de) = (self.col("goal.dest_north_m"), self.col("goal.dest_east_m"));
+        (0..n.len())
+            .map(|i| {
+                let (tn, te) = (dn[i] - sn[i], de[i] - se[i]);
+                ((e[i] - se[i]) * tn - (n[i] - sn[i]) * te) / tn.hypot(te)
+            })
+            .collect()
+    }
+
+    /// Horizontal distance between the navigation's estimate and the truth on each row, m.
+    pub fn position_error(&self) -> Vec<f64> {
+        let (tn, te) = (self.col("truth.north_m"), self.col("truth.east_m"));
+        let (nn, ne) = (
+            self.col("navigation.north_m"),
+            self.col("navigation.east_m"),
+        );
+        (0..tn.len())
+            .map(|i| (nn[i] - tn[i]).hypot(ne[i] - te[i]))
+            .collect()
+    }
+
+    /// The simulator's depth against the depth demand after reactive avoidance (6), m.
+    pub fn true_depth_error(&self) -> Vec<f64> {
+        let (demand, depth) = (self.col("goal.safe_depth_m"), self.col("truth.depth_m"));
+        demand.iter().zip(depth).map(|(d, z)| d - z).collect()
+    }
+}
+
+/// The largest |x| over `rows` of `v` (NaN rows, where a value is inactive, are skipped).
+pub fn largest_abs(v: &[f64], rows: impl IntoIterator<Item = usize>) -> f64 {
+    rows.into_iter()
+        .map(|i| v[i].abs())
+        .filter(|x| x.is_finite())
+        .fold(0.0, f64::max)
+}
