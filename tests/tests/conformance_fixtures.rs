@@ -12,12 +12,21 @@ use std::collections::BTreeSet;
 
 const SEED: u64 = 20_261_213;
 
+/// The suite on `fixture` at [`support::STRICTNESS`]: every check runs, and the time budget
+/// (wall time of a debug build on a shared machine) cannot fail, so "fails X only" is about
+/// the fixture's own defect. The slow fixture is judged on the time budget with
+/// [`suite_at`] at the default strictness.
 fn suite(fixture: &str) -> Report {
+    suite_at(fixture, support::STRICTNESS)
+}
+
+fn suite_at(fixture: &str, strictness: u8) -> Report {
     let so = support::fixture(fixture);
     // The probe beside the binary is found by the runner; make sure it is there.
     support::probe();
     let opts = Options {
         seed: Some(SEED),
+        strictness,
         seahelm: Some(support::seahelm_bin()),
         ..Options::default()
     };
@@ -58,9 +67,28 @@ fn allocating_on_every_tick_fails_no_tick_allocation_only() {
 
 #[test]
 fn a_slow_plugin_fails_the_time_budget_only() {
-    let r = suite("broken-slow");
+    // 2 ms of busy waiting per call is forty times the budget: a loaded machine only makes
+    // it slower, so this verdict does not depend on the machine.
+    let r = suite_at("broken-slow", seahelm::conformance::DEFAULT_STRICTNESS);
     assert_eq!(failing(&r), set(&["time_budget"]), "{}", r.to_text());
     assert!(reason(&r, "time_budget").contains("budget: p99 ≤ 50 µs"));
+    // Below strictness 5 the same finding is advisory, with its figures.
+    let r = suite("broken-slow");
+    assert!(failing(&r).is_empty(), "{}", r.to_text());
+    let tb = r.plugins[0]
+        .check("time_budget")
+        .expect("time_budget reported");
+    assert_eq!(
+        tb.outcome,
+        seahelm::conformance::Outcome::Advisory,
+        "{}",
+        r.to_text()
+    );
+    assert!(
+        tb.reason.contains("advisory below strictness 5"),
+        "{}",
+        tb.reason
+    );
 }
 
 #[test]

@@ -45,9 +45,18 @@ fn the_third_party_example_builds_alone_passes_conformance_loads_and_flies() {
     let so = target.join("release/libacme_pure_pursuit.so");
     assert!(so.is_file(), "{} missing", so.display());
 
-    // Conformance passes.
+    // Conformance passes: every check (the time budget, wall time on a shared machine, may
+    // be advisory but must report its figures).
     support::probe();
-    let conf = support::seahelm(&["conformance", &so.display().to_string()]);
+    let strictness = support::STRICTNESS.to_string();
+    let so_arg = so.display().to_string();
+    let conf = support::seahelm(&[
+        "conformance",
+        &so_arg,
+        "--json",
+        "--strictness",
+        &strictness,
+    ]);
     assert_eq!(
         conf.status.code(),
         Some(0),
@@ -55,6 +64,10 @@ fn the_third_party_example_builds_alone_passes_conformance_loads_and_flies() {
         support::text(&conf.stdout),
         support::text(&conf.stderr)
     );
+    let report: Value = serde_json::from_slice(&conf.stdout).expect("a JSON report");
+    assert_eq!(report["plugins"][0]["id"], ID, "{report}");
+    let problems = support::report_problems(&so_arg, &report, &[]);
+    assert!(problems.is_empty(), "{}", problems.join("\n"));
 
     // Dropped into a plugin folder, it is in the catalogue.
     let dir = support::scratch("third-party-plugins");
