@@ -96,25 +96,46 @@ fn malformed_corpus_is_rejected_with_located_errors() {
     );
 }
 
-fn scratch(name: &str, bytes: &[u8]) -> PathBuf {
-    let dir = std::env::temp_dir().join(format!("seahelm-check-{}", std::process::id()));
-    std::fs::create_dir_all(&dir).expect("temp dir");
-    let p = dir.join(name);
-    std::fs::write(&p, bytes).expect("write scratch file");
-    p
+/// [`assert_rejected`], and the error is at `line:column`.
+fn assert_rejected_at(file: &Path, expect: &str, at: (u64, u64)) {
+    assert_rejected(file, expect);
+    let out = check(file);
+    let stderr = String::from_utf8_lossy(&out.stderr);
+    assert_eq!(
+        location(&stderr, file),
+        Some(at),
+        "{}\n{stderr}",
+        file.display()
+    );
 }
 
 #[test]
 fn hostile_inputs_never_panic() {
-    // Nesting thousands deep, as flow and as block collections.
+    // This test's own folder: nothing another test makes or removes.
+    let dir = tempfile::tempdir().expect("temp dir");
+    let scratch = |name: &str, bytes: &[u8]| -> PathBuf {
+        let p = dir.path().join(name);
+        std::fs::write(&p, bytes).expect("write scratch file");
+        p
+    };
+    // Nesting thousands deep, as flow and as block collections: the first level that does
+    // not fit the mission format is reported, where it is.
     let deep_flow = format!("name: x\ntree: {}{}\n", "[".repeat(5000), "]".repeat(5000));
-    assert_rejected(&scratch("deep-flow.yaml", deep_flow.as_bytes()), "");
+    assert_rejected_at(
+        &scratch("deep-flow.yaml", deep_flow.as_bytes()),
+        "expected scalar or mapping",
+        (2, 7),
+    );
     let mut deep_block = String::from("name: x\ntree:\n");
     for i in 0..1000 {
         deep_block.push_str(&" ".repeat(2 * i + 2));
         deep_block.push_str("sequence:\n");
     }
-    assert_rejected(&scratch("deep-block.yaml", deep_block.as_bytes()), "");
+    assert_rejected_at(
+        &scratch("deep-block.yaml", deep_block.as_bytes()),
+        "unknown field `sequence`, expected `name` or `children`",
+        (4, 5),
+    );
     // A 20 MB string.
     let big = format!("name: \"{}\"\n", "x".repeat(20 * 1024 * 1024));
     let out = check(&scratch("big.yaml", big.as_bytes()));
@@ -130,9 +151,10 @@ fn hostile_inputs_never_panic() {
     );
     assert_eq!(loc, Some((3, 1)));
     // NUL and control characters in otherwise valid UTF-8.
-    assert_rejected(
+    assert_rejected_at(
         &scratch("nul.yaml", b"name: \x00\x01\x02\nvehicle: \x07\n"),
-        "",
+        "unexpected character",
+        (1, 7),
     );
     // A billion-laughs bomb in a vehicle file (read as untyped YAML, so the aliases would
     // really expand without the budget).
@@ -312,7 +334,7 @@ fn every_mission_validates_against_the_published_schema() {
 
 #[test]
 fn check_builds_every_plugin_and_names_a_rejected_parameter() {
-    let dir = tempfile_dir();
+    let dir = tempfile::tempdir().expect("temp dir");
     let text = std::fs::read_to_string(root().join("vehicles/autosub5.yaml")).unwrap();
     let bad = text.replace(
         "integral_limit_rad_s: [0.0, 0.3, 0.3]",
@@ -322,7 +344,7 @@ fn check_builds_every_plugin_and_names_a_rejected_parameter() {
         bad, text,
         "the vehicle file changed shape; update this test"
     );
-    let vehicle = dir.join("autosub5-typo.yaml");
+    let vehicle = dir.path().join("autosub5-typo.yaml");
     std::fs::write(&vehicle, bad).unwrap();
     let mission = root().join("missions/as5m062.yaml");
     let out = seahelm(&[
@@ -337,11 +359,4 @@ fn check_builds_every_plugin_and_names_a_rejected_parameter() {
         err.contains("integral_limit_rads") && err.contains("integral_limit_rad_s"),
         "{err}"
     );
-    std::fs::remove_dir_all(&dir).ok();
-}
-
-fn tempfile_dir() -> PathBuf {
-    let d = std::env::temp_dir().join(format!("seahelm-check-{}", std::process::id()));
-    std::fs::create_dir_all(&d).unwrap();
-    d
 }
