@@ -182,18 +182,23 @@ fn hostile_inputs_never_panic() {
     assert!(!String::from_utf8_lossy(&out.stderr).contains("panicked"));
 }
 
+/// Every `.yaml` file under `missions/`, in every subfolder.
 fn missions() -> Vec<PathBuf> {
-    let mut v = Vec::new();
-    for d in ["missions", "missions/faults", "missions/tutorial"] {
-        for e in std::fs::read_dir(root().join(d))
-            .expect("missions folder")
+    fn walk(dir: &Path, out: &mut Vec<PathBuf>) {
+        for e in std::fs::read_dir(dir)
+            .unwrap_or_else(|e| panic!("{}: {e}", dir.display()))
             .flatten()
         {
-            if e.path().extension().is_some_and(|x| x == "yaml") {
-                v.push(e.path());
+            let p = e.path();
+            if p.is_dir() {
+                walk(&p, out);
+            } else if p.extension().is_some_and(|x| x == "yaml") {
+                out.push(p);
             }
         }
     }
+    let mut v = Vec::new();
+    walk(&root().join("missions"), &mut v);
     v.sort();
     v
 }
@@ -209,6 +214,9 @@ fn every_mission_passes_check() {
         "alr-depth-sensor.yaml",
         "ah1-thruster-loss.yaml",
         "plugin-fault.yaml",
+        "as5-plane-stuck.yaml",
+        "three-legs.yaml",
+        "no-go-detour.yaml",
     ] {
         assert!(
             all.iter().any(|p| p.ends_with(name)),
