@@ -1,7 +1,7 @@
 //! Every plugin file in the default catalogue (`seahelm plugins --json`) passes every check
-//! of `seahelm conformance` that concerns it (issue 6, acceptance): a skip counts as a pass
-//! only where it is listed with its reason. The catalogue holds the standard plugins only: no
-//! fixture lands where the executive looks by default.
+//! of `seahelm conformance` that concerns it: a skip counts as a pass only where it is listed
+//! with its reason. The catalogue holds the standard plugins only: no fixture lands where the
+//! executive looks by default.
 //!
 //! Needs the README's build first (`cargo build --release --workspace`), which puts the
 //! standard plugins beside `seahelm` in target/<profile>.
