@@ -13,4 +13,4 @@ pub mod report;
 pub mod run;
 pub mod sim;
 pub mod telemetry;
-pub mod vehicle;
+pub use seahelm_vehicle as vehicle;
