@@ -3,14 +3,18 @@
 
 pub mod cli;
 pub mod conformance;
-pub mod events;
+pub use seahelm_common::events;
 pub mod gnc;
 pub mod helm;
 pub mod mission;
-pub mod navigation;
+pub use seahelm_navigation as navigation;
 pub mod plugins;
 pub mod report;
 pub mod run;
 pub mod sim;
 pub mod telemetry;
 pub use seahelm_vehicle as vehicle;
+
+/// The navigation flown against the simulator (the navigation crate never imports it).
+#[cfg(test)]
+mod navigation_tests;

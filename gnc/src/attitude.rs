@@ -3,6 +3,30 @@
 
 use nalgebra::{Matrix3, Vector3};
 
+/// R(Θ) = R_z(ψ)·R_y(θ)·R_x(φ), the rotation {b} → {n} for ZYX Euler angles (Fossen 2002):
+/// a body-frame vector v_b is v_n = R(Θ)·v_b in NED.
+pub fn rotation(phi: f64, theta: f64, psi: f64) -> Matrix3<f64> {
+    let (sf, cf) = phi.sin_cos();
+    let (st, ct) = theta.sin_cos();
+    let (ss, cs) = psi.sin_cos();
+    rotation_from(sf, cf, st, ct, ss, cs)
+}
+
+/// R(Θ) from the sines and cosines of φ, θ, ψ.
+pub fn rotation_from(sf: f64, cf: f64, st: f64, ct: f64, ss: f64, cs: f64) -> Matrix3<f64> {
+    Matrix3::new(
+        cs * ct,
+        -ss * cf + cs * st * sf,
+        ss * sf + cs * cf * st,
+        ss * ct,
+        cs * cf + sf * st * ss,
+        -cs * sf + st * ss * cf,
+        -st,
+        ct * sf,
+        ct * cf,
+    )
+}
+
 /// Largest |θ| at which J2 is evaluated, rad (85°). See [`j2`].
 pub const J2_PITCH_LIMIT_RAD: f64 = 85.0 * std::f64::consts::PI / 180.0;
 

@@ -77,28 +77,7 @@ fn skew_cross(a: &Vector3<f64>, b: &Vector3<f64>) -> Vector3<f64> {
     a.cross(b)
 }
 
-/// R(Θ) = R_z(ψ)·R_y(θ)·R_x(φ): {b} → {n}.
-pub fn rotation(phi: f64, theta: f64, psi: f64) -> Matrix3<f64> {
-    let (sf, cf) = phi.sin_cos();
-    let (st, ct) = theta.sin_cos();
-    let (ss, cs) = psi.sin_cos();
-    rotation_from(sf, cf, st, ct, ss, cs)
-}
-
-/// R(Θ) from the sines and cosines of φ, θ, ψ.
-fn rotation_from(sf: f64, cf: f64, st: f64, ct: f64, ss: f64, cs: f64) -> Matrix3<f64> {
-    Matrix3::new(
-        cs * ct,
-        -ss * cf + cs * st * sf,
-        ss * sf + cs * cf * st,
-        ss * ct,
-        cs * cf + sf * st * ss,
-        -cs * sf + st * ss * cf,
-        -st,
-        ct * sf,
-        ct * cf,
-    )
-}
+pub use seahelm_gnc::attitude::{rotation, rotation_from};
 
 /// The forces the plant evaluates besides τ from h(u); returned for telemetry and tests.
 #[derive(Debug, Clone, Copy, Default)]

@@ -3,7 +3,7 @@
 //! strafe on AH-1 — and to drive navigation tests over long runs.
 
 use super::{Simulator, Truth};
-use crate::sim::sensors::wrap_pi;
+use seahelm_gnc::angle::wrap_pi;
 use seahelm_plugin_api::MAX_EFFECTORS;
 
 /// ALR autopilot: fixed propeller speed; cascaded depth → pitch (P) → sternplanes (PD);

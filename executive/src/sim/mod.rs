@@ -19,7 +19,7 @@ pub mod actuators;
 pub mod dynamics;
 pub mod environment;
 pub mod faults;
-pub mod rng;
+pub use seahelm_common::rng;
 pub mod sensors;
 
 pub use environment::{
@@ -345,7 +345,7 @@ impl Simulator {
             wrench += p.columns[i] * *f;
         }
         self.wrench = wrench;
-        self.x[5] = sensors::wrap_pi(self.x[5]);
+        self.x[5] = seahelm_gnc::angle::wrap_pi(self.x[5]);
         self.apply_boundaries();
         self.time += dt;
         let gps_depth = self

@@ -7,95 +7,11 @@
 //! not change another's noise.
 
 use super::faults::SensorId;
-use super::rng::Rng;
-use crate::navigation::geodesy::TangentPlane;
+pub use seahelm_common::readings::*;
+use seahelm_common::geodesy::TangentPlane;
+use seahelm_common::rng::Rng;
+use seahelm_gnc::angle::wrap_pi;
 use crate::vehicle::{SensorSuite, Vehicle};
-use seahelm_plugin_api::MAX_EFFECTORS;
-
-/// Pressure depth.
-#[derive(Debug, Clone, Copy, PartialEq)]
-pub struct DepthReading {
-    pub time_s: f64,
-    /// Depth, m, positive down.
-    pub depth_m: f64,
-}
-
-/// AHRS / compass.
-#[derive(Debug, Clone, Copy, PartialEq)]
-pub struct AhrsReading {
-    pub time_s: f64,
-    /// ZYX Euler angles [φ, θ, ψ], rad, ψ in (−π, π] from North.
-    pub euler_rad: [f64; 3],
-    /// Body rates [p, q, r], rad/s.
-    pub rates_radps: [f64; 3],
-}
-
-/// DVL bottom track.
-#[derive(Debug, Clone, Copy, PartialEq)]
-pub struct DvlReading {
-    pub time_s: f64,
-    /// True when the seabed is within [min_range, max_range]; otherwise the other fields are
-    /// NaN (no bottom track).
-    pub bottom_lock: bool,
-    /// Velocity over ground in {b}, m/s.
-    pub velocity_body_mps: [f64; 3],
-    /// Altitude above the seabed, m.
-    pub altitude_m: f64,
-}
-
-/// Integrated INS solution.
-#[derive(Debug, Clone, Copy, PartialEq)]
-pub struct InsReading {
-    pub time_s: f64,
-    /// The INS's own validity flag.
-    pub valid: bool,
-    pub lat_deg: f64,
-    pub lon_deg: f64,
-    pub depth_m: f64,
-    pub euler_rad: [f64; 3],
-    /// Over ground, {b}, m/s.
-    pub velocity_body_mps: [f64; 3],
-    pub rates_radps: [f64; 3],
-}
-
-/// A GPS or USBL position fix.
-#[derive(Debug, Clone, Copy, PartialEq)]
-pub struct PositionFix {
-    pub time_s: f64,
-    pub lat_deg: f64,
-    pub lon_deg: f64,
-    /// Depth of the fix, m (0 for GPS).
-    pub depth_m: f64,
-}
-
-/// Everything the sensors produced on one call of [`super::Simulator::sensors`].
-#[derive(Debug, Clone, Copy, PartialEq)]
-pub struct SensorReadings {
-    pub time_s: f64,
-    pub depth: Option<DepthReading>,
-    pub ahrs: Option<AhrsReading>,
-    pub dvl: Option<DvlReading>,
-    pub ins: Option<InsReading>,
-    pub gps: Option<PositionFix>,
-    pub usbl: Option<PositionFix>,
-    /// Measured actuator positions (shaft speed rad/s, deflection rad), by effector index,
-    /// with the noise of `sensors.actuator_feedback`: the propeller speed that the
-    /// navigation's steady-state model uses, and what the fault detection (gnc/fdi.rs) checks.
-    pub actuator_positions: [f64; MAX_EFFECTORS],
-}
-
-impl SensorReadings {
-    pub const EMPTY: SensorReadings = SensorReadings {
-        time_s: 0.0,
-        depth: None,
-        ahrs: None,
-        dvl: None,
-        ins: None,
-        gps: None,
-        usbl: None,
-        actuator_positions: [0.0; MAX_EFFECTORS],
-    };
-}
 
 /// The truth a sensor samples.
 #[derive(Debug, Clone, Copy, PartialEq, Default)]
@@ -142,16 +58,6 @@ struct LastReadings {
     ins: Option<InsReading>,
     gps: Option<PositionFix>,
     usbl: Option<PositionFix>,
-}
-
-/// Wraps an angle to (−π, π].
-pub fn wrap_pi(a: f64) -> f64 {
-    let w = (a + std::f64::consts::PI).rem_euclid(std::f64::consts::TAU) - std::f64::consts::PI;
-    if w <= -std::f64::consts::PI {
-        w + std::f64::consts::TAU
-    } else {
-        w
-    }
 }
 
 impl SensorModels {

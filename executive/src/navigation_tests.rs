@@ -1,4 +1,7 @@
-use super::*;
+use crate::navigation::*;
+use crate::navigation::geodesy::GeoPoint;
+use abi_stable::std_types::ROption;
+use seahelm_common::readings::SensorReadings;
 use crate::sim::harness::AlrAutopilot;
 use crate::sim::sensors::{AhrsReading, DepthReading, DvlReading, PositionFix};
 use crate::sim::tests::vehicle;

@@ -1,6 +1,6 @@
 //! Geodesy checked against two independent computations: the WGS-84 ECEF→ENU rotation as
 //! written in textbooks, and Vincenty's inverse geodesic on the ellipsoid.
-use super::geodesy::*;
+use super::*;
 use approx::assert_relative_eq;
 
 /// Vincenty (1975) inverse: distance (m) and initial azimuth (rad from north) between two

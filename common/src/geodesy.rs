@@ -116,3 +116,7 @@ impl TangentPlane {
         (lat.to_degrees(), lon.to_degrees(), ned[2])
     }
 }
+
+#[cfg(test)]
+#[path = "geodesy_tests.rs"]
+mod tests;

@@ -20,11 +20,11 @@
 //! depth sensor (or the INS). Non-finite readings are rejected (treated as missing). Every
 //! change of source is a [`NavEvent::SourceChanged`]; fused fixes are events too.
 
-pub mod geodesy;
+pub use seahelm_common::geodesy;
 
-use crate::sim::sensors::{wrap_pi, AhrsReading, DvlReading, InsReading};
-use crate::sim::SensorReadings;
-use crate::vehicle::Vehicle;
+use seahelm_gnc::angle::wrap_pi;
+use seahelm_common::readings::{AhrsReading, DvlReading, InsReading, SensorReadings};
+use seahelm_vehicle::Vehicle;
 use abi_stable::std_types::ROption;
 use geodesy::{GeoPoint, TangentPlane};
 pub use seahelm_plugin_api::{NavSource, NavState};
@@ -217,7 +217,7 @@ impl Navigator {
                 // (4): propagate with the attitude and velocity estimated at the previous tick
                 if s.source != NavSource::Invalid {
                     let [phi, theta, psi] = s.euler_rad;
-                    let rot = crate::sim::dynamics::rotation(phi, theta, psi);
+                    let rot = seahelm_gnc::attitude::rotation(phi, theta, psi);
                     let d = rot * nalgebra::Vector3::from(s.velocity_body_mps) * dt;
                     s.position_ned_m[0] += d[0];
                     s.position_ned_m[1] += d[1];
@@ -296,7 +296,3 @@ impl Navigator {
     }
 }
 
-#[cfg(test)]
-mod geodesy_tests;
-#[cfg(test)]
-mod tests;

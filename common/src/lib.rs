@@ -1,0 +1,11 @@
+//! Plain types every layer of Seahelm shares: what the sensors report ([`readings`]), the
+//! mission's geodetic frame ([`geodesy`]), the seeded random source ([`rng`]) and the events a
+//! flight reports ([`events`]).
+//!
+//! This crate holds data and conventions only: no I/O, no plugins, no knowledge of the
+//! simulator or of a link. The paper's formulas live in `seahelm-gnc`.
+
+pub mod events;
+pub mod geodesy;
+pub mod readings;
+pub mod rng;
