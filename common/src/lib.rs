@@ -7,5 +7,6 @@
 
 pub mod events;
 pub mod geodesy;
+pub mod plugin_slot;
 pub mod readings;
 pub mod rng;

@@ -6,7 +6,7 @@ pub mod conformance;
 pub use seahelm_common::events;
 pub mod gnc;
 pub mod helm;
-pub mod mission;
+pub use seahelm_mission as mission;
 pub use seahelm_navigation as navigation;
 pub mod plugins;
 pub mod report;

@@ -473,18 +473,7 @@ impl Default for NavigationSpec {
     }
 }
 
-/// A plugin chosen for one slot, with its parameters (passed to the plugin as JSON).
-#[derive(Debug, Clone, PartialEq, Serialize, Deserialize, JsonSchema)]
-#[serde(deny_unknown_fields)]
-pub struct PluginSlot {
-    pub plugin: String,
-    #[serde(default)]
-    #[schemars(with = "BTreeMap<String, Value>")]
-    pub params: Map<String, Value>,
-    /// Plugin id to use if this one faults.
-    #[serde(default)]
-    pub fallback: Option<String>,
-}
+pub use seahelm_common::plugin_slot::PluginSlot;
 
 /// Default guidance mode per plane (Sec. 4.3).
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize, JsonSchema)]

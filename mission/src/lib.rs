@@ -6,7 +6,7 @@
 //! 1. [`spec`]: the file as written, every mapping denying unknown keys, units parsed;
 //! 2. [`expand`]: subtrees inlined (cycles caught), parameters substituted, lawnmowers turned
 //!    into tracks, defaults merged, positions converted to {n}, ranges checked;
-//! 3. `seahelm check` ([`crate::cli::check`]) adds what needs the vehicle and the plugins.
+//! 3. `seahelm check` adds what needs the vehicle and the plugins.
 
 pub mod error;
 pub mod expand;

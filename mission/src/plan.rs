@@ -274,7 +274,7 @@ pub struct Plan {
     /// No-go zones of `avoidance.no_go_zones`, validated simple polygons in {n}.
     pub no_go_zones: Vec<NoGoZone>,
     /// Avoidance strategies the mission adds after the vehicle's (`avoidance.strategies`).
-    pub avoidance_strategies: Vec<crate::vehicle::PluginSlot>,
+    pub avoidance_strategies: Vec<seahelm_common::plugin_slot::PluginSlot>,
     /// Guidance-mode plugin ids (`seahelm.guidance.*`); [`ModeIds`] index this table.
     pub modes: Vec<String>,
     pub guidance: GuidanceSettings,
