@@ -1,0 +1,17 @@
+//! `actuators_available`: SUCCESS when every listed effector (vehicle-file order) is
+//! available.
+
+use super::status;
+use crate::{HelmInputs, Status};
+
+/// Bit mask of the available effectors.
+pub fn mask(available: &[bool; seahelm_plugin_api::MAX_EFFECTORS]) -> u16 {
+    available
+        .iter()
+        .enumerate()
+        .fold(0u16, |m, (i, &a)| if a { m | (1 << i) } else { m })
+}
+
+pub(crate) fn check(inp: &HelmInputs, required: u16) -> Status {
+    status(mask(&inp.actuators_available) & required == required)
+}

@@ -1,0 +1,561 @@
+//! The helm (Sec. 4): the mission executive. Every tick it
+//! 1. runs the health checks and applies any countermeasure that became due
+//!    (warn → skip the behaviour → abort: fly the abort branch through the normal chain →
+//!    emergency: raise [`HelmOutput::emergency`], which the caller turns into the vehicle
+//!    file's direct actuator settings);
+//! 2. decides on a path recommended by deliberative avoidance (Sec. 4.2) by the mission's
+//!    policy: accept (fly it as a detour, then resume), or reject and skip or abort;
+//! 3. ticks the behaviour tree (or the detour, or the abort branch), whose running behaviour
+//!    writes the goal, constraints and guidance modes.
+//!
+//! The helm is a pure state machine: time and every measurement come in [`HelmInputs`]; it
+//! reads no clock, does no I/O and, after [`Helm::new`], allocates nothing — the trees are
+//! flat arenas and the event and behaviour logs are bounded queues the caller drains.
+
+pub mod behaviours;
+pub mod conditions;
+pub mod controls;
+pub mod decorators;
+pub mod dot;
+pub mod events;
+pub mod health;
+pub mod reference;
+mod status;
+mod tree;
+
+pub use events::{BehaviourRecord, EndStatus, Event, EventKind, NO_SUBJECT};
+pub use status::Status;
+
+use seahelm_mission::plan::{Action, ModeIds, Plan, RecommendationPolicy};
+use seahelm_mission::Mission;
+use events::{Logs, Ring};
+use health::Health;
+use seahelm_plugin_api::{Constraints, Goal, GuidanceFeedback, NavState, Path, MAX_EFFECTORS};
+use tree::{Ctx, Tree};
+
+/// Capacity of the event queue: drained every tick by the caller, it never fills.
+pub const EVENT_CAPACITY: usize = 4096;
+/// Capacity of the behaviour log queue.
+pub const BEHAVIOUR_LOG_CAPACITY: usize = 1024;
+
+/// Everything the helm reads on one tick.
+#[derive(Debug, Clone, Copy)]
+pub struct HelmInputs<'a> {
+    /// Mission time, s (monotonic; the first tick's time is the mission start).
+    pub t: f64,
+    /// The navigation estimate (Sec. 4.1), {n} NED.
+    pub nav: NavState,
+    /// Guidance feedback of the previous tick: depth error (2), range to go (3), cross-track.
+    pub feedback: GuidanceFeedback,
+    /// Raw depth-sensor reading, m positive down, and the sensor's validity flag.
+    pub depth_sensor_m: f64,
+    pub depth_sensor_valid: bool,
+    /// Availability ε_i of each effector, vehicle-file order (Sec. 4.5).
+    pub actuators_available: [bool; MAX_EFFECTORS],
+    /// A plugin of the chain reported a fault on the previous tick.
+    pub plugin_faulted: bool,
+    /// Age of the last GPS fix, s; `f64::INFINITY` when there has been none.
+    pub gps_fix_age_s: f64,
+    /// A leak detector is wet.
+    pub leak: bool,
+    /// A path proposed by a deliberative avoidance strategy on this tick.
+    pub recommendation: Option<&'a Path>,
+}
+
+impl HelmInputs<'_> {
+    /// Healthy inputs at time `t` with the navigation estimate `nav`: depth sensor reading
+    /// the navigation depth, every actuator available, no fault, no fix, no leak.
+    pub fn nominal(t: f64, nav: NavState) -> HelmInputs<'static> {
+        HelmInputs {
+            t,
+            nav,
+            feedback: GuidanceFeedback::NONE,
+            depth_sensor_m: nav.position_ned_m[2],
+            depth_sensor_valid: true,
+            actuators_available: [true; MAX_EFFECTORS],
+            plugin_faulted: false,
+            gps_fix_age_s: f64::INFINITY,
+            leak: false,
+            recommendation: None,
+        }
+    }
+}
+
+/// How the mission ended.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash)]
+pub enum Outcome {
+    /// The mission tree succeeded.
+    Completed,
+    /// A countermeasure or a rejected recommendation aborted; the abort branch succeeded.
+    Aborted,
+    /// The emergency flag was raised.
+    Emergency,
+    /// The mission tree failed; the abort branch succeeded.
+    Failed,
+}
+
+impl Outcome {
+    pub fn name(self) -> &'static str {
+        match self {
+            Outcome::Completed => "completed",
+            Outcome::Aborted => "aborted",
+            Outcome::Emergency => "emergency",
+            Outcome::Failed => "failed",
+        }
+    }
+}
+
+/// What the helm is doing.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum Phase {
+    Mission,
+    /// Flying an accepted recommendation; the interrupted behaviour resumes after it.
+    Detour,
+    /// Flying the abort branch.
+    Abort,
+    Emergency,
+    /// Finished: `outcome` is set.
+    Done,
+}
+
+/// What the helm writes on one tick.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct HelmOutput {
+    pub goal: Goal,
+    pub constraints: Constraints,
+    /// Guidance modes, as indices into [`Helm::modes`].
+    pub modes: ModeIds,
+    /// Drive the vehicle file's emergency actuator settings, bypassing the chain.
+    pub emergency: bool,
+    /// Node id of the running behaviour ([`Helm::node_path`]), if any.
+    pub active: Option<u32>,
+    pub outcome: Option<Outcome>,
+    pub phase: Phase,
+}
+
+/// State shared by every node during a tick.
+#[derive(Debug, Clone)]
+pub(crate) struct Shared {
+    pub out: HelmOutput,
+    pub logs: Logs,
+    pub last_destination: Option<[f64; 2]>,
+    pub skip_pending: bool,
+    pub t_start: f64,
+}
+
+#[derive(Debug, Clone, Copy)]
+struct Detour {
+    path: Path,
+    next: usize,
+    from: [f64; 2],
+    goal: Goal,
+    constraints: Constraints,
+    modes: ModeIds,
+}
+
+/// The mission executive of one mission run.
+#[derive(Debug, Clone)]
+pub struct Helm {
+    main: Tree,
+    abort: Tree,
+    health: Health,
+    policy: RecommendationPolicy,
+    paths: Vec<String>,
+    modes: Vec<String>,
+    sh: Shared,
+    detour: Option<Detour>,
+    pending: Outcome,
+    started: bool,
+}
+
+impl Helm {
+    /// Builds the helm of a loaded mission.
+    pub fn new(mission: &Mission) -> Helm {
+        Helm::from_plan(&mission.plan)
+    }
+
+    /// Builds the helm of an expanded plan.
+    pub fn from_plan(plan: &Plan) -> Helm {
+        let mut paths = Vec::new();
+        let main = Tree::build(&plan.tree, &mut paths);
+        let abort = Tree::build(&plan.abort, &mut paths);
+        let d = &plan.default_behaviour;
+        Helm {
+            main,
+            abort,
+            health: Health::new(&plan.health),
+            policy: plan.recommendation_policy,
+            paths,
+            modes: plan.modes.clone(),
+            sh: Shared {
+                out: HelmOutput {
+                    goal: Goal {
+                        cruise_speed_mps: 0.0,
+                        ..Goal::IDLE
+                    },
+                    constraints: d.constraints,
+                    modes: d.modes,
+                    emergency: false,
+                    active: None,
+                    outcome: None,
+                    phase: Phase::Mission,
+                },
+                logs: Logs {
+                    events: Ring::with_capacity(EVENT_CAPACITY),
+                    behaviours: Ring::with_capacity(BEHAVIOUR_LOG_CAPACITY),
+                },
+                last_destination: None,
+                skip_pending: false,
+                t_start: 0.0,
+            },
+            detour: None,
+            pending: Outcome::Aborted,
+            started: false,
+        }
+    }
+
+    /// One helm tick. Allocation-free.
+    pub fn tick(&mut self, inp: &HelmInputs) -> &HelmOutput {
+        if !self.started {
+            self.started = true;
+            self.sh.t_start = inp.t;
+            let p = inp.nav.ne_m();
+            self.sh.out.goal.start_ne_m = p;
+            self.sh.out.goal.destination_ne_m = p;
+        }
+        let phase = self.sh.out.phase;
+        if matches!(phase, Phase::Done | Phase::Emergency) {
+            self.sh.out.active = None;
+            return &self.sh.out;
+        }
+        // 1. Health checks, before the mission branch.
+        if let Some(a) = self.health.update(inp, self.sh.t_start, &mut self.sh.logs) {
+            match a {
+                Action::Warn => {}
+                Action::Skip => self.skip(inp),
+                Action::Abort => self.start_abort(inp, 0.0, Outcome::Aborted),
+                Action::Emergency => self.emergency(inp),
+            }
+        }
+        // 2. Recommendations.
+        if self.sh.out.phase == Phase::Mission {
+            if let Some(p) = inp.recommendation.filter(|p| !p.points().is_empty()) {
+                self.recommendation(inp, p);
+            }
+        }
+        // 3. The tree, the detour or the abort branch.
+        self.sh.out.active = None;
+        if self.sh.out.phase == Phase::Detour {
+            self.detour_step(inp);
+        }
+        if self.sh.out.phase == Phase::Mission {
+            let mut ctx = Ctx {
+                inp,
+                sh: &mut self.sh,
+            };
+            match self.main.tick(0, &mut ctx) {
+                Status::Running => {}
+                Status::Success => {
+                    self.sh
+                        .logs
+                        .event(inp.t, EventKind::MissionCompleted, NO_SUBJECT, 0.0);
+                    self.finish(Outcome::Completed);
+                }
+                Status::Failure => {
+                    self.sh
+                        .logs
+                        .event(inp.t, EventKind::MissionFailed, NO_SUBJECT, 0.0);
+                    self.start_abort(inp, 1.0, Outcome::Failed);
+                }
+            }
+        }
+        if self.sh.out.phase == Phase::Abort {
+            let mut ctx = Ctx {
+                inp,
+                sh: &mut self.sh,
+            };
+            match self.abort.tick(0, &mut ctx) {
+                Status::Running => {}
+                Status::Success => {
+                    self.sh
+                        .logs
+                        .event(inp.t, EventKind::AbortFinished, NO_SUBJECT, 1.0);
+                    self.finish(self.pending);
+                }
+                Status::Failure => {
+                    self.sh
+                        .logs
+                        .event(inp.t, EventKind::AbortFinished, NO_SUBJECT, 0.0);
+                    self.emergency(inp);
+                }
+            }
+        }
+        &self.sh.out
+    }
+
+    fn finish(&mut self, outcome: Outcome) {
+        self.sh.out.outcome = Some(outcome);
+        self.sh.out.phase = Phase::Done;
+        self.sh.out.goal.cruise_speed_mps = 0.0;
+    }
+
+    fn skip(&mut self, inp: &HelmInputs) {
+        match self.sh.out.phase {
+            Phase::Mission => self.sh.skip_pending = true,
+            Phase::Detour => {
+                // The detour belongs to the behaviour being skipped: drop both.
+                self.detour = None;
+                self.sh.out.phase = Phase::Mission;
+                self.sh.skip_pending = true;
+                self.sh
+                    .logs
+                    .event(inp.t, EventKind::DetourCompleted, NO_SUBJECT, 0.0);
+            }
+            _ => {}
+        }
+    }
+
+    fn start_abort(&mut self, inp: &HelmInputs, why: f64, outcome: Outcome) {
+        if !matches!(self.sh.out.phase, Phase::Mission | Phase::Detour) {
+            return;
+        }
+        let mut ctx = Ctx {
+            inp,
+            sh: &mut self.sh,
+        };
+        self.main.halt(0, &mut ctx);
+        self.detour = None;
+        self.sh.skip_pending = false;
+        self.sh.out.phase = Phase::Abort;
+        self.pending = outcome;
+        self.sh
+            .logs
+            .event(inp.t, EventKind::AbortStarted, NO_SUBJECT, why);
+    }
+
+    fn emergency(&mut self, inp: &HelmInputs) {
+        let mut ctx = Ctx {
+            inp,
+            sh: &mut self.sh,
+        };
+        self.main.halt(0, &mut ctx);
+        self.abort.halt(0, &mut ctx);
+        self.detour = None;
+        self.sh.out.emergency = true;
+        self.sh.out.outcome = Some(Outcome::Emergency);
+        self.sh.out.phase = Phase::Emergency;
+        self.sh.out.active = None;
+        let p = inp.nav.ne_m();
+        self.sh.out.goal = Goal {
+            start_ne_m: p,
+            destination_ne_m: p,
+            target_depth_m: 0.0,
+            cruise_speed_mps: 0.0,
+            ..self.sh.out.goal
+        };
+        self.sh
+            .logs
+            .event(inp.t, EventKind::Emergency, NO_SUBJECT, 0.0);
+    }
+
+    fn recommendation(&mut self, inp: &HelmInputs, p: &Path) {
+        match self.policy {
+            RecommendationPolicy::Accept => {
+                self.detour = Some(Detour {
+                    path: *p,
+                    next: 0,
+                    from: inp.nav.ne_m(),
+                    goal: self.sh.out.goal,
+                    constraints: self.sh.out.constraints,
+                    modes: self.sh.out.modes,
+                });
+                self.sh.out.phase = Phase::Detour;
+                let n = p.points().len() as f64;
+                self.sh
+                    .logs
+                    .event(inp.t, EventKind::RecommendationAccepted, NO_SUBJECT, n);
+            }
+            RecommendationPolicy::Skip => {
+                self.sh
+                    .logs
+                    .event(inp.t, EventKind::RecommendationRejected, NO_SUBJECT, 0.0);
+                self.sh.skip_pending = true;
+            }
+            RecommendationPolicy::Abort => {
+                self.sh
+                    .logs
+                    .event(inp.t, EventKind::RecommendationRejected, NO_SUBJECT, 1.0);
+                self.start_abort(inp, 2.0, Outcome::Aborted);
+            }
+        }
+    }
+
+    /// Flies the accepted path point by point, each leg a track from the previous point
+    /// completed by (3), with the interrupted behaviour's depth, speed, limits and modes.
+    fn detour_step(&mut self, inp: &HelmInputs) {
+        let Some(d) = self.detour.as_mut() else {
+            self.sh.out.phase = Phase::Mission;
+            return;
+        };
+        let pts = d.path.points();
+        while d.next < pts.len() {
+            let target = pts[d.next];
+            let [n, e] = inp.nav.ne_m();
+            if (target[0] - n).hypot(target[1] - e) <= d.constraints.acceptance_radius_m {
+                d.from = target;
+                d.next += 1;
+            } else {
+                break;
+            }
+        }
+        if d.next >= pts.len() {
+            self.detour = None;
+            self.sh.out.phase = Phase::Mission;
+            self.sh
+                .logs
+                .event(inp.t, EventKind::DetourCompleted, NO_SUBJECT, 1.0);
+            return;
+        }
+        self.sh.out.goal = Goal {
+            start_ne_m: d.from,
+            destination_ne_m: pts[d.next],
+            ..d.goal
+        };
+        self.sh.out.constraints = d.constraints;
+        self.sh.out.modes = d.modes;
+    }
+
+    /// The current output (as of the last tick).
+    pub fn output(&self) -> &HelmOutput {
+        &self.sh.out
+    }
+
+    /// Events since the last drain, oldest first. Draining does not allocate.
+    pub fn drain_events(&mut self) -> impl Iterator<Item = Event> + '_ {
+        self.sh.logs.events.drain()
+    }
+
+    /// Finished behaviours since the last drain, oldest first.
+    /// The oldest queued event, removed (lets the caller format it with [`Helm::event_detail`]
+    /// while draining).
+    pub fn pop_event(&mut self) -> Option<Event> {
+        self.sh.logs.events.pop()
+    }
+
+    /// The oldest finished behaviour, removed.
+    pub fn pop_behaviour(&mut self) -> Option<BehaviourRecord> {
+        self.sh.logs.behaviours.pop()
+    }
+
+    pub fn drain_behaviour_log(&mut self) -> impl Iterator<Item = BehaviourRecord> + '_ {
+        self.sh.logs.behaviours.drain()
+    }
+
+    /// Events dropped because the queue was full (the caller drained too rarely).
+    pub fn dropped_events(&self) -> u64 {
+        self.sh.logs.events.dropped
+    }
+
+    /// Full path of a node, e.g. `tree/AS5M062/survey/leg 3`; "" for an unknown id.
+    pub fn node_path(&self, id: u32) -> &str {
+        self.paths
+            .get(id as usize)
+            .map(String::as_str)
+            .unwrap_or("")
+    }
+
+    /// Every node's path, indexed by node id (for telemetry's name table).
+    pub fn node_paths(&self) -> &[String] {
+        &self.paths
+    }
+
+    /// Path of the running behaviour.
+    pub fn active_path(&self) -> Option<&str> {
+        self.sh.out.active.map(|id| self.node_path(id))
+    }
+
+    /// The guidance-mode plugin ids; [`ModeIds`] index this table.
+    pub fn modes(&self) -> &[String] {
+        &self.modes
+    }
+
+    /// Name of health check `i`.
+    pub fn check_name(&self, i: u32) -> &str {
+        self.health
+            .checks
+            .get(i as usize)
+            .map(|c| c.name.as_str())
+            .unwrap_or("")
+    }
+
+    /// Health-check states, in mission order.
+    pub fn check_states(&self) -> &[health::CheckState] {
+        &self.health.state
+    }
+
+    /// Human-readable detail of an event (allocates: call off the tick path).
+    pub fn event_detail(&self, e: &Event) -> String {
+        let subject = if e.subject == NO_SUBJECT {
+            String::new()
+        } else if e.kind.subject_is_check() {
+            self.check_name(e.subject).to_string()
+        } else {
+            self.node_path(e.subject).to_string()
+        };
+        let level = |v: f64| match v as i64 {
+            0 => "warn",
+            1 => "skip",
+            2 => "abort",
+            _ => "emergency",
+        };
+        match e.kind {
+            EventKind::BehaviourEnded => format!(
+                "{subject}: {}",
+                match e.value as i64 {
+                    1 => "success",
+                    0 => "failure",
+                    _ => "halted",
+                }
+            ),
+            EventKind::BehaviourTimeout => format!(
+                "{subject}: timeout expired, counted as {}",
+                if e.value > 0.5 { "success" } else { "failure" }
+            ),
+            EventKind::TimeoutExpired => format!("{subject}: {} s elapsed, child halted", e.value),
+            EventKind::Retry => format!("{subject}: attempt {}", e.value),
+            EventKind::HealthTripped => {
+                format!("{subject}: tripped, countermeasure {}", level(e.value))
+            }
+            EventKind::HealthEscalated => format!("{subject}: escalated to {}", level(e.value)),
+            EventKind::AbortStarted => format!(
+                "abort branch started ({})",
+                match e.value as i64 {
+                    0 => "countermeasure",
+                    1 => "mission tree failed",
+                    _ => "recommendation rejected",
+                }
+            ),
+            EventKind::RecommendationAccepted => format!("detour of {} points accepted", e.value),
+            EventKind::RecommendationRejected => format!(
+                "recommended path rejected: {}",
+                if e.value > 0.5 {
+                    "abort"
+                } else {
+                    "skip behaviour"
+                }
+            ),
+            EventKind::AbortFinished => format!(
+                "abort branch {}",
+                if e.value > 0.5 {
+                    "succeeded"
+                } else {
+                    "failed: emergency"
+                }
+            ),
+            _ => subject,
+        }
+    }
+}
+
+#[cfg(test)]
+mod tests;
