@@ -8,7 +8,7 @@ pub mod gnc;
 pub use seahelm_helm as helm;
 pub use seahelm_mission as mission;
 pub use seahelm_navigation as navigation;
-pub mod plugins;
+pub use seahelm_host as plugins;
 pub mod report;
 pub mod run;
 pub mod sim;

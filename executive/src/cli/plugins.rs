@@ -17,7 +17,7 @@ pub fn run(cli: &Cli, args: &Args) -> Status {
         Ok(r) => r,
         Err(e) => {
             eprintln!("error: {e}");
-            return e.status();
+            return Status::BadInput;
         }
     };
     let catalogue = registry.catalogue();

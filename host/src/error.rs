@@ -1,9 +1,9 @@
 //! Everything that can go wrong finding, loading, trusting and constructing a plugin.
 //!
-//! Every variant names the file (and the plugin id where there is one) and maps to exit
-//! status 2: a plugin problem is always a configuration problem, never a crash.
+//! Every variant names the file (and the plugin id where there is one). A plugin problem is
+//! always a configuration problem, never a crash: the command line reports each as bad input
+//! (exit status 2).
 
-use crate::cli::Status;
 use seahelm_plugin_api::{PluginError, PluginKind};
 use std::path::PathBuf;
 
@@ -130,13 +130,6 @@ pub enum PluginLoadError {
         file: PathBuf,
         error: PluginError,
     },
-}
-
-impl PluginLoadError {
-    /// Every plugin problem is bad input or configuration.
-    pub fn status(&self) -> Status {
-        Status::BadInput
-    }
 }
 
 fn kind_word(kind: Option<PluginKind>) -> &'static str {
