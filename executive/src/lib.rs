@@ -11,10 +11,6 @@ pub use seahelm_navigation as navigation;
 pub use seahelm_host as plugins;
 pub mod report;
 pub mod run;
-pub mod sim;
+pub use seahelm_sim as sim;
 pub mod telemetry;
 pub use seahelm_vehicle as vehicle;
-
-/// The navigation flown against the simulator (the navigation crate never imports it).
-#[cfg(test)]
-mod navigation_tests;

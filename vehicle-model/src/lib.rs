@@ -4,10 +4,12 @@
 //! Body frame {b}: SNAME (x forward, y starboard, z down), origin at the CG. Internally all
 //! angles are radians; the file's `_deg` keys are converted once, here.
 
+pub mod actuator;
 mod error;
 mod locate;
 mod spec;
 
+pub use actuator::ActuatorModel;
 pub use error::VehicleError;
 pub use spec::*;
 

@@ -43,11 +43,10 @@
 
 use super::chain::EffectorSlot;
 use crate::events::EventLog;
+pub use crate::vehicle::actuator::{ActuatorModel, MODEL_STEP_S};
 use crate::vehicle::{Effector, FaultDetectionSpec};
 use seahelm_plugin_api::{FlowState, MAX_EFFECTORS};
 
-/// Largest sub-step of the reference model, s.
-pub const MODEL_STEP_S: f64 = 0.01;
 /// Measured positions kept for the classification (one per control tick).
 pub const WINDOW: usize = 10;
 
@@ -76,59 +75,6 @@ impl Diagnosis {
     }
 }
 
-/// The reference model of one healthy actuator: first-order lag with a rate limit, within
-/// its bounds (the same law as the simulator's actuators, from the same vehicle file).
-#[derive(Debug, Clone, Copy, PartialEq)]
-pub struct ActuatorModel {
-    /// [u_min, u_max], rad or rad/s.
-    pub bounds: [f64; 2],
-    /// ρ, rad/s or rad/s².
-    pub rate: f64,
-    /// T, s (0: no lag).
-    pub tau: f64,
-}
-
-impl ActuatorModel {
-    pub fn from_effector(e: &Effector) -> ActuatorModel {
-        ActuatorModel {
-            bounds: e.bounds,
-            rate: e.rate_limit,
-            tau: e.time_constant_s,
-        }
-    }
-
-    /// u after `dt` s under `cmd` from `from`, in sub-steps h ≤ [`MODEL_STEP_S`]; a
-    /// non-finite command holds the position (as the actuator's driver rejects it).
-    pub fn advance(&self, from: f64, cmd: f64, dt: f64) -> f64 {
-        if !(dt.is_finite() && dt > 0.0) {
-            return from;
-        }
-        let cmd = if cmd.is_finite() { cmd } else { from };
-        let steps = (dt / MODEL_STEP_S - 1e-9).ceil().max(1.0);
-        let h = dt / steps;
-        let gain = if self.tau > 0.0 {
-            1.0 - (-h / self.tau).exp()
-        } else {
-            1.0
-        };
-        let target = cmd.clamp(self.bounds[0], self.bounds[1]);
-        let max = self.rate * h;
-        let mut u = from;
-        for _ in 0..steps as usize {
-            u = (u + ((target - u) * gain).clamp(-max, max)).clamp(self.bounds[0], self.bounds[1]);
-        }
-        u
-    }
-
-    pub fn range(&self) -> f64 {
-        self.bounds[1] - self.bounds[0]
-    }
-
-    /// u₀: zero clamped into the bounds.
-    pub fn neutral(&self) -> f64 {
-        0.0f64.clamp(self.bounds[0], self.bounds[1])
-    }
-}
 
 /// Detector settings (from the vehicle file's `fault_detection`).
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -303,14 +249,7 @@ pub struct Fdi {
 
 impl Fdi {
     pub fn new(effectors: &[Effector], config: FdiConfig) -> Fdi {
-        let blank = Channel::new(
-            ActuatorModel {
-                bounds: [0.0, 0.0],
-                rate: 0.0,
-                tau: 0.0,
-            },
-            &config,
-        );
+        let blank = Channel::new(ActuatorModel::NONE, &config);
         let mut channels = [blank; MAX_EFFECTORS];
         let mut thruster = [false; MAX_EFFECTORS];
         for (i, e) in effectors.iter().take(MAX_EFFECTORS).enumerate() {

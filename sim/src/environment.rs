@@ -3,7 +3,7 @@
 //! The `simulation:` section of a mission or scenario file deserialises into
 //! [`EnvironmentSpec`] (and a list of [`super::Fault`]s); [`Environment`] is its loaded form.
 
-use crate::navigation::geodesy::GeoPoint;
+use seahelm_common::geodesy::GeoPoint;
 use schemars::JsonSchema;
 use serde::{Deserialize, Serialize};
 use std::path::Path;

@@ -72,7 +72,7 @@ impl Ah1Autopilot {
         };
         let f = inv * tau;
         for (i, e) in v.effectors.iter().enumerate() {
-            if let crate::vehicle::EffectorPhysics::Thruster(th) = e.physics {
+            if let seahelm_vehicle::EffectorPhysics::Thruster(th) = e.physics {
                 out[i] = th.command(f[i]).clamp(e.bounds[0], e.bounds[1]);
             }
         }

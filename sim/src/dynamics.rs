@@ -16,7 +16,7 @@
 //! - Everything here is energy-consistent: νᵀC(ν)ν = 0, damping, cross-flow drag and fin
 //!   incidence lift only remove energy, hull lift is perpendicular to the flow.
 
-use crate::vehicle::{EffectorPhysics, Vehicle};
+use seahelm_vehicle::{EffectorPhysics, Vehicle};
 use nalgebra::{Matrix3, SMatrix, SVector, Vector3};
 use seahelm_plugin_api::MAX_EFFECTORS;
 
@@ -65,7 +65,7 @@ pub struct Plant {
     /// ½ρ·D·C_dc·dx per strip, and the strip centres (x from the CG).
     pub(crate) cross_k: f64,
     pub(crate) strip_x: [f64; STRIPS],
-    pub(crate) fixed_fins: [Fin; crate::vehicle::MAX_FIXED_FINS],
+    pub(crate) fixed_fins: [Fin; seahelm_vehicle::MAX_FIXED_FINS],
     pub(crate) n_fixed: usize,
     pub(crate) n: usize,
     pub(crate) phys: [Phys; MAX_EFFECTORS],
@@ -123,10 +123,10 @@ impl Plant {
             ),
             None => (0.0, 0.0),
         };
-        let mut fixed_fins = [Fin::default(); crate::vehicle::MAX_FIXED_FINS];
+        let mut fixed_fins = [Fin::default(); seahelm_vehicle::MAX_FIXED_FINS];
         let mut n_fixed = 0;
         if let Some(h) = &s.hull {
-            for f in h.fixed_fins.iter().take(crate::vehicle::MAX_FIXED_FINS) {
+            for f in h.fixed_fins.iter().take(seahelm_vehicle::MAX_FIXED_FINS) {
                 fixed_fins[n_fixed] = Fin {
                     position: Vector3::from(f.position_m),
                     normal: Vector3::from(f.normal),

@@ -11,7 +11,7 @@ pub use seahelm_common::readings::*;
 use seahelm_common::geodesy::TangentPlane;
 use seahelm_common::rng::Rng;
 use seahelm_gnc::angle::wrap_pi;
-use crate::vehicle::{SensorSuite, Vehicle};
+use seahelm_vehicle::{SensorSuite, Vehicle};
 
 /// The truth a sensor samples.
 #[derive(Debug, Clone, Copy, PartialEq, Default)]

@@ -2,7 +2,7 @@
 
 use super::tests::vehicle;
 use super::*;
-use crate::navigation::geodesy::TangentPlane;
+use seahelm_common::geodesy::TangentPlane;
 
 /// ALR with every noise and bias set to zero, so readings can be compared with the truth.
 fn quiet_alr() -> Vehicle {

@@ -1,11 +1,11 @@
-use crate::navigation::*;
-use crate::navigation::geodesy::GeoPoint;
+use seahelm_navigation::*;
+use seahelm_common::geodesy::GeoPoint;
 use abi_stable::std_types::ROption;
 use seahelm_common::readings::SensorReadings;
-use crate::sim::harness::AlrAutopilot;
-use crate::sim::sensors::{AhrsReading, DepthReading, DvlReading, PositionFix};
-use crate::sim::tests::vehicle;
-use crate::sim::{Environment, Fault, FaultKind, Seabed, SensorId, Simulator};
+use crate::harness::AlrAutopilot;
+use crate::sensors::{AhrsReading, DepthReading, DvlReading, PositionFix};
+use crate::tests::vehicle;
+use crate::{Environment, Fault, FaultKind, Seabed, SensorId, Simulator};
 use approx::assert_relative_eq;
 
 const ORIGIN: GeoPoint = GeoPoint {
@@ -442,7 +442,7 @@ fn a_usbl_fix_is_fused_like_gps_and_ignored_under_the_ins() {
     // with a valid INS the INS position is used directly and fixes are not fused on top
     let (ilat, ilon, _) = nav.plane().to_geodetic([7.0, 8.0, 0.0]);
     let mut r = dr_readings(2.0, 0.0, [0.0; 3]);
-    r.ins = Some(crate::sim::InsReading {
+    r.ins = Some(crate::InsReading {
         time_s: 2.0,
         valid: true,
         lat_deg: ilat,

@@ -1,29 +1,27 @@
 //! Actuator dynamics and actuator faults (Sec. 4.5).
 //!
-//! Each actuator follows its command through a first-order lag with a rate limit:
-//! u̇ = clamp((u_cmd − u)/T, −ρ, ρ), discretised exactly for the lag (u += (u_cmd − u)(1 −
-//! e^(−dt/T))) and then rate-clamped, and always kept within [u_min, u_max]. Positions are held
-//! over one RK4 step.
+//! Each healthy actuator follows its command by the vehicle's actuator law
+//! ([`seahelm_vehicle::actuator`]: a first-order lag with a rate limit, within its bounds).
+//! Positions are held over one RK4 step.
 //!
 //! The simulator does not decide availability: it reports the measured positions (with the
 //! noise of `sensors.actuator_feedback`), and the executive's fault detection
-//! (`gnc/fdi.rs`) compares them with its own reference model of each healthy actuator.
+//!  compares them with its own reference model of each healthy actuator.
 
-use crate::vehicle::{Effector, EffectorPhysics};
+use seahelm_vehicle::{ActuatorModel, Effector, EffectorPhysics};
 use seahelm_plugin_api::MAX_EFFECTORS;
 
 #[derive(Debug, Clone, Copy, PartialEq)]
-pub(crate) enum ActuatorFault {
+pub enum ActuatorFault {
     None,
     Dead,
     Stuck(f64),
 }
 
 #[derive(Debug, Clone, Copy)]
-pub(crate) struct Actuator {
-    pub bounds: [f64; 2],
-    pub rate: f64,
-    pub tau: f64,
+pub struct Actuator {
+    /// The law it follows while healthy.
+    pub law: ActuatorModel,
     pub thruster: bool,
     pub position: f64,
     pub fault: ActuatorFault,
@@ -35,13 +33,11 @@ pub(crate) struct Actuator {
 
 impl Actuator {
     pub fn new(e: &Effector) -> Actuator {
-        let neutral = 0.0f64.clamp(e.bounds[0], e.bounds[1]);
+        let law = ActuatorModel::from_effector(e);
         Actuator {
-            bounds: e.bounds,
-            rate: e.rate_limit,
-            tau: e.time_constant_s,
+            law,
             thruster: matches!(e.physics, EffectorPhysics::Thruster(_)),
-            position: neutral,
+            position: law.neutral(),
             fault: ActuatorFault::None,
             effectiveness: 1.0,
             gain: 0.0,
@@ -53,20 +49,9 @@ impl Actuator {
     fn lag_gain(&mut self, dt: f64) -> f64 {
         if dt != self.gain_dt {
             self.gain_dt = dt;
-            self.gain = if self.tau > 0.0 {
-                1.0 - (-dt / self.tau).exp()
-            } else {
-                1.0
-            };
+            self.gain = self.law.lag_gain(dt);
         }
         self.gain
-    }
-
-    fn follow(&self, from: f64, cmd: f64, dt: f64, gain: f64) -> f64 {
-        let target = cmd.clamp(self.bounds[0], self.bounds[1]);
-        let step = (target - from) * gain;
-        let max = self.rate * dt;
-        (from + step.clamp(-max, max)).clamp(self.bounds[0], self.bounds[1])
     }
 
     /// Advances one step under command `cmd` (non-finite commands are ignored: the actuator
@@ -75,8 +60,8 @@ impl Actuator {
         let cmd = if cmd.is_finite() { cmd } else { self.position };
         let g = self.lag_gain(dt);
         self.position = match self.fault {
-            ActuatorFault::None => self.follow(self.position, cmd, dt, g),
-            ActuatorFault::Dead if self.thruster => self.follow(self.position, 0.0, dt, g),
+            ActuatorFault::None => self.law.follow(self.position, cmd, dt, g),
+            ActuatorFault::Dead if self.thruster => self.law.follow(self.position, 0.0, dt, g),
             ActuatorFault::Dead => self.position,
             ActuatorFault::Stuck(v) => v,
         };
@@ -93,9 +78,7 @@ pub(crate) struct Actuators {
 impl Actuators {
     pub fn new(effectors: &[Effector]) -> Actuators {
         let blank = Actuator {
-            bounds: [0.0, 0.0],
-            rate: 0.0,
-            tau: 0.0,
+            law: ActuatorModel::NONE,
             thruster: false,
             position: 0.0,
             fault: ActuatorFault::None,
@@ -120,9 +103,11 @@ mod tests {
 
     fn surface() -> Actuator {
         Actuator {
-            bounds: [-0.35, 0.35],
-            rate: 0.2,
-            tau: 0.5,
+            law: ActuatorModel {
+                bounds: [-0.35, 0.35],
+                rate: 0.2,
+                tau: 0.5,
+            },
             thruster: false,
             position: 0.0,
             fault: ActuatorFault::None,
@@ -138,18 +123,14 @@ mod tests {
         // lag step: 0.3·(1 − e^(−0.01/0.5)) = 0.005941, rate cap 0.2·0.01 = 0.002
         a.step(0.3, 0.01);
         assert!((a.position - 0.002).abs() < 1e-15);
-        let mut b = Actuator {
-            rate: 100.0,
-            ..surface()
-        };
+        let mut b = surface();
+        b.law.rate = 100.0;
         b.step(0.3, 0.01);
         assert!((b.position - 0.3 * (1.0 - (-0.02f64).exp())).abs() < 1e-15);
         // bounds
-        let mut c = Actuator {
-            rate: 100.0,
-            tau: 0.0,
-            ..surface()
-        };
+        let mut c = surface();
+        c.law.rate = 100.0;
+        c.law.tau = 0.0;
         c.step(5.0, 0.01);
         assert_eq!(c.position, 0.35);
     }

@@ -29,8 +29,8 @@ pub use environment::{
 pub use faults::{Fault, FaultKind, SensorId};
 pub use sensors::{AhrsReading, DepthReading, DvlReading, InsReading, PositionFix, SensorReadings};
 
-use crate::navigation::geodesy::TangentPlane;
-use crate::vehicle::Vehicle;
+use seahelm_common::geodesy::TangentPlane;
+use seahelm_vehicle::Vehicle;
 use actuators::{ActuatorFault, Actuators};
 use dynamics::{Inputs, Plant, State, Vec6};
 use nalgebra::Vector3;
@@ -281,7 +281,7 @@ impl Simulator {
             .iter_mut()
             .zip(positions)
         {
-            a.position = p.clamp(a.bounds[0], a.bounds[1]);
+            a.position = p.clamp(a.law.bounds[0], a.law.bounds[1]);
         }
     }
 
@@ -498,3 +498,7 @@ pub(crate) mod harness;
 mod sensor_tests;
 #[cfg(test)]
 pub(crate) mod tests;
+
+/// The navigation flown against the simulator (the navigation crate never imports it).
+#[cfg(test)]
+mod navigation_tests;

@@ -1,7 +1,7 @@
 //! Open-loop physics, boundaries, current, determinism, sensors and faults.
 
 use super::*;
-use crate::vehicle::Vehicle;
+use seahelm_vehicle::Vehicle;
 use approx::assert_relative_eq;
 use std::path::Path;
 
@@ -577,7 +577,7 @@ fn a_simulation_section_parses_and_loads() {
     let spec: SimulationSpec = serde_saphyr::from_str(yaml).unwrap();
     let env = spec
         .environment(
-            crate::navigation::geodesy::GeoPoint {
+            seahelm_common::geodesy::GeoPoint {
                 lat_deg: 51.0,
                 lon_deg: -10.0,
             },
@@ -592,7 +592,7 @@ fn a_simulation_section_parses_and_loads() {
     let spec: SimulationSpec = serde_saphyr::from_str(bad).unwrap();
     let e = spec
         .environment(
-            crate::navigation::geodesy::GeoPoint {
+            seahelm_common::geodesy::GeoPoint {
                 lat_deg: 51.0,
                 lon_deg: -10.0,
             },
