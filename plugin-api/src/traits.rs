@@ -44,7 +44,10 @@ pub trait Plugin: Sized + Send + 'static {
 pub trait Guidance: Plugin {
     /// One guidance step. Writes only the DOFs of this mode's plane.
     fn step(&mut self, input: &GuidanceInput, out: &mut PlaneOutput) -> Result<(), PluginError>;
-    /// Forget all state (integrators, filters). Called when the goal's track changes.
+    /// Forget all state (integrators, filters).
+    /// Guidance `reset` is called only when a mode becomes active in its plane, before its `step`.
+    /// A new track (S or D changed) is not announced: a mode whose state belongs to one
+    /// track watches S and D itself.
     fn reset(&mut self) {}
 }
 

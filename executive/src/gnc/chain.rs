@@ -209,6 +209,7 @@ impl Chain {
         }
     }
 
+    /// Guidance `reset` is called only when a mode becomes active in its plane, before its `step`.
     pub fn tick(&mut self, input: &ChainInput) -> ChainOutput {
         let t = input.nav.time_s;
         let events = &mut self.events;

@@ -13,7 +13,7 @@
 //! - S = D: LOS to D — the target is D, no correction, the integral held. Cross-track is not
 //!   reported (there is no track line).
 //! - The integral belongs to one track: it is reset by `reset()` (the host calls it when the
-//!   track changes) and also, defensively, whenever this mode sees S or D differ from the
+//!   mode becomes active) and whenever this mode sees S or D differ from the
 //!   previous step, so a new leg never inherits the previous leg's drift estimate.
 //! - On the target itself (P = T'') the bearing is undefined; the current heading is held.
 

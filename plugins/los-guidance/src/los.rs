@@ -54,8 +54,8 @@ impl<C: Correction> LosMode<C> {
         check(input)?;
         let goal = &input.goal;
         let (s, d) = (goal.start_ne_m, goal.destination_ne_m);
-        // The host calls reset() on a track change; a change it did not announce is caught
-        // here, so that an integral never carries over to another track.
+        // The host resets a mode only when it becomes active, not on a track change: the
+        // change is caught here, so that an integral never carries over to another track.
         if self.track != Some((s, d)) {
             self.reset();
             self.track = Some((s, d));

@@ -241,7 +241,7 @@ fn the_integral_removes_the_steady_cross_track_error_of_a_cross_current() {
 
 /// Flies a unicycle (no current) along (0, 0) → (300, 0), switches to (300, 0) → (300, −300)
 /// (a 90° turn to port) when within 20 m of the first destination, and returns every heading
-/// demand. `announce` makes the test call reset() at the switch as the host does.
+/// demand. `announce` also calls reset() at the switch (the executive does not; a host may).
 fn switch_run<G: Guidance>(g: &mut G, announce: bool) -> Vec<f64> {
     let (u, tau, dt) = (1.5, 3.0, 0.1);
     let legs = [([0.0, 0.0], [300.0, 0.0]), ([300.0, 0.0], [300.0, -300.0])];
