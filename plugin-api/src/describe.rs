@@ -2,7 +2,7 @@
 
 use abi_stable::{std_types::RString, StableAbi};
 
-/// The five plugin kinds of DESIGN.md, "The plugin ABI".
+/// The five plugin kinds (docs/PLUGIN_API.md, "The five kinds").
 #[repr(u8)]
 #[derive(StableAbi, Debug, Clone, Copy, PartialEq, Eq, Hash)]
 pub enum PluginKind {

@@ -1,4 +1,4 @@
-//! The tick chain of DESIGN.md / the paper's Fig. 3, after the helm:
+//! The tick chain of the paper's Fig. 3, after the helm:
 //! avoidance → guidance → regulators → allocation → effector inverses → actuator commands.
 //!
 //! One call of [`Chain::tick`] is a pure function of its inputs and the plugins' state: time

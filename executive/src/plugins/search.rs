@@ -1,4 +1,4 @@
-//! Where plugins are looked for, in order (DESIGN.md, "The plugin ABI"):
+//! Where plugins are looked for, in order (as docs/PLUGIN_API.md documents it):
 //!
 //! 1. each `--plugin-path DIR`, in the order given;
 //! 2. each folder of `SEAHELM_PLUGIN_PATH` (colon-separated; empty entries ignored);

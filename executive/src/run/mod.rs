@@ -1,6 +1,6 @@
 //! `seahelm run`: a mission flown in the built-in simulator, faster than real time.
 //!
-//! The loop, every control period (DESIGN.md "The tick"):
+//! The loop, every control period:
 //! sensors → navigation → helm → (avoidance → guidance → regulators → allocation) → actuators,
 //! or, in an emergency, the vehicle file's direct actuator commands; then the plant advances
 //! by fixed RK4 steps until the next control tick. Time is the loop's counter, never a clock;

@@ -1,7 +1,7 @@
 //! Track-following in closed loop on a kinematic vehicle in a steady cross-current: the
-//! integral cross-track term (9), read with the sign of DESIGN.md, removes the steady offset
-//! that plain LOS-to-target leaves (the DESIGN quality bar "no steady cross-track error under
-//! constant current with the integral term on"). With the opposite sign of (9) the correction
+//! integral cross-track term (9), read with the sign of `seahelm_gnc::track`, removes the
+//! steady offset that plain LOS-to-target leaves: with the integral term on, a constant
+//! current leaves no steady cross-track error. With the opposite sign of (9) the correction
 //! pushes the wrong way until it saturates (checked: the vehicle settles 29 m off the track).
 //!
 //! Vehicle: heading follows ψ_d at once (a perfect heading loop), ground velocity
