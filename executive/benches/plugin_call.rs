@@ -1,4 +1,4 @@
-//! The cost of the `.so` boundary (issue 2 item 8, first benchmark): one regulator step of
+//! The cost of the `.so` boundary (the figures of docs/PLUGIN_API.md): one regulator step of
 //! the PD fixture (tests/fixtures/pd-plugin/src/pd.rs), called
 //!
 //! - `direct`: the same source compiled into this bench, a plain method call;

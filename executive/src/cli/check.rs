@@ -27,8 +27,8 @@ pub struct Args {
     pub vehicle_dirs: Vec<PathBuf>,
 }
 
-/// The standard guidance plugins and their planes. The lead replaces this lookup with the
-/// plugin registry; [`check_mission`] takes it as a parameter.
+/// The standard guidance plugins and their planes, without a registry (`seahelm check` asks
+/// the plugin registry instead); [`check_mission`] takes the lookup as a parameter.
 pub fn standard_plane(id: &str) -> Option<Plane> {
     Some(match id.strip_prefix("seahelm.guidance.")? {
         "roll_passthrough" | "frontal_disabled" => Plane::Frontal,
@@ -61,7 +61,7 @@ fn find_number(v: &serde_json::Value, key: &str) -> Option<f64> {
 }
 
 /// Whether any `direction: [x, y, z]` under `effectors` has |y| > 0.1 (sway authority).
-/// One function, so the lead can replace it with the vehicle model's answer.
+/// One function, so that the vehicle model's own answer can replace it.
 pub fn has_sway_authority(vehicle: &serde_json::Value) -> bool {
     fn dirs(v: &serde_json::Value, under_effectors: bool) -> bool {
         match v {

@@ -1,4 +1,4 @@
-//! The plugin conformance suite (issue 6; docs/CONFORMANCE.md): `seahelm conformance FILE`
+//! The plugin conformance suite (docs/CONFORMANCE.md): `seahelm conformance FILE`
 //! and the same suite as a library call for a plugin author's `cargo test`:
 //!
 //! ```no_run

@@ -32,7 +32,7 @@ pub enum EventKind {
     Warning,
     /// The abort branch started (value: 0 countermeasure, 1 mission failure, 2 recommendation).
     AbortStarted,
-    /// Emergency: the lead drives the emergency actuator settings.
+    /// Emergency: the vehicle file's emergency actuator commands drive it, bypassing the chain.
     Emergency,
     /// A recommended path was accepted (value: number of points).
     RecommendationAccepted,

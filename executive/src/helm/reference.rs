@@ -1,4 +1,4 @@
-//! The reference tree shape used to compare behaviour-tree engines (issue 4, item 10): a
+//! The reference tree shape used to compare behaviour-tree engines: a
 //! reactive sequence of a health guard — a sequence of K numeric conditions (depth < max,
 //! altitude > min, sensor age < max, battery-like budget, geofence distance < radius, repeated
 //! for larger K) — and a sequence of N legs, each RUNNING for 1000 ticks and then SUCCESS.

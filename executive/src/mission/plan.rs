@@ -234,7 +234,7 @@ pub enum CheckKind {
     Leak,
 }
 
-/// Settings the lead passes to guidance plugins (not per behaviour in the paper's missions).
+/// Settings `run::build` passes to guidance plugins (not per behaviour in the paper's missions).
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct GuidanceSettings {
     /// Look-ahead l of (8), m.

@@ -1,5 +1,5 @@
 //! The optional `simulation:` section: environment and injected faults. Plain serde types;
-//! the lead maps them onto the simulator's runtime types.
+//! `run::scenario` maps them onto the simulator's runtime types.
 
 use super::units::{Angle, Distance, Duration, Num, Speed};
 use schemars::JsonSchema;

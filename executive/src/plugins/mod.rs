@@ -1,4 +1,4 @@
-//! Finding, loading, trusting and constructing plugins (issue 2 items 4 and 7).
+//! Finding, loading, trusting and constructing plugins.
 //!
 //! - [`search`]: the search path (`--plugin-path`, `SEAHELM_PLUGIN_PATH`, the executable's
 //!   folder, `../lib/seahelm/plugins`);

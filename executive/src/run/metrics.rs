@@ -1,7 +1,7 @@
 //! Whole-mission figures for `summary.json`, accumulated tick by tick without allocation.
 //! [`comparison`]: the steady-state figures of docs/GNC.md's comparison.
 //!
-//! Steady pitch error (issue 7 item 4; the asymmetry of paper Sec. 5.2, Fig. 19(a)): a
+//! Steady pitch error (the asymmetry of paper Sec. 5.2, Fig. 19(a)): a
 //! *steady window* starts when the pitch demand θ_d becomes active or leaves the band
 //! ±[`STEADY_PITCH_BAND_DEG`] around the value it had when the current window started;
 //! ticks count as steady once θ_d has stayed in that band for [`STEADY_PITCH_SETTLE_S`].

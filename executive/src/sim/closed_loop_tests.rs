@@ -1,5 +1,5 @@
 //! The plant flown by hand-written controllers (sim::harness, not the GNC plugins): evidence
-//! that the physics supports the closed-loop acceptance figures.
+//! that the physics can meet the figures tests/tests/closed_loop.rs holds the plugins to.
 
 use super::harness::{Ah1Autopilot, AlrAutopilot, Autosub5Autopilot};
 use super::tests::vehicle;

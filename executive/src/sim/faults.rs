@@ -1,4 +1,4 @@
-//! Fault injection (issue 3, item 3): what breaks, and when. A list of [`Fault`]s comes from
+//! Fault injection: what breaks, and when. A list of [`Fault`]s comes from
 //! the `simulation:` section of a mission or scenario file.
 
 use schemars::JsonSchema;

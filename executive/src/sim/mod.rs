@@ -1,4 +1,4 @@
-//! The built-in 6-DOF simulator (issue 3, items 1–3): plant dynamics, actuators with
+//! The built-in 6-DOF simulator: plant dynamics, actuators with
 //! position feedback, environment (current, seabed, sea surface), sensors and fault injection.
 //!
 //! Integration is fixed-step RK4 over x = [η; ν] ([`dynamics`]); actuator positions advance

@@ -7,7 +7,7 @@ use crate::navigation::geodesy::TangentPlane;
 /// ALR with every noise and bias set to zero, so readings can be compared with the truth.
 fn quiet_alr() -> Vehicle {
     let mut s = vehicle("alr.yaml").spec;
-    // Level at rest: ALR's 3 mm trim offset (issue 7) would pitch it and move the antenna.
+    // Level at rest: ALR's 3 mm longitudinal trim offset would pitch it and move the antenna.
     s.mass.cg_m[0] = s.mass.cb_m[0];
     let x = &mut s.sensors;
     x.depth.noise_std_m = 0.0;

@@ -1,4 +1,4 @@
-//! Navigation sensors (issue 3, item 2), each with seeded noise, bias, latency, dropout and
+//! Navigation sensors, each with seeded noise, bias, latency, dropout and
 //! a sample rate, plus sensor faults.
 //!
 //! A reading is produced when its sensor is due (every 1/rate s) and describes the truth

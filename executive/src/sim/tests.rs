@@ -16,7 +16,7 @@ pub(crate) fn vehicle(name: &str) -> Vehicle {
 }
 
 /// The vehicle made exactly neutrally buoyant (W = B) and trimmed level (CG under the CB, so
-/// ALR's 3 mm trim offset of issue 7 does not pitch it at rest); with `no_righting` also
+/// ALR's 3 mm longitudinal trim offset does not pitch it at rest); with `no_righting` also
 /// CB = CG, so that g(η) = 0.
 pub(crate) fn neutral(name: &str, no_righting: bool) -> Vehicle {
     let mut spec = vehicle(name).spec;

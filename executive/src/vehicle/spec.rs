@@ -66,7 +66,7 @@ pub struct VehicleSpec {
     #[serde(default)]
     pub avoidance: Vec<PluginSlot>,
     pub emergency: Emergency,
-    /// Actuator fault detection and isolation in the executive (issue 7 item 2): a reference
+    /// Actuator fault detection and isolation in the executive: a reference
     /// model of each healthy actuator against its measured position. Omitted: on, with the
     /// defaults below.
     #[serde(default)]
