@@ -1,6 +1,6 @@
 #!/usr/bin/env python3
 """Reads a Seahelm telemetry.mcap with the official Python reader (`pip install mcap`) and
-fails unless it is what Foxglove and PlotJuggler need (issue 5 acceptance):
+fails unless it is what Foxglove and PlotJuggler need:
 
 - the file reads back through mcap.reader (summary, channels, schemas, every message);
 - every channel has a schema, encoded `jsonschema`, whose data is a JSON Schema object;

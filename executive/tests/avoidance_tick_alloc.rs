@@ -1,5 +1,5 @@
-//! Zero executive heap allocations on the ticks of a deliberative avoidance episode
-//! (issue 7 item 5): `missions/avoidance/no-go-detour.yaml` through the real `.so` plugins,
+//! Zero executive heap allocations on the ticks of a deliberative avoidance episode:
+//! `missions/avoidance/no-go-detour.yaml` through the real `.so` plugins,
 //! across the reactive `Failure`, the visibility graph's `propose`, the recommendation handed
 //! to the helm and the detour legs. As in full_tick_alloc.rs, the counting allocator sees the
 //! executive's allocations; the plugins' own are counted in plugins/avoidance/tests/no_alloc.rs

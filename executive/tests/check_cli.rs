@@ -92,7 +92,7 @@ fn malformed_corpus_is_rejected_with_located_errors() {
     }
     assert!(
         n >= 30,
-        "the corpus has {n} files, the acceptance list asks for at least 30"
+        "the corpus has {n} files, it must hold at least 30 malformed missions"
     );
 }
 

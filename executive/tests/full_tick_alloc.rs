@@ -1,4 +1,4 @@
-//! Zero heap allocations per tick in the steady state (issue 4 item 10), for the whole
+//! Zero heap allocations per tick in the steady state, for the whole
 //! control period: sensors, navigation, helm, the chain through the real `.so` plugins, and
 //! ten RK4 steps. The counting allocator sees the executive's allocations; the plugins'
 //! own (their `.so` has its own allocator) are counted by the conformance suite's

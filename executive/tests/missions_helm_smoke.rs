@@ -3,7 +3,7 @@
 //! 0.5 m/s towards the demand saturated by (6), and obeys the `simulation:` section's seabed
 //! and faults. What this pins is the mission files and the helm together: every behaviour
 //! completes, the health checks fire where the fault scenarios say, and each mission ends
-//! with the outcome the issue expects. `seahelm run` flies them for real.
+//! with the outcome it promises. `seahelm run` flies them for real.
 
 use abi_stable::std_types::ROption;
 use seahelm::helm::{Helm, HelmInputs, Outcome};

@@ -1,4 +1,4 @@
-//! Deliberative avoidance end to end (issue 7 item 5, paper Sec. 4.2), through the real
+//! Deliberative avoidance end to end (paper Sec. 4.2), through the real
 //! `.so` plugins: `missions/avoidance/no-go-detour.yaml` flies a track that crosses a no-go
 //! zone. The reactive strategy fails within its look-ahead, the visibility-graph planner
 //! recommends a detour, the helm accepts and flies it, then resumes and completes. The

@@ -1,4 +1,4 @@
-//! Closed loop through the real `.so` plugins and the simulator, on fixed goals (issue 3):
+//! Closed loop through the real `.so` plugins and the simulator, on fixed goals:
 //! single-behaviour missions in `tests/scenarios/`, judged on their telemetry.
 
 mod common;

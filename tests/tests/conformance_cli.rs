@@ -1,5 +1,5 @@
 //! `seahelm conformance` on the command line: exit status 0 / 1 / 2, `--json`, `--seed`
-//! reproducing a run, `--plugin` selecting one plugin (issue 6, item 1).
+//! reproducing a run, `--plugin` selecting one plugin.
 
 mod common;
 mod conformance_support;

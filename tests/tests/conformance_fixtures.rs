@@ -1,5 +1,5 @@
-//! Every broken fixture fails the conformance suite, for its own reason (issue 6,
-//! acceptance). Each fixture is correct except for one defect, so the test pins the set of
+//! Every broken fixture fails the conformance suite, for its own reason.
+//! Each fixture is correct except for one defect, so the test pins the set of
 //! failing checks, not only that something failed.
 
 mod common;

@@ -1,5 +1,5 @@
 //! Every plugin file in the default catalogue (`seahelm plugins --json`) passes
-//! `seahelm conformance` (issue 6, acceptance), and the catalogue holds the standard plugins
+//! `seahelm conformance`, and the catalogue holds the standard plugins
 //! only: no fixture lands where the executive looks by default.
 //!
 //! Needs the README's build first (`cargo build --release --workspace`), which puts the

@@ -1,4 +1,4 @@
-//! Actuator fault management end to end (issue 7 item 2): `missions/faults/as5-plane-stuck.yaml`
+//! Actuator fault management end to end: `missions/faults/as5-plane-stuck.yaml`
 //! flown by `seahelm run` through the real `.so` plugins, against the healthy AS5M062 and
 //! against the same fault with the stuck plane's force compensation switched off in the
 //! vehicle file (`fault_detection.compensate_stuck: false`).

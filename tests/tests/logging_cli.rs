@@ -1,4 +1,4 @@
-//! Logging through the binary (issue 5, item 3): `-v`/`-q` set the level, `RUST_LOG` wins over
+//! Logging through the binary: `-v`/`-q` set the level, `RUST_LOG` wins over
 //! both, logs go to stderr without terminal escape codes when stderr is not a terminal.
 //! (Plugin log lines carrying the plugin id across the `.so` boundary: plugin_logging.rs.)
 

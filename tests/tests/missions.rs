@@ -1,5 +1,5 @@
 //! Scenario tests: every mission in `missions/` flown by `seahelm run` in the simulator,
-//! through the real `.so` plugins, ending with the outcome it promises (issue 4 item 9).
+//! through the real `.so` plugins, ending with the outcome it promises.
 
 mod common;
 
@@ -113,7 +113,7 @@ fn alr4m130_profiles_between_500_and_1500_m_and_completes() {
     );
     // The integral cross-track term keeps the profiling legs on their tracks (< 0.7 m on
     // transect 1). The RMS is dominated by the return to transect 2 after the GPS fix: with
-    // the pitch held at ±30° (issue 7 item 4) the model-based dead reckoning drifts 852 m over
+    // the pitch held at ±30° by the anti-windup the model-based dead reckoning drifts 852 m over
     // transect 1 (369 m with the paper's clamp, which holds only ≈ 20–24°), the fix moves the
     // estimate up to 462 m off the new track, and the RMS measures 35.0 m (1.6 m before).
     assert!(metric(&s, "cross_track_rms_m") < 40.0, "{}", s["metrics"]);
@@ -122,7 +122,7 @@ fn alr4m130_profiles_between_500_and_1500_m_and_completes() {
 }
 
 /// The orientation regulator of the committed ALR file, as one line of it: PI on pitch with
-/// conditional integration against the sternplane authority (issue 7 item 4).
+/// conditional integration against the sternplane authority (docs/GNC.md, "Anti-windup").
 const ALR_ANTI_WINDUP: &str = "integral_limit_rad_s: [0.0, 34.2, 0.0], output_limit_nm: [0.0, 328.5, 109.5], anti_windup: conditional";
 /// The paper's default in its place (Sec. 4.4): the element-wise clamp of ∫θ̃ only, with
 /// the clamp this project's ALR file had before anti-windup (0.3 rad·s).
@@ -164,7 +164,7 @@ fn steady_pitch(s: &Value) -> (f64, f64, f64) {
 
 #[test]
 fn alr4m130_anti_windup_holds_the_steady_pitch_error_under_half_a_degree_both_ways() {
-    // Issue 7 item 4 acceptance; paper Sec. 5.2 reports an asymmetric error here. Measured
+    // Paper Sec. 5.2 reports an asymmetric error here; the anti-windup removes it. Measured
     // with the committed file: +0.05° ascending, −0.02° descending (worst window 0.12°, a
     // climb to the surface, where the planes lose authority near the free surface).
     let s = alr4m130();

@@ -1,4 +1,4 @@
-//! `seahelm plugins [--json]` (issue 2 item 7): the catalogue from the plugins' own
+//! `seahelm plugins [--json]`: the catalogue from the plugins' own
 //! self-description, honouring `--plugin-path` and `SEAHELM_PLUGIN_PATH`.
 
 mod common;

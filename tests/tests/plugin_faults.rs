@@ -1,5 +1,5 @@
 //! Fault containment: a plugin that panics on every call is reported with its id, and the
-//! executive keeps running (issue 2 acceptance; DESIGN.md "The plugin ABI").
+//! executive keeps running (the panic rule of docs/PLUGIN_API.md).
 
 mod common;
 

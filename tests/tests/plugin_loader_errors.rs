@@ -1,5 +1,5 @@
-//! Every loader failure of issue 2 item 4 is a clear message naming the file, exit status 2,
-//! and never a panic.
+//! Every loader failure docs/PLUGIN_API.md lists is a clear message naming the file, exit
+//! status 2, and never a panic.
 
 mod common;
 

@@ -1,4 +1,4 @@
-//! Versioning (issue 2 item 5, docs/PLUGIN_API.md "Versioning"): a plugin built against an
+//! Versioning (docs/PLUGIN_API.md "Versioning"): a plugin built against an
 //! older minor version of the API keeps loading; another major version is refused with both
 //! versions named.
 

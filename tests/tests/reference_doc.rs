@@ -1,4 +1,4 @@
-//! docs/REFERENCE.md is exactly what `seahelm reference` prints (issue 5, item 5): the
+//! docs/REFERENCE.md is exactly what `seahelm reference` prints: the
 //! reference is generated from the mission schema and the standard plugins' self-description,
 //! so a change to either without regenerating the file fails here.
 

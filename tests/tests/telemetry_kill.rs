@@ -1,4 +1,4 @@
-//! Nothing is lost on a crash (issue 5): a run killed with SIGKILL mid-mission leaves a
+//! Nothing is lost on a crash: a run killed with SIGKILL mid-mission leaves a
 //! `telemetry.mcap` whose finished chunks the mcap crate reads back, and a `telemetry.csv`
 //! flushed line by line. Records older than about a second of wall time before the kill are
 //! all in the MCAP file.

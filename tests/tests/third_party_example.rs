@@ -1,4 +1,4 @@
-//! The plugin author's first hour (issue 6, item 5): the example third-party plugin in
+//! The plugin author's first hour: the example third-party plugin in
 //! `examples/third-party-guidance/` builds on its own, in its own target folder, *after* the
 //! executive; passes `seahelm conformance`; shows up in `seahelm plugins --plugin-path DIR`;
 //! flies a mission selected by a vehicle file; and the executive is never rebuilt.

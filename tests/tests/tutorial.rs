@@ -1,4 +1,4 @@
-//! docs/TUTORIAL.md stays true (issue 5, item 5): its mission is the committed file, the file
+//! docs/TUTORIAL.md stays true: its mission is the committed file, the file
 //! checks and flies to completion through the real plugins, and the outputs it quotes are what
 //! `seahelm check` prints.
 

@@ -10,8 +10,8 @@
 //! are rounded to the nearer of 0 and ±k·n₀². It is not clamped to the input bounds: the
 //! allocation's clamp (21) does that.
 //!
-//! Parameters keep the names of the brief (`k`, `dead_zone`, `input_min`, `input_max`); their
-//! units are in the schema.
+//! Parameters are named after the model's terms (`k`, `dead_zone`, `input_min`,
+//! `input_max`); their units are in the schema.
 
 use seahelm_gnc::effector as model;
 use seahelm_plugin_api::*;

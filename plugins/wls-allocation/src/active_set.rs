@@ -45,7 +45,7 @@ pub enum Bound {
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct BoxQp {
     pub n: usize,
-    /// Symmetric positive definite Hessian H (only the leading n×n block is read).
+    /// Symmetric positive definite Hessian H (only the upper-left n×n block is read).
     pub h: [[f64; N]; N],
     /// Linear term c.
     pub c: [f64; N],

@@ -19,7 +19,7 @@ fn the_doc_tables_list_the_configured_scenario_variant_rows() {
 }
 
 #[test]
-fn the_configuration_covers_the_comparisons_issue_7_asks_for() {
+fn the_configuration_covers_every_comparison_docs_gnc_md_describes() {
     let cfg = Loaded::load(&root().join("docs/gnc-compare.yaml")).unwrap();
     let rows: Vec<(String, String)> = cfg
         .rows()
