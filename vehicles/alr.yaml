@@ -19,7 +19,7 @@ mass:
   # solid cylinder of mass m, R = 0.45 m, L = 3.6 m: Ix = m R²/2, Iy = Iz = m (3R² + L²)/12
   inertia_kgm2: [124.1, 1386.1, 1386.1]
   # CG 4 cm below CB (estimate): righting moment B·BG = 483 N·m/rad, roll period 3.6 s.
-  # CG 3 mm aft of the CB (estimate, issue 7 item 4): the constant nose-up moment
+  # CG 3 mm aft of the CB (estimate): the constant nose-up moment
   # B·x_BG·cos θ = 12066 N × 0.003 m = 36 N·m (31 N·m at ±30°) that Sec. 5.2 blames for ALR's
   # asymmetric pitch error, "aiding/contrasting the control action on the ascents/descents".
   # The paper names hydrodynamic effects; this longitudinal trim offset is their simplest
@@ -82,7 +82,7 @@ effectors:
     # gives pitch moment −x·f = +1.7·f: positive deflection is nose UP (rise).
     model: seahelm.effector.control_surface
     params:
-      # 0.36 m² for the pair (estimate; 0.24 before issue 7): enough authority to hold the
+      # 0.36 m² for the pair (estimate; formerly 0.24): enough authority to hold the
       # paper's ±30° profiling pitch at 1 m/s against B·BG·sin 30° = 241 N·m and the nose-up
       # trim. With 0.24 m² a 30° dive saturated the planes at 20° and settled at −27.5°.
       area_m2: 0.36
@@ -151,7 +151,7 @@ regulators:
     # the integral now able to hold the dive's ≈ 300 N·m, the depth overshoot when levelling
     # off is about that integral over (kp + B·BG)·k_depth, 3.7 m at 600, 1.3 m at 1200
     # (tests/scenarios/alr-dive-500.yaml holds 500 m within 2 m).
-    # Anti-windup (issue 7 item 4): the moment demand saturates at the planes' authority at the
+    # Anti-windup: the moment demand saturates at the planes' authority at the
     # 1 m/s cruise speed, h(u_max)·lever arm with h = ½ρU²·A·C_Lδ·δ_max (seahelm_gnc::effector):
     #   pitch: ½·1025·1.0²·0.36·3.0·0.3491 rad = 193.2 N × 1.7 m = 328.5 N·m
     #   yaw:   ½·1025·1.0²·0.12·3.0·0.3491 rad =  64.4 N × 1.7 m = 109.5 N·m

@@ -1,5 +1,5 @@
 # yaml-language-server: $schema=../../schemas/mission.schema.json
-# Deliberative avoidance end to end (issue 7 item 5, paper Sec. 4.2): Autosub5 on a 2 km
+# Deliberative avoidance end to end (paper Sec. 4.2): Autosub5 on a 2 km
 # track due north at 30 m whose straight line crosses a no-go zone (a charted wreck field).
 # The reactive strategy seahelm.avoidance.no_go_zones signals Failure once the zone, inflated
 # by 30 m, is within its 300 m look-ahead; the deliberative strategy
@@ -15,7 +15,7 @@ name: NO-GO-DETOUR
 description: >
   A 2 km northbound track at 30 m through a 250 m × 200 m no-go zone; the vehicle detours
   round it on the recommendation of the visibility-graph planner and completes.
-author: Seahelm (issue 7 item 5)
+author: Seahelm (after Fenucci et al. 2024, Sec. 4.2)
 vehicle: autosub5
 origin: {lat: 50.0, lon: -7.0}
 defaults:

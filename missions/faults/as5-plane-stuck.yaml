@@ -1,5 +1,5 @@
 # yaml-language-server: $schema=../../schemas/mission.schema.json
-# Fault scenario (issue 7 item 2): AS5M062 with the upper starboard plane (effector 2,
+# Fault scenario: AS5M062 with the upper starboard plane (effector 2,
 # plane_a_minus45) stuck at +10° from t = 1800 s, during the first turn of the lawnmower, so
 # that legs 2 to 5 are all flown with it.
 #

@@ -1,5 +1,5 @@
 # yaml-language-server: $schema=../../schemas/mission.schema.json
-# Closed-loop test (issue 3): AH-1 at 2 m strafing at 0.3 m/s along a track due north while
+# Closed-loop test: AH-1 at 2 m strafing at 0.3 m/s along a track due north while
 # holding a heading of 60 deg.
 name: AH1-STRAFE
 vehicle: ah1

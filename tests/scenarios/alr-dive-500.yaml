@@ -1,5 +1,5 @@
 # yaml-language-server: $schema=../../schemas/mission.schema.json
-# Closed-loop test (issue 3): ALR from the surface to 500 m, then holding it along a track.
+# Closed-loop test: ALR from the surface to 500 m, then holding it along a track.
 name: ALR-DIVE-500
 vehicle: alr
 origin: {lat: 48.0, lon: -10.0}

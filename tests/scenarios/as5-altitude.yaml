@@ -1,5 +1,5 @@
 # yaml-language-server: $schema=../../schemas/mission.schema.json
-# Closed-loop test (issue 3): Autosub5 at 1.1 m/s holding 50 m altitude through (6) over a
+# Closed-loop test: Autosub5 at 1.1 m/s holding 50 m altitude through (6) over a
 # seabed that deepens by 2 % towards the north.
 name: AS5-ALTITUDE
 vehicle: autosub5

@@ -1,5 +1,5 @@
 # yaml-language-server: $schema=../../schemas/mission.schema.json
-# Closed-loop test (issue 3): Autosub5 on a 2 km track due north at 30 m with a 0.3 m/s
+# Closed-loop test: Autosub5 on a 2 km track due north at 30 m with a 0.3 m/s
 # current setting due east. The test flies it with the integral cross-track term (9) on and
 # off (it rewrites `integral_cross_track`).
 name: CROSS-CURRENT
