@@ -4,7 +4,7 @@
 pub mod cli;
 pub mod conformance;
 pub use seahelm_common::events;
-pub mod gnc;
+pub use seahelm_chain as gnc;
 pub use seahelm_helm as helm;
 pub use seahelm_mission as mission;
 pub use seahelm_navigation as navigation;

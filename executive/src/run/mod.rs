@@ -7,7 +7,7 @@
 //! the same mission, vehicle, seed and plugins give the same run. Files are written only at the
 //! edges: telemetry through its bounded queue, the summary at the end.
 
-pub mod build;
+pub use seahelm_chain::build;
 pub mod metrics;
 pub mod scenario;
 
@@ -80,6 +80,8 @@ pub enum RunError {
     Telemetry(#[from] TelemetryError),
     #[error("{0}")]
     Config(String),
+    #[error("{0}")]
+    Build(#[from] seahelm_chain::BuildError),
     #[error("cannot write {path}: {source}")]
     Io {
         path: PathBuf,

@@ -1,12 +1,12 @@
 //! Fault containment around one plugin instance in the tick chain.
 //!
 //! A call that returns an error, panics (caught inside the plugin and returned as an error)
-//! or produces a non-finite output (checked by [`crate::plugins::fault`]) is a *fault*. The slot then switches to its configured
+//! or produces a non-finite output (checked by [`seahelm_host::fault`]) is a *fault*. The slot then switches to its configured
 //! fallback instance, if any, and retries the same call once on it; without a fallback, or
 //! when the fallback faults too, the slot is *failed*: the chain uses the stage's safe output
 //! and reports the failure, so the helm can take its countermeasure. Every switch is an event.
 
-use crate::events::EventLog;
+use seahelm_common::events::EventLog;
 
 /// Health of a slot.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]

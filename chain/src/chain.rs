@@ -8,8 +8,8 @@
 //! caught panic or a non-finite output switches to the fallback or fails the stage safely.
 
 use super::slot::{Slot, SlotState};
-use crate::events::EventLog;
-use crate::plugins::{
+use seahelm_common::events::EventLog;
+use seahelm_host::{
     CheckedAllocator, CheckedAvoidance, CheckedEffector, CheckedGuidance, CheckedRegulator,
 };
 use seahelm_plugin_api::{

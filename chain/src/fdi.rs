@@ -42,9 +42,9 @@
 //! event is formatted by the caller only when a diagnosis changes.
 
 use super::chain::EffectorSlot;
-use crate::events::EventLog;
-pub use crate::vehicle::actuator::{ActuatorModel, MODEL_STEP_S};
-use crate::vehicle::{Effector, FaultDetectionSpec};
+use seahelm_common::events::EventLog;
+pub use seahelm_vehicle::actuator::{ActuatorModel, MODEL_STEP_S};
+use seahelm_vehicle::{Effector, FaultDetectionSpec};
 use seahelm_plugin_api::{FlowState, MAX_EFFECTORS};
 
 /// Measured positions kept for the classification (one per control tick).

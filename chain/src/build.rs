@@ -13,11 +13,10 @@
 //!    on or off. When the mission turns it on and the vehicle gives no gain,
 //!    [`DEFAULT_K_ICT`] is used.
 
-use super::RunError;
-use crate::gnc::{AllocationConfig, Chain, ChainParts, EffectorSlot, Slot};
-use crate::mission::plan::Plan;
-use crate::plugins::Registry;
-use crate::vehicle::{EffectorPhysics, Vehicle};
+use crate::{AllocationConfig, Chain, ChainParts, EffectorSlot, Slot};
+use seahelm_mission::plan::Plan;
+use seahelm_host::{PluginLoadError, Registry};
+use seahelm_vehicle::{EffectorPhysics, Vehicle};
 use seahelm_plugin_api::{EffectorGeometry, PluginKind, PluginRole, MAX_EFFECTORS};
 use serde_json::{json, Map, Value};
 
@@ -61,9 +60,18 @@ pub fn mode_params(vehicle: &Vehicle, plan: &Plan, registry: &Registry, id: &str
 /// Parameters of an effector's model plugin. The standard models get the physics the
 /// simulator uses, so the allocation side and the plant see the same h(u); a third party's
 /// model gets the vehicle file's `params` as written.
-fn effector_params(e: &crate::vehicle::Effector, spec_params: &Map<String, Value>) -> Value {
-    let standard = e.model_id == crate::vehicle::THRUSTER_MODEL
-        || e.model_id == crate::vehicle::CONTROL_SURFACE_MODEL;
+/// Why a chain could not be built from a vehicle and a plan (always bad input).
+#[derive(Debug, thiserror::Error)]
+pub enum BuildError {
+    #[error("{0}")]
+    Plugin(#[from] PluginLoadError),
+    #[error("{0}")]
+    Config(String),
+}
+
+fn effector_params(e: &seahelm_vehicle::Effector, spec_params: &Map<String, Value>) -> Value {
+    let standard = e.model_id == seahelm_vehicle::THRUSTER_MODEL
+        || e.model_id == seahelm_vehicle::CONTROL_SURFACE_MODEL;
     if !standard {
         return Value::Object(spec_params.clone());
     }
@@ -86,24 +94,24 @@ pub fn avoidance_params(
     plan: &Plan,
     registry: &Registry,
     id: &str,
-    s: &crate::vehicle::PluginSlot,
+    s: &seahelm_vehicle::PluginSlot,
 ) -> Value {
     let mut p = s.params.clone();
     if declares(registry, id, "no_go_zones") && !p.contains_key("no_go_zones") {
         p.insert(
             "no_go_zones".into(),
-            crate::mission::plan::NoGoZone::to_param(&plan.no_go_zones),
+            seahelm_mission::plan::NoGoZone::to_param(&plan.no_go_zones),
         );
     }
     Value::Object(p)
 }
 
-fn slot_params(s: &crate::vehicle::PluginSlot) -> Value {
+fn slot_params(s: &seahelm_vehicle::PluginSlot) -> Value {
     Value::Object(s.params.clone())
 }
 
 /// The chain for `vehicle` flying `plan`, every plugin constructed and checked.
-pub fn chain(vehicle: &Vehicle, plan: &Plan, registry: &Registry) -> Result<Chain, RunError> {
+pub fn chain(vehicle: &Vehicle, plan: &Plan, registry: &Registry) -> Result<Chain, BuildError> {
     for (id, hex) in &vehicle.spec.plugin_pins {
         registry.verify_pin(id, hex)?;
     }
@@ -125,7 +133,7 @@ pub fn chain(vehicle: &Vehicle, plan: &Plan, registry: &Registry) -> Result<Chai
             .and_then(|s| s.fallback.clone());
         if let Some(fb) = fallback {
             if registry.get(&fb).map(|d| d.role) != role {
-                return Err(RunError::Config(format!(
+                return Err(BuildError::Config(format!(
                     "{}: guidance fallback `{fb}` of `{id}` must serve the same plane",
                     vehicle.spec.name
                 )));
@@ -136,7 +144,7 @@ pub fn chain(vehicle: &Vehicle, plan: &Plan, registry: &Registry) -> Result<Chai
         modes.push(slot);
     }
     let regs = &vehicle.spec.regulators;
-    let regulator = |role: &str, s: &crate::vehicle::PluginSlot| -> Result<_, RunError> {
+    let regulator = |role: &str, s: &seahelm_vehicle::PluginSlot| -> Result<_, BuildError> {
         let mut slot = Slot::new(
             role,
             s.plugin.clone(),
@@ -170,7 +178,7 @@ pub fn chain(vehicle: &Vehicle, plan: &Plan, registry: &Registry) -> Result<Chai
         };
         let mut slot = Slot::new(role, s.plugin.clone(), inst);
         if let Some(fb) = &s.fallback {
-            let own = crate::vehicle::PluginSlot {
+            let own = seahelm_vehicle::PluginSlot {
                 plugin: fb.clone(),
                 params: Map::new(),
                 fallback: None,
@@ -197,7 +205,7 @@ pub fn chain(vehicle: &Vehicle, plan: &Plan, registry: &Registry) -> Result<Chai
     }
 
     if vehicle.effectors.len() > MAX_EFFECTORS {
-        return Err(RunError::Config(format!(
+        return Err(BuildError::Config(format!(
             "{}: {} effectors, at most {MAX_EFFECTORS} are supported",
             vehicle.spec.name,
             vehicle.effectors.len()
@@ -218,7 +226,7 @@ pub fn chain(vehicle: &Vehicle, plan: &Plan, registry: &Registry) -> Result<Chai
         let mut model = registry.new_effector(&e.model_id, &effector_params(e, &spec.params))?;
         let [input_min, input_max] = model
             .input_bounds()
-            .map_err(|f| RunError::Config(f.to_string()))?;
+            .map_err(|f| BuildError::Config(f.to_string()))?;
         let geometry = EffectorGeometry {
             position_m: e.position_m,
             direction: e.direction,

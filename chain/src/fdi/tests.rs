@@ -1,9 +1,9 @@
 //! The detector on worked numbers, and against the simulator's own actuator law.
 
 use super::*;
-use crate::sim::actuators::{Actuator, ActuatorFault};
-use crate::sim::rng::Rng;
-use crate::vehicle::Vehicle;
+use seahelm_sim::actuators::{Actuator, ActuatorFault};
+use seahelm_sim::rng::Rng;
+use seahelm_vehicle::Vehicle;
 use std::path::Path;
 
 const DT: f64 = 0.1;
