@@ -397,7 +397,7 @@ fn index_html(summary: &serde_json::Value, figures: &[PathBuf]) -> String {
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::telemetry::{record::sample, Telemetry, TelemetryMeta};
+    use seahelm_telemetry::{record::sample, Telemetry, TelemetryMeta};
 
     #[test]
     fn figures_are_well_formed_svg_and_the_page_links_them() {

@@ -10,7 +10,7 @@ pub use writer::{Telemetry, TelemetryError, TelemetryStats};
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::events::Event;
+    use seahelm_common::events::Event;
 
     #[test]
     fn mcap_and_csv_read_back_with_every_topic_and_schema() {

@@ -9,7 +9,7 @@
 //!   section is written.
 
 use super::record::{event_schema, messages, schema_of, TelemetryMeta, TickRecord, TOPICS};
-use crate::events::Event;
+use seahelm_common::events::Event;
 use std::collections::BTreeMap;
 use std::fs::File;
 use std::io::{BufWriter, Write};

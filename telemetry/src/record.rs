@@ -244,9 +244,10 @@ pub fn event_schema() -> Value {
     })
 }
 
-/// A plausible record at time `t` (north = t, east = 2t, 10 m deep), for tests.
-#[cfg(test)]
-pub(crate) fn sample(t: f64) -> TickRecord {
+/// A plausible record at time `t` (north = t, east = 2t, 10 m deep), for tests of the
+/// telemetry's readers (feature `test-support`).
+#[cfg(any(test, feature = "test-support"))]
+pub fn sample(t: f64) -> TickRecord {
     let mut nav = NavState::AT_ORIGIN;
     nav.time_s = t;
     nav.position_ned_m = [t, 2.0 * t, 10.0];
