@@ -2,7 +2,7 @@
 //! plugin loading, the simulator and telemetry. `main.rs` is the command line only.
 
 pub mod cli;
-pub mod conformance;
+pub use seahelm_conformance as conformance;
 pub use seahelm_common::events;
 pub use seahelm_chain as gnc;
 pub use seahelm_helm as helm;

@@ -14,7 +14,10 @@ fn main() -> ExitCode {
         Command::Report(args) => seahelm::cli::report::run(&cli, args),
         Command::Plugins(args) => seahelm::cli::plugins::run(&cli, args),
         Command::Conformance(args) => seahelm::cli::conformance::run(&cli, args),
-        Command::ConformanceChild(args) => seahelm::conformance::child::run(args),
+        Command::ConformanceChild(args) => {
+            seahelm::conformance::child::run(args);
+            seahelm::cli::Status::Success
+        }
         Command::Check(args) => seahelm::cli::check::run(&cli, args),
         Command::Tree(args) => seahelm::cli::tree::run(&cli, args),
         Command::Schema(args) => seahelm::cli::schema::run(&cli, args),

@@ -3,7 +3,7 @@
 //! 1 when a check fails, 2 when the file is missing or is not a Seahelm plugin.
 
 use super::{Cli, Status};
-use crate::conformance::{run_suite, Options, DEFAULT_STRICTNESS};
+use crate::conformance::{run_suite, Options, Verdict, DEFAULT_STRICTNESS};
 use std::path::PathBuf;
 use std::time::Duration;
 
@@ -51,5 +51,9 @@ pub fn run(_cli: &Cli, args: &Args) -> Status {
     if let Some(e) = &report.input_error {
         eprintln!("error: {e}");
     }
-    report.status()
+    match report.verdict() {
+        Verdict::Passed => Status::Success,
+        Verdict::Failed => Status::Failed,
+        Verdict::BadInput => Status::BadInput,
+    }
 }

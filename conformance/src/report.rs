@@ -3,6 +3,17 @@
 use serde::{Deserialize, Serialize};
 use std::path::PathBuf;
 
+/// What the suite concluded about a plugin file.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum Verdict {
+    /// Every check of every plugin passed.
+    Passed,
+    /// A check failed: not fit to fly.
+    Failed,
+    /// The file could not be tested (not found, not a plugin, no such plugin in it).
+    BadInput,
+}
+
 /// The verdict of one check.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
 #[serde(rename_all = "lowercase")]
@@ -114,15 +125,15 @@ impl Report {
             && self.plugins.iter().all(PluginReport::passed)
     }
 
-    /// The exit status of `seahelm conformance`: 0 all passed, 1 a check failed, 2 bad input.
-    pub fn status(&self) -> crate::cli::Status {
-        use crate::cli::Status;
+    /// The suite's verdict: the command line turns it into the exit status (0 passed,
+    /// 1 a check failed, 2 bad input).
+    pub fn verdict(&self) -> Verdict {
         if self.input_error.is_some() {
-            Status::BadInput
+            Verdict::BadInput
         } else if self.passed() {
-            Status::Success
+            Verdict::Passed
         } else {
-            Status::Failed
+            Verdict::Failed
         }
     }
 

@@ -16,7 +16,7 @@
 use super::checks::{allocation, avoidance, common, effector, guidance, regulator};
 use super::report::CheckResult;
 use super::subject::*;
-use crate::plugins::{LoadedModule, PluginLoadError};
+use seahelm_host::{LoadedModule, PluginLoadError};
 use seahelm_plugin_api::{PluginKind, PluginRole};
 use serde_json::{json, Value};
 use std::io::Write;
@@ -83,8 +83,8 @@ pub const ROLES: [PluginRole; 9] = [
     PluginRole::Effector,
 ];
 
-/// Runs the child. Always exits 0 when it gets to the end; the results are on stdout.
-pub fn run(args: &ChildArgs) -> crate::cli::Status {
+/// Runs the child. The results are on stdout; the process exits 0 when it gets to the end.
+pub fn run(args: &ChildArgs) {
     super::signals::install();
     let module = match LoadedModule::load(&args.file) {
         Ok(m) => m,
@@ -95,7 +95,7 @@ pub fn run(args: &ChildArgs) -> crate::cli::Status {
             );
             emit(json!({"type": "load_error", "abi": abi, "message": e.to_string()}));
             emit(json!({"type": "done"}));
-            return crate::cli::Status::Success;
+            return;
         }
     };
     let catalogue = match module.catalogue() {
@@ -105,7 +105,7 @@ pub fn run(args: &ChildArgs) -> crate::cli::Status {
                 json!({"type": "load_error", "abi": true, "message": format!("its catalogue call failed: {e}")}),
             );
             emit(json!({"type": "done"}));
-            return crate::cli::Status::Success;
+            return;
         }
     };
     let (a, b, c) = module.api_version();
@@ -130,7 +130,7 @@ pub fn run(args: &ChildArgs) -> crate::cli::Status {
             "plugins": plugins,
         }));
         emit(json!({"type": "done"}));
-        return crate::cli::Status::Success;
+        return;
     }
     let Some(info) = catalogue
         .iter()
@@ -140,7 +140,7 @@ pub fn run(args: &ChildArgs) -> crate::cli::Status {
             json!({"type": "load_error", "abi": false, "message": format!("no plugin {:?} in this file", args.plugin)}),
         );
         emit(json!({"type": "done"}));
-        return crate::cli::Status::Success;
+        return;
     };
     let strictness = args.strictness.clamp(1, 10);
     let ctx = Ctx {
@@ -169,7 +169,6 @@ pub fn run(args: &ChildArgs) -> crate::cli::Status {
         emit(v);
     }
     emit(json!({"type": "done"}));
-    crate::cli::Status::Success
 }
 
 fn generic<S: Subject>(name: &str, ctx: &Ctx) -> Option<CheckResult> {

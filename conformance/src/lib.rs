@@ -21,7 +21,7 @@ mod runner;
 pub mod signals;
 pub mod subject;
 
-pub use report::{CheckResult, Outcome, PluginReport, Report};
+pub use report::{CheckResult, Outcome, PluginReport, Report, Verdict};
 pub use runner::{locate_seahelm, run_suite};
 
 use seahelm_plugin_api::{PluginKind, PluginRole};
@@ -161,7 +161,7 @@ mod tests {
 
     #[test]
     fn check_names_are_unique_snake_case_and_documented() {
-        let doc = include_str!("../../../docs/CONFORMANCE.md");
+        let doc = include_str!("../../docs/CONFORMANCE.md");
         for (i, c) in CHECKS.iter().enumerate() {
             assert!(
                 CHECKS[..i].iter().all(|o| o.name != c.name),
