@@ -14,10 +14,10 @@
 //!    [`DEFAULT_K_ICT`] is used.
 
 use crate::{AllocationConfig, Chain, ChainParts, EffectorSlot, Slot};
-use seahelm_mission::plan::Plan;
 use seahelm_host::{PluginLoadError, Registry};
-use seahelm_vehicle::{EffectorPhysics, Vehicle};
+use seahelm_mission::plan::Plan;
 use seahelm_plugin_api::{EffectorGeometry, PluginKind, PluginRole, MAX_EFFECTORS};
+use seahelm_vehicle::{EffectorPhysics, Vehicle};
 use serde_json::{json, Map, Value};
 
 /// k_ICT of (9) used when a mission enables the integral term and the vehicle names no gain,

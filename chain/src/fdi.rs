@@ -43,9 +43,9 @@
 
 use super::chain::EffectorSlot;
 use seahelm_common::events::EventLog;
+use seahelm_plugin_api::{FlowState, MAX_EFFECTORS};
 pub use seahelm_vehicle::actuator::{ActuatorModel, MODEL_STEP_S};
 use seahelm_vehicle::{Effector, FaultDetectionSpec};
-use seahelm_plugin_api::{FlowState, MAX_EFFECTORS};
 
 /// Measured positions kept for the classification (one per control tick).
 pub const WINDOW: usize = 10;
@@ -74,7 +74,6 @@ impl Diagnosis {
         }
     }
 }
-
 
 /// Detector settings (from the vehicle file's `fault_detection`).
 #[derive(Debug, Clone, Copy, PartialEq)]

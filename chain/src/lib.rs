@@ -11,9 +11,9 @@ pub mod chain;
 pub mod fdi;
 pub mod slot;
 
+pub use build::BuildError;
 pub use chain::{
     AllocationConfig, Chain, ChainInput, ChainOutput, ChainParts, EffectorSlot, PLANES,
 };
-pub use build::BuildError;
 pub use fdi::{Diagnosis, FaultReport, Fdi, FdiConfig};
 pub use slot::{Slot, SlotState};

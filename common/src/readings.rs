@@ -77,6 +77,8 @@ pub struct SensorReadings {
     /// with the noise of `sensors.actuator_feedback`: the propeller speed that the
     /// navigation's steady-state model uses, and what the actuator fault detection checks.
     pub actuator_positions: [f64; MAX_EFFECTORS],
+    /// The leak detector reports water in the hull.
+    pub leak: bool,
 }
 
 impl SensorReadings {
@@ -89,6 +91,6 @@ impl SensorReadings {
         gps: None,
         usbl: None,
         actuator_positions: [0.0; MAX_EFFECTORS],
+        leak: false,
     };
 }
-

@@ -6,8 +6,8 @@
 //! valid input is one an executive could really pass, so an error on it is a failure.
 
 use super::rng::Rng;
-use seahelm_host::LoadedModule;
 use abi_stable::std_types::{ROption, RResult};
+use seahelm_host::LoadedModule;
 use seahelm_plugin_api::*;
 use std::f64::consts::PI;
 

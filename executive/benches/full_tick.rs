@@ -8,7 +8,7 @@ use seahelm::gnc::ChainInput;
 use seahelm::helm::{Helm, HelmInputs};
 use seahelm::mission::Mission;
 use seahelm::plugins::{Registry, SearchPath};
-use seahelm::run::{build, Flight, Step, CONTROL_PERIOD_S};
+use seahelm::run::{build, Step, CONTROL_PERIOD_S};
 use seahelm::vehicle::Vehicle;
 use seahelm_plugin_api::{NavState, MAX_EFFECTORS};
 use std::hint::black_box;
@@ -55,7 +55,7 @@ fn bench(c: &mut Criterion) {
         },
     );
 
-    let mut flight = Flight::new(&m, &v, &r, 1).expect("flight");
+    let mut flight = seahelm::run::simulated(&m, &v, &r, 1).expect("flight");
     for _ in 0..600 {
         flight.step(&mut |_| {}, &mut |_| {});
     }
@@ -65,7 +65,7 @@ fn bench(c: &mut Criterion) {
         b.iter(|| match flight.step(&mut |_| {}, &mut |_| {}) {
             Step::Flying(r) => black_box(r.t),
             Step::Finished(_) => {
-                flight = Flight::new(&m, &v, &r, 1).expect("flight");
+                flight = seahelm::run::simulated(&m, &v, &r, 1).expect("flight");
                 0.0
             }
         })

@@ -9,7 +9,7 @@ seahelm_testkit::counting_allocator!();
 
 use seahelm::mission::Mission;
 use seahelm::plugins::{Registry, SearchPath};
-use seahelm::run::{Flight, Step};
+use seahelm::run::Step;
 use seahelm::vehicle::Vehicle;
 use seahelm_plugin_api::AvoidanceStatus;
 use std::path::Path;
@@ -25,7 +25,7 @@ fn the_detour_episode_allocates_nothing_in_the_executive() {
     );
     let m = Mission::load(&root.join("missions/avoidance/no-go-detour.yaml")).unwrap();
     let v = Vehicle::load(root.join("vehicles/autosub5.yaml")).unwrap();
-    let mut flight = Flight::new(&m, &v, &registry, 1).unwrap();
+    let mut flight = seahelm::run::simulated(&m, &v, &registry, 1).unwrap();
     // Up to 450 s: straight on the track, the zone not yet within the 300 m look-ahead.
     for _ in 0..4500 {
         let step = flight.step(&mut |_| {}, &mut |_| {});

@@ -8,7 +8,7 @@ seahelm_testkit::counting_allocator!();
 
 use seahelm::mission::Mission;
 use seahelm::plugins::{Registry, SearchPath};
-use seahelm::run::{Flight, Step};
+use seahelm::run::Step;
 use seahelm::vehicle::Vehicle;
 use std::path::{Path, PathBuf};
 
@@ -35,7 +35,7 @@ fn a_steady_control_period_allocates_nothing() {
     ] {
         let m = Mission::load(&root.join(mission)).unwrap();
         let v = Vehicle::load(root.join(vehicle)).unwrap();
-        let mut flight = Flight::new(&m, &v, &registry, 1).unwrap();
+        let mut flight = seahelm::run::simulated(&m, &v, &registry, 1).unwrap();
         let mut events = 0usize;
         // Warm-up: the dive, the first behaviour starting, the navigation settling.
         for _ in 0..1200 {

@@ -1,9 +1,9 @@
 //! Graphviz DOT export of an expanded mission (`seahelm tree MISSION`), through petgraph.
 
-use seahelm_mission::plan::{PlanKind, PlanNode};
-use seahelm_mission::Plan;
 use petgraph::dot::{Config, Dot};
 use petgraph::graph::{DiGraph, NodeIndex};
+use seahelm_mission::plan::{PlanKind, PlanNode};
+use seahelm_mission::Plan;
 
 fn label(n: &PlanNode) -> String {
     let name = n.path.rsplit('/').next().unwrap_or("");

@@ -16,8 +16,8 @@
 use super::conditions::{actuators_available, inside_polygon};
 use super::events::{EventKind, Logs};
 use super::HelmInputs;
-use seahelm_mission::plan::{Action, CheckKind, HealthCheck, NavSourceName};
 use abi_stable::std_types::ROption;
+use seahelm_mission::plan::{Action, CheckKind, HealthCheck, NavSourceName};
 use seahelm_plugin_api::NavSource;
 
 /// Run state of one check.

@@ -26,10 +26,10 @@ mod tree;
 pub use events::{BehaviourRecord, EndStatus, Event, EventKind, NO_SUBJECT};
 pub use status::Status;
 
-use seahelm_mission::plan::{Action, ModeIds, Plan, RecommendationPolicy};
-use seahelm_mission::Mission;
 use events::{Logs, Ring};
 use health::Health;
+use seahelm_mission::plan::{Action, ModeIds, Plan, RecommendationPolicy};
+use seahelm_mission::Mission;
 use seahelm_plugin_api::{Constraints, Goal, GuidanceFeedback, NavState, Path, MAX_EFFECTORS};
 use tree::{Ctx, Tree};
 

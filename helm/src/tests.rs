@@ -3,8 +3,8 @@
 //! worked by hand from the mission snippets below.
 
 use super::*;
-use seahelm_mission::Mission;
 use abi_stable::std_types::ROption;
+use seahelm_mission::Mission;
 use std::path::Path as FsPath;
 
 const HEADER: &str = "name: t\nvehicle: v\norigin: {lat: 50, lon: -4}\n\

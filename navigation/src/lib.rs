@@ -22,12 +22,12 @@
 
 pub use seahelm_common::geodesy;
 
-use seahelm_gnc::angle::wrap_pi;
-use seahelm_common::readings::{AhrsReading, DvlReading, InsReading, SensorReadings};
-use seahelm_vehicle::Vehicle;
 use abi_stable::std_types::ROption;
 use geodesy::{GeoPoint, TangentPlane};
+use seahelm_common::readings::{AhrsReading, DvlReading, InsReading, SensorReadings};
+use seahelm_gnc::angle::wrap_pi;
 pub use seahelm_plugin_api::{NavSource, NavState};
+use seahelm_vehicle::Vehicle;
 
 /// The most events one update can produce (a switch and two fixes).
 pub const MAX_EVENTS: usize = 4;
@@ -295,4 +295,3 @@ impl Navigator {
         self.state
     }
 }
-

@@ -8,8 +8,8 @@
 //! noise of `sensors.actuator_feedback`), and the executive's fault detection
 //!  compares them with its own reference model of each healthy actuator.
 
-use seahelm_vehicle::{ActuatorModel, Effector, EffectorPhysics};
 use seahelm_plugin_api::MAX_EFFECTORS;
+use seahelm_vehicle::{ActuatorModel, Effector, EffectorPhysics};
 
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub enum ActuatorFault {

@@ -28,7 +28,8 @@ fn alr_dives_from_the_surface_to_500_m_and_holds_within_2_m() {
         }
         if k as f64 * dt > 1800.0 {
             worst_hold = worst_hold.max(err.abs());
-            worst_heading = worst_heading.max(seahelm_gnc::angle::wrap_pi(t.euler_rad[2] - 0.5).abs());
+            worst_heading =
+                worst_heading.max(seahelm_gnc::angle::wrap_pi(t.euler_rad[2] - 0.5).abs());
         }
     }
     let reached = reached.expect("reaches 500 m");
@@ -64,7 +65,8 @@ fn ah1_holds_2_m_and_heading_while_strafing_at_0_3_m_s() {
         let t = s.truth();
         if k as f64 * dt > 30.0 {
             worst_depth = worst_depth.max((t.position_ned_m[2] - 2.0).abs());
-            worst_heading = worst_heading.max(seahelm_gnc::angle::wrap_pi(t.euler_rad[2] - heading).abs());
+            worst_heading =
+                worst_heading.max(seahelm_gnc::angle::wrap_pi(t.euler_rad[2] - heading).abs());
             sway = t.velocity_body_mps[1];
         }
     }

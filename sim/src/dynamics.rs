@@ -16,9 +16,9 @@
 //! - Everything here is energy-consistent: νᵀC(ν)ν = 0, damping, cross-flow drag and fin
 //!   incidence lift only remove energy, hull lift is perpendicular to the flow.
 
-use seahelm_vehicle::{EffectorPhysics, Vehicle};
 use nalgebra::{Matrix3, SMatrix, SVector, Vector3};
 use seahelm_plugin_api::MAX_EFFECTORS;
+use seahelm_vehicle::{EffectorPhysics, Vehicle};
 
 pub type Vec6 = SVector<f64, 6>;
 pub type Mat6 = SMatrix<f64, 6, 6>;

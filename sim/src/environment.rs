@@ -3,8 +3,8 @@
 //! The `simulation:` section of a mission or scenario file deserialises into
 //! [`EnvironmentSpec`] (and a list of [`super::Fault`]s); [`Environment`] is its loaded form.
 
-use seahelm_common::geodesy::GeoPoint;
 use schemars::JsonSchema;
+use seahelm_common::geodesy::GeoPoint;
 use serde::{Deserialize, Serialize};
 use std::path::Path;
 

@@ -61,7 +61,7 @@ pub enum FaultKind {
         value_rad_s: Option<f64>,
     },
     /// The actuator follows its command but produces `factor` (0..1) of its force (fouled
-    /// propeller, damaged fin). It moves normally, so the fault detection (gnc/fdi.rs), which
+    /// propeller, damaged fin). It moves normally, so the actuator fault detection, which
     /// watches positions, cannot see it: it stays available.
     ActuatorReduced { effector: String, factor: f64 },
     /// The sensor keeps reporting its last value.
@@ -76,4 +76,6 @@ pub enum FaultKind {
     SensorJump { sensor: SensorId, offset: [f64; 3] },
     /// The current changes to `current` from `at_s` on.
     CurrentChange { current: Current },
+    /// The leak detector reports water from `at_s` on.
+    Leak,
 }

@@ -19,6 +19,7 @@ pub mod actuators;
 pub mod dynamics;
 pub mod environment;
 pub mod faults;
+pub mod scenario;
 pub use seahelm_common::rng;
 pub mod sensors;
 
@@ -29,12 +30,12 @@ pub use environment::{
 pub use faults::{Fault, FaultKind, SensorId};
 pub use sensors::{AhrsReading, DepthReading, DvlReading, InsReading, PositionFix, SensorReadings};
 
-use seahelm_common::geodesy::TangentPlane;
-use seahelm_vehicle::Vehicle;
 use actuators::{ActuatorFault, Actuators};
 use dynamics::{Inputs, Plant, State, Vec6};
 use nalgebra::Vector3;
+use seahelm_common::geodesy::TangentPlane;
 use seahelm_plugin_api::MAX_EFFECTORS;
+use seahelm_vehicle::Vehicle;
 use sensors::{SensorFault, SensorFaultKind, SensorModels, Snapshot};
 
 /// Default physics step, s.
@@ -52,35 +53,7 @@ pub enum SimError {
     Vehicle(String),
 }
 
-/// The true state of the vehicle after the last step.
-#[derive(Debug, Clone, Copy, PartialEq)]
-pub struct Truth {
-    pub time_s: f64,
-    /// [north, east, depth] in {n}, m.
-    pub position_ned_m: [f64; 3],
-    /// ZYX Euler angles [φ, θ, ψ], rad, ψ in (−π, π].
-    pub euler_rad: [f64; 3],
-    /// Over ground, {b}, m/s.
-    pub velocity_body_mps: [f64; 3],
-    /// Through the water ν_r, {b}, m/s.
-    pub velocity_water_body_mps: [f64; 3],
-    /// [p, q, r], rad/s.
-    pub angular_velocity_body_radps: [f64; 3],
-    pub lat_deg: f64,
-    pub lon_deg: f64,
-    /// Seabed depth under the vehicle, m.
-    pub seabed_depth_m: f64,
-    /// Seabed depth − vehicle depth, m.
-    pub altitude_m: f64,
-    /// Actuator positions (rad/s, rad) by effector index.
-    pub actuator_positions: [f64; MAX_EFFECTORS],
-    /// Effector forces f_i along f̄_i, N.
-    pub effector_forces_n: [f64; MAX_EFFECTORS],
-    /// Effector wrench τ = Σ t_i f_i, [X, Y, Z, K, M, N].
-    pub effector_wrench: [f64; 6],
-    /// Kinetic energy ½νᵀMν (over ground), J.
-    pub kinetic_energy_j: f64,
-}
+pub use seahelm_vehicle_io::Truth;
 
 #[derive(Debug, Clone, PartialEq)]
 enum Action {
@@ -114,6 +87,8 @@ pub struct Simulator {
     /// Actuator position feedback: its own random stream and 1σ per effector (rad, rad/s).
     feedback_rng: rng::Rng,
     feedback_std: [f64; MAX_EFFECTORS],
+    /// When the leak detector gets wet (a `leak` fault), s.
+    leak_at_s: f64,
 }
 
 impl Simulator {
@@ -127,6 +102,7 @@ impl Simulator {
         let plant = Plant::new(vehicle).map_err(SimError::Vehicle)?;
         let mut actions = Vec::new();
         let mut sensor_faults = Vec::new();
+        let mut leak_at_s = f64::INFINITY;
         for (index, f) in faults.iter().enumerate() {
             let err = |message: String| SimError::Fault { index, message };
             if !f.at_s.is_finite() || f.at_s < 0.0 {
@@ -222,6 +198,7 @@ impl Simulator {
                 FaultKind::CurrentChange { current } => {
                     actions.push((f.at_s, Action::Current(current.clone())))
                 }
+                FaultKind::Leak => leak_at_s = leak_at_s.min(f.at_s),
             }
         }
         actions.sort_by(|a, b| a.0.total_cmp(&b.0));
@@ -259,6 +236,7 @@ impl Simulator {
             // stream after the six navigation sensors' (0x5E50 + index)
             feedback_rng: rng::Rng::new(seed, 0x5E50 + SensorId::ALL.len() as u64),
             feedback_std,
+            leak_at_s,
         };
         sim.record();
         Ok(sim)
@@ -446,6 +424,7 @@ impl Simulator {
             out.actuator_positions[i] =
                 self.actuators.a[i].position + self.feedback_rng.gauss(self.feedback_std[i]);
         }
+        out.leak = t >= self.leak_at_s;
         out
     }
 

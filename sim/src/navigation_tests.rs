@@ -1,12 +1,12 @@
-use seahelm_navigation::*;
-use seahelm_common::geodesy::GeoPoint;
-use abi_stable::std_types::ROption;
-use seahelm_common::readings::SensorReadings;
 use crate::harness::AlrAutopilot;
 use crate::sensors::{AhrsReading, DepthReading, DvlReading, PositionFix};
 use crate::tests::vehicle;
 use crate::{Environment, Fault, FaultKind, Seabed, SensorId, Simulator};
+use abi_stable::std_types::ROption;
 use approx::assert_relative_eq;
+use seahelm_common::geodesy::GeoPoint;
+use seahelm_common::readings::SensorReadings;
+use seahelm_navigation::*;
 
 const ORIGIN: GeoPoint = GeoPoint {
     lat_deg: 50.5,

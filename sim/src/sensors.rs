@@ -7,8 +7,8 @@
 //! not change another's noise.
 
 use super::faults::SensorId;
-pub use seahelm_common::readings::*;
 use seahelm_common::geodesy::TangentPlane;
+pub use seahelm_common::readings::*;
 use seahelm_common::rng::Rng;
 use seahelm_gnc::angle::wrap_pi;
 use seahelm_vehicle::{SensorSuite, Vehicle};

@@ -1,8 +1,8 @@
 //! Open-loop physics, boundaries, current, determinism, sensors and faults.
 
 use super::*;
-use seahelm_vehicle::Vehicle;
 use approx::assert_relative_eq;
+use seahelm_vehicle::Vehicle;
 use std::path::Path;
 
 pub(crate) fn vehicle(name: &str) -> Vehicle {

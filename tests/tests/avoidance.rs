@@ -11,7 +11,7 @@ mod common;
 use seahelm::helm::{Outcome, Phase};
 use seahelm::mission::Mission;
 use seahelm::plugins::{Registry, SearchPath};
-use seahelm::run::{Flight, Step};
+use seahelm::run::Step;
 use seahelm::vehicle::Vehicle;
 use seahelm_plugin_api::AvoidanceStatus;
 use std::path::Path;
@@ -77,7 +77,7 @@ fn fly(mission: &Mission, vehicle: &Vehicle, registry: &Registry, stop_inside: b
         .map(|z| z.polygon.clone())
         .collect();
     assert!(!zones.is_empty(), "the scenario declares a zone");
-    let mut f = Flight::new(mission, vehicle, registry, 1).unwrap();
+    let mut f = seahelm::run::simulated(mission, vehicle, registry, 1).unwrap();
     let mut r = Run {
         outcome: None,
         min_distance_m: f64::INFINITY,

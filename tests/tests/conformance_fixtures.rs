@@ -6,7 +6,7 @@ mod common;
 mod conformance_support;
 
 use conformance_support as support;
-use seahelm::cli::Status;
+use seahelm::conformance::Verdict;
 use seahelm::conformance::{run_suite, Options, Report};
 use std::collections::BTreeSet;
 
@@ -53,7 +53,7 @@ fn allocating_on_every_tick_fails_no_tick_allocation_only() {
     let why = reason(&r, "no_tick_allocation");
     // One Vec per tick: as many allocations as calls (and as many frees of the old one).
     assert!(why.contains("1.00 allocations per call"), "{why}");
-    assert_eq!(r.status(), Status::Failed);
+    assert_eq!(r.verdict(), Verdict::Failed);
 }
 
 #[test]
@@ -161,7 +161,7 @@ fn a_hanging_plugin_is_killed_after_the_timeout_and_reported() {
     assert!(p
         .check("constructs_with_defaults")
         .is_some_and(|c| !c.failed()));
-    assert_eq!(r.status(), Status::Failed);
+    assert_eq!(r.verdict(), Verdict::Failed);
 }
 
 #[test]
@@ -180,5 +180,5 @@ fn a_wrong_abi_major_fails_the_abi_check_naming_both_versions() {
         abi.reason
     );
     assert!(r.plugins.is_empty());
-    assert_eq!(r.status(), Status::Failed);
+    assert_eq!(r.verdict(), Verdict::Failed);
 }

@@ -224,7 +224,7 @@ fn a_sha256_pin_is_checked_against_the_file() {
         text.contains(&wrong) && text.contains(&good) && text.contains("libseahelm_fixture_pd.so"),
         "{text}"
     );
-    assert!(err.status() as u8 == 2);
+    assert!(seahelm::cli::Status::from(&err) as u8 == 2);
 }
 
 #[test]

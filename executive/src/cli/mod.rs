@@ -64,6 +64,13 @@ pub enum Status {
     BadInput = 2,
 }
 
+impl From<&crate::plugins::PluginLoadError> for Status {
+    /// Every plugin problem is bad input or configuration, never a crash.
+    fn from(_: &crate::plugins::PluginLoadError) -> Status {
+        Status::BadInput
+    }
+}
+
 /// Logs go to stderr; `RUST_LOG` wins over `-v`/`-q`. Colours only on a terminal, and never
 /// with `NO_COLOR` set, so a log piped to a file or a CI log has no escape codes.
 pub fn init_logging(verbose: u8, quiet: bool) {

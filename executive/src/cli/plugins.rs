@@ -17,7 +17,7 @@ pub fn run(cli: &Cli, args: &Args) -> Status {
         Ok(r) => r,
         Err(e) => {
             eprintln!("error: {e}");
-            return Status::BadInput;
+            return Status::from(&e);
         }
     };
     let catalogue = registry.catalogue();

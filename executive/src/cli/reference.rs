@@ -30,7 +30,7 @@ pub fn run(cli: &Cli, _args: &Args) -> Status {
         Ok(r) => r,
         Err(e) => {
             eprintln!("error: {e}");
-            return Status::BadInput;
+            return Status::from(&e);
         }
     };
     let standard: Vec<&PluginDescription> = registry

@@ -6,8 +6,8 @@
 use super::BehaviourState;
 use crate::tree::Ctx;
 use crate::Status;
-use seahelm_mission::plan::Behaviour;
 use abi_stable::std_types::ROption;
+use seahelm_mission::plan::Behaviour;
 use seahelm_plugin_api::Goal;
 
 pub(crate) fn step(

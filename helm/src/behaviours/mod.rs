@@ -28,8 +28,8 @@ pub mod wait_gps_fix;
 use super::events::{BehaviourRecord, EndStatus, EventKind};
 use super::tree::Ctx;
 use super::Status;
-use seahelm_mission::plan::{Behaviour, BehaviourKind, OnTimeout};
 use abi_stable::std_types::ROption;
+use seahelm_mission::plan::{Behaviour, BehaviourKind, OnTimeout};
 use seahelm_plugin_api::Goal;
 
 /// Run state of one behaviour node.

@@ -10,7 +10,7 @@ use seahelm::run::metrics::comparison::{
     Activity, HeldDepth, NoGoClearance, SaturatedAllocation, SettledCrossTrack,
 };
 use seahelm::run::metrics::SteadyPitch;
-use seahelm::run::{Flight, Step};
+use seahelm::run::Step;
 use seahelm::vehicle::Vehicle;
 use serde_json::Value;
 use std::path::Path;
@@ -134,7 +134,7 @@ pub fn fly(
     registry: &Registry,
     seed: u64,
 ) -> Result<Figures, FlyError> {
-    let mut flight = Flight::new(mission, vehicle, registry, seed)
+    let mut flight = seahelm::run::simulated(mission, vehicle, registry, seed)
         .map_err(|e| FlyError(format!("{}: {e}", mission.file.display())))?;
     let mut xt = SettledCrossTrack::new(CROSS_TRACK_SETTLE_S);
     let mut depth = HeldDepth::new(DEPTH_REACHED_M);

@@ -1,35 +1,33 @@
-//! `seahelm run`: a mission flown in the built-in simulator, faster than real time.
+//! A flight: a mission flown through the vehicle I/O boundary ([`seahelm_vehicle_io`]),
+//! whatever vehicle is behind it.
 //!
-//! The loop, every control period:
+//! The loop, every control period (the paper's Fig. 3):
 //! sensors → navigation → helm → (avoidance → guidance → regulators → allocation) → actuators,
-//! or, in an emergency, the vehicle file's direct actuator commands; then the plant advances
-//! by fixed RK4 steps until the next control tick. Time is the loop's counter, never a clock;
-//! the same mission, vehicle, seed and plugins give the same run. Files are written only at the
-//! edges: telemetry through its bounded queue, the summary at the end.
+//! or, in an emergency, the vehicle file's direct actuator commands; then the vehicle advances
+//! to the next control tick. Time is the loop's counter, never a clock: the vehicle side owns
+//! the clock. With the built-in simulator the same mission, vehicle, seed and plugins give the
+//! same run. Files are written only at the edges: telemetry through its bounded queue, the
+//! summary at the end.
 
-pub use seahelm_chain::build;
 pub mod metrics;
-pub mod scenario;
 
-use crate::events::Event;
-use crate::gnc::{ChainInput, ChainOutput};
-use crate::helm::{Helm, HelmInputs, Outcome};
-use crate::mission::{Mission, MissionError};
-use crate::navigation::Navigator;
-use crate::plugins::{PluginLoadError, Registry, SearchPath};
-use crate::sim::{SimError, Simulator};
-use crate::telemetry::{Telemetry, TelemetryError, TelemetryMeta, TelemetryStats, TickRecord};
-use crate::vehicle::{Vehicle, VehicleError};
 use metrics::{Metrics, MetricsAccumulator, MetricsSample};
+use seahelm_chain::{ChainInput, ChainOutput};
+use seahelm_common::events::Event;
+use seahelm_helm::{Helm, HelmInputs, Outcome};
+use seahelm_host::{PluginLoadError, Registry};
+use seahelm_mission::{Mission, MissionError};
+use seahelm_navigation::Navigator;
 use seahelm_plugin_api::{NavState, MAX_EFFECTORS};
+use seahelm_telemetry::{Telemetry, TelemetryError, TelemetryMeta, TelemetryStats, TickRecord};
+use seahelm_vehicle::{Vehicle, VehicleError};
+use seahelm_vehicle_io::{Truth, VehicleIo};
 use serde::Serialize;
 use std::path::{Path, PathBuf};
 use std::time::Instant;
 
 /// Control period, s: the rate of the helm and the GNC chain.
 pub const CONTROL_PERIOD_S: f64 = 0.1;
-/// Physics steps per control period (RK4 at 0.01 s).
-pub const PHYSICS_STEPS: usize = 10;
 /// A vehicle shallower than this is at the surface, m.
 pub const SURFACED_DEPTH_M: f64 = 0.5;
 /// How long emergency commands may drive the vehicle towards the surface before the run
@@ -74,8 +72,9 @@ pub enum RunError {
     Vehicle(#[from] VehicleError),
     #[error("{0}")]
     Plugin(#[from] PluginLoadError),
+    /// The vehicle behind the boundary could not be set up (for the simulator: its world).
     #[error("{0}")]
-    Sim(#[from] SimError),
+    VehicleSetup(String),
     #[error("{0}")]
     Telemetry(#[from] TelemetryError),
     #[error("{0}")]
@@ -125,25 +124,13 @@ pub struct RunSummary {
     /// Final true state, for scenario tests: [north, east, depth] m.
     pub final_position_ned_m: [f64; 3],
     /// Actuators the fault detection isolated (gnc/fdi.rs), with their classification.
-    pub actuator_faults: Vec<crate::gnc::FaultReport>,
+    pub actuator_faults: Vec<seahelm_chain::FaultReport>,
 }
 
-/// Loads everything, flies the mission, writes the outputs.
-pub fn run(opts: &RunOptions) -> Result<RunSummary, RunError> {
-    let mission = Mission::load(&opts.mission)?;
-    let vehicle_path = match &opts.vehicle {
-        Some(p) => p.clone(),
-        None => mission.vehicle_path(&[])?,
-    };
-    let vehicle = Vehicle::load(&vehicle_path)?;
-    let registry = Registry::load(&SearchPath::standard(&opts.plugin_path))?;
-    fly(&mission, &vehicle, &registry, opts)
-}
-
-fn end_status(s: crate::helm::EndStatus) -> &'static str {
+fn end_status(s: seahelm_helm::EndStatus) -> &'static str {
     match s {
-        crate::helm::EndStatus::Success => "success",
-        crate::helm::EndStatus::Failure => "failure",
+        seahelm_helm::EndStatus::Success => "success",
+        seahelm_helm::EndStatus::Failure => "failure",
         _ => "halted",
     }
 }
@@ -152,12 +139,11 @@ fn end_status(s: crate::helm::EndStatus) -> &'static str {
 /// period at a time by [`Flight::step`]. `fly` wraps it with telemetry and the summary; the
 /// benchmarks and the allocation test drive it directly.
 pub struct Flight {
-    chain: crate::gnc::Chain,
-    fdi: crate::gnc::Fdi,
-    sim: Simulator,
+    chain: seahelm_chain::Chain,
+    fdi: seahelm_chain::Fdi,
+    vehicle: Box<dyn VehicleIo>,
     nav: Navigator,
     helm: Helm,
-    inj: scenario::Injections,
     n: usize,
     emergency_cmds: [f64; MAX_EFFECTORS],
     last: Option<ChainOutput>,
@@ -173,13 +159,13 @@ pub struct TickReport {
     /// Mission time at the start of the period, s.
     pub t: f64,
     pub nav: NavState,
-    pub helm: crate::helm::HelmOutput,
+    pub helm: seahelm_helm::HelmOutput,
     pub chain: ChainOutput,
     pub available: [bool; MAX_EFFECTORS],
     /// Measured actuator positions at the start of the period (rad, rad/s).
     pub measured: [f64; MAX_EFFECTORS],
-    /// The plant after the period.
-    pub truth: crate::sim::Truth,
+    /// The true state after the period ([`Truth::UNKNOWN`] on a real vehicle).
+    pub truth: Truth,
     /// The emergency bypass drove the actuators.
     pub emergency: bool,
 }
@@ -193,21 +179,31 @@ pub enum Step {
     Finished(Outcome),
 }
 
+/// How a flight may end besides the mission's own end, and what it injects on the executive's
+/// side of the boundary (a simulated flight's plugin faults).
+#[derive(Debug, Clone, Default)]
+pub struct FlightLimits {
+    /// Plugin faults: (plugin id or short name, mission time s).
+    pub plugin_faults: Vec<(String, f64)>,
+    /// Hard stop, s ([`DEFAULT_MAX_TIME_S`] when `None`).
+    pub max_time_s: Option<f64>,
+}
+
 impl Flight {
+    /// A flight of `mission` on `vehicle` (its model, for the chain, the navigation and the
+    /// emergency commands), talking to the vehicle through `io`.
     pub fn new(
         mission: &Mission,
         vehicle: &Vehicle,
         registry: &Registry,
-        seed: u64,
+        io: Box<dyn VehicleIo>,
+        limits: &FlightLimits,
+        origin: seahelm_common::geodesy::GeoPoint,
     ) -> Result<Flight, RunError> {
-        let mut chain = build::chain(vehicle, &mission.plan, registry)?;
-        let (environment, faults, inj) =
-            scenario::world(mission, vehicle).map_err(RunError::Config)?;
-        let origin = environment.origin;
-        let sim = Simulator::new(vehicle, environment, faults, seed)?;
+        let mut chain = seahelm_chain::build::chain(vehicle, &mission.plan, registry)?;
         let nav = Navigator::new(vehicle, origin);
         let helm = Helm::new(mission);
-        for (plugin, at) in &inj.plugins {
+        for (plugin, at) in &limits.plugin_faults {
             if chain.inject_fault(plugin, *at) == 0 {
                 return Err(RunError::Config(format!(
                     "{}: simulation: plugin fault for `{plugin}`, which this vehicle and mission do not use",
@@ -219,18 +215,17 @@ impl Flight {
         for (o, c) in emergency_cmds.iter_mut().zip(vehicle.emergency_commands()) {
             *o = c.unwrap_or(0.0);
         }
-        let fdi = crate::gnc::Fdi::new(
+        let fdi = seahelm_chain::Fdi::new(
             &vehicle.effectors,
-            crate::gnc::FdiConfig::from(&vehicle.spec.fault_detection),
+            seahelm_chain::FdiConfig::from(&vehicle.spec.fault_detection),
         );
         Ok(Flight {
             chain,
             fdi,
-            sim,
+            vehicle: io,
             nav,
             helm,
-            max_time_s: inj.max_time_s.unwrap_or(DEFAULT_MAX_TIME_S),
-            inj,
+            max_time_s: limits.max_time_s.unwrap_or(DEFAULT_MAX_TIME_S),
             n: vehicle.effectors.len(),
             emergency_cmds,
             last: None,
@@ -244,17 +239,19 @@ impl Flight {
         &self.helm
     }
 
-    pub fn chain(&self) -> &crate::gnc::Chain {
+    pub fn chain(&self) -> &seahelm_chain::Chain {
         &self.chain
     }
 
     /// The actuator fault detection (gnc/fdi.rs).
-    pub fn fdi(&self) -> &crate::gnc::Fdi {
+    pub fn fdi(&self) -> &seahelm_chain::Fdi {
         &self.fdi
     }
 
-    pub fn truth(&self) -> crate::sim::Truth {
-        self.sim.truth()
+    /// The vehicle's true state, where the vehicle knows it (simulation), else
+    /// [`Truth::UNKNOWN`].
+    pub fn truth(&self) -> Truth {
+        self.vehicle.truth().unwrap_or(Truth::UNKNOWN)
     }
 
     /// Mission time of the next step, s.
@@ -271,7 +268,7 @@ impl Flight {
     }
 
     /// One control period: sensors → navigation → helm → chain (or the emergency bypass) →
-    /// actuators, then `PHYSICS_STEPS` RK4 steps. Events and finished behaviours go to the
+    /// actuators, then the vehicle advances to the next tick. Events and finished behaviours go to the
     /// callbacks (they allocate only when something happens).
     pub fn step(
         &mut self,
@@ -279,7 +276,10 @@ impl Flight {
         on_behaviour: &mut dyn FnMut(BehaviourSummary),
     ) -> Step {
         let t = self.time();
-        let readings = self.sim.sensors(t);
+        let readings = match self.vehicle.sense(t) {
+            Ok(r) => r,
+            Err(e) => return self.vehicle_lost(t, &e, on_event),
+        };
         let state: NavState = self.nav.update(&readings, t);
         for e in self.nav.events() {
             on_event(nav_event(e));
@@ -312,7 +312,7 @@ impl Flight {
             actuators_available: available,
             plugin_faulted: last.is_some_and(|o| o.plugin_failed),
             gps_fix_age_s: t - self.last_fix_t,
-            leak: self.inj.leak_at_s.is_some_and(|at| t >= at),
+            leak: readings.leak,
             recommendation: last.as_ref().and_then(|o| o.recommendation.as_ref()),
         };
         let out = *self.helm.tick(&inputs);
@@ -340,7 +340,12 @@ impl Flight {
             // actuator commands keep driving it until it is at the surface, so the summary
             // shows where the vehicle ended up.
             let since = *self.emergency_since.get_or_insert(t);
-            let depth = self.sim.truth().position_ned_m[2];
+            // At the surface by the vehicle's true depth where it is known (simulation),
+            // else by the navigation's estimate.
+            let depth = self
+                .vehicle
+                .truth()
+                .map_or(state.position_ned_m[2], |t| t.position_ned_m[2]);
             if depth <= SURFACED_DEPTH_M {
                 on_event(Event {
                     t,
@@ -391,12 +396,14 @@ impl Flight {
             on_event(e);
         }
         self.fdi.commanded(&cout.commands);
-        let dt_sim = CONTROL_PERIOD_S / PHYSICS_STEPS as f64;
-        for _ in 0..PHYSICS_STEPS {
-            self.sim.step(&cout.commands[..self.n], dt_sim);
+        if let Err(e) = self.vehicle.actuate(t, &cout.commands[..self.n]) {
+            return self.vehicle_lost(t, &e, on_event);
         }
         self.last = Some(cout);
         self.ticks += 1;
+        if let Err(e) = self.vehicle.advance(self.time()) {
+            return self.vehicle_lost(t, &e, on_event);
+        }
         Step::Flying(TickReport {
             t,
             nav: state,
@@ -404,21 +411,35 @@ impl Flight {
             chain: cout,
             available,
             measured: readings.actuator_positions,
-            truth: self.sim.truth(),
+            truth: self.truth(),
             emergency,
         })
     }
+
+    /// The boundary failed: the flight ends here, failed, with the reason as an event.
+    fn vehicle_lost(
+        &mut self,
+        t: f64,
+        e: &seahelm_vehicle_io::VehicleIoError,
+        on_event: &mut dyn FnMut(Event),
+    ) -> Step {
+        on_event(Event {
+            t,
+            kind: "vehicle_io",
+            detail: e.to_string(),
+        });
+        Step::Finished(Outcome::Failed)
+    }
 }
 
-/// Flies an already loaded mission: [`Flight`] plus telemetry, metrics and the summary.
+/// Flies `flight` (of `mission` on `vehicle`) to its end, with telemetry, metrics and the summary.
 pub fn fly(
     mission: &Mission,
     vehicle: &Vehicle,
-    registry: &Registry,
+    mut flight: Flight,
     opts: &RunOptions,
 ) -> Result<RunSummary, RunError> {
     let started = Instant::now();
-    let mut flight = Flight::new(mission, vehicle, registry, opts.seed)?;
     let mut telemetry = match &opts.out {
         Some(dir) => {
             std::fs::create_dir_all(dir).map_err(|source| RunError::Io {
@@ -549,9 +570,9 @@ pub fn fly(
     Ok(summary)
 }
 
-fn nav_event(e: &crate::navigation::NavEvent) -> Event {
-    use crate::navigation::NavEvent;
-    use crate::telemetry::record::source_name;
+fn nav_event(e: &seahelm_navigation::NavEvent) -> Event {
+    use seahelm_navigation::NavEvent;
+    use seahelm_telemetry::record::source_name;
     match *e {
         NavEvent::SourceChanged { time_s, from, to } => Event {
             t: time_s,

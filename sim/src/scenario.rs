@@ -1,25 +1,30 @@
-//! The mission's `simulation:` section mapped onto the simulator's world and faults.
+//! The mission's `simulation:` section mapped onto the simulator's world and faults, and
+//! the built-in simulator as a vehicle behind the vehicle I/O boundary ([`SimulatedVehicle`]).
 //!
 //! Conventions: a current `towards` angle is the direction the water flows to, from North
 //! towards East; a slope's `downhill` angle is the direction in which the seabed deepens, and
 //! its gradient is metres of depth per metre travelled. A stuck control surface's `value` is
 //! in degrees and a stuck thruster's in rad/s, as an operator writes them.
 
-use crate::mission::simulation::{self as ms, CurrentSpec, SeabedSpec, SensorName, SimulationSpec};
-use crate::mission::Mission;
-use crate::navigation::geodesy::GeoPoint;
-use crate::sim::environment::{self as env, Current, CurrentPoint, Environment, EnvironmentSpec};
-use crate::sim::faults::{Fault, FaultKind, SensorId};
-use crate::vehicle::Vehicle;
+use crate::environment::{self as env, Current, CurrentPoint, Environment, EnvironmentSpec};
+use crate::faults::{Fault, FaultKind, SensorId};
+use crate::{Simulator, Truth};
+use seahelm_common::geodesy::GeoPoint;
+use seahelm_mission::simulation::{
+    self as ms, CurrentSpec, SeabedSpec, SensorName, SimulationSpec,
+};
+use seahelm_mission::Mission;
+use seahelm_plugin_api::MAX_EFFECTORS;
+use seahelm_vehicle::Vehicle;
+use seahelm_vehicle_io::{SensorReadings, VehicleIo, VehicleIoError};
 use std::path::Path;
 
-/// What the runner injects besides the simulator's own faults.
+/// What a simulated flight injects on the executive's side of the boundary (the plugins it
+/// runs), and when the simulation stops.
 #[derive(Debug, Clone, Default)]
 pub struct Injections {
     /// Plugin faults: (plugin id or short name, time s).
     pub plugins: Vec<(String, f64)>,
-    /// Time the leak detector gets wet, s.
-    pub leak_at_s: Option<f64>,
     /// Hard stop of the simulation, s.
     pub max_time_s: Option<f64>,
 }
@@ -169,10 +174,7 @@ pub fn world(
             ms::FaultKind::CurrentChange(c) => FaultKind::CurrentChange {
                 current: current(c)?,
             },
-            ms::FaultKind::Leak(_) => {
-                inj.leak_at_s = Some(inj.leak_at_s.map_or(at_s, |t: f64| t.min(at_s)));
-                continue;
-            }
+            ms::FaultKind::Leak(_) => FaultKind::Leak,
             ms::FaultKind::PluginFault(p) => {
                 inj.plugins.push((p.plugin.clone(), at_s));
                 continue;
@@ -185,4 +187,57 @@ pub fn world(
         });
     }
     Ok((environment, out, inj))
+}
+
+/// The built-in simulator as the vehicle of a flight: readings are sampled at each tick, the
+/// commands are held while the plant is integrated by fixed RK4 steps up to the next tick.
+pub struct SimulatedVehicle {
+    sim: Simulator,
+    commands: [f64; MAX_EFFECTORS],
+    n: usize,
+    physics_dt_s: f64,
+}
+
+impl SimulatedVehicle {
+    /// `sim` advanced by steps of `physics_dt_s` s.
+    pub fn new(sim: Simulator, physics_dt_s: f64) -> SimulatedVehicle {
+        let n = sim.vehicle().effectors.len().min(MAX_EFFECTORS);
+        SimulatedVehicle {
+            sim,
+            commands: [0.0; MAX_EFFECTORS],
+            n,
+            physics_dt_s,
+        }
+    }
+
+    pub fn simulator(&self) -> &Simulator {
+        &self.sim
+    }
+}
+
+impl VehicleIo for SimulatedVehicle {
+    fn sense(&mut self, t_s: f64) -> Result<SensorReadings, VehicleIoError> {
+        Ok(self.sim.sensors(t_s))
+    }
+
+    fn actuate(&mut self, _t_s: f64, commands: &[f64]) -> Result<(), VehicleIoError> {
+        for (c, &u) in self.commands[..self.n].iter_mut().zip(commands) {
+            *c = u;
+        }
+        Ok(())
+    }
+
+    fn advance(&mut self, t_s: f64) -> Result<(), VehicleIoError> {
+        // Whole physics steps to the tick; counted, so that the plant sees exactly the same
+        // sequence of steps whatever the tick's time is as a float.
+        let steps = ((t_s - self.sim.time()) / self.physics_dt_s).round();
+        for _ in 0..steps.max(0.0) as usize {
+            self.sim.step(&self.commands[..self.n], self.physics_dt_s);
+        }
+        Ok(())
+    }
+
+    fn truth(&self) -> Option<Truth> {
+        Some(self.sim.truth())
+    }
 }
