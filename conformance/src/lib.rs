@@ -2,7 +2,7 @@
 //! and the same suite as a library call for a plugin author's `cargo test`:
 //!
 //! ```no_run
-//! use seahelm::conformance::{run_suite, Options};
+//! use seahelm_conformance::{run_suite, Options};
 //! let report = run_suite("target/debug/libacme_guidance.so".as_ref(), &Options::default());
 //! assert!(report.passed(), "{}", report.to_text());
 //! ```

@@ -28,7 +28,7 @@ fn verbosity_flags_and_rust_log_choose_what_reaches_stderr() {
         debug >= 7,
         "-vv shows the debug lines of the 7 standard plugin files:\n{err}"
     );
-    assert!(err.contains("seahelm::plugins::registry"), "{err}");
+    assert!(err.contains("seahelm_host::registry"), "{err}");
     assert!(
         !err.contains('\u{1b}'),
         "no ANSI escape codes in a pipe:\n{err}"
@@ -42,7 +42,7 @@ fn verbosity_flags_and_rust_log_choose_what_reaches_stderr() {
     assert_eq!(levels(&common::stderr(&q)), (0, 0), "-q wins over -v");
 
     let env = common::seahelm_cmd(&["-q", "plugins"])
-        .env("RUST_LOG", "seahelm::plugins::registry=debug")
+        .env("RUST_LOG", "seahelm_host::registry=debug")
         .output()
         .expect("seahelm runs");
     let err = common::stderr(&env);
@@ -51,7 +51,7 @@ fn verbosity_flags_and_rust_log_choose_what_reaches_stderr() {
     assert!(
         err.lines()
             .filter(|l| l.contains(" DEBUG "))
-            .all(|l| l.contains("seahelm::plugins::registry")),
+            .all(|l| l.contains("seahelm_host::registry")),
         "RUST_LOG's target filter applies:\n{err}"
     );
 }
