@@ -157,7 +157,7 @@ allocation:
   plugin: seahelm.allocation.pseudo_inverse
 avoidance:
   - plugin: seahelm.avoidance.min_altitude
-fault_detection:             # executive-side FDI, executive/src/gnc/fdi.rs (docs/VEHICLES.md)
+fault_detection:             # executive-side FDI (docs/VEHICLES.md)
   enabled: true
   compensate_stuck: true     # a stuck plane's wrench is subtracted from the demand
   threshold_fraction: 0.05   # of the input range: 2° for the planes, 5 rad/s for the propellers

@@ -10,7 +10,7 @@
 # negligible (the yaw P gain of 1200 N·m/rad alone would hold it with a heading error of
 # about 4°).
 #
-# Expected: the executive's fault detection (executive/src/gnc/fdi.rs) isolates it about
+# Expected: the executive's actuator fault detection isolates it about
 # 1 s after it sticks, classifies it `stuck` at +10° (±1°), and subtracts its wrench from
 # the demand so the three healthy planes cancel it; the lawnmower completes with the same
 # steady cross-track error as the healthy run (tests/tests/fdi_missions.rs).

@@ -9,8 +9,8 @@
 mod common;
 
 use seahelm::helm::{Outcome, Phase};
+use seahelm::host::{Registry, SearchPath};
 use seahelm::mission::Mission;
-use seahelm::plugins::{Registry, SearchPath};
 use seahelm::run::Step;
 use seahelm::vehicle::Vehicle;
 use seahelm_plugin_api::AvoidanceStatus;

@@ -3,7 +3,7 @@
 
 mod common;
 
-use seahelm::plugins::{FaultCause, Registry, SearchPath};
+use seahelm::host::{FaultCause, Registry, SearchPath};
 use seahelm_plugin_api::{ErrorKind, NavState, RegulatorInput, Setpoint, Setpoints};
 use serde_json::json;
 

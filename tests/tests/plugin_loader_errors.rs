@@ -3,7 +3,7 @@
 
 mod common;
 
-use seahelm::plugins::{sha256_hex, PluginLoadError, Registry, SearchPath};
+use seahelm::host::{sha256_hex, PluginLoadError, Registry, SearchPath};
 use serde_json::json;
 use std::os::unix::fs::PermissionsExt;
 use std::path::{Path, PathBuf};

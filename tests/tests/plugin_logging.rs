@@ -3,7 +3,7 @@
 
 mod common;
 
-use seahelm::plugins::{Registry, SearchPath};
+use seahelm::host::{Registry, SearchPath};
 use seahelm_plugin_api::{NavState, RegulatorInput, Setpoints};
 use serde_json::json;
 use std::sync::{Arc, Mutex};

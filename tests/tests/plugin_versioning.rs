@@ -4,8 +4,8 @@
 
 mod common;
 
-use seahelm::plugins::library::Layout;
-use seahelm::plugins::{host_api_version, LoadedModule, PluginLoadError, Registry, SearchPath};
+use seahelm::host::library::Layout;
+use seahelm::host::{host_api_version, LoadedModule, PluginLoadError, Registry, SearchPath};
 use seahelm_plugin_api::{NavState, RegulatorInput, Setpoint, Setpoints, API_VERSION};
 use serde_json::json;
 

@@ -17,7 +17,7 @@ fn fingerprint(bin: &Path) -> (std::time::SystemTime, String) {
     let mtime = std::fs::metadata(bin)
         .and_then(|m| m.modified())
         .expect("the executive has a modification time");
-    let sha = seahelm::plugins::sha256_hex(bin).expect("the executive can be hashed");
+    let sha = seahelm::host::sha256_hex(bin).expect("the executive can be hashed");
     (mtime, sha)
 }
 

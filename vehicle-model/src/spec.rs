@@ -266,7 +266,7 @@ impl Default for ActuatorFeedbackSpec {
     }
 }
 
-/// Executive-side actuator fault detection and isolation (`executive/src/gnc/fdi.rs`).
+/// Executive-side actuator fault detection and isolation (docs/VEHICLES.md).
 ///
 /// Each control tick the executive advances a reference model of every healthy actuator
 /// (the lag, rate limit and bounds of its `effectors` entry) on the commands it sent, and

@@ -4,8 +4,8 @@
 
 use crate::config::{Loaded, Scenario, Variant};
 use crate::patch::{apply, Patch};
+use seahelm::host::Registry;
 use seahelm::mission::Mission;
-use seahelm::plugins::Registry;
 use seahelm::run::metrics::comparison::{
     Activity, HeldDepth, NoGoClearance, SaturatedAllocation, SettledCrossTrack,
 };

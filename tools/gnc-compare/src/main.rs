@@ -4,7 +4,7 @@
 //! Exit status: 0 written (or, with `--check`, up to date); 1 `--check` found the doc out of
 //! date; 2 bad configuration, missing plugins or a row that cannot be flown.
 
-use seahelm::plugins::{Registry, SearchPath};
+use seahelm::host::{Registry, SearchPath};
 use seahelm_gnc_compare::{config::Loaded, doc, fly, saturation};
 use std::path::{Path, PathBuf};
 use std::process::{Command, ExitCode};

@@ -4,7 +4,7 @@
 
 use crate::config::Saturation;
 use crate::fly::FlyError;
-use seahelm::plugins::Registry;
+use seahelm::host::Registry;
 use seahelm_plugin_api::AllocationResult;
 use seahelm_testkit::allocation::{geometry, saturation_trial, Rng, SaturationStats};
 

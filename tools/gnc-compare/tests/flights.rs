@@ -2,7 +2,7 @@
 //! --workspace` first, as for the other plugin-loading tests): the shortest row flown with
 //! both allocators, and the allocation trial through the plugins.
 
-use seahelm::plugins::{Registry, SearchPath};
+use seahelm::host::{Registry, SearchPath};
 use seahelm_gnc_compare::config::Loaded;
 use seahelm_gnc_compare::{fly, saturation};
 use std::path::Path;

@@ -4,10 +4,10 @@
 //! `cargo bench -p seahelm --bench full_tick`.
 
 use criterion::{criterion_group, criterion_main, Criterion};
-use seahelm::gnc::ChainInput;
+use seahelm::chain::ChainInput;
 use seahelm::helm::{Helm, HelmInputs};
+use seahelm::host::{Registry, SearchPath};
 use seahelm::mission::Mission;
-use seahelm::plugins::{Registry, SearchPath};
 use seahelm::run::{build, Step, CONTROL_PERIOD_S};
 use seahelm::vehicle::Vehicle;
 use seahelm_plugin_api::{NavState, MAX_EFFECTORS};

@@ -64,9 +64,9 @@ pub enum Status {
     BadInput = 2,
 }
 
-impl From<&crate::plugins::PluginLoadError> for Status {
+impl From<&crate::host::PluginLoadError> for Status {
     /// Every plugin problem is bad input or configuration, never a crash.
-    fn from(_: &crate::plugins::PluginLoadError) -> Status {
+    fn from(_: &crate::host::PluginLoadError) -> Status {
         Status::BadInput
     }
 }

@@ -5,10 +5,10 @@
 //! at r = [−2.6, 0.4243, −0.4243] m, so t₂ = [0, 0.7071, 0.7071, 0.6, 1.8385, −1.8385] and
 //! τ_f = t₂·48.705 = [0, 34.440, 34.440, 29.223, 89.545, −89.545] (N, N·m; body SNAME, about the CG).
 
-use seahelm::gnc::{ChainInput, ChainOutput};
+use seahelm::chain::{ChainInput, ChainOutput};
 use seahelm::helm::{Helm, HelmInputs};
+use seahelm::host::{Registry, SearchPath};
 use seahelm::mission::Mission;
-use seahelm::plugins::{Registry, SearchPath};
 use seahelm::run::{build, CONTROL_PERIOD_S};
 use seahelm::vehicle::Vehicle;
 use seahelm_plugin_api::{NavState, MAX_EFFECTORS};

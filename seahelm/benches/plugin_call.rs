@@ -15,7 +15,7 @@ mod pd;
 
 use abi_stable::sabi_trait::TD_Opaque;
 use criterion::{criterion_group, criterion_main, Criterion};
-use seahelm::plugins::Registry;
+use seahelm::host::Registry;
 use seahelm_plugin_api::traits::{Guarded, RegulatorFfi_TO};
 use seahelm_plugin_api::{
     Context, HostServices, Logger, NavState, Params, Plugin, Regulator, RegulatorInput, Setpoint,
@@ -27,7 +27,7 @@ use std::path::{Path, PathBuf};
 fn build_fixture() -> PathBuf {
     let root = Path::new(env!("CARGO_MANIFEST_DIR"))
         .parent()
-        .expect("executive/ sits in the workspace root")
+        .expect("seahelm/ sits in the workspace root")
         .to_path_buf();
     let target = root.join("target/fixtures");
     let cargo = std::env::var_os("CARGO").unwrap_or_else(|| "cargo".into());

@@ -7,9 +7,9 @@
 
 use super::{Cli, Status};
 use crate::helm::conditions::inside_polygon::contains;
+use crate::host::{Registry, SearchPath};
 use crate::mission::plan::{BehaviourKind, CheckKind, PlanNode, Plane};
 use crate::mission::{Mission, MissionError};
-use crate::plugins::{Registry, SearchPath};
 use crate::vehicle::Vehicle;
 use seahelm_plugin_api::PluginRole;
 use serde_saphyr::Location;

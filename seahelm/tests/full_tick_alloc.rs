@@ -6,8 +6,8 @@
 
 seahelm_testkit::counting_allocator!();
 
+use seahelm::host::{Registry, SearchPath};
 use seahelm::mission::Mission;
-use seahelm::plugins::{Registry, SearchPath};
 use seahelm::run::Step;
 use seahelm::vehicle::Vehicle;
 use std::path::{Path, PathBuf};

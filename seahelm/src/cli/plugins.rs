@@ -2,7 +2,7 @@
 //! plugins' own self-description (nothing here is a copy of what a plugin says about itself).
 
 use super::{Cli, Status};
-use crate::plugins::{host_api_version, PluginDescription, Registry, SearchPath};
+use crate::host::{host_api_version, PluginDescription, Registry, SearchPath};
 use serde_json::{json, Value};
 
 #[derive(Debug, clap::Args)]
@@ -81,7 +81,7 @@ pub fn to_text(catalogue: &[&PluginDescription]) -> String {
             s,
             "no plugins found (plugin API {}); add folders with --plugin-path or {}",
             host_api_version(),
-            crate::plugins::PLUGIN_PATH_ENV
+            crate::host::PLUGIN_PATH_ENV
         );
         return s;
     }

@@ -7,8 +7,8 @@
 
 seahelm_testkit::counting_allocator!();
 
+use seahelm::host::{Registry, SearchPath};
 use seahelm::mission::Mission;
-use seahelm::plugins::{Registry, SearchPath};
 use seahelm::run::Step;
 use seahelm::vehicle::Vehicle;
 use seahelm_plugin_api::AvoidanceStatus;

@@ -2,7 +2,7 @@
 //! `Navigator::update`, with the executive's actuator fault detection reading the measured
 //! positions (`Fdi::update`, which isolates the dying actuator here), are run under a counting global allocator after warm-up.
 
-use seahelm::gnc::{Fdi, FdiConfig};
+use seahelm::chain::{Fdi, FdiConfig};
 use seahelm::navigation::Navigator;
 use seahelm::sim::{Environment, Fault, FaultKind, Seabed, SensorId, Simulator};
 use seahelm::vehicle::Vehicle;
