@@ -411,6 +411,3 @@ pub fn fixed_wrench(
     }
     w
 }
-
-#[cfg(test)]
-mod tests;

@@ -10,7 +10,7 @@ use std::process::Command;
 /// The intended layers of the crates in docs/ARCHITECTURE.md's table.
 const CORE: &[(&str, u32)] = &[
     ("seahelm-plugin-api", 0),
-    ("seahelm-gnc", 0),
+    ("seahelm-gnc", 1),
     ("seahelm-common", 1),
     ("seahelm-vehicle", 2),
     ("seahelm-mission", 2),
@@ -27,18 +27,20 @@ const CORE: &[(&str, u32)] = &[
     ("seahelm", 6),
 ];
 
-/// The crates beside them: the standard plugins sit just above the ABI and the math, like a
-/// third party's; the tools and the workspace-level tests are above everything.
+/// The crates beside them: the standard plugins (and the test kit of their tests) sit just
+/// above the ABI and the math, like a third party's; the tools and the workspace-level tests
+/// are above everything.
 const BESIDE: &[(&str, u32)] = &[
-    ("seahelm-guidance", 1),
-    ("seahelm-control", 1),
-    ("seahelm-avoidance", 1),
-    ("seahelm-allocation", 1),
-    ("seahelm-effectors", 1),
-    ("seahelm-wls-allocation", 1),
-    ("seahelm-los-guidance", 1),
-    // test kit, tools and workspace tests
-    ("seahelm-testkit", 7),
+    ("seahelm-guidance", 2),
+    ("seahelm-control", 2),
+    ("seahelm-avoidance", 2),
+    ("seahelm-allocation", 2),
+    ("seahelm-effectors", 2),
+    ("seahelm-wls-allocation", 2),
+    ("seahelm-los-guidance", 2),
+    // the test kit the plugins' tests share (it uses only the ABI and nalgebra)
+    ("seahelm-testkit", 2),
+    // tools and workspace tests
     ("seahelm-alloc-probe", 7),
     ("seahelm-gnc-compare", 7),
     ("seahelm-tests", 8),

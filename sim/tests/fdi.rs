@@ -1,9 +1,11 @@
-//! The detector on worked numbers, and against the simulator's own actuator law.
+//! The executive's actuator fault detection on worked numbers, against the simulator's
+//! actuators (healthy, dead, stuck, less effective) under measurement noise.
 
-use super::*;
+use seahelm_chain::fdi::*;
+use seahelm_common::rng::Rng;
+use seahelm_plugin_api::MAX_EFFECTORS;
 use seahelm_sim::actuators::{Actuator, ActuatorFault};
-use seahelm_sim::rng::Rng;
-use seahelm_vehicle::Vehicle;
+use seahelm_vehicle::{ActuatorModel, Effector, Vehicle};
 use std::path::Path;
 
 const DT: f64 = 0.1;
