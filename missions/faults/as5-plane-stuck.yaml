@@ -1,5 +1,5 @@
 # yaml-language-server: $schema=../../schemas/mission.schema.json
-# Fault scenario (issue 7 item 2): AS5M062 with the upper starboard plane (effector 2,
+# Fault scenario: AS5M062 with the upper starboard plane (effector 2,
 # plane_a_minus45) stuck at +10° from t = 1800 s, during the first turn of the lawnmower, so
 # that legs 2 to 5 are all flown with it.
 #
@@ -10,7 +10,7 @@
 # negligible (the yaw P gain of 1200 N·m/rad alone would hold it with a heading error of
 # about 4°).
 #
-# Expected: the executive's fault detection (executive/src/gnc/fdi.rs) isolates it about
+# Expected: the executive's actuator fault detection isolates it about
 # 1 s after it sticks, classifies it `stuck` at +10° (±1°), and subtracts its wrench from
 # the demand so the three healthy planes cancel it; the lawnmower completes with the same
 # steady cross-track error as the healthy run (tests/tests/fdi_missions.rs).

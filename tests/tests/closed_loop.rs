@@ -1,11 +1,11 @@
-//! Closed loop through the real `.so` plugins and the simulator, on fixed goals (issue 3):
+//! Closed loop through the real `.so` plugins and the simulator, on fixed goals:
 //! single-behaviour missions in `tests/scenarios/`, judged on their telemetry.
 
 mod common;
 
+use seahelm::host::{Registry, SearchPath};
 use seahelm::mission::Mission;
-use seahelm::plugins::{Registry, SearchPath};
-use seahelm::run::{Flight, Step};
+use seahelm::run::Step;
 use seahelm::vehicle::Vehicle;
 use std::path::Path;
 
@@ -31,7 +31,7 @@ fn fly_attitude(mission: &Path) -> Vec<Attitude> {
     let exe = common::seahelm_bin();
     let registry =
         Registry::load(&SearchPath::from_parts(&[], None, Some(&exe))).expect("standard plugins");
-    let mut flight = Flight::new(&m, &v, &registry, 1).expect("flight");
+    let mut flight = seahelm::run::simulated(&m, &v, &registry, 1).expect("flight");
     let mut ticks = Vec::new();
     let mut events = Vec::new();
     while let Step::Flying(r) = flight.step(&mut |e| events.push(e), &mut |_| {}) {

@@ -1,9 +1,9 @@
 //! Fault containment: a plugin that panics on every call is reported with its id, and the
-//! executive keeps running (issue 2 acceptance; DESIGN.md "The plugin ABI").
+//! executive keeps running (the panic rule of docs/PLUGIN_API.md).
 
 mod common;
 
-use seahelm::plugins::{FaultCause, Registry, SearchPath};
+use seahelm::host::{FaultCause, Registry, SearchPath};
 use seahelm_plugin_api::{ErrorKind, NavState, RegulatorInput, Setpoint, Setpoints};
 use serde_json::json;
 

@@ -1,9 +1,9 @@
-//! Every loader failure of issue 2 item 4 is a clear message naming the file, exit status 2,
-//! and never a panic.
+//! Every loader failure docs/PLUGIN_API.md lists is a clear message naming the file, exit
+//! status 2, and never a panic.
 
 mod common;
 
-use seahelm::plugins::{sha256_hex, PluginLoadError, Registry, SearchPath};
+use seahelm::host::{sha256_hex, PluginLoadError, Registry, SearchPath};
 use serde_json::json;
 use std::os::unix::fs::PermissionsExt;
 use std::path::{Path, PathBuf};
@@ -224,7 +224,7 @@ fn a_sha256_pin_is_checked_against_the_file() {
         text.contains(&wrong) && text.contains(&good) && text.contains("libseahelm_fixture_pd.so"),
         "{text}"
     );
-    assert!(err.status() as u8 == 2);
+    assert!(seahelm::cli::Status::from(&err) as u8 == 2);
 }
 
 #[test]

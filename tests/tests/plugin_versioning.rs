@@ -1,11 +1,11 @@
-//! Versioning (issue 2 item 5, docs/PLUGIN_API.md "Versioning"): a plugin built against an
+//! Versioning (docs/PLUGIN_API.md "Versioning"): a plugin built against an
 //! older minor version of the API keeps loading; another major version is refused with both
 //! versions named.
 
 mod common;
 
-use seahelm::plugins::library::Layout;
-use seahelm::plugins::{host_api_version, LoadedModule, PluginLoadError, Registry, SearchPath};
+use seahelm::host::library::Layout;
+use seahelm::host::{host_api_version, LoadedModule, PluginLoadError, Registry, SearchPath};
 use seahelm_plugin_api::{NavState, RegulatorInput, Setpoint, Setpoints, API_VERSION};
 use serde_json::json;
 

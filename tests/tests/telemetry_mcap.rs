@@ -7,9 +7,9 @@
 
 mod common;
 
+use seahelm::host::{Registry, SearchPath};
 use seahelm::mission::Mission;
-use seahelm::plugins::{Registry, SearchPath};
-use seahelm::run::{Flight, Step, CONTROL_PERIOD_S};
+use seahelm::run::{Step, CONTROL_PERIOD_S};
 use seahelm::vehicle::Vehicle;
 use serde_json::Value;
 use std::collections::{BTreeMap, BTreeSet, HashMap};
@@ -52,7 +52,7 @@ fn simulator_truth(mission_path: &Path) -> HashMap<u64, TickState> {
     let exe = common::seahelm_bin();
     let registry =
         Registry::load(&SearchPath::from_parts(&[], None, Some(&exe))).expect("standard plugins");
-    let mut flight = Flight::new(&mission, &vehicle, &registry, SEED).expect("flight");
+    let mut flight = seahelm::run::simulated(&mission, &vehicle, &registry, SEED).expect("flight");
     let mut ticks = HashMap::new();
     while let Step::Flying(r) = flight.step(&mut |_| {}, &mut |_| {}) {
         let p = r.truth.position_ned_m;

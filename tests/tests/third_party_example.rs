@@ -1,4 +1,4 @@
-//! The plugin author's first hour (issue 6, item 5): the example third-party plugin in
+//! The plugin author's first hour: the example third-party plugin in
 //! `examples/third-party-guidance/` builds on its own, in its own target folder, *after* the
 //! executive; passes `seahelm conformance`; shows up in `seahelm plugins --plugin-path DIR`;
 //! flies a mission selected by a vehicle file; and the executive is never rebuilt.
@@ -17,7 +17,7 @@ fn fingerprint(bin: &Path) -> (std::time::SystemTime, String) {
     let mtime = std::fs::metadata(bin)
         .and_then(|m| m.modified())
         .expect("the executive has a modification time");
-    let sha = seahelm::plugins::sha256_hex(bin).expect("the executive can be hashed");
+    let sha = seahelm::host::sha256_hex(bin).expect("the executive can be hashed");
     (mtime, sha)
 }
 

@@ -1,0 +1,610 @@
+//! A flight: a mission flown through the vehicle I/O boundary ([`seahelm_vehicle_io`]),
+//! whatever vehicle is behind it.
+//!
+//! The loop, every control period (the paper's Fig. 3):
+//! sensors → navigation → helm → (avoidance → guidance → regulators → allocation) → actuators,
+//! or, in an emergency, the vehicle file's direct actuator commands; then the vehicle advances
+//! to the next control tick. Time is the loop's counter, never a clock: the vehicle side owns
+//! the clock. With the built-in simulator the same mission, vehicle, seed and plugins give the
+//! same run. Files are written only at the edges: telemetry through its bounded queue, the
+//! summary at the end.
+
+pub mod metrics;
+
+use metrics::{Metrics, MetricsAccumulator, MetricsSample};
+use seahelm_chain::{ChainInput, ChainOutput};
+use seahelm_common::events::Event;
+use seahelm_helm::{Helm, HelmInputs, Outcome};
+use seahelm_host::{PluginLoadError, Registry};
+use seahelm_mission::{Mission, MissionError};
+use seahelm_navigation::Navigator;
+use seahelm_plugin_api::{NavState, MAX_EFFECTORS};
+use seahelm_telemetry::{Telemetry, TelemetryError, TelemetryMeta, TelemetryStats, TickRecord};
+use seahelm_vehicle::{Vehicle, VehicleError};
+use seahelm_vehicle_io::{Truth, VehicleIo};
+use serde::Serialize;
+use std::path::{Path, PathBuf};
+use std::time::Instant;
+
+/// Control period, s: the rate of the helm and the GNC chain.
+pub const CONTROL_PERIOD_S: f64 = 0.1;
+/// A vehicle shallower than this is at the surface, m.
+pub const SURFACED_DEPTH_M: f64 = 0.5;
+/// How long emergency commands may drive the vehicle towards the surface before the run
+/// stops anyway, s.
+pub const EMERGENCY_LIMIT_S: f64 = 3.0 * 3600.0;
+/// Hard stop when neither the mission nor its `simulation.max_time` ends the run, s.
+pub const DEFAULT_MAX_TIME_S: f64 = 48.0 * 3600.0;
+
+#[derive(Debug, Clone)]
+pub struct RunOptions {
+    pub mission: PathBuf,
+    pub vehicle: Option<PathBuf>,
+    /// Folder for telemetry and the summary; nothing is written when `None`.
+    pub out: Option<PathBuf>,
+    pub seed: u64,
+    pub plugin_path: Vec<PathBuf>,
+    /// Telemetry record period, s (every control tick when ≤ the control period).
+    pub telemetry_period_s: f64,
+    pub progress: bool,
+}
+
+impl RunOptions {
+    pub fn new(mission: impl Into<PathBuf>) -> RunOptions {
+        RunOptions {
+            mission: mission.into(),
+            vehicle: None,
+            out: None,
+            seed: 1,
+            plugin_path: Vec::new(),
+            telemetry_period_s: 1.0,
+            progress: false,
+        }
+    }
+}
+
+/// Why a run could not start (all exit status 2), or could not write its output.
+#[derive(Debug, thiserror::Error)]
+pub enum RunError {
+    #[error("{}", .0.render())]
+    Mission(#[from] MissionError),
+    #[error("{0}")]
+    Vehicle(#[from] VehicleError),
+    #[error("{0}")]
+    Plugin(#[from] PluginLoadError),
+    /// The vehicle behind the boundary could not be set up (for the simulator: its world).
+    #[error("{0}")]
+    VehicleSetup(String),
+    #[error("{0}")]
+    Telemetry(#[from] TelemetryError),
+    #[error("{0}")]
+    Config(String),
+    #[error("{0}")]
+    Build(#[from] seahelm_chain::BuildError),
+    #[error("cannot write {path}: {source}")]
+    Io {
+        path: PathBuf,
+        source: std::io::Error,
+    },
+}
+
+/// One entry of `behaviours` in `summary.json`.
+#[derive(Debug, Clone, Serialize)]
+pub struct BehaviourSummary {
+    pub name: String,
+    pub status: &'static str,
+    pub start_s: f64,
+    pub end_s: f64,
+}
+
+/// One slot of the chain in `summary.json`.
+#[derive(Debug, Clone, Serialize)]
+pub struct PluginUse {
+    pub role: String,
+    pub id: String,
+}
+
+/// `summary.json`.
+#[derive(Debug, Clone, Serialize)]
+pub struct RunSummary {
+    pub mission: String,
+    pub vehicle: String,
+    /// `completed`, `aborted`, `emergency` or `failed`.
+    pub outcome: &'static str,
+    pub seed: u64,
+    pub sim_time_s: f64,
+    pub wall_time_s: f64,
+    pub ticks: u64,
+    pub behaviours: Vec<BehaviourSummary>,
+    pub events: Vec<Event>,
+    pub metrics: Metrics,
+    pub telemetry: TelemetryStats,
+    /// The plugin in each slot of the chain, as `{role, id}`.
+    pub plugins: Vec<PluginUse>,
+    /// Final true state, for scenario tests: [north, east, depth] m.
+    pub final_position_ned_m: [f64; 3],
+    /// Actuators the fault detection isolated (gnc/fdi.rs), with their classification.
+    pub actuator_faults: Vec<seahelm_chain::FaultReport>,
+}
+
+fn end_status(s: seahelm_helm::EndStatus) -> &'static str {
+    match s {
+        seahelm_helm::EndStatus::Success => "success",
+        seahelm_helm::EndStatus::Failure => "failure",
+        _ => "halted",
+    }
+}
+
+/// Everything that flies: the plant, navigation, the helm and the chain, advanced one control
+/// period at a time by [`Flight::step`]. `fly` wraps it with telemetry and the summary; the
+/// benchmarks and the allocation test drive it directly.
+pub struct Flight {
+    chain: seahelm_chain::Chain,
+    fdi: seahelm_chain::Fdi,
+    vehicle: Box<dyn VehicleIo>,
+    nav: Navigator,
+    helm: Helm,
+    n: usize,
+    emergency_cmds: [f64; MAX_EFFECTORS],
+    last: Option<ChainOutput>,
+    last_fix_t: f64,
+    emergency_since: Option<f64>,
+    max_time_s: f64,
+    ticks: u64,
+}
+
+/// What one control period did.
+#[derive(Debug, Clone, Copy)]
+pub struct TickReport {
+    /// Mission time at the start of the period, s.
+    pub t: f64,
+    pub nav: NavState,
+    pub helm: seahelm_helm::HelmOutput,
+    pub chain: ChainOutput,
+    pub available: [bool; MAX_EFFECTORS],
+    /// Measured actuator positions at the start of the period (rad, rad/s).
+    pub measured: [f64; MAX_EFFECTORS],
+    /// The true state after the period ([`Truth::UNKNOWN`] on a real vehicle).
+    pub truth: Truth,
+    /// The emergency bypass drove the actuators.
+    pub emergency: bool,
+}
+
+/// The result of [`Flight::step`].
+#[derive(Debug, Clone, Copy)]
+// Boxing the report would allocate on every tick; it is returned by value on the stack.
+#[allow(clippy::large_enum_variant)]
+pub enum Step {
+    Flying(TickReport),
+    Finished(Outcome),
+}
+
+/// How a flight may end besides the mission's own end, and what it injects on the executive's
+/// side of the boundary (a simulated flight's plugin faults).
+#[derive(Debug, Clone, Default)]
+pub struct FlightLimits {
+    /// Plugin faults: (plugin id or short name, mission time s).
+    pub plugin_faults: Vec<(String, f64)>,
+    /// Hard stop, s ([`DEFAULT_MAX_TIME_S`] when `None`).
+    pub max_time_s: Option<f64>,
+}
+
+impl Flight {
+    /// A flight of `mission` on `vehicle` (its model, for the chain, the navigation and the
+    /// emergency commands), talking to the vehicle through `io`.
+    pub fn new(
+        mission: &Mission,
+        vehicle: &Vehicle,
+        registry: &Registry,
+        io: Box<dyn VehicleIo>,
+        limits: &FlightLimits,
+        origin: seahelm_common::geodesy::GeoPoint,
+    ) -> Result<Flight, RunError> {
+        let mut chain = seahelm_chain::build::chain(vehicle, &mission.plan, registry)?;
+        let nav = Navigator::new(vehicle, origin);
+        let helm = Helm::new(mission);
+        for (plugin, at) in &limits.plugin_faults {
+            if chain.inject_fault(plugin, *at) == 0 {
+                return Err(RunError::Config(format!(
+                    "{}: simulation: plugin fault for `{plugin}`, which this vehicle and mission do not use",
+                    mission.file.display()
+                )));
+            }
+        }
+        let mut emergency_cmds = [0.0; MAX_EFFECTORS];
+        for (o, c) in emergency_cmds.iter_mut().zip(vehicle.emergency_commands()) {
+            *o = c.unwrap_or(0.0);
+        }
+        let fdi = seahelm_chain::Fdi::new(
+            &vehicle.effectors,
+            seahelm_chain::FdiConfig::from(&vehicle.spec.fault_detection),
+        );
+        Ok(Flight {
+            chain,
+            fdi,
+            vehicle: io,
+            nav,
+            helm,
+            max_time_s: limits.max_time_s.unwrap_or(DEFAULT_MAX_TIME_S),
+            n: vehicle.effectors.len(),
+            emergency_cmds,
+            last: None,
+            last_fix_t: f64::NEG_INFINITY,
+            emergency_since: None,
+            ticks: 0,
+        })
+    }
+
+    pub fn helm(&self) -> &Helm {
+        &self.helm
+    }
+
+    pub fn chain(&self) -> &seahelm_chain::Chain {
+        &self.chain
+    }
+
+    /// The actuator fault detection (gnc/fdi.rs).
+    pub fn fdi(&self) -> &seahelm_chain::Fdi {
+        &self.fdi
+    }
+
+    /// The vehicle's true state, where the vehicle knows it (simulation), else
+    /// [`Truth::UNKNOWN`].
+    pub fn truth(&self) -> Truth {
+        self.vehicle.truth().unwrap_or(Truth::UNKNOWN)
+    }
+
+    /// Mission time of the next step, s.
+    pub fn time(&self) -> f64 {
+        self.ticks as f64 * CONTROL_PERIOD_S
+    }
+
+    pub fn ticks(&self) -> u64 {
+        self.ticks
+    }
+
+    pub fn max_time_s(&self) -> f64 {
+        self.max_time_s
+    }
+
+    /// One control period: sensors → navigation → helm → chain (or the emergency bypass) →
+    /// actuators, then the vehicle advances to the next tick. Events and finished behaviours go to the
+    /// callbacks (they allocate only when something happens).
+    pub fn step(
+        &mut self,
+        on_event: &mut dyn FnMut(Event),
+        on_behaviour: &mut dyn FnMut(BehaviourSummary),
+    ) -> Step {
+        let t = self.time();
+        let readings = match self.vehicle.sense(t) {
+            Ok(r) => r,
+            Err(e) => return self.vehicle_lost(t, &e, on_event),
+        };
+        let state: NavState = self.nav.update(&readings, t);
+        for e in self.nav.events() {
+            on_event(nav_event(e));
+        }
+        if readings.gps.is_some() {
+            self.last_fix_t = t;
+        }
+        // Fault detection on the measured actuator positions against the commands sent
+        // last period (gnc/fdi.rs); its availability ε_i feeds the helm and the chain.
+        let changed = self
+            .fdi
+            .update(t, &readings.actuator_positions, CONTROL_PERIOD_S);
+        for i in (0..MAX_EFFECTORS).filter(|i| changed & (1 << i) != 0) {
+            on_event(Event {
+                t,
+                kind: "actuator_fault",
+                detail: self.fdi.describe(i),
+            });
+        }
+        let available = self.fdi.available();
+        let last = self.last;
+        let inputs = HelmInputs {
+            t,
+            nav: state,
+            feedback: last
+                .map(|o| o.feedback)
+                .unwrap_or(seahelm_plugin_api::GuidanceFeedback::NONE),
+            depth_sensor_m: readings.depth.map_or(f64::NAN, |d| d.depth_m),
+            depth_sensor_valid: readings.depth.is_some_and(|d| d.depth_m.is_finite()),
+            actuators_available: available,
+            plugin_faulted: last.is_some_and(|o| o.plugin_failed),
+            gps_fix_age_s: t - self.last_fix_t,
+            leak: readings.leak,
+            recommendation: last.as_ref().and_then(|o| o.recommendation.as_ref()),
+        };
+        let out = *self.helm.tick(&inputs);
+        while let Some(e) = self.helm.pop_event() {
+            let detail = self.helm.event_detail(&e);
+            on_event(Event {
+                t: e.t,
+                kind: e.kind.name(),
+                detail,
+            });
+        }
+        while let Some(b) = self.helm.pop_behaviour() {
+            on_behaviour(BehaviourSummary {
+                name: self.helm.node_path(b.node).to_string(),
+                status: end_status(b.status),
+                start_s: b.start_s,
+                end_s: b.end_s,
+            });
+        }
+        if let Some(o) = out.outcome {
+            if o != Outcome::Emergency {
+                return Step::Finished(o);
+            }
+            // An emergency ends the mission but not the run: the vehicle file's direct
+            // actuator commands keep driving it until it is at the surface, so the summary
+            // shows where the vehicle ended up.
+            let since = *self.emergency_since.get_or_insert(t);
+            // At the surface by the vehicle's true depth where it is known (simulation),
+            // else by the navigation's estimate.
+            let depth = self
+                .vehicle
+                .truth()
+                .map_or(state.position_ned_m[2], |t| t.position_ned_m[2]);
+            if depth <= SURFACED_DEPTH_M {
+                on_event(Event {
+                    t,
+                    kind: "emergency_surfaced",
+                    detail: format!("at the surface {:.0} s after the emergency", t - since),
+                });
+                return Step::Finished(o);
+            }
+            if t - since >= EMERGENCY_LIMIT_S {
+                on_event(Event {
+                    t,
+                    kind: "emergency_not_surfaced",
+                    detail: format!(
+                        "still at {depth:.1} m after {EMERGENCY_LIMIT_S} s of emergency commands"
+                    ),
+                });
+                return Step::Finished(o);
+            }
+        }
+        if t >= self.max_time_s {
+            on_event(Event {
+                t,
+                kind: "time_limit",
+                detail: format!(
+                    "simulation stopped at {} s before the mission ended",
+                    self.max_time_s
+                ),
+            });
+            return Step::Finished(Outcome::Failed);
+        }
+
+        let cin = ChainInput {
+            nav: state,
+            goal: out.goal,
+            constraints: out.constraints,
+            modes: out.modes.indices(),
+            available,
+            fixed_inputs: self.fdi.fixed_inputs(),
+            dt_s: CONTROL_PERIOD_S,
+        };
+        let emergency = out.emergency || self.emergency_since.is_some();
+        let cout = if emergency {
+            self.chain.emergency_output(self.emergency_cmds, &cin)
+        } else {
+            self.chain.tick(&cin)
+        };
+        for e in self.chain.events.drain() {
+            on_event(e);
+        }
+        self.fdi.commanded(&cout.commands);
+        if let Err(e) = self.vehicle.actuate(t, &cout.commands[..self.n]) {
+            return self.vehicle_lost(t, &e, on_event);
+        }
+        self.last = Some(cout);
+        self.ticks += 1;
+        if let Err(e) = self.vehicle.advance(self.time()) {
+            return self.vehicle_lost(t, &e, on_event);
+        }
+        Step::Flying(TickReport {
+            t,
+            nav: state,
+            helm: out,
+            chain: cout,
+            available,
+            measured: readings.actuator_positions,
+            truth: self.truth(),
+            emergency,
+        })
+    }
+
+    /// The boundary failed: the flight ends here, failed, with the reason as an event.
+    fn vehicle_lost(
+        &mut self,
+        t: f64,
+        e: &seahelm_vehicle_io::VehicleIoError,
+        on_event: &mut dyn FnMut(Event),
+    ) -> Step {
+        on_event(Event {
+            t,
+            kind: "vehicle_io",
+            detail: e.to_string(),
+        });
+        Step::Finished(Outcome::Failed)
+    }
+}
+
+/// Flies `flight` (of `mission` on `vehicle`) to its end, with telemetry, metrics and the summary.
+pub fn fly(
+    mission: &Mission,
+    vehicle: &Vehicle,
+    mut flight: Flight,
+    opts: &RunOptions,
+) -> Result<RunSummary, RunError> {
+    let started = Instant::now();
+    let mut telemetry = match &opts.out {
+        Some(dir) => {
+            std::fs::create_dir_all(dir).map_err(|source| RunError::Io {
+                path: dir.clone(),
+                source,
+            })?;
+            Some(Telemetry::start(
+                dir,
+                TelemetryMeta {
+                    mission: mission.spec.name.clone(),
+                    vehicle: vehicle.spec.name.clone(),
+                    effectors: vehicle.effectors.iter().map(|e| e.name.clone()).collect(),
+                    behaviours: flight.helm().node_paths().to_vec(),
+                },
+            )?)
+        }
+        None => None,
+    };
+    let progress = opts.progress.then(|| progress_bar(flight.max_time_s()));
+    let mut events: Vec<Event> = Vec::with_capacity(256);
+    let mut behaviours: Vec<BehaviourSummary> = Vec::new();
+    let mut metrics = MetricsAccumulator::default();
+    let mut next_record_t = 0.0;
+    let outcome = loop {
+        let step = flight.step(
+            &mut |e| {
+                if let Some(tel) = telemetry.as_mut() {
+                    tel.event(&e);
+                }
+                events.push(e);
+            },
+            &mut |b| behaviours.push(b),
+        );
+        let r = match step {
+            Step::Finished(o) => break o,
+            Step::Flying(r) => r,
+        };
+        let c = &r.chain;
+        let horizontal_running = c.setpoints.linear[0].active || c.setpoints.angular[2].active;
+        metrics.add(&MetricsSample {
+            t_s: r.t,
+            cross_track_m: c
+                .feedback
+                .cross_track_m
+                .into_option()
+                .filter(|_| horizontal_running),
+            depth_error_m: c.feedback.depth_error_m.into_option(),
+            heading_rad: c.setpoints.angular[2]
+                .active
+                .then_some((c.setpoints.angular[2].value, r.nav.euler_rad[2])),
+            pitch_rad: c.setpoints.angular[1]
+                .active
+                .then_some((c.setpoints.angular[1].value, r.nav.euler_rad[1])),
+            true_ned_m: r.truth.position_ned_m,
+            true_altitude_m: r.truth.altitude_m,
+        });
+        if let Some(tel) = telemetry.as_mut() {
+            if r.t >= next_record_t {
+                next_record_t = r.t + opts.telemetry_period_s.max(CONTROL_PERIOD_S) - 1e-9;
+                tel.record(&TickRecord {
+                    nav: r.nav,
+                    truth_ned_m: r.truth.position_ned_m,
+                    truth_altitude_m: r.truth.altitude_m,
+                    goal: r.helm.goal,
+                    safe_depth_m: c.goal.target_depth_m,
+                    constraints: c.constraints,
+                    setpoints: c.setpoints,
+                    feedback: c.feedback,
+                    demand: c.demand,
+                    allocated: c.allocated,
+                    commands: c.commands,
+                    available: r.available,
+                    measured: r.measured,
+                    fixed: c.fixed,
+                    behaviour: r
+                        .helm
+                        .active
+                        .map_or(u16::MAX, |a| a.min(u16::MAX as u32) as u16),
+                    emergency: r.emergency,
+                });
+            }
+        }
+        if let Some(pb) = &progress {
+            if flight.ticks().is_multiple_of(600) {
+                pb.set_position(flight.time() as u64);
+            }
+        }
+    };
+    if let Some(pb) = progress {
+        pb.finish_and_clear();
+    }
+    let t = flight.time();
+    let stats = match telemetry {
+        Some(tel) => tel.finish()?,
+        None => TelemetryStats::default(),
+    };
+    if stats.dropped > 0 {
+        events.push(Event {
+            t,
+            kind: "telemetry_dropped",
+            detail: format!("{} telemetry records dropped (queue full)", stats.dropped),
+        });
+    }
+    let summary = RunSummary {
+        mission: mission.spec.name.clone(),
+        vehicle: vehicle.spec.name.clone(),
+        outcome: outcome.name(),
+        seed: opts.seed,
+        sim_time_s: t,
+        wall_time_s: started.elapsed().as_secs_f64(),
+        ticks: flight.ticks(),
+        behaviours,
+        events,
+        metrics: metrics.finish(),
+        telemetry: stats,
+        plugins: flight
+            .chain()
+            .plugins()
+            .into_iter()
+            .map(|(role, id)| PluginUse { role, id })
+            .collect(),
+        final_position_ned_m: flight.truth().position_ned_m,
+        actuator_faults: flight.fdi().report(),
+    };
+    if let Some(dir) = &opts.out {
+        write_summary(dir, &summary)?;
+    }
+    Ok(summary)
+}
+
+fn nav_event(e: &seahelm_navigation::NavEvent) -> Event {
+    use seahelm_navigation::NavEvent;
+    use seahelm_telemetry::record::source_name;
+    match *e {
+        NavEvent::SourceChanged { time_s, from, to } => Event {
+            t: time_s,
+            kind: "nav_source",
+            detail: format!("{} → {}", source_name(from), source_name(to)),
+        },
+        NavEvent::FixFused {
+            time_s,
+            kind,
+            innovation_m,
+        } => Event {
+            t: time_s,
+            kind: "nav_fix",
+            detail: format!(
+                "{:?} fix fused with (5): innovation {:.1} m north, {:.1} m east",
+                kind, innovation_m[0], innovation_m[1]
+            ),
+        },
+    }
+}
+
+fn write_summary(dir: &Path, s: &RunSummary) -> Result<(), RunError> {
+    let path = dir.join("summary.json");
+    let text = serde_json::to_string_pretty(s).map_err(|e| RunError::Config(e.to_string()))?;
+    std::fs::write(&path, text + "\n").map_err(|source| RunError::Io { path, source })
+}
+
+fn progress_bar(max_time: f64) -> indicatif::ProgressBar {
+    let pb = indicatif::ProgressBar::new(max_time.min(DEFAULT_MAX_TIME_S) as u64);
+    pb.set_style(
+        indicatif::ProgressStyle::with_template("{spinner} simulated {pos} s [{elapsed_precise}]")
+            .unwrap_or_else(|_| indicatif::ProgressStyle::default_spinner()),
+    );
+    pb
+}

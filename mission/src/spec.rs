@@ -1,0 +1,852 @@
+//! The mission file as written: plain serde types mirroring the YAML, one struct per mapping.
+//! Every mapping denies unknown keys. Values keep their source location where a later check
+//! may need to point at them ([`Node`], [`Position`], every [`Q`](super::units::Q)).
+
+use super::units::{Angle, Distance, Duration, Num, RawScalar, Scalar, Speed};
+use schemars::{JsonSchema, Schema, SchemaGenerator};
+use serde::de::{self, Deserializer};
+use serde::Deserialize;
+use serde_saphyr::{Location, Spanned};
+use std::borrow::Cow;
+use std::collections::BTreeMap;
+
+/// A whole mission file.
+#[derive(Debug, Clone, Deserialize, JsonSchema)]
+#[serde(deny_unknown_fields)]
+pub struct MissionFile {
+    /// Short mission name, e.g. "AS5M062".
+    pub name: String,
+    /// Free text: what the mission is for.
+    #[serde(default)]
+    pub description: Option<String>,
+    /// Who wrote it.
+    #[serde(default)]
+    pub author: Option<String>,
+    /// Vehicle file: a name resolved as `vehicles/<name>.yaml` (searched from the mission's
+    /// folder upwards), or a path ending in `.yaml` relative to the mission file.
+    #[schemars(with = "String")]
+    pub vehicle: Spanned<String>,
+    /// Origin of the local North-East-Down frame (tangent plane).
+    pub origin: Origin,
+    /// Values every behaviour uses unless it gives its own.
+    pub defaults: Defaults,
+    /// Health checks, run every tick before the mission tree (default: none).
+    #[serde(default)]
+    #[schemars(with = "Vec<HealthSpec>")]
+    pub health: Vec<Spanned<HealthSpec>>,
+    /// What to do with a path recommended by a deliberative avoidance strategy (Sec. 4.2)
+    /// (default: accept it).
+    #[serde(default)]
+    pub avoidance: AvoidancePolicySpec,
+    /// The mission tree.
+    pub tree: Node,
+    /// The safe abort branch: flown through the normal chain when a countermeasure aborts
+    /// or the mission tree fails (default: `surface` with the mission defaults).
+    #[serde(default)]
+    pub abort: Option<Node>,
+    /// Reusable subtrees, called with `subtree: {ref, args}` (default: none).
+    #[serde(default)]
+    pub subtrees: BTreeMap<String, SubtreeDef>,
+    /// Environment and fault injection for `seahelm run` (ignored on a real vehicle).
+    #[serde(default)]
+    pub simulation: Option<super::simulation::SimulationSpec>,
+}
+
+/// Origin of {n}.
+#[derive(Debug, Clone, Deserialize, JsonSchema)]
+#[serde(deny_unknown_fields)]
+pub struct Origin {
+    /// Latitude, degrees north, in [−90, 90].
+    pub lat: Num,
+    /// Longitude, degrees east, in [−180, 180].
+    pub lon: Num,
+}
+
+/// The triplet of guidance modes {m_front, m_vert, m_horz} (Sec. 4.3). Each is a plugin id
+/// (`seahelm.guidance.flight_depth`) or its short name (`flight_depth`).
+#[derive(Debug, Clone, Default, Deserialize, JsonSchema)]
+#[serde(deny_unknown_fields)]
+pub struct ModesSpec {
+    /// Frontal-plane mode m_front (roll), e.g. `frontal_disabled`,
+    /// `roll_passthrough` (default: the mission's; required in `defaults`).
+    #[serde(default)]
+    #[schemars(with = "Option<String>")]
+    pub frontal: Option<Spanned<String>>,
+    /// Vertical-plane mode m_vert (depth), e.g. `flight_depth`, `hover_depth`
+    /// (default: the mission's; required in `defaults`).
+    #[serde(default)]
+    #[schemars(with = "Option<String>")]
+    pub vertical: Option<Spanned<String>>,
+    /// Horizontal-plane mode m_horz (track), e.g. `track_following`,
+    /// `track_following_strafe` (default: the mission's; required in `defaults`).
+    #[serde(default)]
+    #[schemars(with = "Option<String>")]
+    pub horizontal: Option<Spanned<String>>,
+}
+
+/// Mission-wide defaults; each behaviour may override any of them.
+#[derive(Debug, Clone, Deserialize, JsonSchema)]
+#[serde(deny_unknown_fields)]
+pub struct Defaults {
+    /// Cruise speed s_cr through the water.
+    pub speed: Speed,
+    /// Target depth d_des when a behaviour gives none, positive down (default 0 m).
+    #[serde(default)]
+    pub depth: Option<Distance>,
+    /// Depth tolerance d_tol of (2): the depth counts as achieved within ±this.
+    pub depth_tolerance: Distance,
+    /// Acceptance radius R_tol of (3) around a track's destination.
+    pub acceptance_radius: Distance,
+    /// Lower pitch limit θ_min (negative nose down).
+    pub pitch_min: Angle,
+    /// Upper pitch limit θ_max (positive nose up).
+    pub pitch_max: Angle,
+    /// Lower heave-rate limit w_min (NED, negative up) (default -0.5 m/s).
+    #[serde(default)]
+    pub heave_min: Option<Speed>,
+    /// Upper heave-rate limit w_max (NED, positive down) (default 0.5 m/s).
+    #[serde(default)]
+    pub heave_max: Option<Speed>,
+    /// Minimum altitude h_des of (6) above the seabed (default 0 m: off).
+    #[serde(default)]
+    pub min_altitude: Option<Distance>,
+    /// Roll demand φ_des, positive starboard side down (default 0 deg).
+    #[serde(default)]
+    pub roll: Option<Angle>,
+    /// Guidance look-ahead distance l of (8), passed to the horizontal mode (default: the
+    /// mode's own parameter).
+    #[serde(default)]
+    pub look_ahead: Option<Distance>,
+    /// Integral cross-track term of (9) on or off (default off).
+    #[serde(default)]
+    pub integral_cross_track: Option<bool>,
+    /// The triplet of guidance modes; all three are required here.
+    #[schemars(with = "ModesSpec")]
+    pub modes: Spanned<ModesSpec>,
+}
+
+/// A horizontal position: `{north, east}` in metres from the origin, or `{lat, lon}` degrees.
+#[derive(Debug, Clone)]
+pub struct Position {
+    pub kind: PositionKind,
+    pub at: Location,
+}
+
+#[derive(Debug, Clone, PartialEq)]
+pub enum PositionKind {
+    Local { north: Distance, east: Distance },
+    Geodetic { lat: Num, lon: Num },
+}
+
+#[derive(Debug, Clone, Deserialize, JsonSchema)]
+#[serde(deny_unknown_fields)]
+struct RawPosition {
+    #[serde(default)]
+    north: Option<Distance>,
+    #[serde(default)]
+    east: Option<Distance>,
+    #[serde(default)]
+    lat: Option<Num>,
+    #[serde(default)]
+    lon: Option<Num>,
+}
+
+impl<'de> Deserialize<'de> for Position {
+    fn deserialize<D: Deserializer<'de>>(d: D) -> Result<Self, D::Error> {
+        let s = Spanned::<RawPosition>::deserialize(d)?;
+        let at = s.referenced;
+        let r = s.value;
+        let kind = match (r.north, r.east, r.lat, r.lon) {
+            (Some(north), Some(east), None, None) => PositionKind::Local { north, east },
+            (None, None, Some(lat), Some(lon)) => PositionKind::Geodetic { lat, lon },
+            _ => {
+                return Err(de::Error::custom(
+                    "a position is either {north, east} in metres or {lat, lon} in degrees",
+                ))
+            }
+        };
+        Ok(Position { kind, at })
+    }
+}
+
+impl JsonSchema for Position {
+    fn schema_name() -> Cow<'static, str> {
+        "Position".into()
+    }
+    fn json_schema(g: &mut SchemaGenerator) -> Schema {
+        let d = g.subschema_for::<Distance>();
+        let n = g.subschema_for::<Num>();
+        schemars::json_schema!({
+            "description": "{north, east} metres from the origin, or {lat, lon} degrees",
+            "oneOf": [
+                { "type": "object", "additionalProperties": false, "required": ["north", "east"],
+                  "properties": { "north": d, "east": d } },
+                { "type": "object", "additionalProperties": false, "required": ["lat", "lon"],
+                  "properties": { "lat": n, "lon": n } }
+            ]
+        })
+    }
+}
+
+/// One tree node with the place it was written.
+#[derive(Debug, Clone)]
+pub struct Node {
+    pub spec: NodeSpec,
+    pub at: Location,
+}
+
+impl<'de> Deserialize<'de> for Node {
+    fn deserialize<D: Deserializer<'de>>(d: D) -> Result<Self, D::Error> {
+        let s = Spanned::<NodeSpec>::deserialize(d)?;
+        Ok(Node {
+            spec: s.value,
+            at: s.referenced,
+        })
+    }
+}
+
+impl JsonSchema for Node {
+    fn schema_name() -> Cow<'static, str> {
+        "Node".into()
+    }
+    fn json_schema(g: &mut SchemaGenerator) -> Schema {
+        NodeSpec::json_schema(g)
+    }
+}
+
+/// Every node kind, written as a one-key mapping `kind: {fields}`.
+#[derive(Debug, Clone, Deserialize, JsonSchema)]
+#[serde(rename_all = "snake_case")]
+pub enum NodeSpec {
+    /// Ticks its children in order, remembering the running one: SUCCESS when the last
+    /// succeeds, FAILURE as soon as one fails (the next run starts again from the first child).
+    /// Earlier children are not re-ticked while a later one runs: a list of legs advances.
+    #[schemars(extend("x-category" = "control"))]
+    Sequence(ControlSpec),
+    /// A sequence that keeps its place when halted (BehaviorTree.CPP's SequenceWithMemory):
+    /// under a reactive guard, a survey interrupted at leg 3 resumes at leg 3 (the leg starts
+    /// afresh). After a FAILURE the failed child is retried first when the sequence runs again.
+    #[schemars(extend("x-category" = "control"))]
+    MemorySequence(ControlSpec),
+    /// Tries its children in order until one succeeds (a list of alternatives): SUCCESS on the
+    /// first success, FAILURE when the last child fails; remembers the running child.
+    #[schemars(extend("x-category" = "control"))]
+    Fallback(ControlSpec),
+    /// Re-checks every child from the first on every tick: the guards before a running
+    /// behaviour are evaluated again each time, and a failing guard halts it (FAILURE).
+    #[schemars(extend("x-category" = "control"))]
+    ReactiveSequence(ControlSpec),
+    /// Re-tries every child from the first on every tick: a higher-priority child that starts
+    /// to succeed pre-empts (halts) a lower one that was running.
+    #[schemars(extend("x-category" = "control"))]
+    ReactiveFallback(ControlSpec),
+    /// Ticks every child that has not completed yet, every tick; SUCCESS and FAILURE by the
+    /// thresholds. Children still running are halted when it completes.
+    #[schemars(extend("x-category" = "control"))]
+    Parallel(ParallelSpec),
+    /// Lets its child run for at most `after` of mission time from its first tick, then halts
+    /// it: FAILURE (unlike a behaviour's own `timeout:`, which ends it per (1) as a success).
+    #[schemars(extend("x-category" = "decorator"))]
+    Timeout(TimeoutSpec),
+    /// Gives its child up to `times` attempts: after a FAILURE with attempts left the child
+    /// starts afresh on the next tick; FAILURE after the last attempt.
+    #[schemars(extend("x-category" = "decorator"))]
+    Retry(CountSpec),
+    /// Runs its child to SUCCESS `times` times (starting it again on the next tick); FAILURE
+    /// as soon as the child fails.
+    #[schemars(extend("x-category" = "decorator"))]
+    Repeat(CountSpec),
+    /// Swaps SUCCESS and FAILURE of its child; RUNNING passes through.
+    #[schemars(extend("x-category" = "decorator"))]
+    Invert(DecoratorSpec),
+    /// SUCCESS whenever its child completes (SUCCESS or FAILURE); RUNNING passes through.
+    #[schemars(extend("x-category" = "decorator"))]
+    ForceSuccess(DecoratorSpec),
+    /// FAILURE whenever its child completes (SUCCESS or FAILURE); RUNNING passes through.
+    #[schemars(extend("x-category" = "decorator"))]
+    ForceFailure(DecoratorSpec),
+    /// SUCCESS when min ≤ d̂ ≤ max: navigation depth, m, positive down (NED z). A NaN depth
+    /// is FAILURE.
+    #[schemars(extend("x-category" = "condition"))]
+    Depth(RangeSpec),
+    /// SUCCESS when min ≤ ĥ ≤ max: altitude above the seabed, m, positive up. FAILURE when
+    /// the DVL has no bottom lock: an unknown altitude is never assumed safe.
+    #[schemars(extend("x-category" = "condition"))]
+    Altitude(RangeSpec),
+    /// SUCCESS when the horizontal position (north, east in {n}) is inside the polygon
+    /// (even–odd rule; points exactly on an edge may fall either way).
+    #[schemars(extend("x-category" = "condition"))]
+    InsidePolygon(PolygonSpec),
+    /// SUCCESS when the horizontal distance from the vehicle to `point` is at most `max`
+    /// (a circular geofence).
+    #[schemars(extend("x-category" = "condition"))]
+    DistanceFrom(DistanceFromSpec),
+    /// SUCCESS when at_least ≤ t − t_start < less_than, t_start being the helm's first tick
+    /// (either bound optional).
+    #[schemars(extend("x-category" = "condition"))]
+    Elapsed(ElapsedSpec),
+    /// SUCCESS when the navigation solution comes from one of the listed levels of the
+    /// hierarchy (Sec. 4.1).
+    #[schemars(extend("x-category" = "condition"))]
+    NavSource(NavSourceSpec),
+    /// SUCCESS when the last GPS fix is at most `max` old; with no fix yet the age is +∞
+    /// and the condition fails.
+    #[schemars(extend("x-category" = "condition"))]
+    GpsFixAge(GpsFixAgeSpec),
+    /// SUCCESS when every listed effector (vehicle-file order, 0-based) is available.
+    #[schemars(extend("x-category" = "condition"))]
+    ActuatorsAvailable(ActuatorsSpec),
+    #[schemars(extend("x-category" = "behaviour"))]
+    Track(TrackSpec),
+    #[schemars(extend("x-category" = "behaviour"))]
+    Waypoint(WaypointSpec),
+    #[schemars(extend("x-category" = "behaviour"))]
+    Lawnmower(LawnmowerSpec),
+    #[schemars(extend("x-category" = "behaviour"))]
+    Profile(ProfileSpec),
+    #[schemars(extend("x-category" = "behaviour"))]
+    Hover(HoverSpec),
+    #[schemars(extend("x-category" = "behaviour"))]
+    HoldPosition(HoldPositionSpec),
+    #[schemars(extend("x-category" = "behaviour"))]
+    Dive(DiveSpec),
+    #[schemars(extend("x-category" = "behaviour"))]
+    Surface(SurfaceSpec),
+    #[schemars(extend("x-category" = "behaviour"))]
+    WaitGpsFix(WaitGpsFixSpec),
+    /// Calls a reusable subtree from `subtrees:`, its `$name` parameters replaced by `args`
+    /// (expanded at load; cycles are errors).
+    #[schemars(extend("x-category" = "reuse"))]
+    Subtree(SubtreeCall),
+}
+
+#[derive(Debug, Clone, Deserialize, JsonSchema)]
+#[serde(deny_unknown_fields)]
+pub struct ControlSpec {
+    /// Name shown in logs and the tree (default: the kind and its index).
+    #[serde(default)]
+    pub name: Option<String>,
+    /// The child nodes, in order.
+    pub children: Vec<Node>,
+}
+
+#[derive(Debug, Clone, Deserialize, JsonSchema)]
+#[serde(deny_unknown_fields)]
+pub struct ParallelSpec {
+    /// Name shown in logs and the tree (default: the kind and its index).
+    #[serde(default)]
+    pub name: Option<String>,
+    /// SUCCESS once this many children succeeded (default: all).
+    #[serde(default)]
+    pub success_threshold: Option<Num>,
+    /// FAILURE once this many children failed (default: 1).
+    #[serde(default)]
+    pub failure_threshold: Option<Num>,
+    /// The child nodes, in order.
+    pub children: Vec<Node>,
+}
+
+#[derive(Debug, Clone, Deserialize, JsonSchema)]
+#[serde(deny_unknown_fields)]
+pub struct TimeoutSpec {
+    /// Name shown in logs and the tree (default: the kind and its index).
+    #[serde(default)]
+    pub name: Option<String>,
+    /// Longest run of the child, mission time.
+    pub after: Duration,
+    /// The decorated node.
+    pub child: Box<Node>,
+}
+
+#[derive(Debug, Clone, Deserialize, JsonSchema)]
+#[serde(deny_unknown_fields)]
+pub struct CountSpec {
+    /// Name shown in logs and the tree (default: the kind and its index).
+    #[serde(default)]
+    pub name: Option<String>,
+    /// Number of attempts (retry) or of successful runs (repeat), ≥ 1.
+    pub times: Num,
+    /// The decorated node.
+    pub child: Box<Node>,
+}
+
+#[derive(Debug, Clone, Deserialize, JsonSchema)]
+#[serde(deny_unknown_fields)]
+pub struct DecoratorSpec {
+    /// Name shown in logs and the tree (default: the kind and its index).
+    #[serde(default)]
+    pub name: Option<String>,
+    /// The decorated node.
+    pub child: Box<Node>,
+}
+
+/// SUCCESS when min ≤ value ≤ max (either bound optional).
+#[derive(Debug, Clone, Deserialize, JsonSchema)]
+#[serde(deny_unknown_fields)]
+pub struct RangeSpec {
+    /// Name shown in logs and the tree (default: the kind and its index).
+    #[serde(default)]
+    pub name: Option<String>,
+    /// Lower bound (default: none).
+    #[serde(default)]
+    pub min: Option<Distance>,
+    /// Upper bound (default: none).
+    #[serde(default)]
+    pub max: Option<Distance>,
+}
+
+#[derive(Debug, Clone, Deserialize, JsonSchema)]
+#[serde(deny_unknown_fields)]
+pub struct PolygonSpec {
+    /// Name shown in logs and the tree (default: the kind and its index).
+    #[serde(default)]
+    pub name: Option<String>,
+    /// At least three vertices, in order (either winding).
+    pub points: Vec<Position>,
+}
+
+#[derive(Debug, Clone, Deserialize, JsonSchema)]
+#[serde(deny_unknown_fields)]
+pub struct DistanceFromSpec {
+    /// Name shown in logs and the tree (default: the kind and its index).
+    #[serde(default)]
+    pub name: Option<String>,
+    /// Centre of the circle.
+    pub point: Position,
+    /// SUCCESS while the horizontal distance is at most this.
+    pub max: Distance,
+}
+
+#[derive(Debug, Clone, Deserialize, JsonSchema)]
+#[serde(deny_unknown_fields)]
+pub struct ElapsedSpec {
+    /// Name shown in logs and the tree (default: the kind and its index).
+    #[serde(default)]
+    pub name: Option<String>,
+    /// SUCCESS while mission time is below this (default: no upper bound).
+    #[serde(default)]
+    pub less_than: Option<Duration>,
+    /// SUCCESS once mission time reaches this (default 0 s).
+    #[serde(default)]
+    pub at_least: Option<Duration>,
+}
+
+/// Navigation sources, Sec. 4.1.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Deserialize, JsonSchema)]
+#[serde(rename_all = "snake_case")]
+pub enum NavSourceName {
+    /// The inertial navigation system, aided by DVL, GPS and USBL.
+    Ins,
+    /// Dead reckoning on DVL velocity over ground and the heading.
+    DeadReckoningDvl,
+    /// Dead reckoning on the vehicle model's speed through the water and the heading.
+    DeadReckoningModel,
+    /// No usable navigation.
+    Invalid,
+}
+
+#[derive(Debug, Clone, Deserialize, JsonSchema)]
+#[serde(deny_unknown_fields)]
+pub struct NavSourceSpec {
+    /// Name shown in logs and the tree (default: the kind and its index).
+    #[serde(default)]
+    pub name: Option<String>,
+    /// SUCCESS when the navigation source is one of these.
+    pub any_of: Vec<NavSourceName>,
+}
+
+#[derive(Debug, Clone, Deserialize, JsonSchema)]
+#[serde(deny_unknown_fields)]
+pub struct GpsFixAgeSpec {
+    /// Name shown in logs and the tree (default: the kind and its index).
+    #[serde(default)]
+    pub name: Option<String>,
+    /// SUCCESS when the last GPS fix is at most this old.
+    pub max: Duration,
+}
+
+#[derive(Debug, Clone, Deserialize, JsonSchema)]
+#[serde(deny_unknown_fields)]
+pub struct ActuatorsSpec {
+    /// Name shown in logs and the tree (default: the kind and its index).
+    #[serde(default)]
+    pub name: Option<String>,
+    /// Effector indices (0-based, in vehicle-file order); SUCCESS when all are available.
+    pub indices: Vec<u8>,
+}
+
+/// What an expired behaviour timeout means.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default, Deserialize, JsonSchema)]
+#[serde(rename_all = "snake_case")]
+pub enum OnTimeout {
+    /// Completion per (1): the behaviour succeeds (the paper's rule).
+    #[default]
+    Success,
+    /// The behaviour fails.
+    Failure,
+}
+
+/// Fields every behaviour accepts; absent ones come from `defaults`.
+macro_rules! behaviour {
+    ($(#[$m:meta])* $name:ident { $($(#[$fm:meta])* $field:ident : $ty:ty),* $(,)? }) => {
+        $(#[$m])*
+        #[derive(Debug, Clone, Deserialize, JsonSchema)]
+        #[serde(deny_unknown_fields)]
+        pub struct $name {
+            $($(#[$fm])* pub $field: $ty,)*
+            /// Name shown in logs (default: the kind and its index).
+            #[serde(default)] pub name: Option<String>,
+            /// Cruise speed s_cr, through the water.
+            #[serde(default)] pub speed: Option<Speed>,
+            /// Behaviour timeout t_out of (1) (default none).
+            #[serde(default)] pub timeout: Option<Duration>,
+            /// What an expired `timeout` counts as (default success).
+            #[serde(default)] pub on_timeout: OnTimeout,
+            /// Depth tolerance d_tol of (2): the depth counts as achieved within ±this.
+            #[serde(default)] pub depth_tolerance: Option<Distance>,
+            /// Acceptance radius R_tol of (3) around the destination.
+            #[serde(default)] pub acceptance_radius: Option<Distance>,
+            /// Lower pitch limit θ_min (negative nose down).
+            #[serde(default)] pub pitch_min: Option<Angle>,
+            /// Upper pitch limit θ_max (positive nose up).
+            #[serde(default)] pub pitch_max: Option<Angle>,
+            /// Lower heave-rate limit w_min (NED, negative up).
+            #[serde(default)] pub heave_min: Option<Speed>,
+            /// Upper heave-rate limit w_max (NED, positive down).
+            #[serde(default)] pub heave_max: Option<Speed>,
+            /// Minimum altitude h_des of (6) above the seabed; 0 turns the constraint off.
+            #[serde(default)] pub min_altitude: Option<Distance>,
+            /// Roll demand φ_des (positive starboard side down).
+            #[serde(default)] pub roll: Option<Angle>,
+            /// Desired steady-state heading ψ_des from north, clockwise (default: none, the
+            /// guidance mode chooses).
+            #[serde(default)] pub heading: Option<Angle>,
+            /// Guidance modes for this behaviour; an absent plane keeps the mission's.
+            #[serde(default)] pub modes: Option<ModesSpec>,
+        }
+    };
+}
+
+behaviour!(
+    /// Follow the track S→D at a depth (Sec. 4, (8)–(12)). Completes per (1)–(3).
+    TrackSpec {
+        /// Track start S (default: the previous behaviour's destination, else the position at
+        /// start).
+        #[serde(default)] from: Option<Position>,
+        /// Track destination D.
+        to: Position,
+        /// Target depth d_des, positive down.
+        #[serde(default)] depth: Option<Distance>,
+    }
+);
+behaviour!(
+    /// Go to a point: a track with S = D.
+    WaypointSpec {
+        /// The point to reach (S = D).
+        at: Position,
+        /// Target depth d_des, positive down.
+        #[serde(default)] depth: Option<Distance>,
+    }
+);
+behaviour!(
+    /// A survey pattern, expanded at load into tracks: `legs` parallel legs of `length`, the
+    /// first at `leg_heading`, each next one flown the opposite way `spacing` further to `side`,
+    /// joined by short crossing tracks.
+    LawnmowerSpec {
+        /// First point of the first leg.
+        start: Position,
+        /// Number of parallel legs, ≥ 1.
+        legs: Num,
+        /// Length of each leg.
+        length: Distance,
+        /// Distance between neighbouring legs.
+        spacing: Distance,
+        /// Heading of the first leg, from north, clockwise.
+        leg_heading: Angle,
+        /// Side towards which the pattern grows, seen along the first leg (default starboard).
+        #[serde(default)] side: Option<Side>,
+        /// Target depth d_des, positive down.
+        #[serde(default)] depth: Option<Distance>,
+    }
+);
+behaviour!(
+    /// Sec. 5.2: along a track, alternate the depth demand between `upper` and `lower`; once
+    /// a depth is achieved (2) hold it for `hold`, then switch. While ascending the pitch limits
+    /// are both +`pitch`, while descending both −`pitch`. Completes when the track does (3).
+    ProfileSpec {
+        /// Track start S (default: the previous behaviour's destination, else the position at
+        /// start).
+        #[serde(default)] from: Option<Position>,
+        /// Track destination D.
+        to: Position,
+        /// Shallower depth of the profile, positive down.
+        upper: Distance,
+        /// Deeper depth of the profile, positive down.
+        lower: Distance,
+        /// How long each depth is held once achieved (2).
+        hold: Duration,
+        /// Magnitude of the constant pitch during ascents and descents.
+        pitch: Angle,
+    }
+);
+behaviour!(
+    /// Hover at a point and depth for a duration (strafe-capable vehicles).
+    HoverSpec {
+        /// Where to hover (default: the position where the behaviour starts).
+        #[serde(default)] at: Option<Position>,
+        /// Target depth d_des, positive down.
+        #[serde(default)] depth: Option<Distance>,
+        /// How long to hover.
+        duration: Duration,
+    }
+);
+behaviour!(
+    /// Hold the position where the behaviour starts, at a depth, for a duration.
+    HoldPositionSpec {
+        /// Target depth d_des, positive down.
+        #[serde(default)] depth: Option<Distance>,
+        /// How long to hold.
+        duration: Duration,
+    }
+);
+behaviour!(
+    /// Dive (or climb) on the spot to a depth; completes when the depth is achieved (2).
+    DiveSpec {
+        /// Target depth d_des, positive down.
+        depth: Distance,
+    }
+);
+behaviour!(
+    /// Go to the surface; completes when the depth (0 m) is achieved (2).
+    SurfaceSpec {}
+);
+behaviour!(
+    /// Wait at the surface for a GPS fix newer than the start of the behaviour.
+    WaitGpsFixSpec {
+        /// A fix counts when it is at most this old (default 5 s).
+        #[serde(default)] max_age: Option<Duration>,
+    }
+);
+
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Deserialize, JsonSchema)]
+#[serde(rename_all = "snake_case")]
+pub enum Side {
+    /// To the left of the first leg.
+    Port,
+    /// To the right of the first leg.
+    Starboard,
+}
+
+/// A call of a reusable subtree.
+#[derive(Debug, Clone, Deserialize, JsonSchema)]
+#[serde(deny_unknown_fields)]
+pub struct SubtreeCall {
+    /// Name under `subtrees:`.
+    #[serde(rename = "ref")]
+    #[schemars(with = "String")]
+    pub reference: Spanned<String>,
+    /// Name shown in logs and the tree (default: the kind and its index).
+    #[serde(default)]
+    pub name: Option<String>,
+    /// Values of the subtree's parameters (numbers or strings with units, or `$outer`).
+    #[serde(default)]
+    pub args: BTreeMap<String, ArgValue>,
+}
+
+/// A subtree argument as written.
+#[derive(Debug, Clone)]
+pub struct ArgValue {
+    pub value: Scalar,
+    pub at: Location,
+}
+
+impl<'de> Deserialize<'de> for ArgValue {
+    fn deserialize<D: Deserializer<'de>>(d: D) -> Result<Self, D::Error> {
+        let s = Spanned::<RawScalar>::deserialize(d)?;
+        Ok(ArgValue {
+            value: s.value.0,
+            at: s.referenced,
+        })
+    }
+}
+
+impl JsonSchema for ArgValue {
+    fn schema_name() -> Cow<'static, str> {
+        "ArgValue".into()
+    }
+    fn json_schema(g: &mut SchemaGenerator) -> Schema {
+        Scalar::json_schema(g)
+    }
+}
+
+/// A reusable subtree with named parameters.
+#[derive(Debug, Clone, Deserialize, JsonSchema)]
+#[serde(deny_unknown_fields)]
+pub struct SubtreeDef {
+    /// Parameter names; the tree refers to them as `"$name"`.
+    #[serde(default)]
+    pub params: Vec<String>,
+    pub tree: Node,
+}
+
+/// Decision on a path recommended by deliberative avoidance (Sec. 4.2).
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default, Deserialize, JsonSchema)]
+#[serde(rename_all = "snake_case")]
+pub enum RecommendationPolicy {
+    /// Fly the detour, then resume the behaviour.
+    #[default]
+    Accept,
+    /// Reject it and skip the active behaviour.
+    Skip,
+    /// Reject it and abort the mission.
+    Abort,
+}
+
+/// Avoidance settings of the mission (Sec. 4.2).
+#[derive(Debug, Clone, Default, Deserialize, JsonSchema)]
+#[serde(deny_unknown_fields)]
+pub struct AvoidancePolicySpec {
+    /// What to do with a path recommended by a deliberative strategy (default accept).
+    #[serde(default)]
+    pub on_recommendation: RecommendationPolicy,
+    /// Areas the vehicle must never enter: simple polygons in the horizontal plane, handed to
+    /// every avoidance strategy that declares the `no_go_zones` parameter.
+    #[serde(default)]
+    #[schemars(with = "Vec<ZoneSpec>")]
+    pub no_go_zones: Vec<Spanned<ZoneSpec>>,
+    /// Avoidance strategies this mission adds after the vehicle file's own `avoidance` list,
+    /// e.g. `seahelm.avoidance.no_go_zones` and `seahelm.avoidance.visibility_graph`. Zones
+    /// and the margins kept from them belong to the operating area, so they live here.
+    #[serde(default)]
+    pub strategies: Vec<seahelm_common::plugin_slot::PluginSlot>,
+}
+
+/// One no-go zone as written.
+#[derive(Debug, Clone, Deserialize, JsonSchema)]
+#[serde(deny_unknown_fields)]
+pub struct ZoneSpec {
+    /// Name in logs and errors (default `zone N`).
+    #[serde(default)]
+    pub name: Option<String>,
+    /// Vertices in order, at least 3, forming a simple polygon (edges meet only at shared
+    /// vertices); `{north, east}` with units or `{lat, lon}`.
+    pub polygon: Vec<Position>,
+}
+
+/// Countermeasures in escalating order.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, PartialOrd, Ord, Deserialize, JsonSchema)]
+#[serde(rename_all = "snake_case")]
+pub enum Action {
+    /// Log an event and go on.
+    Warn,
+    /// End the active behaviour (counted as success) and go on with the next.
+    Skip,
+    /// Halt the mission and fly the abort branch through the normal chain.
+    Abort,
+    /// Raise the emergency flag: direct actuator commands from the vehicle file.
+    Emergency,
+}
+
+/// One health check as written.
+#[derive(Debug, Clone, Deserialize, JsonSchema)]
+#[serde(deny_unknown_fields)]
+pub struct HealthSpec {
+    /// Name in logs (default: the kind).
+    #[serde(default)]
+    pub name: Option<String>,
+    /// What it watches.
+    pub check: CheckSpec,
+    /// The countermeasure when it trips.
+    pub action: Action,
+    /// The condition must hold this long before the check trips (default 0 s: next tick).
+    #[serde(default)]
+    pub debounce: Option<Duration>,
+    /// A tripped check clears after the condition has been absent this long (default 10 s).
+    #[serde(default)]
+    pub clear_after: Option<Duration>,
+    /// If still tripped this long after its countermeasure, escalate to the next one
+    /// (default: never).
+    #[serde(default)]
+    pub escalate_after: Option<Duration>,
+}
+
+/// What a health check watches.
+#[derive(Debug, Clone, Deserialize, JsonSchema)]
+#[serde(rename_all = "snake_case")]
+pub enum CheckSpec {
+    /// Trips when depth exceeds `limit`; clears below `limit − hysteresis`.
+    MaxDepth(LimitSpec),
+    /// Trips when altitude (with bottom lock) is below `limit`; clears above `limit + hysteresis`.
+    MinAltitude(LimitSpec),
+    /// Trips on a NaN or invalid reading, a stale sensor, a frozen value or a jump.
+    DepthSensor(DepthSensorSpec),
+    /// Trips while the navigation source is not one of `allowed`.
+    Navigation(NavigationCheckSpec),
+    /// Trips while one of the listed effectors (default: any) is unavailable.
+    Actuators(ActuatorCheckSpec),
+    /// Trips while a plugin reports a fault.
+    Plugin(EmptySpec),
+    /// Trips when mission time exceeds `limit`.
+    MissionTimeout(DurationLimitSpec),
+    /// Trips when the vehicle leaves the polygon.
+    Geofence(GeofenceSpec),
+    /// Trips on a leak.
+    Leak(EmptySpec),
+}
+
+#[derive(Debug, Clone, Deserialize, JsonSchema)]
+#[serde(deny_unknown_fields)]
+pub struct LimitSpec {
+    /// The threshold (depth positive down, or altitude above the seabed).
+    pub limit: Distance,
+    /// Band the value must move back past before the check clears (default 1 m).
+    #[serde(default)]
+    pub hysteresis: Option<Distance>,
+}
+
+#[derive(Debug, Clone, Deserialize, JsonSchema)]
+#[serde(deny_unknown_fields)]
+pub struct DurationLimitSpec {
+    /// Longest mission time, from the start of the run.
+    pub limit: Duration,
+}
+
+#[derive(Debug, Clone, Default, Deserialize, JsonSchema)]
+#[serde(deny_unknown_fields)]
+pub struct EmptySpec {}
+
+#[derive(Debug, Clone, Deserialize, JsonSchema)]
+#[serde(deny_unknown_fields)]
+pub struct DepthSensorSpec {
+    /// Invalid readings for this long count as a fault (default 2 s).
+    #[serde(default)]
+    pub stale_after: Option<Duration>,
+    /// A bit-identical reading for this long counts as frozen (default: off).
+    #[serde(default)]
+    pub frozen_after: Option<Duration>,
+    /// A change larger than this between two readings counts as a jump (default: off).
+    #[serde(default)]
+    pub max_jump: Option<Distance>,
+}
+
+#[derive(Debug, Clone, Deserialize, JsonSchema)]
+#[serde(deny_unknown_fields)]
+pub struct NavigationCheckSpec {
+    /// Navigation sources that are acceptable.
+    pub allowed: Vec<NavSourceName>,
+}
+
+#[derive(Debug, Clone, Default, Deserialize, JsonSchema)]
+#[serde(deny_unknown_fields)]
+pub struct ActuatorCheckSpec {
+    /// Effector indices to watch (default: all of them).
+    #[serde(default)]
+    pub indices: Option<Vec<u8>>,
+}
+
+#[derive(Debug, Clone, Deserialize, JsonSchema)]
+#[serde(deny_unknown_fields)]
+pub struct GeofenceSpec {
+    /// Polygon vertices, at least three.
+    pub polygon: Vec<Position>,
+}

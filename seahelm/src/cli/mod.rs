@@ -1,0 +1,103 @@
+//! Subcommands of the `seahelm` binary, one file each.
+
+pub mod check;
+pub mod conformance;
+pub mod plugins;
+pub mod reference;
+pub mod report;
+pub mod run;
+pub mod schema;
+pub mod tree;
+
+use clap::{ArgAction, Parser, Subcommand};
+use std::path::PathBuf;
+
+/// Seahelm: a mission executive for autonomous underwater vehicles.
+#[derive(Debug, Parser)]
+#[command(name = "seahelm", version, about)]
+pub struct Cli {
+    /// More log output (-v info, -vv debug, -vvv trace). RUST_LOG overrides.
+    #[arg(short, long, action = ArgAction::Count, global = true)]
+    pub verbose: u8,
+    /// Only errors.
+    #[arg(short, long, global = true)]
+    pub quiet: bool,
+    /// Extra folder to search for plugin `.so` files, searched first (repeatable).
+    #[arg(long = "plugin-path", value_name = "DIR", global = true)]
+    pub plugin_path: Vec<PathBuf>,
+    #[command(subcommand)]
+    pub command: Command,
+}
+
+#[derive(Debug, Subcommand)]
+pub enum Command {
+    /// Fly a mission in the built-in simulator; writes telemetry and a summary with --out.
+    Run(run::Args),
+    /// Write SVG figures and index.html for a run folder.
+    Report(report::Args),
+    /// List the plugins found on the search path, from their own self-description.
+    Plugins(plugins::Args),
+    /// Run the plugin conformance suite on a plugin file (docs/CONFORMANCE.md).
+    Conformance(conformance::Args),
+    /// Internal: runs one plugin's checks in a child process for `conformance`.
+    #[command(name = "__conformance-child", hide = true)]
+    ConformanceChild(crate::conformance::child::ChildArgs),
+    /// Check a mission before launch: schema, units, vehicle, plugins, abort path.
+    Check(check::Args),
+    /// Print the expanded behaviour tree of a mission as Graphviz DOT.
+    Tree(tree::Args),
+    /// Print a JSON Schema (draft-07), e.g. `seahelm schema mission`.
+    Schema(schema::Args),
+    /// Print the Markdown reference of every mission element and standard plugin
+    /// (docs/REFERENCE.md).
+    Reference(reference::Args),
+}
+
+/// Process exit status, as documented in the README.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum Status {
+    /// The command did what was asked.
+    Success = 0,
+    /// The mission did not complete, or a conformance check failed.
+    Failed = 1,
+    /// Bad input or configuration.
+    BadInput = 2,
+}
+
+impl From<&crate::host::PluginLoadError> for Status {
+    /// Every plugin problem is bad input or configuration, never a crash.
+    fn from(_: &crate::host::PluginLoadError) -> Status {
+        Status::BadInput
+    }
+}
+
+/// Logs go to stderr; `RUST_LOG` wins over `-v`/`-q`. Colours only on a terminal, and never
+/// with `NO_COLOR` set, so a log piped to a file or a CI log has no escape codes.
+pub fn init_logging(verbose: u8, quiet: bool) {
+    use std::io::IsTerminal;
+    use tracing_subscriber::EnvFilter;
+    let default = match (quiet, verbose) {
+        (true, _) => "error",
+        (false, 0) => "warn",
+        (false, 1) => "info",
+        (false, 2) => "debug",
+        _ => "trace",
+    };
+    let filter = EnvFilter::try_from_default_env().unwrap_or_else(|_| EnvFilter::new(default));
+    let _ = tracing_subscriber::fmt()
+        .with_env_filter(filter)
+        .with_writer(std::io::stderr)
+        .with_ansi(std::io::stderr().is_terminal() && std::env::var_os("NO_COLOR").is_none())
+        .try_init();
+}
+
+/// Writes to stdout, ignoring a closed pipe (`seahelm tree M | head` must not panic).
+pub fn print_stdout(text: &str) {
+    use std::io::Write;
+    let mut out = std::io::stdout().lock();
+    let _ = out.write_all(text.as_bytes());
+    if !text.ends_with('\n') {
+        let _ = out.write_all(b"\n");
+    }
+    let _ = out.flush();
+}

@@ -1,0 +1,27 @@
+//! The `seahelm` command line. Every subcommand lives in `seahelm::cli`; this file only parses
+//! arguments, sets up logging and maps the outcome to an exit code (0 success, 1 the mission
+//! or a conformance check failed, 2 bad input or configuration).
+
+use clap::Parser;
+use seahelm::cli::{Cli, Command};
+use std::process::ExitCode;
+
+fn main() -> ExitCode {
+    let cli = Cli::parse();
+    seahelm::cli::init_logging(cli.verbose, cli.quiet);
+    let status = match &cli.command {
+        Command::Run(args) => seahelm::cli::run::run(&cli, args),
+        Command::Report(args) => seahelm::cli::report::run(&cli, args),
+        Command::Plugins(args) => seahelm::cli::plugins::run(&cli, args),
+        Command::Conformance(args) => seahelm::cli::conformance::run(&cli, args),
+        Command::ConformanceChild(args) => {
+            seahelm::conformance::child::run(args);
+            seahelm::cli::Status::Success
+        }
+        Command::Check(args) => seahelm::cli::check::run(&cli, args),
+        Command::Tree(args) => seahelm::cli::tree::run(&cli, args),
+        Command::Schema(args) => seahelm::cli::schema::run(&cli, args),
+        Command::Reference(args) => seahelm::cli::reference::run(&cli, args),
+    };
+    ExitCode::from(status as u8)
+}
