@@ -6,6 +6,7 @@ use std::f64::consts::PI;
 /// with the vehicle at −179° is an error of −2°, not 358°.
 ///
 /// Non-finite input comes back non-finite (the caller treats that as a fault).
+#[inline]
 pub fn wrap_pi(a: f64) -> f64 {
     if !a.is_finite() {
         return a;

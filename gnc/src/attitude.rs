@@ -5,6 +5,7 @@ use nalgebra::{Matrix3, Vector3};
 
 /// R(Θ) = R_z(ψ)·R_y(θ)·R_x(φ), the rotation {b} → {n} for ZYX Euler angles (Fossen 2002):
 /// a body-frame vector v_b is v_n = R(Θ)·v_b in NED.
+#[inline]
 pub fn rotation(phi: f64, theta: f64, psi: f64) -> Matrix3<f64> {
     let (sf, cf) = phi.sin_cos();
     let (st, ct) = theta.sin_cos();
@@ -13,6 +14,7 @@ pub fn rotation(phi: f64, theta: f64, psi: f64) -> Matrix3<f64> {
 }
 
 /// R(Θ) from the sines and cosines of φ, θ, ψ.
+#[inline]
 pub fn rotation_from(sf: f64, cf: f64, st: f64, ct: f64, ss: f64, cs: f64) -> Matrix3<f64> {
     Matrix3::new(
         cs * ct,

@@ -39,6 +39,7 @@ impl ActuatorModel {
     }
 
     /// The lag's step gain 1 − e^(−h/T) (1 without a lag).
+    #[inline]
     pub fn lag_gain(&self, h: f64) -> f64 {
         if self.tau > 0.0 {
             1.0 - (-h / self.tau).exp()
@@ -48,6 +49,7 @@ impl ActuatorModel {
     }
 
     /// One step of h s from `from` towards `cmd`, with `gain` = [`Self::lag_gain`]`(h)`.
+    #[inline]
     pub fn follow(&self, from: f64, cmd: f64, h: f64, gain: f64) -> f64 {
         let target = cmd.clamp(self.bounds[0], self.bounds[1]);
         let max = self.rate * h;
@@ -56,6 +58,7 @@ impl ActuatorModel {
 
     /// u after `dt` s under `cmd` from `from`, in sub-steps h ≤ [`MODEL_STEP_S`]; a
     /// non-finite command holds the position (as the actuator's driver rejects it).
+    #[inline]
     pub fn advance(&self, from: f64, cmd: f64, dt: f64) -> f64 {
         if !(dt.is_finite() && dt > 0.0) {
             return from;
