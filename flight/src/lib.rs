@@ -19,11 +19,14 @@ use seahelm_host::{PluginLoadError, Registry};
 use seahelm_mission::{Mission, MissionError};
 use seahelm_navigation::Navigator;
 use seahelm_plugin_api::{NavState, MAX_EFFECTORS};
-use seahelm_telemetry::{Telemetry, TelemetryError, TelemetryMeta, TelemetryStats, TickRecord};
+use seahelm_telemetry::{
+    OnFull, Telemetry, TelemetryError, TelemetryMeta, TelemetryStats, TickRecord,
+};
 use seahelm_vehicle::{Vehicle, VehicleError};
 use seahelm_vehicle_io::{Truth, VehicleIo};
 use serde::Serialize;
 use std::path::{Path, PathBuf};
+use std::sync::atomic::{AtomicBool, Ordering};
 use std::time::Instant;
 
 /// Control period, s: the rate of the helm and the GNC chain.
@@ -47,6 +50,15 @@ pub struct RunOptions {
     /// Telemetry record period, s (every control tick when ≤ the control period).
     pub telemetry_period_s: f64,
     pub progress: bool,
+    /// The vehicle is a simulator, whose time is not real: telemetry waits for queue space
+    /// instead of dropping records, and a telemetry write error ends the run as `failed` (the
+    /// record is what a simulation is for). On a real-time vehicle a full queue drops records
+    /// (counted, and warned in the summary's events) and a write error stops only the
+    /// recording: the flight goes on.
+    pub simulated: bool,
+    /// Set (by a signal handler) to end the flight at the next tick boundary, as
+    /// `interrupted`; the summary is still written.
+    pub interrupt: Option<&'static AtomicBool>,
 }
 
 impl RunOptions {
@@ -59,6 +71,8 @@ impl RunOptions {
             plugin_path: Vec::new(),
             telemetry_period_s: 1.0,
             progress: false,
+            simulated: true,
+            interrupt: None,
         }
     }
 }
@@ -86,6 +100,66 @@ pub enum RunError {
         path: PathBuf,
         source: std::io::Error,
     },
+    /// `--out` cannot be used: not a folder, not writable. Found before the flight starts.
+    #[error("--out {}: {reason}", path.display())]
+    Output { path: PathBuf, reason: String },
+    /// Another run holds the lock of the `--out` folder.
+    #[error("--out {}: another run is writing into this folder (it holds {})", path.display(), path.join(LOCK_FILE).display())]
+    OutputLocked { path: PathBuf },
+}
+
+/// The lock file of an output folder: a run holds an exclusive `flock` on it while it writes
+/// there; the kernel releases it when the run exits, however it exits.
+pub const LOCK_FILE: &str = ".seahelm.lock";
+
+/// An output folder, checked and locked for one run.
+#[derive(Debug)]
+pub struct OutputDir {
+    path: PathBuf,
+    /// Holds the lock; closing it releases the lock.
+    _lock: std::fs::File,
+}
+
+impl OutputDir {
+    /// Creates `path` if missing, checks that it is a writable folder, and takes its lock.
+    pub fn open(path: &Path) -> Result<OutputDir, RunError> {
+        let bad = |reason: String| RunError::Output {
+            path: path.to_path_buf(),
+            reason,
+        };
+        if path.exists() && !path.is_dir() {
+            return Err(bad("exists and is not a folder".into()));
+        }
+        std::fs::create_dir_all(path).map_err(|e| bad(format!("cannot create the folder: {e}")))?;
+        // Creating the lock file is also the check that the folder is writable.
+        let lock = std::fs::OpenOptions::new()
+            .create(true)
+            .truncate(false)
+            .write(true)
+            .open(path.join(LOCK_FILE))
+            .map_err(|e| bad(format!("the folder is not writable: {e}")))?;
+        use std::os::fd::AsRawFd;
+        // SAFETY: flock on a file descriptor this function owns; no memory is shared.
+        let r = unsafe { libc::flock(lock.as_raw_fd(), libc::LOCK_EX | libc::LOCK_NB) };
+        if r != 0 {
+            let e = std::io::Error::last_os_error();
+            return Err(if e.raw_os_error() == Some(libc::EWOULDBLOCK) {
+                RunError::OutputLocked {
+                    path: path.to_path_buf(),
+                }
+            } else {
+                bad(format!("cannot lock {LOCK_FILE}: {e}"))
+            });
+        }
+        Ok(OutputDir {
+            path: path.to_path_buf(),
+            _lock: lock,
+        })
+    }
+
+    pub fn path(&self) -> &Path {
+        &self.path
+    }
 }
 
 /// One entry of `behaviours` in `summary.json`.
@@ -109,7 +183,8 @@ pub struct PluginUse {
 pub struct RunSummary {
     pub mission: String,
     pub vehicle: String,
-    /// `completed`, `aborted`, `emergency` or `failed`.
+    /// `completed`, `aborted`, `emergency`, `failed`, or `interrupted` (SIGINT or SIGTERM
+    /// ended the flight at a tick boundary).
     pub outcome: &'static str,
     pub seed: u64,
     pub sim_time_s: f64,
@@ -433,6 +508,10 @@ impl Flight {
 }
 
 /// Flies `flight` (of `mission` on `vehicle`) to its end, with telemetry, metrics and the summary.
+///
+/// The flight ends at a tick boundary when the mission ends, when `opts.interrupt` is set
+/// (`interrupted`), or when telemetry cannot be written in simulation (`failed`, with a
+/// `telemetry_error` event). The summary is written whenever the disk allows.
 pub fn fly(
     mission: &Mission,
     vehicle: &Vehicle,
@@ -440,22 +519,22 @@ pub fn fly(
     opts: &RunOptions,
 ) -> Result<RunSummary, RunError> {
     let started = Instant::now();
-    let mut telemetry = match &opts.out {
-        Some(dir) => {
-            std::fs::create_dir_all(dir).map_err(|source| RunError::Io {
-                path: dir.clone(),
-                source,
-            })?;
-            Some(Telemetry::start(
-                dir,
-                TelemetryMeta {
-                    mission: mission.spec.name.clone(),
-                    vehicle: vehicle.spec.name.clone(),
-                    effectors: vehicle.effectors.iter().map(|e| e.name.clone()).collect(),
-                    behaviours: flight.helm().node_paths().to_vec(),
-                },
-            )?)
-        }
+    let out = opts.out.as_deref().map(OutputDir::open).transpose()?;
+    let mut telemetry = match &out {
+        Some(dir) => Some(Telemetry::start(
+            dir.path(),
+            TelemetryMeta {
+                mission: mission.spec.name.clone(),
+                vehicle: vehicle.spec.name.clone(),
+                effectors: vehicle.effectors.iter().map(|e| e.name.clone()).collect(),
+                behaviours: flight.helm().node_paths().to_vec(),
+            },
+            if opts.simulated {
+                OnFull::Wait
+            } else {
+                OnFull::Drop
+            },
+        )?),
         None => None,
     };
     let progress = opts.progress.then(|| progress_bar(flight.max_time_s()));
@@ -463,7 +542,21 @@ pub fn fly(
     let mut behaviours: Vec<BehaviourSummary> = Vec::new();
     let mut metrics = MetricsAccumulator::default();
     let mut next_record_t = 0.0;
-    let outcome = loop {
+    // What telemetry wrote, once it has been closed (at the end, or on a write error).
+    let mut stats: Option<TelemetryStats> = None;
+    let outcome: &'static str = loop {
+        if opts.interrupt.is_some_and(|f| f.load(Ordering::Relaxed)) {
+            let e = Event {
+                t: flight.time(),
+                kind: "interrupted",
+                detail: "stopped by a signal (SIGINT or SIGTERM) before the mission ended".into(),
+            };
+            if let Some(tel) = telemetry.as_mut() {
+                tel.event(&e);
+            }
+            events.push(e);
+            break "interrupted";
+        }
         let step = flight.step(
             &mut |e| {
                 if let Some(tel) = telemetry.as_mut() {
@@ -474,19 +567,34 @@ pub fn fly(
             &mut |b| behaviours.push(b),
         );
         let r = match step {
-            Step::Finished(o) => break o,
+            Step::Finished(o) => break o.name(),
             Step::Flying(r) => r,
         };
         let c = &r.chain;
         let horizontal_running = c.setpoints.linear[0].active || c.setpoints.angular[2].active;
+        let cross_track = c
+            .feedback
+            .cross_track_m
+            .into_option()
+            .filter(|_| horizontal_running);
+        let off_track = |p: [f64; 3]| {
+            cross_track.and(metrics::cross_track_m(
+                c.goal.start_ne_m,
+                c.goal.destination_ne_m,
+                [p[0], p[1]],
+            ))
+        };
+        let depth_error = c.feedback.depth_error_m.into_option();
+        // The depth actually demanded: the safe goal's, after the minimum-altitude saturation.
+        let safe_depth = c.goal.target_depth_m;
         metrics.add(&MetricsSample {
             t_s: r.t,
-            cross_track_m: c
-                .feedback
-                .cross_track_m
-                .into_option()
-                .filter(|_| horizontal_running),
-            depth_error_m: c.feedback.depth_error_m.into_option(),
+            cross_track_m: cross_track,
+            cross_track_estimated_m: off_track(r.nav.position_ned_m),
+            cross_track_true_m: off_track(r.truth.position_ned_m),
+            depth_error_m: depth_error,
+            depth_error_estimated_m: depth_error.map(|_| safe_depth - r.nav.position_ned_m[2]),
+            depth_error_true_m: depth_error.map(|_| safe_depth - r.truth.position_ned_m[2]),
             heading_rad: c.setpoints.angular[2]
                 .active
                 .then_some((c.setpoints.angular[2].value, r.nav.euler_rad[2])),
@@ -522,6 +630,14 @@ pub fn fly(
                 });
             }
         }
+        if telemetry.as_ref().is_some_and(Telemetry::stopped) {
+            if let Some(tel) = telemetry.take() {
+                stats = Some(close_telemetry(tel, r.t, &mut events).0);
+            }
+            if opts.simulated {
+                break "failed";
+            }
+        }
         if let Some(pb) = &progress {
             if flight.ticks().is_multiple_of(600) {
                 pb.set_position(flight.time() as u64);
@@ -532,10 +648,16 @@ pub fn fly(
         pb.finish_and_clear();
     }
     let t = flight.time();
-    let stats = match telemetry {
-        Some(tel) => tel.finish()?,
-        None => TelemetryStats::default(),
-    };
+    let mut outcome = outcome;
+    if let Some(tel) = telemetry.take() {
+        let (written, failed) = close_telemetry(tel, t, &mut events);
+        stats = Some(written);
+        // The files could not be finished: in simulation the run lost its product.
+        if failed && opts.simulated {
+            outcome = "failed";
+        }
+    }
+    let stats = stats.unwrap_or_default();
     if stats.dropped > 0 {
         events.push(Event {
             t,
@@ -546,7 +668,7 @@ pub fn fly(
     let summary = RunSummary {
         mission: mission.spec.name.clone(),
         vehicle: vehicle.spec.name.clone(),
-        outcome: outcome.name(),
+        outcome,
         seed: opts.seed,
         sim_time_s: t,
         wall_time_s: started.elapsed().as_secs_f64(),
@@ -564,10 +686,24 @@ pub fn fly(
         final_position_ned_m: flight.truth().position_ned_m,
         actuator_faults: flight.fdi().report(),
     };
-    if let Some(dir) = &opts.out {
-        write_summary(dir, &summary)?;
+    if let Some(dir) = &out {
+        write_summary(dir.path(), &summary)?;
     }
     Ok(summary)
+}
+
+/// Closes telemetry; a write error becomes a `telemetry_error` event at `t` (and `true`).
+fn close_telemetry(tel: Telemetry, t: f64, events: &mut Vec<Event>) -> (TelemetryStats, bool) {
+    let (stats, error) = tel.close();
+    let failed = error.is_some();
+    if let Some(e) = error {
+        events.push(Event {
+            t,
+            kind: "telemetry_error",
+            detail: format!("recording stopped: {e}"),
+        });
+    }
+    (stats, failed)
 }
 
 fn nav_event(e: &seahelm_navigation::NavEvent) -> Event {

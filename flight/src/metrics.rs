@@ -12,18 +12,46 @@
 
 pub mod comparison;
 
+/// Signed distance of `p` ([north, east], m) from the line S→D, positive to starboard of the
+/// line looking from S to D (the guidance's convention, gnc/track.rs); `None` when S = D.
+pub fn cross_track_m(start: [f64; 2], destination: [f64; 2], p: [f64; 2]) -> Option<f64> {
+    let (dn, de) = (destination[0] - start[0], destination[1] - start[1]);
+    let len = dn.hypot(de);
+    (len >= seahelm_gnc::track::MIN_TRACK_LENGTH_M)
+        .then(|| (dn * (p[1] - start[1]) - de * (p[0] - start[0])) / len)
+}
+
 use seahelm_gnc::angle::wrap_pi;
 use serde::Serialize;
 
-/// `metrics` of `summary.json`.
+/// `metrics` of `summary.json`. *Estimated* figures are what the guidance saw: errors of the
+/// navigation estimate against the demand. *True* figures are errors of the vehicle's true
+/// state (the simulator's) against the same demand; they are `null` where the truth is not
+/// known (a real vehicle). Under dead reckoning the two can differ by the whole drift.
 #[derive(Debug, Clone, Copy, PartialEq, Serialize)]
 pub struct Metrics {
-    /// RMS of the cross-track error over the ticks where horizontal guidance reported one, m.
+    /// RMS of the cross-track error the horizontal guidance reported (of the navigation
+    /// estimate), over the ticks where it reported one, m. Same as
+    /// `cross_track_estimated_rms_m`.
     pub cross_track_rms_m: f64,
-    /// Largest |cross-track error|, m.
+    /// Largest |cross-track error| the guidance reported (of the estimate), m.
     pub cross_track_max_m: f64,
-    /// RMS of the depth error d̄ of (2) while vertical guidance ran, m.
+    /// RMS of the signed distance of the navigation estimate from the track line S→D of the
+    /// safe goal, over the ticks where the guidance reported a cross-track error, m.
+    pub cross_track_estimated_rms_m: f64,
+    /// RMS of the signed distance of the true position from the same track line over the same
+    /// ticks, m; null without truth.
+    pub cross_track_true_rms_m: Option<f64>,
+    /// Largest true |cross-track error|, m; null without truth.
+    pub cross_track_true_max_m: Option<f64>,
+    /// RMS of the depth error d̄ of (2) the vertical guidance reported, while it ran, m.
     pub depth_error_rms_m: f64,
+    /// RMS of d_safe − d̂, the depth actually demanded (after the minimum-altitude saturation
+    /// (6)) minus the navigation's depth, over the ticks where vertical guidance ran, m.
+    pub depth_error_estimated_rms_m: f64,
+    /// RMS of d_safe − d, the same demand minus the true depth, over the same ticks, m; null
+    /// without truth.
+    pub depth_error_true_rms_m: Option<f64>,
     /// RMS of the wrapped heading error ψ_d − ψ̂ while a heading demand was active, deg.
     pub heading_error_rms_deg: f64,
     /// Smallest true altitude above the seabed, m.
@@ -75,9 +103,35 @@ struct PitchWindow {
     n: u64,
 }
 
+/// Sum of squares of the finite samples of one error.
+#[derive(Debug, Clone, Copy, Default)]
+struct Rms {
+    sq: f64,
+    n: u64,
+    max: f64,
+}
+
+impl Rms {
+    fn add(&mut self, x: Option<f64>) {
+        if let Some(x) = x.filter(|x| x.is_finite()) {
+            self.sq += x * x;
+            self.n += 1;
+            self.max = self.max.max(x.abs());
+        }
+    }
+
+    fn rms(&self) -> Option<f64> {
+        (self.n > 0).then(|| (self.sq / self.n as f64).sqrt())
+    }
+}
+
 /// Running sums behind [`Metrics`].
 #[derive(Debug, Clone, Copy)]
 pub struct MetricsAccumulator {
+    xt_estimated: Rms,
+    xt_true: Rms,
+    depth_estimated: Rms,
+    depth_true: Rms,
     xt_sq: f64,
     xt_n: u64,
     xt_max: f64,
@@ -95,6 +149,10 @@ pub struct MetricsAccumulator {
 impl Default for MetricsAccumulator {
     fn default() -> Self {
         MetricsAccumulator {
+            xt_estimated: Rms::default(),
+            xt_true: Rms::default(),
+            depth_estimated: Rms::default(),
+            depth_true: Rms::default(),
             xt_sq: 0.0,
             xt_n: 0,
             xt_max: 0.0,
@@ -116,8 +174,17 @@ impl Default for MetricsAccumulator {
 pub struct MetricsSample {
     /// Mission time, s.
     pub t_s: f64,
+    /// Cross-track error the guidance reported, m.
     pub cross_track_m: Option<f64>,
+    /// Signed distance of the estimate and of the true position from the track line, m,
+    /// on the ticks the guidance reported a cross-track error ([`cross_track_m`]).
+    pub cross_track_estimated_m: Option<f64>,
+    pub cross_track_true_m: Option<f64>,
+    /// Depth error d̄ the vertical guidance reported, m.
     pub depth_error_m: Option<f64>,
+    /// d_safe − d̂ and d_safe − d (true), m, on the ticks vertical guidance ran.
+    pub depth_error_estimated_m: Option<f64>,
+    pub depth_error_true_m: Option<f64>,
     /// (demand, actual) heading, rad, when a heading demand is active.
     pub heading_rad: Option<(f64, f64)>,
     /// (demand, estimate) pitch, rad, when a pitch demand is active.
@@ -128,6 +195,10 @@ pub struct MetricsSample {
 
 impl MetricsAccumulator {
     pub fn add(&mut self, s: &MetricsSample) {
+        self.xt_estimated.add(s.cross_track_estimated_m);
+        self.xt_true.add(s.cross_track_true_m);
+        self.depth_estimated.add(s.depth_error_estimated_m);
+        self.depth_true.add(s.depth_error_true_m);
         if let Some(x) = s.cross_track_m.filter(|x| x.is_finite()) {
             self.xt_sq += x * x;
             self.xt_n += 1;
@@ -162,7 +233,12 @@ impl MetricsAccumulator {
         Metrics {
             cross_track_rms_m: rms(self.xt_sq, self.xt_n),
             cross_track_max_m: self.xt_max,
+            cross_track_estimated_rms_m: self.xt_estimated.rms().unwrap_or(0.0),
+            cross_track_true_rms_m: self.xt_true.rms(),
+            cross_track_true_max_m: self.xt_true.rms().map(|_| self.xt_true.max),
             depth_error_rms_m: rms(self.depth_sq, self.depth_n),
+            depth_error_estimated_rms_m: self.depth_estimated.rms().unwrap_or(0.0),
+            depth_error_true_rms_m: self.depth_true.rms(),
             heading_error_rms_deg: rms(self.heading_sq, self.heading_n),
             min_altitude_m: if self.min_alt.is_finite() {
                 self.min_alt
@@ -264,7 +340,11 @@ mod tests {
             t_s: 0.0,
             pitch_rad: None,
             cross_track_m: Some(xt),
+            cross_track_estimated_m: Some(xt),
+            cross_track_true_m: None,
             depth_error_m: Some(xt / 2.0),
+            depth_error_estimated_m: Some(xt / 2.0),
+            depth_error_true_m: None,
             heading_rad: Some((179f64.to_radians(), (-179f64).to_radians())),
             true_ned_m: [ne[0], ne[1], depth],
             true_altitude_m: 100.0 - depth,
@@ -335,6 +415,45 @@ mod tests {
         assert!((f.steady_pitch_error_ascent_deg.unwrap() - 1.0).abs() < 1e-9);
         assert!((f.steady_pitch_error_descent_deg.unwrap() + 3.0).abs() < 1e-9);
         assert!((f.steady_pitch_error_worst_window_deg.unwrap() - 3.0).abs() < 1e-9);
+    }
+
+    #[test]
+    fn cross_track_is_signed_to_starboard_of_the_line() {
+        // Track north-east from (0, 0) to (30, 40), length 50: P = (0, 50) lies to starboard
+        // at (30·50 − 40·0)/50 = 30 m; P = (30, 0) to port at (30·0 − 40·30)/50 = −24 m.
+        assert!(
+            (cross_track_m([0.0, 0.0], [30.0, 40.0], [0.0, 50.0]).unwrap() - 30.0).abs() < 1e-12
+        );
+        assert!(
+            (cross_track_m([0.0, 0.0], [30.0, 40.0], [30.0, 0.0]).unwrap() + 24.0).abs() < 1e-12
+        );
+        assert_eq!(cross_track_m([5.0, 5.0], [5.0, 5.0], [0.0, 0.0]), None);
+    }
+
+    #[test]
+    fn true_errors_are_null_without_truth_and_skip_nan() {
+        let mut m = MetricsAccumulator::default();
+        m.add(&sample(3.0, [0.0, 0.0], 10.0));
+        let f = m.finish();
+        assert_eq!(
+            (f.cross_track_true_rms_m, f.depth_error_true_rms_m),
+            (None, None)
+        );
+        // A true error of 4 m, then a NaN sample (no truth that tick): RMS 4 over one sample.
+        m.add(&MetricsSample {
+            cross_track_true_m: Some(4.0),
+            depth_error_true_m: Some(f64::NAN),
+            ..sample(3.0, [0.0, 0.0], 10.0)
+        });
+        m.add(&MetricsSample {
+            cross_track_true_m: Some(f64::NAN),
+            ..sample(3.0, [0.0, 0.0], 10.0)
+        });
+        let f = m.finish();
+        assert_eq!(f.cross_track_true_rms_m, Some(4.0));
+        assert_eq!(f.cross_track_true_max_m, Some(4.0));
+        assert_eq!(f.depth_error_true_rms_m, None);
+        assert!((f.cross_track_estimated_rms_m - 3.0).abs() < 1e-12);
     }
 
     #[test]

@@ -397,7 +397,7 @@ fn index_html(summary: &serde_json::Value, figures: &[PathBuf]) -> String {
 #[cfg(test)]
 mod tests {
     use super::*;
-    use seahelm_telemetry::{record::sample, Telemetry, TelemetryMeta};
+    use seahelm_telemetry::{record::sample, OnFull, Telemetry, TelemetryMeta};
 
     #[test]
     fn figures_are_well_formed_svg_and_the_page_links_them() {
@@ -408,7 +408,7 @@ mod tests {
             behaviours: vec!["leg".into()],
             ..Default::default()
         };
-        let mut tel = Telemetry::start(&dir, meta).unwrap();
+        let mut tel = Telemetry::start(&dir, meta, OnFull::Wait).unwrap();
         for i in 0..300 {
             tel.record(&sample(i as f64));
         }

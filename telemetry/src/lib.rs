@@ -5,7 +5,7 @@ pub mod record;
 pub mod writer;
 
 pub use record::{TelemetryMeta, TickRecord, TOPICS};
-pub use writer::{Telemetry, TelemetryError, TelemetryStats};
+pub use writer::{OnFull, Telemetry, TelemetryError, TelemetryStats, CHUNK_RECORDS};
 
 #[cfg(test)]
 mod tests {
@@ -22,7 +22,7 @@ mod tests {
             effectors: vec!["propeller".into(), "rudder".into()],
             behaviours: vec!["track 1".into()],
         };
-        let mut tel = Telemetry::start(&dir, meta).unwrap();
+        let mut tel = Telemetry::start(&dir, meta, OnFull::Wait).unwrap();
         for i in 0..50 {
             tel.record(&record::sample(i as f64 * 0.5));
         }
@@ -70,5 +70,31 @@ mod tests {
         assert_eq!(rows.len(), 50);
         assert_eq!(rows[10][east].parse::<f64>().unwrap(), 10.0);
         std::fs::remove_dir_all(&dir).ok();
+    }
+
+    /// A full disk: `/dev/full` refuses every write with ENOSPC. The writer stops, the tick
+    /// side learns it without blocking (even when it waits for queue space), and the error
+    /// names ENOSPC.
+    #[test]
+    fn a_full_disk_stops_the_writer_and_names_enospc() {
+        let dir =
+            std::env::temp_dir().join(format!("seahelm-telemetry-full-{}", std::process::id()));
+        std::fs::create_dir_all(&dir).unwrap();
+        let csv = dir.join("telemetry.csv");
+        let _ = std::fs::remove_file(&csv);
+        std::os::unix::fs::symlink("/dev/full", &csv).unwrap();
+        let mut tel = Telemetry::start(&dir, TelemetryMeta::default(), OnFull::Wait).unwrap();
+        let mut sent = 0;
+        while !tel.stopped() && sent < 100_000 {
+            tel.record(&record::sample(sent as f64 * 0.1));
+            sent += 1;
+        }
+        assert!(tel.stopped(), "the writer never stopped on /dev/full");
+        let (stats, error) = tel.close();
+        let msg = error.expect("a write error").to_string();
+        assert!(msg.contains("ENOSPC"), "{msg}");
+        assert!(msg.contains("telemetry.csv"), "{msg}");
+        assert_eq!(stats.records, 0, "no line reached /dev/full");
+        let _ = std::fs::remove_dir_all(&dir);
     }
 }

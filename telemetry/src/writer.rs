@@ -1,12 +1,17 @@
 //! The telemetry writer: a bounded queue from the tick path to a writer thread that owns the
 //! files.
 //!
-//! - The tick never waits: [`Telemetry::record`] uses `try_send`; a full queue drops the
-//!   record and counts it, and the count is reported in the run summary.
-//! - Nothing older than about a second is lost on a crash: the CSV is flushed after every
-//!   line, and the MCAP chunk is closed and flushed at least every `FLUSH_PERIOD` of wall time,
-//!   so a reader finds every finished chunk even if the process is killed before the summary
-//!   section is written.
+//! - What a full queue does is the caller's choice ([`OnFull`]): a simulated flight waits for
+//!   space ([`OnFull::Wait`]), so its telemetry holds every record and the same run gives the
+//!   same bytes; a real-time flight never waits ([`OnFull::Drop`]): the record is dropped and
+//!   counted, and the count is reported in the run summary.
+//! - Nothing but the MCAP chunk being written is lost on a crash: the CSV is flushed after
+//!   every line, and the MCAP chunk is closed and flushed every [`CHUNK_RECORDS`] records, so a
+//!   reader finds every finished chunk even if the process is killed before the summary
+//!   section is written. Chunks close on record counts, never on a clock: the file is a pure
+//!   function of the records.
+//! - A write error (a full disk, ENOSPC) stops the writer: later records are refused, and
+//!   [`Telemetry::stopped`] tells the caller, who decides whether the flight goes on.
 
 use super::record::{event_schema, messages, schema_of, TelemetryMeta, TickRecord, TOPICS};
 use seahelm_common::events::Event;
@@ -14,14 +19,22 @@ use std::collections::BTreeMap;
 use std::fs::File;
 use std::io::{BufWriter, Write};
 use std::path::{Path, PathBuf};
-use std::sync::mpsc::{sync_channel, Receiver, RecvTimeoutError, SyncSender, TrySendError};
+use std::sync::mpsc::{sync_channel, Receiver, SyncSender, TrySendError};
 use std::thread::JoinHandle;
-use std::time::{Duration, Instant};
 
-/// Wall-time period of MCAP chunk flushes.
-const FLUSH_PERIOD: Duration = Duration::from_millis(500);
+/// Records per MCAP chunk: the chunk is closed and flushed after this many records.
+pub const CHUNK_RECORDS: u64 = 64;
 /// Queue length, records. At 10 Hz telemetry this is ~400 s of slack for a stalled disk.
 const QUEUE: usize = 4096;
+
+/// What [`Telemetry::record`] does when the queue is full.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum OnFull {
+    /// Wait for the writer (simulation: the record is the product, and time is not real).
+    Wait,
+    /// Drop the record and count it (real-time flight: the tick never waits for a disk).
+    Drop,
+}
 
 enum Msg {
     Tick(Box<TickRecord>),
@@ -39,12 +52,12 @@ pub struct TelemetryStats {
 
 #[derive(Debug, thiserror::Error)]
 pub enum TelemetryError {
-    #[error("cannot write telemetry to {path}: {source}")]
+    #[error("cannot write telemetry to {path}: {}", io_reason(.source))]
     Io {
         path: PathBuf,
         source: std::io::Error,
     },
-    #[error("cannot write MCAP to {path}: {source}")]
+    #[error("cannot write MCAP to {path}: {}", mcap_reason(.source))]
     Mcap {
         path: PathBuf,
         source: mcap::McapError,
@@ -53,18 +66,41 @@ pub enum TelemetryError {
     Thread,
 }
 
+/// An I/O error's text, naming ENOSPC when the disk is full.
+fn io_reason(e: &std::io::Error) -> String {
+    if e.kind() == std::io::ErrorKind::StorageFull {
+        format!("the disk is full (ENOSPC: {e})")
+    } else {
+        e.to_string()
+    }
+}
+
+fn mcap_reason(e: &mcap::McapError) -> String {
+    match e {
+        mcap::McapError::Io(e) => io_reason(e),
+        e => e.to_string(),
+    }
+}
+
 /// Handle held by the run loop.
 pub struct Telemetry {
     tx: Option<SyncSender<Msg>>,
     /// Reused boxes, so the tick path does not allocate a record per send.
     pool: Receiver<Box<TickRecord>>,
-    handle: Option<JoinHandle<Result<TelemetryStats, TelemetryError>>>,
+    handle: Option<JoinHandle<(TelemetryStats, Option<TelemetryError>)>>,
+    on_full: OnFull,
     dropped: u64,
+    /// The writer has stopped (a write error): nothing more is recorded.
+    stopped: bool,
 }
 
 impl Telemetry {
     /// Creates `dir/telemetry.mcap` and `dir/telemetry.csv` and starts the writer thread.
-    pub fn start(dir: &Path, meta: TelemetryMeta) -> Result<Telemetry, TelemetryError> {
+    pub fn start(
+        dir: &Path,
+        meta: TelemetryMeta,
+        on_full: OnFull,
+    ) -> Result<Telemetry, TelemetryError> {
         let mcap_path = dir.join("telemetry.mcap");
         let csv_path = dir.join("telemetry.csv");
         let io = |path: &Path, source| TelemetryError::Io {
@@ -87,13 +123,23 @@ impl Telemetry {
             tx: Some(tx),
             pool,
             handle: Some(handle),
+            on_full,
             dropped: 0,
+            stopped: false,
         })
     }
 
-    /// Queues one record; never blocks. A full queue drops it and counts the drop.
+    /// The writer stopped on a write error; [`Telemetry::close`] returns the error.
+    pub fn stopped(&self) -> bool {
+        self.stopped
+    }
+
+    /// Queues one record. With [`OnFull::Drop`] it never blocks: a full queue drops the
+    /// record and counts the drop; with [`OnFull::Wait`] it waits for space.
     pub fn record(&mut self, r: &TickRecord) {
-        let Some(tx) = &self.tx else { return };
+        if self.stopped {
+            return;
+        }
         let boxed = match self.pool.try_recv() {
             Ok(mut b) => {
                 *b = *r;
@@ -101,30 +147,58 @@ impl Telemetry {
             }
             Err(_) => Box::new(*r),
         };
-        match tx.try_send(Msg::Tick(boxed)) {
-            Ok(()) => {}
-            Err(TrySendError::Full(_)) | Err(TrySendError::Disconnected(_)) => self.dropped += 1,
-        }
+        self.send(Msg::Tick(boxed));
     }
 
-    /// Queues an event. Events are rare; a full queue drops and counts it like a record.
+    /// Queues an event, like a record.
     pub fn event(&mut self, e: &Event) {
-        let Some(tx) = &self.tx else { return };
-        if tx.try_send(Msg::Event(e.clone())).is_err() {
-            self.dropped += 1;
+        if !self.stopped {
+            self.send(Msg::Event(e.clone()));
         }
     }
 
-    /// Closes the queue, waits for the writer to finish both files, and reports.
-    pub fn finish(mut self) -> Result<TelemetryStats, TelemetryError> {
+    fn send(&mut self, msg: Msg) {
+        let Some(tx) = &self.tx else { return };
+        let sent = match self.on_full {
+            OnFull::Wait => tx.send(msg).map_err(|_| TrySendError::Disconnected(())),
+            OnFull::Drop => tx.try_send(msg).map_err(|e| match e {
+                TrySendError::Full(_) => TrySendError::Full(()),
+                TrySendError::Disconnected(_) => TrySendError::Disconnected(()),
+            }),
+        };
+        match sent {
+            Ok(()) => {}
+            Err(TrySendError::Full(())) => self.dropped += 1,
+            // The writer only hangs up on an error, which `close` reports.
+            Err(TrySendError::Disconnected(())) => self.stopped = true,
+        }
+    }
+
+    /// Closes the queue, waits for the writer to finish both files, and reports what was
+    /// written, with the error that stopped the writer, if one did.
+    pub fn close(mut self) -> (TelemetryStats, Option<TelemetryError>) {
         self.tx = None;
-        let handle = self.handle.take().ok_or(TelemetryError::Thread)?;
-        let mut stats = handle.join().map_err(|_| TelemetryError::Thread)??;
+        let Some(handle) = self.handle.take() else {
+            return (TelemetryStats::default(), Some(TelemetryError::Thread));
+        };
+        let (mut stats, error) = handle
+            .join()
+            .unwrap_or((TelemetryStats::default(), Some(TelemetryError::Thread)));
         stats.dropped += self.dropped;
-        Ok(stats)
+        (stats, error)
+    }
+
+    /// [`Telemetry::close`], with a write error as the result.
+    pub fn finish(self) -> Result<TelemetryStats, TelemetryError> {
+        match self.close() {
+            (stats, None) => Ok(stats),
+            (_, Some(e)) => Err(e),
+        }
     }
 }
 
+/// Writes until the queue closes or a write fails; on failure the queue is closed at once
+/// (the tick side sees it hang up) and the error returned with what was written.
 fn write_loop(
     rx: Receiver<Msg>,
     pool: SyncSender<Box<TickRecord>>,
@@ -133,7 +207,26 @@ fn write_loop(
     mcap_path: PathBuf,
     csv_file: File,
     csv_path: PathBuf,
-) -> Result<TelemetryStats, TelemetryError> {
+) -> (TelemetryStats, Option<TelemetryError>) {
+    let mut stats = TelemetryStats::default();
+    let r = write_all(
+        &rx, pool, meta, mcap_file, mcap_path, csv_file, csv_path, &mut stats,
+    );
+    drop(rx);
+    (stats, r.err())
+}
+
+#[allow(clippy::too_many_arguments)]
+fn write_all(
+    rx: &Receiver<Msg>,
+    pool: SyncSender<Box<TickRecord>>,
+    meta: TelemetryMeta,
+    mcap_file: File,
+    mcap_path: PathBuf,
+    csv_file: File,
+    csv_path: PathBuf,
+    stats: &mut TelemetryStats,
+) -> Result<(), TelemetryError> {
     let mcap_err = |source| TelemetryError::Mcap {
         path: mcap_path.clone(),
         source,
@@ -152,9 +245,7 @@ fn write_loop(
     let mut csv = BufWriter::new(csv_file);
     let mut channels: Option<Vec<u16>> = None;
     let mut csv_header: Vec<String> = Vec::new();
-    let mut stats = TelemetryStats::default();
-    let mut last_flush = Instant::now();
-    let mut dirty = false;
+    let mut in_chunk = 0u64;
     let mut seq = 0u32;
     let no_meta = BTreeMap::new();
     // Events logged before the first record (the first tick's) wait for the channels.
@@ -181,14 +272,9 @@ fn write_loop(
         Ok(ids)
     };
 
-    loop {
-        let msg = match rx.recv_timeout(FLUSH_PERIOD) {
-            Ok(m) => Some(m),
-            Err(RecvTimeoutError::Timeout) => None,
-            Err(RecvTimeoutError::Disconnected) => break,
-        };
+    while let Ok(msg) = rx.recv() {
         match msg {
-            Some(Msg::Tick(r)) => {
+            Msg::Tick(r) => {
                 let msgs = messages(&r, &meta);
                 if channels.is_none() {
                     let ids = ensure_channels(&mut mcap, &msgs).map_err(mcap_err)?;
@@ -216,30 +302,32 @@ fn write_loop(
                 writeln!(csv, "{}", flat_row(&csv_header, &msgs)).map_err(csv_err)?;
                 csv.flush().map_err(csv_err)?;
                 stats.records += 1;
-                dirty = true;
+                in_chunk += 1;
                 let _ = pool.try_send(r);
+                if in_chunk >= CHUNK_RECORDS {
+                    mcap.flush().map_err(mcap_err)?;
+                    in_chunk = 0;
+                }
             }
-            Some(Msg::Event(e)) => {
+            Msg::Event(e) => {
                 match channels.as_deref() {
-                    Some(ids) => {
-                        write_event(&mut mcap, ids[TOPICS.len() - 1], &mut seq, &e)
-                            .map_err(mcap_err)?;
-                        dirty = true;
-                    }
+                    Some(ids) => write_event(&mut mcap, ids[TOPICS.len() - 1], &mut seq, &e)
+                        .map_err(mcap_err)?,
                     None => early.push(e),
                 }
                 stats.events += 1;
             }
-            None => {}
-        }
-        if dirty && last_flush.elapsed() >= FLUSH_PERIOD {
-            mcap.flush().map_err(mcap_err)?;
-            last_flush = Instant::now();
-            dirty = false;
         }
     }
     mcap.finish().map_err(mcap_err)?;
-    Ok(stats)
+    // `finish` leaves the summary section in the buffer; a full disk shows here.
+    mcap.into_inner()
+        .flush()
+        .map_err(|source| TelemetryError::Io {
+            path: mcap_path.clone(),
+            source,
+        })?;
+    Ok(())
 }
 
 fn write_event(

@@ -1,10 +1,37 @@
 //! `seahelm run MISSION [--vehicle FILE] [--out DIR] [--seed N]`: fly the mission in the
-//! built-in simulator. Exit 0 when it completed, 1 otherwise, 2 for bad input.
+//! built-in simulator. Exit 0 when it completed; 1 when it did not (aborted, emergency,
+//! failed, or interrupted by SIGINT/SIGTERM); 2 for bad input, including an `--out` that is
+//! not a writable folder or is in use by another run.
 
 use super::{Cli, Status};
 use crate::run::{run as fly, RunError, RunOptions};
 use std::io::IsTerminal;
 use std::path::PathBuf;
+use std::sync::atomic::{AtomicBool, Ordering};
+
+/// Set by SIGINT and SIGTERM; the flight loop reads it between ticks.
+static INTERRUPTED: AtomicBool = AtomicBool::new(false);
+
+extern "C" fn on_signal(_: libc::c_int) {
+    // Only an atomic store: async-signal-safe.
+    INTERRUPTED.store(true, Ordering::Relaxed);
+}
+
+/// Routes SIGINT and SIGTERM to [`INTERRUPTED`], so a run ends at a tick boundary with its
+/// summary instead of dying mid-write.
+fn catch_interrupts() {
+    for sig in [libc::SIGINT, libc::SIGTERM] {
+        // SAFETY: a zeroed sigaction with a handler that only stores an atomic; the struct
+        // lives for the call, and the kernel copies it.
+        unsafe {
+            let mut sa: libc::sigaction = std::mem::zeroed();
+            sa.sa_sigaction = on_signal as *const () as libc::sighandler_t;
+            libc::sigemptyset(&mut sa.sa_mask);
+            sa.sa_flags = libc::SA_RESTART;
+            libc::sigaction(sig, &sa, std::ptr::null_mut());
+        }
+    }
+}
 
 #[derive(Debug, clap::Args)]
 pub struct Args {
@@ -37,13 +64,24 @@ pub fn run(cli: &Cli, args: &Args) -> Status {
         plugin_path: cli.plugin_path.clone(),
         telemetry_period_s: args.telemetry_period_s,
         progress: std::io::stderr().is_terminal() && !cli.quiet,
+        simulated: true,
+        interrupt: Some(&INTERRUPTED),
     };
+    catch_interrupts();
     match fly(&opts) {
         Ok(s) => {
             eprintln!(
                 "{}: {} after {:.0} s simulated in {:.2} s ({} ticks); cross-track RMS {:.2} m, max depth {:.1} m",
                 s.mission, s.outcome, s.sim_time_s, s.wall_time_s, s.ticks, s.metrics.cross_track_rms_m, s.metrics.max_depth_m
             );
+            for e in s.events.iter().filter(|e| {
+                matches!(
+                    e.kind,
+                    "telemetry_error" | "telemetry_dropped" | "interrupted"
+                )
+            }) {
+                eprintln!("{}: {}", e.kind, e.detail);
+            }
             if let Some(dir) = &args.out {
                 eprintln!("wrote {}", dir.join("summary.json").display());
             }
