@@ -9,6 +9,7 @@ use super::rng::Rng;
 use abi_stable::std_types::{ROption, RResult};
 use seahelm_host::LoadedModule;
 use seahelm_plugin_api::*;
+use seahelm_vehicle::Vehicle;
 use std::f64::consts::PI;
 
 /// Records a caught panic for `no_panic`, and converts the result.
@@ -172,15 +173,21 @@ fn random_setpoints(rng: &mut Rng) -> Setpoints {
     s
 }
 
-/// The AH-1 (paper Sec. 2): three vertical thrusters, one lateral, two forward, as an
-/// allocation problem with ±`bound_n` force bounds, every effector available, all DOFs
-/// selected.
+/// The AH-1 (paper Sec. 2) of `vehicles/ah1.yaml`: three vertical thrusters, one lateral,
+/// two forward, as an allocation problem with ±`bound_n` force bounds, every effector
+/// available, all DOFs selected.
 pub fn ah1_problem(bound_n: f64) -> AllocationProblem {
-    let geometry = seahelm_gnc::tcm::vehicles::AH1;
+    static AH1: std::sync::OnceLock<Vehicle> = std::sync::OnceLock::new();
+    let vehicle = AH1.get_or_init(|| {
+        // The file is compiled in and validated by seahelm-vehicle's tests of every shipped
+        // vehicle, so it always loads.
+        Vehicle::from_yaml(include_str!("../../vehicles/ah1.yaml"), "vehicles/ah1.yaml")
+            .expect("vehicles/ah1.yaml is a valid vehicle")
+    });
     let mut p = AllocationProblem::EMPTY;
-    p.n = geometry.len() as u32;
-    for (i, g) in geometry.iter().enumerate() {
-        p.tcm_columns[i] = seahelm_gnc::tcm::tcm_column(g);
+    p.n = vehicle.effectors.len() as u32;
+    p.tcm_columns = vehicle.tcm_columns();
+    for i in 0..vehicle.effectors.len() {
         p.available[i] = true;
         p.force_min_n[i] = -bound_n;
         p.force_max_n[i] = bound_n;

@@ -88,8 +88,6 @@ pub type EffectorVector = SMatrix<f64, MAX_EFFECTORS, 1>;
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::tcm::{tcm_columns, tcm_matrix, vehicles::ALR};
-    use approx::assert_relative_eq;
     use nalgebra::Matrix3x6;
 
     #[test]
@@ -106,45 +104,5 @@ mod tests {
         assert_eq!(e.fixed_rows::<3>(0), expected);
         assert!(e.fixed_rows::<3>(3).iter().all(|x| *x == 0.0));
         assert_eq!(selection(&[Dof::X, Dof::M, Dof::N]), SURGE_PITCH_YAW);
-    }
-
-    #[test]
-    fn eq22_reduced_alr_system() {
-        // τ = [10, 1, 2, 3, 4, 5]: τ_red = [X, M, N] = [10, 4, 5].
-        // T_red = rows X, M, N of the ALR TCM:
-        //   [[1, 0, 0], [0, 0, 1.7], [0, −1.7, 0]].
-        let t = tcm_matrix(&tcm_columns(&ALR).unwrap(), &[true; MAX_EFFECTORS], 3);
-        let tau = Vector6::new(10.0, 1.0, 2.0, 3.0, 4.0, 5.0);
-        let (tr, t_red, m) = reduce(&SURGE_PITCH_YAW, &tau, &t);
-        assert_eq!(m, 3);
-        assert_eq!(tr.fixed_rows::<3>(0).as_slice(), &[10.0, 4.0, 5.0]);
-        #[rustfmt::skip]
-        let expected = nalgebra::Matrix3::new(
-            1.0, 0.0, 0.0,
-            0.0, 0.0, 1.7,
-            0.0, -1.7, 0.0,
-        );
-        assert_relative_eq!(t_red.fixed_view::<3, 3>(0, 0).into_owned(), expected);
-        assert!(t_red.fixed_view::<3, 13>(0, 3).iter().all(|x| *x == 0.0));
-    }
-
-    #[test]
-    fn lost_dof_when_the_rudder_is_unavailable() {
-        // Without the rudder, nothing acts on N (nor Y): with E_DOF = {X, M, N}, N is lost.
-        let mut avail = [true; MAX_EFFECTORS];
-        avail[1] = false;
-        let t = tcm_matrix(&tcm_columns(&ALR).unwrap(), &avail, 3);
-        assert_eq!(
-            lost_dofs(&SURGE_PITCH_YAW, &t),
-            [false, false, false, false, false, true]
-        );
-        // Y is also without authority, but it is not selected, so it is not reported.
-        let all = tcm_matrix(&tcm_columns(&ALR).unwrap(), &[true; MAX_EFFECTORS], 3);
-        assert_eq!(lost_dofs(&SURGE_PITCH_YAW, &all), [false; 6]);
-        // K (roll) has no effector on ALR at all.
-        assert_eq!(
-            lost_dofs(&ALL_DOFS, &all),
-            [false, false, false, true, false, false]
-        );
     }
 }

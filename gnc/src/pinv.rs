@@ -94,11 +94,9 @@ pub fn weighted_pseudo_inverse(
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::dof::{reduce, ALL_DOFS, SURGE_PITCH_YAW};
-    use crate::tcm::{tcm_columns, tcm_matrix, vehicles::*, wrench};
+    use crate::dof::ALL_DOFS;
     use approx::assert_relative_eq;
-    use nalgebra::{DMatrix, Vector6};
-    use proptest::prelude::*;
+    use nalgebra::Vector6;
 
     fn forces(p: &WeightedPinv, tau: [f64; 6]) -> [f64; MAX_EFFECTORS] {
         let f = p.matrix * Vector6::from(tau);
@@ -165,99 +163,6 @@ mod tests {
     }
 
     #[test]
-    fn eq19_least_allocation_error_when_unreachable() {
-        // (19)'s first term ‖z‖, z = τ − T·f: on ALR with all six DOFs selected, Y and N are
-        // both driven by the rudder alone (Y = f_r, N = −1.7·f_r). τ_Y = 1, τ_N = 1.7 cannot
-        // both be met; least squares gives f_r = (1·1 + (−1.7)·1.7)/(1 + 2.89) = −1.89/3.89
-        // = −0.4858612 N, and Tᵀz = 0 (the normal equations) holds.
-        let t = tcm_matrix(&tcm_columns(&ALR).unwrap(), &[true; MAX_EFFECTORS], 3);
-        let p = wpi(&t, &[true; MAX_EFFECTORS], &ALL_DOFS, &[1.0; 16]);
-        let tau = [0.0, 1.0, 0.0, 0.0, 0.0, 1.7];
-        let f = forces(&p, tau);
-        assert_relative_eq!(f[1], -1.89 / 3.89, epsilon = 1e-9);
-        let got = wrench(&t, &f);
-        let z = Vector6::from(tau) - Vector6::from(got);
-        let normal = t.transpose() * z;
-        assert!(normal.amax() < 1e-9, "Tᵀz = {normal}");
-    }
-
-    #[test]
-    fn eq20_alr_reduced_square_system() {
-        // T_red = [[1, 0, 0], [0, 0, 1.7], [0, −1.7, 0]] (X, M, N rows), τ = [X 50, M 17, N −3.4]:
-        // propeller 50 N; sternplane 17/1.7 = 10 N; rudder −3.4/−1.7 = 2 N.
-        let t = tcm_matrix(&tcm_columns(&ALR).unwrap(), &[true; MAX_EFFECTORS], 3);
-        let p = wpi(&t, &[true; MAX_EFFECTORS], &SURGE_PITCH_YAW, &[1.0; 16]);
-        let f = forces(&p, [50.0, 123.0, -45.0, 6.0, 17.0, -3.4]);
-        assert_relative_eq!(f[0], 50.0, epsilon = 1e-9);
-        assert_relative_eq!(f[1], 2.0, epsilon = 1e-9);
-        assert_relative_eq!(f[2], 10.0, epsilon = 1e-9);
-        assert!(f[3..].iter().all(|x| *x == 0.0));
-        // The unselected Y and Z come out as side effects: Y = f_rudder, Z = f_stern.
-        let tau = wrench(&t, &f);
-        assert_relative_eq!(tau[1], 2.0, epsilon = 1e-9);
-        assert_relative_eq!(tau[2], 10.0, epsilon = 1e-9);
-    }
-
-    #[test]
-    fn eq20_autosub5_minimum_norm_on_worked_numbers() {
-        // Rows X, M, N of the Autosub5 TCM (b = 1.8384776, b² = 3.38):
-        //   X = [1, 1, 0, 0, 0, 0], M = b·[0, 0, 1, 1, −1, −1], N = [−¼, ¼, −b, b, b, −b].
-        // T·Tᵀ = diag(2, 4b², 2/16 + 4b²) = diag(2, 13.52, 13.645) (the rows are orthogonal).
-        // τ = [X 100, M 13.52, N 0]: y = (TTᵀ)⁻¹τ = [50, 1, 0], f = Tᵀy = [50, 50, b, b, −b, −b].
-        const B: f64 = 1.838_477_631_085_023_5;
-        let t = tcm_matrix(&tcm_columns(&AUTOSUB5).unwrap(), &[true; MAX_EFFECTORS], 6);
-        let p = wpi(&t, &[true; MAX_EFFECTORS], &SURGE_PITCH_YAW, &[1.0; 16]);
-        let f = forces(&p, [100.0, 0.0, 0.0, 0.0, 13.52, 0.0]);
-        let e = [50.0, 50.0, B, B, -B, -B];
-        for i in 0..6 {
-            assert_relative_eq!(f[i], e[i], epsilon = 1e-9);
-        }
-        // τ = [0, 0, 13.645] (N): y = [0, 0, 1], f = N row = [−¼, ¼, −b, b, b, −b].
-        let f = forces(&p, [0.0, 0.0, 0.0, 0.0, 0.0, 13.645]);
-        let e = [-0.25, 0.25, -B, B, B, -B];
-        for i in 0..6 {
-            assert_relative_eq!(f[i], e[i], epsilon = 1e-9);
-        }
-    }
-
-    #[test]
-    fn eq20_matches_the_closed_form_when_nonsingular() {
-        // AH-1, all six DOFs, W = diag(1..6): compare with W⁻¹Tᵀ(TW⁻¹Tᵀ)⁻¹ by dense algebra.
-        let t = tcm_matrix(&tcm_columns(&AH1).unwrap(), &[true; MAX_EFFECTORS], 6);
-        let w = weights(&[1.0, 2.0, 3.0, 4.0, 5.0, 6.0]);
-        let p = wpi(&t, &[true; MAX_EFFECTORS], &ALL_DOFS, &w);
-        let td = DMatrix::from_fn(6, 6, |r, c| t[(r, c)]);
-        let winv = DMatrix::from_diagonal(&nalgebra::DVector::from_fn(6, |i, _| 1.0 / w[i]));
-        let closed = &winv * td.transpose() * (&td * &winv * td.transpose()).try_inverse().unwrap();
-        for r in 0..6 {
-            for c in 0..6 {
-                assert_relative_eq!(p.matrix[(r, c)], closed[(r, c)], epsilon = 1e-9);
-            }
-        }
-        assert_eq!(p.rank, 6);
-    }
-
-    #[test]
-    fn eq20_stays_defined_when_singular() {
-        // ALR with the rudder lost: T·W⁻¹·Tᵀ on {X, M, N} has a zero row/column for N. The
-        // solution still produces X and M exactly and gives the rudder nothing.
-        let mut avail = [true; MAX_EFFECTORS];
-        avail[1] = false;
-        let t = tcm_matrix(&tcm_columns(&ALR).unwrap(), &avail, 3);
-        let p = wpi(&t, &avail, &SURGE_PITCH_YAW, &[1.0; 16]);
-        assert!(p.matrix.iter().all(|x| x.is_finite()));
-        assert_eq!(p.rank, 2);
-        let f = forces(&p, [50.0, 0.0, 0.0, 0.0, 17.0, -3.4]);
-        assert_relative_eq!(f[0], 50.0, epsilon = 1e-9);
-        assert_eq!(f[1], 0.0);
-        assert_relative_eq!(f[2], 10.0, epsilon = 1e-9);
-        // No effector at all: P = 0.
-        let p = wpi(&Tcm::zeros(), &avail, &ALL_DOFS, &[1.0; 16]);
-        assert_eq!(p.matrix, AllocationMatrix::zeros());
-        assert_eq!(p.rank, 0);
-    }
-
-    #[test]
     fn non_finite_input_is_refused_not_looped_on() {
         let mut t = Tcm::zeros();
         t[(0, 0)] = f64::NAN;
@@ -272,38 +177,5 @@ mod tests {
         let mut avail = [true; MAX_EFFECTORS];
         avail[0] = false;
         assert!(weighted_pseudo_inverse(&t, &avail, &ALL_DOFS, &[1.0; 16]).is_some());
-    }
-
-    #[test]
-    fn masked_rows_equal_the_compact_reduced_system() {
-        // (E·T)⁺·E·τ computed on the compact 3-row system equals the masked form.
-        let t = tcm_matrix(&tcm_columns(&AUTOSUB5).unwrap(), &[true; MAX_EFFECTORS], 6);
-        let tau = Vector6::new(30.0, 5.0, -7.0, 1.0, 4.0, -2.0);
-        let (tr, t_red, m) = reduce(&SURGE_PITCH_YAW, &tau, &t);
-        let a = DMatrix::from_fn(m, 6, |r, c| t_red[(r, c)]);
-        let compact = a.clone().pseudo_inverse(1e-12).unwrap() * tr.rows(0, m);
-        let p = wpi(&t, &[true; MAX_EFFECTORS], &SURGE_PITCH_YAW, &[1.0; 16]);
-        let f = p.matrix * tau;
-        for i in 0..6 {
-            assert_relative_eq!(f[i], compact[i], epsilon = 1e-9);
-        }
-    }
-
-    proptest! {
-        /// For any full-rank AH-1 subset demand, T·P·τ reproduces τ on the selected DOFs
-        /// (the vehicle is fully actuated), whatever the weights.
-        #[test]
-        fn ah1_reproduces_any_demand(
-            tau in prop::array::uniform6(-100.0f64..100.0),
-            w in prop::array::uniform6(0.1f64..10.0),
-        ) {
-            let t = tcm_matrix(&tcm_columns(&AH1).unwrap(), &[true; MAX_EFFECTORS], 6);
-            let p = wpi(&t, &[true; MAX_EFFECTORS], &ALL_DOFS, &weights(&w));
-            let f = forces(&p, tau);
-            let got = wrench(&t, &f);
-            for j in 0..6 {
-                prop_assert!((got[j] - tau[j]).abs() < 1e-7 * (1.0 + tau[j].abs()));
-            }
-        }
     }
 }

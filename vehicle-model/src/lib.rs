@@ -14,7 +14,7 @@ pub use error::VehicleError;
 pub use spec::*;
 
 use seahelm_gnc::effector::{ControlSurface, Thruster};
-use seahelm_plugin_api::MAX_EFFECTORS;
+use seahelm_plugin_api::{EffectorGeometry, MAX_EFFECTORS};
 use std::path::{Path, PathBuf};
 
 /// Plugin id of the standard thruster model.
@@ -55,18 +55,19 @@ pub struct Effector {
 }
 
 impl Effector {
-    /// Column t_i = [f̄_i; r_i × f̄_i] of the TCM (17).
+    /// Position, direction and command bounds in the plugin ABI's form.
+    pub fn geometry(&self) -> EffectorGeometry {
+        EffectorGeometry {
+            position_m: self.position_m,
+            direction: self.direction,
+            input_min: self.bounds[0],
+            input_max: self.bounds[1],
+        }
+    }
+
+    /// Column t_i = [f̄_i; r_i × f̄_i] of the TCM (17), by [`seahelm_gnc::tcm::tcm_column`].
     pub fn tcm_column(&self) -> [f64; 6] {
-        let [fx, fy, fz] = self.direction;
-        let [rx, ry, rz] = self.position_m;
-        [
-            fx,
-            fy,
-            fz,
-            ry * fz - rz * fy,
-            rz * fx - rx * fz,
-            rx * fy - ry * fx,
-        ]
+        seahelm_gnc::tcm::tcm_column(&self.geometry())
     }
 
     pub fn is_thruster(&self) -> bool {

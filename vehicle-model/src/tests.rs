@@ -22,16 +22,12 @@ fn every_shipped_vehicle_loads_and_starts_with_the_modeline() {
 }
 
 #[test]
-fn alr_tcm_columns_match_the_geometry() {
-    let v = load("alr.yaml");
-    let cols: Vec<[f64; 6]> = v.effectors.iter().map(Effector::tcm_column).collect();
-    // propeller at [-1.8,0,0] along +x: pure surge
-    assert_eq!(cols[0], [1.0, 0.0, 0.0, 0.0, 0.0, 0.0]);
-    // rudder at [-1.7,0,0] along +y: N = x·f_y = -1.7 (bow to port for positive force)
-    assert_eq!(cols[1], [0.0, 1.0, 0.0, 0.0, 0.0, -1.7]);
-    // sternplanes at [-1.7,0,0] along +z: M = -x·f_z = +1.7 (nose up)
-    assert_eq!(cols[2], [0.0, 0.0, 1.0, 0.0, 1.7, 0.0]);
-    assert_eq!(v.dof_selected, [true, false, false, false, true, true]);
+fn alr_selects_surge_pitch_and_yaw() {
+    // The literal TCMs of the paper's vehicles are in tests/paper_vehicles.rs.
+    assert_eq!(
+        load("alr.yaml").dof_selected,
+        [true, false, false, false, true, true]
+    );
 }
 
 #[test]
@@ -53,22 +49,6 @@ fn autosub5_x_planes_are_at_radius_0_6_and_tangential() {
     // propellers at y = ∓0.25: differential thrust yaws, N = −y·f_x
     assert_relative_eq!(v.effectors[0].tcm_column()[5], 0.25);
     assert_relative_eq!(v.effectors[1].tcm_column()[5], -0.25);
-}
-
-#[test]
-fn ah1_tcm_is_full_rank_with_the_stated_geometry() {
-    let v = load("ah1.yaml");
-    let t = nalgebra::SMatrix::<f64, 6, 6>::from_fn(|r, c| v.effectors[c].tcm_column()[r]);
-    let expected = nalgebra::SMatrix::<f64, 6, 6>::from_row_slice(&[
-        0.0, 0.0, 0.0, 0.0, 1.0, 1.0, //
-        0.0, 0.0, 0.0, 1.0, 0.0, 0.0, //
-        1.0, 1.0, 1.0, 0.0, 0.0, 0.0, //
-        0.0, -0.3, 0.3, 0.0, 0.0, 0.0, //
-        -0.6, 0.5, 0.5, 0.0, 0.0, 0.0, //
-        0.0, 0.0, 0.0, 0.7, 0.3, -0.3,
-    ]);
-    assert_relative_eq!(t, expected, epsilon = 1e-12);
-    assert!(t.determinant().abs() > 1e-3);
 }
 
 #[test]

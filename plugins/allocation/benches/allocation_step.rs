@@ -6,8 +6,10 @@
 
 use criterion::{criterion_group, criterion_main, Criterion};
 use seahelm_allocation::PseudoInverse;
-use seahelm_gnc::tcm::{tcm_columns, vehicles};
+use seahelm_gnc::tcm::tcm_columns;
 use seahelm_plugin_api::*;
+use seahelm_testkit::allocation::vehicle_file;
+use seahelm_vehicle::Vehicle;
 use std::hint::black_box;
 
 /// An 8-thruster vectored ROV layout: four horizontal thrusters at ±45° on the corners and
@@ -32,6 +34,12 @@ fn vectored_8() -> Vec<EffectorGeometry> {
     ]
 }
 
+/// The effector geometry of `vehicles/<name>.yaml`, in file order.
+fn vehicle(name: &str) -> Vec<EffectorGeometry> {
+    let v = Vehicle::load(vehicle_file(name)).unwrap_or_else(|e| panic!("{e}"));
+    v.effectors.iter().map(|e| e.geometry()).collect()
+}
+
 fn problem(geometry: &[EffectorGeometry], sel: [bool; 6]) -> AllocationProblem {
     let mut p = AllocationProblem::EMPTY;
     p.n = geometry.len() as u32;
@@ -53,9 +61,9 @@ fn bench(c: &mut Criterion) {
     let cases = [
         (
             "3_alr",
-            problem(&vehicles::ALR, [true, false, false, false, true, true]),
+            problem(&vehicle("alr"), [true, false, false, false, true, true]),
         ),
-        ("6_ah1", problem(&vehicles::AH1, [true; 6])),
+        ("6_ah1", problem(&vehicle("ah1"), [true; 6])),
         ("8_vectored", problem(&vectored_8(), [true; 6])),
     ];
     let mut g = c.benchmark_group("allocation_step");

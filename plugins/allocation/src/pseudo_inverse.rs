@@ -194,7 +194,15 @@ mod tests {
     use approx::assert_relative_eq;
     use proptest::prelude::*;
     use seahelm_gnc::dof::{ALL_DOFS, SURGE_PITCH_YAW};
-    use seahelm_gnc::tcm::{tcm_columns, vehicles};
+    use seahelm_gnc::tcm::tcm_columns;
+    use seahelm_testkit::allocation::vehicle_file;
+    use seahelm_vehicle::Vehicle;
+
+    /// The effector geometry of `vehicles/<name>.yaml`, in file order.
+    fn vehicle(name: &str) -> Vec<EffectorGeometry> {
+        let v = Vehicle::load(vehicle_file(name)).unwrap_or_else(|e| panic!("{e}"));
+        v.effectors.iter().map(|e| e.geometry()).collect()
+    }
 
     fn problem(geometry: &[EffectorGeometry], sel: [bool; 6], bound: f64) -> AllocationProblem {
         let mut p = AllocationProblem::EMPTY;
@@ -229,7 +237,7 @@ mod tests {
     fn eq20_eq22_alr_feasible_demand_reproduced_and_selection_honoured() {
         // ALR on {X, M, N}: τ_d = [X 50, Y 7, Z −9, K 3, M 17, N −3.4]. Y, Z, K are not selected
         // and ignored. Propeller 50 N; sternplane 17/1.7 = 10 N; rudder −3.4/(−1.7) = 2 N.
-        let mut p = problem(&vehicles::ALR, SURGE_PITCH_YAW, 100.0);
+        let mut p = problem(&vehicle("alr"), SURGE_PITCH_YAW, 100.0);
         p.demand = [50.0, 7.0, -9.0, 3.0, 17.0, -3.4];
         let mut a = new();
         let r = solve(&mut a, &p);
@@ -248,8 +256,9 @@ mod tests {
     #[test]
     fn eq20_eq23_autosub5_feasible_demand_reproduced() {
         // (23) on Autosub5, τ = [X 100, M 13.52, N 0]: f = [50, 50, b, b, −b, −b], b = 1.8384776
-        // (see seahelm_gnc::pinv for the arithmetic); achieved X, M, N equal the demand.
-        let mut p = problem(&vehicles::AUTOSUB5, SURGE_PITCH_YAW, 200.0);
+        // (see seahelm-vehicle's tests/paper_vehicles.rs for the arithmetic); achieved X, M, N
+        // equal the demand.
+        let mut p = problem(&vehicle("autosub5"), SURGE_PITCH_YAW, 200.0);
         p.demand = [100.0, 0.0, 0.0, 0.0, 13.52, 0.0];
         let r = solve(&mut new(), &p);
         let b = 1.838_477_631_085_023_5;
@@ -268,7 +277,7 @@ mod tests {
         // τ = [X 20, 0, 0, 0, 0, N 3] (columns 1-based): forward pair f₅ + f₆ = 20,
         // N = 0.7·f₄ + 0.3·(f₅ − f₆) = 3 with lateral f₄ = 0 (Y = 0) → f₅ − f₆ = 10
         // → f₅ = 15, f₆ = 5; verticals 0.
-        let mut p = problem(&vehicles::AH1, ALL_DOFS, 50.0);
+        let mut p = problem(&vehicle("ah1"), ALL_DOFS, 50.0);
         p.demand = [20.0, 0.0, 0.0, 0.0, 0.0, 3.0];
         let r = solve(&mut new(), &p);
         let e = [0.0, 0.0, 0.0, 0.0, 15.0, 5.0];
@@ -280,7 +289,7 @@ mod tests {
     #[test]
     fn eq21_infeasible_demand_is_clamped_to_the_bounds() {
         // ALR, X = 500 N with the propeller limited to [−20, 80] N: f = 80, saturated.
-        let mut p = problem(&vehicles::ALR, SURGE_PITCH_YAW, 100.0);
+        let mut p = problem(&vehicle("alr"), SURGE_PITCH_YAW, 100.0);
         p.force_min_n[0] = -20.0;
         p.force_max_n[0] = 80.0;
         p.demand = [500.0, 0.0, 0.0, 0.0, 1.7, 0.0];
@@ -295,7 +304,7 @@ mod tests {
     fn rudder_lost_reports_n_and_keeps_x_and_m() {
         // ALR rudder unavailable: nothing acts on N any more. X and M are still produced, the
         // rudder gets exactly 0, N is reported lost, and the pseudo-inverse stays defined.
-        let mut p = problem(&vehicles::ALR, SURGE_PITCH_YAW, 100.0);
+        let mut p = problem(&vehicle("alr"), SURGE_PITCH_YAW, 100.0);
         p.available[1] = false;
         p.demand = [50.0, 0.0, 0.0, 0.0, 17.0, -3.4];
         let r = solve(&mut new(), &p);
@@ -308,10 +317,10 @@ mod tests {
 
     #[test]
     fn eq18_unavailable_effector_gets_zero_and_the_others_take_over() {
-        // Autosub5 starboard propeller (column 0) lost: X comes from the port one alone,
-        // f₁ = 100 N, which also yaws by 0.25·100 = 25 N·m; the planes cancel it (N = 0).
+        // Autosub5 port propeller (column 0) lost: X comes from the starboard one alone,
+        // f₁ = 100 N, which also yaws by −0.25·100 = −25 N·m; the planes cancel it (N = 0).
         // The lost propeller gets exactly 0 N.
-        let mut p = problem(&vehicles::AUTOSUB5, SURGE_PITCH_YAW, 500.0);
+        let mut p = problem(&vehicle("autosub5"), SURGE_PITCH_YAW, 500.0);
         p.available[0] = false;
         p.demand = [100.0, 0.0, 0.0, 0.0, 0.0, 0.0];
         let r = solve(&mut new(), &p);
@@ -327,7 +336,7 @@ mod tests {
     fn all_dofs_on_alr_is_defined_and_reports_roll() {
         // Selecting all six DOFs on ALR: K has no effector (lost); Y/N and Z/M are coupled
         // (rank 3 < 6). The result is finite, least-squares, and K is reported.
-        let mut p = problem(&vehicles::ALR, ALL_DOFS, 100.0);
+        let mut p = problem(&vehicle("alr"), ALL_DOFS, 100.0);
         p.demand = [10.0, 1.0, 1.0, 1.0, 1.0, 1.0];
         let r = solve(&mut new(), &p);
         assert!(r.forces_n.iter().all(|f| f.is_finite()));
@@ -336,7 +345,7 @@ mod tests {
 
     #[test]
     fn recomputed_only_when_the_epoch_changes() {
-        let mut p = problem(&vehicles::ALR, SURGE_PITCH_YAW, 100.0);
+        let mut p = problem(&vehicle("alr"), SURGE_PITCH_YAW, 100.0);
         p.demand = [10.0, 0.0, 0.0, 0.0, 0.0, -1.7];
         let mut a = new();
         for _ in 0..10 {
@@ -360,14 +369,14 @@ mod tests {
     fn bad_inputs_are_errors_not_panics() {
         let mut a = new();
         let mut out = AllocationResult::ZERO;
-        let mut p = problem(&vehicles::ALR, SURGE_PITCH_YAW, 100.0);
+        let mut p = problem(&vehicle("alr"), SURGE_PITCH_YAW, 100.0);
         p.demand[0] = f64::NAN;
         assert!(a.solve(&p, &mut out).is_err());
-        let mut p = problem(&vehicles::ALR, SURGE_PITCH_YAW, 100.0);
+        let mut p = problem(&vehicle("alr"), SURGE_PITCH_YAW, 100.0);
         p.force_min_n[2] = 5.0;
         p.force_max_n[2] = -5.0;
         assert!(a.solve(&p, &mut out).is_err());
-        let mut p = problem(&vehicles::ALR, SURGE_PITCH_YAW, 100.0);
+        let mut p = problem(&vehicle("alr"), SURGE_PITCH_YAW, 100.0);
         p.weights[0] = 0.0;
         p.configuration_epoch = 7;
         assert!(a
@@ -375,7 +384,7 @@ mod tests {
             .unwrap_err()
             .message
             .contains("weight"));
-        let mut p = problem(&vehicles::ALR, SURGE_PITCH_YAW, 100.0);
+        let mut p = problem(&vehicle("alr"), SURGE_PITCH_YAW, 100.0);
         p.n = 17;
         assert!(a.solve(&p, &mut out).is_err());
     }
@@ -392,7 +401,7 @@ mod tests {
             hi in prop::array::uniform6(0.0f64..50.0),
             w in prop::array::uniform6(0.1f64..10.0),
         ) {
-            let mut p = problem(&vehicles::AUTOSUB5, sel, 1.0);
+            let mut p = problem(&vehicle("autosub5"), sel, 1.0);
             for i in 0..6 {
                 p.available[i] = avail[i];
                 p.force_min_n[i] = lo[i];
@@ -419,7 +428,7 @@ mod tests {
         /// With bounds wide enough, any AH-1 demand is reproduced exactly and nothing saturates.
         #[test]
         fn ah1_feasible_demands_are_reproduced(demand in prop::array::uniform6(-20.0f64..20.0)) {
-            let mut p = problem(&vehicles::AH1, ALL_DOFS, 1.0e6);
+            let mut p = problem(&vehicle("ah1"), ALL_DOFS, 1.0e6);
             p.demand = demand;
             let r = solve(&mut new(), &p);
             prop_assert!(!r.saturated);

@@ -1,9 +1,10 @@
 //! The pseudo-inverse allocator through this crate's exported root module, in process.
 #![allow(clippy::needless_range_loop)]
 
-use seahelm_gnc::tcm::{tcm_columns, vehicles};
 use seahelm_plugin_api::abi_stable::std_types::RStr;
 use seahelm_plugin_api::*;
+use seahelm_testkit::allocation::vehicle_file;
+use seahelm_vehicle::Vehicle;
 
 #[test]
 fn allocates_alr_through_the_boundary() {
@@ -19,7 +20,7 @@ fn allocates_alr_through_the_boundary() {
     .unwrap();
     let mut p = AllocationProblem::EMPTY;
     p.n = 3;
-    p.tcm_columns = tcm_columns(&vehicles::ALR).unwrap();
+    p.tcm_columns = Vehicle::load(vehicle_file("alr")).unwrap().tcm_columns();
     p.available[..3].copy_from_slice(&[true; 3]);
     p.force_min_n[..3].copy_from_slice(&[-100.0; 3]);
     p.force_max_n[..3].copy_from_slice(&[100.0; 3]);

@@ -5,9 +5,10 @@ seahelm_testkit::counting_allocator!();
 
 use seahelm_testkit::allocations;
 
-use seahelm_gnc::tcm::{tcm_columns, vehicles};
 use seahelm_plugin_api::abi_stable::std_types::RStr;
 use seahelm_plugin_api::*;
+use seahelm_testkit::allocation::vehicle_file;
+use seahelm_vehicle::Vehicle;
 
 #[test]
 fn cached_allocation_steps_do_not_allocate() {
@@ -20,7 +21,9 @@ fn cached_allocation_steps_do_not_allocate() {
     .unwrap();
     let mut p = AllocationProblem::EMPTY;
     p.n = 6;
-    p.tcm_columns = tcm_columns(&vehicles::AUTOSUB5).unwrap();
+    p.tcm_columns = Vehicle::load(vehicle_file("autosub5"))
+        .unwrap()
+        .tcm_columns();
     p.available[..6].copy_from_slice(&[true; 6]);
     p.force_min_n[..6].copy_from_slice(&[-50.0; 6]);
     p.force_max_n[..6].copy_from_slice(&[50.0; 6]);

@@ -7,8 +7,10 @@
 #![allow(clippy::needless_range_loop)]
 
 use criterion::{criterion_group, criterion_main, BenchmarkId, Criterion};
-use seahelm_plugin_api::{AllocationProblem, AllocationResult, Allocator};
-use seahelm_testkit::allocation::{self, column};
+use seahelm_gnc::tcm::tcm_column;
+use seahelm_plugin_api::{AllocationProblem, AllocationResult, Allocator, EffectorGeometry};
+use seahelm_testkit::allocation;
+use seahelm_vehicle::Vehicle;
 use seahelm_wls_allocation::{WlsAllocation, WlsSettings};
 use std::hint::black_box;
 use std::time::Instant;
@@ -16,18 +18,22 @@ use std::time::Instant;
 const SAMPLES: usize = 100_000;
 
 /// 3: AH-1's vertical thrusters (Z, K, M); 6: all of AH-1 (six DOFs); 8: AH-1 plus two
-/// more lateral thrusters aft (six DOFs, redundant). Thrusters ±40 N.
+/// more lateral thrusters aft (six DOFs, redundant). AH-1 is `vehicles/ah1.yaml`. Thrusters
+/// ±40 N.
 fn problem(n: usize) -> AllocationProblem {
-    let all = [
-        column([0.6, 0.0, 0.0], [0.0, 0.0, 1.0]),
-        column([-0.5, -0.3, 0.0], [0.0, 0.0, 1.0]),
-        column([-0.5, 0.3, 0.0], [0.0, 0.0, 1.0]),
-        column([0.7, 0.0, 0.0], [0.0, 1.0, 0.0]),
-        column([-0.6, -0.3, 0.0], [1.0, 0.0, 0.0]),
-        column([-0.6, 0.3, 0.0], [1.0, 0.0, 0.0]),
-        column([-0.7, 0.0, 0.1], [0.0, 1.0, 0.0]),
-        column([0.0, 0.0, -0.2], [0.0, 1.0, 0.0]),
-    ];
+    let ah1 = Vehicle::load(allocation::vehicle_file("ah1")).expect("vehicles/ah1.yaml loads");
+    let mut all: Vec<[f64; 6]> = ah1.effectors.iter().map(|e| e.tcm_column()).collect();
+    for (position_m, direction) in [
+        ([-0.7, 0.0, 0.1], [0.0, 1.0, 0.0]),
+        ([0.0, 0.0, -0.2], [0.0, 1.0, 0.0]),
+    ] {
+        all.push(tcm_column(&EffectorGeometry {
+            position_m,
+            direction,
+            input_min: -1.0,
+            input_max: 1.0,
+        }));
+    }
     let dofs = if n == 3 {
         [false, false, true, true, true, false]
     } else {

@@ -268,7 +268,7 @@ impl Loaded {
         }
         if let Some(s) = &c.allocation_saturation {
             for g in &s.geometries {
-                if seahelm_testkit::allocation::geometry(g).is_none() {
+                if !seahelm_testkit::allocation::GEOMETRIES.contains(&g.as_str()) {
                     return Err(self.error_at(
                         g,
                         format!(

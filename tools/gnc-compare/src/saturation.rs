@@ -1,12 +1,13 @@
 //! The allocation-under-saturation table: `seahelm_testkit::allocation::saturation_trial` —
 //! the trial the WLS plugin's reference test asserts on — run through the real allocation
-//! `.so` plugins on the AH-1 and Autosub5 geometries.
+//! `.so` plugins on the AH-1 and Autosub5 geometries of their vehicle files.
 
 use crate::config::Saturation;
 use crate::fly::FlyError;
 use seahelm::host::Registry;
+use seahelm::vehicle::Vehicle;
 use seahelm_plugin_api::AllocationResult;
-use seahelm_testkit::allocation::{geometry, saturation_trial, Rng, SaturationStats};
+use seahelm_testkit::allocation::{geometry, saturation_trial, vehicle_file, Rng, SaturationStats};
 
 /// One row: a geometry, a solver, what the trial found.
 #[derive(Debug, Clone, PartialEq)]
@@ -25,7 +26,10 @@ pub fn run(cfg: &Saturation, registry: &Registry) -> Result<Vec<Row>, FlyError> 
     for solver in &cfg.solvers {
         let mut rng = Rng::new(cfg.seed);
         for g in &cfg.geometries {
-            let Some((base, amplitude)) = geometry(g) else {
+            let vehicle = Vehicle::load(vehicle_file(g))
+                .map_err(|e| FlyError(format!("allocation_saturation: {e}")))?;
+            let tcm = &vehicle.tcm_columns()[..vehicle.effectors.len()];
+            let Some((base, amplitude)) = geometry(g, tcm) else {
                 return Err(FlyError(format!("unknown geometry `{g}`")));
             };
             let mut a = registry

@@ -11,18 +11,7 @@
 
 use nalgebra::{DMatrix, DVector};
 use seahelm_plugin_api::{AllocationProblem, AllocationResult, MAX_EFFECTORS};
-
-/// TCM column t_i = [f̄_i; r_i × f̄_i] of (17), body frame {b}.
-pub fn column(r: [f64; 3], f: [f64; 3]) -> [f64; 6] {
-    [
-        f[0],
-        f[1],
-        f[2],
-        r[1] * f[2] - r[2] * f[1],
-        r[2] * f[0] - r[0] * f[2],
-        r[0] * f[1] - r[1] * f[0],
-    ]
-}
+use std::path::{Path, PathBuf};
 
 /// An allocation problem over `cols` (all available, unit weights and priorities), force
 /// bounds `lo`..`hi` by effector, N, and the DOF selection `dofs`.
@@ -39,47 +28,39 @@ pub fn problem(cols: &[[f64; 6]], lo: &[f64], hi: &[f64], dofs: [bool; 6]) -> Al
     p
 }
 
-/// Autosub5: two propellers at [−2.75, ±0.25, 0] pushing forward, four X planes at
-/// x = −2.6 m on a 0.6 m radius at a = −45°, 45°, 135°, 225° with f̄ = [0, −sin a, cos a];
-/// E_DOF = {X, M, N} (23). Propellers −20…120 N, planes ±30 N (lift at cruise speed).
-pub fn autosub5() -> AllocationProblem {
-    let mut cols = vec![
-        column([-2.75, -0.25, 0.0], [1.0, 0.0, 0.0]),
-        column([-2.75, 0.25, 0.0], [1.0, 0.0, 0.0]),
-    ];
-    for a_deg in [-45.0_f64, 45.0, 135.0, 225.0] {
-        let a = a_deg.to_radians();
-        cols.push(column(
-            [-2.6, 0.6 * a.cos(), 0.6 * a.sin()],
-            [0.0, -a.sin(), a.cos()],
-        ));
-    }
+/// The vehicle file `vehicles/<name>.yaml` of the workspace, the one source of a vehicle's
+/// geometry: a test loads it (through `seahelm_vehicle::Vehicle::load`) and hands its TCM
+/// columns to [`autosub5`], [`ah1`] or [`geometry`].
+pub fn vehicle_file(name: &str) -> PathBuf {
+    Path::new(env!("CARGO_MANIFEST_DIR")).join(format!("../../vehicles/{name}.yaml"))
+}
+
+/// Autosub5 (`vehicles/autosub5.yaml`, its six TCM columns in file order: port and starboard
+/// propellers, then the four X planes); E_DOF = {X, M, N} (23). Propellers −20…120 N, planes
+/// ±30 N (lift at cruise speed). The bounds are the experiment's, not the file's.
+pub fn autosub5(tcm_columns: &[[f64; 6]]) -> AllocationProblem {
     let lo = [-20.0, -20.0, -30.0, -30.0, -30.0, -30.0];
     let hi = [120.0, 120.0, 30.0, 30.0, 30.0, 30.0];
-    problem(&cols, &lo, &hi, [true, false, false, false, true, true])
+    problem(
+        &tcm_columns[..6],
+        &lo,
+        &hi,
+        [true, false, false, false, true, true],
+    )
 }
 
-/// AH-1: three vertical thrusters (f̄ = [0, 0, 1]) at [0.6, 0, 0], [−0.5, ∓0.3, 0], one
-/// lateral (f̄ = [0, 1, 0]) at [0.7, 0, 0], two forward (f̄ = [1, 0, 0]) at [−0.6, ∓0.3, 0];
-/// all six DOFs selected. Every thruster ±40 N.
-pub fn ah1() -> AllocationProblem {
-    let cols = [
-        column([0.6, 0.0, 0.0], [0.0, 0.0, 1.0]),
-        column([-0.5, -0.3, 0.0], [0.0, 0.0, 1.0]),
-        column([-0.5, 0.3, 0.0], [0.0, 0.0, 1.0]),
-        column([0.7, 0.0, 0.0], [0.0, 1.0, 0.0]),
-        column([-0.6, -0.3, 0.0], [1.0, 0.0, 0.0]),
-        column([-0.6, 0.3, 0.0], [1.0, 0.0, 0.0]),
-    ];
-    problem(&cols, &[-40.0; 6], &[40.0; 6], [true; 6])
+/// AH-1 (`vehicles/ah1.yaml`, its six TCM columns in file order: three vertical thrusters,
+/// one lateral, two forward); all six DOFs selected. Every thruster ±40 N.
+pub fn ah1(tcm_columns: &[[f64; 6]]) -> AllocationProblem {
+    problem(&tcm_columns[..6], &[-40.0; 6], &[40.0; 6], [true; 6])
 }
 
-/// A geometry of the saturation experiment by name (`ah1`, `autosub5`), with its demand
-/// amplitude; `None` for another name.
-pub fn geometry(name: &str) -> Option<(AllocationProblem, [f64; 6])> {
+/// A geometry of the saturation experiment by name (`ah1`, `autosub5`), built on the TCM
+/// columns of its vehicle file, with its demand amplitude; `None` for another name.
+pub fn geometry(name: &str, tcm_columns: &[[f64; 6]]) -> Option<(AllocationProblem, [f64; 6])> {
     match name {
-        "ah1" => Some((ah1(), AH1_AMPLITUDE)),
-        "autosub5" => Some((autosub5(), AS5_AMPLITUDE)),
+        "ah1" => Some((ah1(tcm_columns), AH1_AMPLITUDE)),
+        "autosub5" => Some((autosub5(tcm_columns), AS5_AMPLITUDE)),
         _ => None,
     }
 }

@@ -1,7 +1,8 @@
 //! Shared test material: seeded random problems and the WLS problem handed to an
-//! interior-point QP solver (Clarabel), computed independently of the plugin. The two vehicle
-//! geometries, the seeded generator and the paper's pseudo-inverse plus clamp (20)–(21) are
-//! the saturation experiment's, in `seahelm_testkit::allocation` (docs/GNC.md reports it).
+//! interior-point QP solver (Clarabel), computed independently of the plugin. The seeded
+//! generator and the paper's pseudo-inverse plus clamp (20)–(21) are the saturation
+//! experiment's, in `seahelm_testkit::allocation` (docs/GNC.md reports it); its two vehicles
+//! are the vehicle files, loaded here.
 // Parallel per-effector arrays are indexed by effector number, as in the problem type.
 #![allow(clippy::needless_range_loop)]
 #![allow(dead_code)]
@@ -9,6 +10,23 @@
 use nalgebra::DMatrix;
 use seahelm_plugin_api::{AllocationProblem, MAX_EFFECTORS};
 pub use seahelm_testkit::allocation::*;
+use seahelm_vehicle::Vehicle;
+
+/// The TCM columns of `vehicles/<name>.yaml`, in file order.
+pub fn vehicle_tcm(name: &str) -> Vec<[f64; 6]> {
+    let v = Vehicle::load(vehicle_file(name)).unwrap_or_else(|e| panic!("{e}"));
+    v.tcm_columns()[..v.effectors.len()].to_vec()
+}
+
+/// The saturation experiment's AH-1 problem on `vehicles/ah1.yaml`.
+pub fn ah1() -> AllocationProblem {
+    seahelm_testkit::allocation::ah1(&vehicle_tcm("ah1"))
+}
+
+/// The saturation experiment's Autosub5 problem on `vehicles/autosub5.yaml`.
+pub fn autosub5() -> AllocationProblem {
+    seahelm_testkit::allocation::autosub5(&vehicle_tcm("autosub5"))
+}
 
 /// A random problem with `n` effectors: columns in [−1, 1]⁶, bounds around 0 of 5–50 N
 /// each side, weights 0.5–2, priorities 0.2–5, a random DOF selection (at least one), one
