@@ -1,7 +1,8 @@
 //! What the two LOS modes share: the track bookkeeping, the S = D fallback, the heading-rate
 //! limit and the outputs. Each mode supplies only its correction law.
 
-use crate::track::{track_error, wrap_pi, HeadingLimiter, TrackError};
+use crate::track::{track_error, HeadingLimiter, TrackError};
+use seahelm_gnc::angle::wrap_pi;
 use seahelm_plugin_api::abi_stable::std_types::ROption;
 use seahelm_plugin_api::*;
 

@@ -1,19 +1,9 @@
 //! Track geometry on the horizontal plane of {n} (North-East), shared by the LOS modes.
 
-use std::f64::consts::PI;
+use seahelm_gnc::angle::wrap_pi;
 
 /// Tracks shorter than this are treated as a single point (S = D), m.
 pub const MIN_TRACK_LENGTH_M: f64 = 1e-6;
-
-/// Wraps an angle to (−π, π], rad.
-pub fn wrap_pi(a: f64) -> f64 {
-    let w = a.rem_euclid(2.0 * PI);
-    if w > PI {
-        w - 2.0 * PI
-    } else {
-        w
-    }
-}
 
 /// Where the vehicle is relative to the track S→D.
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -85,14 +75,7 @@ impl HeadingLimiter {
 #[cfg(test)]
 mod tests {
     use super::*;
-
-    #[test]
-    fn wrap_lands_in_the_half_open_interval() {
-        assert_eq!(wrap_pi(PI), PI);
-        assert_eq!(wrap_pi(-PI), PI);
-        assert!((wrap_pi(3.0 * PI / 2.0) + PI / 2.0).abs() < 1e-15);
-        assert!((wrap_pi(-7.0) - (-7.0 + 2.0 * PI)).abs() < 1e-15);
-    }
+    use std::f64::consts::PI;
 
     #[test]
     fn cross_track_is_positive_to_starboard() {
