@@ -13,7 +13,7 @@
 //! offset the sensor is untrusted for the rest of the mission); a NaN reading flagged valid
 //! is a fault at once.
 
-use super::conditions::{actuators_available, inside_polygon};
+use super::conditions::actuators_available;
 use super::events::{EventKind, Logs};
 use super::HelmInputs;
 use abi_stable::std_types::ROption;
@@ -158,7 +158,9 @@ fn bad(c: &HealthCheck, s: &mut CheckState, inp: &HelmInputs, t_start: f64) -> b
         }
         CheckKind::Plugin => inp.plugin_faulted,
         CheckKind::MissionTimeout { limit_s } => t - t_start > *limit_s,
-        CheckKind::Geofence { polygon } => !inside_polygon::contains(polygon, inp.nav.ne_m()),
+        CheckKind::Geofence { polygon } => {
+            !seahelm_gnc::zones::point_in_polygon(inp.nav.ne_m(), polygon)
+        }
         CheckKind::Leak => inp.leak,
     }
 }

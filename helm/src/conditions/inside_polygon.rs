@@ -4,32 +4,20 @@
 
 use super::status;
 use crate::{HelmInputs, Status};
-
-/// Even–odd test of `p` against the closed polygon `poly` (vertices [north, east], m).
-pub fn contains(poly: &[[f64; 2]], p: [f64; 2]) -> bool {
-    let mut inside = false;
-    let n = poly.len();
-    let mut j = n.wrapping_sub(1);
-    for i in 0..n {
-        let (a, b) = (poly[i], poly[j]);
-        if (a[1] > p[1]) != (b[1] > p[1]) {
-            let x = a[0] + (p[1] - a[1]) * (b[0] - a[0]) / (b[1] - a[1]);
-            if p[0] < x {
-                inside = !inside;
-            }
-        }
-        j = i;
-    }
-    inside
-}
+use seahelm_gnc::zones::point_in_polygon;
 
 pub(crate) fn check(inp: &HelmInputs, poly: &[[f64; 2]]) -> Status {
-    status(contains(poly, inp.nav.ne_m()))
+    // The one even–odd test, shared with the zone geometry.
+    status(point_in_polygon(inp.nav.ne_m(), poly))
 }
 
 #[cfg(test)]
 mod tests {
-    use super::contains;
+    use seahelm_gnc::zones::point_in_polygon;
+
+    fn contains(poly: &[[f64; 2]], p: [f64; 2]) -> bool {
+        point_in_polygon(p, poly)
+    }
 
     #[test]
     fn square_and_concave_polygon() {

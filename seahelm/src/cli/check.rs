@@ -6,7 +6,6 @@
 //! `file:line:column: error: …`; any error gives exit status 2.
 
 use super::{Cli, Status};
-use crate::helm::conditions::inside_polygon::contains;
 use crate::host::{Registry, SearchPath};
 use crate::mission::plan::{BehaviourKind, CheckKind, PlanNode, Plane};
 use crate::mission::{Mission, MissionError};
@@ -25,17 +24,6 @@ pub struct Args {
     /// Extra folder holding `<name>.yaml` vehicle files, searched first (repeatable).
     #[arg(long = "vehicle-dir", value_name = "DIR")]
     pub vehicle_dirs: Vec<PathBuf>,
-}
-
-/// The standard guidance plugins and their planes, without a registry (`seahelm check` asks
-/// the plugin registry instead); [`check_mission`] takes the lookup as a parameter.
-pub fn standard_plane(id: &str) -> Option<Plane> {
-    Some(match id.strip_prefix("seahelm.guidance.")? {
-        "roll_passthrough" | "frontal_disabled" => Plane::Frontal,
-        "flight_depth" | "hover_depth" | "vertical_disabled" => Plane::Vertical,
-        "track_following" | "track_following_strafe" | "horizontal_disabled" => Plane::Horizontal,
-        _ => return None,
-    })
 }
 
 /// What `check` needs from a vehicle file. Read tolerantly (other keys are ignored) until
@@ -216,7 +204,7 @@ pub fn check_mission(
         };
         for g in &geofences {
             for p in &points {
-                if !contains(g, *p) {
+                if !seahelm_gnc::zones::point_in_polygon(*p, g) {
                     errors.push(err(
                         n.at,
                         format!(
