@@ -152,10 +152,6 @@ impl Chain {
         out
     }
 
-    pub fn effector_names(&self) -> impl Iterator<Item = &str> {
-        self.parts.effectors.iter().map(|e| e.name.as_str())
-    }
-
     /// Injects a plugin fault at `t_s` into every slot whose primary plugin is `plugin` (an
     /// id, or its last dotted word). Simulation only. Returns how many slots were armed.
     pub fn inject_fault(&mut self, plugin: &str, t_s: f64) -> usize {

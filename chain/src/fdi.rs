@@ -265,10 +265,6 @@ impl Fdi {
         }
     }
 
-    pub fn channel(&self, i: usize) -> Option<&Channel> {
-        self.channels[..self.n].get(i)
-    }
-
     /// One control tick at mission time `t`, with the measured positions now (after the
     /// last commands acted for `dt` s). Returns a bit mask of the actuators whose diagnosis
     /// changed (bit i: effector i); [`Fdi::describe`] gives the event text.

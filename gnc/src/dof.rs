@@ -4,8 +4,7 @@
 //! about them in N·m).
 
 use crate::tcm::Tcm;
-use crate::MAX_EFFECTORS;
-use nalgebra::{Matrix6, SMatrix, Vector6};
+use nalgebra::{Matrix6, Vector6};
 
 /// One degree of freedom of the wrench, by its SNAME name and index.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
@@ -56,19 +55,6 @@ pub fn reduce(sel: &DofSelection, tau: &Vector6<f64>, t: &Tcm) -> (Vector6<f64>,
     (e * tau, e * t, m)
 }
 
-/// The masked form of (22) the allocator uses at fixed size: the rows of unselected DOFs set
-/// to zero instead of removed. Both forms have the same weighted pseudo-inverse solution, since
-/// (E·T)⁺·E = (EᵀE·T)⁺ and EᵀE is exactly this row mask.
-pub fn mask_rows(sel: &DofSelection, t: &Tcm) -> Tcm {
-    let mut out = *t;
-    for (j, s) in sel.iter().enumerate() {
-        if !*s {
-            out.row_mut(j).fill(0.0);
-        }
-    }
-    out
-}
-
 /// Selected DOFs on which no available effector acts: the row of T (built from the available
 /// columns only) is zero, so no force vector can produce any wrench there. This is exactly the
 /// case where e_j lies in ker(Tᵀ) of Sec. 4.5 (iii) for a single DOF; when it happens
@@ -81,9 +67,6 @@ pub fn lost_dofs(sel: &DofSelection, t: &Tcm) -> DofSelection {
     }
     lost
 }
-
-/// A zero-padded column vector of effector values.
-pub type EffectorVector = SMatrix<f64, MAX_EFFECTORS, 1>;
 
 #[cfg(test)]
 mod tests {

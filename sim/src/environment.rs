@@ -278,33 +278,6 @@ pub struct EnvironmentSpec {
     pub seabed: SeabedSpec,
 }
 
-/// The `simulation:` section of a mission or scenario file: the world the built-in simulator
-/// runs in (the origin comes from the mission) and the faults to inject.
-#[derive(Debug, Clone, PartialEq, Default, Serialize, Deserialize, JsonSchema)]
-#[serde(deny_unknown_fields)]
-pub struct SimulationSpec {
-    #[serde(default)]
-    pub current: Current,
-    #[serde(default)]
-    pub seabed: SeabedSpec,
-    #[serde(default)]
-    pub faults: Vec<super::Fault>,
-}
-
-impl SimulationSpec {
-    /// The loaded world at `origin`; `base_dir` resolves a bathymetry file name.
-    pub fn environment(&self, origin: GeoPoint, base_dir: &Path) -> Result<Environment, String> {
-        Environment::from_spec(
-            &EnvironmentSpec {
-                origin,
-                current: self.current.clone(),
-                seabed: self.seabed.clone(),
-            },
-            base_dir,
-        )
-    }
-}
-
 /// The world a [`super::Simulator`] runs in.
 #[derive(Debug, Clone, PartialEq)]
 pub struct Environment {

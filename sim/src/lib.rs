@@ -25,7 +25,6 @@ pub mod sensors;
 
 pub use environment::{
     Bathymetry, Current, CurrentPoint, Environment, EnvironmentSpec, Seabed, SeabedSpec,
-    SimulationSpec,
 };
 pub use faults::{Fault, FaultKind, SensorId};
 pub use sensors::{AhrsReading, DepthReading, DvlReading, InsReading, PositionFix, SensorReadings};

@@ -572,32 +572,16 @@ fn faults_parse_from_yaml() {
 }
 
 #[test]
-fn a_simulation_section_parses_and_loads() {
-    let yaml = "current:\n  profile:\n    - { depth_m: 0, north_m_s: 0.3, east_m_s: 0 }\n    - { depth_m: 200, north_m_s: 0.0, east_m_s: 0.1 }\nseabed: { sloping: { depth_m: 120, slope_north: 0.01, slope_east: 0 } }\nfaults:\n  - at_s: 600\n    kind: { actuator_stuck: { effector: sternplanes, value_deg: 5 } }\n";
-    let spec: SimulationSpec = serde_saphyr::from_str(yaml).unwrap();
-    let env = spec
-        .environment(
-            seahelm_common::geodesy::GeoPoint {
-                lat_deg: 51.0,
-                lon_deg: -10.0,
-            },
-            Path::new("."),
-        )
-        .unwrap();
+fn an_environment_spec_parses_and_loads() {
+    let yaml = "origin: { lat_deg: 51.0, lon_deg: -10.0 }\ncurrent:\n  profile:\n    - { depth_m: 0, north_m_s: 0.3, east_m_s: 0 }\n    - { depth_m: 200, north_m_s: 0.0, east_m_s: 0.1 }\nseabed: { sloping: { depth_m: 120, slope_north: 0.01, slope_east: 0 } }\n";
+    let spec: EnvironmentSpec = serde_saphyr::from_str(yaml).unwrap();
+    let env = Environment::from_spec(&spec, Path::new(".")).unwrap();
     assert_relative_eq!(env.seabed.depth_at(1000.0, 0.0), 130.0, epsilon = 1e-12);
     assert_eq!(env.current.at(100.0).0, [0.15, 0.05]);
-    let s = Simulator::new(&vehicle("alr.yaml"), env, spec.faults, 1).unwrap();
+    let s = Simulator::new(&vehicle("alr.yaml"), env, Vec::new(), 1).unwrap();
     assert_eq!(s.truth().actuator_positions[2], 0.0);
-    let bad = "current:\n  profile:\n    - { depth_m: 10, north_m_s: 0, east_m_s: 0 }\n    - { depth_m: 5, north_m_s: 0, east_m_s: 0 }\n";
-    let spec: SimulationSpec = serde_saphyr::from_str(bad).unwrap();
-    let e = spec
-        .environment(
-            seahelm_common::geodesy::GeoPoint {
-                lat_deg: 51.0,
-                lon_deg: -10.0,
-            },
-            Path::new("."),
-        )
-        .unwrap_err();
+    let bad = "origin: { lat_deg: 51.0, lon_deg: -10.0 }\ncurrent:\n  profile:\n    - { depth_m: 10, north_m_s: 0, east_m_s: 0 }\n    - { depth_m: 5, north_m_s: 0, east_m_s: 0 }\n";
+    let spec: EnvironmentSpec = serde_saphyr::from_str(bad).unwrap();
+    let e = Environment::from_spec(&spec, Path::new(".")).unwrap_err();
     assert_eq!(e, "current.profile[1]: depths must increase strictly");
 }
