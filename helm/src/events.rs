@@ -46,6 +46,9 @@ pub enum EventKind {
     MissionFailed,
     /// The abort branch finished (value: 1 success, 0 failure).
     AbortFinished,
+    /// Older events were lost because the queue was full when they came (value: how many
+    /// since the last such report). Reported ahead of the oldest event still queued.
+    EventsDropped,
 }
 
 impl EventKind {
@@ -69,6 +72,7 @@ impl EventKind {
             EventKind::MissionCompleted => "mission_completed",
             EventKind::MissionFailed => "mission_failed",
             EventKind::AbortFinished => "abort_finished",
+            EventKind::EventsDropped => "events_dropped",
         }
     }
 
@@ -140,6 +144,8 @@ pub struct Ring<T> {
     cap: usize,
     /// Entries dropped because the caller did not drain in time.
     pub dropped: u64,
+    /// How many of `dropped` have been reported.
+    reported: u64,
 }
 
 impl<T> Ring<T> {
@@ -148,6 +154,7 @@ impl<T> Ring<T> {
             q: VecDeque::with_capacity(cap),
             cap: cap.max(1),
             dropped: 0,
+            reported: 0,
         }
     }
 
@@ -161,6 +168,18 @@ impl<T> Ring<T> {
 
     pub fn drain(&mut self) -> std::collections::vec_deque::Drain<'_, T> {
         self.q.drain(..)
+    }
+
+    /// The oldest entry, not removed.
+    pub fn front(&self) -> Option<&T> {
+        self.q.front()
+    }
+
+    /// Entries dropped since the last call (counted as reported from now on).
+    pub fn take_unreported_drops(&mut self) -> u64 {
+        let n = self.dropped - self.reported;
+        self.reported = self.dropped;
+        n
     }
 
     /// The oldest entry, removed.
@@ -189,6 +208,21 @@ pub(crate) struct Logs {
 }
 
 impl Logs {
+    /// An [`EventKind::EventsDropped`] event when events were dropped since the last report,
+    /// timed at the oldest event still queued (the lost ones came before it).
+    pub fn drop_report(&mut self) -> Option<Event> {
+        let t = self.events.front()?.t;
+        match self.events.take_unreported_drops() {
+            0 => None,
+            n => Some(Event {
+                t,
+                kind: EventKind::EventsDropped,
+                subject: NO_SUBJECT,
+                value: n as f64,
+            }),
+        }
+    }
+
     pub fn event(&mut self, t: f64, kind: EventKind, subject: u32, value: f64) {
         self.events.push(Event {
             t,
@@ -196,5 +230,26 @@ impl Logs {
             subject,
             value,
         });
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn an_overflowing_queue_reports_its_losses_once_ahead_of_the_rest() {
+        let mut logs = Logs {
+            events: Ring::with_capacity(2),
+            behaviours: Ring::with_capacity(1),
+        };
+        for t in 0..5 {
+            logs.event(f64::from(t), EventKind::Warning, 0, 0.0);
+        }
+        // Events at t = 0, 1, 2 were pushed out; the report is timed at the oldest kept one.
+        let r = logs.drop_report().expect("three events were lost");
+        assert_eq!((r.kind, r.t, r.value), (EventKind::EventsDropped, 3.0, 3.0));
+        assert_eq!(logs.drop_report(), None);
+        assert_eq!(logs.events.len(), 2);
     }
 }

@@ -430,16 +430,21 @@ impl Helm {
         &self.sh.out
     }
 
-    /// Events since the last drain, oldest first. Draining does not allocate.
+    /// Events since the last drain, oldest first, led by an [`EventKind::EventsDropped`]
+    /// when the queue overflowed. Draining does not allocate.
     pub fn drain_events(&mut self) -> impl Iterator<Item = Event> + '_ {
-        self.sh.logs.events.drain()
+        let report = self.sh.logs.drop_report();
+        report.into_iter().chain(self.sh.logs.events.drain())
     }
 
     /// Finished behaviours since the last drain, oldest first.
     /// The oldest queued event, removed (lets the caller format it with [`Helm::event_detail`]
     /// while draining).
     pub fn pop_event(&mut self) -> Option<Event> {
-        self.sh.logs.events.pop()
+        self.sh
+            .logs
+            .drop_report()
+            .or_else(|| self.sh.logs.events.pop())
     }
 
     /// The oldest finished behaviour, removed.
@@ -544,6 +549,9 @@ impl Helm {
                     "skip behaviour"
                 }
             ),
+            EventKind::EventsDropped => {
+                format!("{} older events lost: the event queue was full", e.value)
+            }
             EventKind::AbortFinished => format!(
                 "abort branch {}",
                 if e.value > 0.5 {
