@@ -13,11 +13,10 @@
 //! `seahelm-conformance-child: fatal signal NAME` and a backtrace to stderr, then re-raises
 //! the signal so the parent sees the real cause.
 
-use super::checks::{allocation, avoidance, common, effector, guidance, regulator};
 use super::report::CheckResult;
-use super::subject::*;
+use super::{Run, CHECKS};
 use seahelm_host::{LoadedModule, PluginLoadError};
-use seahelm_plugin_api::{PluginKind, PluginRole};
+use seahelm_plugin_api::PluginRole;
 use serde_json::{json, Value};
 use std::io::Write;
 use std::path::PathBuf;
@@ -171,59 +170,18 @@ pub fn run(args: &ChildArgs) {
     emit(json!({"type": "done"}));
 }
 
-fn generic<S: Subject>(name: &str, ctx: &Ctx) -> Option<CheckResult> {
-    Some(match name {
-        "constructs_with_defaults" => common::constructs_with_defaults::<S>(ctx),
-        "rejects_invalid_parameters" => common::rejects_invalid_parameters::<S>(ctx),
-        "deterministic" => common::deterministic::<S>(ctx),
-        "finite_outputs" => common::finite_outputs::<S>(ctx),
-        "non_finite_inputs" => common::non_finite_inputs::<S>(ctx),
-        "time_budget" => common::time_budget::<S>(ctx),
-        "no_tick_allocation" => common::no_tick_allocation::<S>(ctx),
-        _ => return None,
-    })
-}
-
+/// Runs the check `name` by the function [`CHECKS`] lists it with.
 fn run_check(name: &str, ctx: &Ctx) -> CheckResult {
     let kind = ctx.role.kind();
-    let found = match kind {
-        PluginKind::Guidance => generic::<GuidanceSubject>(name, ctx),
-        PluginKind::Regulator => generic::<RegulatorSubject>(name, ctx),
-        PluginKind::Avoidance => generic::<AvoidanceSubject>(name, ctx),
-        PluginKind::Allocation => generic::<AllocatorSubject>(name, ctx),
-        PluginKind::Effector => generic::<EffectorSubject>(name, ctx),
+    let Some(spec) = CHECKS.iter().find(|c| c.name == name) else {
+        return CheckResult::skip(name, "no such check".to_string());
     };
-    if let Some(r) = found {
-        return r;
+    if !spec.applies_to(ctx.role) {
+        return CheckResult::skip(name, format!("not a check for a {} plugin", kind.as_str()));
     }
-    match (kind, name) {
-        (PluginKind::Guidance, "guidance_heading_along_track") => {
-            guidance::heading_along_track(ctx)
-        }
-        (PluginKind::Guidance, "guidance_range_to_go_falls") => guidance::range_to_go_falls(ctx),
-        (PluginKind::Guidance, "guidance_respects_limits") => guidance::respects_limits(ctx),
-        (PluginKind::Guidance, "guidance_writes_own_plane") => guidance::writes_own_plane(ctx),
-        (PluginKind::Regulator, "regulator_zero_error_zero_effort") => {
-            regulator::zero_error_zero_effort(ctx)
-        }
-        (PluginKind::Regulator, "regulator_sign") => regulator::sign(ctx),
-        (PluginKind::Regulator, "regulator_integral_bounded") => regulator::integral_bounded(ctx),
-        (PluginKind::Avoidance, "avoidance_never_less_safe") => avoidance::never_less_safe(ctx),
-        (PluginKind::Avoidance, "avoidance_proposes_only_when_asked") => {
-            avoidance::proposes_only_when_asked(ctx)
-        }
-        (PluginKind::Allocation, "allocation_feasible_reproduced") => {
-            allocation::feasible_reproduced(ctx)
-        }
-        (PluginKind::Allocation, "allocation_infeasible_bounded") => {
-            allocation::infeasible_bounded(ctx)
-        }
-        (PluginKind::Allocation, "allocation_unavailable_zero") => {
-            allocation::unavailable_zero(ctx)
-        }
-        (PluginKind::Allocation, "allocation_dof_selection") => allocation::dof_selection(ctx),
-        (PluginKind::Effector, "effector_inverse_roundtrip") => effector::inverse_roundtrip(ctx),
-        (PluginKind::Effector, "effector_bounds") => effector::bounds(ctx),
-        _ => CheckResult::skip(name, format!("not a check for a {} plugin", kind.as_str())),
+    match spec.run {
+        Run::Parent => CheckResult::skip(name, "run by the parent, not in a child".to_string()),
+        Run::EveryKind(f) => f.get(kind)(ctx),
+        Run::Own(f) => f(ctx),
     }
 }

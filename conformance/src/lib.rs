@@ -24,9 +24,14 @@ pub mod subject;
 pub use report::{CheckResult, Outcome, PluginReport, Report, Verdict};
 pub use runner::{locate_seahelm, run_suite};
 
+use checks::{allocation, avoidance, common, effector, guidance, regulator};
+use child::Ctx;
 use seahelm_plugin_api::{PluginKind, PluginRole};
 use std::path::PathBuf;
 use std::time::Duration;
+use subject::{
+    AllocatorSubject, AvoidanceSubject, EffectorSubject, GuidanceSubject, RegulatorSubject,
+};
 
 /// How to run the suite.
 #[derive(Debug, Clone)]
@@ -69,8 +74,58 @@ pub enum Applies {
     Role(PluginRole),
 }
 
+/// A check's function: `&Ctx` in, its result out.
+pub type CheckFn = fn(&Ctx) -> CheckResult;
+
+/// How a check runs. A check is listed with its function, so that it cannot be listed
+/// without running.
+#[derive(Debug, Clone, Copy)]
+pub enum Run {
+    /// In the parent, from the catalogue or from how the children ended.
+    Parent,
+    /// In a child, the same check for every plugin kind (generic over the kind's subject).
+    EveryKind(PerKind),
+    /// In a child, a check of one kind's behaviour (the kind of its [`Applies`]).
+    Own(CheckFn),
+}
+
+/// One function per plugin kind.
+#[derive(Debug, Clone, Copy)]
+pub struct PerKind {
+    pub guidance: CheckFn,
+    pub regulator: CheckFn,
+    pub avoidance: CheckFn,
+    pub allocation: CheckFn,
+    pub effector: CheckFn,
+}
+
+impl PerKind {
+    pub fn get(&self, kind: PluginKind) -> CheckFn {
+        match kind {
+            PluginKind::Guidance => self.guidance,
+            PluginKind::Regulator => self.regulator,
+            PluginKind::Avoidance => self.avoidance,
+            PluginKind::Allocation => self.allocation,
+            PluginKind::Effector => self.effector,
+        }
+    }
+}
+
+/// [`Run::EveryKind`] of a check generic over the subject.
+macro_rules! every_kind {
+    ($($f:ident)::+) => {
+        Run::EveryKind(PerKind {
+            guidance: $($f)::+::<GuidanceSubject>,
+            regulator: $($f)::+::<RegulatorSubject>,
+            avoidance: $($f)::+::<AvoidanceSubject>,
+            allocation: $($f)::+::<AllocatorSubject>,
+            effector: $($f)::+::<EffectorSubject>,
+        })
+    };
+}
+
 /// One check of the suite.
-#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+#[derive(Debug, Clone, Copy)]
 pub struct CheckSpec {
     pub name: &'static str,
     pub applies: Applies,
@@ -78,9 +133,8 @@ pub struct CheckSpec {
     pub min_strictness: u8,
     /// What passing proves, in one line (docs/CONFORMANCE.md says more).
     pub proves: &'static str,
-    /// Run by the parent (from the catalogue, or from how the children ended) rather than
-    /// inside a child.
-    pub parent_side: bool,
+    /// Where and by what it runs.
+    pub run: Run,
 }
 
 const fn check(
@@ -88,13 +142,14 @@ const fn check(
     applies: Applies,
     min_strictness: u8,
     proves: &'static str,
+    run: Run,
 ) -> CheckSpec {
     CheckSpec {
         name,
         applies,
         min_strictness,
         proves,
-        parent_side: false,
+        run,
     }
 }
 
@@ -104,7 +159,7 @@ const fn parent(name: &'static str, applies: Applies, proves: &'static str) -> C
         applies,
         min_strictness: 1,
         proves,
-        parent_side: true,
+        run: Run::Parent,
     }
 }
 
@@ -112,33 +167,38 @@ const fn parent(name: &'static str, applies: Applies, proves: &'static str) -> C
 pub const CHECKS: &[CheckSpec] = &[
     parent("abi", Applies::File, "the file loads and its root module passes the ABI layout check for its API version"),
     parent("self_description", Applies::All, "id syntax, semantic version, a valid draft-07 parameter schema whose defaults satisfy it"),
-    check("constructs_with_defaults", Applies::All, 1, "the plugin constructs from `{}`"),
-    check("rejects_invalid_parameters", Applies::All, 3, "out-of-range, wrong-type and unknown parameters are rejected with an error naming them"),
-    check("deterministic", Applies::All, 3, "the same inputs after reset(), and on a fresh instance, give bit-identical outputs"),
-    check("finite_outputs", Applies::All, 1, "finite inputs give finite outputs over a seeded random sweep"),
-    check("non_finite_inputs", Applies::All, 3, "a NaN or ±inf input gives an error or a finite output, and the next valid call is finite"),
-    check("time_budget", Applies::All, 3, "p99 of the tick-path call ≤ 50 µs (advisory below strictness 5)"),
-    check("no_tick_allocation", Applies::All, 3, "no heap allocation or free in steady-state tick-path calls"),
-    check("guidance_heading_along_track", Applies::Role(PluginRole::GuidanceHorizontal), 1, "a vehicle on the track is given a course along it"),
-    check("guidance_range_to_go_falls", Applies::Role(PluginRole::GuidanceHorizontal), 1, "moving towards D the range to go falls, and equals ‖p_D − p̂‖ (3)"),
-    check("guidance_respects_limits", Applies::Kind(PluginKind::Guidance), 1, "pitch and heave demands stay within the behaviour's limits"),
-    check("guidance_writes_own_plane", Applies::Kind(PluginKind::Guidance), 1, "a mode sets only the DOFs of its plane"),
-    check("regulator_zero_error_zero_effort", Applies::Kind(PluginKind::Regulator), 1, "zero error with a zero integral gives zero effort"),
-    check("regulator_sign", Applies::Kind(PluginKind::Regulator), 1, "effort has the sign of the error on each DOF; inactive DOFs give 0; yaw error wrapped"),
-    check("regulator_integral_bounded", Applies::Kind(PluginKind::Regulator), 1, "under a sustained error the output settles (anti-windup)"),
-    check("avoidance_never_less_safe", Applies::Kind(PluginKind::Avoidance), 1, "the reactive output is never deeper, nor with a smaller minimum altitude"),
-    check("avoidance_proposes_only_when_asked", Applies::Kind(PluginKind::Avoidance), 1, "deliberative: reactive pass unchanged, paths valid; reactive: never proposes"),
-    check("allocation_feasible_reproduced", Applies::Kind(PluginKind::Allocation), 1, "a feasible demand on the AH-1 is reproduced within 1e-4 relative"),
-    check("allocation_infeasible_bounded", Applies::Kind(PluginKind::Allocation), 1, "an infeasible demand gives forces within bounds, flagged saturated"),
-    check("allocation_unavailable_zero", Applies::Kind(PluginKind::Allocation), 1, "an unavailable effector gets exactly 0; a DOF left without effectors is reported lost"),
-    check("allocation_dof_selection", Applies::Kind(PluginKind::Allocation), 1, "unselected DOFs are ignored, selected ones reproduced (22)"),
-    check("effector_inverse_roundtrip", Applies::Kind(PluginKind::Effector), 1, "h(h⁻¹(f)) = f across the force range (16)"),
-    check("effector_bounds", Applies::Kind(PluginKind::Effector), 1, "h over the input bounds stays in [h(u_min), h(u_max)], h⁻¹ of that range within the bounds"),
+    check("constructs_with_defaults", Applies::All, 1, "the plugin constructs from `{}`", every_kind!(common::constructs_with_defaults)),
+    check("rejects_invalid_parameters", Applies::All, 3, "out-of-range, wrong-type and unknown parameters are rejected with an error naming them", every_kind!(common::rejects_invalid_parameters)),
+    check("deterministic", Applies::All, 3, "the same inputs after reset(), and on a fresh instance, give bit-identical outputs", every_kind!(common::deterministic)),
+    check("finite_outputs", Applies::All, 1, "finite inputs give finite outputs over a seeded random sweep", every_kind!(common::finite_outputs)),
+    check("non_finite_inputs", Applies::All, 3, "a NaN or ±inf input gives an error or a finite output, and the next valid call is finite", every_kind!(common::non_finite_inputs)),
+    check("time_budget", Applies::All, 3, "p99 of the tick-path call ≤ 50 µs (advisory below strictness 5)", every_kind!(common::time_budget)),
+    check("no_tick_allocation", Applies::All, 3, "no heap allocation or free in steady-state tick-path calls", every_kind!(common::no_tick_allocation)),
+    check("guidance_heading_along_track", Applies::Role(PluginRole::GuidanceHorizontal), 1, "a vehicle on the track is given a course along it", Run::Own(guidance::heading_along_track)),
+    check("guidance_range_to_go_falls", Applies::Role(PluginRole::GuidanceHorizontal), 1, "moving towards D the range to go falls, and equals ‖p_D − p̂‖ (3)", Run::Own(guidance::range_to_go_falls)),
+    check("guidance_respects_limits", Applies::Kind(PluginKind::Guidance), 1, "pitch and heave demands stay within the behaviour's limits", Run::Own(guidance::respects_limits)),
+    check("guidance_writes_own_plane", Applies::Kind(PluginKind::Guidance), 1, "a mode sets only the DOFs of its plane", Run::Own(guidance::writes_own_plane)),
+    check("regulator_zero_error_zero_effort", Applies::Kind(PluginKind::Regulator), 1, "zero error with a zero integral gives zero effort", Run::Own(regulator::zero_error_zero_effort)),
+    check("regulator_sign", Applies::Kind(PluginKind::Regulator), 1, "effort has the sign of the error on each DOF; inactive DOFs give 0; yaw error wrapped", Run::Own(regulator::sign)),
+    check("regulator_integral_bounded", Applies::Kind(PluginKind::Regulator), 1, "under a sustained error the output settles (anti-windup)", Run::Own(regulator::integral_bounded)),
+    check("avoidance_never_less_safe", Applies::Kind(PluginKind::Avoidance), 1, "the reactive output is never deeper, nor with a smaller minimum altitude", Run::Own(avoidance::never_less_safe)),
+    check("avoidance_proposes_only_when_asked", Applies::Kind(PluginKind::Avoidance), 1, "deliberative: reactive pass unchanged, paths valid; reactive: never proposes", Run::Own(avoidance::proposes_only_when_asked)),
+    check("allocation_feasible_reproduced", Applies::Kind(PluginKind::Allocation), 1, "a feasible demand on the AH-1 is reproduced within 1e-4 relative", Run::Own(allocation::feasible_reproduced)),
+    check("allocation_infeasible_bounded", Applies::Kind(PluginKind::Allocation), 1, "an infeasible demand gives forces within bounds, flagged saturated", Run::Own(allocation::infeasible_bounded)),
+    check("allocation_unavailable_zero", Applies::Kind(PluginKind::Allocation), 1, "an unavailable effector gets exactly 0; a DOF left without effectors is reported lost", Run::Own(allocation::unavailable_zero)),
+    check("allocation_dof_selection", Applies::Kind(PluginKind::Allocation), 1, "unselected DOFs are ignored, selected ones reproduced (22)", Run::Own(allocation::dof_selection)),
+    check("effector_inverse_roundtrip", Applies::Kind(PluginKind::Effector), 1, "h(h⁻¹(f)) = f across the force range (16)", Run::Own(effector::inverse_roundtrip)),
+    check("effector_bounds", Applies::Kind(PluginKind::Effector), 1, "h over the input bounds stays in [h(u_min), h(u_max)], h⁻¹ of that range within the bounds", Run::Own(effector::bounds)),
     parent("no_panic", Applies::All, "no call panicked (a panic caught by the export layer is still a failure)"),
     parent("no_crash", Applies::All, "the child process was never killed by a signal nor timed out"),
 ];
 
 impl CheckSpec {
+    /// Run by the parent rather than inside a child.
+    pub fn parent_side(&self) -> bool {
+        matches!(self.run, Run::Parent)
+    }
+
     /// Whether this check concerns a plugin of `role`.
     pub fn applies_to(&self, role: PluginRole) -> bool {
         match self.applies {
@@ -148,11 +208,6 @@ impl CheckSpec {
             Applies::Role(r) => role == r,
         }
     }
-}
-
-/// The check named `name`.
-pub fn check_spec(name: &str) -> Option<&'static CheckSpec> {
-    CHECKS.iter().find(|c| c.name == name)
 }
 
 #[cfg(test)]

@@ -344,7 +344,7 @@ fn check_plugin(
     let mut pending: Vec<&'static str> = Vec::new();
     for c in CHECKS
         .iter()
-        .filter(|c| !c.parent_side && c.applies_to(role))
+        .filter(|c| !c.parent_side() && c.applies_to(role))
     {
         if strictness >= c.min_strictness {
             pending.push(c.name);
