@@ -2,7 +2,7 @@
 
 use crate::tcm::Tcm;
 use crate::MAX_EFFECTORS;
-use nalgebra::{SMatrix, SVD};
+use nalgebra::{SMatrix, Vector6, SVD};
 
 /// The allocation matrix P, f = P·τ, [`MAX_EFFECTORS`]×6.
 pub type AllocationMatrix = SMatrix<f64, MAX_EFFECTORS, 6>;
@@ -20,6 +20,17 @@ pub struct WeightedPinv {
     /// Rank of the reduced, available, weighted TCM: the number of independent wrench
     /// directions the vehicle can still produce.
     pub rank: usize,
+}
+
+impl WeightedPinv {
+    /// The forces f = P·τ of (20) for a demand τ = [X, Y, Z, K, M, N], N and N·m; zero for
+    /// unavailable effectors and beyond the vehicle's.
+    pub fn forces(&self, tau: &[f64; 6]) -> [f64; MAX_EFFECTORS] {
+        let f = self.matrix * Vector6::from(*tau);
+        let mut out = [0.0; MAX_EFFECTORS];
+        out.copy_from_slice(f.as_slice());
+        out
+    }
 }
 
 /// The weighted pseudo-inverse of (20) on the reduced system (22):
@@ -96,14 +107,6 @@ mod tests {
     use super::*;
     use crate::dof::ALL_DOFS;
     use approx::assert_relative_eq;
-    use nalgebra::Vector6;
-
-    fn forces(p: &WeightedPinv, tau: [f64; 6]) -> [f64; MAX_EFFECTORS] {
-        let f = p.matrix * Vector6::from(tau);
-        let mut out = [0.0; MAX_EFFECTORS];
-        out.copy_from_slice(f.as_slice());
-        out
-    }
 
     fn wpi(
         t: &Tcm,
@@ -133,7 +136,7 @@ mod tests {
             &[true, false, false, false, false, false],
             &weights(&[1.0, 3.0]),
         );
-        let f = forces(&p, [100.0, 0.0, 0.0, 0.0, 0.0, 0.0]);
+        let f = p.forces(&[100.0, 0.0, 0.0, 0.0, 0.0, 0.0]);
         assert_relative_eq!(f[0], 75.0, epsilon = 1e-9);
         assert_relative_eq!(f[1], 25.0, epsilon = 1e-9);
         assert_eq!(p.rank, 1);
@@ -158,7 +161,7 @@ mod tests {
             &[true; 6],
             &weights(&[1.0, 3.0]),
         );
-        let f = forces(&p, [100.0, 0.0, 0.0, 0.0, 0.0, 0.0]);
+        let f = p.forces(&[100.0, 0.0, 0.0, 0.0, 0.0, 0.0]);
         assert_relative_eq!(cost(f[0], f[1]), 7500.0, epsilon = 1e-6);
     }
 

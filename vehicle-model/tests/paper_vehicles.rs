@@ -46,13 +46,6 @@ fn assert_columns(v: &Vehicle, expected: &[[f64; 6]]) {
     assert!(cols[expected.len()..].iter().all(|c| *c == [0.0; 6]));
 }
 
-fn forces(p: &WeightedPinv, tau: [f64; 6]) -> [f64; MAX_EFFECTORS] {
-    let f = p.matrix * Vector6::from(tau);
-    let mut out = [0.0; MAX_EFFECTORS];
-    out.copy_from_slice(f.as_slice());
-    out
-}
-
 fn wpi(
     t: &Tcm,
     available: &[bool; MAX_EFFECTORS],
@@ -186,7 +179,7 @@ fn eq19_alr_least_allocation_error_when_unreachable() {
     let t = all(&load("alr"));
     let p = wpi(&t, &[true; MAX_EFFECTORS], &ALL_DOFS, &[]);
     let tau = [0.0, 1.0, 0.0, 0.0, 0.0, 1.7];
-    let f = forces(&p, tau);
+    let f = p.forces(&tau);
     assert_relative_eq!(f[1], -1.89 / 3.89, epsilon = 1e-9);
     let got = wrench(&t, &f);
     let z = Vector6::from(tau) - Vector6::from(got);
@@ -200,7 +193,7 @@ fn eq20_alr_reduced_square_system() {
     // propeller 50 N; sternplane 17/1.7 = 10 N; rudder −3.4/−1.7 = 2 N.
     let t = all(&load("alr"));
     let p = wpi(&t, &[true; MAX_EFFECTORS], &SURGE_PITCH_YAW, &[]);
-    let f = forces(&p, [50.0, 123.0, -45.0, 6.0, 17.0, -3.4]);
+    let f = p.forces(&[50.0, 123.0, -45.0, 6.0, 17.0, -3.4]);
     assert_relative_eq!(f[0], 50.0, epsilon = 1e-9);
     assert_relative_eq!(f[1], 2.0, epsilon = 1e-9);
     assert_relative_eq!(f[2], 10.0, epsilon = 1e-9);
@@ -220,13 +213,13 @@ fn eq20_autosub5_minimum_norm_on_worked_numbers() {
     const B: f64 = 1.838_477_631_085_023_5;
     let t = all(&load("autosub5"));
     let p = wpi(&t, &[true; MAX_EFFECTORS], &SURGE_PITCH_YAW, &[]);
-    let f = forces(&p, [100.0, 0.0, 0.0, 0.0, 13.52, 0.0]);
+    let f = p.forces(&[100.0, 0.0, 0.0, 0.0, 13.52, 0.0]);
     let e = [50.0, 50.0, B, B, -B, -B];
     for i in 0..6 {
         assert_relative_eq!(f[i], e[i], epsilon = 1e-9);
     }
     // τ = [0, 0, 13.645] (N): y = [0, 0, 1], f = N row = [¼, −¼, −b, b, b, −b].
-    let f = forces(&p, [0.0, 0.0, 0.0, 0.0, 0.0, 13.645]);
+    let f = p.forces(&[0.0, 0.0, 0.0, 0.0, 0.0, 13.645]);
     let e = [0.25, -0.25, -B, B, B, -B];
     for i in 0..6 {
         assert_relative_eq!(f[i], e[i], epsilon = 1e-9);
@@ -260,7 +253,7 @@ fn eq20_alr_stays_defined_when_singular() {
     let p = wpi(&t, &avail, &SURGE_PITCH_YAW, &[]);
     assert!(p.matrix.iter().all(|x| x.is_finite()));
     assert_eq!(p.rank, 2);
-    let f = forces(&p, [50.0, 0.0, 0.0, 0.0, 17.0, -3.4]);
+    let f = p.forces(&[50.0, 0.0, 0.0, 0.0, 17.0, -3.4]);
     assert_relative_eq!(f[0], 50.0, epsilon = 1e-9);
     assert_eq!(f[1], 0.0);
     assert_relative_eq!(f[2], 10.0, epsilon = 1e-9);
@@ -295,7 +288,7 @@ proptest! {
     ) {
         let t = all(&load("ah1"));
         let p = wpi(&t, &[true; MAX_EFFECTORS], &ALL_DOFS, &w);
-        let f = forces(&p, tau);
+        let f = p.forces(&tau);
         let got = wrench(&t, &f);
         for j in 0..6 {
             prop_assert!((got[j] - tau[j]).abs() < 1e-7 * (1.0 + tau[j].abs()));
