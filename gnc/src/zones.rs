@@ -135,26 +135,88 @@ pub fn signed_area(poly: &[Point]) -> f64 {
     0.5 * edges(poly).map(|(a, b)| cross(a, b)).sum::<f64>()
 }
 
+/// Why a polygon is not a usable zone. Vertex and edge indices are 0-based; edge `i` runs
+/// from vertex `i` to vertex `i + 1` (mod n).
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub enum PolygonError {
+    /// Fewer than 3 vertices.
+    TooFew { count: usize },
+    /// A coordinate is NaN or infinite.
+    NotFinite { vertex: usize, point: Point },
+    /// Two consecutive vertices coincide (`next` is `vertex + 1` mod n).
+    Repeated { vertex: usize, next: usize },
+    /// Adjacent edges fold back onto each other.
+    Overlap { edge: usize, other: usize },
+    /// Non-adjacent edges meet: the polygon is not simple.
+    Cross { edge: usize, other: usize },
+    /// The vertices are collinear.
+    ZeroArea,
+}
+
+impl PolygonError {
+    /// The first vertex the error is about (an edge's start), `None` for the whole polygon.
+    pub fn vertex(&self) -> Option<usize> {
+        match *self {
+            PolygonError::TooFew { .. } | PolygonError::ZeroArea => None,
+            PolygonError::NotFinite { vertex, .. } | PolygonError::Repeated { vertex, .. } => {
+                Some(vertex)
+            }
+            PolygonError::Overlap { edge, .. } | PolygonError::Cross { edge, .. } => Some(edge),
+        }
+    }
+}
+
+impl std::fmt::Display for PolygonError {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        match self {
+            PolygonError::TooFew { count } => {
+                write!(f, "a polygon needs at least 3 vertices, not {count}")
+            }
+            PolygonError::NotFinite { vertex, point } => {
+                write!(f, "vertex {vertex} is not finite: {point:?}")
+            }
+            PolygonError::Repeated { vertex, next } => {
+                write!(f, "vertices {vertex} and {next} are the same point")
+            }
+            PolygonError::Overlap { edge, other } => write!(f, "edges {edge} and {other} overlap"),
+            PolygonError::Cross { edge, other } => {
+                write!(
+                    f,
+                    "edges {edge} and {other} cross: the polygon must be simple"
+                )
+            }
+            PolygonError::ZeroArea => {
+                write!(f, "the polygon has zero area (its vertices are collinear)")
+            }
+        }
+    }
+}
+
+impl std::error::Error for PolygonError {}
+
 /// Why `poly` is not a usable zone, or `None`: at least 3 vertices, all finite, no repeated
 /// consecutive vertex, non-zero area and simple (no two non-adjacent edges meet, adjacent
 /// edges meet only at their shared vertex).
-pub fn polygon_error(poly: &[Point]) -> Option<String> {
+pub fn polygon_error(poly: &[Point]) -> Option<PolygonError> {
     let n = poly.len();
     if n < 3 {
-        return Some(format!("a polygon needs at least 3 vertices, not {n}"));
+        return Some(PolygonError::TooFew { count: n });
     }
     if let Some(i) = poly
         .iter()
         .position(|p| !p[0].is_finite() || !p[1].is_finite())
     {
-        return Some(format!("vertex {i} is not finite: {:?}", poly[i]));
+        return Some(PolygonError::NotFinite {
+            vertex: i,
+            point: poly[i],
+        });
     }
     for i in 0..n {
         if poly[i] == poly[(i + 1) % n] {
-            return Some(format!(
-                "vertices {i} and {} are the same point",
-                (i + 1) % n
-            ));
+            return Some(PolygonError::Repeated {
+                vertex: i,
+                next: (i + 1) % n,
+            });
         }
     }
     for i in 0..n {
@@ -166,12 +228,10 @@ pub fn polygon_error(poly: &[Point]) -> Option<String> {
                 // Adjacent edges share one vertex; they must not fold back onto each other.
                 let (shared, p, q) = if j == i + 1 { (b, a, d) } else { (a, b, c) };
                 if orient(p, shared, q) == 0 && dot(sub(p, shared), sub(q, shared)) > 0.0 {
-                    return Some(format!("edges {i} and {j} overlap"));
+                    return Some(PolygonError::Overlap { edge: i, other: j });
                 }
             } else if segments_intersect(a, b, c, d) {
-                return Some(format!(
-                    "edges {i} and {j} cross: the polygon must be simple"
-                ));
+                return Some(PolygonError::Cross { edge: i, other: j });
             }
         }
     }
@@ -180,7 +240,7 @@ pub fn polygon_error(poly: &[Point]) -> Option<String> {
         .flat_map(|p| p.iter())
         .fold(1.0f64, |m, x| m.max(x.abs()));
     if signed_area(poly).abs() <= 1e-9 * scale * scale {
-        return Some("the polygon has zero area (its vertices are collinear)".into());
+        return Some(PolygonError::ZeroArea);
     }
     None
 }
@@ -267,15 +327,29 @@ mod tests {
     #[test]
     fn polygon_validation_names_the_problem() {
         assert!(polygon_error(&SQUARE).is_none());
-        assert!(polygon_error(&SQUARE[..2]).unwrap().contains("at least 3"));
+        assert_eq!(
+            polygon_error(&SQUARE[..2]),
+            Some(PolygonError::TooFew { count: 2 })
+        );
         let bowtie = [[0.0, 0.0], [10.0, 10.0], [10.0, 0.0], [0.0, 10.0]];
-        assert!(polygon_error(&bowtie).unwrap().contains("simple"));
+        let e = polygon_error(&bowtie).unwrap();
+        assert_eq!(e, PolygonError::Cross { edge: 0, other: 2 });
+        assert!(e.to_string().contains("simple"));
+        assert_eq!(e.vertex(), Some(0));
         let line = [[0.0, 0.0], [1.0, 1.0], [2.0, 2.0]];
-        assert!(polygon_error(&line).unwrap().contains("overlap"));
+        assert!(matches!(
+            polygon_error(&line),
+            Some(PolygonError::Overlap { .. })
+        ));
         let nan = [[0.0, 0.0], [f64::NAN, 1.0], [2.0, 0.0]];
-        assert!(polygon_error(&nan).unwrap().contains("finite"));
+        let e = polygon_error(&nan).unwrap();
+        assert!(matches!(e, PolygonError::NotFinite { vertex: 1, .. }));
+        assert_eq!(e.vertex(), Some(1));
         let dup = [[0.0, 0.0], [0.0, 0.0], [2.0, 0.0], [1.0, 3.0]];
-        assert!(polygon_error(&dup).unwrap().contains("same point"));
+        assert_eq!(
+            polygon_error(&dup),
+            Some(PolygonError::Repeated { vertex: 0, next: 1 })
+        );
         // A spike folding back along its own edge.
         let spike = [[0.0, 0.0], [10.0, 0.0], [5.0, 0.0], [5.0, 5.0]];
         assert!(polygon_error(&spike).is_some());

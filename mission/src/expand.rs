@@ -904,10 +904,9 @@ impl Expander<'_> {
             polygon.push(self.pos(p, &none)?);
         }
         if let Some(e) = seahelm_gnc::zones::polygon_error(&polygon) {
-            // Point at the first vertex the message names, else at the zone.
+            // Point at the vertex the error is about, else at the zone.
             let vertex = e
-                .split(|c: char| !c.is_ascii_digit())
-                .find_map(|w| w.parse::<usize>().ok())
+                .vertex()
                 .and_then(|k| z.polygon.get(k))
                 .map_or(at, |p| p.at);
             return Err(self.err(vertex, format!("{what}: {e} (vertices in m)")));
