@@ -1,6 +1,6 @@
 //! Plain types every layer of Seahelm shares: what the sensors report ([`readings`]), the
-//! mission's geodetic frame ([`geodesy`]), the seeded random source ([`rng`]) and the events a
-//! flight reports ([`events`]).
+//! mission's geodetic frame ([`geodesy`]), the seeded random source ([`rng`]), the events a
+//! flight reports ([`events`]) and the conventions of the file schemas ([`schema`]).
 //!
 //! This crate holds data and conventions only: no I/O, no plugins, no knowledge of the
 //! simulator or of a link. The paper's formulas live in `seahelm-gnc`.
@@ -10,3 +10,4 @@ pub mod geodesy;
 pub mod plugin_slot;
 pub mod readings;
 pub mod rng;
+pub mod schema;

@@ -3,6 +3,7 @@
 //! checks every value's range. Each error points at the value it is about.
 
 use super::error::MissionError;
+use super::fields::{self as f, Field};
 use super::geo::Tangent;
 use super::plan::*;
 use super::spec::{self, ArgValue, MissionFile, ModesSpec, Node, NodeSpec, Position, PositionKind};
@@ -34,22 +35,10 @@ macro_rules! behaviour {
                 None => d.modes,
             };
             let pitch_min = x
-                .opt(
-                    &s.pitch_min,
-                    a,
-                    -90f64.to_radians(),
-                    90f64.to_radians(),
-                    "pitch_min (deg)",
-                )?
+                .opt(&f::behaviour::PITCH_MIN, "", &s.pitch_min, a)?
                 .unwrap_or(c.pitch_min_rad);
             let pitch_max = x
-                .opt(
-                    &s.pitch_max,
-                    a,
-                    -90f64.to_radians(),
-                    90f64.to_radians(),
-                    "pitch_max (deg)",
-                )?
+                .opt(&f::behaviour::PITCH_MAX, "", &s.pitch_max, a)?
                 .unwrap_or(c.pitch_max_rad);
             if pitch_min > pitch_max {
                 return Err(x.err(
@@ -63,48 +52,41 @@ macro_rules! behaviour {
             Ok(Behaviour {
                 kind: $kind,
                 depth_m: match &depth {
-                    Some(q) => x.ranged(q, a, 0.0, 11_000.0, "depth (m)")?,
+                    Some(q) => x.get(&f::behaviour::DEPTH, "", q, a)?,
                     None => d.depth_m,
                 },
                 speed_mps: x
-                    .opt(&s.speed, a, 0.0, 10.0, "speed (m/s)")?
+                    .opt(&f::behaviour::SPEED, "", &s.speed, a)?
                     .unwrap_or(d.speed_mps),
-                heading_rad: x.opt(
-                    &s.heading,
-                    a,
-                    -2.0 * std::f64::consts::PI,
-                    2.0 * std::f64::consts::PI,
-                    "heading (deg)",
-                )?,
+                heading_rad: x.opt(&f::behaviour::HEADING, "", &s.heading, a)?,
                 roll_rad: x
-                    .opt(&s.roll, a, -0.8, 0.8, "roll (rad)")?
+                    .opt(&f::behaviour::ROLL, "", &s.roll, a)?
                     .unwrap_or(d.roll_rad),
                 constraints: Constraints {
                     timeout_s: x
-                        .opt(&s.timeout, a, 0.001, 1.0e8, "timeout (s)")?
+                        .opt(&f::behaviour::TIMEOUT, "", &s.timeout, a)?
                         .unwrap_or(f64::INFINITY),
                     depth_tolerance_m: x
-                        .opt(&s.depth_tolerance, a, 0.01, 1000.0, "depth_tolerance (m)")?
+                        .opt(&f::behaviour::DEPTH_TOLERANCE, "", &s.depth_tolerance, a)?
                         .unwrap_or(c.depth_tolerance_m),
                     acceptance_radius_m: x
                         .opt(
+                            &f::behaviour::ACCEPTANCE_RADIUS,
+                            "",
                             &s.acceptance_radius,
                             a,
-                            0.1,
-                            10_000.0,
-                            "acceptance_radius (m)",
                         )?
                         .unwrap_or(c.acceptance_radius_m),
                     pitch_min_rad: pitch_min,
                     pitch_max_rad: pitch_max,
                     heave_min_mps: x
-                        .opt(&s.heave_min, a, -5.0, 0.0, "heave_min (m/s)")?
+                        .opt(&f::behaviour::HEAVE_MIN, "", &s.heave_min, a)?
                         .unwrap_or(c.heave_min_mps),
                     heave_max_mps: x
-                        .opt(&s.heave_max, a, 0.0, 5.0, "heave_max (m/s)")?
+                        .opt(&f::behaviour::HEAVE_MAX, "", &s.heave_max, a)?
                         .unwrap_or(c.heave_max_mps),
                     min_altitude_m: x
-                        .opt(&s.min_altitude, a, 0.0, 1000.0, "min_altitude (m)")?
+                        .opt(&f::behaviour::MIN_ALTITUDE, "", &s.min_altitude, a)?
                         .unwrap_or(c.min_altitude_m),
                 },
                 on_timeout: s.on_timeout,
@@ -158,8 +140,8 @@ pub(crate) fn expand(file: &Path, m: &MissionFile) -> Result<Plan, MissionError>
             },
         },
     };
-    let lat = x.ranged(&m.origin.lat, &none, -90.0, 90.0, "origin.lat (deg)")?;
-    let lon = x.ranged(&m.origin.lon, &none, -180.0, 180.0, "origin.lon (deg)")?;
+    let lat = x.get(&f::origin::LAT, "origin.", &m.origin.lat, &none)?;
+    let lon = x.get(&f::origin::LON, "origin.", &m.origin.lon, &none)?;
     x.geo = Tangent::new(lat, lon);
     x.defaults = x.read_defaults()?;
     let tree = x.node(&m.tree, &none, "tree", &none)?;
@@ -189,10 +171,7 @@ pub(crate) fn expand(file: &Path, m: &MissionFile) -> Result<Plan, MissionError>
     }
     let d = &m.defaults;
     let guidance = GuidanceSettings {
-        look_ahead_m: match &d.look_ahead {
-            Some(q) => x.ranged(q, &none, 0.1, 10_000.0, "defaults.look_ahead (m)")?,
-            None => 50.0,
-        },
+        look_ahead_m: x.value(&f::defaults::LOOK_AHEAD, "defaults.", &d.look_ahead, &none)?,
         integral_cross_track: d.integral_cross_track.unwrap_or(false),
     };
     let mut no_go_zones = Vec::with_capacity(m.avoidance.no_go_zones.len());
@@ -244,53 +223,62 @@ impl Expander<'_> {
         }
     }
 
-    fn ranged<K: Kind>(
+    /// A field's value, checked against its declared range.
+    fn get<K: Kind>(
         &self,
+        field: &Field<K>,
+        context: &str,
         q: &Q<K>,
         args: &Args,
-        lo: f64,
-        hi: f64,
-        what: &str,
     ) -> Result<f64, MissionError> {
         let v = self.q(q, args)?;
-        if v < lo || v > hi || !v.is_finite() {
-            return Err(self.err(
-                q.at,
-                format!(
-                    "{what} = {} is out of range [{}, {}]",
-                    show::<K>(v),
-                    show::<K>(lo),
-                    show::<K>(hi)
-                ),
-            ));
-        }
-        Ok(v)
+        field.check(v, context).map_err(|e| self.err(q.at, e))
     }
 
+    /// An optional field's value, when written.
     fn opt<K: Kind>(
         &self,
+        field: &Field<K>,
+        context: &str,
         q: &Option<Q<K>>,
         args: &Args,
-        lo: f64,
-        hi: f64,
-        what: &str,
     ) -> Result<Option<f64>, MissionError> {
         q.as_ref()
-            .map(|q| self.ranged(q, args, lo, hi, what))
+            .map(|q| self.get(field, context, q, args))
             .transpose()
     }
 
+    /// An optional field's value, or its declared default.
+    fn value<K: Kind>(
+        &self,
+        field: &Field<K>,
+        context: &str,
+        q: &Option<Q<K>>,
+        args: &Args,
+    ) -> Result<f64, MissionError> {
+        match self.opt(field, context, q, args)?.or(field.default_value()) {
+            Some(v) => Ok(v),
+            None => Err(self.err(
+                Location::UNKNOWN,
+                format!("{} is required", field.label(context)),
+            )),
+        }
+    }
+
+    /// A whole-number field.
     fn count(
         &self,
+        field: &Field<Number>,
+        context: &str,
         q: &Q<Number>,
         args: &Args,
-        lo: u32,
-        hi: u32,
-        what: &str,
     ) -> Result<u32, MissionError> {
-        let v = self.ranged(q, args, lo as f64, hi as f64, what)?;
+        let v = self.get(field, context, q, args)?;
         if v.fract() != 0.0 {
-            return Err(self.err(q.at, format!("{what} must be a whole number, not {v}")));
+            return Err(self.err(
+                q.at,
+                format!("{} must be a whole number, not {v}", field.label(context)),
+            ));
         }
         Ok(v as u32)
     }
@@ -298,12 +286,12 @@ impl Expander<'_> {
     fn pos(&self, p: &Position, args: &Args) -> Result<[f64; 2], MissionError> {
         match &p.kind {
             PositionKind::Local { north, east } => Ok([
-                self.ranged(north, args, -1.0e6, 1.0e6, "north (m)")?,
-                self.ranged(east, args, -1.0e6, 1.0e6, "east (m)")?,
+                self.get(&f::position::NORTH, "", north, args)?,
+                self.get(&f::position::EAST, "", east, args)?,
             ]),
             PositionKind::Geodetic { lat, lon } => {
-                let la = self.ranged(lat, args, -90.0, 90.0, "lat (deg)")?;
-                let lo = self.ranged(lon, args, -180.0, 180.0, "lon (deg)")?;
+                let la = self.get(&f::position::LAT, "", lat, args)?;
+                let lo = self.get(&f::position::LON, "", lon, args)?;
                 let ne = self.geo.to_ne(la, lo);
                 if ne[0].abs() > 1.0e6 || ne[1].abs() > 1.0e6 {
                     return Err(self.err(p.at, "position is more than 1000 km from the origin"));
@@ -364,63 +352,28 @@ impl Expander<'_> {
             vertical: need(&d.modes.value.vertical, "vertical")?,
             horizontal: need(&d.modes.value.horizontal, "horizontal")?,
         };
-        let pitch_min = self.ranged(
-            &d.pitch_min,
-            &a,
-            -90f64.to_radians(),
-            0.0,
-            "defaults.pitch_min (deg)",
-        )?;
-        let pitch_max = self.ranged(
-            &d.pitch_max,
-            &a,
-            0.0,
-            90f64.to_radians(),
-            "defaults.pitch_max (deg)",
-        )?;
+        use f::defaults as D;
+        let at = "defaults.";
         Ok(Behaviour {
             kind: BehaviourKind::Surface,
-            depth_m: self
-                .opt(&d.depth, &a, 0.0, 11_000.0, "defaults.depth (m)")?
-                .unwrap_or(0.0),
-            speed_mps: self.ranged(&d.speed, &a, 0.0, 10.0, "defaults.speed (m/s)")?,
+            depth_m: self.value(&D::DEPTH, at, &d.depth, &a)?,
+            speed_mps: self.get(&D::SPEED, at, &d.speed, &a)?,
             heading_rad: None,
-            roll_rad: self
-                .opt(&d.roll, &a, -0.8, 0.8, "defaults.roll (deg)")?
-                .unwrap_or(0.0),
+            roll_rad: self.value(&D::ROLL, at, &d.roll, &a)?,
             constraints: Constraints {
                 timeout_s: f64::INFINITY,
-                depth_tolerance_m: self.ranged(
-                    &d.depth_tolerance,
-                    &a,
-                    0.01,
-                    1000.0,
-                    "defaults.depth_tolerance (m)",
-                )?,
-                acceptance_radius_m: self.ranged(
+                depth_tolerance_m: self.get(&D::DEPTH_TOLERANCE, at, &d.depth_tolerance, &a)?,
+                acceptance_radius_m: self.get(
+                    &D::ACCEPTANCE_RADIUS,
+                    at,
                     &d.acceptance_radius,
                     &a,
-                    0.1,
-                    10_000.0,
-                    "defaults.acceptance_radius (m)",
                 )?,
-                pitch_min_rad: pitch_min,
-                pitch_max_rad: pitch_max,
-                heave_min_mps: self
-                    .opt(&d.heave_min, &a, -5.0, 0.0, "defaults.heave_min (m/s)")?
-                    .unwrap_or(-0.5),
-                heave_max_mps: self
-                    .opt(&d.heave_max, &a, 0.0, 5.0, "defaults.heave_max (m/s)")?
-                    .unwrap_or(0.5),
-                min_altitude_m: self
-                    .opt(
-                        &d.min_altitude,
-                        &a,
-                        0.0,
-                        1000.0,
-                        "defaults.min_altitude (m)",
-                    )?
-                    .unwrap_or(0.0),
+                pitch_min_rad: self.get(&D::PITCH_MIN, at, &d.pitch_min, &a)?,
+                pitch_max_rad: self.get(&D::PITCH_MAX, at, &d.pitch_max, &a)?,
+                heave_min_mps: self.value(&D::HEAVE_MIN, at, &d.heave_min, &a)?,
+                heave_max_mps: self.value(&D::HEAVE_MAX, at, &d.heave_max, &a)?,
+                min_altitude_m: self.value(&D::MIN_ALTITUDE, at, &d.min_altitude, &a)?,
             },
             on_timeout: OnTimeout::Success,
             modes,
@@ -513,13 +466,17 @@ impl Expander<'_> {
                 let path = join(&p.name, "parallel");
                 let ch = self.children(&p.children, args, &path, at)?;
                 let n_ch = ch.len() as u32;
+                let up_to = |field: &Field<Number>| field.up_to(n_ch as f64);
                 let s = match &p.success_threshold {
-                    Some(q) => self.count(q, args, 1, n_ch, "parallel.success_threshold")?,
+                    Some(q) => {
+                        self.count(&up_to(&f::control::SUCCESS_THRESHOLD), "parallel.", q, args)?
+                    }
                     None => n_ch,
                 };
+                let failure = up_to(&f::control::FAILURE_THRESHOLD);
                 let f = match &p.failure_threshold {
-                    Some(q) => self.count(q, args, 1, n_ch, "parallel.failure_threshold")?,
-                    None => 1,
+                    Some(q) => self.count(&failure, "parallel.", q, args)?,
+                    None => failure.default_value().unwrap_or(1.0) as u32,
                 };
                 mk(
                     path,
@@ -532,7 +489,7 @@ impl Expander<'_> {
             }
             NodeSpec::Timeout(t) => {
                 let path = join(&t.name, "timeout");
-                let after_s = self.ranged(&t.after, args, 0.001, 1.0e7, "timeout.after (s)")?;
+                let after_s = self.get(&f::control::AFTER, "timeout.", &t.after, args)?;
                 let c = self.node_at(&t.child, args, &path, 0)?;
                 mk(path, PlanKind::Timeout { after_s }, vec![c])
             }
@@ -540,7 +497,7 @@ impl Expander<'_> {
                 let retry = matches!(n.spec, NodeSpec::Retry(_));
                 let k = if retry { "retry" } else { "repeat" };
                 let path = join(&t.name, k);
-                let times = self.count(&t.times, args, 1, 1_000_000, &format!("{k}.times"))?;
+                let times = self.count(&f::control::TIMES, &format!("{k}."), &t.times, args)?;
                 let c = self.node_at(&t.child, args, &path, 0)?;
                 let kind = if retry {
                     PlanKind::Retry { times }
@@ -562,11 +519,10 @@ impl Expander<'_> {
             NodeSpec::Depth(r) | NodeSpec::Altitude(r) => {
                 let depth = matches!(n.spec, NodeSpec::Depth(_));
                 let k = if depth { "depth" } else { "altitude" };
-                let min_m = self
-                    .opt(&r.min, args, 0.0, 11_000.0, &format!("{k}.min (m)"))?
-                    .unwrap_or(0.0);
+                let context = format!("{k}.");
+                let min_m = self.value(&f::condition::RANGE_MIN, &context, &r.min, args)?;
                 let max_m = self
-                    .opt(&r.max, args, 0.0, 11_000.0, &format!("{k}.max (m)"))?
+                    .opt(&f::condition::RANGE_MAX, &context, &r.max, args)?
                     .unwrap_or(f64::INFINITY);
                 if r.min.is_none() && r.max.is_none() {
                     return Err(self.err(at, format!("{k} needs `min`, `max` or both")));
@@ -591,7 +547,8 @@ impl Expander<'_> {
             }
             NodeSpec::DistanceFrom(d) => {
                 let point = self.pos(&d.point, args)?;
-                let max_m = self.ranged(&d.max, args, 0.0, 1.0e7, "distance_from.max (m)")?;
+                let max_m =
+                    self.get(&f::condition::DISTANCE_MAX, "distance_from.", &d.max, args)?;
                 mk(
                     join(&d.name, "distance_from"),
                     PlanKind::Condition(Condition::DistanceFrom { point, max_m }),
@@ -599,11 +556,10 @@ impl Expander<'_> {
                 )
             }
             NodeSpec::Elapsed(e) => {
-                let at_least_s = self
-                    .opt(&e.at_least, args, 0.0, 1.0e8, "elapsed.at_least (s)")?
-                    .unwrap_or(0.0);
+                let at_least_s =
+                    self.value(&f::condition::AT_LEAST, "elapsed.", &e.at_least, args)?;
                 let less_than_s = self
-                    .opt(&e.less_than, args, 0.0, 1.0e8, "elapsed.less_than (s)")?
+                    .opt(&f::condition::LESS_THAN, "elapsed.", &e.less_than, args)?
                     .unwrap_or(f64::INFINITY);
                 if e.at_least.is_none() && e.less_than.is_none() {
                     return Err(self.err(at, "elapsed needs `at_least`, `less_than` or both"));
@@ -630,7 +586,7 @@ impl Expander<'_> {
                 )
             }
             NodeSpec::GpsFixAge(g) => {
-                let max_s = self.ranged(&g.max, args, 0.0, 1.0e8, "gps_fix_age.max (s)")?;
+                let max_s = self.get(&f::condition::FIX_AGE_MAX, "gps_fix_age.", &g.max, args)?;
                 mk(
                     join(&g.name, "gps_fix_age"),
                     PlanKind::Condition(Condition::GpsFixAge { max_s }),
@@ -677,19 +633,14 @@ impl Expander<'_> {
             NodeSpec::Profile(p) => {
                 let to = self.pos(&p.to, args)?;
                 let from = p.from.as_ref().map(|q| self.pos(q, args)).transpose()?;
-                let upper_m = self.ranged(&p.upper, args, 0.0, 11_000.0, "profile.upper (m)")?;
-                let lower_m = self.ranged(&p.lower, args, 0.0, 11_000.0, "profile.lower (m)")?;
+                use f::behaviours as B;
+                let upper_m = self.get(&B::UPPER, "profile.", &p.upper, args)?;
+                let lower_m = self.get(&B::LOWER, "profile.", &p.lower, args)?;
                 if upper_m >= lower_m {
                     return Err(self.err(p.lower.at, format!("profile.lower ({lower_m} m) must be deeper than profile.upper ({upper_m} m)")));
                 }
-                let hold_s = self.ranged(&p.hold, args, 0.0, 1.0e6, "profile.hold (s)")?;
-                let pitch_rad = self.ranged(
-                    &p.pitch,
-                    args,
-                    0.01_f64.to_radians(),
-                    60f64.to_radians(),
-                    "profile.pitch (deg)",
-                )?;
+                let hold_s = self.get(&B::HOLD, "profile.", &p.hold, args)?;
+                let pitch_rad = self.get(&B::PITCH, "profile.", &p.pitch, args)?;
                 let kind = BehaviourKind::Profile {
                     from,
                     to,
@@ -703,8 +654,7 @@ impl Expander<'_> {
             }
             NodeSpec::Hover(h) => {
                 let at_p = h.at.as_ref().map(|p| self.pos(p, args)).transpose()?;
-                let duration_s =
-                    self.ranged(&h.duration, args, 0.0, 1.0e7, "hover.duration (s)")?;
+                let duration_s = self.get(&f::behaviours::DURATION, "hover.", &h.duration, args)?;
                 let b = behaviour!(
                     self,
                     h,
@@ -718,8 +668,12 @@ impl Expander<'_> {
                 mk(join(&h.name, "hover"), PlanKind::Behaviour(b), vec![])
             }
             NodeSpec::HoldPosition(h) => {
-                let duration_s =
-                    self.ranged(&h.duration, args, 0.0, 1.0e7, "hold_position.duration (s)")?;
+                let duration_s = self.get(
+                    &f::behaviours::DURATION,
+                    "hold_position.",
+                    &h.duration,
+                    args,
+                )?;
                 let b = behaviour!(
                     self,
                     h,
@@ -751,9 +705,8 @@ impl Expander<'_> {
                 mk(join(&s.name, "surface"), PlanKind::Behaviour(b), vec![])
             }
             NodeSpec::WaitGpsFix(w) => {
-                let max_age_s = self
-                    .opt(&w.max_age, args, 0.0, 1.0e6, "wait_gps_fix.max_age (s)")?
-                    .unwrap_or(5.0);
+                let max_age_s =
+                    self.value(&f::behaviours::MAX_AGE, "wait_gps_fix.", &w.max_age, args)?;
                 let b = behaviour!(
                     self,
                     w,
@@ -938,16 +891,11 @@ impl Expander<'_> {
         at: Location,
     ) -> Result<PlanNode, MissionError> {
         let start = self.pos(&l.start, args)?;
-        let legs = self.count(&l.legs, args, 1, 1000, "lawnmower.legs")?;
-        let length = self.ranged(&l.length, args, 1.0, 1.0e6, "lawnmower.length (m)")?;
-        let spacing = self.ranged(&l.spacing, args, 0.1, 1.0e5, "lawnmower.spacing (m)")?;
-        let heading = self.ranged(
-            &l.leg_heading,
-            args,
-            -2.0 * std::f64::consts::PI,
-            2.0 * std::f64::consts::PI,
-            "lawnmower.leg_heading (deg)",
-        )?;
+        use f::behaviours as B;
+        let legs = self.count(&B::LEGS, "lawnmower.", &l.legs, args)?;
+        let length = self.get(&B::LENGTH, "lawnmower.", &l.length, args)?;
+        let spacing = self.get(&B::SPACING, "lawnmower.", &l.spacing, args)?;
+        let heading = self.get(&B::LEG_HEADING, "lawnmower.", &l.leg_heading, args)?;
         let side = if l.side == Some(spec::Side::Port) {
             -1.0
         } else {
@@ -1009,59 +957,40 @@ impl Expander<'_> {
     }
 
     fn health(&mut self, h: &spec::HealthSpec, at: Location) -> Result<HealthCheck, MissionError> {
+        use f::health as H;
         use spec::CheckSpec as C;
         let a = Args::new();
         let (name, kind) = match &h.check {
             C::MaxDepth(l) => (
                 "max_depth",
                 CheckKind::MaxDepth {
-                    limit_m: self.ranged(&l.limit, &a, 0.0, 11_000.0, "max_depth.limit (m)")?,
-                    hysteresis_m: self
-                        .opt(&l.hysteresis, &a, 0.0, 1000.0, "max_depth.hysteresis (m)")?
-                        .unwrap_or(1.0),
+                    limit_m: self.get(&H::MAX_DEPTH, "max_depth.", &l.limit, &a)?,
+                    hysteresis_m: self.value(&H::HYSTERESIS, "max_depth.", &l.hysteresis, &a)?,
                 },
             ),
             C::MinAltitude(l) => (
                 "min_altitude",
                 CheckKind::MinAltitude {
-                    limit_m: self.ranged(&l.limit, &a, 0.0, 1000.0, "min_altitude.limit (m)")?,
-                    hysteresis_m: self
-                        .opt(
-                            &l.hysteresis,
-                            &a,
-                            0.0,
-                            1000.0,
-                            "min_altitude.hysteresis (m)",
-                        )?
-                        .unwrap_or(1.0),
+                    limit_m: self.get(&H::MIN_ALTITUDE, "min_altitude.", &l.limit, &a)?,
+                    hysteresis_m: self.value(&H::HYSTERESIS, "min_altitude.", &l.hysteresis, &a)?,
                 },
             ),
             C::DepthSensor(d) => (
                 "depth_sensor",
                 CheckKind::DepthSensor {
-                    stale_after_s: self
-                        .opt(
-                            &d.stale_after,
-                            &a,
-                            0.0,
-                            1.0e5,
-                            "depth_sensor.stale_after (s)",
-                        )?
-                        .unwrap_or(2.0),
+                    stale_after_s: self.value(
+                        &H::STALE_AFTER,
+                        "depth_sensor.",
+                        &d.stale_after,
+                        &a,
+                    )?,
                     frozen_after_s: self.opt(
+                        &H::FROZEN_AFTER,
+                        "depth_sensor.",
                         &d.frozen_after,
                         &a,
-                        0.0,
-                        1.0e5,
-                        "depth_sensor.frozen_after (s)",
                     )?,
-                    max_jump_m: self.opt(
-                        &d.max_jump,
-                        &a,
-                        0.0,
-                        11_000.0,
-                        "depth_sensor.max_jump (m)",
-                    )?,
+                    max_jump_m: self.opt(&H::MAX_JUMP, "depth_sensor.", &d.max_jump, &a)?,
                 },
             ),
             C::Navigation(n) => (
@@ -1084,7 +1013,7 @@ impl Expander<'_> {
             C::MissionTimeout(l) => (
                 "mission_timeout",
                 CheckKind::MissionTimeout {
-                    limit_s: self.ranged(&l.limit, &a, 1.0, 1.0e8, "mission_timeout.limit (s)")?,
+                    limit_s: self.get(&H::MISSION_TIMEOUT, "mission_timeout.", &l.limit, &a)?,
                 },
             ),
             C::Geofence(g) => (
@@ -1099,24 +1028,10 @@ impl Expander<'_> {
             name: h.name.clone().unwrap_or_else(|| name.to_string()),
             kind,
             action: h.action,
-            debounce_s: self
-                .opt(&h.debounce, &a, 0.0, 1.0e5, "debounce (s)")?
-                .unwrap_or(0.0),
-            clear_after_s: self
-                .opt(&h.clear_after, &a, 0.0, 1.0e5, "clear_after (s)")?
-                .unwrap_or(10.0),
-            escalate_after_s: self.opt(&h.escalate_after, &a, 0.0, 1.0e6, "escalate_after (s)")?,
+            debounce_s: self.value(&H::DEBOUNCE, "", &h.debounce, &a)?,
+            clear_after_s: self.value(&H::CLEAR_AFTER, "", &h.clear_after, &a)?,
+            escalate_after_s: self.opt(&H::ESCALATE_AFTER, "", &h.escalate_after, &a)?,
             at,
         })
-    }
-}
-
-fn show<K: Kind>(v: f64) -> String {
-    match K::NAME {
-        "angle" => format!("{:.3} deg", v.to_degrees()),
-        "duration" => format!("{v} s"),
-        "distance" => format!("{v} m"),
-        "speed" => format!("{v} m/s"),
-        _ => format!("{v}"),
     }
 }

@@ -10,6 +10,7 @@
 
 pub mod error;
 pub mod expand;
+pub mod fields;
 pub mod geo;
 pub mod plan;
 pub mod simulation;
@@ -206,7 +207,10 @@ fn saphyr_error(file: &Path, e: &serde_saphyr::Error) -> MissionError {
 pub fn schema() -> serde_json::Value {
     let generator = schemars::generate::SchemaSettings::draft07().into_generator();
     let schema = generator.into_root_schema_for::<MissionFile>();
-    serde_json::to_value(schema).unwrap_or(serde_json::Value::Null)
+    let mut schema = serde_json::to_value(schema).unwrap_or(serde_json::Value::Null);
+    seahelm_common::schema::strip_null_defaults(&mut schema);
+    fields::annotate(&mut schema);
+    schema
 }
 
 #[cfg(test)]

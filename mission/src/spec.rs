@@ -90,7 +90,7 @@ pub struct ModesSpec {
 pub struct Defaults {
     /// Cruise speed s_cr through the water.
     pub speed: Speed,
-    /// Target depth d_des when a behaviour gives none, positive down (default 0 m).
+    /// Target depth d_des when a behaviour gives none, positive down.
     #[serde(default)]
     pub depth: Option<Distance>,
     /// Depth tolerance d_tol of (2): the depth counts as achieved within ±this.
@@ -101,20 +101,19 @@ pub struct Defaults {
     pub pitch_min: Angle,
     /// Upper pitch limit θ_max (positive nose up).
     pub pitch_max: Angle,
-    /// Lower heave-rate limit w_min (NED, negative up) (default -0.5 m/s).
+    /// Lower heave-rate limit w_min (NED, negative up).
     #[serde(default)]
     pub heave_min: Option<Speed>,
-    /// Upper heave-rate limit w_max (NED, positive down) (default 0.5 m/s).
+    /// Upper heave-rate limit w_max (NED, positive down).
     #[serde(default)]
     pub heave_max: Option<Speed>,
-    /// Minimum altitude h_des of (6) above the seabed (default 0 m: off).
+    /// Minimum altitude h_des of (6) above the seabed; 0 turns the constraint off.
     #[serde(default)]
     pub min_altitude: Option<Distance>,
-    /// Roll demand φ_des, positive starboard side down (default 0 deg).
+    /// Roll demand φ_des, positive starboard side down.
     #[serde(default)]
     pub roll: Option<Angle>,
-    /// Guidance look-ahead distance l of (8), passed to the horizontal mode (default: the
-    /// mode's own parameter).
+    /// Guidance look-ahead distance l of (8), passed to the horizontal mode.
     #[serde(default)]
     pub look_ahead: Option<Distance>,
     /// Integral cross-track term of (9) on or off (default off).
@@ -336,10 +335,11 @@ pub struct ParallelSpec {
     /// Name shown in logs and the tree (default: the kind and its index).
     #[serde(default)]
     pub name: Option<String>,
-    /// SUCCESS once this many children succeeded (default: all).
+    /// SUCCESS once this many children succeeded (default: all; at most the number of
+    /// children).
     #[serde(default)]
     pub success_threshold: Option<Num>,
-    /// FAILURE once this many children failed (default: 1).
+    /// FAILURE once this many children failed (at most the number of children).
     #[serde(default)]
     pub failure_threshold: Option<Num>,
     /// The child nodes, in order.
@@ -426,7 +426,7 @@ pub struct ElapsedSpec {
     /// SUCCESS while mission time is below this (default: no upper bound).
     #[serde(default)]
     pub less_than: Option<Duration>,
-    /// SUCCESS once mission time reaches this (default 0 s).
+    /// SUCCESS once mission time reaches this.
     #[serde(default)]
     pub at_least: Option<Duration>,
 }
@@ -623,7 +623,7 @@ behaviour!(
 behaviour!(
     /// Wait at the surface for a GPS fix newer than the start of the behaviour.
     WaitGpsFixSpec {
-        /// A fix counts when it is at most this old (default 5 s).
+        /// A fix counts when it is at most this old.
         #[serde(default)] max_age: Option<Duration>,
     }
 );
@@ -758,10 +758,10 @@ pub struct HealthSpec {
     pub check: CheckSpec,
     /// The countermeasure when it trips.
     pub action: Action,
-    /// The condition must hold this long before the check trips (default 0 s: next tick).
+    /// The condition must hold this long before the check trips (0 s: on the next tick).
     #[serde(default)]
     pub debounce: Option<Duration>,
-    /// A tripped check clears after the condition has been absent this long (default 10 s).
+    /// A tripped check clears after the condition has been absent this long.
     #[serde(default)]
     pub clear_after: Option<Duration>,
     /// If still tripped this long after its countermeasure, escalate to the next one
@@ -775,9 +775,9 @@ pub struct HealthSpec {
 #[serde(rename_all = "snake_case")]
 pub enum CheckSpec {
     /// Trips when depth exceeds `limit`; clears below `limit − hysteresis`.
-    MaxDepth(LimitSpec),
+    MaxDepth(MaxDepthSpec),
     /// Trips when altitude (with bottom lock) is below `limit`; clears above `limit + hysteresis`.
-    MinAltitude(LimitSpec),
+    MinAltitude(MinAltitudeSpec),
     /// Trips on a NaN or invalid reading, a stale sensor, a frozen value or a jump.
     DepthSensor(DepthSensorSpec),
     /// Trips while the navigation source is not one of `allowed`.
@@ -787,7 +787,7 @@ pub enum CheckSpec {
     /// Trips while a plugin reports a fault.
     Plugin(EmptySpec),
     /// Trips when mission time exceeds `limit`.
-    MissionTimeout(DurationLimitSpec),
+    MissionTimeout(MissionTimeoutSpec),
     /// Trips when the vehicle leaves the polygon.
     Geofence(GeofenceSpec),
     /// Trips on a leak.
@@ -796,17 +796,27 @@ pub enum CheckSpec {
 
 #[derive(Debug, Clone, Deserialize, JsonSchema)]
 #[serde(deny_unknown_fields)]
-pub struct LimitSpec {
-    /// The threshold (depth positive down, or altitude above the seabed).
+pub struct MaxDepthSpec {
+    /// The deepest depth allowed, positive down.
     pub limit: Distance,
-    /// Band the value must move back past before the check clears (default 1 m).
+    /// Band the depth must move back above before the check clears.
     #[serde(default)]
     pub hysteresis: Option<Distance>,
 }
 
 #[derive(Debug, Clone, Deserialize, JsonSchema)]
 #[serde(deny_unknown_fields)]
-pub struct DurationLimitSpec {
+pub struct MinAltitudeSpec {
+    /// The lowest altitude allowed above the seabed.
+    pub limit: Distance,
+    /// Band the altitude must move back above before the check clears.
+    #[serde(default)]
+    pub hysteresis: Option<Distance>,
+}
+
+#[derive(Debug, Clone, Deserialize, JsonSchema)]
+#[serde(deny_unknown_fields)]
+pub struct MissionTimeoutSpec {
     /// Longest mission time, from the start of the run.
     pub limit: Duration,
 }
@@ -818,7 +828,7 @@ pub struct EmptySpec {}
 #[derive(Debug, Clone, Deserialize, JsonSchema)]
 #[serde(deny_unknown_fields)]
 pub struct DepthSensorSpec {
-    /// Invalid readings for this long count as a fault (default 2 s).
+    /// Invalid readings for this long count as a fault.
     #[serde(default)]
     pub stale_after: Option<Duration>,
     /// A bit-identical reading for this long counts as frozen (default: off).

@@ -209,3 +209,139 @@ fn a_zone_vertex_in_lat_lon_lands_on_the_tangent_plane() {
     let v = m.plan.no_go_zones[0].polygon[0];
     assert!((v[0] - 111.2).abs() < 0.3 && v[1].abs() < 1e-6, "{v:?}");
 }
+
+/// The schema's `default` of a declared field, parsed back with the field's unit.
+fn schema_default<K: super::units::Kind>(
+    schema: &serde_json::Value,
+    def: &str,
+    field: &str,
+) -> f64 {
+    let d = &schema["definitions"][def]["properties"][field]["default"];
+    let text = match d {
+        serde_json::Value::String(s) => s.clone(),
+        serde_json::Value::Number(n) => n.to_string(),
+        _ => panic!("{def}.{field} has no default in the schema: {d}"),
+    };
+    K::parse(&text).unwrap_or_else(|e| panic!("{def}.{field}: {e}"))
+}
+
+#[test]
+fn declared_defaults_are_the_ones_the_expander_applies_and_the_schema_states() {
+    use super::fields::{behaviours, defaults, health};
+    use super::plan::{BehaviourKind, CheckKind};
+    use super::units::{Metres, MetresPerSecond, Radians, Seconds};
+    let m = load(
+        "health:\n\
+         - {check: {max_depth: {limit: 100}}, action: abort}\n\
+         - {check: {min_altitude: {limit: 5}}, action: warn}\n\
+         - {check: {depth_sensor: {}}, action: emergency}\n\
+         tree: {wait_gps_fix: {}}\n",
+    );
+    let schema = super::schema();
+    let h = &m.plan.health;
+    let want = |f: Option<f64>| f.expect("a declared default");
+    assert_eq!(h[0].debounce_s, want(health::DEBOUNCE.default_value()));
+    assert_eq!(
+        h[0].debounce_s,
+        schema_default::<Seconds>(&schema, "HealthSpec", "debounce")
+    );
+    assert_eq!(
+        h[0].clear_after_s,
+        want(health::CLEAR_AFTER.default_value())
+    );
+    assert_eq!(
+        h[0].clear_after_s,
+        schema_default::<Seconds>(&schema, "HealthSpec", "clear_after")
+    );
+    let hysteresis = want(health::HYSTERESIS.default_value());
+    for def in ["MaxDepthSpec", "MinAltitudeSpec"] {
+        assert_eq!(
+            schema_default::<Metres>(&schema, def, "hysteresis"),
+            hysteresis
+        );
+    }
+    assert!(
+        matches!(h[0].kind, CheckKind::MaxDepth { hysteresis_m, .. } if hysteresis_m == hysteresis)
+    );
+    assert!(
+        matches!(h[1].kind, CheckKind::MinAltitude { hysteresis_m, .. } if hysteresis_m == hysteresis)
+    );
+    let stale = schema_default::<Seconds>(&schema, "DepthSensorSpec", "stale_after");
+    assert_eq!(stale, want(health::STALE_AFTER.default_value()));
+    assert!(
+        matches!(h[2].kind, CheckKind::DepthSensor { stale_after_s, .. } if stale_after_s == stale)
+    );
+    // HEADER writes a depth; the other defaults are left out.
+    let b = &m.plan.default_behaviour;
+    assert_eq!(
+        b.roll_rad,
+        schema_default::<Radians>(&schema, "Defaults", "roll")
+    );
+    let c = &b.constraints;
+    assert_eq!(
+        c.heave_min_mps,
+        schema_default::<MetresPerSecond>(&schema, "Defaults", "heave_min")
+    );
+    assert_eq!(
+        c.heave_max_mps,
+        schema_default::<MetresPerSecond>(&schema, "Defaults", "heave_max")
+    );
+    assert_eq!(
+        c.min_altitude_m,
+        schema_default::<Metres>(&schema, "Defaults", "min_altitude")
+    );
+    assert_eq!(
+        m.plan.guidance.look_ahead_m,
+        schema_default::<Metres>(&schema, "Defaults", "look_ahead")
+    );
+    assert_eq!(
+        schema_default::<Metres>(&schema, "Defaults", "depth"),
+        want(defaults::DEPTH.default_value())
+    );
+    let max_age = schema_default::<Seconds>(&schema, "WaitGpsFixSpec", "max_age");
+    assert_eq!(max_age, want(behaviours::MAX_AGE.default_value()));
+    let behaviours = m.plan.behaviours();
+    assert!(
+        matches!(behaviours[0].1.kind, BehaviourKind::WaitGpsFix { max_age_s } if max_age_s == max_age),
+        "{:?}",
+        behaviours[0].1.kind
+    );
+}
+
+#[test]
+fn every_declared_field_is_a_property_of_its_schema_definition() {
+    let schema = super::schema();
+    for (def, fields) in super::fields::SCHEMA {
+        let props = &schema["definitions"][*def]["properties"];
+        assert!(props.is_object(), "no definition `{def}`");
+        for d in *fields {
+            // Common behaviour fields a behaviour does not take (`surface` has no depth).
+            if props.get(d.name).is_none() && super::fields::behaviour::ALL.contains(d) {
+                continue;
+            }
+            let p = &props[d.name];
+            assert!(p.is_object(), "`{def}` has no field `{}`", d.name);
+            assert!(p.get("x-range").is_some(), "{def}.{}", d.name);
+            if d.min.is_finite() {
+                assert_eq!(p["minimum"], d.min, "{def}.{}", d.name);
+            }
+        }
+    }
+}
+
+#[test]
+fn the_schema_has_no_null_default() {
+    let text = super::schema().to_string();
+    assert!(!text.contains("\"default\":null"), "{text}");
+}
+
+#[test]
+fn a_range_error_names_the_field_in_the_unit_it_is_written_in() {
+    let src = format!("{HEADER}tree: {{track: {{to: {{north: 0, east: 0}}, roll: 60 deg}}}}\n");
+    let e = Mission::from_str(&src, Path::new("t.yaml")).unwrap_err();
+    let msg = e.to_string();
+    assert!(
+        msg.contains("roll (deg) = 60.000 deg is out of range [-45.837 deg, 45.837 deg]"),
+        "{msg}"
+    );
+}

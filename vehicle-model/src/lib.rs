@@ -572,5 +572,7 @@ mod tests;
 pub fn schema() -> serde_json::Value {
     let generator = schemars::generate::SchemaSettings::draft07().into_generator();
     let schema = generator.into_root_schema_for::<VehicleSpec>();
-    serde_json::to_value(schema).unwrap_or(serde_json::Value::Null)
+    let mut schema = serde_json::to_value(schema).unwrap_or(serde_json::Value::Null);
+    seahelm_common::schema::strip_null_defaults(&mut schema);
+    schema
 }

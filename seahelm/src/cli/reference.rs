@@ -166,45 +166,6 @@ fn ref_name(v: &Value) -> Option<&str> {
     text(v, "$ref").and_then(|r| r.strip_prefix("#/definitions/"))
 }
 
-/// Splits "… (default X) …" into the text without the parenthesis and X.
-fn split_default(description: &str) -> (String, Option<String>) {
-    let Some(start) = description.find("(default") else {
-        return (description.to_string(), None);
-    };
-    let rest = &description[start + 1..];
-    let mut depth = 1usize;
-    let mut end = None;
-    for (i, c) in rest.char_indices() {
-        match c {
-            '(' => depth += 1,
-            ')' => {
-                depth -= 1;
-                if depth == 0 {
-                    end = Some(i);
-                    break;
-                }
-            }
-            _ => {}
-        }
-    }
-    let Some(end) = end else {
-        return (description.to_string(), None);
-    };
-    let inner = rest[..end]
-        .trim_start_matches("default")
-        .trim_start_matches(':')
-        .trim();
-    let before = description[..start].trim_end();
-    let after = &rest[end + 1..];
-    let joined = format!("{before}{after}");
-    let value = if inner.is_empty() {
-        "see description".to_string()
-    } else {
-        inner.to_string()
-    };
-    (joined.trim().to_string(), Some(value))
-}
-
 struct Writer {
     defs: Map<String, Value>,
     /// Definitions already documented.
@@ -327,31 +288,27 @@ impl Writer {
             .unwrap_or_default();
         let mut order: Vec<&String> = required.iter().filter(|r| props.contains_key(*r)).collect();
         order.extend(props.keys().filter(|k| !required.contains(k)));
-        self.line("| field | type | required | default | description |");
-        self.line("|---|---|---|---|---|");
+        self.line("| field | type | range | required | default | description |");
+        self.line("|---|---|---|---|---|---|");
         for name in order {
             let s = &props[name];
             let is_required = required.contains(name);
-            let (description, from_text) = split_default(text(s, "description").unwrap_or(""));
+            // The schema's `default` and `x-range` come from the field declarations of
+            // `mission::fields`; a default that is not a value is told in the description.
             let default = match s.get("default") {
-                Some(v) if !v.is_null() => {
-                    format!("`{}`", v.as_str().map_or(v.to_string(), str::to_string))
+                Some(v) => format!("`{}`", json_text(v)),
+                None if !is_required && defaults.contains(name) => {
+                    format!("from `defaults.{name}`")
                 }
-                _ => match from_text {
-                    Some(d) => d,
-                    None if !is_required && defaults.contains(name) => {
-                        format!("from `defaults.{name}`")
-                    }
-                    None if is_required => String::new(),
-                    None => "none".to_string(),
-                },
+                None => String::new(),
             };
             let row = format!(
-                "| `{name}` | {} | {} | {} | {} |",
+                "| `{name}` | {} | {} | {} | {} | {} |",
                 cell(&self.type_of(s)),
+                cell(text(s, "x-range").unwrap_or("")),
                 if is_required { "yes" } else { "no" },
                 cell(&default),
-                cell(&description)
+                cell(text(s, "description").unwrap_or(""))
             );
             self.line(&row);
         }
@@ -627,35 +584,6 @@ mod tests {
     use super::*;
 
     #[test]
-    fn defaults_are_split_out_of_descriptions() {
-        assert_eq!(
-            split_default("A fix counts when it is at most this old (default 5 s)."),
-            (
-                "A fix counts when it is at most this old.".to_string(),
-                Some("5 s".to_string())
-            )
-        );
-        assert_eq!(
-            split_default("Effector indices to watch (default: all of them)."),
-            (
-                "Effector indices to watch.".to_string(),
-                Some("all of them".to_string())
-            )
-        );
-        assert_eq!(
-            split_default("Minimum altitude (default 0 m: off (6))"),
-            (
-                "Minimum altitude".to_string(),
-                Some("0 m: off (6)".to_string())
-            )
-        );
-        assert_eq!(
-            split_default("No default here."),
-            ("No default here.".to_string(), None)
-        );
-    }
-
-    #[test]
     fn every_node_kind_and_check_of_the_schema_is_documented_once() {
         let schema = crate::mission::schema();
         let md = markdown(&schema, &[]);
@@ -705,86 +633,6 @@ mod tests {
         assert!(
             track.contains("| `on_timeout` | [OnTimeout](#ontimeout) | no | success |"),
             "{track}"
-        );
-    }
-
-    /// The default a doc comment states, e.g. "10 s" from "… (default 10 s).", parsed with
-    /// the field's unit; text after a colon ("0 m: off") is commentary.
-    fn documented<K: crate::mission::units::Kind>(schema: &Value, def: &str, field: &str) -> f64 {
-        let d = schema["definitions"][def]["properties"][field]["description"]
-            .as_str()
-            .unwrap_or_else(|| panic!("{def}.{field} has no description"));
-        let (_, value) = split_default(d);
-        let value = value.unwrap_or_else(|| panic!("{def}.{field} states no default: {d}"));
-        let value = value.split(':').next().unwrap_or("");
-        K::parse(value).unwrap_or_else(|e| panic!("{def}.{field}: {e}"))
-    }
-
-    #[test]
-    fn documented_defaults_are_the_ones_the_mission_expander_applies() {
-        use crate::mission::plan::{BehaviourKind, CheckKind};
-        use crate::mission::units::{Metres, MetresPerSecond, Radians, Seconds};
-        let text = "name: d\nvehicle: none\norigin: {lat: 50, lon: -4}\n\
-            defaults: {speed: 1, depth_tolerance: 1, acceptance_radius: 10, pitch_min: -15 deg, \
-            pitch_max: 15 deg, modes: {frontal: frontal_disabled, vertical: flight_depth, \
-            horizontal: track_following}}\n\
-            health:\n\
-            - {check: {max_depth: {limit: 100}}, action: abort}\n\
-            - {check: {min_altitude: {limit: 5}}, action: warn}\n\
-            - {check: {depth_sensor: {}}, action: emergency}\n\
-            tree: {wait_gps_fix: {}}\n";
-        let m = crate::mission::Mission::from_str(text, std::path::Path::new("d.yaml"))
-            .expect("a valid mission");
-        let schema = crate::mission::schema();
-        let plan = &m.plan;
-        let h = &plan.health;
-        assert_eq!(
-            h[0].debounce_s,
-            documented::<Seconds>(&schema, "HealthSpec", "debounce")
-        );
-        assert_eq!(
-            h[0].clear_after_s,
-            documented::<Seconds>(&schema, "HealthSpec", "clear_after")
-        );
-        let hysteresis = documented::<Metres>(&schema, "LimitSpec", "hysteresis");
-        assert!(
-            matches!(h[0].kind, CheckKind::MaxDepth { hysteresis_m, .. } if hysteresis_m == hysteresis)
-        );
-        assert!(
-            matches!(h[1].kind, CheckKind::MinAltitude { hysteresis_m, .. } if hysteresis_m == hysteresis)
-        );
-        let stale = documented::<Seconds>(&schema, "DepthSensorSpec", "stale_after");
-        assert!(
-            matches!(h[2].kind, CheckKind::DepthSensor { stale_after_s, .. } if stale_after_s == stale)
-        );
-        let b = &plan.default_behaviour;
-        assert_eq!(
-            b.depth_m,
-            documented::<Metres>(&schema, "Defaults", "depth")
-        );
-        assert_eq!(
-            b.roll_rad,
-            documented::<Radians>(&schema, "Defaults", "roll")
-        );
-        let c = &b.constraints;
-        assert_eq!(
-            c.heave_min_mps,
-            documented::<MetresPerSecond>(&schema, "Defaults", "heave_min")
-        );
-        assert_eq!(
-            c.heave_max_mps,
-            documented::<MetresPerSecond>(&schema, "Defaults", "heave_max")
-        );
-        assert_eq!(
-            c.min_altitude_m,
-            documented::<Metres>(&schema, "Defaults", "min_altitude")
-        );
-        let behaviours = plan.behaviours();
-        let max_age = documented::<Seconds>(&schema, "WaitGpsFixSpec", "max_age");
-        assert!(
-            matches!(behaviours[0].1.kind, BehaviourKind::WaitGpsFix { max_age_s } if max_age_s == max_age),
-            "{:?}",
-            behaviours[0].1.kind
         );
     }
 }

@@ -1,0 +1,410 @@
+//! The numeric fields of every mission element, declared once: name, unit (the quantity kind),
+//! range and default, all in SI units. The expander checks values against these declarations
+//! ([`Field::check`]), and the JSON Schema's `minimum`, `maximum` and `default` are written
+//! from them ([`annotate`]), so `docs/REFERENCE.md`, generated from the schema, states the
+//! same numbers the parser applies. What a field means is its doc comment in `spec.rs`.
+
+use super::units::{Kind, Metres, MetresPerSecond, Number, Radians, Seconds};
+use serde_json::{json, Value};
+use std::f64::consts::PI;
+use std::marker::PhantomData;
+
+/// What an absent optional field means.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub enum Default {
+    /// The field must be written.
+    Required,
+    /// This value, SI units.
+    Value(f64),
+    /// No bound or no value: the expander's `None` or ±∞, stated in the field's doc.
+    Absent,
+    /// The mission's `defaults:` entry of the same name.
+    FromDefaults,
+}
+
+/// One numeric field of quantity kind `K`: its YAML name, range `[min, max]` and default.
+#[derive(Debug)]
+pub struct Field<K> {
+    pub name: &'static str,
+    pub min: f64,
+    pub max: f64,
+    pub default: Default,
+    /// The unit named in messages, when the kind has none of its own (degrees of latitude).
+    unit: Option<&'static str>,
+    kind: PhantomData<fn() -> K>,
+}
+
+impl<K: Kind> Field<K> {
+    /// A field in `[min, max]` (SI units) that must be written.
+    pub const fn new(name: &'static str, min: f64, max: f64) -> Self {
+        Field {
+            name,
+            min,
+            max,
+            default: Default::Required,
+            unit: None,
+            kind: PhantomData,
+        }
+    }
+
+    /// Optional, `value` (SI units) when absent.
+    pub const fn or(self, value: f64) -> Self {
+        self.with(Default::Value(value))
+    }
+
+    /// Optional, with no value when absent.
+    pub const fn optional(self) -> Self {
+        self.with(Default::Absent)
+    }
+
+    /// Optional, the mission's `defaults:` value when absent.
+    pub const fn from_defaults(self) -> Self {
+        self.with(Default::FromDefaults)
+    }
+
+    /// Names `unit` in messages (for plain numbers that have one).
+    pub const fn in_unit(mut self, unit: &'static str) -> Self {
+        self.unit = Some(unit);
+        self
+    }
+
+    /// The same field with a smaller upper bound, known only at expansion.
+    pub const fn up_to(&self, max: f64) -> Self {
+        Field {
+            name: self.name,
+            min: self.min,
+            max,
+            default: self.default,
+            unit: self.unit,
+            kind: PhantomData,
+        }
+    }
+
+    const fn with(mut self, default: Default) -> Self {
+        self.default = default;
+        self
+    }
+
+    /// The kind-free description the schema is annotated from.
+    pub const fn desc(&self) -> Desc {
+        Desc {
+            name: self.name,
+            kind: K::NAME,
+            min: self.min,
+            max: self.max,
+            default: self.default,
+        }
+    }
+
+    /// How a value of this field is named in an error: `{context}{name} ({unit})`.
+    pub fn label(&self, context: &str) -> String {
+        match self.unit.unwrap_or(unit(K::NAME)) {
+            "" => format!("{context}{}", self.name),
+            u => format!("{context}{} ({u})", self.name),
+        }
+    }
+
+    /// `Ok` when `v` is finite and in range, else the message naming the field and the range.
+    pub fn check(&self, v: f64, context: &str) -> Result<f64, String> {
+        if v < self.min || v > self.max || !v.is_finite() {
+            return Err(format!(
+                "{} = {} is out of range [{}, {}]",
+                self.label(context),
+                show(K::NAME, v),
+                show(K::NAME, self.min),
+                show(K::NAME, self.max)
+            ));
+        }
+        Ok(v)
+    }
+
+    /// The declared default, SI units (`None` when the field has no value of its own).
+    pub fn default_value(&self) -> Option<f64> {
+        match self.default {
+            Default::Value(v) => Some(v),
+            _ => None,
+        }
+    }
+}
+
+/// A [`Field`] without its kind.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Desc {
+    pub name: &'static str,
+    /// The quantity kind's name ([`Kind::NAME`]).
+    pub kind: &'static str,
+    pub min: f64,
+    pub max: f64,
+    pub default: Default,
+}
+
+/// The unit values of a kind are shown in (angles in degrees, the rest SI).
+fn unit(kind: &str) -> &'static str {
+    match kind {
+        "angle" => "deg",
+        "duration" => "s",
+        "distance" => "m",
+        "speed" => "m/s",
+        _ => "",
+    }
+}
+
+/// A value of `kind` as an error message shows it.
+pub fn show(kind: &str, v: f64) -> String {
+    match kind {
+        "angle" => format!("{:.3} deg", v.to_degrees()),
+        "number" => format!("{v}"),
+        k => format!("{v} {}", unit(k)),
+    }
+}
+
+/// A value of `kind` as a mission file may write it: the schema's `default`.
+fn written(kind: &str, v: f64) -> Value {
+    match kind {
+        "number" => json!(v),
+        // Degrees to 6 decimals: exact for the defaults declared here, readable for the rest.
+        "angle" => json!(format!("{} deg", (v.to_degrees() * 1e6).round() / 1e6)),
+        k => json!(format!("{v} {}", unit(k))),
+    }
+}
+
+/// Sets `minimum`, `maximum` (SI units: they constrain bare numbers), `x-range` (the range
+/// as written, for readers) and `default` on a property from its declaration.
+fn annotate_property(p: &mut Value, d: &Desc) {
+    let Some(o) = p.as_object_mut() else { return };
+    o.remove("default");
+    let bound = |v: f64| v.is_finite().then(|| json!(v));
+    if let Some(lo) = bound(d.min) {
+        o.insert("minimum".into(), lo);
+    }
+    if let Some(hi) = bound(d.max) {
+        o.insert("maximum".into(), hi);
+    }
+    let end = |v: f64| {
+        if v.is_finite() {
+            let w = written(d.kind, v);
+            w.as_str().map_or_else(|| w.to_string(), str::to_string)
+        } else {
+            "∞".to_string()
+        }
+    };
+    o.insert(
+        "x-range".into(),
+        json!(format!("{} … {}", end(d.min), end(d.max))),
+    );
+    if let Default::Value(v) = d.default {
+        o.insert("default".into(), written(d.kind, v));
+    }
+}
+
+/// Annotates every declared field of the schema's definitions ([`SCHEMA`]).
+pub fn annotate(schema: &mut Value) {
+    for (def, fields) in SCHEMA {
+        for d in *fields {
+            let p = if def.is_empty() {
+                schema.get_mut("properties")
+            } else {
+                schema
+                    .get_mut("definitions")
+                    .and_then(|s| s.get_mut(*def))
+                    .and_then(|s| s.get_mut("properties"))
+            }
+            .and_then(|s| s.get_mut(d.name));
+            if let Some(p) = p {
+                annotate_property(p, d);
+            }
+        }
+    }
+}
+
+const DEG: f64 = PI / 180.0;
+
+/// `origin:`.
+pub mod origin {
+    use super::*;
+    pub const LAT: Field<Number> = Field::new("lat", -90.0, 90.0).in_unit("deg");
+    pub const LON: Field<Number> = Field::new("lon", -180.0, 180.0).in_unit("deg");
+    pub const ALL: &[Desc] = &[LAT.desc(), LON.desc()];
+}
+
+/// A position `{north, east}` or `{lat, lon}`.
+pub mod position {
+    use super::*;
+    pub const NORTH: Field<Metres> = Field::new("north", -1.0e6, 1.0e6);
+    pub const EAST: Field<Metres> = Field::new("east", -1.0e6, 1.0e6);
+    pub const LAT: Field<Number> = Field::new("lat", -90.0, 90.0).in_unit("deg");
+    pub const LON: Field<Number> = Field::new("lon", -180.0, 180.0).in_unit("deg");
+}
+
+/// `defaults:`.
+pub mod defaults {
+    use super::*;
+    pub const SPEED: Field<MetresPerSecond> = Field::new("speed", 0.0, 10.0);
+    pub const DEPTH: Field<Metres> = Field::new("depth", 0.0, 11_000.0).or(0.0);
+    pub const DEPTH_TOLERANCE: Field<Metres> = Field::new("depth_tolerance", 0.01, 1000.0);
+    pub const ACCEPTANCE_RADIUS: Field<Metres> = Field::new("acceptance_radius", 0.1, 10_000.0);
+    pub const PITCH_MIN: Field<Radians> = Field::new("pitch_min", -90.0 * DEG, 0.0);
+    pub const PITCH_MAX: Field<Radians> = Field::new("pitch_max", 0.0, 90.0 * DEG);
+    pub const HEAVE_MIN: Field<MetresPerSecond> = Field::new("heave_min", -5.0, 0.0).or(-0.5);
+    pub const HEAVE_MAX: Field<MetresPerSecond> = Field::new("heave_max", 0.0, 5.0).or(0.5);
+    pub const MIN_ALTITUDE: Field<Metres> = Field::new("min_altitude", 0.0, 1000.0).or(0.0);
+    pub const ROLL: Field<Radians> = Field::new("roll", -0.8, 0.8).or(0.0);
+    pub const LOOK_AHEAD: Field<Metres> = Field::new("look_ahead", 0.1, 10_000.0).or(50.0);
+    pub const ALL: &[Desc] = &[
+        SPEED.desc(),
+        DEPTH.desc(),
+        DEPTH_TOLERANCE.desc(),
+        ACCEPTANCE_RADIUS.desc(),
+        PITCH_MIN.desc(),
+        PITCH_MAX.desc(),
+        HEAVE_MIN.desc(),
+        HEAVE_MAX.desc(),
+        MIN_ALTITUDE.desc(),
+        ROLL.desc(),
+        LOOK_AHEAD.desc(),
+    ];
+}
+
+/// The fields every behaviour accepts; absent ones come from `defaults:`.
+pub mod behaviour {
+    use super::*;
+    pub const SPEED: Field<MetresPerSecond> = Field::new("speed", 0.0, 10.0).from_defaults();
+    pub const DEPTH: Field<Metres> = Field::new("depth", 0.0, 11_000.0).from_defaults();
+    pub const HEADING: Field<Radians> = Field::new("heading", -2.0 * PI, 2.0 * PI).optional();
+    pub const ROLL: Field<Radians> = Field::new("roll", -0.8, 0.8).from_defaults();
+    pub const TIMEOUT: Field<Seconds> = Field::new("timeout", 0.001, 1.0e8).optional();
+    pub const DEPTH_TOLERANCE: Field<Metres> =
+        Field::new("depth_tolerance", 0.01, 1000.0).from_defaults();
+    pub const ACCEPTANCE_RADIUS: Field<Metres> =
+        Field::new("acceptance_radius", 0.1, 10_000.0).from_defaults();
+    pub const PITCH_MIN: Field<Radians> =
+        Field::new("pitch_min", -90.0 * DEG, 90.0 * DEG).from_defaults();
+    pub const PITCH_MAX: Field<Radians> =
+        Field::new("pitch_max", -90.0 * DEG, 90.0 * DEG).from_defaults();
+    pub const HEAVE_MIN: Field<MetresPerSecond> =
+        Field::new("heave_min", -5.0, 0.0).from_defaults();
+    pub const HEAVE_MAX: Field<MetresPerSecond> = Field::new("heave_max", 0.0, 5.0).from_defaults();
+    pub const MIN_ALTITUDE: Field<Metres> = Field::new("min_altitude", 0.0, 1000.0).from_defaults();
+    pub const ALL: &[Desc] = &[
+        SPEED.desc(),
+        DEPTH.desc(),
+        HEADING.desc(),
+        ROLL.desc(),
+        TIMEOUT.desc(),
+        DEPTH_TOLERANCE.desc(),
+        ACCEPTANCE_RADIUS.desc(),
+        PITCH_MIN.desc(),
+        PITCH_MAX.desc(),
+        HEAVE_MIN.desc(),
+        HEAVE_MAX.desc(),
+        MIN_ALTITUDE.desc(),
+    ];
+}
+
+/// Control nodes and decorators.
+pub mod control {
+    use super::*;
+    /// Bounded above by the number of children, checked where that is known.
+    pub const SUCCESS_THRESHOLD: Field<Number> =
+        Field::new("success_threshold", 1.0, f64::INFINITY).optional();
+    /// Bounded above by the number of children, checked where that is known.
+    pub const FAILURE_THRESHOLD: Field<Number> =
+        Field::new("failure_threshold", 1.0, f64::INFINITY).or(1.0);
+    pub const AFTER: Field<Seconds> = Field::new("after", 0.001, 1.0e7);
+    pub const TIMES: Field<Number> = Field::new("times", 1.0, 1.0e6);
+    pub const PARALLEL: &[Desc] = &[SUCCESS_THRESHOLD.desc(), FAILURE_THRESHOLD.desc()];
+    pub const TIMEOUT: &[Desc] = &[AFTER.desc()];
+    pub const COUNT: &[Desc] = &[TIMES.desc()];
+}
+
+/// Conditions.
+pub mod condition {
+    use super::*;
+    pub const RANGE_MIN: Field<Metres> = Field::new("min", 0.0, 11_000.0).or(0.0);
+    pub const RANGE_MAX: Field<Metres> = Field::new("max", 0.0, 11_000.0).optional();
+    pub const DISTANCE_MAX: Field<Metres> = Field::new("max", 0.0, 1.0e7);
+    pub const AT_LEAST: Field<Seconds> = Field::new("at_least", 0.0, 1.0e8).or(0.0);
+    pub const LESS_THAN: Field<Seconds> = Field::new("less_than", 0.0, 1.0e8).optional();
+    pub const FIX_AGE_MAX: Field<Seconds> = Field::new("max", 0.0, 1.0e8);
+    pub const RANGE: &[Desc] = &[RANGE_MIN.desc(), RANGE_MAX.desc()];
+    pub const DISTANCE_FROM: &[Desc] = &[DISTANCE_MAX.desc()];
+    pub const ELAPSED: &[Desc] = &[AT_LEAST.desc(), LESS_THAN.desc()];
+    pub const GPS_FIX_AGE: &[Desc] = &[FIX_AGE_MAX.desc()];
+}
+
+/// The fields of particular behaviours.
+pub mod behaviours {
+    use super::*;
+    pub const LEGS: Field<Number> = Field::new("legs", 1.0, 1000.0);
+    pub const LENGTH: Field<Metres> = Field::new("length", 1.0, 1.0e6);
+    pub const SPACING: Field<Metres> = Field::new("spacing", 0.1, 1.0e5);
+    pub const LEG_HEADING: Field<Radians> = Field::new("leg_heading", -2.0 * PI, 2.0 * PI);
+    pub const UPPER: Field<Metres> = Field::new("upper", 0.0, 11_000.0);
+    pub const LOWER: Field<Metres> = Field::new("lower", 0.0, 11_000.0);
+    pub const HOLD: Field<Seconds> = Field::new("hold", 0.0, 1.0e6);
+    pub const PITCH: Field<Radians> = Field::new("pitch", 0.01 * DEG, 60.0 * DEG);
+    pub const DURATION: Field<Seconds> = Field::new("duration", 0.0, 1.0e7);
+    pub const MAX_AGE: Field<Seconds> = Field::new("max_age", 0.0, 1.0e6).or(5.0);
+    pub const LAWNMOWER: &[Desc] = &[
+        LEGS.desc(),
+        LENGTH.desc(),
+        SPACING.desc(),
+        LEG_HEADING.desc(),
+    ];
+    pub const PROFILE: &[Desc] = &[UPPER.desc(), LOWER.desc(), HOLD.desc(), PITCH.desc()];
+    pub const HOVER: &[Desc] = &[DURATION.desc()];
+    pub const WAIT_GPS_FIX: &[Desc] = &[MAX_AGE.desc()];
+}
+
+/// Health checks.
+pub mod health {
+    use super::*;
+    pub const DEBOUNCE: Field<Seconds> = Field::new("debounce", 0.0, 1.0e5).or(0.0);
+    pub const CLEAR_AFTER: Field<Seconds> = Field::new("clear_after", 0.0, 1.0e5).or(10.0);
+    pub const ESCALATE_AFTER: Field<Seconds> = Field::new("escalate_after", 0.0, 1.0e6).optional();
+    pub const MAX_DEPTH: Field<Metres> = Field::new("limit", 0.0, 11_000.0);
+    pub const MIN_ALTITUDE: Field<Metres> = Field::new("limit", 0.0, 1000.0);
+    pub const HYSTERESIS: Field<Metres> = Field::new("hysteresis", 0.0, 1000.0).or(1.0);
+    pub const STALE_AFTER: Field<Seconds> = Field::new("stale_after", 0.0, 1.0e5).or(2.0);
+    pub const FROZEN_AFTER: Field<Seconds> = Field::new("frozen_after", 0.0, 1.0e5).optional();
+    pub const MAX_JUMP: Field<Metres> = Field::new("max_jump", 0.0, 11_000.0).optional();
+    pub const MISSION_TIMEOUT: Field<Seconds> = Field::new("limit", 1.0, 1.0e8);
+    pub const ENTRY: &[Desc] = &[DEBOUNCE.desc(), CLEAR_AFTER.desc(), ESCALATE_AFTER.desc()];
+    pub const MAX_DEPTH_CHECK: &[Desc] = &[MAX_DEPTH.desc(), HYSTERESIS.desc()];
+    pub const MIN_ALTITUDE_CHECK: &[Desc] = &[MIN_ALTITUDE.desc(), HYSTERESIS.desc()];
+    pub const DEPTH_SENSOR: &[Desc] = &[STALE_AFTER.desc(), FROZEN_AFTER.desc(), MAX_JUMP.desc()];
+    pub const MISSION_TIMEOUT_CHECK: &[Desc] = &[MISSION_TIMEOUT.desc()];
+}
+
+/// Which schema definition each table describes (`""`: the mission file itself). Behaviour
+/// definitions carry the common behaviour fields as well as their own.
+pub const SCHEMA: &[(&str, &[Desc])] = &[
+    ("Origin", origin::ALL),
+    ("Defaults", defaults::ALL),
+    ("ParallelSpec", control::PARALLEL),
+    ("TimeoutSpec", control::TIMEOUT),
+    ("CountSpec", control::COUNT),
+    ("RangeSpec", condition::RANGE),
+    ("DistanceFromSpec", condition::DISTANCE_FROM),
+    ("ElapsedSpec", condition::ELAPSED),
+    ("GpsFixAgeSpec", condition::GPS_FIX_AGE),
+    ("TrackSpec", behaviour::ALL),
+    ("WaypointSpec", behaviour::ALL),
+    ("LawnmowerSpec", behaviour::ALL),
+    ("LawnmowerSpec", behaviours::LAWNMOWER),
+    ("ProfileSpec", behaviour::ALL),
+    ("ProfileSpec", behaviours::PROFILE),
+    ("HoverSpec", behaviour::ALL),
+    ("HoverSpec", behaviours::HOVER),
+    ("HoldPositionSpec", behaviour::ALL),
+    ("HoldPositionSpec", behaviours::HOVER),
+    ("DiveSpec", behaviour::ALL),
+    ("SurfaceSpec", behaviour::ALL),
+    ("WaitGpsFixSpec", behaviour::ALL),
+    ("WaitGpsFixSpec", behaviours::WAIT_GPS_FIX),
+    ("HealthSpec", health::ENTRY),
+    ("MaxDepthSpec", health::MAX_DEPTH_CHECK),
+    ("MinAltitudeSpec", health::MIN_ALTITUDE_CHECK),
+    ("DepthSensorSpec", health::DEPTH_SENSOR),
+    ("MissionTimeoutSpec", health::MISSION_TIMEOUT_CHECK),
+];
