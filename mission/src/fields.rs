@@ -11,7 +11,7 @@ use std::marker::PhantomData;
 
 /// What an absent optional field means.
 #[derive(Debug, Clone, Copy, PartialEq)]
-pub enum Default {
+pub enum WhenAbsent {
     /// The field must be written.
     Required,
     /// This value, SI units.
@@ -28,7 +28,7 @@ pub struct Field<K> {
     pub name: &'static str,
     pub min: f64,
     pub max: f64,
-    pub default: Default,
+    pub default: WhenAbsent,
     /// The unit named in messages, when the kind has none of its own (degrees of latitude).
     unit: Option<&'static str>,
     kind: PhantomData<fn() -> K>,
@@ -41,7 +41,7 @@ impl<K: Kind> Field<K> {
             name,
             min,
             max,
-            default: Default::Required,
+            default: WhenAbsent::Required,
             unit: None,
             kind: PhantomData,
         }
@@ -49,17 +49,17 @@ impl<K: Kind> Field<K> {
 
     /// Optional, `value` (SI units) when absent.
     pub const fn or(self, value: f64) -> Self {
-        self.with(Default::Value(value))
+        self.with(WhenAbsent::Value(value))
     }
 
     /// Optional, with no value when absent.
     pub const fn optional(self) -> Self {
-        self.with(Default::Absent)
+        self.with(WhenAbsent::Absent)
     }
 
     /// Optional, the mission's `defaults:` value when absent.
     pub const fn from_defaults(self) -> Self {
-        self.with(Default::FromDefaults)
+        self.with(WhenAbsent::FromDefaults)
     }
 
     /// Names `unit` in messages (for plain numbers that have one).
@@ -80,7 +80,7 @@ impl<K: Kind> Field<K> {
         }
     }
 
-    const fn with(mut self, default: Default) -> Self {
+    const fn with(mut self, default: WhenAbsent) -> Self {
         self.default = default;
         self
     }
@@ -121,7 +121,7 @@ impl<K: Kind> Field<K> {
     /// The declared default, SI units (`None` when the field has no value of its own).
     pub fn default_value(&self) -> Option<f64> {
         match self.default {
-            Default::Value(v) => Some(v),
+            WhenAbsent::Value(v) => Some(v),
             _ => None,
         }
     }
@@ -135,7 +135,7 @@ pub struct Desc {
     pub kind: &'static str,
     pub min: f64,
     pub max: f64,
-    pub default: Default,
+    pub default: WhenAbsent,
 }
 
 /// The unit values of a kind are shown in (angles in degrees, the rest SI).
@@ -192,7 +192,7 @@ fn annotate_property(p: &mut Value, d: &Desc) {
         "x-range".into(),
         json!(format!("{} … {}", end(d.min), end(d.max))),
     );
-    if let Default::Value(v) = d.default {
+    if let WhenAbsent::Value(v) = d.default {
         o.insert("default".into(), written(d.kind, v));
     }
 }

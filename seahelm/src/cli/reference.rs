@@ -623,16 +623,27 @@ mod tests {
             .and_then(|s| s.split("\n### ").next())
             .expect("a track section");
         assert!(
-            track.contains("| `to` | [Position](#position) | yes |"),
+            track.contains("| `to` | [Position](#position) |  | yes |"),
             "{track}"
         );
         assert!(
-            track.contains("| `speed` | speed (m/s, kn) | no | from `defaults.speed` |"),
+            track.contains(
+                "| `speed` | speed (m/s, kn) | 0 m/s … 10 m/s | no | from `defaults.speed` |"
+            ),
             "{track}"
         );
         assert!(
-            track.contains("| `on_timeout` | [OnTimeout](#ontimeout) | no | success |"),
+            track.contains("| `on_timeout` | [OnTimeout](#ontimeout) |  | no | `success` |"),
             "{track}"
+        );
+    }
+
+    #[test]
+    fn declared_ranges_and_defaults_reach_the_tables() {
+        let md = markdown(&crate::mission::schema(), &[]);
+        assert!(
+            md.contains("| `clear_after` | duration (s, min, h) | 0 s … 100000 s | no | `10 s` |"),
+            "{md}"
         );
     }
 }
