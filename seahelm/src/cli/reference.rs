@@ -633,7 +633,10 @@ mod tests {
             "{track}"
         );
         assert!(
-            track.contains("| `on_timeout` | [OnTimeout](#ontimeout) |  | no | `success` |"),
+            track.contains(
+                "| `on_timeout` | [OnTimeout](#ontimeout) |  | no |  | What an expired `timeout` \
+                 counts as (default success). |"
+            ),
             "{track}"
         );
     }
