@@ -67,6 +67,9 @@ pub enum BuildError {
     Plugin(#[from] PluginLoadError),
     #[error("{0}")]
     Config(String),
+    /// An effector model's call at construction (its input bounds) faulted.
+    #[error("{0}")]
+    Fault(#[from] seahelm_host::Fault),
 }
 
 fn effector_params(e: &seahelm_vehicle::Effector, spec_params: &Map<String, Value>) -> Value {
@@ -224,9 +227,7 @@ pub fn chain(vehicle: &Vehicle, plan: &Plan, registry: &Registry) -> Result<Chai
             registry.new_effector(&e.model_id, &Value::Null)?;
         }
         let mut model = registry.new_effector(&e.model_id, &effector_params(e, &spec.params))?;
-        let [input_min, input_max] = model
-            .input_bounds()
-            .map_err(|f| BuildError::Config(f.to_string()))?;
+        let [input_min, input_max] = model.input_bounds()?;
         let geometry = EffectorGeometry {
             position_m: e.position_m,
             direction: e.direction,

@@ -233,7 +233,7 @@ impl Chain {
                     status: AvoidanceStatus::Clear,
                     ..av
                 };
-                b.react(&ain, &mut out).map_err(|e| e.to_string())?;
+                b.react(&ain, &mut out)?;
                 Ok(out)
             });
             match r {
@@ -256,7 +256,7 @@ impl Chain {
             for s in self.parts.deliberative.iter_mut() {
                 let r = s.call(t, events, |b| {
                     let mut path = Path::EMPTY;
-                    let has = b.propose(&ain, &mut path).map_err(|e| e.to_string())?;
+                    let has = b.propose(&ain, &mut path)?;
                     Ok(has.then_some(path))
                 });
                 match r {
@@ -290,10 +290,10 @@ impl Chain {
             self.active_modes[p] = input.modes[p];
             let r = slot.call(t, events, |b| {
                 if reset {
-                    b.reset().map_err(|e| e.to_string())?;
+                    b.reset()?;
                 }
                 let mut out = PlaneOutput::INACTIVE;
-                b.step(&gin, &mut out).map_err(|e| e.to_string())?;
+                b.step(&gin, &mut out)?;
                 Ok(out)
             });
             match r {
@@ -315,7 +315,7 @@ impl Chain {
         ] {
             let r = slot.call(t, events, |b| {
                 let mut out = [0.0; 3];
-                b.step(&rin, &mut out).map_err(|e| e.to_string())?;
+                b.step(&rin, &mut out)?;
                 Ok(out)
             });
             match r {
@@ -339,8 +339,8 @@ impl Chain {
         for (i, e) in self.parts.effectors.iter_mut().enumerate().take(n) {
             let g = e.geometry;
             let r = e.model.call(t, events, |b| {
-                let lo = b.force(g.input_min, &flow).map_err(|e| e.to_string())?;
-                let hi = b.force(g.input_max, &flow).map_err(|e| e.to_string())?;
+                let lo = b.force(g.input_min, &flow)?;
+                let hi = b.force(g.input_max, &flow)?;
                 Ok((lo.min(hi), lo.max(hi)))
             });
             let (lo, hi) = r.unwrap_or((0.0, 0.0));
@@ -369,7 +369,7 @@ impl Chain {
             .allocator
             .call(t, events, |b| {
                 let mut out = AllocationResult::ZERO;
-                b.solve(&problem, &mut out).map_err(|e| e.to_string())?;
+                b.solve(&problem, &mut out)?;
                 Ok(out)
             })
             .unwrap_or_else(|| {
@@ -388,9 +388,9 @@ impl Chain {
             let g = e.geometry;
             let f = allocation.forces_n[i];
             let r = e.model.call(t, events, |b| {
-                let u = b.command(f, &flow).map_err(|e| e.to_string())?;
+                let u = b.command(f, &flow)?;
                 let u = u.clamp(g.input_min, g.input_max);
-                let f_real = b.force(u, &flow).map_err(|e| e.to_string())?;
+                let f_real = b.force(u, &flow)?;
                 Ok((u, f_real))
             });
             match r {

@@ -401,10 +401,7 @@ pub fn fixed_wrench(
         if !u.is_finite() {
             continue;
         }
-        let f = e
-            .model
-            .call(t, events, |b| b.force(u, flow).map_err(|e| e.to_string()))
-            .unwrap_or(0.0);
+        let f = e.model.call(t, events, |b| b.force(u, flow)).unwrap_or(0.0);
         for (a, c) in w.iter_mut().zip(tcm_columns[i]) {
             *a += c * f;
         }

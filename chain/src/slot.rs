@@ -1,12 +1,17 @@
 //! Fault containment around one plugin instance in the tick chain.
 //!
 //! A call that returns an error, panics (caught inside the plugin and returned as an error)
-//! or produces a non-finite output (checked by [`seahelm_host::fault`]) is a *fault*. The slot then switches to its configured
+//! or produces a non-finite output (checked by [`seahelm_host::fault`]) is a *fault*, a
+//! [`Fault`] value. The slot then switches to its configured
 //! fallback instance, if any, and retries the same call once on it; without a fallback, or
 //! when the fallback faults too, the slot is *failed*: the chain uses the stage's safe output
-//! and reports the failure, so the helm can take its countermeasure. Every switch is an event.
+//! and reports the failure, so the helm can take its countermeasure. Every switch is an event,
+//! whose text is printed from the fault; the fault itself stays readable as
+//! [`Slot::last_fault`].
 
 use seahelm_common::events::EventLog;
+use seahelm_host::Fault;
+use std::sync::Arc;
 
 /// Health of a slot.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
@@ -23,10 +28,11 @@ pub enum SlotState {
 pub struct Slot<B> {
     /// What this slot does, for events: "allocation", "guidance.horizontal", …
     pub role: String,
-    primary_id: String,
+    primary_id: Arc<str>,
     primary: B,
     fallback: Option<(String, B)>,
     state: SlotState,
+    last_fault: Option<Fault>,
     /// From this time on, calls fail as if the plugin had faulted (simulation fault injection).
     inject_fault_at_s: f64,
 }
@@ -35,10 +41,11 @@ impl<B> Slot<B> {
     pub fn new(role: impl Into<String>, id: impl Into<String>, primary: B) -> Slot<B> {
         Slot {
             role: role.into(),
-            primary_id: id.into(),
+            primary_id: Arc::from(id.into()),
             primary,
             fallback: None,
             state: SlotState::Primary,
+            last_fault: None,
             inject_fault_at_s: f64::INFINITY,
         }
     }
@@ -62,6 +69,11 @@ impl<B> Slot<B> {
         self.state
     }
 
+    /// The most recent fault of this slot (the one that made it switch or fail), if any.
+    pub fn last_fault(&self) -> Option<&Fault> {
+        self.last_fault.as_ref()
+    }
+
     /// Id of the plugin currently running in this slot.
     pub fn active_id(&self) -> &str {
         match (&self.state, &self.fallback) {
@@ -79,51 +91,51 @@ impl<B> Slot<B> {
         }
     }
 
-    /// Runs `f` on the running instance. `f` returns `Err(reason)` for an error value or a
-    /// non-finite output. On a fault, switches to the fallback and retries once. `None` means
-    /// the slot has failed and the caller must use the stage's safe output.
+    /// Runs `f` on the running instance. `f` returns the [`Fault`] of a checked call (an
+    /// error value, a caught panic, a non-finite output). On a fault, switches to the
+    /// fallback and retries once. `None` means the slot has failed and the caller must use
+    /// the stage's safe output. Nothing is allocated unless a fault happens.
     pub fn call<R>(
         &mut self,
         t_s: f64,
         events: &mut EventLog,
-        mut f: impl FnMut(&mut B) -> Result<R, String>,
+        mut f: impl FnMut(&mut B) -> Result<R, Fault>,
     ) -> Option<R> {
         loop {
             let injected = t_s >= self.inject_fault_at_s && self.state == SlotState::Primary;
             let result = match self.active_mut() {
                 None => return None,
-                Some(_) if injected => Err("injected plugin fault (simulation)".to_string()),
+                Some(_) if injected => Err(Fault::injected(Arc::clone(&self.primary_id))),
                 Some(b) => f(b),
             };
-            match result {
+            let fault = match result {
                 Ok(r) => return Some(r),
-                Err(reason) => {
-                    let id = self.active_id().to_string();
-                    if self.state == SlotState::Primary && self.fallback.is_some() {
-                        let fb = self
-                            .fallback
-                            .as_ref()
-                            .map(|(i, _)| i.as_str())
-                            .unwrap_or("");
-                        events.push(
-                            t_s,
-                            "plugin_fault",
-                            format!(
-                                "{}: `{id}` faulted ({reason}); fallback `{fb}` takes over",
-                                self.role
-                            ),
-                        );
-                        self.state = SlotState::Fallback;
-                    } else {
-                        events.push(
-                            t_s,
-                            "plugin_failed",
-                            format!("{}: `{id}` faulted ({reason}); no fallback left", self.role),
-                        );
-                        self.state = SlotState::Failed;
-                        return None;
-                    }
+                Err(fault) => fault,
+            };
+            let role = &self.role;
+            let id = self.active_id();
+            let reason = fault.reason();
+            match (&self.state, &self.fallback) {
+                (SlotState::Primary, Some((fb, _))) => {
+                    events.push(
+                        t_s,
+                        "plugin_fault",
+                        format!("{role}: `{id}` faulted ({reason}); fallback `{fb}` takes over"),
+                    );
+                    self.state = SlotState::Fallback;
                 }
+                _ => {
+                    events.push(
+                        t_s,
+                        "plugin_failed",
+                        format!("{role}: `{id}` faulted ({reason}); no fallback left"),
+                    );
+                    self.state = SlotState::Failed;
+                }
+            }
+            self.last_fault = Some(fault);
+            if self.state == SlotState::Failed {
+                return None;
             }
         }
     }
@@ -132,6 +144,15 @@ impl<B> Slot<B> {
 #[cfg(test)]
 mod tests {
     use super::*;
+    use seahelm_host::FaultCause;
+
+    fn non_finite(what: &'static str) -> Fault {
+        Fault {
+            plugin_id: Arc::from("test"),
+            call: "step",
+            cause: FaultCause::NonFinite(what),
+        }
+    }
 
     #[test]
     fn a_fault_switches_to_the_fallback_once_and_is_logged() {
@@ -139,7 +160,7 @@ mod tests {
         let mut s = Slot::new("allocation", "a.primary", 1).with_fallback("a.backup", 2);
         let bad_primary = |b: &mut i32| {
             if *b == 1 {
-                Err("boom".to_string())
+                Err(non_finite("pitch set-point"))
             } else {
                 Ok(*b)
             }
@@ -150,7 +171,15 @@ mod tests {
         assert_eq!(s.call(2.0, &mut events, bad_primary), Some(2));
         let ev: Vec<_> = events.drain().collect();
         assert_eq!(ev.len(), 1);
-        assert!(ev[0].detail.contains("a.primary") && ev[0].detail.contains("a.backup"));
+        assert_eq!(
+            ev[0].detail,
+            "allocation: `a.primary` faulted (non-finite pitch set-point from step); \
+             fallback `a.backup` takes over"
+        );
+        assert_eq!(
+            s.last_fault().map(|f| &f.cause),
+            Some(&FaultCause::NonFinite("pitch set-point"))
+        );
     }
 
     #[test]
@@ -158,7 +187,7 @@ mod tests {
         let mut events = EventLog::with_capacity(8);
         let mut s = Slot::new("regulator.velocity", "r", ());
         assert_eq!(
-            s.call(0.0, &mut events, |_| Err::<(), _>("nan".into())),
+            s.call(0.0, &mut events, |_| Err::<(), _>(non_finite("force"))),
             None
         );
         assert_eq!(s.state(), SlotState::Failed);
@@ -173,5 +202,12 @@ mod tests {
         s.inject_fault_at(10.0);
         assert_eq!(s.call(9.9, &mut events, |b| Ok(*b)), Some(1));
         assert_eq!(s.call(10.0, &mut events, |b| Ok(*b)), Some(2));
+        let f = s.last_fault().expect("the injected fault");
+        assert_eq!((&*f.plugin_id, &f.cause), ("p", &FaultCause::Injected));
+        let detail = events.drain().next().map(|e| e.detail);
+        assert_eq!(
+            detail.as_deref(),
+            Some("allocation: `p` faulted (injected plugin fault (simulation)); fallback `f` takes over")
+        );
     }
 }

@@ -4,8 +4,10 @@
 //! countermeasure — is the tick chain's decision, not this module's.
 //!
 //! The success path allocates nothing: the checks are comparisons on the caller's buffers.
-//! A fault carries the plugin id as a shared `Arc<str>` (a reference-count increment).
+//! A fault carries the plugin id as a shared `Arc<str>` (a reference-count increment) and
+//! stays a value with fields until it is printed into an event.
 
+use abi_stable::std_types::RString;
 use seahelm_plugin_api::{
     AllocationProblem, AllocationResult, AllocatorBox, AvoidanceBox, AvoidanceInput,
     AvoidanceOutput, EffectorBox, ErrorKind, FlowState, GuidanceBox, GuidanceInput, Path,
@@ -16,13 +18,28 @@ use std::sync::Arc;
 /// Why a plugin call did not produce a usable result.
 #[derive(Debug, Clone, PartialEq)]
 pub enum FaultCause {
-    /// The plugin returned an error, or panicked (kind `Panic`; the instance is then
-    /// poisoned and every later call fails too).
+    /// The plugin returned an error value (any kind but `Panic`).
     Error(PluginError),
-    /// The call succeeded but wrote NaN or ±∞ here.
+    /// The plugin panicked; its export layer caught the panic and returned its message. The
+    /// instance is poisoned: every later call on it fails too.
+    Panicked(RString),
+    /// The call succeeded but wrote NaN or ±∞ here (names the field).
     NonFinite(&'static str),
     /// The call succeeded but this output breaks the contract (for example u_min > u_max).
     Invalid(&'static str),
+    /// The call was not made: a simulated plugin fault was injected from this time on.
+    Injected,
+}
+
+impl FaultCause {
+    /// The cause of an error value returned across the boundary.
+    pub fn from_error(e: PluginError) -> FaultCause {
+        if e.kind == ErrorKind::Panic {
+            FaultCause::Panicked(e.message)
+        } else {
+            FaultCause::Error(e)
+        }
+    }
 }
 
 /// A failed plugin call on the tick path.
@@ -35,30 +52,56 @@ pub struct Fault {
 }
 
 impl Fault {
+    /// The fault a simulated plugin failure stands for: no call is made, so none is named.
+    pub fn injected(plugin_id: Arc<str>) -> Fault {
+        Fault {
+            plugin_id,
+            call: "",
+            cause: FaultCause::Injected,
+        }
+    }
+
     /// Whether the plugin panicked (the instance can no longer be used).
     pub fn is_panic(&self) -> bool {
-        matches!(&self.cause, FaultCause::Error(e) if e.kind == ErrorKind::Panic)
+        matches!(self.cause, FaultCause::Panicked(_))
+    }
+
+    /// What went wrong, without the plugin id: "non-finite pitch set-point from step", ...
+    pub fn reason(&self) -> Reason<'_> {
+        Reason(self)
+    }
+}
+
+/// [`Fault::reason`]: the fault printed without its plugin id, for messages that name the
+/// plugin themselves.
+pub struct Reason<'a>(&'a Fault);
+
+impl std::fmt::Display for Reason<'_> {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        let call = self.0.call;
+        match &self.0.cause {
+            FaultCause::Error(e) => write!(f, "{e} in {call}"),
+            FaultCause::Panicked(m) => write!(f, "panicked in {call}: {m}"),
+            FaultCause::NonFinite(what) => write!(f, "non-finite {what} from {call}"),
+            FaultCause::Invalid(what) => write!(f, "invalid {what} from {call}"),
+            FaultCause::Injected => f.write_str("injected plugin fault (simulation)"),
+        }
     }
 }
 
 impl std::fmt::Display for Fault {
     fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        let (id, call) = (&self.plugin_id, self.call);
         match &self.cause {
-            FaultCause::Error(e) => write!(
-                f,
-                "plugin `{}` faulted in {}: {e}",
-                self.plugin_id, self.call
-            ),
-            FaultCause::NonFinite(what) => write!(
-                f,
-                "plugin `{}` returned a non-finite {what} from {}",
-                self.plugin_id, self.call
-            ),
-            FaultCause::Invalid(what) => write!(
-                f,
-                "plugin `{}` returned an invalid {what} from {}",
-                self.plugin_id, self.call
-            ),
+            FaultCause::Error(e) => write!(f, "plugin `{id}` faulted in {call}: {e}"),
+            FaultCause::Panicked(m) => write!(f, "plugin `{id}` panicked in {call}: {m}"),
+            FaultCause::NonFinite(what) => {
+                write!(f, "plugin `{id}` returned a non-finite {what} from {call}")
+            }
+            FaultCause::Invalid(what) => {
+                write!(f, "plugin `{id}` returned an invalid {what} from {call}")
+            }
+            FaultCause::Injected => write!(f, "plugin `{id}` faulted: {}", self.reason()),
         }
     }
 }
@@ -123,7 +166,7 @@ macro_rules! checked {
                 r: abi_stable::std_types::RResult<T, PluginError>,
             ) -> Result<T, Fault> {
                 r.into_result()
-                    .map_err(|e| self.fault(call, FaultCause::Error(e)))
+                    .map_err(|e| self.fault(call, FaultCause::from_error(e)))
             }
 
             fn finite(&self, call: &'static str, r: Result<(), &'static str>) -> Result<(), Fault> {

@@ -50,11 +50,10 @@ fn a_panicking_plugin_comes_back_as_a_fault_naming_it_and_the_host_carries_on() 
     // Poisoned: later calls fail without running the plugin's code again.
     let again = bad.step(&input(12.6, 1.0, 0.0), &mut tau).unwrap_err();
     match &again.cause {
-        FaultCause::Error(e) => {
-            assert_eq!(e.kind, ErrorKind::Panic);
-            assert!(e.message.contains("earlier panic"), "{}", e.message);
+        FaultCause::Panicked(message) => {
+            assert!(message.contains("earlier panic"), "{message}");
         }
-        other => panic!("expected an error, got {other:?}"),
+        other => panic!("expected a panic, got {other:?}"),
     }
     assert!(bad.reset().unwrap_err().is_panic());
 
