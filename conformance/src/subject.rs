@@ -7,7 +7,7 @@
 
 use super::rng::Rng;
 use abi_stable::std_types::{ROption, RResult};
-use seahelm_host::LoadedModule;
+use seahelm_host::{finite, LoadedModule};
 use seahelm_plugin_api::*;
 use std::f64::consts::PI;
 
@@ -39,7 +39,8 @@ pub trait Subject: Sized {
         role: PluginRole,
         n: usize,
     ) -> Result<Vec<Self::In>, PluginError>;
-    /// What is non-finite in `out`, if anything.
+    /// What is non-finite in `out`, if anything: exactly what the executive faults on
+    /// ([`seahelm_host::finite`]).
     fn non_finite(out: &Self::Out) -> Option<&'static str>;
     /// The output as bits, for bit-identical comparison.
     fn bits(out: &Self::Out, into: &mut Vec<u64>);
@@ -72,13 +73,6 @@ fn opt_bits(o: &ROption<f64>) -> u64 {
     match o {
         ROption::RSome(v) => v.to_bits(),
         ROption::RNone => 0x7ff8_dead_beef_0001,
-    }
-}
-
-fn opt_finite(o: &ROption<f64>) -> bool {
-    match o {
-        ROption::RSome(v) => v.is_finite(),
-        ROption::RNone => true,
     }
 }
 
@@ -249,24 +243,7 @@ impl Subject for GuidanceSubject {
             .collect())
     }
     fn non_finite(o: &PlaneOutput) -> Option<&'static str> {
-        let names = ["surge", "sway", "heave", "roll", "pitch", "yaw"];
-        let sp = o.setpoints.linear.iter().chain(&o.setpoints.angular);
-        for (sp, name) in sp.zip(names) {
-            if sp.active && !sp.value.is_finite() {
-                return Some(name);
-            }
-        }
-        let f = &o.feedback;
-        if !opt_finite(&f.depth_error_m) {
-            return Some("depth error");
-        }
-        if !opt_finite(&f.range_to_go_m) {
-            return Some("range to go");
-        }
-        if !opt_finite(&f.cross_track_m) {
-            return Some("cross-track error");
-        }
-        None
+        finite::plane_output(o)
     }
     fn bits(o: &PlaneOutput, into: &mut Vec<u64>) {
         for sp in o.setpoints.linear.iter().chain(&o.setpoints.angular) {
@@ -368,11 +345,7 @@ impl Subject for RegulatorSubject {
             .collect())
     }
     fn non_finite(o: &Vec3) -> Option<&'static str> {
-        ["component 0", "component 1", "component 2"]
-            .into_iter()
-            .zip(o)
-            .find(|(_, x)| !x.is_finite())
-            .map(|(n, _)| n)
+        finite::regulator_output(o)
     }
     fn bits(o: &Vec3, into: &mut Vec<u64>) {
         into.extend(o.iter().map(|x| x.to_bits()));
@@ -463,38 +436,7 @@ impl Subject for AvoidanceSubject {
             .collect())
     }
     fn non_finite(o: &AvoidanceOutput) -> Option<&'static str> {
-        let g = &o.goal;
-        if g.start_ne_m
-            .iter()
-            .chain(&g.destination_ne_m)
-            .any(|x| !x.is_finite())
-        {
-            return Some("goal track point");
-        }
-        if !g.target_depth_m.is_finite() {
-            return Some("goal target depth");
-        }
-        if !g.cruise_speed_mps.is_finite() || !g.roll_rad.is_finite() || !opt_finite(&g.heading_rad)
-        {
-            return Some("goal speed, heading or roll");
-        }
-        let c = &o.constraints;
-        if c.timeout_s.is_nan() {
-            return Some("timeout");
-        }
-        let lims = [
-            c.depth_tolerance_m,
-            c.acceptance_radius_m,
-            c.pitch_min_rad,
-            c.pitch_max_rad,
-            c.heave_min_mps,
-            c.heave_max_mps,
-            c.min_altitude_m,
-        ];
-        if lims.iter().any(|x| !x.is_finite()) {
-            return Some("constraint");
-        }
-        None
+        finite::avoidance_output(o)
     }
     fn bits(o: &AvoidanceOutput, into: &mut Vec<u64>) {
         let g = &o.goal;
@@ -604,13 +546,7 @@ impl Subject for AllocatorSubject {
         Ok(out)
     }
     fn non_finite(o: &AllocationResult) -> Option<&'static str> {
-        if o.forces_n.iter().any(|x| !x.is_finite()) {
-            Some("effector force")
-        } else if o.achieved.iter().any(|x| !x.is_finite()) {
-            Some("achieved wrench")
-        } else {
-            None
-        }
+        finite::allocation_result(o)
     }
     fn bits(o: &AllocationResult, into: &mut Vec<u64>) {
         into.extend(o.forces_n.iter().chain(&o.achieved).map(|x| x.to_bits()));
@@ -725,7 +661,7 @@ impl Subject for EffectorSubject {
         Ok(out)
     }
     fn non_finite(o: &f64) -> Option<&'static str> {
-        (!o.is_finite()).then_some("result")
+        finite::effector_output(*o, "result")
     }
     fn bits(o: &f64, into: &mut Vec<u64>) {
         into.push(o.to_bits());

@@ -7,6 +7,7 @@
 //! A fault carries the plugin id as a shared `Arc<str>` (a reference-count increment) and
 //! stays a value with fields until it is printed into an event.
 
+use crate::finite;
 use abi_stable::std_types::RString;
 use seahelm_plugin_api::{
     AllocationProblem, AllocationResult, AllocatorBox, AvoidanceBox, AvoidanceInput,
@@ -23,7 +24,7 @@ pub enum FaultCause {
     /// The plugin panicked; its export layer caught the panic and returned its message. The
     /// instance is poisoned: every later call on it fails too.
     Panicked(RString),
-    /// The call succeeded but wrote NaN or ±∞ here (names the field).
+    /// The call succeeded but wrote NaN or ±∞ here (names the field, see [`crate::finite`]).
     NonFinite(&'static str),
     /// The call succeeded but this output breaks the contract (for example u_min > u_max).
     Invalid(&'static str),
@@ -108,24 +109,6 @@ impl std::fmt::Display for Fault {
 
 impl std::error::Error for Fault {}
 
-fn finite(x: f64, what: &'static str) -> Result<(), &'static str> {
-    if x.is_finite() {
-        Ok(())
-    } else {
-        Err(what)
-    }
-}
-
-fn finite_opt(
-    x: &abi_stable::std_types::ROption<f64>,
-    what: &'static str,
-) -> Result<(), &'static str> {
-    match x {
-        abi_stable::std_types::ROption::RSome(v) => finite(*v, what),
-        abi_stable::std_types::ROption::RNone => Ok(()),
-    }
-}
-
 macro_rules! checked {
     ($(#[$doc:meta])* $name:ident, $boxty:ty) => {
         $(#[$doc])*
@@ -169,8 +152,12 @@ macro_rules! checked {
                     .map_err(|e| self.fault(call, FaultCause::from_error(e)))
             }
 
-            fn finite(&self, call: &'static str, r: Result<(), &'static str>) -> Result<(), Fault> {
-                r.map_err(|what| self.fault(call, FaultCause::NonFinite(what)))
+            /// `non_finite` is what [`crate::finite`] found, if anything.
+            fn finite(&self, call: &'static str, non_finite: Option<&'static str>) -> Result<(), Fault> {
+                match non_finite {
+                    None => Ok(()),
+                    Some(what) => Err(self.fault(call, FaultCause::NonFinite(what))),
+                }
             }
         }
 
@@ -212,19 +199,11 @@ checked!(
     EffectorBox
 );
 
-const LINEAR: [&str; 3] = ["surge set-point", "sway set-point", "heave set-point"];
-const ANGULAR: [&str; 3] = ["roll set-point", "pitch set-point", "yaw set-point"];
-const COMPONENT: [&str; 3] = [
-    "output component 0",
-    "output component 1",
-    "output component 2",
-];
-
 impl CheckedGuidance {
     pub fn step(&mut self, input: &GuidanceInput, out: &mut PlaneOutput) -> Result<(), Fault> {
         let r = self.inner.step(input, out);
         self.check("step", r)?;
-        self.finite("step", plane_output_finite(out))
+        self.finite("step", finite::plane_output(out))
     }
 
     pub fn reset(&mut self) -> Result<(), Fault> {
@@ -233,32 +212,11 @@ impl CheckedGuidance {
     }
 }
 
-fn plane_output_finite(out: &PlaneOutput) -> Result<(), &'static str> {
-    for (i, sp) in out.setpoints.linear.iter().enumerate() {
-        if sp.active {
-            finite(sp.value, LINEAR[i])?;
-        }
-    }
-    for (i, sp) in out.setpoints.angular.iter().enumerate() {
-        if sp.active {
-            finite(sp.value, ANGULAR[i])?;
-        }
-    }
-    let fb = &out.feedback;
-    finite_opt(&fb.depth_error_m, "depth error")?;
-    finite_opt(&fb.range_to_go_m, "range to go")?;
-    finite_opt(&fb.cross_track_m, "cross-track error")
-}
-
 impl CheckedRegulator {
     pub fn step(&mut self, input: &RegulatorInput, out: &mut Vec3) -> Result<(), Fault> {
         let r = self.inner.step(input, out);
         self.check("step", r)?;
-        let r = out
-            .iter()
-            .enumerate()
-            .try_for_each(|(i, x)| finite(*x, COMPONENT[i]));
-        self.finite("step", r)
+        self.finite("step", finite::regulator_output(out))
     }
 
     pub fn reset(&mut self) -> Result<(), Fault> {
@@ -275,7 +233,7 @@ impl CheckedAvoidance {
     ) -> Result<(), Fault> {
         let r = self.inner.react(input, out);
         self.check("react", r)?;
-        self.finite("react", avoidance_output_finite(out))
+        self.finite("react", finite::avoidance_output(out))
     }
 
     pub fn propose(&mut self, input: &AvoidanceInput, out: &mut Path) -> Result<bool, Fault> {
@@ -285,11 +243,7 @@ impl CheckedAvoidance {
             if out.len as usize > MAX_PATH_POINTS {
                 return Err(self.fault("propose", FaultCause::Invalid("path length")));
             }
-            let r = out
-                .points()
-                .iter()
-                .try_for_each(|p| finite(p[0], "path point").and(finite(p[1], "path point")));
-            self.finite("propose", r)?;
+            self.finite("propose", finite::path(out))?;
         }
         Ok(has_path)
     }
@@ -300,33 +254,6 @@ impl CheckedAvoidance {
     }
 }
 
-fn avoidance_output_finite(out: &AvoidanceOutput) -> Result<(), &'static str> {
-    let g = &out.goal;
-    for x in g.start_ne_m.iter().chain(&g.destination_ne_m) {
-        finite(*x, "goal track point")?;
-    }
-    finite(g.target_depth_m, "goal target depth")?;
-    finite(g.cruise_speed_mps, "goal cruise speed")?;
-    finite_opt(&g.heading_rad, "goal heading")?;
-    finite(g.roll_rad, "goal roll")?;
-    let c = &out.constraints;
-    if c.timeout_s.is_nan() {
-        return Err("timeout");
-    }
-    for x in [
-        c.depth_tolerance_m,
-        c.acceptance_radius_m,
-        c.pitch_min_rad,
-        c.pitch_max_rad,
-        c.heave_min_mps,
-        c.heave_max_mps,
-        c.min_altitude_m,
-    ] {
-        finite(x, "constraint")?;
-    }
-    Ok(())
-}
-
 impl CheckedAllocator {
     pub fn solve(
         &mut self,
@@ -335,16 +262,7 @@ impl CheckedAllocator {
     ) -> Result<(), Fault> {
         let r = self.inner.solve(problem, out);
         self.check("solve", r)?;
-        let r = out
-            .forces_n
-            .iter()
-            .try_for_each(|x| finite(*x, "effector force"))
-            .and_then(|()| {
-                out.achieved
-                    .iter()
-                    .try_for_each(|x| finite(*x, "achieved wrench"))
-            });
-        self.finite("solve", r)
+        self.finite("solve", finite::allocation_result(out))
     }
 
     pub fn reset(&mut self) -> Result<(), Fault> {
@@ -358,7 +276,7 @@ impl CheckedEffector {
     pub fn force(&mut self, command: f64, flow: &FlowState) -> Result<f64, Fault> {
         let r = self.inner.force(command, flow);
         let f = self.check("force", r)?;
-        self.finite("force", finite(f, "force"))?;
+        self.finite("force", finite::effector_output(f, "force"))?;
         Ok(f)
     }
 
@@ -366,7 +284,7 @@ impl CheckedEffector {
     pub fn command(&mut self, force: f64, flow: &FlowState) -> Result<f64, Fault> {
         let r = self.inner.command(force, flow);
         let u = self.check("command", r)?;
-        self.finite("command", finite(u, "command"))?;
+        self.finite("command", finite::effector_output(u, "command"))?;
         Ok(u)
     }
 

@@ -7,11 +7,13 @@
 //! - [`registry`]: every plugin id of every file; construction by id with parameter
 //!   validation;
 //! - [`fault`]: instances wrapped so that an error, a caught panic or a non-finite output
-//!   becomes a [`Fault`] for the tick chain;
+//!   becomes a [`Fault`] for the tick chain; [`finite`]: what a finite output is, shared
+//!   with the conformance suite;
 //! - [`trust`]: world-writable refusal and SHA-256 pins; [`host`]: the logging callback.
 
 pub mod error;
 pub mod fault;
+pub mod finite;
 pub mod host;
 pub mod library;
 pub mod params;

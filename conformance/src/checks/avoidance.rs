@@ -97,7 +97,7 @@ pub fn proposes_only_when_asked(ctx: &Ctx) -> CheckResult {
                     return CheckResult::fail(C, format!("propose, call {k}: path length {n} (must be 1..={MAX_PATH_POINTS})"));
                 }
                 let pts = path.points();
-                if pts.iter().flatten().any(|x| !x.is_finite()) {
+                if seahelm_host::finite::path(&path).is_some() {
                     return CheckResult::fail(C, format!("propose, call {k}: a path point is not finite"));
                 }
                 if pts[n - 1] != i.goal.destination_ne_m {
