@@ -327,7 +327,7 @@ mod tests {
         }];
         fn new(params: &Params, _: &Context) -> Result<Self, PluginError> {
             Ok(Scripted {
-                mode: params.str("mode").to_string(),
+                mode: params.str("mode")?.to_string(),
             })
         }
     }

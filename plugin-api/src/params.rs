@@ -5,7 +5,7 @@
 //! construction, so the two can never disagree. Parameters cross the boundary once, as JSON
 //! text, at construction; nothing here runs on the tick path.
 
-use crate::describe::PluginError;
+use crate::describe::{ErrorKind, PluginError};
 use serde_json::{Map, Value};
 
 /// What values a parameter takes.
@@ -285,34 +285,69 @@ impl Params {
         Ok(Params { values })
     }
 
-    /// The raw JSON value of a declared parameter.
-    pub fn value(&self, name: &str) -> &Value {
-        self.values.get(name).unwrap_or(&Value::Null)
+    /// The raw JSON value of a declared parameter. A name the plugin did not declare in its
+    /// [`ParamSpec`] list is an error naming it: a misspelt name fails construction loudly
+    /// instead of reading a default.
+    pub fn value(&self, name: &str) -> Result<&Value, PluginError> {
+        self.values.get(name).ok_or_else(|| {
+            let declared: Vec<_> = self.values.keys().map(String::as_str).collect();
+            PluginError::new(
+                ErrorKind::Internal,
+                format!(
+                    "the plugin read parameter `{name}`, which it does not declare; \
+                     declared: {declared:?}"
+                ),
+            )
+        })
     }
 
-    /// A declared `Number` parameter (NaN if `name` was not declared as a number).
-    pub fn f64(&self, name: &str) -> f64 {
-        self.value(name).as_f64().unwrap_or(f64::NAN)
+    /// A declared parameter read as the wrong type (a `Bool` read as a number, ...).
+    fn typed<T>(
+        &self,
+        name: &str,
+        ty: &str,
+        get: impl Fn(&Value) -> Option<T>,
+    ) -> Result<T, PluginError> {
+        let v = self.value(name)?;
+        get(v).ok_or_else(|| {
+            PluginError::new(
+                ErrorKind::Internal,
+                format!("the plugin read parameter `{name}` as {ty}, but its value is {v}"),
+            )
+        })
     }
 
-    pub fn i64(&self, name: &str) -> i64 {
-        self.value(name).as_i64().unwrap_or(0)
+    /// A declared `Number` (or `Integer`) parameter.
+    pub fn f64(&self, name: &str) -> Result<f64, PluginError> {
+        self.typed(name, "a number", Value::as_f64)
     }
 
-    pub fn bool(&self, name: &str) -> bool {
-        self.value(name).as_bool().unwrap_or(false)
+    /// A declared `Integer` parameter.
+    pub fn i64(&self, name: &str) -> Result<i64, PluginError> {
+        self.typed(name, "an integer", Value::as_i64)
     }
 
-    pub fn str(&self, name: &str) -> &str {
-        self.value(name).as_str().unwrap_or("")
+    /// A declared `Bool` parameter.
+    pub fn bool(&self, name: &str) -> Result<bool, PluginError> {
+        self.typed(name, "true or false", Value::as_bool)
+    }
+
+    /// A declared `Choice` parameter.
+    pub fn str(&self, name: &str) -> Result<&str, PluginError> {
+        let v = self.value(name)?;
+        v.as_str().ok_or_else(|| {
+            PluginError::new(
+                ErrorKind::Internal,
+                format!("the plugin read parameter `{name}` as a word, but its value is {v}"),
+            )
+        })
     }
 
     /// A declared `Numbers` parameter.
-    pub fn numbers(&self, name: &str) -> Vec<f64> {
-        self.value(name)
-            .as_array()
-            .map(|a| a.iter().filter_map(Value::as_f64).collect())
-            .unwrap_or_default()
+    pub fn numbers(&self, name: &str) -> Result<Vec<f64>, PluginError> {
+        self.typed(name, "an array of numbers", |v| {
+            v.as_array()?.iter().map(Value::as_f64).collect()
+        })
     }
 }
 
@@ -335,8 +370,8 @@ mod tests {
     #[test]
     fn defaults_fill_in_and_schema_lists_them() {
         let p = Params::parse("", SPECS).unwrap();
-        assert_eq!(p.f64("look_ahead_m"), 50.0);
-        assert!(!p.bool("integral"));
+        assert_eq!(p.f64("look_ahead_m"), Ok(50.0));
+        assert_eq!(p.bool("integral"), Ok(false));
         let s: Value = serde_json::from_str(&schema_json(SPECS)).unwrap();
         assert_eq!(s["properties"]["look_ahead_m"]["default"], 50.0);
         assert_eq!(s["properties"]["look_ahead_m"]["x-unit"], "m");
@@ -358,5 +393,37 @@ mod tests {
         assert!(Params::parse(r#"{"integral": 1}"#, SPECS).is_err());
         assert!(Params::parse("[1]", SPECS).is_err());
         assert!(Params::parse("{", SPECS).is_err());
+    }
+
+    #[test]
+    fn reading_an_undeclared_name_is_an_error_naming_it() {
+        let p = Params::parse("", SPECS).unwrap();
+        let e = p.f64("look_ahead").unwrap_err();
+        assert_eq!(e.kind, ErrorKind::Internal);
+        assert_eq!(
+            e.message.as_str(),
+            "the plugin read parameter `look_ahead`, which it does not declare; \
+             declared: [\"integral\", \"look_ahead_m\"]"
+        );
+        for e in [
+            p.str("mode").unwrap_err(),
+            p.bool("integrl").unwrap_err(),
+            p.numbers("gains").unwrap_err(),
+            p.i64("n").unwrap_err(),
+        ] {
+            assert!(e.message.contains("does not declare"), "{e}");
+        }
+    }
+
+    #[test]
+    fn reading_a_declared_name_as_another_type_is_an_error_naming_it() {
+        let p = Params::parse("", SPECS).unwrap();
+        let e = p.f64("integral").unwrap_err();
+        assert_eq!(
+            e.message.as_str(),
+            "the plugin read parameter `integral` as a number, but its value is false"
+        );
+        assert!(p.str("look_ahead_m").is_err());
+        assert!(p.numbers("look_ahead_m").is_err());
     }
 }

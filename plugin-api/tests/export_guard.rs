@@ -24,7 +24,7 @@ impl Plugin for Echo {
 
     fn new(params: &Params, _: &Context) -> Result<Self, PluginError> {
         Ok(Echo {
-            gain: params.f64("gain"),
+            gain: params.f64("gain")?,
         })
     }
 }

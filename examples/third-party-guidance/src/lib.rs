@@ -37,7 +37,7 @@ impl Plugin for PurePursuit {
 
     fn new(params: &Params, _: &Context) -> Result<Self, PluginError> {
         Ok(PurePursuit {
-            look_ahead_m: params.f64("look_ahead_m"),
+            look_ahead_m: params.f64("look_ahead_m")?,
         })
     }
 }

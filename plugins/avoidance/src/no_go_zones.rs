@@ -59,8 +59,8 @@ impl Plugin for NoGoZones {
     fn new(p: &Params, _: &Context) -> Result<Self, PluginError> {
         Ok(NoGoZones {
             zones: zones::parse(p)?,
-            look_ahead_m: p.f64("look_ahead_m"),
-            margin_m: p.f64("margin_m"),
+            look_ahead_m: p.f64("look_ahead_m")?,
+            margin_m: p.f64("margin_m")?,
         })
     }
 }

@@ -83,7 +83,7 @@ impl Plugin for VisibilityGraph {
     ];
 
     fn new(p: &Params, _: &Context) -> Result<Self, PluginError> {
-        VisibilityGraph::build(zones::parse(p)?, p.f64("margin_m"))
+        VisibilityGraph::build(zones::parse(p)?, p.f64("margin_m")?)
     }
 }
 

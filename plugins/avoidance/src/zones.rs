@@ -45,7 +45,7 @@ fn bad(msg: String) -> PluginError {
 
 /// Parses and validates the `no_go_zones` parameter.
 pub fn parse(params: &Params) -> Result<Vec<Zone>, PluginError> {
-    let v = params.value(NO_GO_ZONES.name);
+    let v = params.value(NO_GO_ZONES.name)?;
     let list = v
         .as_array()
         .ok_or_else(|| bad(format!("expected an array of zones, found {v}")))?;

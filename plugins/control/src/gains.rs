@@ -53,7 +53,7 @@ pub const fn limit_spec(
 /// convention of (13)/(14) (e = demand − estimate) it is positive feedback on that DOF.
 /// Off-diagonal entries (cross-coupling) may have either sign.
 pub fn matrix(p: &Params, name: &str) -> Result<Matrix3<f64>, PluginError> {
-    let v = p.numbers(name);
+    let v = p.numbers(name)?;
     let m = match v.len() {
         3 => Matrix3::from_diagonal(&Vector3::new(v[0], v[1], v[2])),
         9 => Matrix3::from_row_slice(&v),
@@ -108,7 +108,7 @@ pub const TRACKING_TIME: ParamSpec = ParamSpec::number(
 /// `anti_windup` and `tracking_time_s` parameters.
 pub fn pid(p: &Params, limit_name: &str, output_limit_name: &str) -> Result<Pid3, PluginError> {
     let three = |name: &str| -> Result<Vector3<f64>, PluginError> {
-        let l = p.numbers(name);
+        let l = p.numbers(name)?;
         if l.len() != 3 {
             return Err(PluginError::invalid_parameter(format!(
                 "parameter `{name}`: expected 3 numbers, found {}",
@@ -117,11 +117,11 @@ pub fn pid(p: &Params, limit_name: &str, output_limit_name: &str) -> Result<Pid3
         }
         Ok(Vector3::new(l[0], l[1], l[2]))
     };
-    let anti_windup = match p.str("anti_windup") {
+    let anti_windup = match p.str("anti_windup")? {
         "clamp" => AntiWindup::Clamp,
         "conditional" => AntiWindup::Conditional,
         "back_calculation" => AntiWindup::BackCalculation {
-            tracking_time_s: p.f64("tracking_time_s"),
+            tracking_time_s: p.f64("tracking_time_s")?,
         },
         other => {
             return Err(PluginError::invalid_parameter(format!(

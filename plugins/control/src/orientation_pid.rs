@@ -93,7 +93,7 @@ impl Plugin for OrientationPid {
     fn new(params: &Params, _: &Context) -> Result<Self, PluginError> {
         Ok(OrientationPid {
             pid: gains::pid(params, "integral_limit_rad_s", "output_limit_nm")?,
-            decoupled: params.bool("decoupled"),
+            decoupled: params.bool("decoupled")?,
         })
     }
 }

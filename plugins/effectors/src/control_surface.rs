@@ -82,13 +82,13 @@ impl Plugin for ControlSurface {
     fn new(params: &Params, _: &Context) -> Result<Self, PluginError> {
         Ok(ControlSurface {
             model: model::ControlSurface {
-                area: params.f64("area_m2"),
-                lift_slope: params.f64("lift_slope_per_rad"),
-                min_speed: params.f64("min_speed_mps"),
+                area: params.f64("area_m2")?,
+                lift_slope: params.f64("lift_slope_per_rad")?,
+                min_speed: params.f64("min_speed_mps")?,
             },
             bounds: crate::bounds(
-                params.f64("input_min"),
-                params.f64("input_max"),
+                params.f64("input_min")?,
+                params.f64("input_max")?,
                 "input_min",
                 "input_max",
             )?,

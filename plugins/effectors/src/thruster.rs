@@ -65,12 +65,12 @@ impl Plugin for Thruster {
     fn new(params: &Params, _: &Context) -> Result<Self, PluginError> {
         Ok(Thruster {
             model: model::Thruster {
-                k: params.f64("k"),
-                dead_zone: params.f64("dead_zone"),
+                k: params.f64("k")?,
+                dead_zone: params.f64("dead_zone")?,
             },
             bounds: crate::bounds(
-                params.f64("input_min"),
-                params.f64("input_max"),
+                params.f64("input_min")?,
+                params.f64("input_max")?,
                 "input_min",
                 "input_max",
             )?,

@@ -32,15 +32,15 @@ pub struct DepthPidStep {
 
 impl DepthPid {
     /// From the parameters `kp`, `ti_s`, `td_s`, `integral_limit_m_s`.
-    pub fn from_params(p: &Params) -> DepthPid {
-        DepthPid {
+    pub fn from_params(p: &Params) -> Result<DepthPid, PluginError> {
+        Ok(DepthPid {
             pid: Pid::standard(
-                p.f64("kp"),
-                p.f64("ti_s"),
-                p.f64("td_s"),
-                p.f64("integral_limit_m_s"),
+                p.f64("kp")?,
+                p.f64("ti_s")?,
+                p.f64("td_s")?,
+                p.f64("integral_limit_m_s")?,
             ),
-        }
+        })
     }
 
     pub fn step(&mut self, input: &GuidanceInput) -> Result<DepthPidStep, PluginError> {

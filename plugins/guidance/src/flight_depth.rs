@@ -64,7 +64,7 @@ impl Plugin for FlightDepth {
 
     fn new(params: &Params, _: &Context) -> Result<Self, PluginError> {
         Ok(FlightDepth {
-            pid: DepthPid::from_params(params),
+            pid: DepthPid::from_params(params)?,
         })
     }
 }

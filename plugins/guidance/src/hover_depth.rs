@@ -62,7 +62,7 @@ impl Plugin for HoverDepth {
 
     fn new(params: &Params, _: &Context) -> Result<Self, PluginError> {
         Ok(HoverDepth {
-            pid: DepthPid::from_params(params),
+            pid: DepthPid::from_params(params)?,
         })
     }
 }

@@ -67,16 +67,16 @@ pub struct CoreStep {
 }
 
 impl TrackCore {
-    pub fn from_params(p: &Params) -> TrackCore {
-        TrackCore {
+    pub fn from_params(p: &Params) -> Result<TrackCore, PluginError> {
+        Ok(TrackCore {
             params: TrackParams {
-                look_ahead_m: p.f64("look_ahead_m"),
-                integral_gain_per_s: p.f64("integral_gain_per_s"),
-                integral_limit_m: p.f64("integral_limit_m"),
+                look_ahead_m: p.f64("look_ahead_m")?,
+                integral_gain_per_s: p.f64("integral_gain_per_s")?,
+                integral_limit_m: p.f64("integral_limit_m")?,
             },
             follower: TrackFollower::new(),
             track: None,
-        }
+        })
     }
 
     pub fn step(&mut self, input: &GuidanceInput) -> Result<CoreStep, PluginError> {
@@ -152,7 +152,7 @@ impl Plugin for TrackFollowing {
 
     fn new(params: &Params, _: &Context) -> Result<Self, PluginError> {
         Ok(TrackFollowing {
-            core: TrackCore::from_params(params),
+            core: TrackCore::from_params(params)?,
         })
     }
 }

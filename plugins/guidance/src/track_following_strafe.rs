@@ -29,7 +29,7 @@ impl Plugin for TrackFollowingStrafe {
 
     fn new(params: &Params, _: &Context) -> Result<Self, PluginError> {
         Ok(TrackFollowingStrafe {
-            core: TrackCore::from_params(params),
+            core: TrackCore::from_params(params)?,
         })
     }
 }

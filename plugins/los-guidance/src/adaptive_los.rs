@@ -99,11 +99,11 @@ impl Plugin for AdaptiveLos {
     ];
 
     fn new(params: &Params, _: &Context) -> Result<Self, PluginError> {
-        let (look_ahead, rate) = common_params(params);
+        let (look_ahead, rate) = common_params(params)?;
         Ok(AdaptiveLos::with(
             look_ahead,
-            params.f64("adaptation_gain_per_m_s"),
-            params.f64("beta_max_deg"),
+            params.f64("adaptation_gain_per_m_s")?,
+            params.f64("beta_max_deg")?,
             rate,
         ))
     }

@@ -81,8 +81,12 @@ impl Plugin for IntegralLos {
     ];
 
     fn new(params: &Params, _: &Context) -> Result<Self, PluginError> {
-        let (look_ahead, rate) = common_params(params);
-        Ok(IntegralLos::with(look_ahead, params.f64("sigma_mps"), rate))
+        let (look_ahead, rate) = common_params(params)?;
+        Ok(IntegralLos::with(
+            look_ahead,
+            params.f64("sigma_mps")?,
+            rate,
+        ))
     }
 }
 

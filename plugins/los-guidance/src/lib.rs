@@ -25,7 +25,7 @@ pub mod track;
 
 pub use adaptive_los::AdaptiveLos;
 pub use integral_los::IntegralLos;
-use seahelm_plugin_api::{ParamSpec, Params};
+use seahelm_plugin_api::{ParamSpec, Params, PluginError};
 
 /// Look-ahead distance Δ; 50 m is the paper's value for Autosub5 and ALR (Sec. 5).
 pub(crate) const LOOK_AHEAD: ParamSpec = ParamSpec::number(
@@ -48,8 +48,8 @@ pub(crate) const MAX_HEADING_RATE: ParamSpec = ParamSpec::number(
 );
 
 /// (look-ahead m, heading rate deg/s) from validated parameters.
-pub(crate) fn common_params(p: &Params) -> (f64, f64) {
-    (p.f64("look_ahead_m"), p.f64("max_heading_rate_degps"))
+pub(crate) fn common_params(p: &Params) -> Result<(f64, f64), PluginError> {
+    Ok((p.f64("look_ahead_m")?, p.f64("max_heading_rate_degps")?))
 }
 
 seahelm_plugin_api::export_plugins! {

@@ -314,16 +314,20 @@ impl Plugin for WlsAllocation {
 
     fn new(params: &Params, _: &Context) -> Result<Self, PluginError> {
         let mut s = WlsSettings {
-            gamma: params.f64("gamma"),
+            gamma: params.f64("gamma")?,
             // Range-checked to [1, 1000] by the spec above.
-            max_iterations: params.i64("max_iterations").clamp(1, 1000) as u32,
-            dt_s: params.f64("dt_s"),
+            max_iterations: params.i64("max_iterations")?.clamp(1, 1000) as u32,
+            dt_s: params.f64("dt_s")?,
             ..WlsSettings::default()
         };
-        for (i, r) in params.numbers("rate_limit_n_per_s").into_iter().enumerate() {
+        for (i, r) in params
+            .numbers("rate_limit_n_per_s")?
+            .into_iter()
+            .enumerate()
+        {
             s.rate_limit_n_per_s[i] = r;
         }
-        for (i, f) in params.numbers("preferred_force_n").into_iter().enumerate() {
+        for (i, f) in params.numbers("preferred_force_n")?.into_iter().enumerate() {
             s.preferred_force_n[i] = f;
         }
         Ok(WlsAllocation::with_settings(s))
