@@ -81,8 +81,9 @@ impl std::fmt::Display for Reason<'_> {
     fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
         let call = self.0.call;
         match &self.0.cause {
-            FaultCause::Error(e) => write!(f, "{e} in {call}"),
-            FaultCause::Panicked(m) => write!(f, "panicked in {call}: {m}"),
+            FaultCause::Error(e) => write!(f, "error in {call}: {e}"),
+            // The export layer's message already reads "panicked in <call>: ...".
+            FaultCause::Panicked(m) => write!(f, "panic: {m}"),
             FaultCause::NonFinite(what) => write!(f, "non-finite {what} from {call}"),
             FaultCause::Invalid(what) => write!(f, "invalid {what} from {call}"),
             FaultCause::Injected => f.write_str("injected plugin fault (simulation)"),
@@ -95,7 +96,7 @@ impl std::fmt::Display for Fault {
         let (id, call) = (&self.plugin_id, self.call);
         match &self.cause {
             FaultCause::Error(e) => write!(f, "plugin `{id}` faulted in {call}: {e}"),
-            FaultCause::Panicked(m) => write!(f, "plugin `{id}` panicked in {call}: {m}"),
+            FaultCause::Panicked(m) => write!(f, "plugin `{id}` faulted in {call}: panic: {m}"),
             FaultCause::NonFinite(what) => {
                 write!(f, "plugin `{id}` returned a non-finite {what} from {call}")
             }
@@ -417,6 +418,22 @@ mod tests {
             f.to_string(),
             "plugin `test.scripted` returned a non-finite pitch set-point from step"
         );
+    }
+
+    #[test]
+    fn a_panic_is_its_own_cause_and_its_message_is_printed_once() {
+        let e = PluginError::new(ErrorKind::Panic, "panicked in step: boom");
+        let f = Fault {
+            plugin_id: Arc::from("p"),
+            call: "step",
+            cause: FaultCause::from_error(e),
+        };
+        assert!(f.is_panic());
+        assert_eq!(
+            f.to_string(),
+            "plugin `p` faulted in step: panic: panicked in step: boom"
+        );
+        assert_eq!(f.reason().to_string(), "panic: panicked in step: boom");
     }
 
     #[test]
