@@ -4,8 +4,11 @@
 //! countermeasure — is the tick chain's decision, not this module's.
 //!
 //! The success path allocates nothing: the checks are comparisons on the caller's buffers.
-//! A fault carries the plugin id as a shared `Arc<str>` (a reference-count increment).
+//! A fault carries the plugin id as a shared `Arc<str>` (a reference-count increment) and
+//! stays a value with fields until it is printed into an event.
 
+use crate::finite;
+use abi_stable::std_types::RString;
 use seahelm_plugin_api::{
     AllocationProblem, AllocationResult, AllocatorBox, AvoidanceBox, AvoidanceInput,
     AvoidanceOutput, EffectorBox, ErrorKind, FlowState, GuidanceBox, GuidanceInput, Path,
@@ -16,13 +19,28 @@ use std::sync::Arc;
 /// Why a plugin call did not produce a usable result.
 #[derive(Debug, Clone, PartialEq)]
 pub enum FaultCause {
-    /// The plugin returned an error, or panicked (kind `Panic`; the instance is then
-    /// poisoned and every later call fails too).
+    /// The plugin returned an error value (any kind but `Panic`).
     Error(PluginError),
-    /// The call succeeded but wrote NaN or ±∞ here.
+    /// The plugin panicked; its export layer caught the panic and returned its message. The
+    /// instance is poisoned: every later call on it fails too.
+    Panicked(RString),
+    /// The call succeeded but wrote NaN or ±∞ here (names the field, see [`crate::finite`]).
     NonFinite(&'static str),
     /// The call succeeded but this output breaks the contract (for example u_min > u_max).
     Invalid(&'static str),
+    /// The call was not made: a simulated plugin fault was injected from this time on.
+    Injected,
+}
+
+impl FaultCause {
+    /// The cause of an error value returned across the boundary.
+    pub fn from_error(e: PluginError) -> FaultCause {
+        if e.kind == ErrorKind::Panic {
+            FaultCause::Panicked(e.message)
+        } else {
+            FaultCause::Error(e)
+        }
+    }
 }
 
 /// A failed plugin call on the tick path.
@@ -35,53 +53,62 @@ pub struct Fault {
 }
 
 impl Fault {
+    /// The fault a simulated plugin failure stands for: no call is made, so none is named.
+    pub fn injected(plugin_id: Arc<str>) -> Fault {
+        Fault {
+            plugin_id,
+            call: "",
+            cause: FaultCause::Injected,
+        }
+    }
+
     /// Whether the plugin panicked (the instance can no longer be used).
     pub fn is_panic(&self) -> bool {
-        matches!(&self.cause, FaultCause::Error(e) if e.kind == ErrorKind::Panic)
+        matches!(self.cause, FaultCause::Panicked(_))
+    }
+
+    /// What went wrong, without the plugin id: "non-finite pitch set-point from step", ...
+    pub fn reason(&self) -> Reason<'_> {
+        Reason(self)
+    }
+}
+
+/// [`Fault::reason`]: the fault printed without its plugin id, for messages that name the
+/// plugin themselves.
+pub struct Reason<'a>(&'a Fault);
+
+impl std::fmt::Display for Reason<'_> {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        let call = self.0.call;
+        match &self.0.cause {
+            FaultCause::Error(e) => write!(f, "error in {call}: {e}"),
+            // The export layer's message already reads "panicked in <call>: ...".
+            FaultCause::Panicked(m) => write!(f, "panic: {m}"),
+            FaultCause::NonFinite(what) => write!(f, "non-finite {what} from {call}"),
+            FaultCause::Invalid(what) => write!(f, "invalid {what} from {call}"),
+            FaultCause::Injected => f.write_str("injected plugin fault (simulation)"),
+        }
     }
 }
 
 impl std::fmt::Display for Fault {
     fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        let (id, call) = (&self.plugin_id, self.call);
         match &self.cause {
-            FaultCause::Error(e) => write!(
-                f,
-                "plugin `{}` faulted in {}: {e}",
-                self.plugin_id, self.call
-            ),
-            FaultCause::NonFinite(what) => write!(
-                f,
-                "plugin `{}` returned a non-finite {what} from {}",
-                self.plugin_id, self.call
-            ),
-            FaultCause::Invalid(what) => write!(
-                f,
-                "plugin `{}` returned an invalid {what} from {}",
-                self.plugin_id, self.call
-            ),
+            FaultCause::Error(e) => write!(f, "plugin `{id}` faulted in {call}: {e}"),
+            FaultCause::Panicked(m) => write!(f, "plugin `{id}` faulted in {call}: panic: {m}"),
+            FaultCause::NonFinite(what) => {
+                write!(f, "plugin `{id}` returned a non-finite {what} from {call}")
+            }
+            FaultCause::Invalid(what) => {
+                write!(f, "plugin `{id}` returned an invalid {what} from {call}")
+            }
+            FaultCause::Injected => write!(f, "plugin `{id}` faulted: {}", self.reason()),
         }
     }
 }
 
 impl std::error::Error for Fault {}
-
-fn finite(x: f64, what: &'static str) -> Result<(), &'static str> {
-    if x.is_finite() {
-        Ok(())
-    } else {
-        Err(what)
-    }
-}
-
-fn finite_opt(
-    x: &abi_stable::std_types::ROption<f64>,
-    what: &'static str,
-) -> Result<(), &'static str> {
-    match x {
-        abi_stable::std_types::ROption::RSome(v) => finite(*v, what),
-        abi_stable::std_types::ROption::RNone => Ok(()),
-    }
-}
 
 macro_rules! checked {
     ($(#[$doc:meta])* $name:ident, $boxty:ty) => {
@@ -123,11 +150,15 @@ macro_rules! checked {
                 r: abi_stable::std_types::RResult<T, PluginError>,
             ) -> Result<T, Fault> {
                 r.into_result()
-                    .map_err(|e| self.fault(call, FaultCause::Error(e)))
+                    .map_err(|e| self.fault(call, FaultCause::from_error(e)))
             }
 
-            fn finite(&self, call: &'static str, r: Result<(), &'static str>) -> Result<(), Fault> {
-                r.map_err(|what| self.fault(call, FaultCause::NonFinite(what)))
+            /// `non_finite` is what [`crate::finite`] found, if anything.
+            fn finite(&self, call: &'static str, non_finite: Option<&'static str>) -> Result<(), Fault> {
+                match non_finite {
+                    None => Ok(()),
+                    Some(what) => Err(self.fault(call, FaultCause::NonFinite(what))),
+                }
             }
         }
 
@@ -169,19 +200,11 @@ checked!(
     EffectorBox
 );
 
-const LINEAR: [&str; 3] = ["surge set-point", "sway set-point", "heave set-point"];
-const ANGULAR: [&str; 3] = ["roll set-point", "pitch set-point", "yaw set-point"];
-const COMPONENT: [&str; 3] = [
-    "output component 0",
-    "output component 1",
-    "output component 2",
-];
-
 impl CheckedGuidance {
     pub fn step(&mut self, input: &GuidanceInput, out: &mut PlaneOutput) -> Result<(), Fault> {
         let r = self.inner.step(input, out);
         self.check("step", r)?;
-        self.finite("step", plane_output_finite(out))
+        self.finite("step", finite::plane_output(out))
     }
 
     pub fn reset(&mut self) -> Result<(), Fault> {
@@ -190,32 +213,11 @@ impl CheckedGuidance {
     }
 }
 
-fn plane_output_finite(out: &PlaneOutput) -> Result<(), &'static str> {
-    for (i, sp) in out.setpoints.linear.iter().enumerate() {
-        if sp.active {
-            finite(sp.value, LINEAR[i])?;
-        }
-    }
-    for (i, sp) in out.setpoints.angular.iter().enumerate() {
-        if sp.active {
-            finite(sp.value, ANGULAR[i])?;
-        }
-    }
-    let fb = &out.feedback;
-    finite_opt(&fb.depth_error_m, "depth error")?;
-    finite_opt(&fb.range_to_go_m, "range to go")?;
-    finite_opt(&fb.cross_track_m, "cross-track error")
-}
-
 impl CheckedRegulator {
     pub fn step(&mut self, input: &RegulatorInput, out: &mut Vec3) -> Result<(), Fault> {
         let r = self.inner.step(input, out);
         self.check("step", r)?;
-        let r = out
-            .iter()
-            .enumerate()
-            .try_for_each(|(i, x)| finite(*x, COMPONENT[i]));
-        self.finite("step", r)
+        self.finite("step", finite::regulator_output(out))
     }
 
     pub fn reset(&mut self) -> Result<(), Fault> {
@@ -232,7 +234,7 @@ impl CheckedAvoidance {
     ) -> Result<(), Fault> {
         let r = self.inner.react(input, out);
         self.check("react", r)?;
-        self.finite("react", avoidance_output_finite(out))
+        self.finite("react", finite::avoidance_output(out))
     }
 
     pub fn propose(&mut self, input: &AvoidanceInput, out: &mut Path) -> Result<bool, Fault> {
@@ -242,11 +244,7 @@ impl CheckedAvoidance {
             if out.len as usize > MAX_PATH_POINTS {
                 return Err(self.fault("propose", FaultCause::Invalid("path length")));
             }
-            let r = out
-                .points()
-                .iter()
-                .try_for_each(|p| finite(p[0], "path point").and(finite(p[1], "path point")));
-            self.finite("propose", r)?;
+            self.finite("propose", finite::path(out))?;
         }
         Ok(has_path)
     }
@@ -257,33 +255,6 @@ impl CheckedAvoidance {
     }
 }
 
-fn avoidance_output_finite(out: &AvoidanceOutput) -> Result<(), &'static str> {
-    let g = &out.goal;
-    for x in g.start_ne_m.iter().chain(&g.destination_ne_m) {
-        finite(*x, "goal track point")?;
-    }
-    finite(g.target_depth_m, "goal target depth")?;
-    finite(g.cruise_speed_mps, "goal cruise speed")?;
-    finite_opt(&g.heading_rad, "goal heading")?;
-    finite(g.roll_rad, "goal roll")?;
-    let c = &out.constraints;
-    if c.timeout_s.is_nan() {
-        return Err("timeout");
-    }
-    for x in [
-        c.depth_tolerance_m,
-        c.acceptance_radius_m,
-        c.pitch_min_rad,
-        c.pitch_max_rad,
-        c.heave_min_mps,
-        c.heave_max_mps,
-        c.min_altitude_m,
-    ] {
-        finite(x, "constraint")?;
-    }
-    Ok(())
-}
-
 impl CheckedAllocator {
     pub fn solve(
         &mut self,
@@ -292,16 +263,7 @@ impl CheckedAllocator {
     ) -> Result<(), Fault> {
         let r = self.inner.solve(problem, out);
         self.check("solve", r)?;
-        let r = out
-            .forces_n
-            .iter()
-            .try_for_each(|x| finite(*x, "effector force"))
-            .and_then(|()| {
-                out.achieved
-                    .iter()
-                    .try_for_each(|x| finite(*x, "achieved wrench"))
-            });
-        self.finite("solve", r)
+        self.finite("solve", finite::allocation_result(out))
     }
 
     pub fn reset(&mut self) -> Result<(), Fault> {
@@ -315,7 +277,7 @@ impl CheckedEffector {
     pub fn force(&mut self, command: f64, flow: &FlowState) -> Result<f64, Fault> {
         let r = self.inner.force(command, flow);
         let f = self.check("force", r)?;
-        self.finite("force", finite(f, "force"))?;
+        self.finite("force", finite::effector_output(f, "force"))?;
         Ok(f)
     }
 
@@ -323,7 +285,7 @@ impl CheckedEffector {
     pub fn command(&mut self, force: f64, flow: &FlowState) -> Result<f64, Fault> {
         let r = self.inner.command(force, flow);
         let u = self.check("command", r)?;
-        self.finite("command", finite(u, "command"))?;
+        self.finite("command", finite::effector_output(u, "command"))?;
         Ok(u)
     }
 
@@ -366,7 +328,7 @@ mod tests {
         }];
         fn new(params: &Params, _: &Context) -> Result<Self, PluginError> {
             Ok(Scripted {
-                mode: params.str("mode").to_string(),
+                mode: params.str("mode")?.to_string(),
             })
         }
     }
@@ -456,6 +418,22 @@ mod tests {
             f.to_string(),
             "plugin `test.scripted` returned a non-finite pitch set-point from step"
         );
+    }
+
+    #[test]
+    fn a_panic_is_its_own_cause_and_its_message_is_printed_once() {
+        let e = PluginError::new(ErrorKind::Panic, "panicked in step: boom");
+        let f = Fault {
+            plugin_id: Arc::from("p"),
+            call: "step",
+            cause: FaultCause::from_error(e),
+        };
+        assert!(f.is_panic());
+        assert_eq!(
+            f.to_string(),
+            "plugin `p` faulted in step: panic: panicked in step: boom"
+        );
+        assert_eq!(f.reason().to_string(), "panic: panicked in step: boom");
     }
 
     #[test]
