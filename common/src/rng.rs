@@ -32,6 +32,7 @@ impl Rng {
         Rng { s, spare: None }
     }
 
+    #[inline]
     pub fn next_u64(&mut self) -> u64 {
         let s = &mut self.s;
         let result = s[0].wrapping_add(s[3]).rotate_left(23).wrapping_add(s[0]);
@@ -46,6 +47,7 @@ impl Rng {
     }
 
     /// Uniform in [0, 1).
+    #[inline]
     pub fn uniform(&mut self) -> f64 {
         (self.next_u64() >> 11) as f64 * (1.0 / (1u64 << 53) as f64)
     }
@@ -65,6 +67,7 @@ impl Rng {
     }
 
     /// N(0, σ²); exactly 0 when σ = 0 (and the stream still advances).
+    #[inline]
     pub fn gauss(&mut self, sigma: f64) -> f64 {
         sigma * self.normal()
     }

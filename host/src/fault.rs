@@ -201,12 +201,14 @@ checked!(
 );
 
 impl CheckedGuidance {
+    #[inline]
     pub fn step(&mut self, input: &GuidanceInput, out: &mut PlaneOutput) -> Result<(), Fault> {
         let r = self.inner.step(input, out);
         self.check("step", r)?;
         self.finite("step", finite::plane_output(out))
     }
 
+    #[inline]
     pub fn reset(&mut self) -> Result<(), Fault> {
         let r = self.inner.reset();
         self.check("reset", r)
@@ -214,12 +216,14 @@ impl CheckedGuidance {
 }
 
 impl CheckedRegulator {
+    #[inline]
     pub fn step(&mut self, input: &RegulatorInput, out: &mut Vec3) -> Result<(), Fault> {
         let r = self.inner.step(input, out);
         self.check("step", r)?;
         self.finite("step", finite::regulator_output(out))
     }
 
+    #[inline]
     pub fn reset(&mut self) -> Result<(), Fault> {
         let r = self.inner.reset();
         self.check("reset", r)
@@ -227,6 +231,7 @@ impl CheckedRegulator {
 }
 
 impl CheckedAvoidance {
+    #[inline]
     pub fn react(
         &mut self,
         input: &AvoidanceInput,
@@ -237,6 +242,7 @@ impl CheckedAvoidance {
         self.finite("react", finite::avoidance_output(out))
     }
 
+    #[inline]
     pub fn propose(&mut self, input: &AvoidanceInput, out: &mut Path) -> Result<bool, Fault> {
         let r = self.inner.propose(input, out);
         let has_path = self.check("propose", r)?;
@@ -249,6 +255,7 @@ impl CheckedAvoidance {
         Ok(has_path)
     }
 
+    #[inline]
     pub fn reset(&mut self) -> Result<(), Fault> {
         let r = self.inner.reset();
         self.check("reset", r)
@@ -256,6 +263,7 @@ impl CheckedAvoidance {
 }
 
 impl CheckedAllocator {
+    #[inline]
     pub fn solve(
         &mut self,
         problem: &AllocationProblem,
@@ -266,6 +274,7 @@ impl CheckedAllocator {
         self.finite("solve", finite::allocation_result(out))
     }
 
+    #[inline]
     pub fn reset(&mut self) -> Result<(), Fault> {
         let r = self.inner.reset();
         self.check("reset", r)
@@ -274,6 +283,7 @@ impl CheckedAllocator {
 
 impl CheckedEffector {
     /// f = h(u), N.
+    #[inline]
     pub fn force(&mut self, command: f64, flow: &FlowState) -> Result<f64, Fault> {
         let r = self.inner.force(command, flow);
         let f = self.check("force", r)?;
@@ -282,6 +292,7 @@ impl CheckedEffector {
     }
 
     /// u = h⁻¹(f).
+    #[inline]
     pub fn command(&mut self, force: f64, flow: &FlowState) -> Result<f64, Fault> {
         let r = self.inner.command(force, flow);
         let u = self.check("command", r)?;
@@ -290,6 +301,7 @@ impl CheckedEffector {
     }
 
     /// [u_min, u_max]; may be infinite but not NaN, and u_min ≤ u_max.
+    #[inline]
     pub fn input_bounds(&mut self) -> Result<[f64; 2], Fault> {
         let r = self.inner.input_bounds();
         let b = self.check("input_bounds", r)?;

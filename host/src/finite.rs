@@ -29,6 +29,7 @@ const COMPONENT: [&str; 3] = [
 ];
 
 /// A guidance mode's output: its active set-points and its feedback values.
+#[inline]
 pub fn plane_output(out: &PlaneOutput) -> Option<&'static str> {
     let sp = &out.setpoints;
     let setpoints = sp.linear.iter().zip(LINEAR);
@@ -47,11 +48,13 @@ pub fn plane_output(out: &PlaneOutput) -> Option<&'static str> {
 }
 
 /// A regulator's forces or moments.
+#[inline]
 pub fn regulator_output(out: &Vec3) -> Option<&'static str> {
     out.iter().zip(COMPONENT).find_map(|(x, w)| check(*x, w))
 }
 
 /// A reactive avoidance strategy's goal and constraints.
+#[inline]
 pub fn avoidance_output(out: &AvoidanceOutput) -> Option<&'static str> {
     let g = &out.goal;
     if let Some(w) = g
@@ -87,6 +90,7 @@ pub fn avoidance_output(out: &AvoidanceOutput) -> Option<&'static str> {
 }
 
 /// The used points of a deliberative strategy's path (its length checked by the caller).
+#[inline]
 pub fn path(out: &Path) -> Option<&'static str> {
     out.points()
         .iter()
@@ -96,6 +100,7 @@ pub fn path(out: &Path) -> Option<&'static str> {
 
 /// An allocation result: every effector force (including the unused tail, which must be 0)
 /// and the achieved wrench.
+#[inline]
 pub fn allocation_result(out: &AllocationResult) -> Option<&'static str> {
     let forces = out
         .forces_n
@@ -109,6 +114,7 @@ pub fn allocation_result(out: &AllocationResult) -> Option<&'static str> {
 }
 
 /// An effector model's force h(u) (`what` = "force") or command h⁻¹(f) ("command").
+#[inline]
 pub fn effector_output(x: f64, what: &'static str) -> Option<&'static str> {
     check(x, what)
 }
