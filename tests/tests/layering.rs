@@ -18,6 +18,7 @@ const CORE: &[(&str, u32)] = &[
     ("seahelm-navigation", 3),
     ("seahelm-helm", 3),
     ("seahelm-host", 3),
+    ("seahelm-link", 3),
     ("seahelm-chain", 4),
     ("seahelm-telemetry", 4),
     ("seahelm-sim", 5),
