@@ -10,10 +10,13 @@
 //! - [`type_hash`]: each type's REP-2011 description and its `RIHS01_…` hash;
 //! - [`frames`]: ROS's ENU / FLU (REP 103, REP 105) against Seahelm's NED / FRD, converted here
 //!   and nowhere else;
+//! - [`readings`]: Seahelm's sensor readings and actuator commands as those messages and back,
+//!   with the checks that keep a bad message from becoming a reading;
 //! - [`rmw`]: `rmw_zenoh`'s key expressions, the sample attachment and the liveliness tokens.
 
 pub mod cdr;
 pub mod frames;
 pub mod msg;
+pub mod readings;
 pub mod rmw;
 pub mod type_hash;
