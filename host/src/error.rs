@@ -49,18 +49,33 @@ pub enum PluginLoadError {
         summary: String,
     },
 
-    /// Anyone may replace this file, or files in its folder, with code of their choosing.
+    /// Someone other than root or the running user could replace this file with code of
+    /// their choosing: the file, a folder on its path or a symlink on its path is owned by
+    /// another user, or is group- or world-writable.
+    #[error("`{}` is refused: {what} {problem}; {fix}", .file.display())]
+    Untrusted {
+        file: PathBuf,
+        /// "the plugin file", "the folder `...` on its path", "the symlink `...` on its path".
+        what: String,
+        problem: String,
+        fix: String,
+    },
+
+    /// The path is not a complete, loadable regular file: a folder, a FIFO, a dangling
+    /// link, a symlink loop, a file over the size cap, or a truncated or corrupt ELF image.
+    #[error("`{}` is not a loadable plugin file: {reason}", .file.display())]
+    BadFile { file: PathBuf, reason: String },
+
+    /// A `panic = "abort"` build cannot be contained inside the executive: a panic in it
+    /// would end the whole process.
     #[error(
-        "`{}` is refused: {what} is world-writable (mode {mode:o}); \
-         run `chmod o-w` on it",
+        "`{}` is refused for loading into the executive: it was built with panic = \"abort\" \
+         ({build}), so a panic in it would end the whole executive; rebuild it with \
+         `panic = \"unwind\"` in the `[profile.release]` (and `[profile.dev]`) section of its \
+         Cargo.toml",
         .file.display()
     )]
-    WorldWritable {
-        file: PathBuf,
-        /// "the plugin file" or "its folder `...`".
-        what: String,
-        mode: u32,
-    },
+    PanicAbort { file: PathBuf, build: String },
 
     /// The file's SHA-256 differs from the one the vehicle file pins.
     #[error(
@@ -78,6 +93,14 @@ pub enum PluginLoadError {
     /// The pin itself is not a SHA-256 in hex.
     #[error("plugin `{id}`: `{pin}` is not a SHA-256 (64 hexadecimal digits)")]
     BadPin { id: String, pin: String },
+
+    /// A pinned id is exported by no file that has its pinned SHA-256, and no other file on
+    /// the search path names it either. No file was loaded.
+    #[error(
+        "plugin `{id}` is pinned by the vehicle file to SHA-256 {expected}, but no plugin \
+         file on the search path has that SHA-256 (nothing was loaded)"
+    )]
+    PinNotFound { id: String, expected: String },
 
     /// The file's self-description could not be read or is malformed.
     #[error("`{}`: bad self-description: {reason}", .file.display())]

@@ -9,8 +9,11 @@
 //! - [`fault`]: instances wrapped so that an error, a caught panic or a non-finite output
 //!   becomes a [`Fault`] for the tick chain; [`finite`]: what a finite output is, shared
 //!   with the conformance suite;
-//! - [`trust`]: world-writable refusal and SHA-256 pins; [`host`]: the logging callback.
+//! - [`trust`]: owner and mode of the path and file, the single capped read, SHA-256 pins;
+//!   [`elf`]: the structural check of the image before the dynamic loader sees it;
+//!   [`host`]: the logging callback.
 
+pub mod elf;
 pub mod error;
 pub mod fault;
 pub mod finite;
@@ -28,8 +31,8 @@ pub use fault::{
     FaultCause,
 };
 pub use host::host_services;
-pub use library::{host_api_version, LoadedModule};
+pub use library::{host_api_version, Isolation, LoadedModule, PanicStrategy};
 pub use params::ParamDescription;
-pub use registry::{PluginDescription, Registry};
+pub use registry::{LoadOptions, PluginDescription, Registry};
 pub use search::{DirOrigin, SearchDir, SearchPath, PLUGIN_PATH_ENV};
-pub use trust::sha256_hex;
+pub use trust::{sha256_hex, MAX_PLUGIN_BYTES};

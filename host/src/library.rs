@@ -21,7 +21,19 @@
 //!
 //! Libraries are never unloaded: `lib_header_from_path` leaks them on purpose, because plugin
 //! objects and the strings they return point into the library's code.
+//!
+//! # Verify, then load the verified bytes (docs/PLUGIN_API.md, "Before any code runs")
+//!
+//! [`verify`] runs before the dynamic loader sees a file: the path and owner checks and the
+//! single read of [`super::trust`], the structural ELF check of [`super::elf`] and the
+//! SHA-256, all on one in-memory copy, which is then written to a sealed memfd (no write,
+//! grow, shrink or further sealing possible). [`LoadedModule::load_verified`] `dlopen`s
+//! `/proc/self/fd/N` of that memfd, so the bytes hashed and checked are the bytes mapped:
+//! replacing the file on disk afterwards changes nothing. Each memfd stays open for the life
+//! of the process, like the library mapped from it, so its descriptor number (the name the
+//! dynamic loader knows the library by) is never reused for another file.
 
+use super::elf::{self, ElfProblem};
 use super::error::PluginLoadError;
 use super::trust;
 use abi_stable::library::{lib_header_from_path, LibHeader, LibraryError, RootModule};
@@ -32,6 +44,10 @@ use seahelm_plugin_api::{
     AllocatorBox, AvoidanceBox, EffectorBox, GuidanceBox, HostServices, PluginError, PluginInfo,
     RegulatorBox, SeahelmModuleRef, API_VERSION,
 };
+use std::ffi::CString;
+use std::io::Write;
+use std::os::fd::{AsRawFd, FromRawFd, IntoRawFd, OwnedFd};
+use std::os::unix::ffi::OsStrExt;
 use std::path::{Path, PathBuf};
 
 /// The root module of a file, in the layout of the API version it was built against.
@@ -59,6 +75,151 @@ pub struct LoadedModule {
     path: PathBuf,
     api_version: (u32, u32, u32),
     root: Root,
+    sha256: String,
+    panic: PanicStrategy,
+}
+
+/// Where the plugins a loader opens will run, which decides what it may accept.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
+pub enum Isolation {
+    /// Inside the executive: a `panic = "abort"` build is refused, since a panic in it would
+    /// end the executive.
+    #[default]
+    InProcess,
+    /// In a separate plugin host process, whose crash is a fault of its slot: a
+    /// `panic = "abort"` build is accepted.
+    Process,
+}
+
+/// The panic strategy a plugin file was built with, from its build information.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum PanicStrategy {
+    /// `panic = "unwind"`: panics are caught by the export layer and become errors.
+    Unwind,
+    /// `panic = "abort"`: a panic ends the process the plugin runs in.
+    Abort,
+    /// Not recorded (API 1.0, or a build from before the strategy was recorded).
+    Unknown,
+}
+
+impl PanicStrategy {
+    /// The strategy recorded in a build-information line.
+    pub fn of_build_info(info: Option<&str>) -> PanicStrategy {
+        let has = |word: &str| info.is_some_and(|i| i.split([',', ' ']).any(|w| w == word));
+        if has(seahelm_plugin_api::export::PANIC_ABORT) {
+            PanicStrategy::Abort
+        } else if has(seahelm_plugin_api::export::PANIC_UNWIND) {
+            PanicStrategy::Unwind
+        } else {
+            PanicStrategy::Unknown
+        }
+    }
+}
+
+/// A plugin file that passed every check of [`verify`], held in a sealed memfd, not yet
+/// loaded: none of its code has run.
+#[derive(Debug)]
+pub struct Verified {
+    path: PathBuf,
+    sha256: String,
+    memfd: OwnedFd,
+    /// The ids of `mentions` (see [`verify_mentioning`]) that occur in the file's bytes.
+    mentioned: Vec<String>,
+}
+
+impl Verified {
+    /// The file as named on the search path.
+    pub fn path(&self) -> &Path {
+        &self.path
+    }
+
+    /// The SHA-256 of the bytes that will be loaded.
+    pub fn sha256(&self) -> &str {
+        &self.sha256
+    }
+
+    /// Which of the strings asked about in [`verify_mentioning`] occur in the file.
+    pub fn mentioned(&self) -> &[String] {
+        &self.mentioned
+    }
+}
+
+/// Runs every check that needs none of the file's code, in order: owner and mode of the
+/// path and file (symlinks resolved one component at a time), regular file, size cap, one
+/// read into memory, ELF structure against the real length, SHA-256; then seals the bytes
+/// into a memfd for [`LoadedModule::load_verified`].
+pub fn verify(path: &Path) -> Result<Verified, PluginLoadError> {
+    verify_mentioning(path, &[])
+}
+
+/// [`verify`], also noting which of `mentions` occur as byte strings in the file (how the
+/// loader names the file a mismatched pin most likely belongs to, without running it).
+pub fn verify_mentioning(path: &Path, mentions: &[&str]) -> Result<Verified, PluginLoadError> {
+    let (file, _real) = trust::open_checked(path)?;
+    let bytes = trust::read_capped(file, path)?;
+    elf::check(&bytes).map_err(|p| match p {
+        ElfProblem::Foreign(reason) => PluginLoadError::Unloadable {
+            file: path.to_path_buf(),
+            reason,
+        },
+        ElfProblem::Corrupt(reason) => PluginLoadError::BadFile {
+            file: path.to_path_buf(),
+            reason,
+        },
+    })?;
+    let sha256 = trust::sha256_of(&bytes);
+    let mentioned = mentions
+        .iter()
+        .filter(|m| !m.is_empty() && bytes.windows(m.len()).any(|w| w == m.as_bytes()))
+        .map(|m| m.to_string())
+        .collect();
+    let memfd = sealed_memfd(path, &bytes)?;
+    Ok(Verified {
+        path: path.to_path_buf(),
+        sha256,
+        memfd,
+        mentioned,
+    })
+}
+
+/// `bytes` in a fresh memfd sealed against writing, growing, shrinking and further sealing.
+fn sealed_memfd(path: &Path, bytes: &[u8]) -> Result<OwnedFd, PluginLoadError> {
+    let fail = |what: &str, e: std::io::Error| PluginLoadError::Unloadable {
+        file: path.to_path_buf(),
+        reason: format!("{what}: {e}"),
+    };
+    // The name shows in /proc/self/maps as `/memfd:seahelm:<file name> (deleted)`.
+    let mut name = b"seahelm:".to_vec();
+    name.extend(path.file_name().map_or(&b"plugin"[..], |n| n.as_bytes()));
+    name.truncate(240);
+    name.retain(|&b| b != 0);
+    let name = CString::new(name).expect("NUL bytes removed");
+    let flags = libc::MFD_CLOEXEC | libc::MFD_ALLOW_SEALING;
+    // Ask for an executable memfd explicitly where the kernel knows the flag (6.3+, which
+    // may default memfds to non-executable); older kernels refuse the flag and need none.
+    // SAFETY: `name` is NUL-terminated; results are checked.
+    let mut fd = unsafe { libc::memfd_create(name.as_ptr(), flags | libc::MFD_EXEC) };
+    if fd < 0 && std::io::Error::last_os_error().raw_os_error() == Some(libc::EINVAL) {
+        // SAFETY: as above.
+        fd = unsafe { libc::memfd_create(name.as_ptr(), flags) };
+    }
+    if fd < 0 {
+        return Err(fail("memfd_create", std::io::Error::last_os_error()));
+    }
+    // SAFETY: a fresh descriptor owned by nobody else.
+    let fd = unsafe { OwnedFd::from_raw_fd(fd) };
+    let mut file = std::fs::File::from(fd);
+    file.write_all(bytes)
+        .map_err(|e| fail("writing the verified copy", e))?;
+    let seals = libc::F_SEAL_SHRINK | libc::F_SEAL_GROW | libc::F_SEAL_WRITE | libc::F_SEAL_SEAL;
+    // SAFETY: fcntl on a descriptor we own.
+    if unsafe { libc::fcntl(file.as_raw_fd(), libc::F_ADD_SEALS, seals) } != 0 {
+        return Err(fail(
+            "sealing the verified copy",
+            std::io::Error::last_os_error(),
+        ));
+    }
+    Ok(OwnedFd::from(file))
 }
 
 impl std::fmt::Debug for LoadedModule {
@@ -77,16 +238,36 @@ pub fn host_api_version() -> String {
 }
 
 impl LoadedModule {
-    /// Opens `path` after checking it is not world-writable, and checks its root module.
+    /// Verifies `path` ([`verify`]) and loads the verified bytes, for code in this process.
     pub fn load(path: &Path) -> Result<LoadedModule, PluginLoadError> {
-        LoadedModule::load_with(path, Layout::ByVersion)
+        LoadedModule::load_verified(verify(path)?, Layout::ByVersion, Isolation::InProcess)
     }
 
     #[doc(hidden)]
     pub fn load_with(path: &Path, layout: Layout) -> Result<LoadedModule, PluginLoadError> {
-        trust::refuse_world_writable(path)?;
-        let file = path.to_path_buf();
-        let header = lib_header_from_path(path).map_err(|e| open_error(&file, e))?;
+        LoadedModule::load_verified(verify(path)?, layout, Isolation::InProcess)
+    }
+
+    /// Loads a verified file and checks its root module. The first code of the file runs
+    /// here (its initialisers, when the dynamic loader maps it). With
+    /// [`Isolation::InProcess`] a `panic = "abort"` build is refused.
+    pub fn load_verified(
+        v: Verified,
+        layout: Layout,
+        isolation: Isolation,
+    ) -> Result<LoadedModule, PluginLoadError> {
+        let Verified {
+            path,
+            sha256,
+            memfd,
+            ..
+        } = v;
+        let file = path;
+        // Kept open for the life of the process (see the module documentation).
+        let fd = memfd.into_raw_fd();
+        let proc_path = PathBuf::from(format!("/proc/self/fd/{fd}"));
+        let header =
+            lib_header_from_path(&proc_path).map_err(|e| open_error(&file, &proc_path, e))?;
         let consts = header.root_mod_consts();
         if consts.name().as_str() != <SeahelmModuleRef as RootModule>::NAME {
             return Err(PluginLoadError::NotAPlugin {
@@ -126,16 +307,37 @@ impl LoadedModule {
                 host_api_version()
             );
         }
-        Ok(LoadedModule {
+        let mut module = LoadedModule {
             path: file,
             api_version: found,
             root,
-        })
+            sha256,
+            panic: PanicStrategy::Unknown,
+        };
+        let build = module.build_info();
+        module.panic = PanicStrategy::of_build_info(build.as_deref());
+        if module.panic == PanicStrategy::Abort && isolation == Isolation::InProcess {
+            return Err(PluginLoadError::PanicAbort {
+                file: module.path,
+                build: build.unwrap_or_default(),
+            });
+        }
+        Ok(module)
     }
 
     /// The file this module came from.
     pub fn path(&self) -> &Path {
         &self.path
+    }
+
+    /// The SHA-256 of the bytes that were loaded (not of the file on disk now).
+    pub fn sha256(&self) -> &str {
+        &self.sha256
+    }
+
+    /// The panic strategy the file records in its build information.
+    pub fn panic_strategy(&self) -> PanicStrategy {
+        self.panic
     }
 
     /// The plugin API version the file was built against.
@@ -212,12 +414,15 @@ fn init<M: RootModule>(
     })
 }
 
-fn open_error(file: &Path, e: LibraryError) -> PluginLoadError {
+/// `e` from opening `proc_path` (the memfd of `file`), told in terms of `file`.
+fn open_error(file: &Path, proc_path: &Path, e: LibraryError) -> PluginLoadError {
     let file = file.to_path_buf();
+    let proc_text = proc_path.display().to_string();
+    let real_text = file.display().to_string();
     match e {
         LibraryError::OpenError { err, .. } => PluginLoadError::Unloadable {
+            reason: err.to_string().replace(&proc_text, &real_text),
             file,
-            reason: err.to_string(),
         },
         LibraryError::GetSymbolError { .. } => PluginLoadError::NotAPlugin {
             file,
@@ -228,8 +433,8 @@ fn open_error(file: &Path, e: LibraryError) -> PluginLoadError {
             reason: format!("it was built with an incompatible abi_stable ({h:?})"),
         },
         other => PluginLoadError::NotAPlugin {
+            reason: other.to_string().replace(&proc_text, &real_text),
             file,
-            reason: other.to_string(),
         },
     }
 }

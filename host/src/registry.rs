@@ -8,14 +8,14 @@
 use super::error::PluginLoadError;
 use super::fault::*;
 use super::host::host_services;
-use super::library::LoadedModule;
+use super::library::{self, Isolation, Layout, LoadedModule, Verified};
 use super::params::{ParamDescription, ParamValidator};
 use super::search::{Candidate, SearchPath};
 use super::suggest;
 use super::trust;
 use seahelm_plugin_api::{ErrorKind, HostServices, PluginError, PluginKind, PluginRole};
 use serde_json::Value;
-use std::collections::BTreeMap;
+use std::collections::{BTreeMap, BTreeSet};
 use std::path::{Path, PathBuf};
 
 /// One plugin, as it describes itself, plus where it came from.
@@ -52,6 +52,42 @@ pub struct Registry {
     host: HostServices,
 }
 
+/// What the loader is told before it opens any file.
+#[derive(Debug, Clone, Default, PartialEq, Eq)]
+pub struct LoadOptions {
+    /// Where the plugins will run; [`Isolation::InProcess`] refuses `panic = "abort"`
+    /// builds.
+    pub isolation: Isolation,
+    /// SHA-256 pins by plugin id (the vehicle file's `plugin_pins`). Pinned files are found
+    /// by hash and loaded first; a pin that no file matches is refused before any file
+    /// whose hash matches no pin is loaded.
+    pub pins: BTreeMap<String, String>,
+}
+
+impl LoadOptions {
+    /// In-process loading with these pins.
+    pub fn pinned(pins: &BTreeMap<String, String>) -> LoadOptions {
+        LoadOptions {
+            isolation: Isolation::InProcess,
+            pins: pins.clone(),
+        }
+    }
+}
+
+/// `e` for candidate `c`: a foreign file in a default folder is skipped (debug log), any
+/// other problem is returned.
+fn skip_or_fail(c: &Candidate, e: PluginLoadError) -> Result<(), PluginLoadError> {
+    match e {
+        PluginLoadError::NotAPlugin { .. } | PluginLoadError::Unloadable { .. }
+            if !c.origin.is_explicit() =>
+        {
+            tracing::debug!(file = %c.path.display(), origin = c.origin.as_str(), "skipped: {e}");
+            Ok(())
+        }
+        other => Err(other),
+    }
+}
+
 impl Default for Registry {
     fn default() -> Registry {
         Registry::empty()
@@ -68,32 +104,95 @@ impl Registry {
         }
     }
 
+    /// Loads every plugin file on `search`, in-process and without pins
+    /// ([`Registry::load_with`]).
+    pub fn load(search: &SearchPath) -> Result<Registry, PluginLoadError> {
+        Registry::load_with(search, &LoadOptions::default())
+    }
+
     /// Loads every plugin file on `search`. In an explicit folder (`--plugin-path`,
     /// `SEAHELM_PLUGIN_PATH`) every `.so` must be a Seahelm plugin; in a default folder a
     /// foreign library is skipped with a debug log line. Every other problem is an error.
-    pub fn load(search: &SearchPath) -> Result<Registry, PluginLoadError> {
-        let mut reg = Registry::empty();
+    ///
+    /// Every file is verified ([`library::verify`]) before any is loaded. With pins, the
+    /// files whose SHA-256 matches a pin are loaded first; each pinned id must then be
+    /// exported by a file with its pin, or the load stops before any other file runs
+    /// ([`PluginLoadError::PinMismatch`] naming the file that mentions the id, else
+    /// [`PluginLoadError::PinNotFound`]).
+    pub fn load_with(search: &SearchPath, opts: &LoadOptions) -> Result<Registry, PluginLoadError> {
+        let mut pins: BTreeMap<&str, String> = BTreeMap::new();
+        for (id, pin) in &opts.pins {
+            pins.insert(id, trust::parse_pin(id, pin)?);
+        }
+        let ids: Vec<&str> = pins.keys().copied().collect();
+        let mut verified: Vec<(Candidate, Verified)> = Vec::new();
         for c in search.candidates()? {
-            reg.add_candidate(&c)?;
+            match library::verify_mentioning(&c.path, &ids) {
+                Ok(v) => verified.push((c, v)),
+                Err(e) => skip_or_fail(&c, e)?,
+            }
+        }
+        let hashes: BTreeSet<&str> = pins.values().map(String::as_str).collect();
+        let (first, rest): (Vec<_>, Vec<_>) = verified
+            .into_iter()
+            .partition(|(_, v)| hashes.contains(v.sha256()));
+        let mut reg = Registry::empty();
+        for (c, v) in first {
+            reg.add_candidate(&c, v, opts.isolation)?;
+        }
+        for (id, pin) in &pins {
+            match reg.entries.get(*id) {
+                Some(e) => {
+                    let m = &reg.modules[e.module];
+                    trust::check_pin(id, m.path(), m.sha256(), pin)?;
+                }
+                None => {
+                    return Err(
+                        match rest
+                            .iter()
+                            .find(|(_, v)| v.mentioned().iter().any(|m| m == id))
+                        {
+                            Some((_, v)) => PluginLoadError::PinMismatch {
+                                id: id.to_string(),
+                                file: v.path().to_path_buf(),
+                                expected: pin.clone(),
+                                actual: v.sha256().to_string(),
+                            },
+                            None => PluginLoadError::PinNotFound {
+                                id: id.to_string(),
+                                expected: pin.clone(),
+                            },
+                        },
+                    )
+                }
+            }
+        }
+        for (c, v) in rest {
+            reg.add_candidate(&c, v, opts.isolation)?;
         }
         Ok(reg)
     }
 
-    fn add_candidate(&mut self, c: &Candidate) -> Result<(), PluginLoadError> {
-        match self.add_file(&c.path) {
-            Err(e @ (PluginLoadError::NotAPlugin { .. } | PluginLoadError::Unloadable { .. }))
-                if !c.origin.is_explicit() =>
-            {
-                tracing::debug!(file = %c.path.display(), origin = c.origin.as_str(), "skipped: {e}");
-                Ok(())
-            }
-            other => other,
+    fn add_candidate(
+        &mut self,
+        c: &Candidate,
+        v: Verified,
+        isolation: Isolation,
+    ) -> Result<(), PluginLoadError> {
+        match LoadedModule::load_verified(v, Layout::ByVersion, isolation) {
+            Ok(module) => self.add_module(module),
+            Err(e) => skip_or_fail(c, e),
         }
     }
 
-    /// Loads one plugin file and registers its plugins.
+    /// Verifies and loads one plugin file (in-process) and registers its plugins.
     pub fn add_file(&mut self, path: &Path) -> Result<(), PluginLoadError> {
-        let module = LoadedModule::load(path)?;
+        self.add_module(LoadedModule::load(path)?)
+    }
+
+    fn add_module(&mut self, module: LoadedModule) -> Result<(), PluginLoadError> {
+        let path = module.path().to_path_buf();
+        let path = path.as_path();
         let bad = |reason: String| PluginLoadError::BadCatalogue {
             file: path.to_path_buf(),
             reason,
@@ -147,6 +246,7 @@ impl Registry {
         tracing::debug!(
             file = %path.display(),
             api = ?module.api_version(),
+            sha256 = module.sha256(),
             build = module.build_info().as_deref().unwrap_or("(API 1.0: no build info)"),
             plugins = fresh.len(),
             "loaded plugin file"
@@ -176,12 +276,14 @@ impl Registry {
         &self.modules
     }
 
-    /// Checks that the file exporting `id` has SHA-256 `expected_hex` (as a vehicle file
-    /// pins it). Call before constructing the plugin. The hash is of the file on disk now;
-    /// the world-writable refusal is what stops it being swapped between load and check.
+    /// Checks that the file exporting `id` had SHA-256 `expected_hex` (as a vehicle file
+    /// pins it). The hash is of the very bytes that were loaded, computed before they were.
+    /// [`Registry::load_with`] checks pins before loading; this is the check for a registry
+    /// loaded without them.
     pub fn verify_pin(&self, id: &str, expected_hex: &str) -> Result<(), PluginLoadError> {
         let entry = self.entry(id, None)?;
-        trust::verify_sha256(id, &entry.description.file, expected_hex)
+        let m = &self.modules[entry.module];
+        trust::check_pin(id, m.path(), m.sha256(), expected_hex)
     }
 
     /// Validates `params` for plugin `id` against its schema; the error names the

@@ -7,7 +7,10 @@
 //! 4. `../lib/seahelm/plugins` beside the executable (an installed layout).
 //!
 //! Folders 1–2 are *explicit*: a missing folder, or a `.so` in it that is not a Seahelm
-//! plugin, is an error. Folders 3–4 are *defaults*: missing is fine and foreign libraries are
+//! plugin, is an error — including an entry named `*.so` that is not a regular file (a
+//! folder, a FIFO, a dangling symlink, a symlink loop): it is listed here and refused by the
+//! loader, never skipped. Folders 3–4 are *defaults*: missing is fine, entries that are not
+//! regular files (after following symlinks) are not listed, and foreign libraries are
 //! skipped with a debug log line. Only files directly in a folder are considered, never
 //! sub-folders (so `target/release/deps` is never scanned).
 
@@ -113,9 +116,11 @@ impl SearchPath {
         &self.dirs
     }
 
-    /// Every `*.so` file directly in each folder, folders in order and files sorted by name
-    /// within a folder. A file reached twice (the same folder named twice, or a symlink) is
-    /// listed once, at its first place.
+    /// Every `*.so` entry directly in each folder, folders in order and entries sorted by
+    /// name within a folder. In an explicit folder every such entry is listed whatever its
+    /// type, for the loader to refuse what is not a regular file; in a default folder only
+    /// entries that are regular files (after following symlinks). A file reached twice (the
+    /// same folder named twice, or a symlink) is listed once, at its first place.
     pub fn candidates(&self) -> Result<Vec<Candidate>, PluginLoadError> {
         let mut out: Vec<Candidate> = Vec::new();
         let mut seen: Vec<PathBuf> = Vec::new();
@@ -133,10 +138,12 @@ impl SearchPath {
                     })
                 }
             };
+            let explicit = dir.origin.is_explicit();
             let mut files: Vec<PathBuf> = entries
                 .filter_map(|e| e.ok())
                 .map(|e| e.path())
-                .filter(|p| p.extension() == Some(OsStr::new("so")) && p.is_file())
+                // `is_file` follows links without opening: a FIFO is never opened here.
+                .filter(|p| p.extension() == Some(OsStr::new("so")) && (explicit || p.is_file()))
                 .collect();
             files.sort();
             for path in files {
@@ -204,6 +211,37 @@ mod tests {
             .map(|c| c.path.file_name().unwrap().to_string_lossy().into_owned())
             .collect();
         assert_eq!(names, ["a.so", "b.so"]);
+        std::fs::remove_dir_all(&dir).unwrap();
+    }
+
+    #[test]
+    fn non_files_named_so_are_listed_in_an_explicit_folder_only() {
+        let dir = std::env::temp_dir().join(format!("seahelm-search-kinds-{}", std::process::id()));
+        let _ = std::fs::remove_dir_all(&dir);
+        std::fs::create_dir_all(dir.join("dir.so")).unwrap();
+        std::fs::write(dir.join("a.so"), b"x").unwrap();
+        std::os::unix::fs::symlink(dir.join("missing"), dir.join("dangling.so")).unwrap();
+        let names = |sp: SearchPath| -> Vec<String> {
+            sp.candidates()
+                .unwrap()
+                .iter()
+                .filter(|c| c.path.starts_with(&dir))
+                .map(|c| c.path.file_name().unwrap().to_string_lossy().into_owned())
+                .collect()
+        };
+        assert_eq!(
+            names(SearchPath::only(std::slice::from_ref(&dir))),
+            ["a.so", "dangling.so", "dir.so"]
+        );
+        // As the executable's folder (a default), only the regular file.
+        assert_eq!(
+            names(SearchPath::from_parts(
+                &[],
+                None,
+                Some(&dir.join("seahelm"))
+            )),
+            ["a.so"]
+        );
         std::fs::remove_dir_all(&dir).unwrap();
     }
 

@@ -168,15 +168,36 @@ pub fn construct<B>(
     })
 }
 
-/// One line describing how this file was built.
+/// The word of [`build_info`] that says the file was built with `panic = "abort"`.
+pub const PANIC_ABORT: &str = "panic=abort";
+/// The word of [`build_info`] that says the file was built with `panic = "unwind"`.
+pub const PANIC_UNWIND: &str = "panic=unwind";
+
+/// One line describing how this file was built, as compiled into this crate (the panic
+/// strategy as this crate was built; [`export_plugins!`](crate::export_plugins) passes the
+/// plugin crate's own to [`build_info_of`] instead).
 pub fn build_info() -> RString {
+    build_info_of(cfg!(panic = "abort"))
+}
+
+/// One line describing how this file was built: API version, profile and panic strategy,
+/// e.g. `seahelm-plugin-api 1.1.0, release build, panic=unwind`. `panic_abort` is
+/// `cfg!(panic = "abort")` evaluated in the plugin's crate. The host reads the
+/// [`PANIC_ABORT`] / [`PANIC_UNWIND`] word: a `panic = "abort"` build cannot be contained
+/// inside the executive and is refused there.
+pub fn build_info_of(panic_abort: bool) -> RString {
     format!(
-        "seahelm-plugin-api {}, {} build",
+        "seahelm-plugin-api {}, {} build, {}",
         env!("CARGO_PKG_VERSION"),
         if cfg!(debug_assertions) {
             "debug"
         } else {
             "release"
+        },
+        if panic_abort {
+            PANIC_ABORT
+        } else {
+            PANIC_UNWIND
         }
     )
     .into()
@@ -230,7 +251,8 @@ macro_rules! export_plugins {
                 $crate::export::construct(FACTORIES, id, p, h, |f, p, c| f.new_effector(p, c))
             }
             extern "C" fn build_info() -> RString {
-                $crate::export::build_info()
+                // Evaluated here, in the plugin's own crate, with its own profile.
+                $crate::export::build_info_of(cfg!(panic = "abort"))
             }
 
             /// The module value, for in-process tests of this crate.

@@ -6,7 +6,7 @@ pub use seahelm_chain::build;
 pub use seahelm_flight::*;
 pub use seahelm_sim::scenario;
 
-use seahelm_host::{Registry, SearchPath};
+use seahelm_host::{LoadOptions, Registry, SearchPath};
 use seahelm_mission::Mission;
 use seahelm_sim::scenario::SimulatedVehicle;
 use seahelm_sim::Simulator;
@@ -43,7 +43,12 @@ pub fn run(opts: &RunOptions) -> Result<RunSummary, RunError> {
         None => mission.vehicle_path(&[])?,
     };
     let vehicle = Vehicle::load(&vehicle_path)?;
-    let registry = Registry::load(&SearchPath::standard(&opts.plugin_path))?;
+    // The vehicle's pins are given to the loader, so that a file that does not match its pin
+    // is refused before any of its code runs.
+    let registry = Registry::load_with(
+        &SearchPath::standard(&opts.plugin_path),
+        &LoadOptions::pinned(&vehicle.spec.plugin_pins),
+    )?;
     let flight = simulated(&mission, &vehicle, &registry, opts.seed)?;
     fly(&mission, &vehicle, flight, opts)
 }
