@@ -1,6 +1,8 @@
-//! A small, seeded, allocation-free random source: xoshiro256++ seeded through SplitMix64,
-//! with Gaussian samples by Box–Muller. Written here (not a crate) so that the simulator's
-//! noise stays bit-identical across dependency upgrades.
+//! The one seeded random source of the workspace: xoshiro256++ seeded through SplitMix64,
+//! with Gaussian samples by Box–Muller. Allocation-free. The simulator's sensor noise, the
+//! conformance suite's generated inputs and the allocation experiments all draw from it.
+//! Written here (not a crate) so that every stream stays bit-identical across dependency
+//! upgrades: a seed printed in a report reproduces every number drawn under it.
 
 /// xoshiro256++ (Blackman & Vigna 2019). Not cryptographic; period 2²⁵⁶ − 1.
 #[derive(Debug, Clone)]
@@ -32,6 +34,18 @@ impl Rng {
         Rng { s, spare: None }
     }
 
+    /// A generator for one named purpose (a conformance check, an experiment): the stream is
+    /// the FNV-1a hash of `purpose`, so a purpose's draws do not depend on which other
+    /// purposes ran before it under the same seed.
+    pub fn for_purpose(seed: u64, purpose: &str) -> Rng {
+        let mut h: u64 = 0xcbf2_9ce4_8422_2325;
+        for b in purpose.bytes() {
+            h ^= u64::from(b);
+            h = h.wrapping_mul(0x0100_0000_01b3);
+        }
+        Rng::new(seed, h)
+    }
+
     #[inline]
     pub fn next_u64(&mut self) -> u64 {
         let s = &mut self.s;
@@ -50,6 +64,17 @@ impl Rng {
     #[inline]
     pub fn uniform(&mut self) -> f64 {
         (self.next_u64() >> 11) as f64 * (1.0 / (1u64 << 53) as f64)
+    }
+
+    /// Uniform in [lo, hi).
+    #[inline]
+    pub fn range(&mut self, lo: f64, hi: f64) -> f64 {
+        lo + (hi - lo) * self.uniform()
+    }
+
+    /// Uniform index in 0..n (0 when n is 0). The modulo bias is below n / 2⁶⁴.
+    pub fn index(&mut self, n: usize) -> usize {
+        (self.next_u64() % n.max(1) as u64) as usize
     }
 
     /// Standard normal N(0, 1).
@@ -90,6 +115,42 @@ mod tests {
         let xc: Vec<u64> = (0..8).map(|_| c.next_u64()).collect();
         assert_eq!(xa, xb);
         assert_ne!(xa, xc);
+    }
+
+    #[test]
+    fn xoshiro256pp_matches_the_reference_sequence() {
+        // State set directly to 1, 2, 3, 4. The first output by hand:
+        // rotl(1 + 4, 23) + 1 = 5·2²³ + 1 = 41943041; the second from an independent
+        // (Python) transcription of Blackman & Vigna's xoshiro256plusplus.c.
+        let mut r = Rng {
+            s: [1, 2, 3, 4],
+            spare: None,
+        };
+        assert_eq!(r.next_u64(), 41_943_041);
+        assert_eq!(r.next_u64(), 58_720_359);
+    }
+
+    #[test]
+    fn splitmix64_seeding_matches_the_reference_sequence() {
+        // SplitMix64 from state 0 (Vigna's splitmix64.c): the seeding's first two words.
+        let mut x = 0u64;
+        assert_eq!(splitmix64(&mut x), 0xe220_a839_7b1d_cdaf);
+        assert_eq!(splitmix64(&mut x), 0x6e78_9e6a_a1b9_65f4);
+    }
+
+    #[test]
+    fn purposes_are_independent_streams_and_ranges_stay_inside() {
+        let mut a = Rng::for_purpose(42, "finite_outputs");
+        let mut b = Rng::for_purpose(42, "finite_outputs");
+        let mut c = Rng::for_purpose(42, "deterministic");
+        let (x, y, z) = (a.range(-3.0, 5.0), b.range(-3.0, 5.0), c.range(-3.0, 5.0));
+        assert_eq!(x, y);
+        assert_ne!(x, z);
+        for _ in 0..1000 {
+            assert!((-3.0..5.0).contains(&a.range(-3.0, 5.0)));
+            assert!(a.index(7) < 7);
+        }
+        assert_eq!(a.index(0), 0);
     }
 
     #[test]

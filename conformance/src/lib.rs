@@ -16,7 +16,6 @@ pub mod child;
 pub mod describe;
 pub mod probe;
 pub mod report;
-pub mod rng;
 mod runner;
 pub mod signals;
 pub mod subject;

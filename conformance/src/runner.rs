@@ -202,7 +202,7 @@ fn random_seed() -> u64 {
         .duration_since(std::time::UNIX_EPOCH)
         .map(|d| d.as_nanos() as u64)
         .unwrap_or(0);
-    let mut r = super::rng::Rng::new(t ^ (u64::from(std::process::id()) << 32));
+    let mut r = seahelm_common::rng::Rng::new(t, u64::from(std::process::id()));
     r.next_u64() % 1_000_000_000
 }
 

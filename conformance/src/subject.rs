@@ -5,8 +5,8 @@
 //! Inputs are generated in physically sensible ranges (docs/CONFORMANCE.md, "Sweeps"): a
 //! valid input is one an executive could really pass, so an error on it is a failure.
 
-use super::rng::Rng;
 use abi_stable::std_types::{ROption, RResult};
+use seahelm_common::rng::Rng;
 use seahelm_host::{finite, LoadedModule};
 use seahelm_plugin_api::*;
 use seahelm_vehicle::Vehicle;

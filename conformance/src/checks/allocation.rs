@@ -4,8 +4,8 @@
 
 use super::super::child::Ctx;
 use super::super::report::CheckResult;
-use super::super::rng::Rng;
 use super::super::subject::{ah1_problem, wrench_of, AllocatorSubject, Subject, AH1_BOUND_N};
+use seahelm_common::rng::Rng;
 use seahelm_plugin_api::*;
 
 const DOF: [&str; 6] = ["X", "Y", "Z", "K", "M", "N"];
@@ -75,7 +75,7 @@ pub fn feasible_reproduced(ctx: &Ctx) -> CheckResult {
         Ok(a) => a,
         Err(r) => return r,
     };
-    let mut rng = Rng::for_check(ctx.seed, C);
+    let mut rng = Rng::for_purpose(ctx.seed, C);
     let p0 = ah1_problem(AH1_BOUND_N);
     let trials = ctx.sweep / 2 + 1;
     for k in 0..trials {
@@ -112,7 +112,7 @@ pub fn infeasible_bounded(ctx: &Ctx) -> CheckResult {
         Ok(a) => a,
         Err(r) => return r,
     };
-    let mut rng = Rng::for_check(ctx.seed, C);
+    let mut rng = Rng::for_purpose(ctx.seed, C);
     let p0 = ah1_problem(AH1_BOUND_N);
     let trials = ctx.sweep / 2 + 1;
     for k in 0..trials {
@@ -147,7 +147,7 @@ pub fn unavailable_zero(ctx: &Ctx) -> CheckResult {
         Ok(a) => a,
         Err(r) => return r,
     };
-    let mut rng = Rng::for_check(ctx.seed, C);
+    let mut rng = Rng::for_purpose(ctx.seed, C);
     let p0 = ah1_problem(AH1_BOUND_N);
     for off in 0..p0.n as usize {
         let mut p = p0;
@@ -191,7 +191,7 @@ pub fn dof_selection(ctx: &Ctx) -> CheckResult {
         Ok(a) => a,
         Err(r) => return r,
     };
-    let mut rng = Rng::for_check(ctx.seed, C);
+    let mut rng = Rng::for_purpose(ctx.seed, C);
     let mut p0 = ah1_problem(AH1_BOUND_N);
     // Roll and pitch left to the vehicle's static stability, as (22) allows.
     p0.dof_selected = [true, true, true, false, false, true];

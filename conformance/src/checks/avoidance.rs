@@ -3,15 +3,15 @@
 
 use super::super::child::Ctx;
 use super::super::report::CheckResult;
-use super::super::rng::Rng;
 use super::super::subject::{rr, AvoidanceSubject, Subject, AVOIDANCE_BLANK};
 use abi_stable::std_types::ROption;
+use seahelm_common::rng::Rng;
 use seahelm_plugin_api::*;
 
 fn setup(ctx: &Ctx, check: &str) -> Result<(AvoidanceSubject, Vec<AvoidanceInput>), CheckResult> {
     let mut a = AvoidanceSubject::construct(ctx.module, ctx.id, "{}")
         .map_err(|e| CheckResult::fail(check, format!("cannot construct with defaults: {e}")))?;
-    let mut rng = Rng::for_check(ctx.seed, check);
+    let mut rng = Rng::for_purpose(ctx.seed, check);
     let mut seq = a
         .inputs(&mut rng, ctx.role, ctx.sweep)
         .map_err(|e| CheckResult::fail(check, format!("could not prepare inputs: {e}")))?;

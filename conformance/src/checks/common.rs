@@ -4,8 +4,8 @@ use super::super::child::Ctx;
 use super::super::describe::invalid_cases;
 use super::super::probe::Probe;
 use super::super::report::{CheckResult, Outcome};
-use super::super::rng::Rng;
 use super::super::subject::Subject;
+use seahelm_common::rng::Rng;
 use seahelm_plugin_api::{ErrorKind, PluginError};
 use std::time::{Duration, Instant};
 
@@ -44,7 +44,7 @@ fn inputs<S: Subject>(
     check: &str,
     n: usize,
 ) -> Result<Vec<S::In>, CheckResult> {
-    let mut rng = Rng::for_check(ctx.seed, check);
+    let mut rng = Rng::for_purpose(ctx.seed, check);
     s.inputs(&mut rng, ctx.role, n)
         .map_err(|e| CheckResult::fail(check, format!("could not prepare inputs: {e}")))
 }

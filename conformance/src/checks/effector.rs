@@ -2,8 +2,8 @@
 
 use super::super::child::Ctx;
 use super::super::report::CheckResult;
-use super::super::rng::Rng;
 use super::super::subject::{rr, EffectorSubject, Subject};
+use seahelm_common::rng::Rng;
 use seahelm_plugin_api::*;
 
 fn setup(ctx: &Ctx, check: &str) -> Result<(EffectorSubject, [f64; 2]), CheckResult> {
@@ -28,7 +28,7 @@ pub fn inverse_roundtrip(ctx: &Ctx) -> CheckResult {
         Ok(x) => x,
         Err(r) => return r,
     };
-    let mut rng = Rng::for_check(ctx.seed, C);
+    let mut rng = Rng::for_purpose(ctx.seed, C);
     let mut worst: f64 = 0.0;
     for k in 0..ctx.sweep {
         let fl = flow(&mut rng);
@@ -65,7 +65,7 @@ pub fn bounds(ctx: &Ctx) -> CheckResult {
         Ok(x) => x,
         Err(r) => return r,
     };
-    let mut rng = Rng::for_check(ctx.seed, C);
+    let mut rng = Rng::for_purpose(ctx.seed, C);
     let slack = 1e-9 * (1.0 + lo.abs() + hi.abs());
     for k in 0..ctx.sweep {
         let fl = flow(&mut rng);

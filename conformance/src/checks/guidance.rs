@@ -4,10 +4,10 @@
 
 use super::super::child::Ctx;
 use super::super::report::CheckResult;
-use super::super::rng::Rng;
 use super::super::subject::{random_constraints, GuidanceSubject, Subject};
 use super::common::show;
 use abi_stable::std_types::ROption;
+use seahelm_common::rng::Rng;
 use seahelm_plugin_api::*;
 use std::f64::consts::PI;
 
@@ -70,7 +70,7 @@ fn course(input: &GuidanceInput, out: &PlaneOutput) -> Option<f64> {
 
 pub fn heading_along_track(ctx: &Ctx) -> CheckResult {
     const C: &str = "guidance_heading_along_track";
-    let mut rng = Rng::for_check(ctx.seed, C);
+    let mut rng = Rng::for_purpose(ctx.seed, C);
     let trials = (ctx.sweep / 10).max(5);
     let mut worst: f64 = 0.0;
     for k in 0..trials {
@@ -110,7 +110,7 @@ pub fn heading_along_track(ctx: &Ctx) -> CheckResult {
 
 pub fn range_to_go_falls(ctx: &Ctx) -> CheckResult {
     const C: &str = "guidance_range_to_go_falls";
-    let mut rng = Rng::for_check(ctx.seed, C);
+    let mut rng = Rng::for_purpose(ctx.seed, C);
     let trials = (ctx.sweep / 25).max(3);
     for k in 0..trials {
         let mut g = match construct(ctx, C) {
@@ -162,7 +162,7 @@ pub fn respects_limits(ctx: &Ctx) -> CheckResult {
         Ok(g) => g,
         Err(r) => return r,
     };
-    let mut rng = Rng::for_check(ctx.seed, C);
+    let mut rng = Rng::for_purpose(ctx.seed, C);
     let mut seq = match g.inputs(&mut rng, ctx.role, ctx.sweep) {
         Ok(v) => v,
         Err(e) => return CheckResult::fail(C, format!("could not prepare inputs: {e}")),
@@ -222,7 +222,7 @@ pub fn writes_own_plane(ctx: &Ctx) -> CheckResult {
         Ok(g) => g,
         Err(r) => return r,
     };
-    let mut rng = Rng::for_check(ctx.seed, C);
+    let mut rng = Rng::for_purpose(ctx.seed, C);
     let seq = match g.inputs(&mut rng, ctx.role, ctx.sweep) {
         Ok(v) => v,
         Err(e) => return CheckResult::fail(C, format!("could not prepare inputs: {e}")),

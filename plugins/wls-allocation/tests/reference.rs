@@ -31,7 +31,7 @@ fn solve(p: &AllocationProblem, gamma: f64) -> AllocationResult {
 
 #[test]
 fn matches_an_interior_point_qp_solution_on_random_problems() {
-    let mut rng = Rng::new(0x5eed_a110c);
+    let mut rng = Rng::new(0x5eed_a110c, 0);
     let mut worst: f64 = 0.0;
     let mut saturated = 0;
     let mut checked = 0;
@@ -67,19 +67,19 @@ fn matches_an_interior_point_qp_solution_on_random_problems() {
 
 #[test]
 fn a_feasible_demand_is_reproduced_as_the_weighted_pseudo_inverse_does() {
-    let mut rng = Rng::new(42);
+    let mut rng = Rng::new(42, 0);
     for (name, base) in [("AH-1", ah1()), ("Autosub5", autosub5())] {
         for _ in 0..20 {
             let mut p = base;
             // Unequal weights: Autosub5 is redundant in {X, M, N}, so (20) depends on them,
             // and the match below pins the convention W_u² = W.
             for i in 0..p.n as usize {
-                p.weights[i] = rng.uniform(0.2, 5.0);
+                p.weights[i] = rng.range(0.2, 5.0);
             }
             // A demand made from forces well inside the bounds is feasible.
             let mut f = [0.0; MAX_EFFECTORS];
             for i in 0..p.n as usize {
-                f[i] = 0.5 * rng.uniform(p.force_min_n[i], p.force_max_n[i]);
+                f[i] = 0.5 * rng.range(p.force_min_n[i], p.force_max_n[i]);
             }
             for d in 0..6 {
                 p.demand[d] = (0..p.n as usize).map(|i| p.tcm_columns[i][d] * f[i]).sum();
@@ -167,7 +167,7 @@ fn achieved_is_t_times_f_over_all_six_dofs() {
 #[test]
 fn under_saturation_wls_has_no_more_priority_weighted_error_than_pseudo_inverse_and_clamp() {
     // One generator for both geometries, in this order: docs/GNC.md reports the same trial.
-    let mut rng = Rng::new(7);
+    let mut rng = Rng::new(7, 0);
     for (name, base, amplitude) in [
         ("AH-1", ah1(), AH1_AMPLITUDE),
         ("Autosub5", autosub5(), AS5_AMPLITUDE),

@@ -24,7 +24,7 @@ pub struct Row {
 pub fn run(cfg: &Saturation, registry: &Registry) -> Result<Vec<Row>, FlyError> {
     let mut rows = Vec::new();
     for solver in &cfg.solvers {
-        let mut rng = Rng::new(cfg.seed);
+        let mut rng = Rng::new(cfg.seed, 0);
         for g in &cfg.geometries {
             let vehicle = Vehicle::load(vehicle_file(g))
                 .map_err(|e| FlyError(format!("allocation_saturation: {e}")))?;

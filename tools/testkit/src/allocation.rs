@@ -68,23 +68,8 @@ pub fn geometry(name: &str, tcm_columns: &[[f64; 6]]) -> Option<(AllocationProbl
 /// Names accepted by [`geometry`].
 pub const GEOMETRIES: &[&str] = &["ah1", "autosub5"];
 
-/// xorshift64*: a seeded generator, so every random test is reproducible.
-pub struct Rng(u64);
-
-impl Rng {
-    pub fn new(seed: u64) -> Rng {
-        Rng(seed.max(1))
-    }
-    pub fn next_f64(&mut self) -> f64 {
-        self.0 ^= self.0 >> 12;
-        self.0 ^= self.0 << 25;
-        self.0 ^= self.0 >> 27;
-        (self.0.wrapping_mul(0x2545_F491_4F6C_DD1D) >> 11) as f64 / (1u64 << 53) as f64
-    }
-    pub fn uniform(&mut self, lo: f64, hi: f64) -> f64 {
-        lo + (hi - lo) * self.next_f64()
-    }
-}
+/// The workspace's one seeded generator, so every random test is reproducible.
+pub use seahelm_common::rng::Rng;
 
 /// Indices of the available effectors.
 pub fn available(p: &AllocationProblem) -> Vec<usize> {
@@ -150,7 +135,7 @@ pub fn effort(p: &AllocationProblem, f: &[f64; MAX_EFFECTORS]) -> f64 {
 /// give in each DOF, so that most are infeasible in several DOFs at once.
 pub fn saturating_demands(amplitude: [f64; 6], count: usize, rng: &mut Rng) -> Vec<[f64; 6]> {
     (0..count)
-        .map(|_| amplitude.map(|a| rng.uniform(-a, a)))
+        .map(|_| amplitude.map(|a| rng.range(-a, a)))
         .collect()
 }
 

@@ -36,17 +36,17 @@ pub fn random_problem(rng: &mut Rng, n: usize) -> AllocationProblem {
     p.n = n as u32;
     for i in 0..n {
         for d in 0..6 {
-            p.tcm_columns[i][d] = rng.uniform(-1.0, 1.0);
+            p.tcm_columns[i][d] = rng.range(-1.0, 1.0);
         }
-        p.available[i] = rng.next_f64() > 0.25;
-        p.force_min_n[i] = -rng.uniform(5.0, 50.0);
-        p.force_max_n[i] = rng.uniform(5.0, 50.0);
-        p.weights[i] = rng.uniform(0.5, 2.0);
+        p.available[i] = rng.uniform() > 0.25;
+        p.force_min_n[i] = -rng.range(5.0, 50.0);
+        p.force_max_n[i] = rng.range(5.0, 50.0);
+        p.weights[i] = rng.range(0.5, 2.0);
     }
     for d in 0..6 {
-        p.dof_selected[d] = rng.next_f64() > 0.3;
-        p.dof_priority[d] = rng.uniform(0.2, 5.0);
-        p.demand[d] = rng.uniform(-80.0, 80.0);
+        p.dof_selected[d] = rng.uniform() > 0.3;
+        p.dof_priority[d] = rng.range(0.2, 5.0);
+        p.demand[d] = rng.range(-80.0, 80.0);
     }
     if !p.dof_selected.iter().any(|&s| s) {
         p.dof_selected[0] = true;
