@@ -12,6 +12,10 @@
 //!    the integral cross-track gain of (9) (`integral_gain_per_s`), which the mission switches
 //!    on or off. When the mission turns it on and the vehicle gives no gain,
 //!    [`DEFAULT_K_ICT`] is used.
+//!
+//! A fallback is built by the same rule from its **own** slot, `fallback: {plugin, params}`
+//! (its defaults where `params` is absent), never from the primary's parameters; the
+//! mission-level settings of 3 and 4 reach it as they reach any plugin that declares them.
 
 use crate::{AllocationConfig, Chain, ChainParts, EffectorSlot, Slot};
 use seahelm_host::{PluginLoadError, Registry};
@@ -34,11 +38,22 @@ fn declares(registry: &Registry, id: &str, param: &str) -> bool {
 /// Parameters of guidance mode `id` for this vehicle and mission.
 pub fn mode_params(vehicle: &Vehicle, plan: &Plan, registry: &Registry, id: &str) -> Value {
     let g = &vehicle.spec.guidance;
-    let mut p = [&g.frontal, &g.vertical, &g.horizontal]
+    let own = [&g.frontal, &g.vertical, &g.horizontal]
         .into_iter()
         .find(|s| s.plugin == id)
         .map(|s| s.params.clone())
         .unwrap_or_default();
+    with_mission_settings(plan, registry, id, own)
+}
+
+/// `own` (a slot's or a fallback's parameters) with the mission's guidance settings for
+/// mode `id`.
+fn with_mission_settings(
+    plan: &Plan,
+    registry: &Registry,
+    id: &str,
+    mut p: Map<String, Value>,
+) -> Value {
     if declares(registry, id, "look_ahead_m") {
         p.insert("look_ahead_m".into(), json!(plan.guidance.look_ahead_m));
     }
@@ -135,14 +150,16 @@ pub fn chain(vehicle: &Vehicle, plan: &Plan, registry: &Registry) -> Result<Chai
             .find(|s| &s.plugin == id)
             .and_then(|s| s.fallback.clone());
         if let Some(fb) = fallback {
-            if registry.get(&fb).map(|d| d.role) != role {
+            let fid = &fb.plugin;
+            if registry.get(fid).map(|d| d.role) != role {
                 return Err(BuildError::Config(format!(
-                    "{}: guidance fallback `{fb}` of `{id}` must serve the same plane",
+                    "{}: guidance fallback `{fid}` of `{id}` must serve the same plane",
                     vehicle.spec.name
                 )));
             }
-            let f = registry.new_guidance(&fb, &mode_params(vehicle, plan, registry, &fb))?;
-            slot = slot.with_fallback(fb, f);
+            let p = with_mission_settings(plan, registry, fid, fb.params.clone());
+            let f = registry.new_guidance(fid, &p)?;
+            slot = slot.with_fallback(fid.clone(), f);
         }
         modes.push(slot);
     }
@@ -154,7 +171,8 @@ pub fn chain(vehicle: &Vehicle, plan: &Plan, registry: &Registry) -> Result<Chai
             registry.new_regulator(&s.plugin, &slot_params(s))?,
         );
         if let Some(fb) = &s.fallback {
-            slot = slot.with_fallback(fb.clone(), registry.new_regulator(fb, &slot_params(s))?);
+            let f = registry.new_regulator(&fb.plugin, &Value::Object(fb.params.clone()))?;
+            slot = slot.with_fallback(fb.plugin.clone(), f);
         }
         Ok(slot)
     };
@@ -182,12 +200,13 @@ pub fn chain(vehicle: &Vehicle, plan: &Plan, registry: &Registry) -> Result<Chai
         let mut slot = Slot::new(role, s.plugin.clone(), inst);
         if let Some(fb) = &s.fallback {
             let own = seahelm_vehicle::PluginSlot {
-                plugin: fb.clone(),
-                params: Map::new(),
+                plugin: fb.plugin.clone(),
+                params: fb.params.clone(),
                 fallback: None,
             };
-            let p = avoidance_params(plan, registry, fb, &own);
-            slot = slot.with_fallback(fb.clone(), registry.new_avoidance(fb, &p)?);
+            let p = avoidance_params(plan, registry, &fb.plugin, &own);
+            let f = registry.new_avoidance(&fb.plugin, &p)?;
+            slot = slot.with_fallback(fb.plugin.clone(), f);
         }
         if deliberate {
             deliberative.push(slot);
@@ -203,8 +222,8 @@ pub fn chain(vehicle: &Vehicle, plan: &Plan, registry: &Registry) -> Result<Chai
         registry.new_allocator(&a.plugin, &slot_params(a))?,
     );
     if let Some(fb) = &a.fallback {
-        // The fallback takes its own defaults: the primary's parameters may not fit it.
-        allocator = allocator.with_fallback(fb.clone(), registry.new_allocator(fb, &Value::Null)?);
+        let f = registry.new_allocator(&fb.plugin, &Value::Object(fb.params.clone()))?;
+        allocator = allocator.with_fallback(fb.plugin.clone(), f);
     }
 
     if vehicle.effectors.len() > MAX_EFFECTORS {

@@ -94,7 +94,9 @@ pub struct ChainOutput {
     pub fixed: Wrench,
     /// Actuator commands u* after h⁻¹ and the clamp of (21); 0 for unavailable effectors.
     pub commands: [f64; MAX_EFFECTORS],
-    /// A stage has no working plugin left (its safe output was used).
+    /// A stage needed on this tick has no working plugin left (its safe output was used):
+    /// the helm's `plugin` health check trips on it, and without one the helm's default
+    /// countermeasure is the emergency.
     pub plugin_failed: bool,
 }
 
@@ -342,10 +344,14 @@ impl Chain {
             let (lo, hi) = r.unwrap_or((0.0, 0.0));
             self.problem.force_min_n[i] = lo;
             self.problem.force_max_n[i] = hi;
-            if e.model.state() == SlotState::Failed && self.problem.available[i] {
-                self.problem.available[i] = false;
-                self.problem.configuration_epoch += 1;
+            // A failed model stays failed: the flag is raised on every tick, like any other
+            // stage that has no working plugin left.
+            if e.model.state() == SlotState::Failed {
                 failed = true;
+                if self.problem.available[i] {
+                    self.problem.available[i] = false;
+                    self.problem.configuration_epoch += 1;
+                }
             }
         }
         // A stuck effector still pushes: the others are asked for τ_d − τ_f (fdi.rs).

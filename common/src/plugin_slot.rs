@@ -1,7 +1,15 @@
 //! A plugin chosen for a slot of the chain, as a vehicle file or a mission writes it.
+//!
+//! One rule for every kind of slot that can have a fallback (guidance modes, regulators,
+//! avoidance strategies, allocation): the fallback is written
+//! `fallback: {plugin: ID, params: {...}}` and is constructed from **its own** `params` over
+//! its own defaults, never from the primary's. `fallback: ID` is short for
+//! `fallback: {plugin: ID}` (the fallback's defaults). Mission-level settings that the
+//! executive passes to every plugin declaring them (a guidance mode's look-ahead, an
+//! avoidance strategy's no-go zones) reach the fallback too.
 
 use schemars::JsonSchema;
-use serde::{Deserialize, Serialize};
+use serde::{Deserialize, Deserializer, Serialize};
 use serde_json::{Map, Value};
 use std::collections::BTreeMap;
 
@@ -13,7 +21,104 @@ pub struct PluginSlot {
     #[serde(default)]
     #[schemars(with = "BTreeMap<String, Value>")]
     pub params: Map<String, Value>,
-    /// Plugin id to use if this one faults.
+    /// The plugin that takes over if this one faults, with its own parameters:
+    /// `{plugin: ID, params: {...}}`, or just `ID` for its defaults. Never given the
+    /// primary's parameters.
     #[serde(default)]
-    pub fallback: Option<String>,
+    pub fallback: Option<Fallback>,
+}
+
+/// The fallback of a slot: a plugin id and the fallback's own parameters (its defaults where
+/// absent). Written as a mapping `{plugin, params}` or as the bare id.
+#[derive(Debug, Clone, PartialEq, Serialize, JsonSchema)]
+#[schemars(with = "FallbackForm")]
+pub struct Fallback {
+    pub plugin: String,
+    pub params: Map<String, Value>,
+}
+
+impl Fallback {
+    /// A fallback on its own defaults.
+    pub fn id(plugin: impl Into<String>) -> Fallback {
+        Fallback {
+            plugin: plugin.into(),
+            params: Map::new(),
+        }
+    }
+}
+
+/// The two ways of writing a [`Fallback`] (for the schema).
+#[derive(Deserialize, JsonSchema)]
+#[serde(untagged)]
+#[allow(dead_code)] // read through `Fallback`'s own deserializer
+enum FallbackForm {
+    /// The fallback's plugin id; it runs on its own defaults.
+    Id(String),
+    /// The fallback's plugin id and its own parameters.
+    Full(FallbackSpec),
+}
+
+/// `{plugin, params}` of a fallback.
+#[derive(Deserialize, JsonSchema)]
+#[serde(deny_unknown_fields)]
+struct FallbackSpec {
+    /// Plugin id of the fallback.
+    plugin: String,
+    /// The fallback's own parameters (its defaults where absent).
+    #[serde(default)]
+    #[schemars(with = "BTreeMap<String, Value>")]
+    params: Map<String, Value>,
+}
+
+impl<'de> Deserialize<'de> for Fallback {
+    fn deserialize<D: Deserializer<'de>>(d: D) -> Result<Fallback, D::Error> {
+        struct V;
+        impl<'de> serde::de::Visitor<'de> for V {
+            type Value = Fallback;
+            fn expecting(&self, f: &mut std::fmt::Formatter) -> std::fmt::Result {
+                f.write_str("a plugin id, or a mapping {plugin: ID, params: {...}}")
+            }
+            fn visit_str<E: serde::de::Error>(self, s: &str) -> Result<Fallback, E> {
+                Ok(Fallback::id(s))
+            }
+            fn visit_map<A: serde::de::MapAccess<'de>>(self, m: A) -> Result<Fallback, A::Error> {
+                let s = FallbackSpec::deserialize(serde::de::value::MapAccessDeserializer::new(m))?;
+                Ok(Fallback {
+                    plugin: s.plugin,
+                    params: s.params,
+                })
+            }
+        }
+        d.deserialize_any(V)
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn a_fallback_is_an_id_or_a_mapping_with_its_own_params() {
+        let bare: PluginSlot =
+            serde_json::from_str(r#"{"plugin": "a", "params": {"k": 1}, "fallback": "b"}"#)
+                .unwrap();
+        assert_eq!(bare.fallback, Some(Fallback::id("b")));
+        let full: PluginSlot = serde_json::from_str(
+            r#"{"plugin": "a", "fallback": {"plugin": "b", "params": {"k": 2}}}"#,
+        )
+        .unwrap();
+        let fb = full.fallback.unwrap();
+        assert_eq!(
+            (fb.plugin.as_str(), &fb.params["k"]),
+            ("b", &Value::from(2))
+        );
+        let e = serde_json::from_str::<PluginSlot>(
+            r#"{"plugin": "a", "fallback": {"plugin": "b", "param": {}}}"#,
+        )
+        .unwrap_err();
+        assert!(e.to_string().contains("param"), "{e}");
+        let e =
+            serde_json::from_str::<PluginSlot>(r#"{"plugin": "a", "fallback": 3}"#).unwrap_err();
+        assert!(e.to_string().contains("a plugin id, or a mapping"), "{e}");
+    }
 }

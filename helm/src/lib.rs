@@ -183,7 +183,7 @@ impl Helm {
         Helm {
             main,
             abort,
-            health: Health::new(&plan.health),
+            health: Health::new(&plan.effective_health()),
             policy: plan.recommendation_policy,
             paths,
             modes: plan.modes.clone(),

@@ -202,6 +202,24 @@ pub struct HealthCheck {
     pub at: Location,
 }
 
+impl HealthCheck {
+    /// The `plugin` check the helm runs when a mission declares none: a slot of the chain
+    /// with no working plugin left (its plugin faulted and no fallback took over) raises the
+    /// emergency at once (no debounce). A vehicle never flies on without a stage of its chain.
+    pub fn default_plugin() -> HealthCheck {
+        use crate::fields::health as H;
+        HealthCheck {
+            name: "plugin (default)".to_string(),
+            kind: CheckKind::Plugin,
+            action: Action::Emergency,
+            debounce_s: 0.0,
+            clear_after_s: H::CLEAR_AFTER.default_value().unwrap_or(0.0),
+            escalate_after_s: None,
+            at: Location::UNKNOWN,
+        }
+    }
+}
+
 #[derive(Debug, Clone, PartialEq)]
 pub enum CheckKind {
     MaxDepth {
@@ -294,6 +312,22 @@ impl Plan {
                 self.health.push(d.clone());
             }
         }
+    }
+
+    /// Whether the mission declares a `plugin` health check (otherwise the helm runs
+    /// [`HealthCheck::default_plugin`]).
+    pub fn declares_plugin_check(&self) -> bool {
+        self.health.iter().any(|h| h.kind == CheckKind::Plugin)
+    }
+
+    /// The health checks the helm runs: the mission's own, then
+    /// [`HealthCheck::default_plugin`] when the mission declares no `plugin` check.
+    pub fn effective_health(&self) -> Vec<HealthCheck> {
+        let mut checks = self.health.clone();
+        if !self.declares_plugin_check() {
+            checks.push(HealthCheck::default_plugin());
+        }
+        checks
     }
 
     /// Every behaviour in the main tree and the abort branch, depth first.

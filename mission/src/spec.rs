@@ -784,7 +784,10 @@ pub enum CheckSpec {
     Navigation(NavigationCheckSpec),
     /// Trips while one of the listed effectors (default: any) is unavailable.
     Actuators(ActuatorCheckSpec),
-    /// Trips while a plugin reports a fault.
+    /// Trips while a slot of the chain has no working plugin left: its plugin faulted and no
+    /// fallback took over (a fault that a fallback absorbs is an event, not a trip). A mission
+    /// without a `plugin` check gets one with action `emergency` and no debounce: the vehicle
+    /// never flies on without a stage of its chain.
     Plugin(EmptySpec),
     /// Trips when mission time exceeds `limit`.
     MissionTimeout(MissionTimeoutSpec),

@@ -276,12 +276,18 @@ pub fn run(cli: &Cli, args: &Args) -> Status {
                 .map_err(|e| e.to_string())
                 .and_then(|v| {
                     crate::run::build::chain(&v, &m.plan, &registry)
-                        .map(|_| ())
+                        .map(|_| v)
                         .map_err(|e| e.to_string())
                 });
-            if let Err(e) = built {
-                eprintln!("{}: error: {e}", args.mission.display());
-                return Status::BadInput;
+            let vehicle = match built {
+                Ok(v) => v,
+                Err(e) => {
+                    eprintln!("{}: error: {e}", args.mission.display());
+                    return Status::BadInput;
+                }
+            };
+            for w in unguarded_slots(&vehicle, &m.plan) {
+                eprintln!("{}: warning: {w}", args.mission.display());
             }
             super::print_stdout(&format!(
                 "{}: mission {} on {} is ready: {} behaviours, {} health checks, every plugin constructed",
@@ -301,6 +307,51 @@ pub fn run(cli: &Cli, args: &Args) -> Status {
             Status::BadInput
         }
     }
+}
+
+/// One warning for every slot whose plugin is outside the standard catalogue (`seahelm.*`)
+/// and has neither a fallback nor a mission `plugin` health check: a fault of it raises the
+/// default countermeasure, the emergency. A warning, not an error: that may be intended.
+pub fn unguarded_slots(vehicle: &Vehicle, plan: &crate::mission::Plan) -> Vec<String> {
+    if plan.declares_plugin_check() {
+        return Vec::new();
+    }
+    let standard = |id: &str| id.starts_with(super::reference::STANDARD_PREFIX);
+    let s = &vehicle.spec;
+    let mut slots: Vec<(String, &str, bool)> = Vec::new();
+    let g = [
+        &s.guidance.frontal,
+        &s.guidance.vertical,
+        &s.guidance.horizontal,
+    ];
+    for id in &plan.modes {
+        let fallback = g.iter().any(|v| &v.plugin == id && v.fallback.is_some());
+        slots.push(("guidance".to_string(), id, fallback));
+    }
+    for (role, v) in [
+        ("regulator.velocity", &s.regulators.velocity),
+        ("regulator.orientation", &s.regulators.orientation),
+        ("allocation", &s.allocation),
+    ] {
+        slots.push((role.to_string(), &v.plugin, v.fallback.is_some()));
+    }
+    for v in s.avoidance.iter().chain(&plan.avoidance_strategies) {
+        slots.push(("avoidance".to_string(), &v.plugin, v.fallback.is_some()));
+    }
+    for e in &vehicle.effectors {
+        slots.push((format!("effector.{}", e.name), &e.model_id, false));
+    }
+    slots
+        .into_iter()
+        .filter(|(_, id, fallback)| !standard(id) && !fallback)
+        .map(|(role, id, _)| {
+            format!(
+                "{role}: `{id}` is outside the standard catalogue and has no fallback, and the \
+                 mission declares no `plugin` health check: if it faults, the helm raises the \
+                 emergency (add a `fallback` in the vehicle file or a `plugin` health check)"
+            )
+        })
+        .collect()
 }
 
 /// `path` relative to the working folder when it lies below it (what the operator typed is
