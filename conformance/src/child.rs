@@ -85,7 +85,14 @@ pub const ROLES: [PluginRole; 9] = [
 /// Runs the child. The results are on stdout; the process exits 0 when it gets to the end.
 pub fn run(args: &ChildArgs) {
     super::signals::install();
-    let module = match LoadedModule::load(&args.file) {
+    // A plugin file is a path: a bare `libfoo.so` is the one in the current folder, never a
+    // library of the loader's search path.
+    let file = if args.file.is_absolute() || args.file.starts_with(".") {
+        args.file.clone()
+    } else {
+        std::path::Path::new(".").join(&args.file)
+    };
+    let module = match LoadedModule::load(&file) {
         Ok(m) => m,
         Err(e) => {
             let abi = matches!(
@@ -122,11 +129,19 @@ pub fn run(args: &ChildArgs) {
                 })
             })
             .collect();
+        let installed = match installed_plugins(&file) {
+            Ok(list) => json!(list
+                .iter()
+                .map(|(id, file)| json!({"id": id, "file": file.display().to_string()}))
+                .collect::<Vec<_>>()),
+            Err(e) => json!({"error": e}),
+        };
         emit(json!({
             "type": "loaded",
             "api_version": format!("{a}.{b}.{c}"),
             "build_info": module.build_info(),
             "plugins": plugins,
+            "installed": installed,
         }));
         emit(json!({"type": "done"}));
         return;
@@ -151,9 +166,21 @@ pub fn run(args: &ChildArgs) {
         strictness,
         sweep: 50 * usize::from(strictness),
     };
+    use std::sync::atomic::Ordering;
     for name in &args.checks {
         emit(json!({"type": "start", "check": name}));
-        let result = run_check(name, &ctx);
+        let result = if super::checks::common::GROSS_OVERRUN_FOUND.load(Ordering::Relaxed) {
+            CheckResult::skip(
+                name,
+                format!(
+                    "not run: `time_budget` found the tick-path call more than {}× over its \
+                     budget, so this check's sweep would take minutes",
+                    super::checks::common::GROSS_OVERRUN
+                ),
+            )
+        } else {
+            run_check(name, &ctx)
+        };
         let drained: Vec<String> = PANICS
             .lock()
             .map(|mut p| std::mem::take(&mut *p))
@@ -168,6 +195,21 @@ pub fn run(args: &ChildArgs) {
         emit(v);
     }
     emit(json!({"type": "done"}));
+}
+
+/// The plugins installed beside this executable (its folder and `../lib/seahelm/plugins`,
+/// the standard catalogue's places), as `(id, file)`, without the file under test itself.
+fn installed_plugins(under_test: &std::path::Path) -> Result<Vec<(String, PathBuf)>, String> {
+    let exe = std::env::current_exe().map_err(|e| e.to_string())?;
+    let search = seahelm_host::SearchPath::from_parts(&[], None, Some(&exe));
+    let registry = seahelm_host::Registry::load(&search).map_err(|e| e.to_string())?;
+    let me = std::fs::canonicalize(under_test).ok();
+    Ok(registry
+        .catalogue()
+        .into_iter()
+        .filter(|d| std::fs::canonicalize(&d.file).ok() != me)
+        .map(|d| (d.id.clone(), d.file.clone()))
+        .collect())
 }
 
 /// Runs the check `name` by the function [`CHECKS`] lists it with.

@@ -20,6 +20,7 @@ pub mod rng;
 mod runner;
 pub mod signals;
 pub mod subject;
+pub mod syscalls;
 
 pub use report::{CheckResult, Outcome, PluginReport, Report, Verdict};
 pub use runner::{locate_seahelm, run_suite};
@@ -39,7 +40,8 @@ pub struct Options {
     /// Only this plugin id of the file (default: every plugin in it).
     pub plugin: Option<String>,
     /// 1..=10: sweep sizes are 50 × strictness calls, robustness checks run from 3, the time
-    /// budget fails (rather than warns) from 5.
+    /// budget runs from 2: an overrun of more than 10× fails there, a smaller one fails
+    /// (rather than warns) from 5.
     pub strictness: u8,
     /// Seed of every random input; `None` picks one (and the report prints it).
     pub seed: Option<u64>,
@@ -166,13 +168,15 @@ const fn parent(name: &'static str, applies: Applies, proves: &'static str) -> C
 /// Every check, in the order it runs and is reported.
 pub const CHECKS: &[CheckSpec] = &[
     parent("abi", Applies::File, "the file loads and its root module passes the ABI layout check for its API version"),
+    parent("unique_ids", Applies::File, "no id exported twice by the file, and none clashing with a plugin installed beside the executable (the standard catalogue)"),
     parent("self_description", Applies::All, "id syntax, semantic version, a valid draft-07 parameter schema whose defaults satisfy it"),
     check("constructs_with_defaults", Applies::All, 1, "the plugin constructs from `{}`", every_kind!(common::constructs_with_defaults)),
+    check("no_tick_syscalls", Applies::All, 1, "no write (stdout and stderr included), file, socket, sleep, blocking lock or spawn in tick-path calls", every_kind!(common::no_tick_syscalls)),
+    check("time_budget", Applies::All, 2, "p99 of the tick-path call ≤ 50 µs; over 10× fails at every strictness from 2, otherwise advisory below strictness 5", every_kind!(common::time_budget)),
     check("rejects_invalid_parameters", Applies::All, 3, "out-of-range, wrong-type and unknown parameters are rejected with an error naming them", every_kind!(common::rejects_invalid_parameters)),
     check("deterministic", Applies::All, 3, "the same inputs after reset(), and on a fresh instance, give bit-identical outputs", every_kind!(common::deterministic)),
     check("finite_outputs", Applies::All, 1, "finite inputs give finite outputs over a seeded random sweep", every_kind!(common::finite_outputs)),
     check("non_finite_inputs", Applies::All, 3, "a NaN or ±inf input gives an error or a finite output, and the next valid call is finite", every_kind!(common::non_finite_inputs)),
-    check("time_budget", Applies::All, 3, "p99 of the tick-path call ≤ 50 µs (advisory below strictness 5)", every_kind!(common::time_budget)),
     check("no_tick_allocation", Applies::All, 3, "no heap allocation or free in steady-state tick-path calls", every_kind!(common::no_tick_allocation)),
     check("guidance_heading_along_track", Applies::Role(PluginRole::GuidanceHorizontal), 1, "a vehicle on the track is given a course along it", Run::Own(guidance::heading_along_track)),
     check("guidance_range_to_go_falls", Applies::Role(PluginRole::GuidanceHorizontal), 1, "moving towards D the range to go falls, and equals ‖p_D − p̂‖ (3)", Run::Own(guidance::range_to_go_falls)),

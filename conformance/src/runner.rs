@@ -236,7 +236,12 @@ pub fn run_suite(path: &Path, opts: &Options) -> Report {
         }
     };
     let probe = locate_probe(&exe);
-    let file = path.display().to_string();
+    // A path, never a name for the loader's library search: a bare `libfoo.so` is the file
+    // in the current folder (checked above), passed to the child as an absolute path.
+    let file = std::path::absolute(path)
+        .unwrap_or_else(|_| path.to_path_buf())
+        .display()
+        .to_string();
     let list = match run_child(
         &exe,
         probe.as_deref(),
@@ -278,6 +283,9 @@ pub fn run_suite(path: &Path, opts: &Options) -> Report {
         format!("loaded; built against plugin API {api}, root module layout checked against that version"),
     ));
     let plugins: Vec<Value> = first["plugins"].as_array().cloned().unwrap_or_default();
+    report
+        .file_checks
+        .push(unique_ids(&plugins, &first["installed"]));
     let chosen: Vec<&Value> = plugins
         .iter()
         .filter(|p| opts.plugin.as_deref().is_none_or(|id| p["id"] == id))
@@ -306,6 +314,56 @@ pub fn run_suite(path: &Path, opts: &Options) -> Report {
         ));
     }
     report
+}
+
+/// `unique_ids`: the executive refuses a file that exports an id twice, and two files that
+/// export the same id; a plugin that takes a standard plugin's id could never fly beside it.
+fn unique_ids(plugins: &[Value], installed: &Value) -> CheckResult {
+    const C: &str = "unique_ids";
+    let ids: Vec<&str> = plugins.iter().filter_map(|p| p["id"].as_str()).collect();
+    let mut problems = Vec::new();
+    for (i, id) in ids.iter().enumerate() {
+        let n = ids.iter().filter(|o| *o == id).count();
+        if n > 1 && !ids[..i].contains(id) {
+            problems.push(format!(
+                "`{id}` is exported {n} times by this file (the executive refuses the file)"
+            ));
+        }
+    }
+    let mut seen: Vec<&str> = Vec::new();
+    for p in installed.as_array().into_iter().flatten() {
+        let (Some(id), Some(f)) = (p["id"].as_str(), p["file"].as_str()) else {
+            continue;
+        };
+        if ids.contains(&id) && !seen.contains(&id) {
+            seen.push(id);
+            problems.push(format!(
+                "`{id}` clashes with the installed plugin of the same id in `{f}` (the executive \
+                 refuses two files exporting one id; choose an id in your own namespace, \
+                 `vendor.kind.name`)"
+            ));
+        }
+    }
+    if !problems.is_empty() {
+        return CheckResult::fail(C, problems.join("; "));
+    }
+    match installed["error"].as_str() {
+        Some(e) => CheckResult::pass(
+            C,
+            format!(
+                "{} ids, none exported twice; the installed catalogue could not be read ({e}), so clashes with it were not checked",
+                ids.len()
+            ),
+        ),
+        None => CheckResult::pass(
+            C,
+            format!(
+                "{} ids, none exported twice, none clashing with the {} plugins installed beside the executable",
+                ids.len(),
+                installed.as_array().map_or(0, Vec::len)
+            ),
+        ),
+    }
 }
 
 fn check_plugin(

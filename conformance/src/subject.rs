@@ -33,6 +33,19 @@ pub trait Subject: Sized {
     /// The tick-path call.
     fn call(&mut self, input: &Self::In, out: &mut Self::Out) -> Result<(), PluginError>;
     fn reset(&mut self) -> Result<(), PluginError>;
+    /// The tick-path call for a check that reads its output: a non-finite output (what the
+    /// executive faults on, [`Subject::non_finite`]) is an error, so that no check can pass
+    /// on NaN — a NaN compares false with every bound and would "settle" any comparison.
+    fn call_finite(&mut self, input: &Self::In, out: &mut Self::Out) -> Result<(), PluginError> {
+        self.call(input, out)?;
+        match Self::non_finite(out) {
+            None => Ok(()),
+            Some(what) => Err(PluginError::new(
+                seahelm_plugin_api::ErrorKind::Internal,
+                format!("non-finite {what} in the output (a fault in the executive)"),
+            )),
+        }
+    }
     /// `n` valid, finite inputs, in the order a run would pass them.
     fn inputs(
         &mut self,

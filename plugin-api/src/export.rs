@@ -17,28 +17,54 @@ pub trait Factory: Sync {
     fn id(&self) -> &'static str;
     fn kind(&self) -> PluginKind;
     fn new_guidance(&self, _: &Params, _: &Context) -> Result<GuidanceBox, PluginError> {
-        Err(wrong_kind(self.id(), PluginKind::Guidance))
+        Err(wrong_kind(self, PluginKind::Guidance))
     }
     fn new_regulator(&self, _: &Params, _: &Context) -> Result<RegulatorBox, PluginError> {
-        Err(wrong_kind(self.id(), PluginKind::Regulator))
+        Err(wrong_kind(self, PluginKind::Regulator))
     }
     fn new_avoidance(&self, _: &Params, _: &Context) -> Result<AvoidanceBox, PluginError> {
-        Err(wrong_kind(self.id(), PluginKind::Avoidance))
+        Err(wrong_kind(self, PluginKind::Avoidance))
     }
     fn new_allocator(&self, _: &Params, _: &Context) -> Result<AllocatorBox, PluginError> {
-        Err(wrong_kind(self.id(), PluginKind::Allocation))
+        Err(wrong_kind(self, PluginKind::Allocation))
     }
     fn new_effector(&self, _: &Params, _: &Context) -> Result<EffectorBox, PluginError> {
-        Err(wrong_kind(self.id(), PluginKind::Effector))
+        Err(wrong_kind(self, PluginKind::Effector))
     }
     fn params(&self) -> &'static [crate::ParamSpec];
 }
 
-fn wrong_kind(id: &str, asked: PluginKind) -> PluginError {
-    PluginError::new(
-        ErrorKind::UnknownPlugin,
-        format!("`{id}` is not a {} plugin", asked.as_str()),
-    )
+/// Asked to construct a plugin of another kind than it was exported as. When its declared
+/// role is of the kind asked for, the file's `export_plugins!` lists it under the wrong kind:
+/// the message names both, so the author sees the cause.
+fn wrong_kind<F: Factory + ?Sized>(f: &F, asked: PluginKind) -> PluginError {
+    let role = f.info().role;
+    let a = |k: PluginKind| {
+        let w = k.as_str();
+        let an = if w.starts_with(['a', 'e']) { "an" } else { "a" };
+        format!("{an} {w}")
+    };
+    let message = if role.kind() == asked {
+        format!(
+            "`{}` declares role `{}` ({} plugin) but is exported as {} plugin \
+             (`export_plugins! {{ {}: ... }}`): export it as `{}`",
+            f.id(),
+            role.as_str(),
+            a(asked),
+            a(f.kind()),
+            f.kind().as_str(),
+            asked.as_str()
+        )
+    } else {
+        format!(
+            "`{}` is {} plugin (role `{}`), not {} plugin",
+            f.id(),
+            a(f.kind()),
+            role.as_str(),
+            a(asked)
+        )
+    };
+    PluginError::new(ErrorKind::UnknownPlugin, message)
 }
 
 fn info_of<T: Plugin>() -> PluginInfo {

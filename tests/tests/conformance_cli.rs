@@ -57,9 +57,18 @@ fn the_json_report_has_the_seed_and_a_verdict_per_check_and_a_seed_reproduces_it
         .as_str()
         .unwrap_or("")
         .contains("strictness ≥ 3"));
-    // The same seed gives the same verdicts and counter-examples (at strictness 2 no check
-    // reports a measured time).
-    assert_eq!(run()["plugins"], a["plugins"]);
+    // The same seed gives the same verdicts and counter-examples; only `time_budget`
+    // reports measured times.
+    let untimed = |r: &Value| {
+        let mut p = r["plugins"].clone();
+        for plugin in p.as_array_mut().into_iter().flatten() {
+            if let Some(c) = plugin["checks"].as_array_mut() {
+                c.retain(|c| c["check"] != "time_budget");
+            }
+        }
+        p
+    };
+    assert_eq!(untimed(&run()), untimed(&a));
 }
 
 #[test]

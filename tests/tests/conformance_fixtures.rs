@@ -66,28 +66,187 @@ fn allocating_on_every_tick_fails_no_tick_allocation_only() {
 }
 
 #[test]
-fn a_slow_plugin_fails_the_time_budget_only() {
+fn a_slow_plugin_fails_the_time_budget_only_at_every_strictness_from_2() {
     // 2 ms of busy waiting per call is forty times the budget: a loaded machine only makes
-    // it slower, so this verdict does not depend on the machine.
-    let r = suite_at("broken-slow", seahelm::conformance::DEFAULT_STRICTNESS);
-    assert_eq!(failing(&r), set(&["time_budget"]), "{}", r.to_text());
-    assert!(reason(&r, "time_budget").contains("budget: p99 ≤ 50 µs"));
-    // Below strictness 5 the same finding is advisory, with its figures.
-    let r = suite("broken-slow");
+    // it slower, so this verdict does not depend on the machine. More than 10× fails at every
+    // strictness the check runs at, as an overrun with its figures.
+    for strictness in [
+        2,
+        support::STRICTNESS,
+        seahelm::conformance::DEFAULT_STRICTNESS,
+    ] {
+        let r = suite_at("broken-slow", strictness);
+        assert_eq!(failing(&r), set(&["time_budget"]), "{}", r.to_text());
+        let why = reason(&r, "time_budget");
+        assert!(
+            why.starts_with("overrun: p50 ")
+                && why.contains("p99 ")
+                && why.contains("budget: p99 ≤ 50 µs"),
+            "{why}"
+        );
+    }
+    // At strictness 1 the time budget does not run.
+    let r = suite_at("broken-slow", 1);
     assert!(failing(&r).is_empty(), "{}", r.to_text());
-    let tb = r.plugins[0]
-        .check("time_budget")
-        .expect("time_budget reported");
-    assert_eq!(
-        tb.outcome,
-        seahelm::conformance::Outcome::Advisory,
+}
+
+#[test]
+fn a_sleeping_plugin_is_caught_by_the_probe_and_as_an_overrun_not_a_hang() {
+    // 50 ms of sleep per call: no CPU used, 1000× the budget. The default timeout is 60 s;
+    // the suite ends long before it, with an overrun, not a killed child.
+    let r = suite("broken-sleeping");
+    let f = failing(&r);
+    assert!(
+        f.contains("no_tick_syscalls") && f.contains("time_budget"),
         "{}",
         r.to_text()
     );
+    assert!(!f.contains("no_crash"), "{}", r.to_text());
     assert!(
-        tb.reason.contains("advisory below strictness 5"),
+        reason(&r, "no_tick_syscalls").contains("sleep"),
         "{}",
-        tb.reason
+        r.to_text()
+    );
+    let tb = reason(&r, "time_budget");
+    assert!(
+        tb.starts_with("overrun: p50 ") && tb.contains("p99 "),
+        "{tb}"
+    );
+    // The sweeps after it would take minutes: skipped, saying why.
+    let p = &r.plugins[0];
+    let skipped = p.check("deterministic").expect("deterministic reported");
+    assert!(skipped.reason.contains("more than 10×"), "{}", r.to_text());
+}
+
+#[test]
+fn printing_on_every_tick_fails_the_system_call_probe() {
+    let r = suite("broken-printing");
+    assert!(failing(&r).contains("no_tick_syscalls"), "{}", r.to_text());
+    let why = reason(&r, "no_tick_syscalls");
+    assert!(why.contains("writes (stdout, stderr or a file)"), "{why}");
+}
+
+#[test]
+fn spawning_a_thread_on_every_tick_fails_the_system_call_probe() {
+    let r = suite("broken-spawning");
+    assert!(failing(&r).contains("no_tick_syscalls"), "{}", r.to_text());
+    let why = reason(&r, "no_tick_syscalls");
+    assert!(why.contains("spawned"), "{why}");
+}
+
+#[test]
+fn a_correct_plugin_makes_no_forbidden_system_call() {
+    let r = suite("pd-plugin");
+    let c = r.plugins[0].check("no_tick_syscalls").expect("reported");
+    assert_eq!(
+        c.outcome,
+        seahelm::conformance::Outcome::Pass,
+        "{}",
+        r.to_text()
+    );
+}
+
+#[test]
+fn a_nan_after_3000_calls_fails_the_integral_check_instead_of_settling() {
+    let r = suite("broken-late-nan");
+    // The short sweeps never reach call 3000; the integral check's long run does.
+    assert_eq!(
+        failing(&r),
+        set(&["regulator_integral_bounded"]),
+        "{}",
+        r.to_text()
+    );
+    let why = reason(&r, "regulator_integral_bounded");
+    assert!(
+        why.contains("step 3000") && why.contains("non-finite"),
+        "{why}"
+    );
+}
+
+fn file_check<'a>(r: &'a Report, name: &str) -> &'a seahelm::conformance::CheckResult {
+    r.file_checks
+        .iter()
+        .find(|c| c.check == name)
+        .unwrap_or_else(|| panic!("no {name} in {}", r.to_text()))
+}
+
+#[test]
+fn the_same_plugin_exported_twice_fails_unique_ids() {
+    let r = suite("broken-duplicate");
+    let c = file_check(&r, "unique_ids");
+    assert!(c.failed(), "{}", r.to_text());
+    assert!(
+        c.reason
+            .contains("`fixture.regulator.twice` is exported 2 times by this file"),
+        "{}",
+        c.reason
+    );
+    assert_eq!(r.verdict(), Verdict::Failed);
+}
+
+#[test]
+fn an_id_of_the_standard_catalogue_fails_unique_ids_naming_the_installed_file() {
+    let r = suite("broken-clash");
+    let c = file_check(&r, "unique_ids");
+    assert!(c.failed(), "{}", r.to_text());
+    assert!(
+        c.reason
+            .contains("`seahelm.regulator.velocity_pid` clashes with the installed plugin")
+            && c.reason.contains("libseahelm_control.so"),
+        "{}",
+        c.reason
+    );
+    // Everything else about it is fine.
+    assert!(failing(&r).is_empty(), "{}", r.to_text());
+    assert_eq!(r.verdict(), Verdict::Failed);
+}
+
+#[test]
+fn a_role_export_mismatch_names_the_role_and_the_export() {
+    let r = suite("broken-role-mismatch");
+    assert!(
+        failing(&r).contains("constructs_with_defaults"),
+        "{}",
+        r.to_text()
+    );
+    let why = reason(&r, "constructs_with_defaults");
+    assert!(
+        why.contains("declares role `reactive` (an avoidance plugin)")
+            && why.contains("exported as a regulator plugin"),
+        "{why}"
+    );
+}
+
+#[test]
+fn a_bare_file_name_is_a_file_in_the_current_folder_never_a_system_library() {
+    let dir = common::folder_with(&[&support::fixture("pd-plugin")]);
+    let pd = dir.path().join("libseahelm_fixture_pd.so");
+    // A plugin file that happens to share a system library's name is still the file here.
+    std::fs::copy(&pd, dir.path().join("libz.so.1")).unwrap();
+    for name in ["libseahelm_fixture_pd.so", "libz.so.1"] {
+        let o = common::seahelm_cmd(&["conformance", name, "--strictness", "1"])
+            .current_dir(dir.path())
+            .output()
+            .unwrap();
+        let out = common::stdout(&o);
+        assert_eq!(
+            o.status.code(),
+            Some(0),
+            "{name}: {out}\n{}",
+            common::stderr(&o)
+        );
+        assert!(out.contains("fixture.regulator.pd"), "{name}: {out}");
+    }
+    // A system library's name with no such file here is no such file, not the system's.
+    let o = common::seahelm_cmd(&["conformance", "libm.so.6"])
+        .current_dir(dir.path())
+        .output()
+        .unwrap();
+    assert_eq!(o.status.code(), Some(2), "{}", common::stderr(&o));
+    assert!(
+        common::stderr(&o).contains("no such file"),
+        "{}",
+        common::stderr(&o)
     );
 }
 
@@ -104,12 +263,14 @@ fn nan_output_fails_finite_outputs() {
     let f = failing(&r);
     assert!(f.contains("finite_outputs"), "{}", r.to_text());
     assert!(reason(&r, "finite_outputs").contains("non-finite pitch"));
-    // The NaN also breaks the pitch limits and the non-finite check; nothing unrelated fails.
+    // The NaN also fails every other check that reads the pitch demand (a NaN never passes
+    // a comparison); nothing unrelated fails.
     assert!(
         f.is_subset(&set(&[
             "finite_outputs",
             "non_finite_inputs",
-            "guidance_respects_limits"
+            "guidance_respects_limits",
+            "guidance_writes_own_plane"
         ])),
         "{f:?}"
     );
@@ -177,8 +338,11 @@ fn a_hanging_plugin_is_killed_after_the_timeout_and_reported() {
         "{}",
         r.to_text()
     );
-    // The check that hung failed; the suite did not wait again for the others, and said so.
-    let hung = p.check("deterministic").expect("deterministic reported");
+    // The check that hung (the first one that calls `step`) failed; the suite did not wait
+    // again for the others, and said so.
+    let hung = p
+        .check("no_tick_syscalls")
+        .expect("no_tick_syscalls reported");
     assert!(
         hung.failed() && hung.reason.contains("timed out"),
         "{}",

@@ -42,7 +42,7 @@ fn mismatch(a: &[f64; 6], b: &[f64; 6], sel: &[bool; 6], tol: f64) -> Option<usi
 
 fn solve(a: &mut AllocatorSubject, p: &AllocationProblem) -> Result<AllocationResult, PluginError> {
     let mut r = AllocationResult::ZERO;
-    a.call(p, &mut r)?;
+    a.call_finite(p, &mut r)?;
     Ok(r)
 }
 

@@ -34,7 +34,7 @@ pub fn never_less_safe(ctx: &Ctx) -> CheckResult {
     let mut modified = 0;
     for (k, i) in seq.iter().enumerate() {
         let mut o = AVOIDANCE_BLANK;
-        if let Err(e) = a.call(i, &mut o) {
+        if let Err(e) = a.call_finite(i, &mut o) {
             return CheckResult::fail(C, format!("call {k}: {e}"));
         }
         if o.goal.target_depth_m > i.goal.target_depth_m {
@@ -73,7 +73,7 @@ pub fn proposes_only_when_asked(ctx: &Ctx) -> CheckResult {
     for (k, i) in seq.iter().enumerate() {
         if deliberative {
             let mut o = AVOIDANCE_BLANK;
-            if let Err(e) = a.call(i, &mut o) {
+            if let Err(e) = a.call_finite(i, &mut o) {
                 return CheckResult::fail(C, format!("react, call {k}: {e}"));
             }
             if o.goal != i.goal

@@ -264,15 +264,31 @@ fn percentile(sorted: &[Duration], p: f64) -> Duration {
     sorted[k.min(sorted.len() - 1)]
 }
 
+/// A p99 beyond this many budgets fails at every strictness the check runs at, and ends the
+/// plugin's checks (the sweeps would take minutes).
+pub const GROSS_OVERRUN: u32 = 10;
+/// Wall time one measurement may take, warm-up included: a plugin far over its budget is
+/// measured on fewer calls (at least [`MIN_MEASURED`]) instead of looking like a hang.
+const MEASURE_CAP: Duration = Duration::from_secs(2);
+const MIN_MEASURED: usize = 20;
+
+/// Set by `time_budget` on a gross overrun: the child skips the plugin's remaining checks.
+pub static GROSS_OVERRUN_FOUND: std::sync::atomic::AtomicBool =
+    std::sync::atomic::AtomicBool::new(false);
+
 fn measure<S: Subject>(
     s: &mut S,
     seq: &[S::In],
     times: &mut Vec<Duration>,
 ) -> Result<(), PluginError> {
     times.clear();
+    let start = Instant::now();
     for i in seq.iter().take(WARM_UP) {
         let mut o = S::blank();
         s.call(i, &mut o)?;
+        if start.elapsed() > MEASURE_CAP / 2 {
+            break;
+        }
     }
     for i in seq {
         let mut o = S::blank();
@@ -280,6 +296,9 @@ fn measure<S: Subject>(
         let r = s.call(i, &mut o);
         times.push(t0.elapsed());
         r?;
+        if times.len() >= MIN_MEASURED && start.elapsed() > MEASURE_CAP {
+            break;
+        }
     }
     times.sort();
     Ok(())
@@ -317,6 +336,15 @@ pub fn time_budget<S: Subject>(ctx: &Ctx) -> CheckResult {
     );
     if p99 <= BUDGET_P99 {
         CheckResult::pass(C, text)
+    } else if p99 > BUDGET_P99 * GROSS_OVERRUN {
+        GROSS_OVERRUN_FOUND.store(true, std::sync::atomic::Ordering::Relaxed);
+        CheckResult::fail(
+            C,
+            format!(
+                "overrun: {text}, {:.0}× the budget (more than {GROSS_OVERRUN}× fails at every strictness)",
+                p99.as_secs_f64() / BUDGET_P99.as_secs_f64()
+            ),
+        )
     } else if ctx.strictness < 5 {
         CheckResult::new(
             C,
@@ -374,6 +402,76 @@ pub fn no_tick_allocation<S: Subject>(ctx: &Ctx) -> CheckResult {
         CheckResult::fail(
             C,
             format!("{allocs} heap allocations and {frees} frees in {calls} tick-path calls after warm-up ({:.2} allocations per call){errs}", allocs as f64 / calls as f64),
+        )
+    }
+}
+
+/// How long the system-call probe waits for its tick-path calls, s.
+const SYSCALL_PROBE_DEADLINE_S: u64 = 20;
+/// Tick-path calls the system-call probe makes (after the warm-up): trapped calls fail at
+/// once, so a plugin that sleeps costs no time here.
+const SYSCALL_PROBE_CALLS: usize = 50;
+
+pub fn no_tick_syscalls<S: Subject>(ctx: &Ctx) -> CheckResult {
+    const C: &str = "no_tick_syscalls";
+    let mut s = match construct::<S>(ctx, C) {
+        Ok(s) => s,
+        Err(r) => return r,
+    };
+    let seq = match inputs(&mut s, ctx, C, WARM_UP + SYSCALL_PROBE_CALLS) {
+        Ok(v) => v,
+        Err(r) => return r,
+    };
+    let (warm, probed) = seq.split_at(WARM_UP.min(seq.len()));
+    for i in warm {
+        let mut o = S::blank();
+        let _ = s.call(i, &mut o);
+    }
+    let mut calls = || {
+        let mut errors = 0;
+        let mut out = S::blank();
+        for i in probed {
+            if s.call(i, &mut out).is_err() {
+                errors += 1;
+            }
+        }
+        (probed.len() as u64, errors)
+    };
+    if !super::super::syscalls::AVAILABLE {
+        return CheckResult::skip(C, "not run: the system-call probe needs Linux on x86_64");
+    }
+    let counts = match super::super::syscalls::probe(&mut calls, SYSCALL_PROBE_DEADLINE_S) {
+        Ok(c) => c,
+        Err(why) => return CheckResult::fail(C, why),
+    };
+    if counts.forbidden() == 0 {
+        CheckResult::pass(
+            C,
+            format!(
+                "no write, file, socket, sleep, blocking lock or spawn in {} tick-path calls after {WARM_UP} warm-up calls",
+                counts.calls
+            ),
+        )
+    } else {
+        let errs = if counts.errors > 0 {
+            format!(
+                "; {} calls then failed (the trapped calls return EPERM)",
+                counts.errors
+            )
+        } else {
+            String::new()
+        };
+        let calls = if counts.killed {
+            String::new()
+        } else {
+            format!(" in {} calls", counts.calls)
+        };
+        CheckResult::fail(
+            C,
+            format!(
+                "forbidden system calls on the tick path: {}{calls}{errs}",
+                counts.describe()
+            ),
         )
     }
 }

@@ -6,6 +6,20 @@ use super::super::rng::Rng;
 use super::super::subject::{rr, EffectorSubject, Subject};
 use seahelm_plugin_api::*;
 
+/// A force or command that must be finite: a non-finite one is what the executive faults on,
+/// so it fails the check that reads it.
+fn finite(r: abi_stable::std_types::RResult<f64, PluginError>) -> Result<f64, PluginError> {
+    let x = rr(r)?;
+    if x.is_finite() {
+        Ok(x)
+    } else {
+        Err(PluginError::new(
+            ErrorKind::Internal,
+            format!("non-finite value {x} (a fault in the executive)"),
+        ))
+    }
+}
+
 fn setup(ctx: &Ctx, check: &str) -> Result<(EffectorSubject, [f64; 2]), CheckResult> {
     let mut e = EffectorSubject::construct(ctx.module, ctx.id, "{}")
         .map_err(|e| CheckResult::fail(check, format!("cannot construct with defaults: {e}")))?;
@@ -39,9 +53,9 @@ pub fn inverse_roundtrip(ctx: &Ctx) -> CheckResult {
             _ => rng.range(lo, hi),
         };
         let step = (|| -> Result<(f64, f64, f64), PluginError> {
-            let f = rr(e.0.force(u, &fl))?;
-            let u2 = rr(e.0.command(f, &fl))?;
-            let f2 = rr(e.0.force(u2, &fl))?;
+            let f = finite(e.0.force(u, &fl))?;
+            let u2 = finite(e.0.command(f, &fl))?;
+            let f2 = finite(e.0.force(u2, &fl))?;
             Ok((f, u2, f2))
         })();
         let (f, u2, f2) = match step {
@@ -69,14 +83,15 @@ pub fn bounds(ctx: &Ctx) -> CheckResult {
     let slack = 1e-9 * (1.0 + lo.abs() + hi.abs());
     for k in 0..ctx.sweep {
         let fl = flow(&mut rng);
-        let ends = rr(e.0.force(lo, &fl)).and_then(|a| rr(e.0.force(hi, &fl)).map(|b| (a, b)));
+        let ends =
+            finite(e.0.force(lo, &fl)).and_then(|a| finite(e.0.force(hi, &fl)).map(|b| (a, b)));
         let (f_lo, f_hi) = match ends {
             Ok(x) => x,
             Err(err) => return CheckResult::fail(C, format!("force at the bounds: {err}")),
         };
         let (fmin, fmax) = (f_lo.min(f_hi), f_lo.max(f_hi));
         let u = rng.range(lo, hi);
-        match rr(e.0.force(u, &fl)) {
+        match finite(e.0.force(u, &fl)) {
             Ok(f)
                 if f < fmin - 1e-9 * fmax.abs().max(1.0)
                     || f > fmax + 1e-9 * fmax.abs().max(1.0) =>
@@ -87,7 +102,7 @@ pub fn bounds(ctx: &Ctx) -> CheckResult {
             Err(err) => return CheckResult::fail(C, format!("call {k}: h({u}): {err}")),
         }
         let f = rng.range(fmin, fmax);
-        match rr(e.0.command(f, &fl)) {
+        match finite(e.0.command(f, &fl)) {
             Ok(u) if u < lo - slack || u > hi + slack => {
                 return CheckResult::fail(
                     C,

@@ -84,7 +84,7 @@ pub fn heading_along_track(ctx: &Ctx) -> CheckResult {
         let chi = (d[1] - s[1]).atan2(d[0] - s[0]);
         let input = on_leg(s, d, p, chi, 1.0);
         let mut out = PlaneOutput::INACTIVE;
-        if let Err(e) = g.call(&input, &mut out) {
+        if let Err(e) = g.call_finite(&input, &mut out) {
             return CheckResult::fail(C, format!("trial {k}: step failed on the track: {e}"));
         }
         if out == PlaneOutput::INACTIVE {
@@ -129,7 +129,7 @@ pub fn range_to_go_falls(ctx: &Ctx) -> CheckResult {
             let yaw = (d[1] - p[1]).atan2(d[0] - p[0]);
             let input = on_leg(s, d, p, yaw, j as f64);
             let mut out = PlaneOutput::INACTIVE;
-            if let Err(e) = g.call(&input, &mut out) {
+            if let Err(e) = g.call_finite(&input, &mut out) {
                 return CheckResult::fail(C, format!("trial {k} step {j}: {e}"));
             }
             if out == PlaneOutput::INACTIVE {
@@ -175,7 +175,7 @@ pub fn respects_limits(ctx: &Ctx) -> CheckResult {
     let (mut pitch_n, mut heave_n) = (0, 0);
     for (k, i) in seq.iter().enumerate() {
         let mut out = PlaneOutput::INACTIVE;
-        if let Err(e) = g.call(i, &mut out) {
+        if let Err(e) = g.call_finite(i, &mut out) {
             return CheckResult::fail(C, format!("call {k}: {e}; input {}", show(i)));
         }
         let c = &i.constraints;
@@ -229,7 +229,7 @@ pub fn writes_own_plane(ctx: &Ctx) -> CheckResult {
     };
     for (k, i) in seq.iter().enumerate() {
         let mut out = PlaneOutput::INACTIVE;
-        if let Err(e) = g.call(i, &mut out) {
+        if let Err(e) = g.call_finite(i, &mut out) {
             return CheckResult::fail(C, format!("call {k}: {e}"));
         }
         let sp = out.setpoints.linear.iter().chain(&out.setpoints.angular);

@@ -59,7 +59,7 @@ pub fn zero_error_zero_effort(ctx: &Ctx) -> CheckResult {
     let i = input(ctx, &steady_nav(), [Some(0.0); 3]);
     for step in 0..10 {
         let mut tau = [f64::NAN; 3];
-        if let Err(e) = r.call(&i, &mut tau) {
+        if let Err(e) = r.call_finite(&i, &mut tau) {
             return CheckResult::fail(C, format!("step {step}: {e}"));
         }
         if tau.iter().any(|x| x.is_nan() || x.abs() > 1e-9) {
@@ -85,7 +85,7 @@ pub fn sign(ctx: &Ctx) -> CheckResult {
             let mut offsets = [None; 3];
             offsets[dof] = Some(0.1 * sign);
             let mut tau = [f64::NAN; 3];
-            if let Err(e) = r.call(&input(ctx, &nav, offsets), &mut tau) {
+            if let Err(e) = r.call_finite(&input(ctx, &nav, offsets), &mut tau) {
                 return CheckResult::fail(C, format!("DOF {dof}: {e}"));
             }
             if tau[dof].is_nan() || tau[dof] * sign <= 0.0 {
@@ -113,7 +113,7 @@ pub fn sign(ctx: &Ctx) -> CheckResult {
         let mut i = input(ctx, &nav, [None; 3]);
         i.setpoints.angular[2] = Setpoint::active(3.0);
         let mut tau = [f64::NAN; 3];
-        if let Err(e) = r.call(&i, &mut tau) {
+        if let Err(e) = r.call_finite(&i, &mut tau) {
             return CheckResult::fail(C, format!("yaw wrap: {e}"));
         }
         if tau[2].is_nan() || tau[2] >= 0.0 {
@@ -135,7 +135,7 @@ pub fn integral_bounded(ctx: &Ctx) -> CheckResult {
     let mut mid = [0.0; 3];
     let mut tau = [0.0; 3];
     for step in 0..2 * half {
-        if let Err(e) = r.call(&i, &mut tau) {
+        if let Err(e) = r.call_finite(&i, &mut tau) {
             return CheckResult::fail(C, format!("step {step}: {e}"));
         }
         if step + 1 == half {
