@@ -10,6 +10,7 @@
 //! summary at the end.
 
 pub mod metrics;
+pub mod preflight;
 
 use metrics::{Metrics, MetricsAccumulator, MetricsSample};
 use seahelm_chain::{ChainInput, ChainOutput};
@@ -43,6 +44,8 @@ pub const DEFAULT_MAX_TIME_S: f64 = 48.0 * 3600.0;
 pub struct RunOptions {
     pub mission: PathBuf,
     pub vehicle: Option<PathBuf>,
+    /// Extra folders holding `<name>.yaml` vehicle files, searched first.
+    pub vehicle_dirs: Vec<PathBuf>,
     /// Folder for telemetry and the summary; nothing is written when `None`.
     pub out: Option<PathBuf>,
     pub seed: u64,
@@ -66,6 +69,7 @@ impl RunOptions {
         RunOptions {
             mission: mission.into(),
             vehicle: None,
+            vehicle_dirs: Vec::new(),
             out: None,
             seed: 1,
             plugin_path: Vec::new(),
@@ -82,6 +86,9 @@ impl RunOptions {
 pub enum RunError {
     #[error("{}", .0.render())]
     Mission(#[from] MissionError),
+    /// The pre-launch checks ([`preflight`]) refused the mission: every error, in order.
+    #[error("{}", render_all(.0))]
+    Preflight(Vec<MissionError>),
     #[error("{0}")]
     Vehicle(#[from] VehicleError),
     #[error("{0}")]
@@ -106,6 +113,11 @@ pub enum RunError {
     /// Another run holds the lock of the `--out` folder.
     #[error("--out {}: another run is writing into this folder (it holds {})", path.display(), path.join(LOCK_FILE).display())]
     OutputLocked { path: PathBuf },
+}
+
+/// Each error in the `FILE:L:C: error: …` form with its snippet, one after the other.
+fn render_all(errors: &[MissionError]) -> String {
+    errors.iter().map(MissionError::render).collect()
 }
 
 /// The lock file of an output folder: a run holds an exclusive `flock` on it while it writes

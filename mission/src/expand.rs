@@ -55,6 +55,7 @@ macro_rules! behaviour {
                     Some(q) => x.get(&f::behaviour::DEPTH, "", q, a)?,
                     None => d.depth_m,
                 },
+                depth_at: depth.as_ref().map_or(d.depth_at, |q| q.at),
                 speed_mps: x
                     .opt(&f::behaviour::SPEED, "", &s.speed, a)?
                     .unwrap_or(d.speed_mps),
@@ -128,6 +129,7 @@ pub(crate) fn expand(file: &Path, m: &MissionFile) -> Result<Plan, MissionError>
         defaults: Behaviour {
             kind: BehaviourKind::Surface,
             depth_m: 0.0,
+            depth_at: Location::UNKNOWN,
             speed_mps: 1.0,
             heading_rad: None,
             roll_rad: 0.0,
@@ -152,6 +154,7 @@ pub(crate) fn expand(file: &Path, m: &MissionFile) -> Result<Plan, MissionError>
             kind: PlanKind::Behaviour(Behaviour {
                 kind: BehaviourKind::Surface,
                 depth_m: 0.0,
+                depth_at: Location::UNKNOWN,
                 // At the surface means within 1 m, whatever tolerance the mission flies with
                 // (ALR4M130 uses 50 m for its profiles).
                 constraints: Constraints {
@@ -357,6 +360,7 @@ impl Expander<'_> {
         Ok(Behaviour {
             kind: BehaviourKind::Surface,
             depth_m: self.value(&D::DEPTH, at, &d.depth, &a)?,
+            depth_at: d.depth.as_ref().map_or(Location::UNKNOWN, |q| q.at),
             speed_mps: self.get(&D::SPEED, at, &d.speed, &a)?,
             heading_rad: None,
             roll_rad: self.value(&D::ROLL, at, &d.roll, &a)?,
@@ -649,7 +653,9 @@ impl Expander<'_> {
                     hold_s,
                     pitch_rad,
                 };
-                let b = behaviour!(self, p, args, kind, Some(p.upper.clone()))?;
+                let mut b = behaviour!(self, p, args, kind, Some(p.upper.clone()))?;
+                // The deepest demand a profile flies is its `lower`.
+                b.depth_at = p.lower.at;
                 mk(join(&p.name, "profile"), PlanKind::Behaviour(b), vec![])
             }
             NodeSpec::Hover(h) => {

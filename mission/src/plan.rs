@@ -136,6 +136,9 @@ pub struct Behaviour {
     pub kind: BehaviourKind,
     /// Target depth d_des, m (for profile: unused, see `BehaviourKind::Profile`).
     pub depth_m: f64,
+    /// Where the deepest depth this behaviour flies is written (its own `depth`, a profile's
+    /// `lower`, or `defaults.depth`); unknown for a built-in default.
+    pub depth_at: Location,
     pub speed_mps: f64,
     pub heading_rad: Option<f64>,
     pub roll_rad: f64,

@@ -4,19 +4,23 @@
 use super::units::{Angle, Distance, Duration, Num, Speed};
 use schemars::JsonSchema;
 use serde::Deserialize;
+use serde_saphyr::Spanned;
 
 #[derive(Debug, Clone, Default, Deserialize, JsonSchema)]
 #[serde(deny_unknown_fields)]
 pub struct SimulationSpec {
     /// Water current (default: still water).
     #[serde(default)]
-    pub current: Option<CurrentSpec>,
+    #[schemars(with = "Option<CurrentSpec>")]
+    pub current: Option<Spanned<CurrentSpec>>,
     /// Seabed under the vehicle, for the DVL altitude (default: none, no bottom lock).
     #[serde(default)]
-    pub seabed: Option<SeabedSpec>,
+    #[schemars(with = "Option<SeabedSpec>")]
+    pub seabed: Option<Spanned<SeabedSpec>>,
     /// Faults to inject, each at its mission time (default: none).
     #[serde(default)]
-    pub faults: Vec<FaultSpec>,
+    #[schemars(with = "Vec<FaultSpec>")]
+    pub faults: Vec<Spanned<FaultSpec>>,
     /// Stop the simulation at this mission time (default 48 h).
     #[serde(default)]
     pub max_time: Option<Duration>,
@@ -88,7 +92,8 @@ pub struct SlopeSeabed {
 #[serde(deny_unknown_fields)]
 pub struct GridSeabed {
     /// The grid file, relative to the mission file.
-    pub file: String,
+    #[schemars(with = "String")]
+    pub file: Spanned<String>,
 }
 
 /// One fault, injected at mission time `at`.
@@ -130,14 +135,16 @@ pub enum FaultKind {
 #[serde(deny_unknown_fields)]
 pub struct ActuatorFault {
     /// Effector index, 0-based, in vehicle-file order.
-    pub index: u8,
+    #[schemars(with = "u8")]
+    pub index: Spanned<u8>,
 }
 
 #[derive(Debug, Clone, Deserialize, JsonSchema)]
 #[serde(deny_unknown_fields)]
 pub struct ActuatorStuck {
     /// Effector index, 0-based, in vehicle-file order.
-    pub index: u8,
+    #[schemars(with = "u8")]
+    pub index: Spanned<u8>,
     /// Input it sticks at, in the effector's input unit (default: its command at fault time).
     #[serde(default)]
     pub value: Option<Num>,
@@ -147,7 +154,8 @@ pub struct ActuatorStuck {
 #[serde(deny_unknown_fields)]
 pub struct ActuatorReduced {
     /// Effector index, 0-based, in vehicle-file order.
-    pub index: u8,
+    #[schemars(with = "u8")]
+    pub index: Spanned<u8>,
     /// Fraction of the modelled force it still produces, in [0, 1].
     pub factor: Num,
 }

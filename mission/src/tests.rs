@@ -121,13 +121,31 @@ fn simulation_section_reads_every_environment_and_fault_kind() {
         "tree: {surface: {}}\nsimulation:\n  current:\n    profile:\n      - {depth: 0 m, speed: 0.3 m/s, towards: 180 deg}\n      - {depth: 100 m, speed: 0.1 m/s, towards: 170 deg}\n  seabed: {slope: {depth: 80 m, gradient: 0.02, downhill: 0 deg}}\n  max_time: 3 h\n  faults:\n    - {at: 10 s, fault: {actuator_dead: {index: 1}}}\n    - {at: 20 s, fault: {actuator_stuck: {index: 2, value: 0.1}}}\n    - {at: 30 s, fault: {actuator_reduced: {index: 3, factor: 0.5}}}\n    - {at: 40 s, fault: {sensor_frozen: {sensor: depth}}}\n    - {at: 50 s, fault: {sensor_nan: {sensor: dvl}}}\n    - {at: 1 min, fault: {sensor_dropout: {sensor: gps}}}\n    - {at: 70 s, fault: {sensor_jump: {sensor: depth, offset: 12}}}\n    - {at: 80 s, fault: {current_change: {constant: {speed: 1 kn, towards: 90 deg}}}}\n    - {at: 90 s, fault: {leak: {}}}\n    - {at: 100 s, fault: {plugin_fault: {plugin: track_following}}}\n",
     );
     let sim = m.spec.simulation.expect("simulation section");
-    assert!(matches!(sim.current, Some(CurrentSpec::Profile(ref l)) if l.len() == 2));
-    assert!(matches!(sim.seabed, Some(SeabedSpec::Slope(_))));
+    assert!(
+        matches!(sim.current.as_ref().map(|c| &c.value), Some(CurrentSpec::Profile(l)) if l.len() == 2)
+    );
+    assert!(matches!(
+        sim.seabed.as_ref().map(|s| &s.value),
+        Some(SeabedSpec::Slope(_))
+    ));
     assert_eq!(sim.max_time.and_then(|q| q.get()), Some(10_800.0));
     assert_eq!(sim.faults.len(), 10);
-    assert_eq!(sim.faults[5].at.get(), Some(60.0));
+    // Each fault and its effector index keep where they are written.
+    let at = |l: serde_saphyr::Location| -> String {
+        let line = m.source.lines().nth(l.line() as usize - 1).unwrap();
+        line[l.column() as usize - 1..].to_string()
+    };
+    assert!(at(sim.faults[0].referenced).starts_with("{at: 10 s"));
+    match &sim.faults[1].value.fault {
+        FaultKind::ActuatorStuck(a) => {
+            assert_eq!(a.index.value, 2);
+            assert!(at(a.index.referenced).starts_with("2, value"));
+        }
+        other => panic!("{other:?}"),
+    }
+    assert_eq!(sim.faults[5].value.at.get(), Some(60.0));
     assert!(
-        matches!(sim.faults[7].fault, FaultKind::CurrentChange(CurrentSpec::Constant(ref c)) if (c.speed.get().unwrap() - 0.514_444).abs() < 1e-5)
+        matches!(sim.faults[7].value.fault, FaultKind::CurrentChange(CurrentSpec::Constant(ref c)) if (c.speed.get().unwrap() - 0.514_444).abs() < 1e-5)
     );
 }
 

@@ -1,19 +1,60 @@
 //! `seahelm run`: a mission flown on the built-in simulator, faster than real time. The
 //! simulator is the vehicle behind the vehicle I/O boundary; the flight loop
 //! ([`seahelm_flight`]) does not know it is simulated.
+//!
+//! Before a flight, [`preflight`] loads the mission and its vehicle and runs every pre-launch
+//! check: those of [`seahelm_flight::preflight`] (vehicle, plugins, geofence, abort path) and
+//! the simulator's own (origin, seabed, current, injected faults). `seahelm check` prints its
+//! verdict; `seahelm run` flies only what it accepts.
 
 pub use seahelm_chain::build;
 pub use seahelm_flight::*;
 pub use seahelm_sim::scenario;
 
 use seahelm_host::{Registry, SearchPath};
-use seahelm_mission::Mission;
+use seahelm_mission::{Mission, MissionError};
 use seahelm_sim::scenario::SimulatedVehicle;
-use seahelm_sim::Simulator;
 use seahelm_vehicle::Vehicle;
+use std::path::{Path, PathBuf};
 
 /// Physics steps per control period (RK4 at 0.01 s).
 pub const PHYSICS_STEPS: usize = 10;
+
+/// A mission and its vehicle that passed every pre-launch check.
+#[derive(Debug, Clone)]
+pub struct Ready {
+    pub mission: Mission,
+    pub vehicle: Vehicle,
+}
+
+/// Loads `mission` and its vehicle (`vehicle` instead of the one the mission names; else
+/// looked up in `vehicle_dirs` first) and runs every pre-launch check, the one verdict both
+/// `seahelm check` and `seahelm run` act on. The errors come in order: a loading error
+/// alone, else the flight's checks, then the simulator's.
+pub fn preflight(
+    mission: &Path,
+    vehicle: Option<&Path>,
+    vehicle_dirs: &[PathBuf],
+    registry: &Registry,
+) -> Result<Ready, Vec<MissionError>> {
+    let mission = Mission::load(mission).map_err(|e| vec![e])?;
+    let vehicle_path = match vehicle {
+        Some(v) => v.to_path_buf(),
+        None => mission.vehicle_path(vehicle_dirs).map_err(|e| vec![e])?,
+    };
+    let vehicle = Vehicle::load(&vehicle_path).map_err(|e| vec![preflight::vehicle_error(&e)])?;
+    let mut errors = preflight::check(&mission, &vehicle, registry);
+    // The simulator's world and faults, built as the flight will build them (seed 0: the
+    // seed changes only the noise, never whether the world can be built).
+    if let Err(e) = scenario::simulator(&mission, &vehicle, 0) {
+        errors.push(e);
+    }
+    if errors.is_empty() {
+        Ok(Ready { mission, vehicle })
+    } else {
+        Err(errors)
+    }
+}
 
 /// A flight of `mission` on the built-in simulator of `vehicle`, with the mission's
 /// `simulation:` section (current, seabed, faults) and sensor noise seeded by `seed`.
@@ -23,10 +64,8 @@ pub fn simulated(
     registry: &Registry,
     seed: u64,
 ) -> Result<Flight, RunError> {
-    let (environment, faults, inj) = scenario::world(mission, vehicle).map_err(RunError::Config)?;
-    let origin = environment.origin;
-    let sim = Simulator::new(vehicle, environment, faults, seed)
-        .map_err(|e| RunError::VehicleSetup(e.to_string()))?;
+    let (sim, inj) = scenario::simulator(mission, vehicle, seed)?;
+    let origin = sim.environment().origin;
     let io = SimulatedVehicle::new(sim, CONTROL_PERIOD_S / PHYSICS_STEPS as f64);
     let limits = FlightLimits {
         plugin_faults: inj.plugins,
@@ -35,15 +74,24 @@ pub fn simulated(
     Flight::new(mission, vehicle, registry, Box::new(io), &limits, origin)
 }
 
-/// Loads everything, flies the mission on the built-in simulator, writes the outputs.
+/// Everything `seahelm run` does before the first tick: load, check ([`preflight`]) and
+/// build the flight on the simulator. Nothing is flown and nothing is written.
+pub fn prepare(opts: &RunOptions, registry: &Registry) -> Result<(Ready, Flight), RunError> {
+    let ready = preflight(
+        &opts.mission,
+        opts.vehicle.as_deref(),
+        &opts.vehicle_dirs,
+        registry,
+    )
+    .map_err(RunError::Preflight)?;
+    let flight = simulated(&ready.mission, &ready.vehicle, registry, opts.seed)?;
+    Ok((ready, flight))
+}
+
+/// Loads everything, checks it, flies the mission on the built-in simulator, writes the
+/// outputs.
 pub fn run(opts: &RunOptions) -> Result<RunSummary, RunError> {
-    let mission = Mission::load(&opts.mission)?;
-    let vehicle_path = match &opts.vehicle {
-        Some(p) => p.clone(),
-        None => mission.vehicle_path(&[])?,
-    };
-    let vehicle = Vehicle::load(&vehicle_path)?;
     let registry = Registry::load(&SearchPath::standard(&opts.plugin_path))?;
-    let flight = simulated(&mission, &vehicle, &registry, opts.seed)?;
-    fly(&mission, &vehicle, flight, opts)
+    let (ready, flight) = prepare(opts, &registry)?;
+    fly(&ready.mission, &ready.vehicle, flight, opts)
 }

@@ -10,7 +10,7 @@ fn root() -> PathBuf {
 }
 
 fn vehicles() -> PathBuf {
-    Path::new(env!("CARGO_MANIFEST_DIR")).join("tests/vehicles")
+    root().join("vehicles")
 }
 
 fn seahelm(args: &[&std::ffi::OsStr]) -> Output {

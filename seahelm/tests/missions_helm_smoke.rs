@@ -16,7 +16,13 @@ const DT: f64 = 1.0;
 const DVL_RANGE_M: f64 = 200.0;
 
 fn seabed(m: &Mission, p: [f64; 2]) -> f64 {
-    match m.spec.simulation.as_ref().and_then(|s| s.seabed.as_ref()) {
+    match m
+        .spec
+        .simulation
+        .as_ref()
+        .and_then(|s| s.seabed.as_ref())
+        .map(|s| &s.value)
+    {
         Some(SeabedSpec::Flat(f)) => f.depth.get().unwrap_or(1000.0),
         Some(SeabedSpec::Slope(s)) => {
             let (d0, g, a) = (
@@ -73,13 +79,15 @@ fn fly(file: &str) -> Run {
         let mut inp = HelmInputs::nominal(t, nav);
         inp.gps_fix_age_s = gps_age;
         inp.feedback.depth_error_m = depth_err;
-        for f in &sim.faults {
+        for f in sim.faults.iter().map(|f| &f.value) {
             let at = f.at.get().unwrap_or(f64::INFINITY);
             if t < at {
                 continue;
             }
             match &f.fault {
-                FaultKind::ActuatorDead(a) => inp.actuators_available[a.index as usize] = false,
+                FaultKind::ActuatorDead(a) => {
+                    inp.actuators_available[a.index.value as usize] = false
+                }
                 FaultKind::SensorDropout(s) if s.sensor == SensorName::Depth => {
                     inp.depth_sensor_valid = false
                 }

@@ -278,6 +278,31 @@ pub struct EnvironmentSpec {
     pub seabed: SeabedSpec,
 }
 
+/// The part of an [`EnvironmentSpec`] an [`EnvError`] is about.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum EnvPart {
+    Origin,
+    Current,
+    Seabed,
+}
+
+/// Why an environment could not be built, and which part of the spec is at fault.
+#[derive(Debug, Clone, PartialEq, thiserror::Error)]
+#[error("{message}")]
+pub struct EnvError {
+    pub part: EnvPart,
+    pub message: String,
+}
+
+impl EnvError {
+    fn new(part: EnvPart, message: impl Into<String>) -> EnvError {
+        EnvError {
+            part,
+            message: message.into(),
+        }
+    }
+}
+
 /// The world a [`super::Simulator`] runs in.
 #[derive(Debug, Clone, PartialEq)]
 pub struct Environment {
@@ -299,16 +324,23 @@ impl Environment {
         }
     }
 
-    /// Loads a spec; `base_dir` resolves a bathymetry file name.
-    pub fn from_spec(spec: &EnvironmentSpec, base_dir: &Path) -> Result<Environment, String> {
-        spec.current.validate()?;
+    /// Loads a spec; `base_dir` resolves a bathymetry file name. The error says which part
+    /// of the spec is at fault, so that the mission can point at it.
+    pub fn from_spec(spec: &EnvironmentSpec, base_dir: &Path) -> Result<Environment, EnvError> {
+        spec.current
+            .validate()
+            .map_err(|m| EnvError::new(EnvPart::Current, m))?;
         let o = spec.origin;
         if !(o.lat_deg.abs() <= 89.0 && o.lon_deg.abs() <= 180.0) {
-            return Err(format!(
-                "origin: latitude must be within ±89° and longitude ±180°, got ({}, {})",
-                o.lat_deg, o.lon_deg
+            return Err(EnvError::new(
+                EnvPart::Origin,
+                format!(
+                    "origin: latitude must be within ±89° and longitude ±180°, got ({}, {})",
+                    o.lat_deg, o.lon_deg
+                ),
             ));
         }
+        let seabed_err = |m: String| EnvError::new(EnvPart::Seabed, m);
         let seabed = match &spec.seabed {
             SeabedSpec::Flat { depth_m } if depth_m.is_finite() => Seabed::Flat(*depth_m),
             SeabedSpec::Sloping {
@@ -324,11 +356,19 @@ impl Environment {
             }
             SeabedSpec::Grid { file } => {
                 let path = base_dir.join(file);
-                let text = std::fs::read_to_string(&path)
-                    .map_err(|e| format!("seabed.grid.file: {}: {e}", path.display()))?;
-                Seabed::Grid(Bathymetry::parse_csv(&text, &path.display().to_string())?)
+                let text = std::fs::read_to_string(&path).map_err(|e| {
+                    seabed_err(format!("seabed.grid.file: {}: {e}", path.display()))
+                })?;
+                Seabed::Grid(
+                    Bathymetry::parse_csv(&text, &path.display().to_string())
+                        .map_err(seabed_err)?,
+                )
             }
-            _ => return Err("seabed: depths and slopes must be finite".into()),
+            _ => {
+                return Err(seabed_err(
+                    "seabed: depths and slopes must be finite".into(),
+                ))
+            }
         };
         Ok(Environment {
             origin: o,

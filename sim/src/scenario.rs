@@ -6,17 +6,21 @@
 //! its gradient is metres of depth per metre travelled. A stuck control surface's `value` is
 //! in degrees and a stuck thruster's in rad/s, as an operator writes them.
 
-use crate::environment::{self as env, Current, CurrentPoint, Environment, EnvironmentSpec};
+use crate::environment::{
+    self as env, Current, CurrentPoint, EnvPart, Environment, EnvironmentSpec,
+};
 use crate::faults::{Fault, FaultKind, SensorId};
-use crate::{Simulator, Truth};
+use crate::{SimError, Simulator, Truth};
 use seahelm_common::geodesy::GeoPoint;
 use seahelm_mission::simulation::{
     self as ms, CurrentSpec, SeabedSpec, SensorName, SimulationSpec,
 };
-use seahelm_mission::Mission;
+use seahelm_mission::units::{Kind, Q};
+use seahelm_mission::{Mission, MissionError};
 use seahelm_plugin_api::MAX_EFFECTORS;
 use seahelm_vehicle::Vehicle;
 use seahelm_vehicle_io::{SensorReadings, VehicleIo, VehicleIoError};
+use serde_saphyr::{Location, Spanned};
 use std::path::Path;
 
 /// What a simulated flight injects on the executive's side of the boundary (the plugins it
@@ -29,18 +33,29 @@ pub struct Injections {
     pub max_time_s: Option<f64>,
 }
 
-fn si(q: Option<f64>, what: &str) -> Result<f64, String> {
-    q.filter(|v| v.is_finite())
-        .ok_or_else(|| format!("simulation: `{what}` must be a finite number"))
+/// A located error in the mission's `simulation:` section (or its origin).
+fn located(mission: &Mission, at: Location, message: String) -> MissionError {
+    MissionError::new(&mission.file, at, message).with_source(&mission.source)
 }
 
-fn current(spec: &CurrentSpec) -> Result<Current, String> {
+/// The SI value of a quantity, which must be finite.
+fn si<K: Kind>(mission: &Mission, q: &Q<K>, what: &str) -> Result<f64, MissionError> {
+    q.get().filter(|v| v.is_finite()).ok_or_else(|| {
+        located(
+            mission,
+            q.at,
+            format!("simulation: `{what}` must be a finite number"),
+        )
+    })
+}
+
+fn current(mission: &Mission, spec: &CurrentSpec) -> Result<Current, MissionError> {
     let vec = |speed: f64, towards: f64| [speed * towards.cos(), speed * towards.sin()];
     Ok(match spec {
         CurrentSpec::Constant(c) => {
             let [n, e] = vec(
-                si(c.speed.get(), "current.speed")?,
-                si(c.towards.get(), "current.towards")?,
+                si(mission, &c.speed, "current.speed")?,
+                si(mission, &c.towards, "current.towards")?,
             );
             Current::Constant {
                 north_m_s: n,
@@ -51,11 +66,11 @@ fn current(spec: &CurrentSpec) -> Result<Current, String> {
             let mut pts = Vec::with_capacity(layers.len());
             for l in layers {
                 let [n, e] = vec(
-                    si(l.speed.get(), "current.speed")?,
-                    si(l.towards.get(), "current.towards")?,
+                    si(mission, &l.speed, "current.speed")?,
+                    si(mission, &l.towards, "current.towards")?,
                 );
                 pts.push(CurrentPoint {
-                    depth_m: si(l.depth.get(), "current.depth")?,
+                    depth_m: si(mission, &l.depth, "current.depth")?,
                     north_m_s: n,
                     east_m_s: e,
                 });
@@ -75,11 +90,18 @@ fn sensor(s: SensorName) -> SensorId {
     }
 }
 
-/// Builds the simulator's environment and faults from the mission.
-pub fn world(
-    mission: &Mission,
-    vehicle: &Vehicle,
-) -> Result<(Environment, Vec<Fault>, Injections), String> {
+/// The simulator's world and faults built from the mission, and where each fault was written.
+pub struct World {
+    pub environment: Environment,
+    pub faults: Vec<Fault>,
+    /// Where `faults[i]` is written in the mission.
+    pub fault_at: Vec<Location>,
+    pub injections: Injections,
+}
+
+/// Builds the simulator's environment and faults from the mission. Every error names the
+/// line and column of the value at fault.
+pub fn world(mission: &Mission, vehicle: &Vehicle) -> Result<World, MissionError> {
     let spec = &mission.spec;
     let sim = spec.simulation.clone().unwrap_or_default();
     let SimulationSpec {
@@ -89,56 +111,101 @@ pub fn world(
         max_time,
     } = sim;
     let origin = GeoPoint {
-        lat_deg: si(spec.origin.lat.get(), "origin.lat")?,
-        lon_deg: si(spec.origin.lon.get(), "origin.lon")?,
+        lat_deg: si(mission, &spec.origin.lat, "origin.lat")?,
+        lon_deg: si(mission, &spec.origin.lon, "origin.lon")?,
     };
-    let seabed = match seabed {
+    let seabed_at = seabed.as_ref().map_or(Location::UNKNOWN, |s| s.referenced);
+    let seabed = match seabed.map(|s| s.value) {
         None => env::SeabedSpec::default(),
         Some(SeabedSpec::Flat(f)) => env::SeabedSpec::Flat {
-            depth_m: si(f.depth.get(), "seabed.depth")?,
+            depth_m: si(mission, &f.depth, "seabed.depth")?,
         },
         Some(SeabedSpec::Slope(s)) => {
-            let g = si(s.gradient.get(), "seabed.gradient")?;
-            let dir = si(s.downhill.get(), "seabed.downhill")?;
+            let g = si(mission, &s.gradient, "seabed.gradient")?;
+            let dir = si(mission, &s.downhill, "seabed.downhill")?;
             env::SeabedSpec::Sloping {
-                depth_m: si(s.depth.get(), "seabed.depth")?,
+                depth_m: si(mission, &s.depth, "seabed.depth")?,
                 slope_north: g * dir.cos(),
                 slope_east: g * dir.sin(),
             }
         }
-        Some(SeabedSpec::Grid(g)) => env::SeabedSpec::Grid { file: g.file },
+        Some(SeabedSpec::Grid(g)) => env::SeabedSpec::Grid {
+            file: g.file.value.clone(),
+        },
     };
+    // A grid's own errors point at its file name; other seabed errors at the seabed.
+    let seabed_at = match &spec.simulation {
+        Some(SimulationSpec {
+            seabed: Some(s), ..
+        }) => match &s.value {
+            SeabedSpec::Grid(g) => g.file.referenced,
+            _ => seabed_at,
+        },
+        _ => seabed_at,
+    };
+    let current_at = cur.as_ref().map_or(Location::UNKNOWN, |c| c.referenced);
     let env_spec = EnvironmentSpec {
         origin,
-        current: cur.as_ref().map(current).transpose()?.unwrap_or_default(),
+        current: cur
+            .as_ref()
+            .map(|c| current(mission, &c.value))
+            .transpose()?
+            .unwrap_or_default(),
         seabed,
     };
     let base = mission.file.parent().unwrap_or(Path::new("."));
-    let environment = Environment::from_spec(&env_spec, base)?;
+    let environment = Environment::from_spec(&env_spec, base).map_err(|e| {
+        let at = match e.part {
+            EnvPart::Origin if origin.lat_deg.abs() > 89.0 => spec.origin.lat.at,
+            EnvPart::Origin => spec.origin.lon.at,
+            EnvPart::Current => current_at,
+            EnvPart::Seabed => seabed_at,
+        };
+        located(mission, at, e.message)
+    })?;
 
     let mut out = Vec::new();
+    let mut fault_at = Vec::new();
     let mut inj = Injections {
         max_time_s: max_time.and_then(|d| d.get()),
         ..Default::default()
     };
-    for (i, f) in faults.iter().enumerate() {
-        let at_s = si(f.at.get(), "faults.at")?;
-        let effector = |index: u8| {
-            vehicle.effectors.get(index as usize).ok_or_else(|| {
+    for (i, spanned) in faults.iter().enumerate() {
+        let f = &spanned.value;
+        let at_s = si(mission, &f.at, "faults.at")?;
+        if at_s < 0.0 {
+            return Err(located(
+                mission,
+                f.at.at,
                 format!(
-                    "simulation: faults[{i}]: effector index {index} is out of range: {} has {} effectors (0..{})",
-                    vehicle.spec.name,
-                    vehicle.effectors.len(),
-                    vehicle.effectors.len().saturating_sub(1)
-                )
-            })
+                    "simulation: faults[{i}]: `at` must be ≥ 0 s (a mission time), got {at_s} s"
+                ),
+            ));
+        }
+        let effector = |index: &Spanned<u8>| {
+            vehicle
+                .effectors
+                .get(index.value as usize)
+                .ok_or_else(|| {
+                    located(
+                        mission,
+                        index.referenced,
+                        format!(
+                            "simulation: faults[{i}]: effector index {} is out of range: {} has {} effectors (0..{})",
+                            index.value,
+                            vehicle.spec.name,
+                            vehicle.effectors.len(),
+                            vehicle.effectors.len().saturating_sub(1)
+                        ),
+                    )
+                })
         };
         let kind = match &f.fault {
             ms::FaultKind::ActuatorDead(a) => FaultKind::ActuatorDead {
-                effector: effector(a.index)?.name.clone(),
+                effector: effector(&a.index)?.name.clone(),
             },
             ms::FaultKind::ActuatorStuck(a) => {
-                let e = effector(a.index)?;
+                let e = effector(&a.index)?;
                 let v = a.value.as_ref().and_then(|v| v.get());
                 let (value_deg, value_rad_s) = if e.is_thruster() {
                     (None, v)
@@ -151,10 +218,21 @@ pub fn world(
                     value_rad_s,
                 }
             }
-            ms::FaultKind::ActuatorReduced(a) => FaultKind::ActuatorReduced {
-                effector: effector(a.index)?.name.clone(),
-                factor: si(a.factor.get(), "faults.factor")?,
-            },
+            ms::FaultKind::ActuatorReduced(a) => {
+                let e = effector(&a.index)?;
+                let factor = si(mission, &a.factor, "faults.factor")?;
+                if !(0.0..=1.0).contains(&factor) {
+                    return Err(located(
+                        mission,
+                        a.factor.at,
+                        format!("simulation: faults[{i}]: `factor` must be in [0, 1] (the fraction of the force left), got {factor}"),
+                    ));
+                }
+                FaultKind::ActuatorReduced {
+                    effector: e.name.clone(),
+                    factor,
+                }
+            }
             ms::FaultKind::SensorFrozen(s) => FaultKind::SensorFrozen {
                 sensor: sensor(s.sensor),
             },
@@ -165,14 +243,14 @@ pub fn world(
                 sensor: sensor(s.sensor),
             },
             ms::FaultKind::SensorJump(s) => {
-                let off = si(s.offset.get(), "faults.offset")?;
+                let off = si(mission, &s.offset, "faults.offset")?;
                 FaultKind::SensorJump {
                     sensor: sensor(s.sensor),
                     offset: [off, 0.0, 0.0],
                 }
             }
             ms::FaultKind::CurrentChange(c) => FaultKind::CurrentChange {
-                current: current(c)?,
+                current: current(mission, c)?,
             },
             ms::FaultKind::Leak(_) => FaultKind::Leak,
             ms::FaultKind::PluginFault(p) => {
@@ -185,8 +263,41 @@ pub fn world(
             duration_s: None,
             kind,
         });
+        fault_at.push(spanned.referenced);
     }
-    Ok((environment, out, inj))
+    Ok(World {
+        environment,
+        faults: out,
+        fault_at,
+        injections: inj,
+    })
+}
+
+/// The built-in simulator of `vehicle` in the mission's world, seeded by `seed`, and what the
+/// flight must inject on the executive's side. Every error is located in the mission (a
+/// fault's own line when the simulator refuses it).
+pub fn simulator(
+    mission: &Mission,
+    vehicle: &Vehicle,
+    seed: u64,
+) -> Result<(Simulator, Injections), MissionError> {
+    let w = world(mission, vehicle)?;
+    let sim = Simulator::new(vehicle, w.environment, w.faults, seed).map_err(|e| {
+        let at = match &e {
+            SimError::Fault { index, .. } => {
+                w.fault_at.get(*index).copied().unwrap_or(Location::UNKNOWN)
+            }
+            SimError::Vehicle(_) => Location::UNKNOWN,
+        };
+        match (&e, &vehicle.path) {
+            // The plant refuses the vehicle itself: name the vehicle file.
+            (SimError::Vehicle(_), Some(p)) => {
+                MissionError::new(p, Location::UNKNOWN, e.to_string())
+            }
+            _ => located(mission, at, e.to_string()),
+        }
+    })?;
+    Ok((sim, w.injections))
 }
 
 /// The built-in simulator as the vehicle of a flight: readings are sampled at each tick, the

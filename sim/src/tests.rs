@@ -368,9 +368,9 @@ fn a_gridded_seabed_loads_from_a_scenario_file() {
         "origin: { lat_deg: 50.5, lon_deg: -4.0 }\nseabed: { grid: { file: missing.csv } }\n",
     )
     .unwrap();
-    assert!(Environment::from_spec(&bad, &dir)
-        .unwrap_err()
-        .contains("missing.csv"));
+    let e = Environment::from_spec(&bad, &dir).unwrap_err();
+    assert!(e.message.contains("missing.csv"));
+    assert_eq!(e.part, crate::environment::EnvPart::Seabed);
     std::fs::remove_dir_all(&dir).ok();
 }
 
@@ -583,5 +583,9 @@ fn an_environment_spec_parses_and_loads() {
     let bad = "origin: { lat_deg: 51.0, lon_deg: -10.0 }\ncurrent:\n  profile:\n    - { depth_m: 10, north_m_s: 0, east_m_s: 0 }\n    - { depth_m: 5, north_m_s: 0, east_m_s: 0 }\n";
     let spec: EnvironmentSpec = serde_saphyr::from_str(bad).unwrap();
     let e = Environment::from_spec(&spec, Path::new(".")).unwrap_err();
-    assert_eq!(e, "current.profile[1]: depths must increase strictly");
+    assert_eq!(
+        e.message,
+        "current.profile[1]: depths must increase strictly"
+    );
+    assert_eq!(e.part, crate::environment::EnvPart::Current);
 }

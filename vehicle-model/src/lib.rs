@@ -111,18 +111,17 @@ impl Vehicle {
                 path,
                 field,
                 message,
-            } => match locate::locate(text, &field) {
-                Some((line, column)) => VehicleError::Invalid {
-                    path: format!("{path}:{line}:{column}"),
-                    field,
-                    message,
-                },
-                None => VehicleError::Invalid {
+                ..
+            } => {
+                let (line, column) = locate::locate(text, &field).unwrap_or((0, 0));
+                VehicleError::Invalid {
                     path,
+                    line,
+                    column,
                     field,
                     message,
-                },
-            },
+                }
+            }
             other => other,
         })
     }
@@ -131,6 +130,8 @@ impl Vehicle {
     pub fn from_spec(spec: VehicleSpec, origin: &str) -> Result<Vehicle, VehicleError> {
         let bad = |field: String, message: String| VehicleError::Invalid {
             path: origin.to_string(),
+            line: 0,
+            column: 0,
             field,
             message,
         };

@@ -40,6 +40,9 @@ pub struct Args {
     /// Vehicle file to use instead of the one the mission names.
     #[arg(long, value_name = "FILE")]
     pub vehicle: Option<PathBuf>,
+    /// Extra folder holding `<name>.yaml` vehicle files, searched first (repeatable).
+    #[arg(long = "vehicle-dir", value_name = "DIR")]
+    pub vehicle_dirs: Vec<PathBuf>,
     /// Folder for telemetry.mcap, telemetry.csv and summary.json (created if missing).
     #[arg(long, value_name = "DIR")]
     pub out: Option<PathBuf>,
@@ -59,6 +62,7 @@ pub fn run(cli: &Cli, args: &Args) -> Status {
     let opts = RunOptions {
         mission: args.mission.clone(),
         vehicle: args.vehicle.clone(),
+        vehicle_dirs: args.vehicle_dirs.clone(),
         out: args.out.clone(),
         seed: args.seed,
         plugin_path: cli.plugin_path.clone(),
@@ -90,6 +94,15 @@ pub fn run(cli: &Cli, args: &Args) -> Status {
             } else {
                 Status::Failed
             }
+        }
+        Err(RunError::Preflight(errors)) => {
+            // Exactly what `seahelm check` prints for the same files.
+            super::check::print_errors(&args.mission, &errors);
+            Status::BadInput
+        }
+        Err(RunError::Mission(e)) => {
+            super::check::print_errors(&args.mission, &[e]);
+            Status::BadInput
         }
         Err(e) => {
             eprintln!("error: {e}");

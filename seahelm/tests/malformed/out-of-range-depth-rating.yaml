@@ -19,5 +19,5 @@ health:
 tree:
   sequence:
     children:
-      - track: {to: {north: 500 m, east: 0 m}, depth: 3000 m}
+      - track: {to: {north: 500 m, east: 0 m}, depth: 6500 m}
       - track: {to: {north: 500 m, east: 500 m}, depth: 0 m}

@@ -1,0 +1,301 @@
+//! The pre-launch checks: everything about a mission, its vehicle and the plugins that can be
+//! known before the first tick. `seahelm check` prints what they find; `seahelm run` refuses
+//! to fly when they find anything, with the same messages.
+//!
+//! Checked here, against the loaded vehicle model and the plugin registry:
+//! - every guidance mode exists and serves the plane it is given for;
+//! - no depth (a behaviour's own, a profile's `lower`, `defaults.depth`) is beyond the
+//!   vehicle's `depth_rating_m`;
+//! - `hover`, `hold_position` and `track_following_strafe` have sway authority: the
+//!   vehicle's E_DOF selects Y (`dof_selected[1]`);
+//! - every waypoint lies inside every geofence;
+//! - the abort branch brings the vehicle to the surface;
+//! - the chain builds: every plugin the vehicle and the mission name exists and accepts its
+//!   parameters;
+//! - every injected plugin fault names a plugin of that chain.
+//!
+//! Every error names the file, line and column where the bad value is written.
+
+use seahelm_host::Registry;
+use seahelm_mission::plan::{BehaviourKind, CheckKind, PlanKind, PlanNode, Plane};
+use seahelm_mission::simulation::FaultKind;
+use seahelm_mission::{Mission, MissionError};
+use seahelm_plugin_api::PluginRole;
+use seahelm_vehicle::{Vehicle, VehicleError};
+use serde_saphyr::Location;
+use std::path::Path;
+
+/// The plane a guidance plugin serves, or `None` when the registry has no such guidance
+/// plugin.
+pub fn plane_of(registry: &Registry, id: &str) -> Option<Plane> {
+    match registry.get(id).map(|d| d.role) {
+        Some(PluginRole::GuidanceFrontal) => Some(Plane::Frontal),
+        Some(PluginRole::GuidanceVertical) => Some(Plane::Vertical),
+        Some(PluginRole::GuidanceHorizontal) => Some(Plane::Horizontal),
+        _ => None,
+    }
+}
+
+/// A vehicle-file error as a located error in the `FILE:L:C: error: …` form.
+pub fn vehicle_error(e: &VehicleError) -> MissionError {
+    let (file, line, column, message) = e.parts();
+    MissionError {
+        file: Path::new(file).to_path_buf(),
+        line,
+        column,
+        message,
+        source_text: None,
+    }
+}
+
+fn walk<'a>(n: &'a PlanNode, out: &mut Vec<&'a PlanNode>) {
+    out.push(n);
+    for c in &n.children {
+        walk(c, out);
+    }
+}
+
+/// Every pre-launch error of `mission` flown by `vehicle` with the plugins of `registry`, in
+/// the order they are found (the mission tree before the abort branch, checks of one node in
+/// the order listed in the module documentation). Empty when the mission may fly.
+pub fn check(mission: &Mission, vehicle: &Vehicle, registry: &Registry) -> Vec<MissionError> {
+    let m = mission;
+    let vpath = vehicle
+        .path
+        .as_deref()
+        .map(|p| p.display().to_string())
+        .unwrap_or_else(|| vehicle.spec.name.clone());
+    let mut errors = Vec::new();
+    let err =
+        |at: Location, msg: String| MissionError::new(&m.file, at, msg).with_source(&m.source);
+
+    let mut bad_mode = vec![false; m.plan.modes.len()];
+    let mut nodes = Vec::new();
+    walk(&m.plan.tree, &mut nodes);
+    walk(&m.plan.abort, &mut nodes);
+    let geofences: Vec<&Vec<[f64; 2]>> = m
+        .plan
+        .health
+        .iter()
+        .filter_map(|h| match &h.kind {
+            CheckKind::Geofence { polygon } => Some(polygon),
+            _ => None,
+        })
+        .collect();
+    let rating = vehicle.spec.dimensions.depth_rating_m;
+    let sway_authority = vehicle.dof_selected[1];
+    for n in &nodes {
+        let PlanKind::Behaviour(b) = &n.kind else {
+            continue;
+        };
+        // Guidance modes: exist, and serve the plane they are given for.
+        for (idx, plane) in [
+            (b.modes.frontal, Plane::Frontal),
+            (b.modes.vertical, Plane::Vertical),
+            (b.modes.horizontal, Plane::Horizontal),
+        ] {
+            let id = &m.plan.modes[idx as usize];
+            if bad_mode[idx as usize] {
+                continue;
+            }
+            match plane_of(registry, id) {
+                None => {
+                    bad_mode[idx as usize] = true;
+                    errors.push(err(
+                        n.at,
+                        format!("no guidance plugin `{id}` (used by {})", n.path),
+                    ));
+                }
+                Some(p) if p != plane => {
+                    bad_mode[idx as usize] = true;
+                    errors.push(err(
+                        n.at,
+                        format!(
+                            "`{id}` is a {p:?} guidance mode, given for the {plane:?} plane (in {})",
+                            n.path
+                        ),
+                    ));
+                }
+                _ => {}
+            }
+        }
+        // Depths within the vehicle's rating.
+        let deepest = match b.kind {
+            BehaviourKind::Profile { lower_m, .. } => lower_m,
+            _ => b.depth_m,
+        };
+        if deepest > rating {
+            let at = if b.depth_at.line() > 0 {
+                b.depth_at
+            } else {
+                n.at
+            };
+            errors.push(err(
+                at,
+                format!(
+                    "{}: depth {deepest} m is beyond the vehicle's rating of {rating} m ({vpath})",
+                    n.path
+                ),
+            ));
+        }
+        // Strafe and hovering need sway authority.
+        let strafe = m.plan.modes[b.modes.horizontal as usize].ends_with("track_following_strafe");
+        let station_keeping = matches!(b.kind, BehaviourKind::Hover { .. });
+        if station_keeping && !sway_authority {
+            errors.push(err(
+                n.at,
+                format!(
+                    "{}: hover and hold_position need a strafe-capable vehicle, and no effector of {vpath} pushes sideways (its e_dof does not select Y)",
+                    n.path
+                ),
+            ));
+        } else if strafe && !sway_authority {
+            errors.push(err(
+                n.at,
+                format!(
+                    "{}: track_following_strafe needs sway authority, and no effector of {vpath} pushes sideways (its e_dof does not select Y)",
+                    n.path
+                ),
+            ));
+        }
+        // Waypoints inside every geofence.
+        let points: Vec<[f64; 2]> = match &b.kind {
+            BehaviourKind::Track { from, to } | BehaviourKind::Profile { from, to, .. } => {
+                from.iter().copied().chain(std::iter::once(*to)).collect()
+            }
+            BehaviourKind::Hover { at: Some(p), .. } => vec![*p],
+            _ => vec![],
+        };
+        for g in &geofences {
+            for p in &points {
+                if !seahelm_gnc::zones::point_in_polygon(*p, g) {
+                    errors.push(err(
+                        n.at,
+                        format!(
+                            "{}: waypoint (north {:.1} m, east {:.1} m) is outside the geofence",
+                            n.path, p[0], p[1]
+                        ),
+                    ));
+                }
+            }
+        }
+    }
+    // A reachable abort path: the abort branch must bring the vehicle to the surface.
+    let mut abort_nodes = Vec::new();
+    walk(&m.plan.abort, &mut abort_nodes);
+    let surfaces = abort_nodes.iter().any(|n| match &n.kind {
+        PlanKind::Behaviour(b) => {
+            matches!(b.kind, BehaviourKind::Surface)
+                || (b.depth_m == 0.0 && !matches!(b.kind, BehaviourKind::Profile { .. }))
+        }
+        _ => false,
+    });
+    if !surfaces {
+        errors.push(err(
+            m.plan.abort.at,
+            "the abort branch never brings the vehicle to the surface (add a `surface` behaviour)"
+                .into(),
+        ));
+    }
+    // The chain: every plugin exists and accepts its parameters. Only when the modes are
+    // known, so that a misspelt mode is reported once, where it is used.
+    if errors.is_empty() {
+        match seahelm_chain::build::chain(vehicle, &m.plan, registry) {
+            Ok(mut chain) => {
+                // Injected plugin faults name a plugin of this chain.
+                let faults = m.spec.simulation.iter().flat_map(|s| &s.faults);
+                for f in faults {
+                    if let FaultKind::PluginFault(p) = &f.value.fault {
+                        if chain.inject_fault(&p.plugin, f64::INFINITY) == 0 {
+                            errors.push(err(
+                                f.referenced,
+                                format!(
+                                    "simulation: plugin fault for `{}`, which this vehicle and mission do not use",
+                                    p.plugin
+                                ),
+                            ));
+                        }
+                    }
+                }
+            }
+            Err(e) => errors.push(build_error(m, vehicle, &e.to_string())),
+        }
+    }
+    errors
+}
+
+/// A chain-building error, located where the plugin it is about is named: the vehicle file's
+/// line naming the plugin id (or the parameter), else the mission's `defaults.modes`.
+fn build_error(m: &Mission, vehicle: &Vehicle, message: &str) -> MissionError {
+    // The plugin id or parameter name the message quotes in backticks, in order.
+    let quoted: Vec<&str> = message
+        .split('`')
+        .skip(1)
+        .step_by(2)
+        .filter(|q| !q.is_empty())
+        .collect();
+    if let Some(path) = &vehicle.path {
+        if let Ok(text) = std::fs::read_to_string(path) {
+            for q in &quoted {
+                if let Some((line, column)) = find_word(&text, q) {
+                    return MissionError {
+                        file: path.clone(),
+                        line,
+                        column,
+                        message: message.to_string(),
+                        source_text: Some(text.as_str().into()),
+                    };
+                }
+            }
+        }
+    }
+    for q in &quoted {
+        if let Some((line, column)) = find_word(&m.source, q) {
+            return MissionError {
+                file: m.file.clone(),
+                line,
+                column,
+                message: message.to_string(),
+                source_text: Some(m.source.clone()),
+            };
+        }
+    }
+    MissionError::new(&m.file, m.spec.defaults.modes.referenced, message).with_source(&m.source)
+}
+
+/// The 1-based line and column of the first occurrence of `word` outside a comment, as a
+/// whole word (not part of a longer identifier).
+fn find_word(text: &str, word: &str) -> Option<(u64, u64)> {
+    let ident = |c: char| c.is_ascii_alphanumeric() || c == '_' || c == '.';
+    for (i, line) in text.lines().enumerate() {
+        let code = line.split(" #").next().unwrap_or(line);
+        if code.trim_start().starts_with('#') {
+            continue;
+        }
+        let mut from = 0;
+        while let Some(k) = code[from..].find(word) {
+            let s = from + k;
+            let e = s + word.len();
+            let before = code[..s].chars().next_back();
+            let after = code[e..].chars().next();
+            if !before.is_some_and(ident) && !after.is_some_and(ident) {
+                return Some((i as u64 + 1, code[..s].chars().count() as u64 + 1));
+            }
+            from = e;
+        }
+    }
+    None
+}
+
+#[cfg(test)]
+mod tests {
+    use super::find_word;
+
+    #[test]
+    fn find_word_skips_comments_and_longer_names() {
+        let text = "# track_following here is a comment\nmodes: track_following_strafe\n  plugin: track_following # a note\n";
+        assert_eq!(find_word(text, "track_following"), Some((3, 11)));
+        assert_eq!(find_word(text, "track_following_strafe"), Some((2, 8)));
+        assert_eq!(find_word(text, "absent"), None);
+    }
+}
