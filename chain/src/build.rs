@@ -14,7 +14,8 @@
 //!    [`DEFAULT_K_ICT`] is used.
 
 use crate::{AllocationConfig, Chain, ChainParts, EffectorSlot, Slot};
-use seahelm_host::{PluginLoadError, Registry};
+use seahelm_common::plugin_slot::Isolation;
+use seahelm_host::{Placement, PluginLoadError, Registry};
 use seahelm_mission::plan::Plan;
 use seahelm_plugin_api::{EffectorGeometry, PluginKind, PluginRole, MAX_EFFECTORS};
 use seahelm_vehicle::{EffectorPhysics, Vehicle};
@@ -113,6 +114,101 @@ fn slot_params(s: &seahelm_vehicle::PluginSlot) -> Value {
     Value::Object(s.params.clone())
 }
 
+/// Where plugin `id` runs: as its slot's `isolation` says, else the registry's default
+/// (in-process for the standard catalogue, a host process for any other file).
+pub fn placement(registry: &Registry, chosen: Option<Isolation>, id: &str) -> Placement {
+    match chosen {
+        Some(Isolation::InProcess) => Placement::InProcess,
+        Some(Isolation::Process) => Placement::Process,
+        None => registry.default_placement(id),
+    }
+}
+
+/// One plugin instance of the chain and where it runs, in the order the chain is built.
+#[derive(Debug, Clone, PartialEq, Eq)]
+pub struct PlacedPlugin {
+    /// The slot: "guidance.horizontal", "regulator.velocity", "effector.propeller", …
+    pub role: String,
+    pub id: String,
+    /// Whether this is the slot's fallback.
+    pub fallback: bool,
+    pub placement: Placement,
+}
+
+/// Where every plugin instance of the chain for `vehicle` flying `plan` runs, without
+/// constructing anything (for `seahelm check`).
+pub fn placements(vehicle: &Vehicle, plan: &Plan, registry: &Registry) -> Vec<PlacedPlugin> {
+    let mut out = Vec::new();
+    let mut push = |role: &str, id: &str, fallback: bool, chosen: Option<Isolation>| {
+        out.push(PlacedPlugin {
+            role: role.to_string(),
+            id: id.to_string(),
+            fallback,
+            placement: placement(registry, chosen, id),
+        })
+    };
+    let g = &vehicle.spec.guidance;
+    for id in &plan.modes {
+        let role = match registry.get(id).map(|d| d.role) {
+            Some(PluginRole::GuidanceFrontal) => "guidance.frontal",
+            Some(PluginRole::GuidanceVertical) => "guidance.vertical",
+            Some(PluginRole::GuidanceHorizontal) => "guidance.horizontal",
+            _ => "guidance",
+        };
+        let slot = [&g.frontal, &g.vertical, &g.horizontal]
+            .into_iter()
+            .find(|s| &s.plugin == id);
+        let chosen = slot.and_then(|s| s.isolation);
+        push(role, id, false, chosen);
+        if let Some(fb) = slot.and_then(|s| s.fallback.as_ref()) {
+            push(role, fb, true, chosen);
+        }
+    }
+    let regs = &vehicle.spec.regulators;
+    for (role, s) in [
+        ("regulator.velocity", &regs.velocity),
+        ("regulator.orientation", &regs.orientation),
+    ] {
+        push(role, &s.plugin, false, s.isolation);
+        if let Some(fb) = &s.fallback {
+            push(role, fb, true, s.isolation);
+        }
+    }
+    for s in vehicle
+        .spec
+        .avoidance
+        .iter()
+        .chain(&plan.avoidance_strategies)
+    {
+        let role = if registry
+            .get(&s.plugin)
+            .is_some_and(|d| d.role == PluginRole::AvoidanceDeliberative)
+        {
+            "avoidance.deliberative"
+        } else {
+            "avoidance.reactive"
+        };
+        push(role, &s.plugin, false, s.isolation);
+        if let Some(fb) = &s.fallback {
+            push(role, fb, true, s.isolation);
+        }
+    }
+    let a = &vehicle.spec.allocation;
+    push("allocation", &a.plugin, false, a.isolation);
+    if let Some(fb) = &a.fallback {
+        push("allocation", fb, true, a.isolation);
+    }
+    for (e, spec) in vehicle.effectors.iter().zip(&vehicle.spec.effectors) {
+        push(
+            &format!("effector.{}", e.name),
+            &e.model_id,
+            false,
+            spec.isolation,
+        );
+    }
+    out
+}
+
 /// The chain for `vehicle` flying `plan`, every plugin constructed and checked.
 pub fn chain(vehicle: &Vehicle, plan: &Plan, registry: &Registry) -> Result<Chain, BuildError> {
     for (id, hex) in &vehicle.spec.plugin_pins {
@@ -127,13 +223,18 @@ pub fn chain(vehicle: &Vehicle, plan: &Plan, registry: &Registry) -> Result<Chai
             Some(PluginRole::GuidanceHorizontal) => "guidance.horizontal",
             _ => "guidance",
         };
-        let m = registry.new_guidance(id, &mode_params(vehicle, plan, registry, id))?;
-        let mut slot = Slot::new(plane, id.clone(), m);
         let g = &vehicle.spec.guidance;
-        let fallback = [&g.frontal, &g.vertical, &g.horizontal]
+        let own = [&g.frontal, &g.vertical, &g.horizontal]
             .into_iter()
-            .find(|s| &s.plugin == id)
-            .and_then(|s| s.fallback.clone());
+            .find(|s| &s.plugin == id);
+        let chosen = own.and_then(|s| s.isolation);
+        let m = registry.new_guidance_placed(
+            id,
+            &mode_params(vehicle, plan, registry, id),
+            placement(registry, chosen, id),
+        )?;
+        let mut slot = Slot::new(plane, id.clone(), m);
+        let fallback = own.and_then(|s| s.fallback.clone());
         if let Some(fb) = fallback {
             if registry.get(&fb).map(|d| d.role) != role {
                 return Err(BuildError::Config(format!(
@@ -141,7 +242,11 @@ pub fn chain(vehicle: &Vehicle, plan: &Plan, registry: &Registry) -> Result<Chai
                     vehicle.spec.name
                 )));
             }
-            let f = registry.new_guidance(&fb, &mode_params(vehicle, plan, registry, &fb))?;
+            let f = registry.new_guidance_placed(
+                &fb,
+                &mode_params(vehicle, plan, registry, &fb),
+                placement(registry, chosen, &fb),
+            )?;
             slot = slot.with_fallback(fb, f);
         }
         modes.push(slot);
@@ -151,10 +256,16 @@ pub fn chain(vehicle: &Vehicle, plan: &Plan, registry: &Registry) -> Result<Chai
         let mut slot = Slot::new(
             role,
             s.plugin.clone(),
-            registry.new_regulator(&s.plugin, &slot_params(s))?,
+            registry.new_regulator_placed(
+                &s.plugin,
+                &slot_params(s),
+                placement(registry, s.isolation, &s.plugin),
+            )?,
         );
         if let Some(fb) = &s.fallback {
-            slot = slot.with_fallback(fb.clone(), registry.new_regulator(fb, &slot_params(s))?);
+            let p = placement(registry, s.isolation, fb);
+            let f = registry.new_regulator_placed(fb, &slot_params(s), p)?;
+            slot = slot.with_fallback(fb.clone(), f);
         }
         Ok(slot)
     };
@@ -169,8 +280,11 @@ pub fn chain(vehicle: &Vehicle, plan: &Plan, registry: &Registry) -> Result<Chai
         .iter()
         .chain(&plan.avoidance_strategies)
     {
-        let inst =
-            registry.new_avoidance(&s.plugin, &avoidance_params(plan, registry, &s.plugin, s))?;
+        let inst = registry.new_avoidance_placed(
+            &s.plugin,
+            &avoidance_params(plan, registry, &s.plugin, s),
+            placement(registry, s.isolation, &s.plugin),
+        )?;
         let deliberate = registry
             .get(&s.plugin)
             .is_some_and(|d| d.role == PluginRole::AvoidanceDeliberative);
@@ -185,9 +299,11 @@ pub fn chain(vehicle: &Vehicle, plan: &Plan, registry: &Registry) -> Result<Chai
                 plugin: fb.clone(),
                 params: Map::new(),
                 fallback: None,
+                isolation: None,
             };
             let p = avoidance_params(plan, registry, fb, &own);
-            slot = slot.with_fallback(fb.clone(), registry.new_avoidance(fb, &p)?);
+            let f = registry.new_avoidance_placed(fb, &p, placement(registry, s.isolation, fb))?;
+            slot = slot.with_fallback(fb.clone(), f);
         }
         if deliberate {
             deliberative.push(slot);
@@ -200,11 +316,19 @@ pub fn chain(vehicle: &Vehicle, plan: &Plan, registry: &Registry) -> Result<Chai
     let mut allocator = Slot::new(
         "allocation",
         a.plugin.clone(),
-        registry.new_allocator(&a.plugin, &slot_params(a))?,
+        registry.new_allocator_placed(
+            &a.plugin,
+            &slot_params(a),
+            placement(registry, a.isolation, &a.plugin),
+        )?,
     );
     if let Some(fb) = &a.fallback {
         // The fallback takes its own defaults: the primary's parameters may not fit it.
-        allocator = allocator.with_fallback(fb.clone(), registry.new_allocator(fb, &Value::Null)?);
+        let p = placement(registry, a.isolation, fb);
+        allocator = allocator.with_fallback(
+            fb.clone(),
+            registry.new_allocator_placed(fb, &Value::Null, p)?,
+        );
     }
 
     if vehicle.effectors.len() > MAX_EFFECTORS {
@@ -226,7 +350,11 @@ pub fn chain(vehicle: &Vehicle, plan: &Plan, registry: &Registry) -> Result<Chai
             // Let the registry produce its located "unknown id / wrong kind" error.
             registry.new_effector(&e.model_id, &Value::Null)?;
         }
-        let mut model = registry.new_effector(&e.model_id, &effector_params(e, &spec.params))?;
+        let mut model = registry.new_effector_placed(
+            &e.model_id,
+            &effector_params(e, &spec.params),
+            placement(registry, spec.isolation, &e.model_id),
+        )?;
         let [input_min, input_max] = model.input_bounds()?;
         let geometry = EffectorGeometry {
             position_m: e.position_m,

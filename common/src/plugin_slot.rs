@@ -16,4 +16,20 @@ pub struct PluginSlot {
     /// Plugin id to use if this one faults.
     #[serde(default)]
     pub fallback: Option<String>,
+    /// Where the plugin (and its fallback) runs: `process` (a sandboxed host process of its
+    /// own; a crash or a hang is a fault of this slot) or `in_process`. Omitted: `in_process`
+    /// for the standard plugins installed beside the executive, `process` for every other
+    /// plugin file.
+    #[serde(default)]
+    pub isolation: Option<Isolation>,
+}
+
+/// Where a slot's plugin runs (docs/PLUGIN_API.md, "Isolation").
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize, JsonSchema)]
+#[serde(rename_all = "snake_case")]
+pub enum Isolation {
+    /// In the executive's own process.
+    InProcess,
+    /// In a sandboxed host process of its own.
+    Process,
 }

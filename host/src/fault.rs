@@ -30,6 +30,13 @@ pub enum FaultCause {
     Invalid(&'static str),
     /// The call was not made: a simulated plugin fault was injected from this time on.
     Injected,
+    /// The plugin's host process (an isolated slot) was killed by this signal: a segfault,
+    /// an `abort()`, a forbidden system call (SIGSYS), ...
+    Crashed { signal: i32 },
+    /// The plugin's host process exited by itself with this status.
+    Exited { code: i32 },
+    /// The isolated call did not answer within its deadline; the host process was killed.
+    DeadlineMissed { deadline_ms: u32 },
 }
 
 impl FaultCause {
@@ -87,6 +94,18 @@ impl std::fmt::Display for Reason<'_> {
             FaultCause::NonFinite(what) => write!(f, "non-finite {what} from {call}"),
             FaultCause::Invalid(what) => write!(f, "invalid {what} from {call}"),
             FaultCause::Injected => f.write_str("injected plugin fault (simulation)"),
+            FaultCause::Crashed { signal } => write!(
+                f,
+                "plugin host process killed by {} (signal {signal}) in {call}",
+                crate::isolate::signal_name(*signal)
+            ),
+            FaultCause::Exited { code } => {
+                write!(f, "plugin host process exited with status {code} in {call}")
+            }
+            FaultCause::DeadlineMissed { deadline_ms } => write!(
+                f,
+                "no answer from {call} within its {deadline_ms} ms deadline; plugin host process killed"
+            ),
         }
     }
 }
@@ -103,7 +122,12 @@ impl std::fmt::Display for Fault {
             FaultCause::Invalid(what) => {
                 write!(f, "plugin `{id}` returned an invalid {what} from {call}")
             }
-            FaultCause::Injected => write!(f, "plugin `{id}` faulted: {}", self.reason()),
+            FaultCause::Injected
+            | FaultCause::Crashed { .. }
+            | FaultCause::Exited { .. }
+            | FaultCause::DeadlineMissed { .. } => {
+                write!(f, "plugin `{id}` faulted: {}", self.reason())
+            }
         }
     }
 }
@@ -116,6 +140,8 @@ macro_rules! checked {
         pub struct $name {
             id: Arc<str>,
             inner: $boxty,
+            /// For an isolated instance: what became of its host process.
+            host: Option<Arc<crate::isolate::HostStatus>>,
         }
 
         impl $name {
@@ -123,6 +149,29 @@ macro_rules! checked {
                 $name {
                     id: id.into(),
                     inner,
+                    host: None,
+                }
+            }
+
+            /// An instance served by a host process whose fate `host` records: a call that
+            /// fails because the host is gone faults with the host's cause.
+            pub fn isolated(
+                id: impl Into<Arc<str>>,
+                inner: $boxty,
+                host: Arc<crate::isolate::HostStatus>,
+            ) -> $name {
+                $name {
+                    id: id.into(),
+                    inner,
+                    host: Some(host),
+                }
+            }
+
+            /// Where this instance runs.
+            pub fn placement(&self) -> crate::isolate::Placement {
+                match self.host {
+                    Some(_) => crate::isolate::Placement::Process,
+                    None => crate::isolate::Placement::InProcess,
                 }
             }
 
@@ -149,8 +198,10 @@ macro_rules! checked {
                 call: &'static str,
                 r: abi_stable::std_types::RResult<T, PluginError>,
             ) -> Result<T, Fault> {
-                r.into_result()
-                    .map_err(|e| self.fault(call, FaultCause::from_error(e)))
+                r.into_result().map_err(|e| {
+                    let lost = self.host.as_ref().and_then(|h| h.cause());
+                    self.fault(call, lost.unwrap_or_else(|| FaultCause::from_error(e)))
+                })
             }
 
             /// `non_finite` is what [`crate::finite`] found, if anything.

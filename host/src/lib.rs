@@ -9,12 +9,14 @@
 //! - [`fault`]: instances wrapped so that an error, a caught panic or a non-finite output
 //!   becomes a [`Fault`] for the tick chain; [`finite`]: what a finite output is, shared
 //!   with the conformance suite;
-//! - [`trust`]: world-writable refusal and SHA-256 pins; [`host`]: the logging callback.
+//! - [`trust`]: world-writable refusal and SHA-256 pins; [`host`]: the logging callback;
+//! - [`isolate`]: a plugin in a sandboxed host process of its own, behind the same boxes.
 
 pub mod error;
 pub mod fault;
 pub mod finite;
 pub mod host;
+pub mod isolate;
 pub mod library;
 pub mod params;
 pub mod registry;
@@ -28,6 +30,7 @@ pub use fault::{
     FaultCause,
 };
 pub use host::host_services;
+pub use isolate::Placement;
 pub use library::{host_api_version, LoadedModule};
 pub use params::ParamDescription;
 pub use registry::{PluginDescription, Registry};

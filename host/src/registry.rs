@@ -13,6 +13,11 @@ use super::params::{ParamDescription, ParamValidator};
 use super::search::{Candidate, SearchPath};
 use super::suggest;
 use super::trust;
+use crate::isolate::{self, Placement};
+use abi_stable::sabi_trait::TD_Opaque;
+use seahelm_plugin_api::traits::{
+    AllocatorFfi_TO, AvoidanceFfi_TO, EffectorFfi_TO, GuidanceFfi_TO, RegulatorFfi_TO,
+};
 use seahelm_plugin_api::{ErrorKind, HostServices, PluginError, PluginKind, PluginRole};
 use serde_json::Value;
 use std::collections::BTreeMap;
@@ -40,6 +45,9 @@ pub struct PluginDescription {
 #[derive(Debug)]
 struct Entry {
     module: usize,
+    /// Found in one of the install's own folders (the executable's folder or
+    /// `../lib/seahelm/plugins`): part of the standard catalogue, in-process by default.
+    standard: bool,
     description: PluginDescription,
     validator: ParamValidator,
 }
@@ -80,7 +88,7 @@ impl Registry {
     }
 
     fn add_candidate(&mut self, c: &Candidate) -> Result<(), PluginLoadError> {
-        match self.add_file(&c.path) {
+        match self.add_file_from(&c.path, !c.origin.is_explicit()) {
             Err(e @ (PluginLoadError::NotAPlugin { .. } | PluginLoadError::Unloadable { .. }))
                 if !c.origin.is_explicit() =>
             {
@@ -91,8 +99,13 @@ impl Registry {
         }
     }
 
-    /// Loads one plugin file and registers its plugins.
+    /// Loads one plugin file and registers its plugins (as third-party plugins: isolated by
+    /// default).
     pub fn add_file(&mut self, path: &Path) -> Result<(), PluginLoadError> {
+        self.add_file_from(path, false)
+    }
+
+    fn add_file_from(&mut self, path: &Path, standard: bool) -> Result<(), PluginLoadError> {
         let module = LoadedModule::load(path)?;
         let bad = |reason: String| PluginLoadError::BadCatalogue {
             file: path.to_path_buf(),
@@ -130,6 +143,7 @@ impl Registry {
             }
             fresh.push(Entry {
                 module: self.modules.len(),
+                standard,
                 description: PluginDescription {
                     id,
                     kind: info.role.kind(),
@@ -169,6 +183,16 @@ impl Registry {
     /// One plugin's description.
     pub fn get(&self, id: &str) -> Option<&PluginDescription> {
         self.entries.get(id).map(|e| &e.description)
+    }
+
+    /// Where plugin `id` runs unless its slot says otherwise: in-process for the standard
+    /// catalogue (files in the install's own folders), in a host process for every other
+    /// file. An unknown id is reported by the constructor, so it gets `Process` here.
+    pub fn default_placement(&self, id: &str) -> Placement {
+        match self.entries.get(id) {
+            Some(e) if e.standard => Placement::InProcess,
+            _ => Placement::Process,
+        }
     }
 
     /// The loaded files, in load order.
@@ -331,3 +355,68 @@ impl Registry {
         .map(|b| CheckedEffector::new(id, b))
     }
 }
+
+macro_rules! placed {
+    ($(#[$doc:meta])* $name:ident, $kind:expr, $checked:ident, $to:ident, $inproc:ident) => {
+        impl Registry {
+            $(#[$doc])*
+            pub fn $name(
+                &self,
+                id: &str,
+                params: &Value,
+                placement: Placement,
+            ) -> Result<$checked, PluginLoadError> {
+                match placement {
+                    Placement::InProcess => self.$inproc(id, params),
+                    Placement::Process => self
+                        .construct(id, $kind, params, |m, text, _| {
+                            spawn_host(m, $kind, id, text)
+                        })
+                        .map(|host| {
+                            let status = host.status();
+                            $checked::isolated(id, $to::from_value(host, TD_Opaque), status)
+                        }),
+                }
+            }
+        }
+    };
+}
+
+/// Starts the host process of one isolated plugin instance.
+fn spawn_host(
+    module: &LoadedModule,
+    kind: PluginKind,
+    id: &str,
+    params: &str,
+) -> Result<isolate::Isolated, PluginError> {
+    let program = isolate::host_program().map_err(|m| PluginError::new(ErrorKind::Internal, m))?;
+    isolate::proxy::spawn(&isolate::proxy::Spawn {
+        program: &program,
+        file: module.path(),
+        kind,
+        id,
+        params,
+        deadline: isolate::call_deadline(isolate::CALL_TIME_BUDGET),
+    })
+}
+
+placed!(
+    /// Constructs guidance mode `id` where `placement` says.
+    new_guidance_placed, PluginKind::Guidance, CheckedGuidance, GuidanceFfi_TO, new_guidance
+);
+placed!(
+    /// Constructs regulator `id` where `placement` says.
+    new_regulator_placed, PluginKind::Regulator, CheckedRegulator, RegulatorFfi_TO, new_regulator
+);
+placed!(
+    /// Constructs avoidance strategy `id` where `placement` says.
+    new_avoidance_placed, PluginKind::Avoidance, CheckedAvoidance, AvoidanceFfi_TO, new_avoidance
+);
+placed!(
+    /// Constructs allocation algorithm `id` where `placement` says.
+    new_allocator_placed, PluginKind::Allocation, CheckedAllocator, AllocatorFfi_TO, new_allocator
+);
+placed!(
+    /// Constructs effector model `id` where `placement` says.
+    new_effector_placed, PluginKind::Effector, CheckedEffector, EffectorFfi_TO, new_effector
+);

@@ -7,6 +7,15 @@ use seahelm::cli::{Cli, Command};
 use std::process::ExitCode;
 
 fn main() -> ExitCode {
+    // The host process of an isolated plugin: before argument parsing and logging set-up,
+    // which it needs neither of (its log lines go back through a pipe).
+    let args: Vec<std::ffi::OsString> = std::env::args_os().collect();
+    if args
+        .get(1)
+        .is_some_and(|a| a == seahelm::host::isolate::SUBCOMMAND)
+    {
+        seahelm::host::isolate::serve::main(&args[2..]);
+    }
     let cli = Cli::parse();
     seahelm::cli::init_logging(cli.verbose, cli.quiet);
     let status = match &cli.command {

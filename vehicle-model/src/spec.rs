@@ -186,6 +186,10 @@ pub struct EffectorSpec {
     #[serde(default)]
     #[schemars(with = "BTreeMap<String, Value>")]
     pub params: Map<String, Value>,
+    /// Where the model plugin runs: `process` or `in_process` (as for a plugin slot).
+    /// Omitted: `in_process` for the standard models, `process` for a third party's.
+    #[serde(default)]
+    pub isolation: Option<seahelm_common::plugin_slot::Isolation>,
     /// Position r_i from the CG, m, {b}.
     pub position_m: [f64; 3],
     /// Positive force direction f̄_i, {b}, unit length.

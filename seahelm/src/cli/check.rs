@@ -276,13 +276,16 @@ pub fn run(cli: &Cli, args: &Args) -> Status {
                 .map_err(|e| e.to_string())
                 .and_then(|v| {
                     crate::run::build::chain(&v, &m.plan, &registry)
-                        .map(|_| ())
+                        .map(|_| crate::run::build::placements(&v, &m.plan, &registry))
                         .map_err(|e| e.to_string())
                 });
-            if let Err(e) = built {
-                eprintln!("{}: error: {e}", args.mission.display());
-                return Status::BadInput;
-            }
+            let placed = match built {
+                Ok(p) => p,
+                Err(e) => {
+                    eprintln!("{}: error: {e}", args.mission.display());
+                    return Status::BadInput;
+                }
+            };
             super::print_stdout(&format!(
                 "{}: mission {} on {} is ready: {} behaviours, {} health checks, every plugin constructed",
                 args.mission.display(),
@@ -291,6 +294,19 @@ pub fn run(cli: &Cli, args: &Args) -> Status {
                 m.plan.behaviours().len(),
                 m.plan.health.len()
             ));
+            // Where each plugin instance runs, one line each (docs/PLUGIN_API.md, "Isolation").
+            for p in &placed {
+                let fallback = if p.fallback { " (fallback)" } else { "" };
+                super::print_stdout(&format!(
+                    "  {}: {}{fallback} runs {}",
+                    p.role,
+                    p.id,
+                    match p.placement {
+                        seahelm_host::Placement::InProcess => "in-process",
+                        seahelm_host::Placement::Process => "isolated (host process)",
+                    }
+                ));
+            }
             Status::Success
         }
         Err(errors) => {

@@ -1,0 +1,221 @@
+//! The plugin host process: `seahelm __plugin-host FILE KIND ID PARAMS SHM_FD LOG_FD SCRATCH`.
+//!
+//! Loads FILE with the executive's own loader (every check of [`LoadedModule::load`] runs
+//! here), constructs plugin ID of KIND with PARAMS (JSON text the executive has validated),
+//! enters the sandbox, then serves calls posted in the shared page until the executive kills
+//! it. A load or construction error is written into the page and the process exits 0.
+
+use super::logpipe;
+use super::shm::{self, state, Mapping, Op, Shared, OUTCOME_ERROR, OUTCOME_OK};
+use crate::library::LoadedModule;
+use abi_stable::std_types::RResult;
+use seahelm_plugin_api::{
+    AllocatorBox, AvoidanceBox, EffectorBox, ErrorKind, GuidanceBox, HostServices, LogLevel,
+    PluginError, RegulatorBox,
+};
+use std::ffi::OsString;
+use std::sync::atomic::{AtomicI32, Ordering};
+use std::time::Duration;
+
+/// Polls of the request word before the host sleeps: short, because a spinning host takes
+/// a core from the executive and from other hosts.
+const SPINS: u32 = 2_000;
+
+static LOG_FD: AtomicI32 = AtomicI32::new(-1);
+
+/// The host's [`HostServices::log`]: one record into the log pipe, never blocking.
+extern "C" fn log_to_pipe(
+    level: LogLevel,
+    plugin_id: abi_stable::std_types::RStr<'_>,
+    message: abi_stable::std_types::RStr<'_>,
+) {
+    let fd = LOG_FD.load(Ordering::Relaxed);
+    if fd < 0 {
+        return;
+    }
+    let mut buf = [0u8; logpipe::RECORD_MAX];
+    let n = logpipe::encode(level, plugin_id.as_str(), message.as_str(), &mut buf);
+    // SAFETY: a valid buffer of n bytes; a failed or short write drops the line.
+    unsafe { libc::write(fd, buf.as_ptr().cast(), n) };
+}
+
+/// Logs on behalf of the host itself.
+pub(crate) fn host_log(level: LogLevel, message: &str) {
+    log_to_pipe(
+        level,
+        abi_stable::std_types::RStr::from_str("seahelm.plugin-host"),
+        abi_stable::std_types::RStr::from_str(message),
+    );
+}
+
+enum Instance {
+    Guidance(GuidanceBox),
+    Regulator(RegulatorBox),
+    Avoidance(AvoidanceBox),
+    Allocator(AllocatorBox),
+    Effector(EffectorBox),
+}
+
+fn fail(map: &Mapping, error: &PluginError) -> ! {
+    // SAFETY: the executive reads the page only after FAILED is published.
+    unsafe { write_error(map.shared(), error) };
+    let w = map.words();
+    shm::publish(&w.state.0, &w.executive_sleeping.0, state::FAILED);
+    std::process::exit(0)
+}
+
+/// # Safety
+/// It must be the host's turn on the page.
+unsafe fn write_error(sh: *mut Shared, error: &PluginError) {
+    let msg = error.message.as_str();
+    let mut len = msg.len().min(shm::ERROR_CAPACITY);
+    while !msg.is_char_boundary(len) {
+        len -= 1;
+    }
+    // SAFETY: per the contract; len ≤ capacity.
+    unsafe {
+        (*sh).outcome = OUTCOME_ERROR;
+        (*sh).error_kind = error.kind as u32;
+        (*sh).error_len = len as u32;
+        (&mut (*sh).error)[..len].copy_from_slice(&msg.as_bytes()[..len]);
+    }
+}
+
+/// Entry point of the hidden subcommand; `args` are the words after it. Never returns.
+pub fn main(args: &[OsString]) -> ! {
+    let usage = || -> ! {
+        eprintln!(
+            "{} is started by the executive only: FILE KIND ID PARAMS SHM_FD LOG_FD SCRATCH",
+            super::SUBCOMMAND
+        );
+        std::process::exit(2)
+    };
+    if args.len() != 7 {
+        usage();
+    }
+    let text = |i: usize| args[i].to_str().unwrap_or_else(|| usage());
+    let fd = |i: usize| text(i).parse::<i32>().unwrap_or_else(|_| usage());
+    let file = std::path::PathBuf::from(&args[0]);
+    let (kind, id, params) = (text(1), text(2), text(3));
+    let (shm_fd, log_fd) = (fd(4), fd(5));
+    let scratch = std::path::PathBuf::from(&args[6]);
+
+    // SAFETY: fcntl on an inherited descriptor; a failure leaves it blocking, which only
+    // matters if the pipe fills.
+    unsafe {
+        let fl = libc::fcntl(log_fd, libc::F_GETFL);
+        if fl >= 0 {
+            libc::fcntl(log_fd, libc::F_SETFL, fl | libc::O_NONBLOCK);
+        }
+    }
+    LOG_FD.store(log_fd, Ordering::Relaxed);
+    let map = Mapping::map(shm_fd).unwrap_or_else(|e| {
+        eprintln!("plugin host: cannot map the shared page: {e}");
+        std::process::exit(2)
+    });
+    // SAFETY: the descriptor is no longer needed once mapped.
+    unsafe { libc::close(shm_fd) };
+
+    let host = HostServices { log: log_to_pipe };
+    let module = LoadedModule::load(&file)
+        .unwrap_or_else(|e| fail(&map, &PluginError::new(ErrorKind::Internal, e.to_string())));
+    let built = match kind {
+        "guidance" => module
+            .new_guidance(id, params, host)
+            .map(Instance::Guidance),
+        "regulator" => module
+            .new_regulator(id, params, host)
+            .map(Instance::Regulator),
+        "avoidance" => module
+            .new_avoidance(id, params, host)
+            .map(Instance::Avoidance),
+        "allocation" => module
+            .new_allocator(id, params, host)
+            .map(Instance::Allocator),
+        "effector" => module
+            .new_effector(id, params, host)
+            .map(Instance::Effector),
+        _ => usage(),
+    };
+    let mut instance = built.unwrap_or_else(|e| fail(&map, &e));
+
+    super::sandbox::enter(&scratch);
+
+    let w = map.words();
+    shm::publish(&w.state.0, &w.executive_sleeping.0, state::READY);
+    let mut seen = 0u32;
+    loop {
+        let Some(n) = shm::await_change(
+            &w.request.0,
+            &w.host_sleeping.0,
+            seen,
+            SPINS,
+            Duration::from_secs(1),
+        ) else {
+            continue;
+        };
+        seen = n;
+        // SAFETY: the executive published request n after writing its inputs, and waits
+        // for our response before touching the page again.
+        unsafe { serve(&mut instance, map.shared()) };
+        shm::publish(&w.response.0, &w.executive_sleeping.0, n);
+    }
+}
+
+/// Runs the posted call and writes its outcome.
+///
+/// # Safety
+/// It must be the host's turn on the page.
+unsafe fn serve(instance: &mut Instance, sh: *mut Shared) {
+    // SAFETY: per the contract; each arm reads the union field its op was posted with.
+    unsafe {
+        let op = Op::from_u32((*sh).op);
+        let s = &mut *sh;
+        let r: RResult<(), PluginError> = match (instance, op) {
+            (Instance::Guidance(b), Some(Op::GuidanceStep)) => {
+                b.step(&s.input.guidance, &mut s.output.plane)
+            }
+            (Instance::Guidance(b), Some(Op::GuidanceReset)) => b.reset(),
+            (Instance::Regulator(b), Some(Op::RegulatorStep)) => {
+                b.step(&s.input.regulator, &mut s.output.vec3)
+            }
+            (Instance::Regulator(b), Some(Op::RegulatorReset)) => b.reset(),
+            (Instance::Avoidance(b), Some(Op::AvoidanceReact)) => {
+                b.react(&s.input.avoidance, &mut s.output.avoidance)
+            }
+            (Instance::Avoidance(b), Some(Op::AvoidancePropose)) => {
+                match b.propose(&s.input.avoidance, &mut s.output.path) {
+                    RResult::ROk(has) => {
+                        s.flag = u32::from(has);
+                        RResult::ROk(())
+                    }
+                    RResult::RErr(e) => RResult::RErr(e),
+                }
+            }
+            (Instance::Avoidance(b), Some(Op::AvoidanceReset)) => b.reset(),
+            (Instance::Allocator(b), Some(Op::AllocatorSolve)) => {
+                b.solve(&s.input.allocation, &mut s.output.allocation)
+            }
+            (Instance::Allocator(b), Some(Op::AllocatorReset)) => b.reset(),
+            (Instance::Effector(b), Some(Op::EffectorForce)) => {
+                let a = s.input.effector;
+                b.force(a.value, &a.flow).map(|f| s.output.scalar = f)
+            }
+            (Instance::Effector(b), Some(Op::EffectorCommand)) => {
+                let a = s.input.effector;
+                b.command(a.value, &a.flow).map(|u| s.output.scalar = u)
+            }
+            (Instance::Effector(b), Some(Op::EffectorInputBounds)) => {
+                b.input_bounds().map(|v| s.output.bounds = v)
+            }
+            _ => RResult::RErr(PluginError::new(
+                ErrorKind::Internal,
+                format!("plugin host: call {} does not fit this plugin's kind", s.op),
+            )),
+        };
+        match r {
+            RResult::ROk(()) => s.outcome = OUTCOME_OK,
+            RResult::RErr(e) => write_error(sh, &e),
+        }
+    }
+}

@@ -1,0 +1,261 @@
+//! Out-of-process plugins (docs/PLUGIN_API.md, "Isolation"): a crash, an `abort()`, a hang
+//! or a sandbox escape of an isolated plugin is a fault of its slot, the fallback takes
+//! over, and the executive carries on. Real `.so` fixtures, real host processes.
+
+mod common;
+
+use seahelm::chain::Slot;
+use seahelm::events::EventLog;
+use seahelm::host::{FaultCause, Placement, Registry, SearchPath};
+use seahelm_plugin_api::{
+    Constraints, Goal, GuidanceInput, NavState, PlaneOutput, RegulatorInput, Setpoint, Setpoints,
+};
+use serde_json::{json, Value};
+use std::path::{Path, PathBuf};
+
+fn registry(fixtures: &[&str]) -> (tempfile::TempDir, Registry) {
+    let files: Vec<PathBuf> = fixtures.iter().map(|f| common::fixture(f)).collect();
+    let refs: Vec<&Path> = files.iter().map(PathBuf::as_path).collect();
+    let dir = common::folder_with(&refs);
+    let reg = Registry::load(&SearchPath::only(&[dir.path().to_path_buf()])).unwrap();
+    (dir, reg)
+}
+
+fn regulator_input(surge_demand: f64, surge: f64) -> RegulatorInput {
+    let mut setpoints = Setpoints::INACTIVE;
+    setpoints.linear[0] = Setpoint::active(surge_demand);
+    let mut nav = NavState::AT_ORIGIN;
+    nav.velocity_body_mps[0] = surge;
+    RegulatorInput {
+        nav,
+        setpoints,
+        dt_s: 0.1,
+    }
+}
+
+const GUIDANCE_INPUT: GuidanceInput = GuidanceInput {
+    nav: NavState::AT_ORIGIN,
+    goal: Goal::IDLE,
+    constraints: Constraints::DEFAULT,
+    dt_s: 0.1,
+};
+
+#[test]
+fn a_third_party_file_is_isolated_by_default() {
+    let (_dir, reg) = registry(&["pd-plugin"]);
+    assert_eq!(
+        reg.default_placement("fixture.regulator.pd"),
+        Placement::Process
+    );
+    let exe = common::seahelm_bin();
+    let std = Registry::load(&SearchPath::from_parts(&[], None, Some(&exe))).unwrap();
+    assert_eq!(
+        std.default_placement("seahelm.regulator.velocity_pid"),
+        Placement::InProcess
+    );
+}
+
+/// The same PD regulator in-process and isolated gives bit-identical outputs, step after
+/// step (its derivative term carries state across calls): k_p = 50, e = 0.5 m/s on the
+/// first step gives τ_x = 25 N.
+#[test]
+fn an_isolated_call_returns_what_the_in_process_call_returns() {
+    let (_dir, reg) = registry(&["pd-plugin"]);
+    let id = "fixture.regulator.pd";
+    let mut local = reg
+        .new_regulator_placed(id, &json!({}), Placement::InProcess)
+        .unwrap();
+    let mut iso = reg
+        .new_regulator_placed(id, &json!({}), Placement::Process)
+        .unwrap();
+    assert_eq!(iso.placement(), Placement::Process);
+    for k in 0..200 {
+        let input = regulator_input(1.5, 1.0 + 0.003 * k as f64);
+        let (mut a, mut b) = ([0.0; 3], [9.0; 3]);
+        local.step(&input, &mut a).unwrap();
+        iso.step(&input, &mut b).unwrap();
+        assert_eq!(a.map(f64::to_bits), b.map(f64::to_bits), "step {k}");
+        if k == 0 {
+            assert_eq!(a, [25.0, 0.0, 0.0]);
+        }
+    }
+    local.reset().unwrap();
+    iso.reset().unwrap();
+}
+
+/// A regulator that calls abort() at its 50th step: the 50th call faults with SIGABRT, the
+/// slot's fallback answers that same call, and the executive is still here.
+#[test]
+fn an_abort_in_an_isolated_plugin_is_a_fault_and_the_fallback_answers_the_same_call() {
+    let (_dir, reg) = registry(&["broken-abort", "pd-plugin"]);
+    let primary = reg
+        .new_regulator_placed("fixture.regulator.abort", &json!({}), Placement::Process)
+        .unwrap();
+    let fallback = reg
+        .new_regulator_placed("fixture.regulator.pd", &json!({}), Placement::InProcess)
+        .unwrap();
+    let mut slot = Slot::new("regulator.velocity", "fixture.regulator.abort", primary)
+        .with_fallback("fixture.regulator.pd", fallback);
+    let mut events = EventLog::with_capacity(8);
+    for k in 1..=60 {
+        let input = regulator_input(1.5, 1.0);
+        let mut tau = [0.0; 3];
+        let got = slot.call(k as f64 * 0.1, &mut events, |r| r.step(&input, &mut tau));
+        assert!(got.is_some(), "step {k} has an answer");
+        // abort's P gain is 100, the PD's first step is k_p e = 50 · 0.5.
+        let expected = if k < 50 {
+            50.0
+        } else if k == 50 {
+            25.0
+        } else {
+            tau[0]
+        };
+        assert_eq!(tau[0], expected, "step {k}");
+    }
+    let f = slot.last_fault().expect("the abort is a fault");
+    assert_eq!(f.cause, FaultCause::Crashed { signal: 6 });
+    assert_eq!(f.call, "step");
+    let ev: Vec<_> = events.drain().collect();
+    assert_eq!(ev.len(), 1, "{ev:?}");
+    assert_eq!(
+        ev[0].detail,
+        "regulator.velocity: `fixture.regulator.abort` faulted (plugin host process killed \
+         by SIGABRT (signal 6) in step); fallback `fixture.regulator.pd` takes over"
+    );
+}
+
+/// A regulator whose step never returns misses its deadline; the host is killed and the
+/// fault names the deadline.
+#[test]
+fn a_hanging_isolated_plugin_misses_its_deadline_and_faults() {
+    let (_dir, reg) = registry(&["broken-hanging"]);
+    let mut r = reg
+        .new_regulator_placed("fixture.regulator.hanging", &json!({}), Placement::Process)
+        .unwrap();
+    let mut tau = [0.0; 3];
+    let f = r.step(&regulator_input(1.0, 0.0), &mut tau).unwrap_err();
+    assert_eq!(f.cause, FaultCause::DeadlineMissed { deadline_ms: 200 });
+    assert_eq!(
+        f.to_string(),
+        "plugin `fixture.regulator.hanging` faulted: no answer from step within its 200 ms \
+         deadline; plugin host process killed"
+    );
+    // Not restarted: later calls fault at once with the same cause.
+    let again = r.reset().unwrap_err();
+    assert_eq!(again.cause, FaultCause::DeadlineMissed { deadline_ms: 200 });
+}
+
+/// A panic in an isolated plugin is caught in its host and comes back as the same panic
+/// fault as in-process.
+#[test]
+fn a_panic_in_an_isolated_plugin_is_the_same_panic_fault() {
+    let (_dir, reg) = registry(&["panicking-plugin"]);
+    let mut r = reg
+        .new_regulator_placed(
+            "fixture.regulator.panicking",
+            &json!({}),
+            Placement::Process,
+        )
+        .unwrap();
+    let mut tau = [0.0; 3];
+    let f = r.step(&regulator_input(1.0, 0.0), &mut tau).unwrap_err();
+    assert!(f.is_panic(), "{f}");
+}
+
+/// Construction errors of an isolated plugin are the same located errors as in-process.
+#[test]
+fn an_isolated_segfault_in_step_is_a_crash_with_its_signal() {
+    let (_dir, reg) = registry(&["broken-segfault"]);
+    let mut g = reg
+        .new_guidance_placed(
+            "fixture.guidance.segfault",
+            &Value::Null,
+            Placement::Process,
+        )
+        .unwrap();
+    let mut out = PlaneOutput::INACTIVE;
+    let f = g.step(&GUIDANCE_INPUT, &mut out).unwrap_err();
+    assert_eq!(f.cause, FaultCause::Crashed { signal: 11 });
+    assert!(f.to_string().contains("SIGSEGV (signal 11)"), "{f}");
+}
+
+/// Flies missions/faults/plugin-fault.yaml with its horizontal guidance replaced by a
+/// plugin that segfaults at its 100th step, isolated, track following as its fallback.
+#[test]
+fn a_plugin_that_segfaults_at_its_100th_step_flies_plugin_fault_to_completed_on_its_fallback() {
+    let so = common::fixture("broken-segfault-late");
+    let plugins = common::folder_with(&[&so]);
+    let dir = tempfile::tempdir().unwrap();
+    let vehicle_text =
+        std::fs::read_to_string(common::root().join("vehicles/autosub5.yaml")).unwrap();
+    let block = "  horizontal:\n    plugin: seahelm.guidance.track_following\n";
+    let start = vehicle_text
+        .find(block)
+        .expect("autosub5's horizontal guidance slot");
+    let end = start
+        + vehicle_text[start..]
+            .find("regulators:")
+            .expect("the regulators follow guidance");
+    let vehicle = format!(
+        "{}  horizontal:\n    plugin: fixture.guidance.segfault_late\n    \
+         fallback: seahelm.guidance.track_following\n{}",
+        &vehicle_text[..start],
+        &vehicle_text[end..]
+    );
+    let vehicle_path = dir.path().join("autosub5-segfault.yaml");
+    std::fs::write(&vehicle_path, vehicle).unwrap();
+    let mission_text =
+        std::fs::read_to_string(common::root().join("missions/faults/plugin-fault.yaml")).unwrap();
+    let mission = mission_text
+        .replace(
+            "vehicle: autosub5\n",
+            &format!("vehicle: {}\n", vehicle_path.display()),
+        )
+        .replace(
+            "horizontal: track_following",
+            "horizontal: fixture.guidance.segfault_late",
+        )
+        .replace(
+            "  faults:\n    - {at: 10 min, fault: {plugin_fault: {plugin: track_following}}}\n",
+            "",
+        );
+    assert!(
+        !mission.contains("plugin_fault:"),
+        "the injected fault is gone"
+    );
+    let mission_path = dir.path().join("plugin-fault.yaml");
+    std::fs::write(&mission_path, mission).unwrap();
+    let out = dir.path().join("out");
+    let plugin_dir = plugins.path().display().to_string();
+    let o = common::seahelm(&[
+        "run",
+        mission_path.to_str().unwrap(),
+        "--out",
+        out.to_str().unwrap(),
+        "--plugin-path",
+        &plugin_dir,
+    ]);
+    let text = std::fs::read_to_string(out.join("summary.json"))
+        .unwrap_or_else(|e| panic!("no summary.json ({e}); stderr: {}", common::stderr(&o)));
+    let s: Value = serde_json::from_str(&text).unwrap();
+    assert_eq!(s["outcome"], "completed", "{s}");
+    assert_eq!(o.status.code(), Some(0), "{}", common::stderr(&o));
+    let ev = s["events"].as_array().unwrap();
+    let fault = ev
+        .iter()
+        .find(|e| e["kind"] == "plugin_fault")
+        .expect("a plugin_fault event");
+    let detail = fault["detail"].as_str().unwrap();
+    assert!(
+        detail.contains("fixture.guidance.segfault_late")
+            && detail.contains("SIGSEGV (signal 11)")
+            && detail.contains("fallback `seahelm.guidance.track_following` takes over"),
+        "{detail}"
+    );
+    // The 100th step at 10 Hz: t = 9.9 s after the first.
+    let t = fault["t_s"]
+        .as_f64()
+        .or(fault["t"].as_f64())
+        .unwrap_or(f64::NAN);
+    assert!(t < 60.0, "the crash is at the 100th step: {fault}");
+}
