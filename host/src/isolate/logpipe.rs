@@ -88,6 +88,34 @@ fn emit(level: LogLevel, plugin: &str, message: &str) {
     }
 }
 
+/// Emits every whole record already in `pipe`, without waiting for more.
+pub fn drain(pipe: &OwnedFd) {
+    use std::os::fd::AsRawFd;
+    let fd = pipe.as_raw_fd();
+    let mut buf = vec![0u8; 16 * RECORD_MAX];
+    let mut have = 0;
+    loop {
+        let mut poll = libc::pollfd {
+            fd,
+            events: libc::POLLIN,
+            revents: 0,
+        };
+        // SAFETY: one valid pollfd; a zero timeout never blocks.
+        if unsafe { libc::poll(&mut poll, 1, 0) } <= 0 || poll.revents & libc::POLLIN == 0 {
+            break;
+        }
+        // SAFETY: reading into the free tail of buf; poll said data is there.
+        let n = unsafe { libc::read(fd, buf[have..].as_mut_ptr().cast(), buf.len() - have) };
+        if n <= 0 {
+            break;
+        }
+        have += n as usize;
+        let used = decode(&buf[..have], emit);
+        buf.copy_within(used..have, 0);
+        have -= used;
+    }
+}
+
 /// Reads `pipe` on a thread of its own until the host closes it, re-emitting every record.
 /// The thread inherits the spawning thread's default `tracing` subscriber.
 pub fn forward(pipe: OwnedFd, id: &str) {

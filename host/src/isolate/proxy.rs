@@ -137,7 +137,6 @@ pub fn spawn(s: &Spawn<'_>) -> Result<Isolated, PluginError> {
         .map_err(|e| io(&format!("cannot start {}", s.program.display()), e))?;
     drop(log_w);
     drop(memfd);
-    logpipe::forward(log_r, s.id);
     let mut host = Isolated {
         id: Arc::from(s.id),
         map,
@@ -147,8 +146,12 @@ pub fn spawn(s: &Spawn<'_>) -> Result<Isolated, PluginError> {
         status: Arc::new(HostStatus::new()),
         _scratch: scratch,
     };
-    host.await_ready()?;
-    Ok(host)
+    let ready = host.await_ready();
+    // Lines logged while loading and constructing are in the pipe before READY or FAILED is
+    // published: emit them now, so that they are never lost to an early exit.
+    logpipe::drain(&log_r);
+    logpipe::forward(log_r, s.id);
+    ready.map(|()| host)
 }
 
 impl Isolated {
