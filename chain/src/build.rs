@@ -18,7 +18,8 @@
 //! mission-level settings of 3 and 4 reach it as they reach any plugin that declares them.
 
 use crate::{AllocationConfig, Chain, ChainParts, EffectorSlot, Slot};
-use seahelm_host::{PluginLoadError, Registry};
+use seahelm_common::plugin_slot::Isolation;
+use seahelm_host::{Placement, PluginLoadError, Registry};
 use seahelm_mission::plan::Plan;
 use seahelm_plugin_api::{EffectorGeometry, PluginKind, PluginRole, MAX_EFFECTORS};
 use seahelm_vehicle::{EffectorPhysics, Vehicle};
@@ -128,6 +129,101 @@ fn slot_params(s: &seahelm_vehicle::PluginSlot) -> Value {
     Value::Object(s.params.clone())
 }
 
+/// Where plugin `id` runs: as its slot's `isolation` says, else the registry's default
+/// (in-process for the standard catalogue, a host process for any other file).
+pub fn placement(registry: &Registry, chosen: Option<Isolation>, id: &str) -> Placement {
+    match chosen {
+        Some(Isolation::InProcess) => Placement::InProcess,
+        Some(Isolation::Process) => Placement::Process,
+        None => registry.default_placement(id),
+    }
+}
+
+/// One plugin instance of the chain and where it runs, in the order the chain is built.
+#[derive(Debug, Clone, PartialEq, Eq)]
+pub struct PlacedPlugin {
+    /// The slot: "guidance.horizontal", "regulator.velocity", "effector.propeller", …
+    pub role: String,
+    pub id: String,
+    /// Whether this is the slot's fallback.
+    pub fallback: bool,
+    pub placement: Placement,
+}
+
+/// Where every plugin instance of the chain for `vehicle` flying `plan` runs, without
+/// constructing anything (for `seahelm check`).
+pub fn placements(vehicle: &Vehicle, plan: &Plan, registry: &Registry) -> Vec<PlacedPlugin> {
+    let mut out = Vec::new();
+    let mut push = |role: &str, id: &str, fallback: bool, chosen: Option<Isolation>| {
+        out.push(PlacedPlugin {
+            role: role.to_string(),
+            id: id.to_string(),
+            fallback,
+            placement: placement(registry, chosen, id),
+        })
+    };
+    let g = &vehicle.spec.guidance;
+    for id in &plan.modes {
+        let role = match registry.get(id).map(|d| d.role) {
+            Some(PluginRole::GuidanceFrontal) => "guidance.frontal",
+            Some(PluginRole::GuidanceVertical) => "guidance.vertical",
+            Some(PluginRole::GuidanceHorizontal) => "guidance.horizontal",
+            _ => "guidance",
+        };
+        let slot = [&g.frontal, &g.vertical, &g.horizontal]
+            .into_iter()
+            .find(|s| &s.plugin == id);
+        let chosen = slot.and_then(|s| s.isolation);
+        push(role, id, false, chosen);
+        if let Some(fb) = slot.and_then(|s| s.fallback.as_ref()) {
+            push(role, &fb.plugin, true, chosen);
+        }
+    }
+    let regs = &vehicle.spec.regulators;
+    for (role, s) in [
+        ("regulator.velocity", &regs.velocity),
+        ("regulator.orientation", &regs.orientation),
+    ] {
+        push(role, &s.plugin, false, s.isolation);
+        if let Some(fb) = &s.fallback {
+            push(role, &fb.plugin, true, s.isolation);
+        }
+    }
+    for s in vehicle
+        .spec
+        .avoidance
+        .iter()
+        .chain(&plan.avoidance_strategies)
+    {
+        let role = if registry
+            .get(&s.plugin)
+            .is_some_and(|d| d.role == PluginRole::AvoidanceDeliberative)
+        {
+            "avoidance.deliberative"
+        } else {
+            "avoidance.reactive"
+        };
+        push(role, &s.plugin, false, s.isolation);
+        if let Some(fb) = &s.fallback {
+            push(role, &fb.plugin, true, s.isolation);
+        }
+    }
+    let a = &vehicle.spec.allocation;
+    push("allocation", &a.plugin, false, a.isolation);
+    if let Some(fb) = &a.fallback {
+        push("allocation", &fb.plugin, true, a.isolation);
+    }
+    for (e, spec) in vehicle.effectors.iter().zip(&vehicle.spec.effectors) {
+        push(
+            &format!("effector.{}", e.name),
+            &e.model_id,
+            false,
+            spec.isolation,
+        );
+    }
+    out
+}
+
 /// The chain for `vehicle` flying `plan`, every plugin constructed and checked.
 pub fn chain(vehicle: &Vehicle, plan: &Plan, registry: &Registry) -> Result<Chain, BuildError> {
     for (id, hex) in &vehicle.spec.plugin_pins {
@@ -142,13 +238,18 @@ pub fn chain(vehicle: &Vehicle, plan: &Plan, registry: &Registry) -> Result<Chai
             Some(PluginRole::GuidanceHorizontal) => "guidance.horizontal",
             _ => "guidance",
         };
-        let m = registry.new_guidance(id, &mode_params(vehicle, plan, registry, id))?;
-        let mut slot = Slot::new(plane, id.clone(), m);
         let g = &vehicle.spec.guidance;
-        let fallback = [&g.frontal, &g.vertical, &g.horizontal]
+        let own = [&g.frontal, &g.vertical, &g.horizontal]
             .into_iter()
-            .find(|s| &s.plugin == id)
-            .and_then(|s| s.fallback.clone());
+            .find(|s| &s.plugin == id);
+        let chosen = own.and_then(|s| s.isolation);
+        let m = registry.new_guidance_placed(
+            id,
+            &mode_params(vehicle, plan, registry, id),
+            placement(registry, chosen, id),
+        )?;
+        let mut slot = Slot::new(plane, id.clone(), m);
+        let fallback = own.and_then(|s| s.fallback.clone());
         if let Some(fb) = fallback {
             let fid = &fb.plugin;
             if registry.get(fid).map(|d| d.role) != role {
@@ -158,7 +259,7 @@ pub fn chain(vehicle: &Vehicle, plan: &Plan, registry: &Registry) -> Result<Chai
                 )));
             }
             let p = with_mission_settings(plan, registry, fid, fb.params.clone());
-            let f = registry.new_guidance(fid, &p)?;
+            let f = registry.new_guidance_placed(fid, &p, placement(registry, chosen, fid))?;
             slot = slot.with_fallback(fid.clone(), f);
         }
         modes.push(slot);
@@ -168,10 +269,16 @@ pub fn chain(vehicle: &Vehicle, plan: &Plan, registry: &Registry) -> Result<Chai
         let mut slot = Slot::new(
             role,
             s.plugin.clone(),
-            registry.new_regulator(&s.plugin, &slot_params(s))?,
+            registry.new_regulator_placed(
+                &s.plugin,
+                &slot_params(s),
+                placement(registry, s.isolation, &s.plugin),
+            )?,
         );
         if let Some(fb) = &s.fallback {
-            let f = registry.new_regulator(&fb.plugin, &Value::Object(fb.params.clone()))?;
+            let p = placement(registry, s.isolation, &fb.plugin);
+            let f =
+                registry.new_regulator_placed(&fb.plugin, &Value::Object(fb.params.clone()), p)?;
             slot = slot.with_fallback(fb.plugin.clone(), f);
         }
         Ok(slot)
@@ -187,8 +294,11 @@ pub fn chain(vehicle: &Vehicle, plan: &Plan, registry: &Registry) -> Result<Chai
         .iter()
         .chain(&plan.avoidance_strategies)
     {
-        let inst =
-            registry.new_avoidance(&s.plugin, &avoidance_params(plan, registry, &s.plugin, s))?;
+        let inst = registry.new_avoidance_placed(
+            &s.plugin,
+            &avoidance_params(plan, registry, &s.plugin, s),
+            placement(registry, s.isolation, &s.plugin),
+        )?;
         let deliberate = registry
             .get(&s.plugin)
             .is_some_and(|d| d.role == PluginRole::AvoidanceDeliberative);
@@ -203,9 +313,11 @@ pub fn chain(vehicle: &Vehicle, plan: &Plan, registry: &Registry) -> Result<Chai
                 plugin: fb.plugin.clone(),
                 params: fb.params.clone(),
                 fallback: None,
+                isolation: None,
             };
             let p = avoidance_params(plan, registry, &fb.plugin, &own);
-            let f = registry.new_avoidance(&fb.plugin, &p)?;
+            let at = placement(registry, s.isolation, &fb.plugin);
+            let f = registry.new_avoidance_placed(&fb.plugin, &p, at)?;
             slot = slot.with_fallback(fb.plugin.clone(), f);
         }
         if deliberate {
@@ -219,10 +331,15 @@ pub fn chain(vehicle: &Vehicle, plan: &Plan, registry: &Registry) -> Result<Chai
     let mut allocator = Slot::new(
         "allocation",
         a.plugin.clone(),
-        registry.new_allocator(&a.plugin, &slot_params(a))?,
+        registry.new_allocator_placed(
+            &a.plugin,
+            &slot_params(a),
+            placement(registry, a.isolation, &a.plugin),
+        )?,
     );
     if let Some(fb) = &a.fallback {
-        let f = registry.new_allocator(&fb.plugin, &Value::Object(fb.params.clone()))?;
+        let p = placement(registry, a.isolation, &fb.plugin);
+        let f = registry.new_allocator_placed(&fb.plugin, &Value::Object(fb.params.clone()), p)?;
         allocator = allocator.with_fallback(fb.plugin.clone(), f);
     }
 
@@ -245,7 +362,11 @@ pub fn chain(vehicle: &Vehicle, plan: &Plan, registry: &Registry) -> Result<Chai
             // Let the registry produce its located "unknown id / wrong kind" error.
             registry.new_effector(&e.model_id, &Value::Null)?;
         }
-        let mut model = registry.new_effector(&e.model_id, &effector_params(e, &spec.params))?;
+        let mut model = registry.new_effector_placed(
+            &e.model_id,
+            &effector_params(e, &spec.params),
+            placement(registry, spec.isolation, &e.model_id),
+        )?;
         let [input_min, input_max] = model.input_bounds()?;
         let geometry = EffectorGeometry {
             position_m: e.position_m,

@@ -12,12 +12,14 @@
 //! - [`trust`]: owner and mode of the path and file, the single capped read, SHA-256 pins;
 //!   [`elf`]: the structural check of the image before the dynamic loader sees it;
 //!   [`host`]: the logging callback.
+//! - [`isolate`]: a plugin in a sandboxed host process of its own, behind the same boxes.
 
 pub mod elf;
 pub mod error;
 pub mod fault;
 pub mod finite;
 pub mod host;
+pub mod isolate;
 pub mod library;
 pub mod params;
 pub mod registry;
@@ -31,6 +33,7 @@ pub use fault::{
     FaultCause,
 };
 pub use host::host_services;
+pub use isolate::Placement;
 pub use library::{host_api_version, Isolation, LoadedModule, PanicStrategy};
 pub use params::ParamDescription;
 pub use registry::{LoadOptions, PluginDescription, Registry};

@@ -51,6 +51,7 @@ pub fn run(cli: &Cli, args: &Args) -> Status {
             for w in unguarded_slots(&vehicle, &mission.plan) {
                 eprintln!("{}: warning: {w}", args.mission.display());
             }
+            let placed = crate::run::build::placements(&vehicle, &mission.plan, &registry);
             super::print_stdout(&format!(
                 "{}: mission {} on {} is ready: {} behaviours, {} health checks, every plugin constructed",
                 args.mission.display(),
@@ -59,6 +60,19 @@ pub fn run(cli: &Cli, args: &Args) -> Status {
                 mission.plan.behaviours().len(),
                 mission.plan.health.len()
             ));
+            // Where each plugin instance runs, one line each (docs/PLUGIN_API.md, "Isolation").
+            for p in &placed {
+                let fallback = if p.fallback { " (fallback)" } else { "" };
+                super::print_stdout(&format!(
+                    "  {}: {}{fallback} runs {}",
+                    p.role,
+                    p.id,
+                    match p.placement {
+                        seahelm_host::Placement::InProcess => "in-process",
+                        seahelm_host::Placement::Process => "isolated (host process)",
+                    }
+                ));
+            }
             Status::Success
         }
         Err(errors) => {
