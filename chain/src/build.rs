@@ -19,7 +19,7 @@
 
 use crate::{AllocationConfig, Chain, ChainParts, EffectorSlot, Slot};
 use seahelm_common::plugin_slot::Isolation;
-use seahelm_host::{Placement, PluginLoadError, Registry};
+use seahelm_host::{PluginLoadError, Registry};
 use seahelm_mission::plan::Plan;
 use seahelm_plugin_api::{EffectorGeometry, PluginKind, PluginRole, MAX_EFFECTORS};
 use seahelm_vehicle::{EffectorPhysics, Vehicle};
@@ -131,12 +131,8 @@ fn slot_params(s: &seahelm_vehicle::PluginSlot) -> Value {
 
 /// Where plugin `id` runs: as its slot's `isolation` says, else the registry's default
 /// (in-process for the standard catalogue, a host process for any other file).
-pub fn placement(registry: &Registry, chosen: Option<Isolation>, id: &str) -> Placement {
-    match chosen {
-        Some(Isolation::InProcess) => Placement::InProcess,
-        Some(Isolation::Process) => Placement::Process,
-        None => registry.default_placement(id),
-    }
+pub fn placement(registry: &Registry, chosen: Option<Isolation>, id: &str) -> Isolation {
+    chosen.unwrap_or_else(|| registry.default_placement(id))
 }
 
 /// One plugin instance of the chain and where it runs, in the order the chain is built.
@@ -147,7 +143,7 @@ pub struct PlacedPlugin {
     pub id: String,
     /// Whether this is the slot's fallback.
     pub fallback: bool,
-    pub placement: Placement,
+    pub placement: Isolation,
 }
 
 /// Where every plugin instance of the chain for `vehicle` flying `plan` runs, without

@@ -35,13 +35,25 @@ pub struct PluginSlot {
 }
 
 /// Where a slot's plugin runs (docs/PLUGIN_API.md, "Isolation").
-#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize, JsonSchema)]
+/// Only a plugin that runs in a host process of its own may be a `panic = "abort"` build.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default, Serialize, Deserialize, JsonSchema)]
 #[serde(rename_all = "snake_case")]
 pub enum Isolation {
     /// In the executive's own process.
+    #[default]
     InProcess,
     /// In a sandboxed host process of its own.
     Process,
+}
+
+impl Isolation {
+    /// The spelling of the vehicle file.
+    pub fn as_str(self) -> &'static str {
+        match self {
+            Isolation::InProcess => "in_process",
+            Isolation::Process => "process",
+        }
+    }
 }
 
 /// The fallback of a slot: a plugin id and the fallback's own parameters (its defaults where

@@ -168,10 +168,10 @@ macro_rules! checked {
             }
 
             /// Where this instance runs.
-            pub fn placement(&self) -> crate::isolate::Placement {
+            pub fn placement(&self) -> crate::isolate::Isolation {
                 match self.host {
-                    Some(_) => crate::isolate::Placement::Process,
-                    None => crate::isolate::Placement::InProcess,
+                    Some(_) => crate::isolate::Isolation::Process,
+                    None => crate::isolate::Isolation::InProcess,
                 }
             }
 

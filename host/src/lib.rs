@@ -33,9 +33,9 @@ pub use fault::{
     FaultCause,
 };
 pub use host::host_services;
-pub use isolate::Placement;
-pub use library::{host_api_version, Isolation, LoadedModule, PanicStrategy};
+pub use library::{host_api_version, LoadedModule, PanicStrategy};
 pub use params::ParamDescription;
 pub use registry::{LoadOptions, PluginDescription, Registry};
+pub use seahelm_common::plugin_slot::Isolation;
 pub use search::{DirOrigin, SearchDir, SearchPath, PLUGIN_PATH_ENV};
 pub use trust::{sha256_hex, MAX_PLUGIN_BYTES};

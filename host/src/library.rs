@@ -39,6 +39,7 @@ use super::trust;
 use abi_stable::library::{lib_header_from_path, LibHeader, LibraryError, RootModule};
 use abi_stable::sabi_types::VersionNumber;
 use abi_stable::std_types::{RResult, RStr, RVec};
+pub use seahelm_common::plugin_slot::Isolation;
 use seahelm_plugin_api::compat::v1_0;
 use seahelm_plugin_api::{
     AllocatorBox, AvoidanceBox, EffectorBox, GuidanceBox, HostServices, PluginError, PluginInfo,
@@ -77,18 +78,6 @@ pub struct LoadedModule {
     root: Root,
     sha256: String,
     panic: PanicStrategy,
-}
-
-/// Where the plugins a loader opens will run, which decides what it may accept.
-#[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
-pub enum Isolation {
-    /// Inside the executive: a `panic = "abort"` build is refused, since a panic in it would
-    /// end the executive.
-    #[default]
-    InProcess,
-    /// In a separate plugin host process, whose crash is a fault of its slot: a
-    /// `panic = "abort"` build is accepted.
-    Process,
 }
 
 /// The panic strategy a plugin file was built with, from its build information.

@@ -13,7 +13,7 @@ use super::params::{ParamDescription, ParamValidator};
 use super::search::{Candidate, SearchPath};
 use super::suggest;
 use super::trust;
-use crate::isolate::{self, Placement};
+use crate::isolate;
 use abi_stable::sabi_trait::TD_Opaque;
 use seahelm_plugin_api::traits::{
     AllocatorFfi_TO, AvoidanceFfi_TO, EffectorFfi_TO, GuidanceFfi_TO, RegulatorFfi_TO,
@@ -286,10 +286,10 @@ impl Registry {
     /// Where plugin `id` runs unless its slot says otherwise: in-process for the standard
     /// catalogue (files in the install's own folders), in a host process for every other
     /// file. An unknown id is reported by the constructor, so it gets `Process` here.
-    pub fn default_placement(&self, id: &str) -> Placement {
+    pub fn default_placement(&self, id: &str) -> Isolation {
         match self.entries.get(id) {
-            Some(e) if e.standard => Placement::InProcess,
-            _ => Placement::Process,
+            Some(e) if e.standard => Isolation::InProcess,
+            _ => Isolation::Process,
         }
     }
 
@@ -464,11 +464,11 @@ macro_rules! placed {
                 &self,
                 id: &str,
                 params: &Value,
-                placement: Placement,
+                placement: Isolation,
             ) -> Result<$checked, PluginLoadError> {
                 match placement {
-                    Placement::InProcess => self.$inproc(id, params),
-                    Placement::Process => self
+                    Isolation::InProcess => self.$inproc(id, params),
+                    Isolation::Process => self
                         .construct(id, $kind, params, |m, text, _| {
                             spawn_host(m, $kind, id, text)
                         })

@@ -6,7 +6,7 @@ mod common;
 
 use seahelm::chain::Slot;
 use seahelm::events::EventLog;
-use seahelm::host::{FaultCause, Placement, Registry, SearchPath};
+use seahelm::host::{FaultCause, Isolation, Registry, SearchPath};
 use seahelm_plugin_api::{
     Constraints, Goal, GuidanceInput, NavState, PlaneOutput, RegulatorInput, Setpoint, Setpoints,
 };
@@ -45,13 +45,13 @@ fn a_third_party_file_is_isolated_by_default() {
     let (_dir, reg) = registry(&["pd-plugin"]);
     assert_eq!(
         reg.default_placement("fixture.regulator.pd"),
-        Placement::Process
+        Isolation::Process
     );
     let exe = common::seahelm_bin();
     let std = Registry::load(&SearchPath::from_parts(&[], None, Some(&exe))).unwrap();
     assert_eq!(
         std.default_placement("seahelm.regulator.velocity_pid"),
-        Placement::InProcess
+        Isolation::InProcess
     );
 }
 
@@ -63,12 +63,12 @@ fn an_isolated_call_returns_what_the_in_process_call_returns() {
     let (_dir, reg) = registry(&["pd-plugin"]);
     let id = "fixture.regulator.pd";
     let mut local = reg
-        .new_regulator_placed(id, &json!({}), Placement::InProcess)
+        .new_regulator_placed(id, &json!({}), Isolation::InProcess)
         .unwrap();
     let mut iso = reg
-        .new_regulator_placed(id, &json!({}), Placement::Process)
+        .new_regulator_placed(id, &json!({}), Isolation::Process)
         .unwrap();
-    assert_eq!(iso.placement(), Placement::Process);
+    assert_eq!(iso.placement(), Isolation::Process);
     for k in 0..200 {
         let input = regulator_input(1.5, 1.0 + 0.003 * k as f64);
         let (mut a, mut b) = ([0.0; 3], [9.0; 3]);
@@ -89,10 +89,10 @@ fn an_isolated_call_returns_what_the_in_process_call_returns() {
 fn an_abort_in_an_isolated_plugin_is_a_fault_and_the_fallback_answers_the_same_call() {
     let (_dir, reg) = registry(&["broken-abort", "pd-plugin"]);
     let primary = reg
-        .new_regulator_placed("fixture.regulator.abort", &json!({}), Placement::Process)
+        .new_regulator_placed("fixture.regulator.abort", &json!({}), Isolation::Process)
         .unwrap();
     let fallback = reg
-        .new_regulator_placed("fixture.regulator.pd", &json!({}), Placement::InProcess)
+        .new_regulator_placed("fixture.regulator.pd", &json!({}), Isolation::InProcess)
         .unwrap();
     let mut slot = Slot::new("regulator.velocity", "fixture.regulator.abort", primary)
         .with_fallback("fixture.regulator.pd", fallback);
@@ -130,7 +130,7 @@ fn an_abort_in_an_isolated_plugin_is_a_fault_and_the_fallback_answers_the_same_c
 fn a_hanging_isolated_plugin_misses_its_deadline_and_faults() {
     let (_dir, reg) = registry(&["broken-hanging"]);
     let mut r = reg
-        .new_regulator_placed("fixture.regulator.hanging", &json!({}), Placement::Process)
+        .new_regulator_placed("fixture.regulator.hanging", &json!({}), Isolation::Process)
         .unwrap();
     let mut tau = [0.0; 3];
     let f = r.step(&regulator_input(1.0, 0.0), &mut tau).unwrap_err();
@@ -154,7 +154,7 @@ fn a_panic_in_an_isolated_plugin_is_the_same_panic_fault() {
         .new_regulator_placed(
             "fixture.regulator.panicking",
             &json!({}),
-            Placement::Process,
+            Isolation::Process,
         )
         .unwrap();
     let mut tau = [0.0; 3];
@@ -170,7 +170,7 @@ fn an_isolated_segfault_in_step_is_a_crash_with_its_signal() {
         .new_guidance_placed(
             "fixture.guidance.segfault",
             &Value::Null,
-            Placement::Process,
+            Isolation::Process,
         )
         .unwrap();
     let mut out = PlaneOutput::INACTIVE;

@@ -23,23 +23,7 @@ pub use status::{signal_name, HostStatus};
 use std::path::{Path, PathBuf};
 use std::time::Duration;
 
-/// Where a slot's plugin runs.
-#[derive(Debug, Clone, Copy, PartialEq, Eq)]
-pub enum Placement {
-    /// In the executive's own process (the standard plugins' default).
-    InProcess,
-    /// In a sandboxed host process of its own (the default for every other plugin file).
-    Process,
-}
-
-impl Placement {
-    pub fn as_str(self) -> &'static str {
-        match self {
-            Placement::InProcess => "in_process",
-            Placement::Process => "process",
-        }
-    }
-}
+pub use seahelm_common::plugin_slot::Isolation;
 
 /// The time budget every plugin call declares by contract: p99 ≤ 50 µs
 /// (docs/PLUGIN_API.md, "Time budget").

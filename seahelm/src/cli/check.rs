@@ -68,8 +68,8 @@ pub fn run(cli: &Cli, args: &Args) -> Status {
                     p.role,
                     p.id,
                     match p.placement {
-                        seahelm_host::Placement::InProcess => "in-process",
-                        seahelm_host::Placement::Process => "isolated (host process)",
+                        seahelm_host::Isolation::InProcess => "in-process",
+                        seahelm_host::Isolation::Process => "isolated (host process)",
                     }
                 ));
             }
