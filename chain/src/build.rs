@@ -18,6 +18,7 @@
 //! mission-level settings of 3 and 4 reach it as they reach any plugin that declares them.
 
 use crate::{AllocationConfig, Chain, ChainParts, EffectorSlot, Slot};
+use seahelm_common::events::SlotId;
 use seahelm_common::plugin_slot::Isolation;
 use seahelm_host::{PluginLoadError, Registry};
 use seahelm_mission::plan::Plan;
@@ -86,6 +87,67 @@ pub enum BuildError {
     /// An effector model's call at construction (its input bounds) faulted.
     #[error("{0}")]
     Fault(#[from] seahelm_host::Fault),
+    /// A scheduled plugin fault names no plugin of this chain.
+    #[error("simulation: plugin fault for `{0}`, which this vehicle and mission do not use")]
+    UnusedFault(String),
+}
+
+/// A simulated plugin fault: from `at_s`, s, on, every call of each slot whose primary plugin
+/// is `plugin` fails as a fault of that plugin would (`FaultCause::Injected`): the slot's
+/// fallback takes over, or the stage fails. Plain data, supplied by whoever builds the chain
+/// ([`chain_with_faults`]): the simulation, from the mission's `simulation: faults`. A flight
+/// neither makes nor sees them, and a real vehicle's chain has none.
+#[derive(Debug, Clone, PartialEq)]
+pub struct ScheduledFault {
+    /// A plugin id, or its last dotted word (`track_following` for
+    /// `seahelm.guidance.track_following`).
+    pub plugin: String,
+    /// Mission time, s.
+    pub at_s: f64,
+}
+
+impl ScheduledFault {
+    /// Whether this fault hits the slot `role` whose primary plugin is `primary_id`: any slot
+    /// but an effector model's, by the primary's id or its last dotted word.
+    pub fn hits(&self, role: &str, primary_id: &str) -> bool {
+        !role.starts_with("effector.")
+            && (primary_id == self.plugin || primary_id.rsplit('.').next() == Some(&self.plugin))
+    }
+
+    /// Whether this fault hits a slot of the chain whose plugins are `placed`
+    /// ([`placements`]), that is, whether [`chain_with_faults`] accepts it.
+    pub fn hits_any(&self, placed: &[PlacedPlugin]) -> bool {
+        placed
+            .iter()
+            .any(|p| !p.fallback && self.hits(&p.role, &p.id))
+    }
+}
+
+/// Arms `fault` in `slot` if it hits it; 1 when it did.
+fn arm<B>(slot: &mut Slot<B>, fault: &ScheduledFault) -> usize {
+    if fault.hits(&slot.role, slot.primary_id()) {
+        slot.schedule_fault(fault.at_s);
+        1
+    } else {
+        0
+    }
+}
+
+/// Arms `fault` in every slot of `p` it hits; how many.
+fn schedule(p: &mut ChainParts, fault: &ScheduledFault) -> usize {
+    p.modes.iter_mut().map(|s| arm(s, fault)).sum::<usize>()
+        + arm(&mut p.velocity, fault)
+        + arm(&mut p.orientation, fault)
+        + p.reactive.iter_mut().map(|s| arm(s, fault)).sum::<usize>()
+        + p.deliberative
+            .iter_mut()
+            .map(|s| arm(s, fault))
+            .sum::<usize>()
+        + arm(&mut p.allocator, fault)
+        + p.effectors
+            .iter_mut()
+            .map(|e| arm(&mut e.model, fault))
+            .sum::<usize>()
 }
 
 fn effector_params(e: &seahelm_vehicle::Effector, spec_params: &Map<String, Value>) -> Value {
@@ -222,6 +284,28 @@ pub fn placements(vehicle: &Vehicle, plan: &Plan, registry: &Registry) -> Vec<Pl
 
 /// The chain for `vehicle` flying `plan`, every plugin constructed and checked.
 pub fn chain(vehicle: &Vehicle, plan: &Plan, registry: &Registry) -> Result<Chain, BuildError> {
+    chain_with_faults(vehicle, plan, registry, &[])
+}
+
+/// [`chain`], with simulated plugin faults: each of `faults` must hit a slot
+/// ([`ScheduledFault::hits`]); several faults on one slot fire at the earliest time.
+pub fn chain_with_faults(
+    vehicle: &Vehicle,
+    plan: &Plan,
+    registry: &Registry,
+    faults: &[ScheduledFault],
+) -> Result<Chain, BuildError> {
+    let mut p = parts(vehicle, plan, registry)?;
+    for f in faults {
+        if schedule(&mut p, f) == 0 {
+            return Err(BuildError::UnusedFault(f.plugin.clone()));
+        }
+    }
+    Ok(Chain::new(p))
+}
+
+/// Every slot of the chain, constructed and checked.
+fn parts(vehicle: &Vehicle, plan: &Plan, registry: &Registry) -> Result<ChainParts, BuildError> {
     for (id, hex) in &vehicle.spec.plugin_pins {
         registry.verify_pin(id, hex)?;
     }
@@ -244,7 +328,7 @@ pub fn chain(vehicle: &Vehicle, plan: &Plan, registry: &Registry) -> Result<Chai
             &mode_params(vehicle, plan, registry, id),
             placement(registry, chosen, id),
         )?;
-        let mut slot = Slot::new(plane, id.clone(), m);
+        let mut slot = Slot::new(SlotId::Mode(modes.len()), plane, id.clone(), m);
         let fallback = own.and_then(|s| s.fallback.clone());
         if let Some(fb) = fallback {
             let fid = &fb.plugin;
@@ -261,8 +345,12 @@ pub fn chain(vehicle: &Vehicle, plan: &Plan, registry: &Registry) -> Result<Chai
         modes.push(slot);
     }
     let regs = &vehicle.spec.regulators;
-    let regulator = |role: &str, s: &seahelm_vehicle::PluginSlot| -> Result<_, BuildError> {
+    let regulator = |slot: SlotId,
+                     role: &str,
+                     s: &seahelm_vehicle::PluginSlot|
+     -> Result<_, BuildError> {
         let mut slot = Slot::new(
+            slot,
             role,
             s.plugin.clone(),
             registry.new_regulator_placed(
@@ -279,8 +367,16 @@ pub fn chain(vehicle: &Vehicle, plan: &Plan, registry: &Registry) -> Result<Chai
         }
         Ok(slot)
     };
-    let velocity = regulator("regulator.velocity", &regs.velocity)?;
-    let orientation = regulator("regulator.orientation", &regs.orientation)?;
+    let velocity = regulator(
+        SlotId::VelocityRegulator,
+        "regulator.velocity",
+        &regs.velocity,
+    )?;
+    let orientation = regulator(
+        SlotId::OrientationRegulator,
+        "regulator.orientation",
+        &regs.orientation,
+    )?;
 
     let mut reactive = Vec::new();
     let mut deliberative = Vec::new();
@@ -303,7 +399,12 @@ pub fn chain(vehicle: &Vehicle, plan: &Plan, registry: &Registry) -> Result<Chai
         } else {
             "avoidance.reactive"
         };
-        let mut slot = Slot::new(role, s.plugin.clone(), inst);
+        let id = if deliberate {
+            SlotId::Deliberative(deliberative.len())
+        } else {
+            SlotId::Reactive(reactive.len())
+        };
+        let mut slot = Slot::new(id, role, s.plugin.clone(), inst);
         if let Some(fb) = &s.fallback {
             let own = seahelm_vehicle::PluginSlot {
                 plugin: fb.plugin.clone(),
@@ -325,6 +426,7 @@ pub fn chain(vehicle: &Vehicle, plan: &Plan, registry: &Registry) -> Result<Chai
 
     let a = &vehicle.spec.allocation;
     let mut allocator = Slot::new(
+        SlotId::Allocation,
         "allocation",
         a.plugin.clone(),
         registry.new_allocator_placed(
@@ -374,10 +476,15 @@ pub fn chain(vehicle: &Vehicle, plan: &Plan, registry: &Registry) -> Result<Chai
         effectors.push(EffectorSlot {
             name: e.name.clone(),
             geometry,
-            model: Slot::new(format!("effector.{}", e.name), e.model_id.clone(), model),
+            model: Slot::new(
+                SlotId::Effector(i),
+                format!("effector.{}", e.name),
+                e.model_id.clone(),
+                model,
+            ),
         });
     }
-    Ok(Chain::new(ChainParts {
+    Ok(ChainParts {
         modes,
         velocity,
         orientation,
@@ -391,5 +498,5 @@ pub fn chain(vehicle: &Vehicle, plan: &Plan, registry: &Registry) -> Result<Chai
             dof_priority: [1.0; 6],
             density_kgpm3: vehicle.spec.water_density_kgpm3,
         },
-    }))
+    })
 }

@@ -8,7 +8,7 @@
 //! caught panic or a non-finite output switches to the fallback or fails the stage safely.
 
 use super::slot::{Slot, SlotState};
-use seahelm_common::events::EventLog;
+use seahelm_common::events::{EventLog, EventNames, Instance, SlotId};
 use seahelm_host::{
     CheckedAllocator, CheckedAvoidance, CheckedEffector, CheckedGuidance, CheckedRegulator,
 };
@@ -17,6 +17,7 @@ use seahelm_plugin_api::{
     Constraints, EffectorGeometry, FlowState, Goal, GuidanceFeedback, GuidanceInput, NavState,
     Path, PlaneOutput, RegulatorInput, Setpoints, Wrench, MAX_EFFECTORS,
 };
+use std::fmt;
 
 /// The three guidance planes, in the order of [`ChainInput::modes`].
 pub const PLANES: [&str; 3] = ["frontal", "vertical", "horizontal"];
@@ -154,33 +155,19 @@ impl Chain {
         out
     }
 
-    /// Injects a plugin fault at `t_s` into every slot whose primary plugin is `plugin` (an
-    /// id, or its last dotted word). Simulation only. Returns how many slots were armed.
-    pub fn inject_fault(&mut self, plugin: &str, t_s: f64) -> usize {
-        let p = &mut self.parts;
-        let matches = |id: &str| id == plugin || id.rsplit('.').next() == Some(plugin);
-        let mut armed = 0;
-        for s in p.modes.iter_mut().filter(|s| matches(s.primary_id())) {
-            s.inject_fault_at(t_s);
-            armed += 1;
-        }
-        for s in [&mut p.velocity, &mut p.orientation]
-            .into_iter()
-            .filter(|s| matches(s.primary_id()))
-        {
-            s.inject_fault_at(t_s);
-            armed += 1;
-        }
-        if matches(p.allocator.primary_id()) {
-            p.allocator.inject_fault_at(t_s);
-            armed += 1;
-        }
-        let avoidance = p.reactive.iter_mut().chain(p.deliberative.iter_mut());
-        for s in avoidance.filter(|s| matches(s.primary_id())) {
-            s.inject_fault_at(t_s);
-            armed += 1;
-        }
-        armed
+    /// The slot `id` names, as the names of its events.
+    fn slot(&self, id: SlotId) -> Option<&dyn EventNames> {
+        let p = &self.parts;
+        let s: &dyn EventNames = match id {
+            SlotId::Mode(i) => p.modes.get(i)?,
+            SlotId::VelocityRegulator => &p.velocity,
+            SlotId::OrientationRegulator => &p.orientation,
+            SlotId::Reactive(i) => p.reactive.get(i)?,
+            SlotId::Deliberative(i) => p.deliberative.get(i)?,
+            SlotId::Allocation => &p.allocator,
+            SlotId::Effector(i) => &p.effectors.get(i)?.model,
+        };
+        Some(s)
     }
 
     /// Emergency bypass: pass the vehicle's emergency commands straight to the actuators.
@@ -419,6 +406,36 @@ impl Chain {
             fixed: Wrench::from_array(fixed),
             commands,
             plugin_failed: failed,
+        }
+    }
+}
+
+/// The chain names its slots, their plugins and its effectors, and tells its slots' faults.
+impl EventNames for Chain {
+    fn effector_name(&self, effector: usize) -> &str {
+        self.parts
+            .effectors
+            .get(effector)
+            .map_or("?", |e| e.name.as_str())
+    }
+
+    fn slot_role(&self, slot: SlotId) -> &str {
+        self.slot(slot).map_or("", |s| s.slot_role(slot))
+    }
+
+    fn plugin_id(&self, slot: SlotId, instance: Instance) -> &str {
+        self.slot(slot).map_or("", |s| s.plugin_id(slot, instance))
+    }
+
+    fn write_fault_reason(
+        &self,
+        slot: SlotId,
+        instance: Instance,
+        f: &mut fmt::Formatter<'_>,
+    ) -> fmt::Result {
+        match self.slot(slot) {
+            Some(s) => s.write_fault_reason(slot, instance, f),
+            None => Ok(()),
         }
     }
 }

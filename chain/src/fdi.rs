@@ -38,42 +38,18 @@
 //! force, so the subtraction is done here, on `demand`.
 //!
 //! Units: inputs u in rad (control surfaces) or rad/s (thrusters), as the vehicle's
-//! effectors; time in s. The tick path allocates nothing (fixed-size arrays); the text of an
-//! event is formatted by the caller only when a diagnosis changes.
+//! effectors; time in s. The tick path allocates nothing (fixed-size arrays); a change of
+//! diagnosis is an [`Event::ActuatorFault`] with the numbers, printed at the edge.
 
 use super::chain::EffectorSlot;
-use seahelm_common::events::EventLog;
+pub use seahelm_common::events::Diagnosis;
+use seahelm_common::events::{Event, EventLog};
 use seahelm_plugin_api::{FlowState, MAX_EFFECTORS};
 pub use seahelm_vehicle::actuator::{ActuatorModel, MODEL_STEP_S};
 use seahelm_vehicle::{Effector, FaultDetectionSpec};
 
 /// Measured positions kept for the classification (one per control tick).
 pub const WINDOW: usize = 10;
-
-/// What the FDI concludes about one actuator.
-#[derive(Debug, Clone, Copy, PartialEq)]
-pub enum Diagnosis {
-    /// Follows its reference model.
-    Healthy,
-    /// Isolated; not following its command and still moving.
-    Unresponsive,
-    /// Isolated; holding still at its neutral input: no force.
-    Dead,
-    /// Isolated; holding still at this input (rad or rad/s): it still produces h(u).
-    Stuck(f64),
-}
-
-impl Diagnosis {
-    /// Stable name for events and `summary.json`.
-    pub fn name(&self) -> &'static str {
-        match self {
-            Diagnosis::Healthy => "healthy",
-            Diagnosis::Unresponsive => "unresponsive",
-            Diagnosis::Dead => "dead",
-            Diagnosis::Stuck(_) => "stuck",
-        }
-    }
-}
 
 /// Detector settings (from the vehicle file's `fault_detection`).
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -267,7 +243,7 @@ impl Fdi {
 
     /// One control tick at mission time `t`, with the measured positions now (after the
     /// last commands acted for `dt` s). Returns a bit mask of the actuators whose diagnosis
-    /// changed (bit i: effector i); [`Fdi::describe`] gives the event text.
+    /// changed (bit i: effector i); [`Fdi::event`] gives the event.
     pub fn update(&mut self, t: f64, measured: &[f64; MAX_EFFECTORS], dt: f64) -> u16 {
         if !self.config.enabled {
             return 0;
@@ -311,40 +287,17 @@ impl Fdi {
         out
     }
 
-    /// The event text for effector i: name, index, classification, estimated position.
-    pub fn describe(&self, i: usize) -> String {
+    /// The [`Event::ActuatorFault`] of effector i: its diagnosis, the time of its isolation
+    /// and its last residual.
+    pub fn event(&self, i: usize) -> Event {
         let c = &self.channels[i];
-        let name = self.names.get(i).map_or("?", String::as_str);
-        let what = match c.diagnosis {
-            Diagnosis::Healthy => "healthy".to_string(),
-            Diagnosis::Unresponsive => format!(
-                "unresponsive: not following its command (residual {:.1} {}), still moving",
-                self.display(i, c.residual),
-                self.unit(i)
-            ),
-            Diagnosis::Dead => "dead: holding still at its neutral input, no force".to_string(),
-            Diagnosis::Stuck(u) => format!(
-                "stuck at {:+.1} {}; its force is {}",
-                self.display(i, u),
-                self.unit(i),
-                if self.config.compensate_stuck {
-                    "subtracted from the demand"
-                } else {
-                    "not compensated"
-                }
-            ),
-        };
-        format!(
-            "{name} (effector {i}) isolated at {:.1} s: {what}",
-            c.isolated_at_s
-        )
-    }
-
-    fn unit(&self, i: usize) -> &'static str {
-        if self.thruster[i] {
-            "rad/s"
-        } else {
-            "deg"
+        Event::ActuatorFault {
+            effector: i,
+            isolated_at_s: c.isolated_at_s,
+            diagnosis: c.diagnosis,
+            residual: c.residual,
+            thruster: self.thruster[i],
+            compensated: self.config.compensate_stuck,
         }
     }
 

@@ -11,7 +11,7 @@ pub mod chain;
 pub mod fdi;
 pub mod slot;
 
-pub use build::BuildError;
+pub use build::{BuildError, ScheduledFault};
 pub use chain::{
     AllocationConfig, Chain, ChainInput, ChainOutput, ChainParts, EffectorSlot, PLANES,
 };

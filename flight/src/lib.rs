@@ -13,10 +13,12 @@ pub mod metrics;
 pub mod preflight;
 
 use metrics::{Metrics, MetricsAccumulator, MetricsSample};
-use seahelm_chain::{ChainInput, ChainOutput};
-use seahelm_common::events::Event;
+use seahelm_chain::{Chain, ChainInput, ChainOutput};
+use seahelm_common::events::{
+    CheckId, Event, EventNames, EventRecord, Instance, NodeId, SlotId, TimedEvent,
+};
 use seahelm_helm::{Helm, HelmInputs, Outcome};
-use seahelm_host::{PluginLoadError, Registry};
+use seahelm_host::PluginLoadError;
 use seahelm_mission::{Mission, MissionError};
 use seahelm_navigation::Navigator;
 use seahelm_plugin_api::{NavState, MAX_EFFECTORS};
@@ -24,8 +26,9 @@ use seahelm_telemetry::{
     OnFull, Telemetry, TelemetryError, TelemetryMeta, TelemetryStats, TickRecord,
 };
 use seahelm_vehicle::{Vehicle, VehicleError};
-use seahelm_vehicle_io::{Truth, VehicleIo};
+use seahelm_vehicle_io::{Truth, VehicleIo, VehicleIoError};
 use serde::Serialize;
+use std::fmt;
 use std::path::{Path, PathBuf};
 use std::sync::atomic::{AtomicBool, Ordering};
 use std::time::Instant;
@@ -203,7 +206,7 @@ pub struct RunSummary {
     pub wall_time_s: f64,
     pub ticks: u64,
     pub behaviours: Vec<BehaviourSummary>,
-    pub events: Vec<Event>,
+    pub events: Vec<EventRecord>,
     pub metrics: Metrics,
     pub telemetry: TelemetryStats,
     /// The plugin in each slot of the chain, as `{role, id}`.
@@ -214,19 +217,11 @@ pub struct RunSummary {
     pub actuator_faults: Vec<seahelm_chain::FaultReport>,
 }
 
-fn end_status(s: seahelm_helm::EndStatus) -> &'static str {
-    match s {
-        seahelm_helm::EndStatus::Success => "success",
-        seahelm_helm::EndStatus::Failure => "failure",
-        _ => "halted",
-    }
-}
-
 /// Everything that flies: the plant, navigation, the helm and the chain, advanced one control
 /// period at a time by [`Flight::step`]. `fly` wraps it with telemetry and the summary; the
 /// benchmarks and the allocation test drive it directly.
 pub struct Flight {
-    chain: seahelm_chain::Chain,
+    chain: Chain,
     fdi: seahelm_chain::Fdi,
     vehicle: Box<dyn VehicleIo>,
     nav: Navigator,
@@ -238,6 +233,8 @@ pub struct Flight {
     emergency_since: Option<f64>,
     max_time_s: f64,
     ticks: u64,
+    /// Why the vehicle was lost, once it was (the text of the `vehicle_io` event).
+    lost: Option<VehicleIoError>,
 }
 
 /// What one control period did.
@@ -266,38 +263,27 @@ pub enum Step {
     Finished(Outcome),
 }
 
-/// How a flight may end besides the mission's own end, and what it injects on the executive's
-/// side of the boundary (a simulated flight's plugin faults).
+/// How a flight may end besides the mission's own end.
 #[derive(Debug, Clone, Default)]
 pub struct FlightLimits {
-    /// Plugin faults: (plugin id or short name, mission time s).
-    pub plugin_faults: Vec<(String, f64)>,
     /// Hard stop, s ([`DEFAULT_MAX_TIME_S`] when `None`).
     pub max_time_s: Option<f64>,
 }
 
 impl Flight {
-    /// A flight of `mission` on `vehicle` (its model, for the chain, the navigation and the
-    /// emergency commands), talking to the vehicle through `io`.
+    /// A flight of `mission` on `vehicle` (its model, for the navigation, the fault
+    /// detection and the emergency commands) through `chain` (built for them,
+    /// [`seahelm_chain::build`]), talking to the vehicle through `io`.
     pub fn new(
         mission: &Mission,
         vehicle: &Vehicle,
-        registry: &Registry,
+        chain: Chain,
         io: Box<dyn VehicleIo>,
         limits: &FlightLimits,
         origin: seahelm_common::geodesy::GeoPoint,
-    ) -> Result<Flight, RunError> {
-        let mut chain = seahelm_chain::build::chain(vehicle, &mission.plan, registry)?;
+    ) -> Flight {
         let nav = Navigator::new(vehicle, origin);
         let helm = Helm::new(mission);
-        for (plugin, at) in &limits.plugin_faults {
-            if chain.inject_fault(plugin, *at) == 0 {
-                return Err(RunError::Config(format!(
-                    "{}: simulation: plugin fault for `{plugin}`, which this vehicle and mission do not use",
-                    mission.file.display()
-                )));
-            }
-        }
         let mut emergency_cmds = [0.0; MAX_EFFECTORS];
         for (o, c) in emergency_cmds.iter_mut().zip(vehicle.emergency_commands()) {
             *o = c.unwrap_or(0.0);
@@ -306,7 +292,7 @@ impl Flight {
             &vehicle.effectors,
             seahelm_chain::FdiConfig::from(&vehicle.spec.fault_detection),
         );
-        Ok(Flight {
+        Flight {
             chain,
             fdi,
             vehicle: io,
@@ -319,14 +305,15 @@ impl Flight {
             last_fix_t: f64::NEG_INFINITY,
             emergency_since: None,
             ticks: 0,
-        })
+            lost: None,
+        }
     }
 
     pub fn helm(&self) -> &Helm {
         &self.helm
     }
 
-    pub fn chain(&self) -> &seahelm_chain::Chain {
+    pub fn chain(&self) -> &Chain {
         &self.chain
     }
 
@@ -354,22 +341,29 @@ impl Flight {
         self.max_time_s
     }
 
+    /// An event of this flight as `summary.json` and telemetry write it, with the names of
+    /// its nodes, checks, slots and effectors (allocates: call off the tick path).
+    pub fn record(&self, e: &TimedEvent) -> EventRecord {
+        e.record(self)
+    }
+
     /// One control period: sensors → navigation → helm → chain (or the emergency bypass) →
-    /// actuators, then the vehicle advances to the next tick. Events and finished behaviours go to the
-    /// callbacks (they allocate only when something happens).
+    /// actuators, then the vehicle advances to the next tick. Events go to `on_event` as they
+    /// are, typed ([`Flight::record`] prints them); finished behaviours go to `on_behaviour`
+    /// (named: this allocates only when one ends).
     pub fn step(
         &mut self,
-        on_event: &mut dyn FnMut(Event),
+        on_event: &mut dyn FnMut(TimedEvent),
         on_behaviour: &mut dyn FnMut(BehaviourSummary),
     ) -> Step {
         let t = self.time();
         let readings = match self.vehicle.sense(t) {
             Ok(r) => r,
-            Err(e) => return self.vehicle_lost(t, &e, on_event),
+            Err(e) => return self.vehicle_lost(t, e, on_event),
         };
         let state: NavState = self.nav.update(&readings, t);
         for e in self.nav.events() {
-            on_event(nav_event(e));
+            on_event(*e);
         }
         if readings.gps.is_some() {
             self.last_fix_t = t;
@@ -380,11 +374,7 @@ impl Flight {
             .fdi
             .update(t, &readings.actuator_positions, CONTROL_PERIOD_S);
         for i in (0..MAX_EFFECTORS).filter(|i| changed & (1 << i) != 0) {
-            on_event(Event {
-                t,
-                kind: "actuator_fault",
-                detail: self.fdi.describe(i),
-            });
+            on_event(self.fdi.event(i).at(t));
         }
         let available = self.fdi.available();
         let last = self.last;
@@ -403,18 +393,13 @@ impl Flight {
             recommendation: last.as_ref().and_then(|o| o.recommendation.as_ref()),
         };
         let out = *self.helm.tick(&inputs);
-        while let Some(e) = self.helm.pop_event() {
-            let detail = self.helm.event_detail(&e);
-            on_event(Event {
-                t: e.t,
-                kind: e.kind.name(),
-                detail,
-            });
+        for e in self.helm.drain_events() {
+            on_event(e);
         }
         while let Some(b) = self.helm.pop_behaviour() {
             on_behaviour(BehaviourSummary {
                 name: self.helm.node_path(b.node).to_string(),
-                status: end_status(b.status),
+                status: b.status.name(),
                 start_s: b.start_s,
                 end_s: b.end_s,
             });
@@ -434,33 +419,25 @@ impl Flight {
                 .truth()
                 .map_or(state.position_ned_m[2], |t| t.position_ned_m[2]);
             if depth <= SURFACED_DEPTH_M {
-                on_event(Event {
-                    t,
-                    kind: "emergency_surfaced",
-                    detail: format!("at the surface {:.0} s after the emergency", t - since),
-                });
+                let after_s = t - since;
+                on_event(Event::EmergencySurfaced { after_s }.at(t));
                 return Step::Finished(o);
             }
             if t - since >= EMERGENCY_LIMIT_S {
-                on_event(Event {
-                    t,
-                    kind: "emergency_not_surfaced",
-                    detail: format!(
-                        "still at {depth:.1} m after {EMERGENCY_LIMIT_S} s of emergency commands"
-                    ),
-                });
+                let limit_s = EMERGENCY_LIMIT_S;
+                on_event(
+                    Event::EmergencyNotSurfaced {
+                        depth_m: depth,
+                        limit_s,
+                    }
+                    .at(t),
+                );
                 return Step::Finished(o);
             }
         }
         if t >= self.max_time_s {
-            on_event(Event {
-                t,
-                kind: "time_limit",
-                detail: format!(
-                    "simulation stopped at {} s before the mission ended",
-                    self.max_time_s
-                ),
-            });
+            let limit_s = self.max_time_s;
+            on_event(Event::TimeLimit { limit_s }.at(t));
             return Step::Finished(Outcome::Failed);
         }
 
@@ -484,12 +461,12 @@ impl Flight {
         }
         self.fdi.commanded(&cout.commands);
         if let Err(e) = self.vehicle.actuate(t, &cout.commands[..self.n]) {
-            return self.vehicle_lost(t, &e, on_event);
+            return self.vehicle_lost(t, e, on_event);
         }
         self.last = Some(cout);
         self.ticks += 1;
         if let Err(e) = self.vehicle.advance(self.time()) {
-            return self.vehicle_lost(t, &e, on_event);
+            return self.vehicle_lost(t, e, on_event);
         }
         Step::Flying(TickReport {
             t,
@@ -507,15 +484,61 @@ impl Flight {
     fn vehicle_lost(
         &mut self,
         t: f64,
-        e: &seahelm_vehicle_io::VehicleIoError,
-        on_event: &mut dyn FnMut(Event),
+        e: VehicleIoError,
+        on_event: &mut dyn FnMut(TimedEvent),
     ) -> Step {
-        on_event(Event {
-            t,
-            kind: "vehicle_io",
-            detail: e.to_string(),
-        });
+        self.lost = Some(e);
+        on_event(Event::VehicleIo.at(t));
         Step::Finished(Outcome::Failed)
+    }
+}
+
+/// The flight names everything its events are about: the helm's nodes and checks, the
+/// chain's slots, plugins and effectors, and the vehicle's error.
+impl EventNames for Flight {
+    fn node_path(&self, node: NodeId) -> &str {
+        self.helm.node_path(node.0)
+    }
+
+    fn check_name(&self, check: CheckId) -> &str {
+        self.helm.check_name(check.0)
+    }
+
+    fn effector_name(&self, effector: usize) -> &str {
+        self.chain.effector_name(effector)
+    }
+
+    fn slot_role(&self, slot: SlotId) -> &str {
+        self.chain.slot_role(slot)
+    }
+
+    fn plugin_id(&self, slot: SlotId, instance: Instance) -> &str {
+        self.chain.plugin_id(slot, instance)
+    }
+
+    fn write_fault_reason(
+        &self,
+        slot: SlotId,
+        instance: Instance,
+        f: &mut fmt::Formatter<'_>,
+    ) -> fmt::Result {
+        self.chain.write_fault_reason(slot, instance, f)
+    }
+
+    fn write_vehicle_error(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        match &self.lost {
+            Some(e) => write!(f, "{e}"),
+            None => Ok(()),
+        }
+    }
+}
+
+/// Names the error that stopped the telemetry recording (the one name its event needs).
+struct RecordingStopped<'a>(&'a TelemetryError);
+
+impl EventNames for RecordingStopped<'_> {
+    fn write_telemetry_error(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        write!(f, "{}", self.0)
     }
 }
 
@@ -550,7 +573,9 @@ pub fn fly(
         None => None,
     };
     let progress = opts.progress.then(|| progress_bar(flight.max_time_s()));
-    let mut events: Vec<Event> = Vec::with_capacity(256);
+    let mut events: Vec<EventRecord> = Vec::with_capacity(256);
+    // The events of one step, typed, printed once the step has returned.
+    let mut pending: Vec<TimedEvent> = Vec::with_capacity(256);
     let mut behaviours: Vec<BehaviourSummary> = Vec::new();
     let mut metrics = MetricsAccumulator::default();
     let mut next_record_t = 0.0;
@@ -558,26 +583,14 @@ pub fn fly(
     let mut stats: Option<TelemetryStats> = None;
     let outcome: &'static str = loop {
         if opts.interrupt.is_some_and(|f| f.load(Ordering::Relaxed)) {
-            let e = Event {
-                t: flight.time(),
-                kind: "interrupted",
-                detail: "stopped by a signal (SIGINT or SIGTERM) before the mission ended".into(),
-            };
-            if let Some(tel) = telemetry.as_mut() {
-                tel.event(&e);
-            }
-            events.push(e);
+            let e = flight.record(&Event::Interrupted.at(flight.time()));
+            log_event(e, telemetry.as_mut(), &mut events);
             break "interrupted";
         }
-        let step = flight.step(
-            &mut |e| {
-                if let Some(tel) = telemetry.as_mut() {
-                    tel.event(&e);
-                }
-                events.push(e);
-            },
-            &mut |b| behaviours.push(b),
-        );
+        let step = flight.step(&mut |e| pending.push(e), &mut |b| behaviours.push(b));
+        for e in pending.drain(..) {
+            log_event(flight.record(&e), telemetry.as_mut(), &mut events);
+        }
         let r = match step {
             Step::Finished(o) => break o.name(),
             Step::Flying(r) => r,
@@ -671,11 +684,8 @@ pub fn fly(
     }
     let stats = stats.unwrap_or_default();
     if stats.dropped > 0 {
-        events.push(Event {
-            t,
-            kind: "telemetry_dropped",
-            detail: format!("{} telemetry records dropped (queue full)", stats.dropped),
-        });
+        let records = stats.dropped;
+        events.push(flight.record(&Event::TelemetryDropped { records }.at(t)));
     }
     let summary = RunSummary {
         mission: mission.spec.name.clone(),
@@ -704,42 +714,26 @@ pub fn fly(
     Ok(summary)
 }
 
+/// Sends an event to telemetry (when recording) and keeps it for the summary.
+fn log_event(e: EventRecord, telemetry: Option<&mut Telemetry>, events: &mut Vec<EventRecord>) {
+    if let Some(tel) = telemetry {
+        tel.event(&e);
+    }
+    events.push(e);
+}
+
 /// Closes telemetry; a write error becomes a `telemetry_error` event at `t` (and `true`).
-fn close_telemetry(tel: Telemetry, t: f64, events: &mut Vec<Event>) -> (TelemetryStats, bool) {
+fn close_telemetry(
+    tel: Telemetry,
+    t: f64,
+    events: &mut Vec<EventRecord>,
+) -> (TelemetryStats, bool) {
     let (stats, error) = tel.close();
     let failed = error.is_some();
     if let Some(e) = error {
-        events.push(Event {
-            t,
-            kind: "telemetry_error",
-            detail: format!("recording stopped: {e}"),
-        });
+        events.push(Event::TelemetryError.at(t).record(&RecordingStopped(&e)));
     }
     (stats, failed)
-}
-
-fn nav_event(e: &seahelm_navigation::NavEvent) -> Event {
-    use seahelm_navigation::NavEvent;
-    use seahelm_telemetry::record::source_name;
-    match *e {
-        NavEvent::SourceChanged { time_s, from, to } => Event {
-            t: time_s,
-            kind: "nav_source",
-            detail: format!("{} → {}", source_name(from), source_name(to)),
-        },
-        NavEvent::FixFused {
-            time_s,
-            kind,
-            innovation_m,
-        } => Event {
-            t: time_s,
-            kind: "nav_fix",
-            detail: format!(
-                "{:?} fix fused with (5): innovation {:.1} m north, {:.1} m east",
-                kind, innovation_m[0], innovation_m[1]
-            ),
-        },
-    }
 }
 
 fn write_summary(dir: &Path, s: &RunSummary) -> Result<(), RunError> {

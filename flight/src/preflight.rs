@@ -11,14 +11,15 @@
 //! - every waypoint lies inside every geofence;
 //! - the abort branch brings the vehicle to the surface;
 //! - the chain builds: every plugin the vehicle and the mission name exists and accepts its
-//!   parameters;
-//! - every injected plugin fault names a plugin of that chain.
+//!   parameters.
+//!
+//! The mission's `simulation:` section (its world and its faults, plugin faults included) is
+//! the simulator's to check, not the flight's.
 //!
 //! Every error names the file, line and column where the bad value is written.
 
 use seahelm_host::Registry;
 use seahelm_mission::plan::{BehaviourKind, CheckKind, PlanKind, PlanNode, Plane};
-use seahelm_mission::simulation::FaultKind;
 use seahelm_mission::{Mission, MissionError};
 use seahelm_plugin_api::PluginRole;
 use seahelm_vehicle::{Vehicle, VehicleError};
@@ -200,25 +201,8 @@ pub fn check(mission: &Mission, vehicle: &Vehicle, registry: &Registry) -> Vec<M
     // The chain: every plugin exists and accepts its parameters. Only when the modes are
     // known, so that a misspelt mode is reported once, where it is used.
     if errors.is_empty() {
-        match seahelm_chain::build::chain(vehicle, &m.plan, registry) {
-            Ok(mut chain) => {
-                // Injected plugin faults name a plugin of this chain.
-                let faults = m.spec.simulation.iter().flat_map(|s| &s.faults);
-                for f in faults {
-                    if let FaultKind::PluginFault(p) = &f.value.fault {
-                        if chain.inject_fault(&p.plugin, f64::INFINITY) == 0 {
-                            errors.push(err(
-                                f.referenced,
-                                format!(
-                                    "simulation: plugin fault for `{}`, which this vehicle and mission do not use",
-                                    p.plugin
-                                ),
-                            ));
-                        }
-                    }
-                }
-            }
-            Err(e) => errors.push(build_error(m, vehicle, &e.to_string())),
+        if let Err(e) = seahelm_chain::build::chain(vehicle, &m.plan, registry) {
+            errors.push(build_error(m, vehicle, &e.to_string()));
         }
     }
     errors

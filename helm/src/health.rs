@@ -14,9 +14,10 @@
 //! is a fault at once.
 
 use super::conditions::actuators_available;
-use super::events::{EventKind, Logs};
+use super::events::Logs;
 use super::HelmInputs;
 use abi_stable::std_types::ROption;
+use seahelm_common::events::{CheckId, Countermeasure, Event};
 use seahelm_mission::plan::{Action, CheckKind, HealthCheck, NavSourceName};
 use seahelm_plugin_api::NavSource;
 
@@ -68,12 +69,13 @@ fn next(a: Action) -> Action {
     }
 }
 
-fn level_value(a: Action) -> f64 {
+/// The countermeasure of a check's action, as its events name it.
+fn countermeasure(a: Action) -> Countermeasure {
     match a {
-        Action::Warn => 0.0,
-        Action::Skip => 1.0,
-        Action::Abort => 2.0,
-        Action::Emergency => 3.0,
+        Action::Warn => Countermeasure::Warn,
+        Action::Skip => Countermeasure::Skip,
+        Action::Abort => Countermeasure::Abort,
+        Action::Emergency => Countermeasure::Emergency,
     }
 }
 
@@ -191,7 +193,13 @@ impl Health {
                         s.level = c.action;
                         s.level_since = t;
                         s.good_since = f64::NAN;
-                        logs.event(t, EventKind::HealthTripped, i as u32, level_value(s.level));
+                        logs.event(
+                            t,
+                            Event::HealthTripped {
+                                check: CheckId(i as u32),
+                                countermeasure: countermeasure(s.level),
+                            },
+                        );
                         fire = Some(s.level);
                     }
                 } else {
@@ -205,9 +213,10 @@ impl Health {
                         s.level_since = t;
                         logs.event(
                             t,
-                            EventKind::HealthEscalated,
-                            i as u32,
-                            level_value(s.level),
+                            Event::HealthEscalated {
+                                check: CheckId(i as u32),
+                                countermeasure: countermeasure(s.level),
+                            },
                         );
                         fire = Some(s.level);
                     }
@@ -220,12 +229,22 @@ impl Health {
                     s.tripped = false;
                     s.bad_since = f64::NAN;
                     s.level = c.action;
-                    logs.event(t, EventKind::HealthCleared, i as u32, 0.0);
+                    logs.event(
+                        t,
+                        Event::HealthCleared {
+                            check: CheckId(i as u32),
+                        },
+                    );
                 }
             }
             if let Some(a) = fire {
                 if a == Action::Warn {
-                    logs.event(t, EventKind::Warning, i as u32, 0.0);
+                    logs.event(
+                        t,
+                        Event::Warning {
+                            check: CheckId(i as u32),
+                        },
+                    );
                 }
                 due = Some(due.map_or(a, |d| d.max(a)));
             }

@@ -23,11 +23,14 @@ pub mod reference;
 mod status;
 mod tree;
 
-pub use events::{BehaviourRecord, EndStatus, Event, EventKind, NO_SUBJECT};
+pub use events::{BehaviourRecord, EndStatus};
 pub use status::Status;
 
 use events::{Logs, Ring};
 use health::Health;
+use seahelm_common::events::{
+    AbortReason, CheckId, DetourEnd, Event, EventNames, NodeId, Rejection, TimedEvent,
+};
 use seahelm_mission::plan::{Action, ModeIds, Plan, RecommendationPolicy};
 use seahelm_mission::Mission;
 use seahelm_plugin_api::{Constraints, Goal, GuidanceFeedback, NavState, Path, MAX_EFFECTORS};
@@ -233,7 +236,9 @@ impl Helm {
             match a {
                 Action::Warn => {}
                 Action::Skip => self.skip(inp),
-                Action::Abort => self.start_abort(inp, 0.0, Outcome::Aborted),
+                Action::Abort => {
+                    self.start_abort(inp, AbortReason::Countermeasure, Outcome::Aborted)
+                }
                 Action::Emergency => self.emergency(inp),
             }
         }
@@ -256,16 +261,12 @@ impl Helm {
             match self.main.tick(0, &mut ctx) {
                 Status::Running => {}
                 Status::Success => {
-                    self.sh
-                        .logs
-                        .event(inp.t, EventKind::MissionCompleted, NO_SUBJECT, 0.0);
+                    self.sh.logs.event(inp.t, Event::MissionCompleted);
                     self.finish(Outcome::Completed);
                 }
                 Status::Failure => {
-                    self.sh
-                        .logs
-                        .event(inp.t, EventKind::MissionFailed, NO_SUBJECT, 0.0);
-                    self.start_abort(inp, 1.0, Outcome::Failed);
+                    self.sh.logs.event(inp.t, Event::MissionFailed);
+                    self.start_abort(inp, AbortReason::MissionFailed, Outcome::Failed);
                 }
             }
         }
@@ -277,15 +278,13 @@ impl Helm {
             match self.abort.tick(0, &mut ctx) {
                 Status::Running => {}
                 Status::Success => {
-                    self.sh
-                        .logs
-                        .event(inp.t, EventKind::AbortFinished, NO_SUBJECT, 1.0);
+                    let status = EndStatus::Success;
+                    self.sh.logs.event(inp.t, Event::AbortFinished { status });
                     self.finish(self.pending);
                 }
                 Status::Failure => {
-                    self.sh
-                        .logs
-                        .event(inp.t, EventKind::AbortFinished, NO_SUBJECT, 0.0);
+                    let status = EndStatus::Failure;
+                    self.sh.logs.event(inp.t, Event::AbortFinished { status });
                     self.emergency(inp);
                 }
             }
@@ -307,15 +306,14 @@ impl Helm {
                 self.detour = None;
                 self.sh.out.phase = Phase::Mission;
                 self.sh.skip_pending = true;
-                self.sh
-                    .logs
-                    .event(inp.t, EventKind::DetourCompleted, NO_SUBJECT, 0.0);
+                let end = DetourEnd::Skipped;
+                self.sh.logs.event(inp.t, Event::DetourCompleted { end });
             }
             _ => {}
         }
     }
 
-    fn start_abort(&mut self, inp: &HelmInputs, why: f64, outcome: Outcome) {
+    fn start_abort(&mut self, inp: &HelmInputs, reason: AbortReason, outcome: Outcome) {
         if !matches!(self.sh.out.phase, Phase::Mission | Phase::Detour) {
             return;
         }
@@ -328,9 +326,7 @@ impl Helm {
         self.sh.skip_pending = false;
         self.sh.out.phase = Phase::Abort;
         self.pending = outcome;
-        self.sh
-            .logs
-            .event(inp.t, EventKind::AbortStarted, NO_SUBJECT, why);
+        self.sh.logs.event(inp.t, Event::AbortStarted { reason });
     }
 
     fn emergency(&mut self, inp: &HelmInputs) {
@@ -353,9 +349,7 @@ impl Helm {
             cruise_speed_mps: 0.0,
             ..self.sh.out.goal
         };
-        self.sh
-            .logs
-            .event(inp.t, EventKind::Emergency, NO_SUBJECT, 0.0);
+        self.sh.logs.event(inp.t, Event::Emergency);
     }
 
     fn recommendation(&mut self, inp: &HelmInputs, p: &Path) {
@@ -370,22 +364,24 @@ impl Helm {
                     modes: self.sh.out.modes,
                 });
                 self.sh.out.phase = Phase::Detour;
-                let n = p.points().len() as f64;
+                let points = p.points().len() as u32;
                 self.sh
                     .logs
-                    .event(inp.t, EventKind::RecommendationAccepted, NO_SUBJECT, n);
+                    .event(inp.t, Event::RecommendationAccepted { points });
             }
             RecommendationPolicy::Skip => {
+                let then = Rejection::SkipBehaviour;
                 self.sh
                     .logs
-                    .event(inp.t, EventKind::RecommendationRejected, NO_SUBJECT, 0.0);
+                    .event(inp.t, Event::RecommendationRejected { then });
                 self.sh.skip_pending = true;
             }
             RecommendationPolicy::Abort => {
+                let then = Rejection::Abort;
                 self.sh
                     .logs
-                    .event(inp.t, EventKind::RecommendationRejected, NO_SUBJECT, 1.0);
-                self.start_abort(inp, 2.0, Outcome::Aborted);
+                    .event(inp.t, Event::RecommendationRejected { then });
+                self.start_abort(inp, AbortReason::RecommendationRejected, Outcome::Aborted);
             }
         }
     }
@@ -411,9 +407,8 @@ impl Helm {
         if d.next >= pts.len() {
             self.detour = None;
             self.sh.out.phase = Phase::Mission;
-            self.sh
-                .logs
-                .event(inp.t, EventKind::DetourCompleted, NO_SUBJECT, 1.0);
+            let end = DetourEnd::Flown;
+            self.sh.logs.event(inp.t, Event::DetourCompleted { end });
             return;
         }
         self.sh.out.goal = Goal {
@@ -430,17 +425,16 @@ impl Helm {
         &self.sh.out
     }
 
-    /// Events since the last drain, oldest first, led by an [`EventKind::EventsDropped`]
-    /// when the queue overflowed. Draining does not allocate.
-    pub fn drain_events(&mut self) -> impl Iterator<Item = Event> + '_ {
+    /// Events since the last drain, oldest first, led by an [`Event::EventsDropped`] when the
+    /// queue overflowed. Draining does not allocate; the helm names their nodes and checks
+    /// ([`EventNames`]).
+    pub fn drain_events(&mut self) -> impl Iterator<Item = TimedEvent> + '_ {
         let report = self.sh.logs.drop_report();
         report.into_iter().chain(self.sh.logs.events.drain())
     }
 
-    /// Finished behaviours since the last drain, oldest first.
-    /// The oldest queued event, removed (lets the caller format it with [`Helm::event_detail`]
-    /// while draining).
-    pub fn pop_event(&mut self) -> Option<Event> {
+    /// The oldest queued event, removed.
+    pub fn pop_event(&mut self) -> Option<TimedEvent> {
         self.sh
             .logs
             .drop_report()
@@ -452,6 +446,7 @@ impl Helm {
         self.sh.logs.behaviours.pop()
     }
 
+    /// Finished behaviours since the last drain, oldest first.
     pub fn drain_behaviour_log(&mut self) -> impl Iterator<Item = BehaviourRecord> + '_ {
         self.sh.logs.behaviours.drain()
     }
@@ -497,71 +492,16 @@ impl Helm {
     pub fn check_states(&self) -> &[health::CheckState] {
         &self.health.state
     }
+}
 
-    /// Human-readable detail of an event (allocates: call off the tick path).
-    pub fn event_detail(&self, e: &Event) -> String {
-        let subject = if e.subject == NO_SUBJECT {
-            String::new()
-        } else if e.kind.subject_is_check() {
-            self.check_name(e.subject).to_string()
-        } else {
-            self.node_path(e.subject).to_string()
-        };
-        let level = |v: f64| match v as i64 {
-            0 => "warn",
-            1 => "skip",
-            2 => "abort",
-            _ => "emergency",
-        };
-        match e.kind {
-            EventKind::BehaviourEnded => format!(
-                "{subject}: {}",
-                match e.value as i64 {
-                    1 => "success",
-                    0 => "failure",
-                    _ => "halted",
-                }
-            ),
-            EventKind::BehaviourTimeout => format!(
-                "{subject}: timeout expired, counted as {}",
-                if e.value > 0.5 { "success" } else { "failure" }
-            ),
-            EventKind::TimeoutExpired => format!("{subject}: {} s elapsed, child halted", e.value),
-            EventKind::Retry => format!("{subject}: attempt {}", e.value),
-            EventKind::HealthTripped => {
-                format!("{subject}: tripped, countermeasure {}", level(e.value))
-            }
-            EventKind::HealthEscalated => format!("{subject}: escalated to {}", level(e.value)),
-            EventKind::AbortStarted => format!(
-                "abort branch started ({})",
-                match e.value as i64 {
-                    0 => "countermeasure",
-                    1 => "mission tree failed",
-                    _ => "recommendation rejected",
-                }
-            ),
-            EventKind::RecommendationAccepted => format!("detour of {} points accepted", e.value),
-            EventKind::RecommendationRejected => format!(
-                "recommended path rejected: {}",
-                if e.value > 0.5 {
-                    "abort"
-                } else {
-                    "skip behaviour"
-                }
-            ),
-            EventKind::EventsDropped => {
-                format!("{} older events lost: the event queue was full", e.value)
-            }
-            EventKind::AbortFinished => format!(
-                "abort branch {}",
-                if e.value > 0.5 {
-                    "succeeded"
-                } else {
-                    "failed: emergency"
-                }
-            ),
-            _ => subject,
-        }
+/// The helm names the nodes and health checks its events are about.
+impl EventNames for Helm {
+    fn node_path(&self, node: NodeId) -> &str {
+        Helm::node_path(self, node.0)
+    }
+
+    fn check_name(&self, check: CheckId) -> &str {
+        Helm::check_name(self, check.0)
     }
 }
 

@@ -4,6 +4,7 @@
 
 use super::*;
 use abi_stable::std_types::ROption;
+use seahelm_common::events::{CheckId, Countermeasure, DetourEnd, Event, Rejection};
 use seahelm_mission::Mission;
 use std::path::Path as FsPath;
 
@@ -48,8 +49,8 @@ fn log(h: &mut Helm) -> Vec<(String, EndStatus, f64, f64)> {
         .collect()
 }
 
-fn events(h: &mut Helm) -> Vec<EventKind> {
-    h.drain_events().map(|e| e.kind).collect()
+fn events(h: &mut Helm) -> Vec<Event> {
+    h.drain_events().map(|e| e.event).collect()
 }
 
 fn hold(name: &str, secs: f64) -> String {
@@ -261,7 +262,9 @@ fn timeout_halts_its_child_and_fails() {
         log(&mut h),
         vec![("slow".into(), EndStatus::Halted, 0.0, 2.0)]
     );
-    assert!(events(&mut h).contains(&EventKind::TimeoutExpired));
+    assert!(events(&mut h)
+        .iter()
+        .any(|e| matches!(e, Event::TimeoutExpired { after_s, .. } if *after_s == 2.0)));
 }
 
 #[test]
@@ -274,13 +277,14 @@ fn retry_restarts_a_failed_child_on_the_next_tick() {
         at(&mut h, 2.0, 0.0, 0.0, 0.0).outcome,
         Some(Outcome::Completed)
     );
-    assert_eq!(
-        events(&mut h)
-            .iter()
-            .filter(|k| **k == EventKind::Retry)
-            .count(),
-        2
-    );
+    let attempts: Vec<u32> = events(&mut h)
+        .iter()
+        .filter_map(|e| match e {
+            Event::Retry { attempt, .. } => Some(*attempt),
+            _ => None,
+        })
+        .collect();
+    assert_eq!(attempts, [2, 3]);
 
     let mut h = helm("tree: {retry: {times: 2, child: {elapsed: {at_least: 2 s}}}}\n");
     at(&mut h, 0.0, 0.0, 0.0, 0.0);
@@ -456,7 +460,13 @@ fn behaviour_timeout_counts_as_success_or_failure_and_is_logged() {
         at(&mut h, 60.0, 0.0, 0.0, 0.0).outcome,
         Some(Outcome::Completed)
     );
-    assert!(events(&mut h).contains(&EventKind::BehaviourTimeout));
+    assert!(events(&mut h).iter().any(|e| matches!(
+        e,
+        Event::BehaviourTimeout {
+            counted_as: EndStatus::Success,
+            ..
+        }
+    )));
 
     let mut h = helm(
         "tree: {waypoint: {at: {north: 1000, east: 0}, timeout: 1 min, on_timeout: failure}}\n",
@@ -466,7 +476,13 @@ fn behaviour_timeout_counts_as_success_or_failure_and_is_logged() {
         at(&mut h, 60.0, 0.0, 0.0, 0.0).outcome,
         Some(Outcome::Failed)
     );
-    assert!(events(&mut h).contains(&EventKind::BehaviourTimeout));
+    assert!(events(&mut h).iter().any(|e| matches!(
+        e,
+        Event::BehaviourTimeout {
+            counted_as: EndStatus::Failure,
+            ..
+        }
+    )));
 }
 
 #[test]
@@ -590,8 +606,14 @@ fn max_depth_debounce_and_hysteresis() {
     at(&mut h, 50.0, 0.0, 0.0, 97.0);
     assert!(!h.check_states()[0].tripped);
     let ev = events(&mut h);
-    assert_eq!(ev.iter().filter(|k| **k == EventKind::Warning).count(), 1);
-    assert!(ev.contains(&EventKind::HealthCleared));
+    let check = CheckId(0);
+    assert_eq!(
+        ev.iter()
+            .filter(|e| **e == Event::Warning { check })
+            .count(),
+        1
+    );
+    assert!(ev.contains(&Event::HealthCleared { check }));
     assert_eq!(h.output().outcome, None, "warn never stops the mission");
 }
 
@@ -608,7 +630,9 @@ fn countermeasures_escalate_warn_skip_abort_emergency() {
     h.tick(&leak(10.0));
     // Skip: `one` ends (as success) and `two` starts.
     assert!(h.active_path().unwrap().ends_with("/two"));
-    assert!(events(&mut h).contains(&EventKind::BehaviourSkipped));
+    assert!(events(&mut h)
+        .iter()
+        .any(|e| matches!(e, Event::BehaviourSkipped { .. })));
     assert_eq!(h.tick(&leak(20.0)).phase, Phase::Abort);
     let o = *h.tick(&leak(30.0));
     assert!(o.emergency);
@@ -708,7 +732,11 @@ fn accepted_recommendation_is_flown_then_the_behaviour_resumes() {
     assert_eq!(o.goal.destination_ne_m, [1000.0, 0.0]);
     let ev = events(&mut h);
     assert!(
-        ev.contains(&EventKind::RecommendationAccepted) && ev.contains(&EventKind::DetourCompleted)
+        ev.contains(&Event::RecommendationAccepted { points: 2 })
+            && ev.contains(&Event::DetourCompleted {
+                end: DetourEnd::Flown
+            }),
+        "{ev:?}"
     );
 }
 
@@ -726,7 +754,9 @@ fn rejected_recommendation_skips_or_aborts() {
     inp.recommendation = Some(&p);
     h.tick(&inp);
     assert!(h.active_path().unwrap().ends_with("/two"));
-    assert!(events(&mut h).contains(&EventKind::RecommendationRejected));
+    assert!(events(&mut h).contains(&Event::RecommendationRejected {
+        then: Rejection::SkipBehaviour
+    }));
 
     let mut h = helm(&body.replace("skip", "abort"));
     at(&mut h, 0.0, 0.0, 0.0, 5.0);
@@ -742,10 +772,14 @@ fn event_details_name_their_subject() {
     inp.t = 1.0;
     inp.leak = true;
     h.tick(&inp);
-    let ev: Vec<Event> = h.drain_events().collect();
+    let ev: Vec<Event> = events(&mut h);
+    assert!(ev.contains(&Event::HealthTripped {
+        check: CheckId(0),
+        countermeasure: Countermeasure::Abort
+    }));
     let details: Vec<String> = ev
         .iter()
-        .map(|e| format!("{} {}", e.kind.name(), h.event_detail(e)))
+        .map(|e| format!("{} {}", e.kind(), e.detail(&h)))
         .collect();
     assert!(
         details.contains(&"health_tripped wet: tripped, countermeasure abort".to_string()),

@@ -3,8 +3,9 @@
 //! and halting only read and write these vectors in place, so a tick allocates nothing.
 
 use super::behaviours::{self, BehaviourState};
-use super::events::{EndStatus, EventKind};
+use super::events::EndStatus;
 use super::{conditions, controls, decorators, HelmInputs, Shared, Status};
+use seahelm_common::events::{Event, NodeId};
 use seahelm_mission::plan::{Behaviour, Condition, NavSourceName, PlanKind, PlanNode};
 
 /// What a node is, with its fixed parameters. `Copy`, so dispatch never borrows the arena.
@@ -310,8 +311,10 @@ impl Tree {
         self.nodes[i].len
     }
 
-    /// Logs an event about node `i`.
-    pub fn event(&self, i: usize, ctx: &mut Ctx, kind: EventKind, value: f64) {
-        ctx.sh.logs.event(ctx.inp.t, kind, self.nodes[i].id, value);
+    /// Logs an event about node `i`, made from its id.
+    pub fn event(&self, i: usize, ctx: &mut Ctx, event: impl FnOnce(NodeId) -> Event) {
+        ctx.sh
+            .logs
+            .event(ctx.inp.t, event(NodeId(self.nodes[i].id)));
     }
 }

@@ -18,12 +18,14 @@
 //! In the dead-reckoning modes a GPS or USBL fix is fused by the complementary filter (5),
 //! p̂ = α·p̂_dr + (1 − α)·p_fix, on the horizontal position; depth always comes from the
 //! depth sensor (or the INS). Non-finite readings are rejected (treated as missing). Every
-//! change of source is a [`NavEvent::SourceChanged`]; fused fixes are events too.
+//! change of source is an [`Event::NavSourceChanged`]; a fused fix is an [`Event::NavFix`].
 
 pub use seahelm_common::geodesy;
 
 use abi_stable::std_types::ROption;
 use geodesy::{GeoPoint, TangentPlane};
+pub use seahelm_common::events::FixKind;
+use seahelm_common::events::{Event, TimedEvent};
 use seahelm_common::readings::{AhrsReading, DvlReading, InsReading, SensorReadings};
 use seahelm_gnc::angle::wrap_pi;
 pub use seahelm_plugin_api::{NavSource, NavState};
@@ -31,30 +33,6 @@ use seahelm_vehicle::Vehicle;
 
 /// The most events one update can produce (a switch and two fixes).
 pub const MAX_EVENTS: usize = 4;
-
-/// Which fix the complementary filter fused.
-#[derive(Debug, Clone, Copy, PartialEq, Eq)]
-pub enum FixKind {
-    Gps,
-    Usbl,
-}
-
-/// Something the navigation did that telemetry and the helm should know about.
-#[derive(Debug, Clone, Copy, PartialEq)]
-pub enum NavEvent {
-    /// The source of the solution changed.
-    SourceChanged {
-        time_s: f64,
-        from: NavSource,
-        to: NavSource,
-    },
-    /// A fix was fused with (5). `innovation_m` = p_fix − p̂_dr, [north, east] m.
-    FixFused {
-        time_s: f64,
-        kind: FixKind,
-        innovation_m: [f64; 2],
-    },
-}
 
 /// The navigation filter of one vehicle.
 pub struct Navigator {
@@ -71,7 +49,7 @@ pub struct Navigator {
     depth: Option<(f64, f64)>,
     dvl: Option<(f64, DvlReading)>,
     ins: Option<(f64, InsReading)>,
-    events: [NavEvent; MAX_EVENTS],
+    events: [TimedEvent; MAX_EVENTS],
     n_events: usize,
 }
 
@@ -101,11 +79,11 @@ impl Navigator {
             depth: None,
             dvl: None,
             ins: None,
-            events: [NavEvent::SourceChanged {
-                time_s: 0.0,
+            events: [Event::NavSourceChanged {
                 from: NavSource::Invalid,
                 to: NavSource::Invalid,
-            }; MAX_EVENTS],
+            }
+            .at(0.0); MAX_EVENTS],
             n_events: 0,
         }
     }
@@ -127,13 +105,13 @@ impl Navigator {
     }
 
     /// Events of the latest update, oldest first.
-    pub fn events(&self) -> &[NavEvent] {
+    pub fn events(&self) -> &[TimedEvent] {
         &self.events[..self.n_events]
     }
 
-    fn push(&mut self, e: NavEvent) {
+    fn push(&mut self, t: f64, e: Event) {
         if self.n_events < MAX_EVENTS {
-            self.events[self.n_events] = e;
+            self.events[self.n_events] = e.at(t);
             self.n_events += 1;
         }
     }
@@ -194,11 +172,13 @@ impl Navigator {
             NavSource::Invalid
         };
         if source != self.state.source {
-            self.push(NavEvent::SourceChanged {
-                time_s: t,
-                from: self.state.source,
-                to: source,
-            });
+            self.push(
+                t,
+                Event::NavSourceChanged {
+                    from: self.state.source,
+                    to: source,
+                },
+            );
         }
 
         let s = &mut self.state;
@@ -278,11 +258,13 @@ impl Navigator {
                 let innovation = [p[0] - s.position_ned_m[0], p[1] - s.position_ned_m[1]];
                 s.position_ned_m[0] = self.alpha * s.position_ned_m[0] + (1.0 - self.alpha) * p[0];
                 s.position_ned_m[1] = self.alpha * s.position_ned_m[1] + (1.0 - self.alpha) * p[1];
-                self.push(NavEvent::FixFused {
-                    time_s: t,
-                    kind,
-                    innovation_m: innovation,
-                });
+                self.push(
+                    t,
+                    Event::NavFix {
+                        fix: kind,
+                        innovation_m: innovation,
+                    },
+                );
             }
         }
 

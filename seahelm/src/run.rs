@@ -6,12 +6,19 @@
 //! check: those of [`seahelm_flight::preflight`] (vehicle, plugins, geofence, abort path) and
 //! the simulator's own (origin, seabed, current, injected faults). `seahelm check` prints its
 //! verdict; `seahelm run` flies only what it accepts.
+//!
+//! Simulated plugin faults are the simulator's too, although they act on the executive's side
+//! of the vehicle I/O boundary: here, and only here, the chain is built with the mission's
+//! plugin faults as a schedule ([`build::chain_with_faults`]) and handed to the flight, which
+//! cannot tell a scheduled fault from a real one.
 
 pub use seahelm_chain::build;
 pub use seahelm_flight::*;
 pub use seahelm_sim::scenario;
 
+use seahelm_chain::build::ScheduledFault;
 use seahelm_host::{LoadOptions, PluginLoadError, Registry, SearchPath};
+use seahelm_mission::simulation::FaultKind;
 use seahelm_mission::{Mission, MissionError};
 use seahelm_sim::scenario::SimulatedVehicle;
 use seahelm_vehicle::Vehicle;
@@ -74,6 +81,10 @@ pub fn check(
     registry: &Registry,
 ) -> Result<Ready, Vec<MissionError>> {
     let mut errors = preflight::check(&mission, &vehicle, registry);
+    // Plugin faults name a plugin the chain runs (once the chain is known to build).
+    if errors.is_empty() {
+        errors.extend(unused_plugin_faults(&mission, &vehicle, registry));
+    }
     // The simulator's world and faults, built as the flight will build them (seed 0: the
     // seed changes only the noise, never whether the world can be built).
     if let Err(e) = scenario::simulator(&mission, &vehicle, 0) {
@@ -86,8 +97,37 @@ pub fn check(
     }
 }
 
+/// A located error for every plugin fault of the mission's `simulation:` section that hits
+/// no slot of the chain for `vehicle` ([`ScheduledFault::hits_any`]).
+fn unused_plugin_faults(
+    mission: &Mission,
+    vehicle: &Vehicle,
+    registry: &Registry,
+) -> Vec<MissionError> {
+    let placed = build::placements(vehicle, &mission.plan, registry);
+    let faults = mission.spec.simulation.iter().flat_map(|s| &s.faults);
+    faults
+        .filter_map(|f| match &f.value.fault {
+            FaultKind::PluginFault(p) => Some((f.referenced, &p.plugin)),
+            _ => None,
+        })
+        .filter(|(_, plugin)| {
+            let fault = ScheduledFault {
+                plugin: plugin.to_string(),
+                at_s: f64::INFINITY,
+            };
+            !fault.hits_any(&placed)
+        })
+        .map(|(at, plugin)| {
+            let e = seahelm_chain::BuildError::UnusedFault(plugin.clone());
+            MissionError::new(&mission.file, at, e.to_string()).with_source(&mission.source)
+        })
+        .collect()
+}
+
 /// A flight of `mission` on the built-in simulator of `vehicle`, with the mission's
-/// `simulation:` section (current, seabed, faults) and sensor noise seeded by `seed`.
+/// `simulation:` section (current, seabed, faults, the plugin faults scheduled in the chain)
+/// and sensor noise seeded by `seed`.
 pub fn simulated(
     mission: &Mission,
     vehicle: &Vehicle,
@@ -97,11 +137,23 @@ pub fn simulated(
     let (sim, inj) = scenario::simulator(mission, vehicle, seed)?;
     let origin = sim.environment().origin;
     let io = SimulatedVehicle::new(sim, CONTROL_PERIOD_S / PHYSICS_STEPS as f64);
+    let faults: Vec<ScheduledFault> = inj
+        .plugins
+        .into_iter()
+        .map(|(plugin, at_s)| ScheduledFault { plugin, at_s })
+        .collect();
+    let chain = build::chain_with_faults(vehicle, &mission.plan, registry, &faults)?;
     let limits = FlightLimits {
-        plugin_faults: inj.plugins,
         max_time_s: inj.max_time_s,
     };
-    Flight::new(mission, vehicle, registry, Box::new(io), &limits, origin)
+    Ok(Flight::new(
+        mission,
+        vehicle,
+        chain,
+        Box::new(io),
+        &limits,
+        origin,
+    ))
 }
 
 /// Everything `seahelm run` does before the first tick: load, check ([`preflight`]) and

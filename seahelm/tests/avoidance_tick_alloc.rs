@@ -7,6 +7,7 @@
 
 seahelm_testkit::counting_allocator!();
 
+use seahelm::events::Event;
 use seahelm::host::{Registry, SearchPath};
 use seahelm::mission::Mission;
 use seahelm::run::Step;
@@ -34,19 +35,28 @@ fn the_detour_episode_allocates_nothing_in_the_executive() {
         }
     }
     let (mut quiet, mut failures, mut proposals) = (0, 0, 0);
+    let mut accepted = 0;
     let mut allocating = Vec::new();
     // 450–750 s: the failure, the proposal and the first detour legs.
     for _ in 0..3000 {
         let (mut event, mut ended) = (false, false);
         let before = seahelm_testkit::allocations();
-        let step = flight.step(&mut |_| event = true, &mut |_| ended = true);
+        let step = flight.step(
+            &mut |e| {
+                event = true;
+                if matches!(e.event, Event::RecommendationAccepted { .. }) {
+                    accepted += 1;
+                }
+            },
+            &mut |_| ended = true,
+        );
         let n = seahelm_testkit::allocations() - before;
-        // A tick that reports an event formats its text: that is not the steady state.
-        let event = event || ended;
         let Step::Flying(t) = step else {
             panic!("the mission ended during the test")
         };
-        if !event {
+        // Events are typed values: a tick that raises one allocates nothing either. Only a
+        // tick that ends a behaviour names it for the summary (a `String`).
+        if !ended {
             quiet += 1;
             if n > 0 {
                 allocating.push((t.t, n));
@@ -64,6 +74,7 @@ fn the_detour_episode_allocates_nothing_in_the_executive() {
         "{failures} failures, {proposals} quiet proposals"
     );
     assert!(quiet > 2900, "only {quiet} quiet ticks");
+    assert_eq!(accepted, 1, "the detour is accepted on a measured tick");
     assert!(
         allocating.is_empty(),
         "allocations at (t, count) {allocating:?}"

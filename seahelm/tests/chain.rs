@@ -7,7 +7,8 @@
 //! K = 0.05 rad/m, T_i = 135 s, T_d = 0.74 s; propellers f = k·|n|·n with k = 0.05 N/(rad/s)²
 //! at y = ∓0.25 m; E_DOF = {X, M, N}; control period 0.1 s.
 
-use seahelm::chain::{Chain, ChainInput, ChainOutput};
+use seahelm::chain::{Chain, ChainInput, ChainOutput, ScheduledFault};
+use seahelm::events::{Event, Instance, SlotId};
 use seahelm::host::{Registry, SearchPath};
 use seahelm::mission::Mission;
 use seahelm::run::{build, Step, CONTROL_PERIOD_S};
@@ -49,6 +50,18 @@ fn chain_with(extra: &[&str]) -> Chain {
 
 fn chain() -> Chain {
     chain_with(&[])
+}
+
+/// [`chain`] with a simulated fault of `plugin` from `at_s` on, as `seahelm run` builds it
+/// for a mission's `simulation: faults`.
+fn chain_with_fault(plugin: &str, at_s: f64) -> Chain {
+    let m = Mission::load(&root().join("missions/as5m062.yaml")).expect("mission");
+    let v = Vehicle::load(root().join("vehicles/autosub5.yaml")).expect("vehicle");
+    let fault = ScheduledFault {
+        plugin: plugin.to_string(),
+        at_s,
+    };
+    build::chain_with_faults(&v, &m.plan, &registry(), &[fault]).expect("chain")
 }
 
 /// Index of guidance mode `id` in the chain's mode table.
@@ -295,8 +308,7 @@ fn a_faulted_guidance_mode_is_replaced_by_its_fallback_on_the_same_tick() {
     // rate of its demand (10°/s by default) and starts from where the vehicle points: its
     // first demand is −1° from the vehicle's heading of 0, then −2°, … and after the slew it
     // sits just to port of the primary's plain-LOS −11.31°, by its integral's correction.
-    let mut c = chain();
-    c.inject_fault("track_following", 1.0);
+    let mut c = chain_with_fault("track_following", 1.0);
     let modes = as5_modes(&c);
     let h = modes[2];
     let mut nav = on_track(0.9);
@@ -313,15 +325,12 @@ fn a_faulted_guidance_mode_is_replaced_by_its_fallback_on_the_same_tick() {
     let after = c.tick(&input(modes, nav));
     let events: Vec<_> = c.events.drain().collect();
     assert_eq!(events.len(), 1, "{events:?}");
-    let e = &events[0];
-    assert_eq!((e.kind, e.t), ("plugin_fault", 1.0));
-    assert!(
-        e.detail
-            .contains("`seahelm.guidance.track_following` faulted")
-            && e.detail
-                .contains("fallback `seahelm.guidance.integral_los` takes over"),
-        "{}",
-        e.detail
+    let slot = SlotId::Mode(h);
+    assert_eq!(events[0], Event::PluginFault { slot }.at(1.0));
+    assert_eq!(
+        events[0].event.detail(&c),
+        "guidance.horizontal: `seahelm.guidance.track_following` faulted (injected plugin \
+         fault (simulation)); fallback `seahelm.guidance.integral_los` takes over"
     );
     assert_eq!(c.mode_ids().nth(h), Some("seahelm.guidance.integral_los"));
     // The stage never went without guidance: the fallback answered the same call.
@@ -358,22 +367,22 @@ fn a_faulted_regulator_without_fallback_fails_its_stage_to_zero_force() {
     // The velocity regulator has no fallback: from its fault on, the chain reports the failure
     // (the helm's countermeasure) and uses the stage's safe output, zero force; the
     // orientation regulator still turns the vehicle, on differential thrust alone.
-    let mut c = chain();
-    c.inject_fault("velocity_pid", 1.0);
+    let mut c = chain_with_fault("velocity_pid", 1.0);
     let mut nav = on_track(1.0);
     nav.velocity_body_mps[0] = 1.0;
     nav.euler_rad[2] = -10f64.to_radians();
     let out = c.tick(&input(as5_modes(&c), nav));
     let events: Vec<_> = c.events.drain().collect();
     assert_eq!(events.len(), 1, "{events:?}");
-    assert_eq!(events[0].kind, "plugin_failed");
-    assert!(
-        events[0]
-            .detail
-            .starts_with("regulator.velocity: `seahelm.regulator.velocity_pid`")
-            && events[0].detail.contains("no fallback left"),
-        "{}",
-        events[0].detail
+    let failed = Event::PluginFailed {
+        slot: SlotId::VelocityRegulator,
+        instance: Instance::Primary,
+    };
+    assert_eq!(events[0], failed.at(1.0));
+    assert_eq!(
+        failed.detail(&c),
+        "regulator.velocity: `seahelm.regulator.velocity_pid` faulted (injected plugin fault \
+         (simulation)); no fallback left"
     );
     assert!(out.plugin_failed);
     let d = out.demand.as_array();
@@ -399,9 +408,9 @@ fn the_emergency_bypass_sends_the_vehicles_commands_and_calls_no_plugin() {
     // Propellers off, the planes at full rise: ±20°.
     let rise = 20f64.to_radians();
     assert_eq!(&cmds[..N_EFFECTORS], &[0.0, 0.0, rise, rise, -rise, -rise]);
-    let mut c = chain();
-    // A fault armed from t = 0 fires on the first plugin call: there is none in the bypass.
-    c.inject_fault("track_following", 0.0);
+    // A fault scheduled from t = 0 fires on the first plugin call: there is none in the
+    // bypass.
+    let mut c = chain_with_fault("track_following", 0.0);
     let mut nav = on_track(0.0);
     nav.position_ned_m[2] = 25.0;
     nav.euler_rad[2] = -10f64.to_radians();
@@ -421,7 +430,7 @@ fn the_emergency_bypass_sends_the_vehicles_commands_and_calls_no_plugin() {
     // The chain itself would have called it.
     let _ = c.tick(&i);
     assert_eq!(
-        c.events.drain().map(|e| e.kind).collect::<Vec<_>>(),
+        c.events.drain().map(|e| e.event.kind()).collect::<Vec<_>>(),
         ["plugin_fault"]
     );
 }

@@ -47,17 +47,17 @@ fn a_steady_control_period_allocates_nothing() {
         let mut quiet_ticks = 0;
         let mut allocating = Vec::new();
         for _ in 0..2000 {
-            let (mut event, mut ended) = (false, false);
+            let mut ended = false;
             let before = seahelm_testkit::allocations();
-            let step = flight.step(&mut |_| event = true, &mut |_| ended = true);
+            let step = flight.step(&mut |_| {}, &mut |_| ended = true);
             let n = seahelm_testkit::allocations() - before;
-            let happened = event || ended;
             assert!(
                 matches!(step, Step::Flying(_)),
                 "{mission} ended during the test"
             );
-            // A tick that reports an event formats its text: that is not the steady state.
-            if !happened {
+            // Events are typed values: a tick that raises one allocates nothing either. Only
+            // a tick that ends a behaviour names it for the summary (a `String`).
+            if !ended {
                 quiet_ticks += 1;
                 if n > 0 {
                     allocating.push((flight.time(), n));

@@ -104,8 +104,8 @@ fn fly(file: &str) -> Run {
             run.events.push(format!(
                 "{:.0} {} {}",
                 e.t,
-                e.kind.name(),
-                h.event_detail(&e)
+                e.event.kind(),
+                e.event.detail(&h)
             ));
         }
         for r in h.drain_behaviour_log().collect::<Vec<_>>() {

@@ -4,6 +4,7 @@ use crate::tests::vehicle;
 use crate::{Environment, Fault, FaultKind, Seabed, SensorId, Simulator};
 use abi_stable::std_types::ROption;
 use approx::assert_relative_eq;
+use seahelm_common::events::{Event, TimedEvent};
 use seahelm_common::geodesy::GeoPoint;
 use seahelm_common::readings::SensorReadings;
 use seahelm_navigation::*;
@@ -96,10 +97,13 @@ fn a_gps_fix_pulls_the_estimate_as_equation_5_says() {
     assert_relative_eq!(s.position_ned_m[0], 101.0, epsilon = 1e-6);
     assert_relative_eq!(s.position_ned_m[1], 2.0, epsilon = 1e-6);
     match nav.events() {
-        [NavEvent::FixFused {
-            kind: FixKind::Gps,
-            innovation_m,
-            ..
+        [TimedEvent {
+            t: 1.0,
+            event:
+                Event::NavFix {
+                    fix: FixKind::Gps,
+                    innovation_m,
+                },
         }] => {
             assert_relative_eq!(innovation_m[0], 10.0, epsilon = 1e-6);
             assert_relative_eq!(innovation_m[1], 20.0, epsilon = 1e-6);
@@ -137,7 +141,10 @@ fn switches(nav: &Navigator) -> Vec<(NavSource, NavSource)> {
     nav.events()
         .iter()
         .filter_map(|e| match e {
-            NavEvent::SourceChanged { from, to, .. } => Some((*from, *to)),
+            TimedEvent {
+                event: Event::NavSourceChanged { from, to },
+                ..
+            } => Some((*from, *to)),
             _ => None,
         })
         .collect()
@@ -434,8 +441,11 @@ fn a_usbl_fix_is_fused_like_gps_and_ignored_under_the_ins() {
     assert_relative_eq!(s.position_ned_m[1], 1.0, epsilon = 1e-6);
     assert!(matches!(
         nav.events(),
-        [NavEvent::FixFused {
-            kind: FixKind::Usbl,
+        [TimedEvent {
+            event: Event::NavFix {
+                fix: FixKind::Usbl,
+                ..
+            },
             ..
         }]
     ));

@@ -27,7 +27,8 @@ use std::path::Path;
 /// runs), and when the simulation stops.
 #[derive(Debug, Clone, Default)]
 pub struct Injections {
-    /// Plugin faults: (plugin id or short name, time s).
+    /// Plugin faults: (plugin id or short name, time s), for the harness that builds the
+    /// flight's chain to schedule (`seahelm_chain::build::chain_with_faults`).
     pub plugins: Vec<(String, f64)>,
     /// Hard stop of the simulation, s.
     pub max_time_s: Option<f64>,

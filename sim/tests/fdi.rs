@@ -2,6 +2,7 @@
 //! actuators (healthy, dead, stuck, less effective) under measurement noise.
 
 use seahelm_chain::fdi::*;
+use seahelm_common::events::Event;
 use seahelm_common::rng::Rng;
 use seahelm_plugin_api::MAX_EFFECTORS;
 use seahelm_sim::actuators::{Actuator, ActuatorFault};
@@ -245,8 +246,21 @@ fn the_vehicle_level_switches() {
         ("plane_a_minus45", "stuck", "deg")
     );
     assert!((r[0].value.unwrap() - 10.0).abs() < 1e-9 && r[0].compensated);
-    assert!(on.describe(2).contains("plane_a_minus45 (effector 2)"));
-    assert!(on.describe(2).contains("stuck at +10.0 deg"));
+    match on.event(2) {
+        Event::ActuatorFault {
+            effector: 2,
+            isolated_at_s,
+            diagnosis: Diagnosis::Stuck(u),
+            thruster: false,
+            compensated: true,
+            ..
+        } => {
+            // 10° off from t = 0.1 s on, over the threshold for the 1 s debounce at 1.0 s.
+            assert!((isolated_at_s - 1.0).abs() < 1e-9, "{isolated_at_s}");
+            assert!((u - 10f64.to_radians()).abs() < 1e-12, "{u}");
+        }
+        e => panic!("{e:?}"),
+    }
 
     let (no_comp, _) = stuck_at(FdiConfig {
         compensate_stuck: false,

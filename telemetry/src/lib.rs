@@ -10,7 +10,7 @@ pub use writer::{OnFull, Telemetry, TelemetryError, TelemetryStats, CHUNK_RECORD
 #[cfg(test)]
 mod tests {
     use super::*;
-    use seahelm_common::events::Event;
+    use seahelm_common::events::EventRecord;
 
     #[test]
     fn mcap_and_csv_read_back_with_every_topic_and_schema() {
@@ -26,7 +26,7 @@ mod tests {
         for i in 0..50 {
             tel.record(&record::sample(i as f64 * 0.5));
         }
-        tel.event(&Event {
+        tel.event(&EventRecord {
             t: 3.0,
             kind: "test",
             detail: "a, \"quoted\" detail".into(),

@@ -5,8 +5,7 @@
 //! in [`TelemetryMeta`]; the record carries indices.
 
 use seahelm_plugin_api::{
-    Constraints, Goal, GuidanceFeedback, NavSource, NavState, Setpoint, Setpoints, Wrench,
-    MAX_EFFECTORS,
+    Constraints, Goal, GuidanceFeedback, NavState, Setpoint, Setpoints, Wrench, MAX_EFFECTORS,
 };
 use serde_json::{json, Map, Value};
 
@@ -118,14 +117,7 @@ fn opt(x: seahelm_plugin_api::abi_stable::std_types::ROption<f64>) -> Value {
     x.into_option().map(num).unwrap_or(Value::Null)
 }
 
-pub fn source_name(s: NavSource) -> &'static str {
-    match s {
-        NavSource::Ins => "ins",
-        NavSource::DeadReckoningDvl => "dead_reckoning_dvl",
-        NavSource::DeadReckoningModel => "dead_reckoning_model",
-        NavSource::Invalid => "invalid",
-    }
-}
+pub use seahelm_common::events::nav_source_name as source_name;
 
 /// The message of each topic (except `/events`) for one record, in `TOPICS` order.
 pub fn messages(r: &TickRecord, meta: &TelemetryMeta) -> [Value; 7] {

@@ -14,7 +14,7 @@
 //!   [`Telemetry::stopped`] tells the caller, who decides whether the flight goes on.
 
 use super::record::{event_schema, messages, schema_of, TelemetryMeta, TickRecord, TOPICS};
-use seahelm_common::events::Event;
+use seahelm_common::events::EventRecord;
 use std::collections::BTreeMap;
 use std::fs::File;
 use std::io::{BufWriter, Write};
@@ -38,7 +38,7 @@ pub enum OnFull {
 
 enum Msg {
     Tick(Box<TickRecord>),
-    Event(Event),
+    Event(EventRecord),
 }
 
 /// What the writer did, for the run summary.
@@ -151,7 +151,7 @@ impl Telemetry {
     }
 
     /// Queues an event, like a record.
-    pub fn event(&mut self, e: &Event) {
+    pub fn event(&mut self, e: &EventRecord) {
         if !self.stopped {
             self.send(Msg::Event(e.clone()));
         }
@@ -249,7 +249,7 @@ fn write_all(
     let mut seq = 0u32;
     let no_meta = BTreeMap::new();
     // Events logged before the first record (the first tick's) wait for the channels.
-    let mut early: Vec<Event> = Vec::new();
+    let mut early: Vec<EventRecord> = Vec::new();
 
     // Channels are declared with the first record, whose fields define the schemas.
     let ensure_channels = |mcap: &mut mcap::Writer<BufWriter<File>>,
@@ -334,7 +334,7 @@ fn write_event(
     mcap: &mut mcap::Writer<BufWriter<File>>,
     channel_id: u16,
     seq: &mut u32,
-    e: &Event,
+    e: &EventRecord,
 ) -> Result<(), mcap::McapError> {
     let time_ns = (e.t.max(0.0) * 1e9) as u64;
     *seq = seq.wrapping_add(1);

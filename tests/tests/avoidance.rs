@@ -8,6 +8,7 @@
 
 mod common;
 
+use seahelm::events::Event;
 use seahelm::helm::{Outcome, Phase};
 use seahelm::host::{Registry, SearchPath};
 use seahelm::mission::Mission;
@@ -129,10 +130,10 @@ fn fly(mission: &Mission, vehicle: &Vehicle, registry: &Registry, stop_inside: b
             }
         }
     }
-    common::assert_no_timeout_events(&events, &mission.file.display().to_string());
+    common::assert_no_timeout_events(&f, &events, &mission.file.display().to_string());
     r.accepted_events = events
         .iter()
-        .filter(|e| e.kind == "recommendation_accepted")
+        .filter(|e| matches!(e.event, Event::RecommendationAccepted { .. }))
         .count();
     r
 }

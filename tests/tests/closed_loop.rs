@@ -49,7 +49,7 @@ fn fly_attitude(mission: &Path) -> Vec<Attitude> {
             heading_demand_deg: psi_d.active.then(|| psi_d.value.to_degrees()),
         });
     }
-    common::assert_no_timeout_events(&events, &mission.display().to_string());
+    common::assert_no_timeout_events(&flight, &events, &mission.display().to_string());
     ticks
 }
 

@@ -5,7 +5,7 @@
 mod common;
 
 use seahelm::chain::Slot;
-use seahelm::events::EventLog;
+use seahelm::events::{Event, EventLog, SlotId};
 use seahelm::host::{FaultCause, Isolation, Registry, SearchPath};
 use seahelm_plugin_api::{
     Constraints, Goal, GuidanceInput, NavState, PlaneOutput, RegulatorInput, Setpoint, Setpoints,
@@ -94,7 +94,8 @@ fn an_abort_in_an_isolated_plugin_is_a_fault_and_the_fallback_answers_the_same_c
     let fallback = reg
         .new_regulator_placed("fixture.regulator.pd", &json!({}), Isolation::InProcess)
         .unwrap();
-    let mut slot = Slot::new("regulator.velocity", "fixture.regulator.abort", primary)
+    let id = SlotId::VelocityRegulator;
+    let mut slot = Slot::new(id, "regulator.velocity", "fixture.regulator.abort", primary)
         .with_fallback("fixture.regulator.pd", fallback);
     let mut events = EventLog::with_capacity(8);
     for k in 1..=60 {
@@ -116,9 +117,9 @@ fn an_abort_in_an_isolated_plugin_is_a_fault_and_the_fallback_answers_the_same_c
     assert_eq!(f.cause, FaultCause::Crashed { signal: 6 });
     assert_eq!(f.call, "step");
     let ev: Vec<_> = events.drain().collect();
-    assert_eq!(ev.len(), 1, "{ev:?}");
+    assert_eq!(ev, [Event::PluginFault { slot: id }.at(5.0)], "{ev:?}");
     assert_eq!(
-        ev[0].detail,
+        ev[0].event.detail(&slot),
         "regulator.velocity: `fixture.regulator.abort` faulted (plugin host process killed \
          by SIGABRT (signal 6) in step); fallback `fixture.regulator.pd` takes over"
     );

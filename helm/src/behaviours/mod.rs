@@ -25,10 +25,11 @@ pub mod surface;
 pub mod track;
 pub mod wait_gps_fix;
 
-use super::events::{BehaviourRecord, EndStatus, EventKind};
+use super::events::{BehaviourRecord, EndStatus};
 use super::tree::Ctx;
 use super::Status;
 use abi_stable::std_types::ROption;
+use seahelm_common::events::{Event, NodeId};
 use seahelm_mission::plan::{Behaviour, BehaviourKind, OnTimeout};
 use seahelm_plugin_api::Goal;
 
@@ -106,7 +107,7 @@ fn start(b: &Behaviour, st: &mut BehaviourState, id: u32, ctx: &mut Ctx) {
     }
     ctx.sh
         .logs
-        .event(ctx.inp.t, EventKind::BehaviourStarted, id, 0.0);
+        .event(ctx.inp.t, Event::BehaviourStarted { node: NodeId(id) });
 }
 
 /// Ends a running behaviour: one behaviour-log record and one `behaviour_ended` event.
@@ -117,14 +118,13 @@ pub(crate) fn end(st: &mut BehaviourState, id: u32, status: EndStatus, ctx: &mut
         start_s: st.start_s,
         end_s: ctx.inp.t,
     });
-    let v = match status {
-        EndStatus::Success => 1.0,
-        EndStatus::Failure => 0.0,
-        EndStatus::Halted => -1.0,
-    };
-    ctx.sh
-        .logs
-        .event(ctx.inp.t, EventKind::BehaviourEnded, id, v);
+    ctx.sh.logs.event(
+        ctx.inp.t,
+        Event::BehaviourEnded {
+            node: NodeId(id),
+            status,
+        },
+    );
     st.running = false;
 }
 
@@ -139,7 +139,7 @@ pub(crate) fn tick(b: &Behaviour, st: &mut BehaviourState, id: u32, ctx: &mut Ct
         ctx.sh.skip_pending = false;
         ctx.sh
             .logs
-            .event(ctx.inp.t, EventKind::BehaviourSkipped, id, 0.0);
+            .event(ctx.inp.t, Event::BehaviourSkipped { node: NodeId(id) });
         end(st, id, EndStatus::Success, ctx);
         return Status::Success;
     }
@@ -168,17 +168,19 @@ pub(crate) fn tick(b: &Behaviour, st: &mut BehaviourState, id: u32, ctx: &mut Ct
     let done = done.or_else(|| {
         (ctx.inp.t - st.start_s >= c.timeout_s).then(|| {
             let ok = b.on_timeout == OnTimeout::Success;
+            let (counted_as, status) = if ok {
+                (EndStatus::Success, Status::Success)
+            } else {
+                (EndStatus::Failure, Status::Failure)
+            };
             ctx.sh.logs.event(
                 ctx.inp.t,
-                EventKind::BehaviourTimeout,
-                id,
-                if ok { 1.0 } else { 0.0 },
+                Event::BehaviourTimeout {
+                    node: NodeId(id),
+                    counted_as,
+                },
             );
-            if ok {
-                Status::Success
-            } else {
-                Status::Failure
-            }
+            status
         })
     });
     st.ticks = st.ticks.saturating_add(1);
@@ -187,7 +189,7 @@ pub(crate) fn tick(b: &Behaviour, st: &mut BehaviourState, id: u32, ctx: &mut Ct
     ctx.sh.out.modes = b.modes;
     match done {
         Some(s) => {
-            end(st, id, EndStatus::from_status(s), ctx);
+            end(st, id, super::events::end_status(s), ctx);
             s
         }
         None => Status::Running,

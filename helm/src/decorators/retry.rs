@@ -8,9 +8,9 @@
 //!
 //! Halt: halts the child and forgets the attempt count.
 
-use crate::events::EventKind;
 use crate::tree::{Ctx, Tree};
 use crate::Status;
+use seahelm_common::events::Event;
 
 pub(crate) fn tick(t: &mut Tree, i: usize, ctx: &mut Ctx, times: u32) -> Status {
     t.state(i).running = true;
@@ -29,7 +29,7 @@ pub(crate) fn tick(t: &mut Tree, i: usize, ctx: &mut Ctx, times: u32) -> Status 
                 Status::Failure
             } else {
                 let attempt = st.cursor + 1;
-                t.event(i, ctx, EventKind::Retry, attempt as f64);
+                t.event(i, ctx, |node| Event::Retry { node, attempt });
                 Status::Running
             }
         }

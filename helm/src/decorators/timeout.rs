@@ -7,9 +7,9 @@
 //! (A behaviour's own `timeout:` field is different: it ends the behaviour per (1), counted as
 //! success by default.) Halt: halts the child and forgets t₀.
 
-use crate::events::EventKind;
 use crate::tree::{Ctx, Tree};
 use crate::Status;
+use seahelm_common::events::Event;
 
 pub(crate) fn tick(t: &mut Tree, i: usize, ctx: &mut Ctx, after_s: f64) -> Status {
     let now = ctx.inp.t;
@@ -19,7 +19,7 @@ pub(crate) fn tick(t: &mut Tree, i: usize, ctx: &mut Ctx, after_s: f64) -> Statu
         st.t0 = now;
     }
     if now - t.state(i).t0 >= after_s {
-        t.event(i, ctx, EventKind::TimeoutExpired, after_s);
+        t.event(i, ctx, |node| Event::TimeoutExpired { node, after_s });
         t.halt(i, ctx);
         return Status::Failure;
     }

@@ -130,12 +130,17 @@ pub fn plugin_path(dir: &Path) -> [String; 2] {
 /// Event kinds that mean a behaviour ran out of time: its own `timeout` of (1)
 /// (`behaviour_timeout`, which counts as success unless `on_timeout: failure`, so the
 /// mission's outcome alone does not show it) and a `timeout` decorator halting its child.
-/// Taken from the helm's own names, not copied.
+/// Taken from the events' own names, not copied.
 pub fn timeout_kinds() -> [&'static str; 2] {
-    use seahelm::helm::EventKind;
+    use seahelm::events::{EndStatus, Event, NodeId};
+    let node = NodeId(0);
     [
-        EventKind::BehaviourTimeout.name(),
-        EventKind::TimeoutExpired.name(),
+        Event::BehaviourTimeout {
+            node,
+            counted_as: EndStatus::Success,
+        }
+        .kind(),
+        Event::TimeoutExpired { node, after_s: 0.0 }.kind(),
     ]
 }
 
@@ -171,8 +176,25 @@ pub fn assert_no_timeouts(summary: &serde_json::Value, what: &str) {
 
 /// [`assert_no_timeouts`] for a flight driven in process ([`seahelm::run::Flight`]), on the
 /// events its step callback received.
-pub fn assert_no_timeout_events(events: &[seahelm::events::Event], what: &str) {
-    let found = timeouts(events.iter().map(|e| (e.kind, e.detail.as_str())));
+pub fn assert_no_timeout_events(
+    flight: &seahelm::run::Flight,
+    events: &[seahelm::events::TimedEvent],
+    what: &str,
+) {
+    use seahelm::events::Event;
+    let found: Vec<String> = events
+        .iter()
+        .filter(|e| {
+            matches!(
+                e.event,
+                Event::BehaviourTimeout { .. } | Event::TimeoutExpired { .. }
+            )
+        })
+        .map(|e| {
+            let r = flight.record(e);
+            format!("{}: {}", r.kind, r.detail)
+        })
+        .collect();
     assert!(
         found.is_empty(),
         "{what}: behaviours timed out instead of reaching their goals:\n{}",

@@ -4,6 +4,7 @@
 
 use crate::config::{Loaded, Scenario, Variant};
 use crate::patch::{apply, Patch};
+use seahelm::events::{Event, TimedEvent};
 use seahelm::host::Registry;
 use seahelm::mission::Mission;
 use seahelm::run::metrics::comparison::{
@@ -152,17 +153,27 @@ pub fn fly(
     let mut alloc = SaturatedAllocation::new(vehicle.dof_selected);
     let mut reason: Option<String> = None;
     let outcome = loop {
-        let mut on_event = |e: seahelm::events::Event| {
-            let why = matches!(
-                e.kind,
-                "health_tripped" | "time_limit" | "emergency_not_surfaced"
-            );
-            if why && reason.is_none() {
-                let head = e.detail.split(':').next().unwrap_or("");
-                reason = Some(format!("{} at {:.0} s", head, e.t));
-            }
-        };
-        let r = match flight.step(&mut on_event, &mut |_| {}) {
+        let mut why: Option<TimedEvent> = None;
+        let step = flight.step(
+            &mut |e| {
+                let stops = matches!(
+                    e.event,
+                    Event::HealthTripped { .. }
+                        | Event::TimeLimit { .. }
+                        | Event::EmergencyNotSurfaced { .. }
+                );
+                if stops && why.is_none() {
+                    why = Some(e);
+                }
+            },
+            &mut |_| {},
+        );
+        if let (Some(e), None) = (why, &reason) {
+            let detail = flight.record(&e).detail;
+            let head = detail.split(':').next().unwrap_or("");
+            reason = Some(format!("{} at {:.0} s", head, e.t));
+        }
+        let r = match step {
             Step::Finished(o) => break o,
             Step::Flying(r) => r,
         };
