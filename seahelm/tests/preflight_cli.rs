@@ -232,3 +232,30 @@ fn a_missing_or_bad_seabed_grid_is_refused_at_its_file_name() {
     .unwrap();
     assert_eq!(c.seahelm("check").0, Some(0));
 }
+
+/// A plugin fault is the simulator's to check: it must name a plugin of a slot of the chain,
+/// by id or by its last dotted word, and the effector models are not such slots (their
+/// faults are the simulator's actuator faults). Refused at the fault's entry.
+#[test]
+fn a_plugin_fault_for_a_plugin_the_chain_does_not_run_is_refused_at_the_fault() {
+    for plugin in ["nowhere", "thruster", "seahelm.effector.control_surface"] {
+        let mission = with_faults(&format!(
+            "    - {{at: 2 min, fault: {{plugin_fault: {{plugin: {plugin}}}}}}}\n"
+        ));
+        let at = position(&mission, "{at: 2 min");
+        let c = Case::new(&mission, &autosub5());
+        c.refused_at(
+            &c.mission(),
+            at,
+            &format!(
+                "simulation: plugin fault for `{plugin}`, which this vehicle and mission do not use"
+            ),
+        );
+    }
+    // The same entry naming a guidance mode the mission flies is accepted.
+    let mission =
+        with_faults("    - {at: 2 min, fault: {plugin_fault: {plugin: track_following}}}\n");
+    let c = Case::new(&mission, &autosub5());
+    let (status, first) = c.seahelm("check");
+    assert_eq!(status, Some(0), "{first}");
+}
