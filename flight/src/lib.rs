@@ -212,6 +212,9 @@ pub struct RunSummary {
     pub final_position_ned_m: [f64; 3],
     /// Actuators the fault detection isolated (gnc/fdi.rs), with their classification.
     pub actuator_faults: Vec<seahelm_chain::FaultReport>,
+    /// A flight over a link: what the link received, dropped and measured (docs/LINK.md).
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub link: Option<seahelm_vehicle_io::LinkReport>,
 }
 
 fn end_status(s: seahelm_helm::EndStatus) -> &'static str {
@@ -348,6 +351,11 @@ impl Flight {
 
     pub fn ticks(&self) -> u64 {
         self.ticks
+    }
+
+    /// What the link to the vehicle measured, for a vehicle on a link.
+    pub fn link_report(&self) -> Option<seahelm_vehicle_io::LinkReport> {
+        self.vehicle.link_report()
     }
 
     pub fn max_time_s(&self) -> f64 {
@@ -697,6 +705,7 @@ pub fn fly(
             .collect(),
         final_position_ned_m: flight.truth().position_ned_m,
         actuator_faults: flight.fdi().report(),
+        link: flight.link_report(),
     };
     if let Some(dir) = &out {
         write_summary(dir.path(), &summary)?;

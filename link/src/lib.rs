@@ -12,11 +12,18 @@
 //!   and nowhere else;
 //! - [`readings`]: Seahelm's sensor readings and actuator commands as those messages and back,
 //!   with the checks that keep a bad message from becoming a reading;
+//! - [`topics`]: the link's topics, their names under the vehicle's prefix and their types;
+//! - [`truth`]: a simulator's true state, for the telemetry of a simulated flight;
+//! - [`inbox`]: both ends without the transport: a vehicle's messages for one tick, and the
+//!   executive's checks and pairing of what arrives;
 //! - [`rmw`]: `rmw_zenoh`'s key expressions, the sample attachment and the liveliness tokens.
 
 pub mod cdr;
 pub mod frames;
+pub mod inbox;
 pub mod msg;
 pub mod readings;
 pub mod rmw;
+pub mod topics;
+pub mod truth;
 pub mod type_hash;

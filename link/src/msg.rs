@@ -7,6 +7,7 @@
 //! [`CdrError`].
 
 use crate::cdr::{CdrError, Reader, Writer};
+use std::borrow::Cow;
 
 /// Longest frame id, child frame id or effector name accepted, bytes.
 pub const MAX_NAME: usize = 128;
@@ -79,7 +80,9 @@ impl Time {
 #[derive(Debug, Clone, PartialEq, Default)]
 pub struct Header {
     pub stamp: Time,
-    pub frame_id: String,
+    /// Borrowed for the link's own constant frame ids, so that building a message allocates
+    /// nothing; owned when decoded.
+    pub frame_id: Cow<'static, str>,
 }
 
 impl Header {
@@ -91,7 +94,7 @@ impl Header {
     fn read(r: &mut Reader<'_>) -> Result<Self, CdrError> {
         Ok(Header {
             stamp: Time::read(r)?,
-            frame_id: r.string("header.frame_id", MAX_NAME)?,
+            frame_id: Cow::Owned(r.string("header.frame_id", MAX_NAME)?),
         })
     }
 }
@@ -356,7 +359,7 @@ impl Message for Range {
 #[derive(Debug, Clone, PartialEq)]
 pub struct Odometry {
     pub header: Header,
-    pub child_frame_id: String,
+    pub child_frame_id: Cow<'static, str>,
     pub position: Vector3,
     pub orientation: Quaternion,
     pub pose_covariance: [f64; 36],
@@ -367,7 +370,7 @@ impl Default for Odometry {
     fn default() -> Self {
         Odometry {
             header: Header::default(),
-            child_frame_id: String::new(),
+            child_frame_id: Cow::Borrowed(""),
             position: [0.0; 3],
             orientation: [0.0, 0.0, 0.0, 1.0],
             pose_covariance: [0.0; 36],
@@ -389,7 +392,7 @@ impl Message for Odometry {
     fn read(r: &mut Reader<'_>) -> Result<Self, CdrError> {
         Ok(Odometry {
             header: Header::read(r)?,
-            child_frame_id: r.string("child_frame_id", MAX_NAME)?,
+            child_frame_id: Cow::Owned(r.string("child_frame_id", MAX_NAME)?),
             position: read_v3(r, "pose.position")?,
             orientation: r.f64_array("pose.orientation")?,
             pose_covariance: r.f64_array("pose.covariance")?,
@@ -485,6 +488,64 @@ impl Message for Bool {
     fn read(r: &mut Reader<'_>) -> Result<Self, CdrError> {
         Ok(Bool {
             data: r.bool("data")?,
+        })
+    }
+}
+
+/// Most values one `Float64MultiArray` may carry, and most dimensions in its layout.
+pub const MAX_ARRAY: usize = 1024;
+pub const MAX_DIMENSIONS: usize = 8;
+
+/// `std_msgs/msg/MultiArrayDimension`: one dimension of a multi-array's layout.
+#[derive(Debug, Clone, PartialEq, Eq, Default)]
+pub struct MultiArrayDimension {
+    pub label: Cow<'static, str>,
+    pub size: u32,
+    pub stride: u32,
+}
+
+/// `std_msgs/msg/Float64MultiArray`: doubles with a layout (`dim`, `data_offset`).
+#[derive(Debug, Clone, PartialEq, Default)]
+pub struct Float64MultiArray {
+    pub dim: Vec<MultiArrayDimension>,
+    pub data_offset: u32,
+    pub data: Vec<f64>,
+}
+
+impl Message for Float64MultiArray {
+    const TYPE_NAME: &'static str = "std_msgs/msg/Float64MultiArray";
+    fn write(&self, w: &mut Writer<'_>) {
+        w.count(self.dim.len());
+        for d in &self.dim {
+            w.string(&d.label);
+            w.u32(d.size);
+            w.u32(d.stride);
+        }
+        w.u32(self.data_offset);
+        w.count(self.data.len());
+        w.f64_array(&self.data);
+    }
+    fn read(r: &mut Reader<'_>) -> Result<Self, CdrError> {
+        // A dimension is at least its label's length and NUL (5 bytes) and two u32s.
+        let n = r.count("layout.dim", MAX_DIMENSIONS, 13)?;
+        let mut dim = Vec::with_capacity(n);
+        for _ in 0..n {
+            dim.push(MultiArrayDimension {
+                label: Cow::Owned(r.string("layout.dim.label", MAX_NAME)?),
+                size: r.u32("layout.dim.size")?,
+                stride: r.u32("layout.dim.stride")?,
+            });
+        }
+        let data_offset = r.u32("layout.data_offset")?;
+        let n = r.count("data", MAX_ARRAY, 8)?;
+        let mut data = Vec::with_capacity(n);
+        for _ in 0..n {
+            data.push(r.f64("data")?);
+        }
+        Ok(Float64MultiArray {
+            dim,
+            data_offset,
+            data,
         })
     }
 }

@@ -55,7 +55,7 @@ fn navsatfix_packs_its_status_between_the_header_and_the_doubles() {
     let fix = NavSatFix {
         header: Header {
             stamp: Time::default(),
-            frame_id: String::new(),
+            frame_id: "".into(),
         },
         status: NavSatStatus {
             status: NavSatStatus::STATUS_NO_FIX,
@@ -126,7 +126,10 @@ fn time() -> impl Strategy<Value = Time> {
     (any::<i32>(), 0u32..1_000_000_000).prop_map(|(sec, nanosec)| Time { sec, nanosec })
 }
 fn header() -> impl Strategy<Value = Header> {
-    (time(), name()).prop_map(|(stamp, frame_id)| Header { stamp, frame_id })
+    (time(), name()).prop_map(|(stamp, frame_id)| Header {
+        stamp,
+        frame_id: frame_id.into(),
+    })
 }
 fn f() -> impl Strategy<Value = f64> {
     -1e9f64..1e9
@@ -187,7 +190,7 @@ proptest! {
     #[test]
     fn odometry_roundtrips(h in header(), child in name(), p in v3(),
                            q in [f(), f(), f(), f()], c in a36(), tw in twist()) {
-        roundtrip(&Odometry { header: h, child_frame_id: child, position: p, orientation: q,
+        roundtrip(&Odometry { header: h, child_frame_id: child.into(), position: p, orientation: q,
             pose_covariance: c, twist: tw });
     }
 

@@ -19,6 +19,7 @@ use crate::msg::{
 use seahelm_common::readings::{
     AhrsReading, DepthReading, DvlReading, InsReading, PositionFix, SensorReadings,
 };
+use std::borrow::Cow;
 
 /// Most effectors a vehicle has (the readings' and the commands' array length).
 pub const MAX_EFFECTORS: usize = SensorReadings::EMPTY.actuator_positions.len();
@@ -72,10 +73,10 @@ impl Epoch {
         (stamp.to_nanos() - self.zero_ns) as f64 / 1e9
     }
 
-    fn header(&self, t_s: f64, frame_id: &str) -> Result<Header, Invalid> {
+    fn header(&self, t_s: f64, frame_id: &'static str) -> Result<Header, Invalid> {
         Ok(Header {
             stamp: self.stamp(t_s)?,
-            frame_id: frame_id.to_string(),
+            frame_id: Cow::Borrowed(frame_id),
         })
     }
 }
@@ -283,7 +284,7 @@ pub fn ins_messages(r: &InsReading, epoch: &Epoch) -> Result<(Odometry, NavSatFi
     let header = epoch.header(r.time_s, WORLD_FRAME)?;
     let odometry = Odometry {
         header: header.clone(),
-        child_frame_id: BODY_FRAME.to_string(),
+        child_frame_id: Cow::Borrowed(BODY_FRAME),
         position: [0.0, 0.0, frames::depth_to_up(r.depth_m)],
         orientation: frames::orientation_to_ros(r.euler_rad),
         pose_covariance: [0.0; 36],
@@ -409,6 +410,58 @@ pub fn effector_values(
 /// The leak detector as `‹p›/leak`.
 pub fn leak_message(water: bool) -> Bool {
     Bool { data: water }
+}
+
+/// The DVL geometry a reading is published with when the vehicle states none; it travels in
+/// `‹p›/dvl/altitude` but never changes the reading.
+pub const DVL_GEOMETRY: DvlGeometry = DvlGeometry {
+    field_of_view_rad: 0.0,
+    min_range_m: 0.0,
+    max_range_m: f32::INFINITY,
+};
+
+/// What the executive makes of `r` once it has crossed the link: every reading through its
+/// message(s) and back, with every check the link applies, so that a reading the link would
+/// drop is `None` here. Stamps are rounded to the nanosecond, the attitude goes through a
+/// quaternion, the DVL altitude through `f32`.
+///
+/// The built-in simulator's readings pass through this in-process as well, so a flight over the
+/// link in lockstep and a flight in-process are the same flight, bit for bit. It allocates
+/// nothing.
+pub fn as_received(r: &SensorReadings, epoch: &Epoch) -> SensorReadings {
+    let fix = |f: &PositionFix| {
+        fix_message(f, epoch)
+            .and_then(|m| fix_reading(&m, epoch))
+            .ok()
+            .flatten()
+    };
+    SensorReadings {
+        time_s: r.time_s,
+        depth: r.depth.and_then(|d| {
+            depth_message(&d, epoch)
+                .and_then(|m| depth_reading(&m, epoch))
+                .ok()
+        }),
+        ahrs: r.ahrs.and_then(|a| {
+            imu_message(&a, epoch)
+                .and_then(|m| ahrs_reading(&m, epoch))
+                .ok()
+        }),
+        dvl: r.dvl.and_then(|d| {
+            dvl_messages(&d, &DVL_GEOMETRY, epoch)
+                .and_then(|(twist, range)| dvl_reading(&range, twist.as_ref(), epoch))
+                .ok()
+        }),
+        ins: r.ins.and_then(|i| {
+            ins_messages(&i, epoch)
+                .and_then(|(odometry, fix)| ins_reading(&odometry, &fix, epoch))
+                .ok()
+        }),
+        gps: r.gps.as_ref().and_then(fix),
+        usbl: r.usbl.as_ref().and_then(fix),
+        actuator_positions: r.actuator_positions,
+        leak: r.leak,
+    }
 }
 
 #[cfg(test)]

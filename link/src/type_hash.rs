@@ -76,6 +76,15 @@ const fn nested(name: &'static str, type_name: &'static str) -> Field {
     }
 }
 
+const fn nested_sequence(name: &'static str, type_name: &'static str) -> Field {
+    Field {
+        name,
+        type_id: field_type::NESTED_TYPE + field_type::UNBOUNDED_SEQUENCE,
+        capacity: 0,
+        nested_type_name: type_name,
+    }
+}
+
 /// One type: its name and its fields, in declaration order.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
 pub struct TypeDescription {
@@ -95,6 +104,8 @@ const POSE_COV: &str = "geometry_msgs/msg/PoseWithCovariance";
 const TWIST: &str = "geometry_msgs/msg/Twist";
 const TWIST_COV: &str = "geometry_msgs/msg/TwistWithCovariance";
 const NAV_SAT_STATUS: &str = "sensor_msgs/msg/NavSatStatus";
+const MULTI_ARRAY_DIMENSION: &str = "std_msgs/msg/MultiArrayDimension";
+const MULTI_ARRAY_LAYOUT: &str = "std_msgs/msg/MultiArrayLayout";
 
 /// Every type the link uses, and every type they reference.
 pub const TYPES: &[TypeDescription] = &[
@@ -221,6 +232,28 @@ pub const TYPES: &[TypeDescription] = &[
     TypeDescription {
         type_name: "std_msgs/msg/Bool",
         fields: &[basic("data", BOOLEAN)],
+    },
+    TypeDescription {
+        type_name: MULTI_ARRAY_DIMENSION,
+        fields: &[
+            basic("label", STRING),
+            basic("size", UINT32),
+            basic("stride", UINT32),
+        ],
+    },
+    TypeDescription {
+        type_name: MULTI_ARRAY_LAYOUT,
+        fields: &[
+            nested_sequence("dim", MULTI_ARRAY_DIMENSION),
+            basic("data_offset", UINT32),
+        ],
+    },
+    TypeDescription {
+        type_name: "std_msgs/msg/Float64MultiArray",
+        fields: &[
+            nested("layout", MULTI_ARRAY_LAYOUT),
+            sequence("data", DOUBLE),
+        ],
     },
 ];
 
@@ -365,6 +398,10 @@ mod tests {
             "std_msgs/msg/Bool",
             "RIHS01_feb91e995ff9ebd09c0cb3d2aed18b11077585839fb5db80193b62d74528f6c9",
         ),
+        (
+            "std_msgs/msg/Float64MultiArray",
+            "RIHS01_1025ddc6b9552d191f89ef1a8d2f60f3d373e28b283d8891ddcc974e8c55397f",
+        ),
     ];
 
     #[test]
@@ -408,6 +445,7 @@ mod tests {
             msg::JointState::TYPE_NAME,
             msg::Clock::TYPE_NAME,
             msg::Bool::TYPE_NAME,
+            msg::Float64MultiArray::TYPE_NAME,
         ] {
             assert!(of(name).unwrap().starts_with("RIHS01_"), "{name}");
         }

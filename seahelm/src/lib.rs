@@ -6,6 +6,7 @@
 //! the whole system through one dependency; docs/ARCHITECTURE.md maps them.
 
 pub mod cli;
+pub mod link;
 pub mod run;
 
 pub use seahelm_chain as chain;

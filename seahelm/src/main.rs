@@ -20,6 +20,7 @@ fn main() -> ExitCode {
     seahelm::cli::init_logging(cli.verbose, cli.quiet);
     let status = match &cli.command {
         Command::Run(args) => seahelm::cli::run::run(&cli, args),
+        Command::Sim(args) => seahelm::cli::sim::run(&cli, args),
         Command::Report(args) => seahelm::cli::report::run(&cli, args),
         Command::Plugins(args) => seahelm::cli::plugins::run(&cli, args),
         Command::Conformance(args) => seahelm::cli::conformance::run(&cli, args),

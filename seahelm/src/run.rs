@@ -123,6 +123,20 @@ fn checked_flight(
     Ok((ready, flight))
 }
 
+/// Loads everything, checks it exactly as [`run`] does, and flies the mission on the vehicle
+/// at the other end of the link ([`crate::link`]), writing the same outputs.
+pub fn run_linked(
+    opts: &RunOptions,
+    connect: &crate::link::Connect,
+) -> Result<RunSummary, RunError> {
+    let (mission, vehicle) = load(&opts.mission, opts.vehicle.as_deref(), &opts.vehicle_dirs)
+        .map_err(RunError::Preflight)?;
+    let registry = plugins(&opts.plugin_path, &vehicle)?;
+    let ready = check(mission, vehicle, &registry).map_err(RunError::Preflight)?;
+    let flight = crate::link::linked(&ready.mission, &ready.vehicle, &registry, connect)?;
+    fly(&ready.mission, &ready.vehicle, flight, opts)
+}
+
 /// Loads everything, checks it, flies the mission on the built-in simulator, writes the
 /// outputs. The plugins are loaded after the vehicle, with its pins ([`plugins`]).
 pub fn run(opts: &RunOptions) -> Result<RunSummary, RunError> {

@@ -300,6 +300,10 @@ pub fn simulator(
     Ok((sim, w.injections))
 }
 
+/// A simulator's ROS time of mission time 0: the simulated clock starts at 0.
+pub const LOCKSTEP_EPOCH: seahelm_link::readings::Epoch =
+    seahelm_link::readings::Epoch { zero_ns: 0 };
+
 /// The built-in simulator as the vehicle of a flight: readings are sampled at each tick, the
 /// commands are held while the plant is integrated by fixed RK4 steps up to the next tick.
 pub struct SimulatedVehicle {
@@ -326,9 +330,23 @@ impl SimulatedVehicle {
     }
 }
 
+impl SimulatedVehicle {
+    /// The simulator's readings at `t_s` as its sensors produce them, before the link: what a
+    /// simulator in its own process publishes.
+    pub fn raw_sensors(&mut self, t_s: f64) -> SensorReadings {
+        self.sim.sensors(t_s)
+    }
+}
+
 impl VehicleIo for SimulatedVehicle {
+    /// The readings exactly as the executive would receive them over the link
+    /// ([`seahelm_link::readings::as_received`]): a flight in-process and one over the link in
+    /// lockstep are the same flight.
     fn sense(&mut self, t_s: f64) -> Result<SensorReadings, VehicleIoError> {
-        Ok(self.sim.sensors(t_s))
+        Ok(seahelm_link::readings::as_received(
+            &self.sim.sensors(t_s),
+            &LOCKSTEP_EPOCH,
+        ))
     }
 
     fn actuate(&mut self, _t_s: f64, commands: &[f64]) -> Result<(), VehicleIoError> {

@@ -21,6 +21,7 @@ const CORE: &[(&str, u32)] = &[
     ("seahelm-link", 3),
     ("seahelm-chain", 4),
     ("seahelm-telemetry", 4),
+    ("seahelm-zenoh-link", 4),
     ("seahelm-sim", 5),
     ("seahelm-flight", 5),
     ("seahelm-report", 5),

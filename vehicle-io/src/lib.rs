@@ -97,4 +97,45 @@ pub trait VehicleIo {
 
     /// The true state, where one is known (simulation); `None` on a real vehicle.
     fn truth(&self) -> Option<Truth>;
+
+    /// What a link to the vehicle measured and refused; `None` for a vehicle in this process.
+    fn link_report(&self) -> Option<LinkReport> {
+        None
+    }
+}
+
+/// What a link measured over a flight, for `summary.json`.
+#[derive(Debug, Clone, PartialEq, serde::Serialize)]
+pub struct LinkReport {
+    /// `tcp/HOST:PORT`.
+    pub endpoint: String,
+    /// `real_time` or `lockstep`.
+    pub clock: &'static str,
+    /// Samples received from the vehicle, valid or not.
+    pub received: u64,
+    /// Samples dropped, by kind (`malformed`, `stamp_in_future`, …), and samples the receive
+    /// queue had no room for (`queue_full`); kinds never seen are left out.
+    pub dropped: std::collections::BTreeMap<&'static str, u64>,
+    /// Real-time ticking, measured on the monotonic clock; `None` in lockstep.
+    pub timing: Option<TickTiming>,
+}
+
+/// Real-time tick measurements.
+#[derive(Debug, Clone, Copy, PartialEq, serde::Serialize)]
+pub struct TickTiming {
+    pub ticks: u64,
+    /// Ticks whose work ran past the next tick's due time.
+    pub overruns: u64,
+    /// From a tick's start to its commands leaving.
+    pub latency: Distribution,
+    /// From a tick's due time to its start.
+    pub lateness: Distribution,
+}
+
+/// A duration's distribution over a flight, ms.
+#[derive(Debug, Clone, Copy, PartialEq, serde::Serialize)]
+pub struct Distribution {
+    pub p50_ms: f64,
+    pub p99_ms: f64,
+    pub max_ms: f64,
 }

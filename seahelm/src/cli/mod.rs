@@ -7,6 +7,7 @@ pub mod reference;
 pub mod report;
 pub mod run;
 pub mod schema;
+pub mod sim;
 pub mod tree;
 
 use clap::{ArgAction, Parser, Subcommand};
@@ -31,8 +32,11 @@ pub struct Cli {
 
 #[derive(Debug, Subcommand)]
 pub enum Command {
-    /// Fly a mission in the built-in simulator; writes telemetry and a summary with --out.
+    /// Fly a mission in the built-in simulator, or on a vehicle over the link (--connect);
+    /// writes telemetry and a summary with --out.
     Run(run::Args),
+    /// Serve the built-in simulator as a vehicle on the link, in this process (docs/LINK.md).
+    Sim(sim::Args),
     /// Write SVG figures and index.html for a run folder.
     Report(report::Args),
     /// List the plugins found on the search path, from their own self-description.

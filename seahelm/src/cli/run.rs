@@ -52,6 +52,30 @@ pub struct Args {
     /// Telemetry record period, seconds of mission time.
     #[arg(long = "telemetry-period", value_name = "S", default_value_t = 1.0)]
     pub telemetry_period_s: f64,
+    /// Fly the vehicle on the link at this endpoint (tcp/HOST:PORT) instead of the built-in
+    /// simulator, in real time (docs/LINK.md).
+    #[arg(long, value_name = "ENDPOINT")]
+    pub connect: Option<String>,
+    /// With --connect: tick on the vehicle's /clock, one tick per set of commands (a simulator
+    /// run with `seahelm sim --lockstep`).
+    #[arg(long, requires = "connect")]
+    pub lockstep: bool,
+    /// With --connect: how long to wait for the vehicle, seconds.
+    #[arg(
+        long = "startup-timeout",
+        value_name = "S",
+        default_value_t = 30.0,
+        requires = "connect"
+    )]
+    pub startup_timeout_s: f64,
+    /// With --connect: a vehicle silent this long is lost, seconds.
+    #[arg(
+        long = "link-timeout",
+        value_name = "S",
+        default_value_t = 2.0,
+        requires = "connect"
+    )]
+    pub link_timeout_s: f64,
 }
 
 pub fn run(cli: &Cli, args: &Args) -> Status {
@@ -68,11 +92,33 @@ pub fn run(cli: &Cli, args: &Args) -> Status {
         plugin_path: cli.plugin_path.clone(),
         telemetry_period_s: args.telemetry_period_s,
         progress: std::io::stderr().is_terminal() && !cli.quiet,
-        simulated: true,
+        // A simulator in lockstep is a simulation: telemetry waits instead of dropping.
+        simulated: args.connect.is_none() || args.lockstep,
         interrupt: Some(&INTERRUPTED),
     };
+    for (name, v) in [
+        ("--startup-timeout", args.startup_timeout_s),
+        ("--link-timeout", args.link_timeout_s),
+    ] {
+        if !(v.is_finite() && v > 0.0 && v <= 3600.0) {
+            eprintln!("error: {name} must be a number of seconds in (0, 3600], not {v}");
+            return Status::BadInput;
+        }
+    }
     catch_interrupts();
-    match fly(&opts) {
+    let result = match &args.connect {
+        None => fly(&opts),
+        Some(endpoint) => crate::run::run_linked(
+            &opts,
+            &crate::link::Connect {
+                endpoint: endpoint.clone(),
+                lockstep: args.lockstep,
+                startup_timeout_s: args.startup_timeout_s,
+                link_timeout_s: args.link_timeout_s,
+            },
+        ),
+    };
+    match result {
         Ok(s) => {
             eprintln!(
                 "{}: {} after {:.0} s simulated in {:.2} s ({} ticks); cross-track RMS {:.2} m, max depth {:.1} m",
@@ -85,6 +131,18 @@ pub fn run(cli: &Cli, args: &Args) -> Status {
                 )
             }) {
                 eprintln!("{}: {}", e.kind, e.detail);
+            }
+            if let Some(t) = s.link.as_ref().and_then(|l| l.timing) {
+                eprintln!(
+                    "real time: {} ticks, {} overruns; latency p50 {:.2} ms, p99 {:.2} ms; lateness p99 {:.2} ms",
+                    t.ticks, t.overruns, t.latency.p50_ms, t.latency.p99_ms, t.lateness.p99_ms
+                );
+            }
+            if let Some(l) = s.link.as_ref().filter(|l| !l.dropped.is_empty()) {
+                eprintln!(
+                    "link: dropped {:?} of {} samples received",
+                    l.dropped, l.received
+                );
             }
             if let Some(dir) = &args.out {
                 eprintln!("wrote {}", dir.join("summary.json").display());

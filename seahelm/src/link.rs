@@ -1,0 +1,254 @@
+//! Flights over the vehicle link (`docs/LINK.md`): the executive against a vehicle on the
+//! link (`seahelm run --connect`), and the built-in simulator as that vehicle, in a process of
+//! its own (`seahelm sim --listen`).
+//!
+//! In lockstep the simulator publishes one tick's readings, its true state and `/clock`, then
+//! waits for the executive's commands for that tick before it integrates the plant to the next
+//! one; the executive ticks on `/clock`. The readings cross the link exactly as the in-process
+//! simulator's pass through [`seahelm_link::readings::as_received`], so the two flights are
+//! the same flight, bit for bit.
+
+use crate::run::{Flight, FlightLimits, RunError, CONTROL_PERIOD_S, PHYSICS_STEPS};
+use seahelm_host::Registry;
+use seahelm_link::readings::{Actuation, Effector, Epoch};
+use seahelm_mission::Mission;
+use seahelm_sim::scenario::{self, SimulatedVehicle, LOCKSTEP_EPOCH};
+use seahelm_vehicle::{EffectorPhysics, Vehicle};
+use seahelm_vehicle_io::VehicleIo;
+use seahelm_zenoh_link::{Clocking, Endpoint, LinkOptions, LinkedVehicle, Role, VehicleEndpoint};
+use std::time::{Duration, Instant, SystemTime, UNIX_EPOCH};
+
+/// The vehicle's effectors as the link names them: propellers by shaft speed, control
+/// surfaces by deflection.
+pub fn effectors(vehicle: &Vehicle) -> Vec<Effector> {
+    vehicle
+        .effectors
+        .iter()
+        .map(|e| Effector {
+            name: e.name.clone(),
+            actuation: match e.physics {
+                EffectorPhysics::Thruster(_) => Actuation::Velocity,
+                EffectorPhysics::ControlSurface(_) => Actuation::Position,
+            },
+        })
+        .collect()
+}
+
+/// How `seahelm run` reaches a vehicle on the link.
+#[derive(Debug, Clone)]
+pub struct Connect {
+    /// `tcp/HOST:PORT` of the vehicle.
+    pub endpoint: String,
+    pub lockstep: bool,
+    /// How long to wait for the vehicle before giving up (exit 2), s.
+    pub startup_timeout_s: f64,
+    /// A vehicle silent this long during the flight is lost, s.
+    pub link_timeout_s: f64,
+}
+
+fn duration(s: f64) -> Duration {
+    Duration::from_secs_f64(s.clamp(0.0, 86_400.0))
+}
+
+/// A flight of `mission` on the vehicle at `connect`. In lockstep the vehicle is a simulator,
+/// so the mission's `simulation.max_time` applies as it does in-process; in real time the
+/// mission's own end and the flight's hard limit do.
+pub fn linked(
+    mission: &Mission,
+    vehicle: &Vehicle,
+    registry: &Registry,
+    connect: &Connect,
+) -> Result<Flight, RunError> {
+    let endpoint =
+        Endpoint::parse(&connect.endpoint).map_err(|e| RunError::Config(e.to_string()))?;
+    let world = scenario::world(mission, vehicle)?;
+    let clocking = if connect.lockstep {
+        Clocking::Lockstep
+    } else {
+        Clocking::RealTime
+    };
+    let io = LinkedVehicle::connect(
+        &LinkOptions::new(endpoint, Role::Connect),
+        clocking,
+        effectors(vehicle),
+        duration(connect.startup_timeout_s),
+        duration(connect.link_timeout_s),
+    )
+    .map_err(|e| RunError::VehicleSetup(e.to_string()))?;
+    let limits = FlightLimits {
+        plugin_faults: Vec::new(),
+        max_time_s: if connect.lockstep {
+            world.injections.max_time_s
+        } else {
+            None
+        },
+    };
+    Flight::new(
+        mission,
+        vehicle,
+        registry,
+        Box::new(io),
+        &limits,
+        world.environment.origin,
+    )
+}
+
+/// How `seahelm sim` serves the simulator.
+#[derive(Debug, Clone)]
+pub struct Serve {
+    pub endpoint: String,
+    pub lockstep: bool,
+    pub seed: u64,
+    /// How long to wait for the executive to join, s.
+    pub startup_timeout_s: f64,
+    /// No command for this long and the vehicle zeroes its actuators, s.
+    pub command_timeout_s: f64,
+}
+
+/// How a served simulation ended.
+#[derive(Debug, Clone, PartialEq)]
+pub enum Served {
+    /// The executive left the link at this mission time, s; the actuators were zeroed.
+    ExecutiveLeft { t_s: f64 },
+    /// The simulation reached its time limit, s.
+    TimeLimit { t_s: f64 },
+}
+
+/// Why the simulator could not be served (exit 2).
+#[derive(Debug, thiserror::Error)]
+pub enum ServeError {
+    #[error("{}", .0.render())]
+    Mission(#[from] seahelm_mission::MissionError),
+    #[error("{0}")]
+    Link(#[from] seahelm_zenoh_link::LinkError),
+    #[error("no executive joined the link on {endpoint} within {timeout_s} s")]
+    NoExecutive { endpoint: String, timeout_s: f64 },
+    #[error("the link failed: {0}")]
+    Publish(String),
+}
+
+/// Serves `mission`'s simulation of `vehicle` on the link until the executive leaves. Lines
+/// for the operator (the failsafe, the end) go to `say`.
+pub fn serve(
+    mission: &Mission,
+    vehicle: &Vehicle,
+    opts: &Serve,
+    say: &mut dyn FnMut(String),
+) -> Result<Served, ServeError> {
+    let endpoint = Endpoint::parse(&opts.endpoint)?;
+    let (sim, injections) = scenario::simulator(mission, vehicle, opts.seed)?;
+    let max_time_s = injections
+        .max_time_s
+        .unwrap_or(crate::run::DEFAULT_MAX_TIME_S);
+    let epoch = if opts.lockstep {
+        LOCKSTEP_EPOCH
+    } else {
+        Epoch {
+            zero_ns: SystemTime::now()
+                .duration_since(UNIX_EPOCH)
+                .map_or(0, |d| d.as_nanos() as i64),
+        }
+    };
+    let mut link = VehicleEndpoint::open(
+        &LinkOptions::new(endpoint.clone(), Role::Listen),
+        effectors(vehicle),
+        epoch,
+        opts.lockstep,
+    )?;
+    say(format!(
+        "sim: {} listening on {endpoint} ({}); waiting for the executive",
+        vehicle.spec.name,
+        if opts.lockstep {
+            "lockstep"
+        } else {
+            "real time"
+        }
+    ));
+    if !link.wait_for_executive(duration(opts.startup_timeout_s)) {
+        return Err(ServeError::NoExecutive {
+            endpoint: endpoint.to_string(),
+            timeout_s: opts.startup_timeout_s,
+        });
+    }
+    let n = vehicle.effectors.len();
+    let mut v = SimulatedVehicle::new(sim, CONTROL_PERIOD_S / PHYSICS_STEPS as f64);
+    let command_timeout = duration(opts.command_timeout_s);
+    let mut commands = [0.0; seahelm_link::readings::MAX_EFFECTORS];
+    let mut last_command = Instant::now();
+    let mut zeroed = false;
+    let started = Instant::now();
+    let mut k: u64 = 0;
+    loop {
+        let t = k as f64 * CONTROL_PERIOD_S;
+        if t > max_time_s {
+            return Ok(Served::TimeLimit { t_s: t });
+        }
+        let r = v.raw_sensors(t);
+        let truth = v.truth();
+        link.publish(&r, truth.as_ref())
+            .map_err(ServeError::Publish)?;
+        if opts.lockstep {
+            link.publish_clock(t).map_err(ServeError::Publish)?;
+        }
+        // The commands for this tick: in lockstep the vehicle waits for them; in real time it
+        // takes the newest that came by the next tick's due time.
+        let got = if opts.lockstep {
+            loop {
+                match link.next_command(Duration::from_millis(20)) {
+                    Some(c) if (c.t_s - t).abs() < 1e-6 => break Some(c),
+                    // A command for another tick: not this tick's.
+                    Some(_) => continue,
+                    None if link.executive_left() => break None,
+                    None if !zeroed && last_command.elapsed() > command_timeout => {
+                        say(format!(
+                            "sim: no command for {:.1} s at t = {t:.1} s: actuators zeroed",
+                            last_command.elapsed().as_secs_f64()
+                        ));
+                        zeroed = true;
+                    }
+                    None => {}
+                }
+            }
+        } else {
+            let due = started + Duration::from_secs_f64(t + CONTROL_PERIOD_S);
+            std::thread::sleep(due.saturating_duration_since(Instant::now()));
+            link.latest_command()
+        };
+        match got {
+            Some(c) => {
+                commands = c.values;
+                last_command = Instant::now();
+                if zeroed {
+                    say(format!("sim: commands again at t = {t:.1} s"));
+                    zeroed = false;
+                }
+            }
+            None if link.executive_left() => {
+                v.actuate(t, &[0.0; seahelm_link::readings::MAX_EFFECTORS][..n])
+                    .map_err(|e| ServeError::Publish(e.to_string()))?;
+                say(format!(
+                    "sim: the executive left the link at t = {t:.1} s: actuators zeroed"
+                ));
+                return Ok(Served::ExecutiveLeft { t_s: t });
+            }
+            None if !zeroed && last_command.elapsed() > command_timeout => {
+                say(format!(
+                    "sim: no command for {:.1} s at t = {t:.1} s: actuators zeroed",
+                    last_command.elapsed().as_secs_f64()
+                ));
+                zeroed = true;
+                commands = [0.0; seahelm_link::readings::MAX_EFFECTORS];
+            }
+            None => {}
+        }
+        let applied = if zeroed {
+            [0.0; seahelm_link::readings::MAX_EFFECTORS]
+        } else {
+            commands
+        };
+        v.actuate(t, &applied[..n])
+            .and_then(|()| v.advance(t + CONTROL_PERIOD_S))
+            .map_err(|e| ServeError::Publish(e.to_string()))?;
+        k += 1;
+    }
+}

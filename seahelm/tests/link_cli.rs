@@ -1,0 +1,281 @@
+//! Flights over the vehicle link, as two real processes on 127.0.0.1 (docs/LINK.md): the
+//! executive (`seahelm run --connect`) and the built-in simulator as a vehicle
+//! (`seahelm sim --listen`). Zenoh's scouting is off in both, and every endpoint is loopback.
+
+use std::io::{BufRead, BufReader, Read};
+use std::net::TcpListener;
+use std::path::{Path, PathBuf};
+use std::process::{Child, Command, ExitStatus, Stdio};
+use std::time::{Duration, Instant};
+
+fn root() -> PathBuf {
+    Path::new(env!("CARGO_MANIFEST_DIR")).join("..")
+}
+
+fn seahelm() -> Command {
+    let mut c = Command::new(env!("CARGO_BIN_EXE_seahelm"));
+    c.current_dir(root());
+    c
+}
+
+/// A loopback endpoint on a port free a moment ago.
+fn endpoint() -> String {
+    let l = TcpListener::bind("127.0.0.1:0").unwrap();
+    format!("tcp/127.0.0.1:{}", l.local_addr().unwrap().port())
+}
+
+/// `seahelm sim` on `ep` with `extra` arguments; stderr is captured.
+fn sim(mission: &str, ep: &str, extra: &[&str]) -> Child {
+    seahelm()
+        .args(["sim", mission, "--listen", ep])
+        .args(extra)
+        .stderr(Stdio::piped())
+        .stdout(Stdio::null())
+        .spawn()
+        .unwrap()
+}
+
+/// Waits for `child`, killing it after `limit` (a hung side must not hang the suite).
+fn finish(mut child: Child, limit: Duration) -> (ExitStatus, String) {
+    let start = Instant::now();
+    loop {
+        if let Some(status) = child.try_wait().unwrap() {
+            let mut err = String::new();
+            if let Some(mut e) = child.stderr.take() {
+                e.read_to_string(&mut err).unwrap();
+            }
+            return (status, err);
+        }
+        if start.elapsed() > limit {
+            child.kill().unwrap();
+            let _ = child.wait();
+            panic!("process still running after {limit:?}");
+        }
+        std::thread::sleep(Duration::from_millis(20));
+    }
+}
+
+fn summary(dir: &Path) -> serde_json::Value {
+    serde_json::from_str(&std::fs::read_to_string(dir.join("summary.json")).unwrap()).unwrap()
+}
+
+/// The summary without what depends on the wall clock or the transport.
+fn comparable(mut s: serde_json::Value) -> serde_json::Value {
+    let o = s.as_object_mut().unwrap();
+    o.remove("wall_time_s");
+    o.remove("link");
+    s
+}
+
+const TUTORIAL: &str = "missions/tutorial/three-legs.yaml";
+
+#[test]
+fn the_tutorial_in_lockstep_over_the_link_is_the_in_process_flight_bit_for_bit() {
+    let out = tempfile::tempdir().unwrap();
+    let ep = endpoint();
+    let vehicle = sim(TUTORIAL, &ep, &["--lockstep", "--seed", "3"]);
+    let linked = out.path().join("linked");
+    let run = seahelm()
+        .args([
+            "-q",
+            "run",
+            TUTORIAL,
+            "--connect",
+            &ep,
+            "--lockstep",
+            "--seed",
+            "3",
+            "--out",
+        ])
+        .arg(&linked)
+        .status()
+        .unwrap();
+    let (sim_status, sim_err) = finish(vehicle, Duration::from_secs(60));
+    assert!(
+        run.success(),
+        "run over the link: {run:?}; sim said:\n{sim_err}"
+    );
+    assert!(sim_status.success(), "{sim_err}");
+    assert!(
+        sim_err.contains("the executive left the link"),
+        "the sim notices the executive's end:\n{sim_err}"
+    );
+
+    let local = out.path().join("local");
+    let st = seahelm()
+        .args(["-q", "run", TUTORIAL, "--seed", "3", "--out"])
+        .arg(&local)
+        .status()
+        .unwrap();
+    assert!(st.success());
+    let csv = |d: &Path| std::fs::read(d.join("telemetry.csv")).unwrap();
+    let (a, b) = (csv(&linked), csv(&local));
+    assert!(a.len() > 10_000, "a real telemetry file");
+    assert!(
+        a == b,
+        "telemetry.csv differs between the link and in-process"
+    );
+    let s = summary(&linked);
+    assert_eq!(s["outcome"], "completed");
+    assert_eq!(s["link"]["clock"], "lockstep");
+    assert_eq!(s["link"]["dropped"], serde_json::json!({}));
+    assert!(s["link"]["received"].as_u64().unwrap() > 10_000);
+    assert_eq!(comparable(s), comparable(summary(&local)));
+}
+
+/// A mission of about 25 s at the surface, for real-time flights.
+fn short_mission(dir: &Path) -> PathBuf {
+    let text = std::fs::read_to_string(root().join(TUTORIAL)).unwrap();
+    let head = &text[..text.find("tree:").unwrap()];
+    let m = format!(
+        "{head}tree:\n  sequence:\n    name: short\n    children:\n      - track:\n          name: hop\n          from: {{north: 0 m, east: 0 m}}\n          to: {{north: 25 m, east: 0 m}}\n          depth: 2 m\n          min_altitude: 0 m\nsimulation:\n  seabed:\n    flat: {{depth: 80 m}}\n  max_time: 10 min\n"
+    );
+    let p = dir.join("short.yaml");
+    std::fs::write(&p, m).unwrap();
+    p
+}
+
+#[test]
+fn a_short_real_time_flight_completes_with_its_latency_figures() {
+    let out = tempfile::tempdir().unwrap();
+    let mission = short_mission(out.path());
+    let m = mission.to_str().unwrap();
+    let ep = endpoint();
+    let vehicle_file = root().join("vehicles/autosub5.yaml");
+    let v = vehicle_file.to_str().unwrap();
+    let vehicle = sim(m, &ep, &["--vehicle", v]);
+    let dir = out.path().join("rt");
+    let run = seahelm()
+        .args(["-q", "run", m, "--vehicle", v, "--connect", &ep, "--out"])
+        .arg(&dir)
+        .output()
+        .unwrap();
+    let (_, sim_err) = finish(vehicle, Duration::from_secs(30));
+    assert!(
+        run.status.success(),
+        "{}\nsim:\n{sim_err}",
+        String::from_utf8_lossy(&run.stderr)
+    );
+    let s = summary(&dir);
+    assert_eq!(s["outcome"], "completed");
+    let t = &s["link"]["timing"];
+    assert_eq!(s["link"]["clock"], "real_time");
+    let ticks = t["ticks"].as_u64().unwrap();
+    assert_eq!(ticks, s["ticks"].as_u64().unwrap() + 1, "{t}");
+    for d in ["latency", "lateness"] {
+        let (p50, p99, max) = (
+            t[d]["p50_ms"].as_f64().unwrap(),
+            t[d]["p99_ms"].as_f64().unwrap(),
+            t[d]["max_ms"].as_f64().unwrap(),
+        );
+        assert!(0.0 <= p50 && p50 <= p99 && p99 <= max, "{d}: {t}");
+    }
+    assert!(t["overruns"].as_u64().is_some());
+}
+
+#[test]
+fn a_vehicle_lost_mid_flight_ends_the_flight_with_a_summary() {
+    let out = tempfile::tempdir().unwrap();
+    let ep = endpoint();
+    let mut vehicle = sim(TUTORIAL, &ep, &["--lockstep"]);
+    let dir = out.path().join("lost");
+    let run = seahelm()
+        .args([
+            "-q",
+            "run",
+            TUTORIAL,
+            "--connect",
+            &ep,
+            "--lockstep",
+            "--link-timeout",
+            "1",
+            "--out",
+        ])
+        .arg(&dir)
+        .stderr(Stdio::piped())
+        .spawn()
+        .unwrap();
+    // Let the flight get going, then kill the vehicle.
+    std::thread::sleep(Duration::from_millis(1500));
+    vehicle.kill().unwrap();
+    let _ = vehicle.wait();
+    let (status, err) = finish(run, Duration::from_secs(30));
+    assert_eq!(status.code(), Some(1), "{err}");
+    let s = summary(&dir);
+    assert_eq!(s["outcome"], "failed");
+    let events = s["events"].as_array().unwrap();
+    let lost = events
+        .iter()
+        .find(|e| e["kind"] == "vehicle_io")
+        .unwrap_or_else(|| panic!("no vehicle_io event: {events:?}"));
+    assert!(lost["detail"].as_str().unwrap().contains("lost"), "{lost}");
+}
+
+#[test]
+fn the_vehicle_zeroes_its_actuators_when_the_executive_is_killed() {
+    let out = tempfile::tempdir().unwrap();
+    let ep = endpoint();
+    let mut vehicle = sim(TUTORIAL, &ep, &["--command-timeout", "0.5"]);
+    let mut run = seahelm()
+        .args(["-q", "run", TUTORIAL, "--connect", &ep, "--out"])
+        .arg(out.path().join("killed"))
+        .spawn()
+        .unwrap();
+    // Read the sim's lines as they come: it says when it is listening.
+    let err = vehicle.stderr.take().unwrap();
+    let lines = std::thread::spawn(move || {
+        BufReader::new(err)
+            .lines()
+            .map_while(Result::ok)
+            .collect::<Vec<_>>()
+    });
+    std::thread::sleep(Duration::from_secs(3));
+    run.kill().unwrap();
+    let _ = run.wait();
+    let (status, _) = finish(vehicle, Duration::from_secs(30));
+    let said = lines.join().unwrap().join("\n");
+    assert!(status.success(), "{said}");
+    assert!(said.contains("actuators zeroed"), "{said}");
+}
+
+#[test]
+fn a_link_that_cannot_start_is_bad_input() {
+    // Nobody listening: no vehicle within the start-up time.
+    let ep = endpoint();
+    let out = seahelm()
+        .args([
+            "-q",
+            "run",
+            TUTORIAL,
+            "--connect",
+            &ep,
+            "--startup-timeout",
+            "1",
+        ])
+        .output()
+        .unwrap();
+    assert_eq!(out.status.code(), Some(2));
+    let err = String::from_utf8_lossy(&out.stderr);
+    assert!(err.contains("no vehicle") && err.contains(&ep), "{err}");
+    // Not an endpoint.
+    let out = seahelm()
+        .args(["-q", "run", TUTORIAL, "--connect", "127.0.0.1:7447"])
+        .output()
+        .unwrap();
+    assert_eq!(out.status.code(), Some(2));
+    assert!(String::from_utf8_lossy(&out.stderr).contains("tcp/HOST:PORT"));
+    // A port already taken.
+    let taken = TcpListener::bind("127.0.0.1:0").unwrap();
+    let ep = format!("tcp/127.0.0.1:{}", taken.local_addr().unwrap().port());
+    let (status, err) = finish(sim(TUTORIAL, &ep, &[]), Duration::from_secs(30));
+    assert_eq!(status.code(), Some(2), "{err}");
+    assert!(err.contains("cannot start"), "{err}");
+    // No executive.
+    let ep = endpoint();
+    let (status, err) = finish(
+        sim(TUTORIAL, &ep, &["--startup-timeout", "1"]),
+        Duration::from_secs(30),
+    );
+    assert_eq!(status.code(), Some(2), "{err}");
+    assert!(err.contains("no executive"), "{err}");
+}

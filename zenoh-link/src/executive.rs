@@ -1,0 +1,235 @@
+//! The executive's side of the link: a [`VehicleIo`] for a vehicle on the other end.
+
+use crate::node::{queue, Arrival, LinkOptions, Node, Publisher};
+use crate::timing::TickTimer;
+use crate::LinkError;
+use seahelm_link::inbox::Inbox;
+use seahelm_link::readings::{self, Effector, Epoch};
+use seahelm_link::topics::Topic;
+use seahelm_vehicle_io::{LinkReport, SensorReadings, Truth, VehicleIo, VehicleIoError};
+use std::sync::atomic::Ordering;
+use std::sync::mpsc::{Receiver, RecvTimeoutError};
+use std::time::{Duration, Instant, SystemTime, UNIX_EPOCH};
+
+/// Whose clock the flight ticks on.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum Clocking {
+    /// The executive's monotonic clock: tick k at t0 + k·period.
+    RealTime,
+    /// The vehicle's `/clock`: tick t starts when the vehicle has published time t, and the
+    /// vehicle advances only when it has the tick's commands.
+    Lockstep,
+}
+
+/// The ROS node name of the executive.
+pub const NODE: &str = "seahelm";
+
+/// A vehicle on the link, as the flight sees it.
+pub struct LinkedVehicle {
+    node: Node,
+    rx: Receiver<Arrival>,
+    inbox: Inbox,
+    command: Publisher,
+    effectors: Vec<Effector>,
+    clocking: Clocking,
+    link_timeout: Duration,
+    timer: TickTimer,
+    last_arrival: Instant,
+    epoch_fixed: bool,
+}
+
+fn unix_now_ns() -> i64 {
+    SystemTime::now()
+        .duration_since(UNIX_EPOCH)
+        .map_or(0, |d| d.as_nanos() as i64)
+}
+
+impl LinkedVehicle {
+    /// Joins the link and waits up to `startup` for the vehicle: in lockstep its first
+    /// `/clock`, in real time its first sample. A vehicle silent for `link_timeout` during
+    /// the flight is lost.
+    pub fn connect(
+        options: &LinkOptions,
+        clocking: Clocking,
+        effectors: Vec<Effector>,
+        startup: Duration,
+        link_timeout: Duration,
+    ) -> Result<LinkedVehicle, LinkError> {
+        let mut node = Node::open(options, NODE)?;
+        let (tx, rx) = queue();
+        let command = node.publisher(Topic::EffectorCommand, clocking == Clocking::Lockstep)?;
+        node.subscribe(&Topic::FROM_VEHICLE, &tx)?;
+        let epoch = Epoch {
+            zero_ns: if clocking == Clocking::Lockstep {
+                0
+            } else {
+                unix_now_ns()
+            },
+        };
+        let mut v = LinkedVehicle {
+            node,
+            rx,
+            inbox: Inbox::new(epoch, effectors.clone()),
+            command,
+            effectors,
+            clocking,
+            link_timeout,
+            timer: TickTimer::new(),
+            last_arrival: Instant::now(),
+            epoch_fixed: clocking == Clocking::Lockstep,
+        };
+        let deadline = Instant::now() + startup;
+        loop {
+            let ready = match clocking {
+                Clocking::Lockstep => v.inbox.clock_s().is_some(),
+                Clocking::RealTime => v.inbox.received() > 0,
+            };
+            if ready {
+                break;
+            }
+            let left = deadline.saturating_duration_since(Instant::now());
+            match v.rx.recv_timeout(left) {
+                Ok(a) => v
+                    .inbox
+                    .receive(a.topic, &a.payload, a.attachment.as_deref(), 0.0),
+                Err(_) => {
+                    return Err(LinkError::NoPeer {
+                        what: match clocking {
+                            Clocking::Lockstep => "vehicle publishing /clock",
+                            Clocking::RealTime => "vehicle publishing",
+                        },
+                        endpoint: options.endpoint.to_string(),
+                        timeout_s: startup.as_secs_f64(),
+                    })
+                }
+            }
+        }
+        v.last_arrival = Instant::now();
+        Ok(v)
+    }
+
+    fn take(&mut self, a: Arrival, t_s: f64) {
+        self.inbox
+            .receive(a.topic, &a.payload, a.attachment.as_deref(), t_s);
+        self.last_arrival = Instant::now();
+    }
+
+    fn lost(&self, what: &str) -> VehicleIoError {
+        VehicleIoError::Lost(format!(
+            "{what} for {:.1} s on {}",
+            self.last_arrival.elapsed().as_secs_f64(),
+            self.node.options.endpoint
+        ))
+    }
+}
+
+impl VehicleIo for LinkedVehicle {
+    fn sense(&mut self, t_s: f64) -> Result<SensorReadings, VehicleIoError> {
+        match self.clocking {
+            Clocking::RealTime => {
+                self.timer.start_tick(t_s);
+                if !self.epoch_fixed {
+                    // Mission time 0 is this first tick.
+                    self.inbox.set_epoch(Epoch {
+                        zero_ns: unix_now_ns() - (t_s * 1e9) as i64,
+                    });
+                    self.epoch_fixed = true;
+                }
+                while let Ok(a) = self.rx.try_recv() {
+                    self.take(a, t_s);
+                }
+                if self.last_arrival.elapsed() > self.link_timeout {
+                    return Err(self.lost("nothing from the vehicle"));
+                }
+            }
+            Clocking::Lockstep => self.await_clock(t_s)?,
+        }
+        for d in self.inbox.new_drops() {
+            tracing::warn!(
+                "link: dropped a message from the vehicle ({}); such drops are counted in summary.json and not logged again",
+                d.name()
+            );
+        }
+        Ok(self.inbox.take_readings(t_s))
+    }
+
+    fn actuate(&mut self, t_s: f64, commands: &[f64]) -> Result<(), VehicleIoError> {
+        let epoch = self.inbox_epoch();
+        let m = readings::joint_state(&self.effectors, commands, t_s, &epoch)
+            .map_err(|e| VehicleIoError::Refused(e.to_string()))?;
+        self.command
+            .put(&m)
+            .map_err(|e| VehicleIoError::Lost(format!("cannot send the commands: {e}")))?;
+        self.timer.commands_sent();
+        Ok(())
+    }
+
+    /// Real time: waits for the tick's due time. Lockstep: waits for the vehicle to publish
+    /// the tick (its readings, its true state, then `/clock`), so that the true state after
+    /// the step is known when this returns, as it is in-process.
+    fn advance(&mut self, t_s: f64) -> Result<(), VehicleIoError> {
+        match self.clocking {
+            Clocking::RealTime => {
+                self.timer.wait_until(t_s);
+                Ok(())
+            }
+            Clocking::Lockstep => self.await_clock(t_s),
+        }
+    }
+
+    fn truth(&self) -> Option<Truth> {
+        self.inbox.truth()
+    }
+
+    fn link_report(&self) -> Option<LinkReport> {
+        let mut dropped: std::collections::BTreeMap<&'static str, u64> = self
+            .inbox
+            .dropped()
+            .filter(|&(_, n)| n > 0)
+            .map(|(d, n)| (d.name(), n))
+            .collect();
+        let full = self.node.overflow.load(Ordering::Relaxed);
+        if full > 0 {
+            dropped.insert("queue_full", full);
+        }
+        Some(LinkReport {
+            endpoint: self.node.options.endpoint.to_string(),
+            clock: match self.clocking {
+                Clocking::RealTime => "real_time",
+                Clocking::Lockstep => "lockstep",
+            },
+            received: self.inbox.received(),
+            dropped,
+            timing: (self.clocking == Clocking::RealTime).then(|| self.timer.report()),
+        })
+    }
+}
+
+impl LinkedVehicle {
+    fn inbox_epoch(&self) -> Epoch {
+        self.inbox.epoch()
+    }
+
+    /// Takes what arrives until the vehicle's `/clock` reaches `t_s`; everything the vehicle
+    /// published for that tick came before it.
+    fn await_clock(&mut self, t_s: f64) -> Result<(), VehicleIoError> {
+        loop {
+            while let Ok(a) = self.rx.try_recv() {
+                self.take(a, t_s);
+            }
+            // The vehicle's clock and the tick counter agree to well under a microsecond.
+            if self.inbox.clock_s().is_some_and(|c| c + 1e-6 >= t_s) {
+                return Ok(());
+            }
+            let left = self
+                .link_timeout
+                .saturating_sub(self.last_arrival.elapsed());
+            match self.rx.recv_timeout(left) {
+                Ok(a) => self.take(a, t_s),
+                Err(RecvTimeoutError::Timeout | RecvTimeoutError::Disconnected) => {
+                    return Err(self.lost("no /clock from the vehicle"))
+                }
+            }
+        }
+    }
+}
