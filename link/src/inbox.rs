@@ -259,6 +259,11 @@ impl Inbox {
         self.epoch = epoch;
     }
 
+    /// Whether `topic` has delivered a valid sample.
+    pub fn has_reported(&self, topic: Topic) -> bool {
+        self.publishers[index(topic)].is_some()
+    }
+
     /// The newest `/clock` time, s of mission time.
     pub fn clock_s(&self) -> Option<f64> {
         self.clock_s

@@ -11,6 +11,7 @@
 use crate::run::{Flight, FlightLimits, RunError, CONTROL_PERIOD_S, PHYSICS_STEPS};
 use seahelm_host::Registry;
 use seahelm_link::readings::{Actuation, Effector, Epoch};
+use seahelm_link::topics::Topic;
 use seahelm_mission::Mission;
 use seahelm_sim::scenario::{self, SimulatedVehicle, LOCKSTEP_EPOCH};
 use seahelm_vehicle::{EffectorPhysics, Vehicle};
@@ -32,6 +33,21 @@ pub fn effectors(vehicle: &Vehicle) -> Vec<Effector> {
             },
         })
         .collect()
+}
+
+/// The topics a real-time flight needs a fresh reading on before it starts: the depth sensor,
+/// the AHRS, the actuator feedback, and the DVL and INS where the vehicle file has them. (A GPS
+/// or USBL fix comes only when it can; a lockstep simulator's sensors are the mission's own.)
+pub fn required_topics(vehicle: &Vehicle) -> Vec<Topic> {
+    let s = &vehicle.spec.sensors;
+    let mut t = vec![Topic::Depth, Topic::Imu, Topic::EffectorState];
+    if s.dvl.is_some() {
+        t.push(Topic::DvlAltitude);
+    }
+    if s.ins.is_some() {
+        t.push(Topic::InsFix);
+    }
+    t
 }
 
 /// How `seahelm run` reaches a vehicle on the link.
@@ -71,6 +87,7 @@ pub fn linked(
         &LinkOptions::new(endpoint, Role::Connect),
         clocking,
         effectors(vehicle),
+        &required_topics(vehicle),
         duration(connect.startup_timeout_s),
         duration(connect.link_timeout_s),
     )

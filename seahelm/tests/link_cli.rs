@@ -120,6 +120,9 @@ fn the_tutorial_in_lockstep_over_the_link_is_the_in_process_flight_bit_for_bit()
     assert_eq!(s["link"]["clock"], "lockstep");
     assert_eq!(s["link"]["dropped"], serde_json::json!({}));
     assert!(s["link"]["received"].as_u64().unwrap() > 10_000);
+    let rt = &s["link"]["round_trip"];
+    assert!(rt["p50_ms"].as_f64().unwrap() > 0.0, "{rt}");
+    assert!(rt["p50_ms"].as_f64() <= rt["p99_ms"].as_f64(), "{rt}");
     assert_eq!(comparable(s), comparable(summary(&local)));
 }
 

@@ -5,8 +5,11 @@ and their REP-2011 type hashes).
 It listens on a loopback endpoint (multicast scouting off), plays a vehicle that floats still at
 the surface, publishing standard ROS 2 messages it encodes itself, and starts
 `seahelm run MISSION --connect ENDPOINT` against itself. It decodes the
-`sensor_msgs/msg/JointState` commands Seahelm sends, checks them, then goes silent; Seahelm must
-see the vehicle lost and write a summary that counts every sample it received and drops none.
+`sensor_msgs/msg/JointState` commands Seahelm sends and checks them; then it sends garbage on
+every topic (truncated, of another type, without attachment, repeated, from a second publisher,
+stamped an hour ahead, NaN, not a rotation) and goes silent. Seahelm must fly on through the
+garbage, see the vehicle lost, and write a summary whose drop counts are exactly the garbage
+sent, kind by kind: none of the valid messages rosbags encoded.
 
 Usage: link_peer.py SEAHELM_BINARY MISSION VEHICLE_FILE OUT_DIR
 Exit 0 when every check passed; 1 with the reason otherwise.
@@ -48,16 +51,22 @@ class Publisher:
 
     def __init__(self, session, topic, type_name, gid):
         self.pub = session.declare_publisher(key(topic, type_name))
+        self.topic = topic
         self.type_name = type_name
         self.gid = gid
         self.seq = 0
 
     def put(self, msg):
-        self.seq += 1
-        att = (self.seq.to_bytes(8, "little", signed=True)
+        self.put_raw(bytes(TS.serialize_cdr(msg, self.type_name)))
+
+    def put_raw(self, payload, seq=None):
+        if seq is None:
+            self.seq += 1
+            seq = self.seq
+        att = (seq.to_bytes(8, "little", signed=True)
                + time.time_ns().to_bytes(8, "little", signed=True)
                + bytes([16]) + self.gid)
-        self.pub.put(bytes(TS.serialize_cdr(msg, self.type_name)), attachment=att)
+        self.pub.put(payload, attachment=att)
 
 
 def stamp(ns):
@@ -66,6 +75,54 @@ def stamp(ns):
 
 def header(ns, frame):
     return T["std_msgs/msg/Header"](stamp=stamp(ns), frame_id=frame)
+
+
+ZERO3 = T["geometry_msgs/msg/Vector3"](x=0.0, y=0.0, z=0.0)
+# Heading 045°, level: in ENU/FLU a yaw of 45° (REP 103), a quaternion about z.
+YAW = math.radians(90 - 45)
+Q45 = T["geometry_msgs/msg/Quaternion"](x=0.0, y=0.0, z=math.sin(YAW / 2), w=math.cos(YAW / 2))
+
+
+def sample_of(name, ns, names):
+    """A valid message of the vehicle floating still at the surface, stamped `ns`."""
+    if name == "depth":
+        return T["geometry_msgs/msg/PointStamped"](
+            header=header(ns, "map"), point=T["geometry_msgs/msg/Point"](x=0.0, y=0.0, z=-0.2))
+    if name == "imu":
+        return T["sensor_msgs/msg/Imu"](
+            header=header(ns, "base_link"), orientation=Q45,
+            orientation_covariance=np.zeros(9), angular_velocity=ZERO3,
+            angular_velocity_covariance=np.zeros(9), linear_acceleration=ZERO3,
+            linear_acceleration_covariance=np.array([-1.0] + [0.0] * 8))
+    if name == "gps":
+        return T["sensor_msgs/msg/NavSatFix"](
+            header=header(ns, "base_link"),
+            status=T["sensor_msgs/msg/NavSatStatus"](status=0, service=1),
+            latitude=50.1667, longitude=-7.0833, altitude=0.0,
+            position_covariance=np.zeros(9), position_covariance_type=0)
+    if name == "twist":
+        twist = T["geometry_msgs/msg/Twist"](linear=ZERO3, angular=ZERO3)
+        return T["geometry_msgs/msg/TwistWithCovarianceStamped"](
+            header=header(ns, "base_link"),
+            twist=T["geometry_msgs/msg/TwistWithCovariance"](twist=twist, covariance=np.zeros(36)))
+    if name == "range":
+        return T["sensor_msgs/msg/Range"](
+            header=header(ns, "base_link"), radiation_type=0, field_of_view=0.5,
+            min_range=0.5, max_range=200.0, range=79.8, variance=0.0)
+    if name == "ins":
+        pose = T["geometry_msgs/msg/Pose"](
+            position=T["geometry_msgs/msg/Point"](x=0.0, y=0.0, z=-0.2), orientation=Q45)
+        twist = T["geometry_msgs/msg/Twist"](linear=ZERO3, angular=ZERO3)
+        return T["nav_msgs/msg/Odometry"](
+            header=header(ns, "map"), child_frame_id="base_link",
+            pose=T["geometry_msgs/msg/PoseWithCovariance"](pose=pose, covariance=np.zeros(36)),
+            twist=T["geometry_msgs/msg/TwistWithCovariance"](twist=twist, covariance=np.zeros(36)))
+    if name == "ins_fix":
+        return sample_of("gps", ns, names)
+    n = len(names or [])
+    return T["sensor_msgs/msg/JointState"](
+        header=header(ns, "base_link"), name=list(names or []),
+        position=np.zeros(n), velocity=np.zeros(n), effort=np.array([], dtype=np.float64))
 
 
 def main():
@@ -113,6 +170,8 @@ def main():
         "twist": Publisher(session, f"{PREFIX}/dvl/twist",
                            "geometry_msgs/msg/TwistWithCovarianceStamped", gid(5)),
         "range": Publisher(session, f"{PREFIX}/dvl/altitude", "sensor_msgs/msg/Range", gid(6)),
+        "ins": Publisher(session, f"{PREFIX}/ins/odometry", "nav_msgs/msg/Odometry", gid(7)),
+        "ins_fix": Publisher(session, f"{PREFIX}/ins/fix", "sensor_msgs/msg/NavSatFix", gid(8)),
     }
 
     run = subprocess.Popen(
@@ -120,43 +179,56 @@ def main():
          "--link-timeout", "1", "--out", out_dir],
         stderr=subprocess.PIPE, text=True)
 
-    names = None
+    with open(vehicle_file) as f:
+        expected = re.findall(r"^  - name: (\S+)", f.read(), flags=re.M)
+    # The vehicle reports its actuators by the names of its vehicle file, from the start: the
+    # executive's pre-dive check waits for them.
+    names = expected
     deadline = time.time() + 60
     sent = 0
-    # Heading 045°, level: in ENU/FLU a yaw of 45° (REP 103), i.e. a quaternion about z.
-    yaw = math.radians(90 - 45)
-    q = T["geometry_msgs/msg/Quaternion"](x=0.0, y=0.0, z=math.sin(yaw / 2), w=math.cos(yaw / 2))
-    zero3 = T["geometry_msgs/msg/Vector3"](x=0.0, y=0.0, z=0.0)
     while len(commands) < COMMANDS_WANTED and time.time() < deadline and run.poll() is None:
         ns = time.time_ns()
-        pubs["depth"].put(T["geometry_msgs/msg/PointStamped"](
-            header=header(ns, "map"), point=T["geometry_msgs/msg/Point"](x=0.0, y=0.0, z=-0.2)))
-        pubs["imu"].put(T["sensor_msgs/msg/Imu"](
-            header=header(ns, "base_link"), orientation=q,
-            orientation_covariance=np.zeros(9), angular_velocity=zero3,
-            angular_velocity_covariance=np.zeros(9), linear_acceleration=zero3,
-            linear_acceleration_covariance=np.array([-1.0] + [0.0] * 8)))
-        pubs["gps"].put(T["sensor_msgs/msg/NavSatFix"](
-            header=header(ns, "base_link"),
-            status=T["sensor_msgs/msg/NavSatStatus"](status=0, service=1),
-            latitude=50.1667, longitude=-7.0833, altitude=0.0,
-            position_covariance=np.zeros(9), position_covariance_type=0))
-        twist = T["geometry_msgs/msg/Twist"](linear=zero3, angular=zero3)
-        pubs["twist"].put(T["geometry_msgs/msg/TwistWithCovarianceStamped"](
-            header=header(ns, "base_link"),
-            twist=T["geometry_msgs/msg/TwistWithCovariance"](twist=twist, covariance=np.zeros(36))))
-        pubs["range"].put(T["sensor_msgs/msg/Range"](
-            header=header(ns, "base_link"), radiation_type=0, field_of_view=0.5,
-            min_range=0.5, max_range=200.0, range=79.8, variance=0.0))
-        if names is None and commands:
-            names = list(commands[0].name)
-        if names is not None:
-            pubs["state"].put(T["sensor_msgs/msg/JointState"](
-                header=header(ns, "base_link"), name=names,
-                position=np.array([0.0] * len(names)), velocity=np.array([0.0] * len(names)),
-                effort=np.array([], dtype=np.float64)))
+        for name, p in pubs.items():
+            if name == "ins_fix":
+                continue
+            p.put(sample_of(name, ns, names))
+            if name == "ins":
+                pubs["ins_fix"].put(sample_of("ins_fix", ns, names))
         sent += 1
         time.sleep(0.1)
+
+    # Then a hostile phase: garbage on every input topic, each kind a known number of times.
+    # Seahelm must count each, drop it, and fly on.
+    hostile = {"malformed": 0, "invalid": 0, "stamp_in_future": 0, "second_publisher": 0,
+               "bad_attachment": 0, "out_of_order": 0}
+    if run.poll() is None:
+        ns = time.time_ns()
+        for name, p in pubs.items():
+            good = bytes(TS.serialize_cdr(sample_of(name, ns, names), p.type_name))
+            p.put_raw(good[: len(good) // 2])          # truncated
+            p.put_raw(b"\x00\x01\x00\x00" + bytes(range(7)))  # not this type
+            hostile["malformed"] += 2
+            p.pub.put(good)                           # no attachment
+            hostile["bad_attachment"] += 1
+            p.put_raw(good, seq=1)                    # a sequence number seen before
+            hostile["out_of_order"] += 1
+            intruder = Publisher(session, p.topic, p.type_name, gid(99))
+            intruder.put(sample_of(name, ns, names))  # a second publisher
+            hostile["second_publisher"] += 1
+            if name not in ("state", "twist", "ins", "ins_fix"):
+                # Stamped an hour ahead: refused by its stamp.
+                p.put(sample_of(name, ns + 3600 * 10**9, names))
+                hostile["stamp_in_future"] += 1
+        # A NaN depth and a quaternion that is not a rotation.
+        pubs["depth"].put(T["geometry_msgs/msg/PointStamped"](
+            header=header(ns, "map"), point=T["geometry_msgs/msg/Point"](x=0.0, y=0.0, z=math.nan)))
+        bad_q = T["geometry_msgs/msg/Quaternion"](x=0.0, y=0.0, z=0.0, w=3.0)
+        pubs["imu"].put(T["sensor_msgs/msg/Imu"](
+            header=header(ns, "base_link"), orientation=bad_q,
+            orientation_covariance=np.zeros(9), angular_velocity=ZERO3,
+            angular_velocity_covariance=np.zeros(9), linear_acceleration=ZERO3,
+            linear_acceleration_covariance=np.zeros(9)))
+        hostile["invalid"] += 2
 
     if run.poll() is not None and len(commands) < COMMANDS_WANTED:
         fail(f"seahelm ended early with exit {run.returncode}:\n{run.stderr.read()}")
@@ -176,10 +248,8 @@ def main():
     with open(f"{out_dir}/summary.json") as f:
         summary = json.load(f)
 
-    with open(vehicle_file) as f:
-        expected = re.findall(r"^  - name: (\S+)", f.read(), flags=re.M)
-    if names != expected:
-        problems.append(f"commands name {names}, the vehicle file {expected}")
+    if commands and list(commands[0].name) != expected:
+        problems.append(f"commands name {list(commands[0].name)}, the vehicle file {expected}")
     for m in commands:
         if list(m.name) != names:
             problems.append(f"effector names changed: {list(m.name)}")
@@ -198,14 +268,18 @@ def main():
         problems.append(f"outcome {summary.get('outcome')}, expected failed (vehicle lost)")
     if not any(e["kind"] == "vehicle_io" for e in summary["events"]):
         problems.append("no vehicle_io event in the summary")
-    if link.get("dropped"):
-        problems.append(f"Seahelm dropped samples rosbags encoded: {link['dropped']}")
+    # Exactly the garbage was dropped, kind by kind: nothing rosbags encoded validly.
+    dropped = link.get("dropped", {})
+    want = {k: v for k, v in hostile.items() if v}
+    if dropped != want:
+        problems.append(f"Seahelm dropped {dropped}; the hostile phase sent {want}")
     if link.get("received", 0) < 5 * COMMANDS_WANTED:
         problems.append(f"Seahelm received only {link.get('received')} samples")
     if problems:
         fail("\n".join(sorted(set(problems))))
     print(f"link_peer: ok: {len(commands)} commands decoded by rosbags "
-          f"(effectors {names}); Seahelm took {link['received']} samples, dropped none")
+          f"(effectors {names}); Seahelm took {link['received']} samples and dropped exactly "
+          f"the garbage: {dropped}")
     del sub, live
     session.close()
 

@@ -118,6 +118,9 @@ pub struct LinkReport {
     pub dropped: std::collections::BTreeMap<&'static str, u64>,
     /// Real-time ticking, measured on the monotonic clock; `None` in lockstep.
     pub timing: Option<TickTiming>,
+    /// Lockstep: from a tick's commands leaving to the vehicle's next tick arriving (its
+    /// readings, true state and `/clock`); `None` in real time.
+    pub round_trip: Option<Distribution>,
 }
 
 /// Real-time tick measurements.

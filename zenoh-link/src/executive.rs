@@ -1,7 +1,7 @@
 //! The executive's side of the link: a [`VehicleIo`] for a vehicle on the other end.
 
 use crate::node::{queue, Arrival, LinkOptions, Node, Publisher};
-use crate::timing::TickTimer;
+use crate::timing::{Histogram, TickTimer};
 use crate::LinkError;
 use seahelm_link::inbox::Inbox;
 use seahelm_link::readings::{self, Effector, Epoch};
@@ -36,6 +36,10 @@ pub struct LinkedVehicle {
     timer: TickTimer,
     last_arrival: Instant,
     epoch_fixed: bool,
+    /// Lockstep: when the last commands left, and how long the vehicle took to answer them
+    /// with its next tick.
+    commands_sent_at: Option<Instant>,
+    round_trip: Histogram,
 }
 
 fn unix_now_ns() -> i64 {
@@ -46,12 +50,14 @@ fn unix_now_ns() -> i64 {
 
 impl LinkedVehicle {
     /// Joins the link and waits up to `startup` for the vehicle: in lockstep its first
-    /// `/clock`, in real time its first sample. A vehicle silent for `link_timeout` during
-    /// the flight is lost.
+    /// `/clock`; in real time a valid sample on every topic of `required` (the pre-dive check:
+    /// fresh readings from every sensor the mission relies on). A vehicle silent for
+    /// `link_timeout` during the flight is lost.
     pub fn connect(
         options: &LinkOptions,
         clocking: Clocking,
         effectors: Vec<Effector>,
+        required: &[Topic],
         startup: Duration,
         link_timeout: Duration,
     ) -> Result<LinkedVehicle, LinkError> {
@@ -77,12 +83,15 @@ impl LinkedVehicle {
             timer: TickTimer::new(),
             last_arrival: Instant::now(),
             epoch_fixed: clocking == Clocking::Lockstep,
+            commands_sent_at: None,
+            round_trip: Histogram::new(),
         };
-        let deadline = Instant::now() + startup;
+        let started = Instant::now();
+        let deadline = started + startup;
         loop {
             let ready = match clocking {
                 Clocking::Lockstep => v.inbox.clock_s().is_some(),
-                Clocking::RealTime => v.inbox.received() > 0,
+                Clocking::RealTime => required.iter().all(|&t| v.inbox.has_reported(t)),
             };
             if ready {
                 break;
@@ -92,6 +101,17 @@ impl LinkedVehicle {
                 Ok(a) => v
                     .inbox
                     .receive(a.topic, &a.payload, a.attachment.as_deref(), 0.0),
+                Err(_) if clocking == Clocking::RealTime && v.inbox.received() > 0 => {
+                    return Err(LinkError::MissingReadings {
+                        endpoint: options.endpoint.to_string(),
+                        timeout_s: startup.as_secs_f64(),
+                        missing: required
+                            .iter()
+                            .filter(|&&t| !v.inbox.has_reported(t))
+                            .map(|t| t.name(&options.prefix))
+                            .collect(),
+                    })
+                }
                 Err(_) => {
                     return Err(LinkError::NoPeer {
                         what: match clocking {
@@ -129,10 +149,13 @@ impl VehicleIo for LinkedVehicle {
             Clocking::RealTime => {
                 self.timer.start_tick(t_s);
                 if !self.epoch_fixed {
-                    // Mission time 0 is this first tick.
+                    // Mission time 0 is this first tick. What came during the wait served the
+                    // pre-dive check; the first tick takes only what arrives from now on (the
+                    // actuator feedback and the leak detector keep their last report).
                     self.inbox.set_epoch(Epoch {
                         zero_ns: unix_now_ns() - (t_s * 1e9) as i64,
                     });
+                    self.inbox.take_readings(t_s);
                     self.epoch_fixed = true;
                 }
                 while let Ok(a) = self.rx.try_recv() {
@@ -161,6 +184,7 @@ impl VehicleIo for LinkedVehicle {
             .put(&m)
             .map_err(|e| VehicleIoError::Lost(format!("cannot send the commands: {e}")))?;
         self.timer.commands_sent();
+        self.commands_sent_at = Some(Instant::now());
         Ok(())
     }
 
@@ -201,6 +225,8 @@ impl VehicleIo for LinkedVehicle {
             received: self.inbox.received(),
             dropped,
             timing: (self.clocking == Clocking::RealTime).then(|| self.timer.report()),
+            round_trip: (self.clocking == Clocking::Lockstep)
+                .then(|| self.round_trip.distribution()),
         })
     }
 }
@@ -219,6 +245,9 @@ impl LinkedVehicle {
             }
             // The vehicle's clock and the tick counter agree to well under a microsecond.
             if self.inbox.clock_s().is_some_and(|c| c + 1e-6 >= t_s) {
+                if let Some(sent) = self.commands_sent_at.take() {
+                    self.round_trip.add(sent.elapsed().as_secs_f64());
+                }
                 return Ok(());
             }
             let left = self

@@ -36,6 +36,13 @@ pub enum LinkError {
         endpoint: String,
         timeout_s: f64,
     },
+    /// The vehicle answered, but not on every topic the mission relies on.
+    #[error("the vehicle on {endpoint} sent nothing valid on {} within {timeout_s} s; the mission relies on them (pre-dive check)", missing.join(", "))]
+    MissingReadings {
+        endpoint: String,
+        timeout_s: f64,
+        missing: Vec<String>,
+    },
     #[error("the link's topic names: {0}")]
     Names(String),
 }

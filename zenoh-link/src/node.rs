@@ -212,6 +212,9 @@ impl Node {
             .session
             .declare_publisher(key.clone())
             .congestion_control(congestion)
+            // Each sample leaves at once instead of waiting to be batched: a tick's messages
+            // are few and small, and latency is what matters.
+            .express(true)
             .wait()
             .map_err(|e| LinkError::Names(format!("{key}: {e}")))?;
         Ok(Publisher {

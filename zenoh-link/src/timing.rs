@@ -12,7 +12,7 @@ use std::time::{Duration, Instant};
 const BINS: usize = 8 * 20 + 1;
 
 #[derive(Debug, Clone)]
-struct Histogram {
+pub(crate) struct Histogram {
     counts: [u64; BINS],
     n: u64,
     max_s: f64,
@@ -25,7 +25,7 @@ impl Default for Histogram {
 }
 
 impl Histogram {
-    fn new() -> Histogram {
+    pub(crate) fn new() -> Histogram {
         Histogram {
             counts: [0; BINS],
             n: 0,
@@ -45,7 +45,7 @@ impl Histogram {
         10f64.powf(i as f64 / 20.0 - 6.0)
     }
 
-    fn add(&mut self, s: f64) {
+    pub(crate) fn add(&mut self, s: f64) {
         let s = s.max(0.0);
         self.counts[Self::bin(s)] += 1;
         self.n += 1;
@@ -69,7 +69,7 @@ impl Histogram {
         self.max_s
     }
 
-    fn distribution(&self) -> Distribution {
+    pub(crate) fn distribution(&self) -> Distribution {
         Distribution {
             p50_ms: self.quantile(0.5) * 1e3,
             p99_ms: self.quantile(0.99) * 1e3,
