@@ -38,7 +38,7 @@ pub const SURFACED_DEPTH_M: f64 = 0.5;
 /// stops anyway, s.
 pub const EMERGENCY_LIMIT_S: f64 = 3.0 * 3600.0;
 /// Hard stop when neither the mission nor its `simulation.max_time` ends the run, s.
-pub const DEFAULT_MAX_TIME_S: f64 = 48.0 * 3600.0;
+pub const DEFAULT_MAX_TIME_S: f64 = seahelm_mission::fields::simulation::DEFAULT_MAX_TIME_S;
 
 #[derive(Debug, Clone)]
 pub struct RunOptions {

@@ -235,7 +235,7 @@ fn build_error(m: &Mission, vehicle: &Vehicle, message: &str) -> MissionError {
         .filter(|q| !q.is_empty())
         .collect();
     if let Some(path) = &vehicle.path {
-        if let Ok(text) = std::fs::read_to_string(path) {
+        if let Ok(text) = seahelm_input::read_text(path, seahelm_input::VEHICLE) {
             for q in &quoted {
                 if let Some((line, column)) = find_word(&text, q) {
                     return MissionError {

@@ -14,9 +14,9 @@ use std::collections::BTreeMap;
 use std::path::Path;
 
 /// Deepest subtree nesting accepted (a cycle is reported before this is reached).
-const MAX_SUBTREE_DEPTH: usize = 32;
+pub const MAX_SUBTREE_DEPTH: usize = 32;
 /// Largest expanded tree, in nodes: keeps a small file from expanding into millions of nodes.
-const MAX_NODES: usize = 100_000;
+pub const MAX_NODES: usize = 100_000;
 
 type Args = BTreeMap<String, ArgValue>;
 
@@ -104,6 +104,8 @@ pub(crate) struct Expander<'a> {
     modes: Vec<String>,
     stack: Vec<String>,
     nodes: usize,
+    /// Polygon vertices in the expanded mission so far (zones, geofences, conditions).
+    vertices: usize,
     defaults: Behaviour,
 }
 
@@ -126,6 +128,7 @@ pub(crate) fn expand(file: &Path, m: &MissionFile) -> Result<Plan, MissionError>
         modes: Vec::new(),
         stack: Vec::new(),
         nodes: 0,
+        vertices: 0,
         defaults: Behaviour {
             kind: BehaviourKind::Surface,
             depth_m: 0.0,
@@ -177,6 +180,14 @@ pub(crate) fn expand(file: &Path, m: &MissionFile) -> Result<Plan, MissionError>
         look_ahead_m: x.value(&f::defaults::LOOK_AHEAD, "defaults.", &d.look_ahead, &none)?,
         integral_cross_track: d.integral_cross_track.unwrap_or(false),
     };
+    if let Some(sim) = &m.simulation {
+        x.opt(
+            &f::simulation::MAX_TIME,
+            "simulation.",
+            &sim.max_time,
+            &none,
+        )?;
+    }
     let mut no_go_zones = Vec::with_capacity(m.avoidance.no_go_zones.len());
     for (i, z) in m.avoidance.no_go_zones.iter().enumerate() {
         no_go_zones.push(x.zone(i, &z.value, z.referenced)?);
@@ -799,7 +810,7 @@ impl Expander<'_> {
     }
 
     fn polygon(
-        &self,
+        &mut self,
         pts: &[Position],
         args: &Args,
         at: Location,
@@ -810,7 +821,36 @@ impl Expander<'_> {
                 format!("a polygon needs at least 3 points, not {}", pts.len()),
             ));
         }
+        self.count_vertices(pts, "a polygon")?;
         pts.iter().map(|p| self.pos(p, args)).collect()
+    }
+
+    /// Counts a polygon's vertices against [`f::polygon::MAX_VERTICES`] and, with every
+    /// polygon expanded so far, [`f::polygon::MAX_TOTAL_VERTICES`]. These bound the checks
+    /// that compare each waypoint with each polygon, and each polygon's edges with each other.
+    fn count_vertices(&mut self, pts: &[Position], what: &str) -> Result<(), MissionError> {
+        use f::polygon::{MAX_TOTAL_VERTICES, MAX_VERTICES};
+        if let Some(p) = pts.get(MAX_VERTICES) {
+            return Err(self.err(
+                p.at,
+                format!(
+                    "{what} has at most {MAX_VERTICES} vertices, this one has {}",
+                    pts.len()
+                ),
+            ));
+        }
+        self.vertices += pts.len();
+        if self.vertices > MAX_TOTAL_VERTICES {
+            return Err(self.err(
+                pts[0].at,
+                format!(
+                    "the mission's polygons (no-go zones, geofences, inside_polygon \
+                     conditions, each subtree call counted) have more than \
+                     {MAX_TOTAL_VERTICES} vertices in all"
+                ),
+            ));
+        }
+        Ok(())
     }
 
     /// Refuses a behaviour whose destination, start or station lies inside a no-go zone.
@@ -845,7 +885,12 @@ impl Expander<'_> {
     }
 
     /// A no-go zone: at least 3 finite vertices forming a simple polygon.
-    fn zone(&self, i: usize, z: &spec::ZoneSpec, at: Location) -> Result<NoGoZone, MissionError> {
+    fn zone(
+        &mut self,
+        i: usize,
+        z: &spec::ZoneSpec,
+        at: Location,
+    ) -> Result<NoGoZone, MissionError> {
         let name = z.name.clone().unwrap_or_else(|| format!("zone {i}"));
         let what = format!("avoidance.no_go_zones `{name}`");
         if z.polygon.len() < 3 {
@@ -857,6 +902,7 @@ impl Expander<'_> {
                 ),
             ));
         }
+        self.count_vertices(&z.polygon, &what)?;
         let none = Args::new();
         let mut polygon = Vec::with_capacity(z.polygon.len());
         for p in &z.polygon {
@@ -1025,7 +1071,7 @@ impl Expander<'_> {
             C::Geofence(g) => (
                 "geofence",
                 CheckKind::Geofence {
-                    polygon: self.polygon(&g.polygon, &a, Location::UNKNOWN)?,
+                    polygon: self.polygon(&g.polygon, &a, at)?,
                 },
             ),
             C::Leak(_) => ("leak", CheckKind::Leak),

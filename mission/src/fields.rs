@@ -197,8 +197,21 @@ fn annotate_property(p: &mut Value, d: &Desc) {
     }
 }
 
-/// Annotates every declared field of the schema's definitions ([`SCHEMA`]).
+/// Annotates every declared field of the schema's definitions ([`SCHEMA`]), and the vertex
+/// counts of every polygon ([`polygon`]).
 pub fn annotate(schema: &mut Value) {
+    for (def, prop) in polygon::SCHEMA {
+        if let Some(o) = schema
+            .get_mut("definitions")
+            .and_then(|s| s.get_mut(*def))
+            .and_then(|s| s.get_mut("properties"))
+            .and_then(|s| s.get_mut(*prop))
+            .and_then(Value::as_object_mut)
+        {
+            o.insert("minItems".into(), json!(polygon::MIN_VERTICES));
+            o.insert("maxItems".into(), json!(polygon::MAX_VERTICES));
+        }
+    }
     for (def, fields) in SCHEMA {
         for d in *fields {
             let p = if def.is_empty() {
@@ -218,6 +231,40 @@ pub fn annotate(schema: &mut Value) {
 }
 
 const DEG: f64 = PI / 180.0;
+
+/// The slowest cruise speed a behaviour may ask for, m/s (0.1 kn). A speed of 0 would never
+/// reach a waypoint: holding still is `hover` or `hold_position`, which hold a point whatever
+/// their transit speed.
+pub const MIN_SPEED: f64 = 0.05;
+
+/// `simulation:`.
+pub mod simulation {
+    use super::*;
+    /// What an absent `max_time` means, s (48 h).
+    pub const DEFAULT_MAX_TIME_S: f64 = 48.0 * 3600.0;
+    /// 30 days: longer than any AUV's endurance, short enough that a run always ends.
+    pub const MAX_TIME: Field<Seconds> =
+        Field::new("max_time", 1.0, 30.0 * 86_400.0).or(DEFAULT_MAX_TIME_S);
+    pub const ALL: &[Desc] = &[MAX_TIME.desc()];
+}
+
+/// Polygons: no-go zones, geofences and `inside_polygon` conditions. Not fields but counts;
+/// the schema states them as `minItems`/`maxItems`, the reference lists them.
+pub mod polygon {
+    /// Fewest vertices of a polygon.
+    pub const MIN_VERTICES: usize = 3;
+    /// Most vertices of one polygon.
+    pub const MAX_VERTICES: usize = 256;
+    /// Most vertices of all the polygons of an expanded mission (a polygon in a subtree
+    /// counts once per call).
+    pub const MAX_TOTAL_VERTICES: usize = 1024;
+    /// The schema definitions and properties that are polygons.
+    pub const SCHEMA: &[(&str, &str)] = &[
+        ("ZoneSpec", "polygon"),
+        ("GeofenceSpec", "polygon"),
+        ("PolygonSpec", "points"),
+    ];
+}
 
 /// `origin:`.
 pub mod origin {
@@ -239,7 +286,7 @@ pub mod position {
 /// `defaults:`.
 pub mod defaults {
     use super::*;
-    pub const SPEED: Field<MetresPerSecond> = Field::new("speed", 0.0, 10.0);
+    pub const SPEED: Field<MetresPerSecond> = Field::new("speed", MIN_SPEED, 10.0);
     pub const DEPTH: Field<Metres> = Field::new("depth", 0.0, 11_000.0).or(0.0);
     pub const DEPTH_TOLERANCE: Field<Metres> = Field::new("depth_tolerance", 0.01, 1000.0);
     pub const ACCEPTANCE_RADIUS: Field<Metres> = Field::new("acceptance_radius", 0.1, 10_000.0);
@@ -268,7 +315,7 @@ pub mod defaults {
 /// The fields every behaviour accepts; absent ones come from `defaults:`.
 pub mod behaviour {
     use super::*;
-    pub const SPEED: Field<MetresPerSecond> = Field::new("speed", 0.0, 10.0).from_defaults();
+    pub const SPEED: Field<MetresPerSecond> = Field::new("speed", MIN_SPEED, 10.0).from_defaults();
     pub const DEPTH: Field<Metres> = Field::new("depth", 0.0, 11_000.0).from_defaults();
     pub const HEADING: Field<Radians> = Field::new("heading", -2.0 * PI, 2.0 * PI).optional();
     pub const ROLL: Field<Radians> = Field::new("roll", -0.8, 0.8).from_defaults();
@@ -380,6 +427,7 @@ pub mod health {
 /// definitions carry the common behaviour fields as well as their own.
 pub const SCHEMA: &[(&str, &[Desc])] = &[
     ("Origin", origin::ALL),
+    ("SimulationSpec", simulation::ALL),
     ("Defaults", defaults::ALL),
     ("ParallelSpec", control::PARALLEL),
     ("TimeoutSpec", control::TIMEOUT),

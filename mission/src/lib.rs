@@ -22,12 +22,11 @@ pub use plan::Plan;
 pub use spec::MissionFile;
 
 use serde_saphyr::{Budget, DuplicateKeyPolicy, Location, Options};
-use std::io::Read;
 use std::path::{Path, PathBuf};
 use std::sync::Arc;
 
-/// Largest mission file accepted, bytes. Real missions are a few kilobytes.
-pub const MAX_FILE_BYTES: u64 = 4 * 1024 * 1024;
+/// Largest mission file accepted, bytes ([`seahelm_input::MISSION`]).
+pub const MAX_FILE_BYTES: u64 = seahelm_input::MISSION.max_bytes;
 
 /// A loaded, expanded mission.
 #[derive(Debug, Clone)]
@@ -63,54 +62,24 @@ fn options() -> Options {
 
 impl Mission {
     /// Reads, parses and expands a mission file. Never panics; every error is located.
+    /// Only a regular file of at most [`MAX_FILE_BYTES`] is read ([`seahelm_input`]).
     pub fn load(path: &Path) -> Result<Mission, MissionError> {
-        let io = |e: std::io::Error| {
-            MissionError::new(
-                path,
-                Location::UNKNOWN,
-                format!("cannot read the mission: {e}"),
-            )
-        };
-        let f = std::fs::File::open(path).map_err(io)?;
-        let mut bytes = Vec::new();
-        f.take(MAX_FILE_BYTES + 1)
-            .read_to_end(&mut bytes)
-            .map_err(io)?;
-        if bytes.len() as u64 > MAX_FILE_BYTES {
-            // The whole file is at fault; point at its start.
-            return Err(MissionError {
+        let text = seahelm_input::read_text(path, seahelm_input::MISSION).map_err(|e| {
+            let at = match e {
+                seahelm_input::InputError::Io(_) => (0, 0),
+                // The whole file is at fault; point at its start.
+                seahelm_input::InputError::NotRegular { .. }
+                | seahelm_input::InputError::TooLarge { .. } => (1, 1),
+                seahelm_input::InputError::NotUtf8 { line, column } => (line, column),
+            };
+            MissionError {
                 file: path.to_path_buf(),
-                line: 1,
-                column: 1,
-                message: format!(
-                    "the file is larger than {} MiB; a mission is a few kilobytes",
-                    MAX_FILE_BYTES / (1024 * 1024)
-                ),
+                line: at.0,
+                column: at.1,
+                message: format!("cannot read the mission: {e}"),
                 source_text: None,
-            });
-        }
-        let text = match String::from_utf8(bytes) {
-            Ok(t) => t,
-            Err(e) => {
-                let good = &e.as_bytes()[..e.utf8_error().valid_up_to()];
-                // valid_up_to is a char boundary, so this cannot fail; fall back to 1:1 anyway.
-                let prefix = std::str::from_utf8(good).unwrap_or("");
-                let line = prefix.matches('\n').count() as u64 + 1;
-                let col = prefix
-                    .rsplit('\n')
-                    .next()
-                    .map(|l| l.chars().count())
-                    .unwrap_or(0) as u64
-                    + 1;
-                return Err(MissionError {
-                    file: path.to_path_buf(),
-                    line,
-                    column: col,
-                    message: "the file is not UTF-8 text (binary data?)".into(),
-                    source_text: None,
-                });
             }
-        };
+        })?;
         Mission::from_str(&text, path)
     }
 

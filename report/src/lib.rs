@@ -32,7 +32,9 @@ impl Columns {
             path: path.to_path_buf(),
             message,
         };
-        let mut rd = csv::Reader::from_path(path).map_err(|e| err(e.to_string()))?;
+        let file = seahelm_input::open(path, seahelm_input::TELEMETRY_CSV)
+            .map_err(|e| err(e.to_string()))?;
+        let mut rd = csv::Reader::from_reader(file);
         let headers: Vec<String> = rd
             .headers()
             .map_err(|e| err(e.to_string()))?
@@ -121,13 +123,23 @@ pub fn generate(dir: &Path) -> Result<Vec<PathBuf>, ReportError> {
     let csv_path = dir.join("telemetry.csv");
     let cols = Columns::read(&csv_path)?;
     let summary_path = dir.join("summary.json");
-    let summary: serde_json::Value = match std::fs::read_to_string(&summary_path) {
-        Ok(text) => serde_json::from_str(&text).map_err(|e| ReportError::Input {
-            path: summary_path.clone(),
-            message: e.to_string(),
-        })?,
-        Err(_) => serde_json::Value::Null,
-    };
+    let summary: serde_json::Value =
+        match seahelm_input::read_text(&summary_path, seahelm_input::SUMMARY_JSON) {
+            Ok(text) => serde_json::from_str(&text).map_err(|e| ReportError::Input {
+                path: summary_path.clone(),
+                message: e.to_string(),
+            })?,
+            // A run without a summary still has its figures, without the event markers.
+            Err(seahelm_input::InputError::Io(e)) if e.kind() == std::io::ErrorKind::NotFound => {
+                serde_json::Value::Null
+            }
+            Err(e) => {
+                return Err(ReportError::Input {
+                    path: summary_path,
+                    message: e.to_string(),
+                })
+            }
+        };
     let marks = markers(&summary);
     let mut written = Vec::new();
 

@@ -13,6 +13,7 @@ pub use seahelm_common::events;
 pub use seahelm_conformance as conformance;
 pub use seahelm_helm as helm;
 pub use seahelm_host as host;
+pub use seahelm_input as input;
 pub use seahelm_mission as mission;
 pub use seahelm_navigation as navigation;
 pub use seahelm_report as report;

@@ -62,11 +62,33 @@ impl Case {
 
     /// Runs `seahelm SUB m.yaml`; (exit status, first line of stderr).
     fn seahelm(&self, sub: &str) -> (Option<i32>, String) {
-        let out = Command::new(env!("CARGO_BIN_EXE_seahelm"))
-            .arg(sub)
-            .arg(self.mission())
-            .output()
+        self.seahelm_with(sub, &self.mission(), &[])
+    }
+
+    /// Runs `seahelm SUB MISSION EXTRA…` (the run's output in the scratch folder), and fails
+    /// rather than waits if it does not finish: a command reading a FIFO must not block.
+    fn seahelm_with(&self, sub: &str, mission: &Path, extra: &[&str]) -> (Option<i32>, String) {
+        let mut cmd = Command::new(env!("CARGO_BIN_EXE_seahelm"));
+        cmd.arg(sub).arg(mission).args(extra);
+        if sub == "run" {
+            cmd.arg("--out").arg(self.dir.path().join("out"));
+        }
+        let mut child = cmd
+            .stdout(std::process::Stdio::null())
+            .stderr(std::process::Stdio::piped())
+            .spawn()
             .expect("run seahelm");
+        // A hang guard, not a timing requirement: a blocked read never returns at all.
+        let mut waited = 0;
+        while child.try_wait().expect("wait for seahelm").is_none() {
+            if waited >= 600 {
+                let _ = child.kill();
+                panic!("seahelm {sub} {} did not finish in 60 s", mission.display());
+            }
+            std::thread::sleep(std::time::Duration::from_millis(100));
+            waited += 1;
+        }
+        let out = child.wait_with_output().expect("seahelm's output");
         let err = String::from_utf8_lossy(&out.stderr).to_string();
         assert!(!err.contains("panicked"), "{sub}: panic\n{err}");
         (
@@ -78,8 +100,20 @@ impl Case {
     /// Both `check` and `run` exit 2 with the same first line, which starts with
     /// `file:line:column: error:` and contains `expect`.
     fn refused_at(&self, file: &Path, at: (u64, u64), expect: &str) {
-        let check = self.seahelm("check");
-        let run = self.seahelm("run");
+        self.refused_with(&self.mission(), &[], file, at, expect);
+    }
+
+    /// As [`Case::refused_at`], for `seahelm check|run MISSION EXTRA…`.
+    fn refused_with(
+        &self,
+        mission: &Path,
+        extra: &[&str],
+        file: &Path,
+        at: (u64, u64),
+        expect: &str,
+    ) {
+        let check = self.seahelm_with("check", mission, extra);
+        let run = self.seahelm_with("run", mission, extra);
         assert_eq!(check.0, Some(2), "check: {}", check.1);
         assert_eq!(run.0, Some(2), "run: {}", run.1);
         assert_eq!(check.1, run.1, "check and run disagree");
@@ -231,4 +265,176 @@ fn a_missing_or_bad_seabed_grid_is_refused_at_its_file_name() {
     )
     .unwrap();
     assert_eq!(c.seahelm("check").0, Some(0));
+}
+
+// Every input is bounded: a value, a file or a count that passes the parser cannot make a
+// command allocate without limit, run without end or block.
+
+#[test]
+fn a_sensor_latency_of_a_billion_seconds_is_refused_at_the_value() {
+    // Each sensor keeps latency / 1 ms samples of history: 1e9 s asked for 112 TB.
+    let vehicle = edit(&autosub5(), "latency_s: 2.0", "latency_s: 1.0e9");
+    let at = position(&vehicle, "latency_s: 1.0e9");
+    let c = Case::new(&tutorial(), &vehicle);
+    c.refused_at(
+        &c.vehicle(),
+        at,
+        "`sensors.usbl.latency_s` must be in [0, 10] s, got 1000000000",
+    );
+}
+
+#[test]
+fn a_vehicle_file_that_is_a_device_is_refused_before_reading() {
+    let c = Case::new(&tutorial(), &autosub5());
+    c.refused_with(
+        &c.mission(),
+        &["--vehicle", "/dev/zero"],
+        Path::new("/dev/zero"),
+        (1, 1),
+        "it is a character device, not a regular file; a vehicle file must be a regular file",
+    );
+}
+
+#[test]
+fn a_vehicle_file_over_its_size_cap_is_refused() {
+    let c = Case::new(&tutorial(), &autosub5());
+    // Valid YAML to the end (one long comment), one byte over 1 MiB.
+    let big = autosub5() + "#" + &"x".repeat(1024 * 1024 - autosub5().len()) + "\n";
+    let path = c.dir.path().join("big.yaml");
+    std::fs::write(&path, big).unwrap();
+    c.refused_with(
+        &c.mission(),
+        &["--vehicle", path.to_str().unwrap()],
+        &path,
+        (1, 1),
+        "larger than the 1 MiB a vehicle file may be",
+    );
+}
+
+#[test]
+fn a_seabed_grid_that_is_a_device_is_refused_at_its_file_name() {
+    let mission = edit(
+        &tutorial(),
+        "    flat: {depth: 80 m}",
+        "    grid: {file: /dev/zero}",
+    );
+    let at = position(&mission, "/dev/zero");
+    let c = Case::new(&mission, &autosub5());
+    c.refused_at(
+        &c.mission(),
+        at,
+        "/dev/zero: it is a character device, not a regular file; a seabed grid must be",
+    );
+}
+
+#[test]
+fn a_mission_that_is_a_fifo_is_refused_without_blocking() {
+    let c = Case::new(&tutorial(), &autosub5());
+    let fifo = c.dir.path().join("m.fifo");
+    let name = std::ffi::CString::new(fifo.to_str().unwrap()).unwrap();
+    // SAFETY: `name` is a valid NUL-terminated path.
+    assert_eq!(unsafe { libc::mkfifo(name.as_ptr(), 0o600) }, 0);
+    c.refused_with(
+        &fifo,
+        &[],
+        &fifo,
+        (1, 1),
+        "it is a FIFO (named pipe), not a regular file",
+    );
+}
+
+#[test]
+fn a_simulation_longer_than_thirty_days_or_of_no_time_is_refused() {
+    for (time, range) in [("1000 h", "3600000 s"), ("0 s", "0 s")] {
+        let mission = edit(&tutorial(), "max_time: 1 h", &format!("max_time: {time}"));
+        let at = position(&mission, &format!("max_time: {time}"));
+        let at = (at.0, at.1 + "max_time: ".len() as u64);
+        let c = Case::new(&mission, &autosub5());
+        c.refused_at(
+            &c.mission(),
+            at,
+            &format!("simulation.max_time (s) = {range} is out of range [1 s, 2592000 s]"),
+        );
+    }
+}
+
+#[test]
+fn a_speed_of_zero_is_refused_at_the_speed() {
+    let mission = edit(&tutorial(), "speed: 1.1 m/s", "speed: 0 m/s");
+    let at = position(&mission, "0 m/s");
+    let c = Case::new(&mission, &autosub5());
+    c.refused_at(
+        &c.mission(),
+        at,
+        "defaults.speed (m/s) = 0 m/s is out of range [0.05 m/s, 10 m/s]",
+    );
+}
+
+/// A geofence health check with `n` vertices on a circle of 5 km round the origin.
+fn geofence(n: usize) -> String {
+    let mut s = String::from("  - check:\n      geofence:\n        polygon:\n");
+    for k in 0..n {
+        let a = 2.0 * std::f64::consts::PI * k as f64 / n as f64;
+        s += &format!(
+            "          - {{north: {:.3} m, east: {:.3} m}}\n",
+            5000.0 * a.cos(),
+            5000.0 * a.sin()
+        );
+    }
+    s + "    action: abort\n"
+}
+
+/// The tutorial with `fences` added to its health checks.
+fn with_geofences(fences: &[String]) -> String {
+    edit(&tutorial(), "tree:\n", &(fences.concat() + "tree:\n"))
+}
+
+#[test]
+fn a_polygon_of_more_than_256_vertices_is_refused_at_the_first_vertex_too_many() {
+    // 256 vertices are accepted, 257 are not.
+    let c = Case::new(&with_geofences(&[geofence(256)]), &autosub5());
+    assert_eq!(c.seahelm("check").0, Some(0));
+    let mission = with_geofences(&[geofence(257)]);
+    let vertex_256 = mission
+        .lines()
+        .filter(|l| l.contains("- {north: "))
+        .nth(4 + 256)
+        .unwrap();
+    // A vertex is located at its `{`, after the item's `- `.
+    let at = position(&mission, vertex_256.trim_start());
+    let at = (at.0, at.1 + 2);
+    let c = Case::new(&mission, &autosub5());
+    c.refused_at(
+        &c.mission(),
+        at,
+        "a polygon has at most 256 vertices, this one has 257",
+    );
+}
+
+#[test]
+fn polygons_of_more_than_1024_vertices_in_all_are_refused() {
+    // The tutorial's own geofence has 4 vertices: 4 + 4 × 255 = 1024 pass, 4 + 4 × 256 do not.
+    let c = Case::new(&with_geofences(&vec![geofence(255); 4]), &autosub5());
+    assert_eq!(c.seahelm("check").0, Some(0));
+    let mission = with_geofences(&vec![geofence(256); 4]);
+    // The first vertex of the last geofence: where the count goes over.
+    let first_of_last = mission
+        .lines()
+        .filter(|l| l.contains("- {north: 5000.000 m, east: 0.000 m}"))
+        .count();
+    assert_eq!(first_of_last, 4);
+    let line = mission
+        .lines()
+        .enumerate()
+        .filter(|(_, l)| l.contains("- {north: 5000.000 m, east: 0.000 m}"))
+        .nth(3)
+        .unwrap()
+        .0 as u64
+        + 1;
+    let c = Case::new(&mission, &autosub5());
+    c.refused_at(
+        &c.mission(),
+        (line, 13),
+        "have more than 1024 vertices in all",
+    );
 }

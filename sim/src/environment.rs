@@ -356,9 +356,10 @@ impl Environment {
             }
             SeabedSpec::Grid { file } => {
                 let path = base_dir.join(file);
-                let text = std::fs::read_to_string(&path).map_err(|e| {
-                    seabed_err(format!("seabed.grid.file: {}: {e}", path.display()))
-                })?;
+                let text =
+                    seahelm_input::read_text(&path, seahelm_input::SEABED_GRID).map_err(|e| {
+                        seabed_err(format!("seabed.grid.file: {}: {e}", path.display()))
+                    })?;
                 Seabed::Grid(
                     Bathymetry::parse_csv(&text, &path.display().to_string())
                         .map_err(seabed_err)?,

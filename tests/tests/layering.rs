@@ -12,6 +12,7 @@ const CORE: &[(&str, u32)] = &[
     ("seahelm-plugin-api", 0),
     ("seahelm-gnc", 1),
     ("seahelm-common", 1),
+    ("seahelm-input", 1),
     ("seahelm-vehicle", 2),
     ("seahelm-mission", 2),
     ("seahelm-vehicle-io", 2),

@@ -4,11 +4,12 @@
 /// Why a vehicle file was rejected.
 #[derive(Debug, thiserror::Error)]
 pub enum VehicleError {
-    #[error("{path}: cannot read the vehicle file: {source}")]
+    /// Not readable, not a regular file, too large or not text.
+    #[error("{}: cannot read the vehicle file: {source}", at(.path, io_at(.source).0, io_at(.source).1))]
     Io {
         path: String,
         #[source]
-        source: std::io::Error,
+        source: seahelm_input::InputError,
     },
     /// YAML syntax, a wrong type, a missing or an unknown key.
     #[error("{path}:{line}:{column}: {message}")]
@@ -30,6 +31,17 @@ pub enum VehicleError {
     },
 }
 
+/// Where an unreadable file is at fault: its start when the whole file is (not a regular
+/// file, too large), the first byte that is not UTF-8, unknown for an I/O error.
+fn io_at(e: &seahelm_input::InputError) -> (u64, u64) {
+    use seahelm_input::InputError as E;
+    match e {
+        E::Io(_) => (0, 0),
+        E::NotRegular { .. } | E::TooLarge { .. } => (1, 1),
+        E::NotUtf8 { line, column } => (*line, *column),
+    }
+}
+
 /// `path:line:column`, or `path` when the place is unknown.
 fn at(path: &str, line: u64, column: u64) -> String {
     if line == 0 {
@@ -44,12 +56,15 @@ impl VehicleError {
     /// wrong there, for a caller that prints `FILE:L:C: error: …`.
     pub fn parts(&self) -> (&str, u64, u64, String) {
         match self {
-            VehicleError::Io { path, source } => (
-                path,
-                0,
-                0,
-                format!("cannot read the vehicle file: {source}"),
-            ),
+            VehicleError::Io { path, source } => {
+                let (line, column) = io_at(source);
+                (
+                    path,
+                    line,
+                    column,
+                    format!("cannot read the vehicle file: {source}"),
+                )
+            }
             VehicleError::Parse {
                 path,
                 line,

@@ -6,6 +6,7 @@
 
 pub mod actuator;
 mod error;
+pub mod limits;
 mod locate;
 mod spec;
 
@@ -89,12 +90,15 @@ pub struct Vehicle {
 }
 
 impl Vehicle {
-    /// Reads, parses and validates a vehicle file.
+    /// Reads (a regular file of at most [`seahelm_input::VEHICLE`]), parses and validates a
+    /// vehicle file.
     pub fn load(path: impl AsRef<Path>) -> Result<Vehicle, VehicleError> {
         let path = path.as_ref();
-        let text = std::fs::read_to_string(path).map_err(|source| VehicleError::Io {
-            path: path.display().to_string(),
-            source,
+        let text = seahelm_input::read_text(path, seahelm_input::VEHICLE).map_err(|source| {
+            VehicleError::Io {
+                path: path.display().to_string(),
+                source,
+            }
         })?;
         let mut v = Vehicle::from_yaml(&text, &path.display().to_string())?;
         v.path = Some(path.to_path_buf());
@@ -135,72 +139,80 @@ impl Vehicle {
             field,
             message,
         };
-        let positive = |field: &str, x: f64, unit: &str| {
-            if x.is_finite() && x > 0.0 {
-                Ok(())
-            } else {
-                Err(bad(field.into(), format!("must be > 0 {unit}, got {x}")))
-            }
+        // `field` (the key path named in the message) checked against the limit of
+        // `def`.`key` ([`limits::ALL`]).
+        let within = |def: &str, key: &str, field: &str, x: f64| {
+            limits::of(def, key)
+                .check(x)
+                .map_err(|m| bad(field.to_string(), m))
         };
-        let non_negative = |field: &str, x: f64, unit: &str| {
-            if x.is_finite() && x >= 0.0 {
-                Ok(())
-            } else {
-                Err(bad(field.into(), format!("must be ≥ 0 {unit}, got {x}")))
+        let each = |def: &str, key: &str, field: &str, xs: &[f64]| {
+            for (i, x) in xs.iter().enumerate() {
+                within(def, key, &format!("{field}[{i}]"), *x)?;
             }
-        };
-        let probability = |field: &str, x: f64| {
-            if (0.0..=1.0).contains(&x) {
-                Ok(())
-            } else {
-                Err(bad(field.into(), format!("must be in [0, 1], got {x}")))
-            }
+            Ok::<(), VehicleError>(())
         };
         let d = &spec.dimensions;
-        positive("dimensions.length_m", d.length_m, "m")?;
-        positive("dimensions.diameter_m", d.diameter_m, "m")?;
-        positive("dimensions.displacement_m3", d.displacement_m3, "m³")?;
-        positive("dimensions.depth_rating_m", d.depth_rating_m, "m")?;
-        positive("water_density_kgpm3", spec.water_density_kgpm3, "kg/m³")?;
-        positive("gravity_mps2", spec.gravity_mps2, "m/s²")?;
-        positive("mass.mass_kg", spec.mass.mass_kg, "kg")?;
-        for (i, x) in spec.mass.inertia_kgm2.iter().enumerate() {
-            positive(&format!("mass.inertia_kgm2[{i}]"), *x, "kg·m²")?;
+        for (key, x) in [
+            ("length_m", d.length_m),
+            ("diameter_m", d.diameter_m),
+            ("displacement_m3", d.displacement_m3),
+            ("depth_rating_m", d.depth_rating_m),
+        ] {
+            within("Dimensions", key, &format!("dimensions.{key}"), x)?;
         }
-        for (name, v) in [("mass.cg_m", spec.mass.cg_m), ("mass.cb_m", spec.mass.cb_m)] {
-            if v.iter().any(|x| !x.is_finite()) {
-                return Err(bad(name.into(), "must be finite".into()));
-            }
-        }
-        for (i, x) in spec.added_mass.diagonal.iter().enumerate() {
-            non_negative(&format!("added_mass.diagonal[{i}]"), *x, "kg or kg·m²")?;
-        }
+        within(
+            "",
+            "water_density_kgpm3",
+            "water_density_kgpm3",
+            spec.water_density_kgpm3,
+        )?;
+        within("", "gravity_mps2", "gravity_mps2", spec.gravity_mps2)?;
+        let m = &spec.mass;
+        within("MassProperties", "mass_kg", "mass.mass_kg", m.mass_kg)?;
+        each(
+            "MassProperties",
+            "inertia_kgm2",
+            "mass.inertia_kgm2",
+            &m.inertia_kgm2,
+        )?;
+        each("MassProperties", "cg_m", "mass.cg_m", &m.cg_m)?;
+        each("MassProperties", "cb_m", "mass.cb_m", &m.cb_m)?;
+        each(
+            "AddedMass",
+            "diagonal",
+            "added_mass.diagonal",
+            &spec.added_mass.diagonal,
+        )?;
         for (i, c) in spec.added_mass.coupling.iter().enumerate() {
-            if c.row == c.col || !c.value.is_finite() {
+            if c.row == c.col {
                 return Err(bad(
                     format!("added_mass.coupling[{i}]"),
-                    "must be off-diagonal (row ≠ col) and finite".into(),
+                    "must be off-diagonal (row ≠ col)".into(),
                 ));
             }
-        }
-        for (i, x) in spec.damping.linear.iter().enumerate() {
-            non_negative(&format!("damping.linear[{i}]"), *x, "N·s/m or N·m·s/rad")?;
-        }
-        for (i, x) in spec.damping.quadratic.iter().enumerate() {
-            non_negative(
-                &format!("damping.quadratic[{i}]"),
-                *x,
-                "N·s²/m² or N·m·s²/rad²",
+            within(
+                "Coupling",
+                "value",
+                &format!("added_mass.coupling[{i}].value"),
+                c.value,
             )?;
         }
+        each("Damping", "linear", "damping.linear", &spec.damping.linear)?;
+        each(
+            "Damping",
+            "quadratic",
+            "damping.quadratic",
+            &spec.damping.quadratic,
+        )?;
         if let Some(h) = &spec.hull {
-            non_negative("hull.lift_area_m2", h.lift_area_m2, "m²")?;
-            non_negative("hull.lift_slope_per_rad", h.lift_slope_per_rad, "1/rad")?;
-            non_negative(
-                "hull.cross_flow_drag_coefficient",
-                h.cross_flow_drag_coefficient,
-                "",
-            )?;
+            for (key, x) in [
+                ("lift_area_m2", h.lift_area_m2),
+                ("lift_slope_per_rad", h.lift_slope_per_rad),
+                ("cross_flow_drag_coefficient", h.cross_flow_drag_coefficient),
+            ] {
+                within("HullHydrodynamics", key, &format!("hull.{key}"), x)?;
+            }
             if h.fixed_fins.len() > MAX_FIXED_FINS {
                 return Err(bad(
                     "hull.fixed_fins".into(),
@@ -211,18 +223,21 @@ impl Vehicle {
                 ));
             }
             for (i, fin) in h.fixed_fins.iter().enumerate() {
+                let f = |k: &str| format!("hull.fixed_fins[{i}] ({}).{k}", fin.name);
                 let n = fin.normal.iter().map(|x| x * x).sum::<f64>().sqrt();
                 if !n.is_finite() || (n - 1.0).abs() > 1e-3 {
                     return Err(bad(
-                        format!("hull.fixed_fins[{i}] ({}).normal", fin.name),
+                        f("normal"),
                         format!("must be a unit vector, its length is {n}"),
                     ));
                 }
-                non_negative(&format!("hull.fixed_fins[{i}].area_m2"), fin.area_m2, "m²")?;
-                non_negative(
-                    &format!("hull.fixed_fins[{i}].lift_slope_per_rad"),
+                each("FixedFin", "position_m", &f("position_m"), &fin.position_m)?;
+                within("FixedFin", "area_m2", &f("area_m2"), fin.area_m2)?;
+                within(
+                    "FixedFin",
+                    "lift_slope_per_rad",
+                    &f("lift_slope_per_rad"),
                     fin.lift_slope_per_rad,
-                    "1/rad",
                 )?;
             }
         }
@@ -248,11 +263,29 @@ impl Vehicle {
                     format!("must be a unit vector, its length is {norm}"),
                 ));
             }
-            if e.position_m.iter().any(|x| !x.is_finite()) {
-                return Err(bad(f("position_m"), "must be finite".into()));
+            let eff = |key: &str, x: f64| within("EffectorSpec", key, &f(key), x);
+            each(
+                "EffectorSpec",
+                "position_m",
+                &f("position_m"),
+                &e.position_m,
+            )?;
+            eff("time_constant_s", e.time_constant_s)?;
+            eff("weight", e.weight)?;
+            for (key, x) in [
+                ("input_min_rad_s", e.input_min_rad_s),
+                ("input_max_rad_s", e.input_max_rad_s),
+                ("rate_limit_rad_s2", e.rate_limit_rad_s2),
+                ("input_min_deg", e.input_min_deg),
+                ("input_max_deg", e.input_max_deg),
+                ("rate_limit_deg_s", e.rate_limit_deg_s),
+            ] {
+                if let Some(x) = x {
+                    eff(key, x)?;
+                }
             }
-            non_negative(&f("time_constant_s"), e.time_constant_s, "s")?;
-            positive(&f("weight"), e.weight, "")?;
+            // A model parameter, checked against its limit when it is a standard model's.
+            let param = |k: &str, x: f64| eff(&format!("params.{k}"), x);
             let number = |k: &str, default: Option<f64>| -> Result<f64, VehicleError> {
                 match e.params.get(k) {
                     Some(v) => v.as_f64().ok_or_else(|| {
@@ -271,9 +304,9 @@ impl Vehicle {
             let (physics, bounds, rate) = match e.model.as_str() {
                 THRUSTER_MODEL => {
                     let k = number("thrust_coefficient_n_s2", None)?;
-                    positive(&f("params.thrust_coefficient_n_s2"), k, "N·s²/rad²")?;
+                    param("thrust_coefficient_n_s2", k)?;
                     let dz = number("dead_zone_rad_s", Some(0.0))?;
-                    non_negative(&f("params.dead_zone_rad_s"), dz, "rad/s")?;
+                    param("dead_zone_rad_s", dz)?;
                     let (lo, hi, rate) =
                         pick(&f, rad, deg, "rad_s", "rad_s2").map_err(|(k, m)| bad(k, m))?;
                     (
@@ -284,11 +317,11 @@ impl Vehicle {
                 }
                 CONTROL_SURFACE_MODEL => {
                     let area = number("area_m2", None)?;
-                    positive(&f("params.area_m2"), area, "m²")?;
+                    param("area_m2", area)?;
                     let slope = number("lift_slope_per_rad", None)?;
-                    positive(&f("params.lift_slope_per_rad"), slope, "1/rad")?;
+                    param("lift_slope_per_rad", slope)?;
                     let vmin = number("min_speed_m_s", Some(0.2))?;
-                    positive(&f("params.min_speed_m_s"), vmin, "m/s")?;
+                    param("min_speed_m_s", vmin)?;
                     let (lo, hi, rate) =
                         pick(&f, deg, rad, "deg", "deg_s").map_err(|(k, m)| bad(k, m))?;
                     (
@@ -324,71 +357,149 @@ impl Vehicle {
             });
         }
         let s = &spec.sensors;
-        positive("sensors.depth.rate_hz", s.depth.rate_hz, "Hz")?;
-        non_negative("sensors.depth.noise_std_m", s.depth.noise_std_m, "m")?;
-        non_negative("sensors.depth.latency_s", s.depth.latency_s, "s")?;
-        probability(
-            "sensors.depth.dropout_probability",
-            s.depth.dropout_probability,
+        let sensor = |def: &str, name: &str, key: &str, x: f64| {
+            within(def, key, &format!("sensors.{name}.{key}"), x)
+        };
+        let sensors = |def: &str, name: &str, keys: &[(&str, f64)]| {
+            keys.iter()
+                .try_for_each(|(key, x)| sensor(def, name, key, *x))
+        };
+        let d = &s.depth;
+        sensors(
+            "DepthSensorSpec",
+            "depth",
+            &[
+                ("rate_hz", d.rate_hz),
+                ("noise_std_m", d.noise_std_m),
+                ("bias_m", d.bias_m),
+                ("latency_s", d.latency_s),
+                ("dropout_probability", d.dropout_probability),
+            ],
         )?;
-        positive("sensors.ahrs.rate_hz", s.ahrs.rate_hz, "Hz")?;
-        non_negative("sensors.ahrs.latency_s", s.ahrs.latency_s, "s")?;
-        probability(
-            "sensors.ahrs.dropout_probability",
-            s.ahrs.dropout_probability,
+        let a = &s.ahrs;
+        sensors(
+            "AhrsSpec",
+            "ahrs",
+            &[
+                ("rate_hz", a.rate_hz),
+                ("attitude_noise_std_deg", a.attitude_noise_std_deg),
+                ("heading_noise_std_deg", a.heading_noise_std_deg),
+                ("heading_bias_deg", a.heading_bias_deg),
+                ("rate_noise_std_deg_s", a.rate_noise_std_deg_s),
+                ("latency_s", a.latency_s),
+                ("dropout_probability", a.dropout_probability),
+            ],
         )?;
         if let Some(d) = &s.dvl {
-            positive("sensors.dvl.rate_hz", d.rate_hz, "Hz")?;
-            positive("sensors.dvl.max_range_m", d.max_range_m, "m")?;
-            non_negative("sensors.dvl.latency_s", d.latency_s, "s")?;
-            probability("sensors.dvl.dropout_probability", d.dropout_probability)?;
+            sensors(
+                "DvlSpec",
+                "dvl",
+                &[
+                    ("rate_hz", d.rate_hz),
+                    ("max_range_m", d.max_range_m),
+                    ("min_range_m", d.min_range_m),
+                    ("velocity_noise_std_m_s", d.velocity_noise_std_m_s),
+                    ("altitude_noise_std_m", d.altitude_noise_std_m),
+                    ("latency_s", d.latency_s),
+                    ("dropout_probability", d.dropout_probability),
+                ],
+            )?;
+            each(
+                "DvlSpec",
+                "velocity_bias_m_s",
+                "sensors.dvl.velocity_bias_m_s",
+                &d.velocity_bias_m_s,
+            )?;
         }
         if let Some(d) = &s.ins {
-            positive("sensors.ins.rate_hz", d.rate_hz, "Hz")?;
-            non_negative("sensors.ins.latency_s", d.latency_s, "s")?;
-            probability("sensors.ins.dropout_probability", d.dropout_probability)?;
+            sensors(
+                "InsSpec",
+                "ins",
+                &[
+                    ("rate_hz", d.rate_hz),
+                    ("position_noise_std_m", d.position_noise_std_m),
+                    (
+                        "position_random_walk_m_sqrt_s",
+                        d.position_random_walk_m_sqrt_s,
+                    ),
+                    ("velocity_noise_std_m_s", d.velocity_noise_std_m_s),
+                    ("attitude_noise_std_deg", d.attitude_noise_std_deg),
+                    ("heading_noise_std_deg", d.heading_noise_std_deg),
+                    ("rate_noise_std_deg_s", d.rate_noise_std_deg_s),
+                    ("latency_s", d.latency_s),
+                    ("dropout_probability", d.dropout_probability),
+                ],
+            )?;
+            each(
+                "InsSpec",
+                "position_bias_m",
+                "sensors.ins.position_bias_m",
+                &d.position_bias_m,
+            )?;
         }
         if let Some(d) = &s.gps {
-            positive("sensors.gps.rate_hz", d.rate_hz, "Hz")?;
-            non_negative("sensors.gps.acquisition_time_s", d.acquisition_time_s, "s")?;
-            non_negative("sensors.gps.latency_s", d.latency_s, "s")?;
-            probability("sensors.gps.dropout_probability", d.dropout_probability)?;
+            sensors(
+                "GpsSpec",
+                "gps",
+                &[
+                    ("rate_hz", d.rate_hz),
+                    ("acquisition_time_s", d.acquisition_time_s),
+                    ("max_depth_m", d.max_depth_m),
+                    ("noise_std_m", d.noise_std_m),
+                    ("latency_s", d.latency_s),
+                    ("dropout_probability", d.dropout_probability),
+                ],
+            )?;
+            each("GpsSpec", "bias_m", "sensors.gps.bias_m", &d.bias_m)?;
         }
         if let Some(d) = &s.usbl {
-            positive("sensors.usbl.period_s", d.period_s, "s")?;
-            non_negative("sensors.usbl.latency_s", d.latency_s, "s")?;
-            probability("sensors.usbl.dropout_probability", d.dropout_probability)?;
+            sensors(
+                "UsblSpec",
+                "usbl",
+                &[
+                    ("period_s", d.period_s),
+                    ("noise_std_m", d.noise_std_m),
+                    ("range_noise_fraction", d.range_noise_fraction),
+                    ("latency_s", d.latency_s),
+                    ("dropout_probability", d.dropout_probability),
+                ],
+            )?;
+            each("UsblSpec", "bias_m", "sensors.usbl.bias_m", &d.bias_m)?;
         }
         let fb = &s.actuator_feedback;
-        non_negative(
-            "sensors.actuator_feedback.surface_noise_std_deg",
-            fb.surface_noise_std_deg,
-            "deg",
-        )?;
-        non_negative(
-            "sensors.actuator_feedback.thruster_noise_std_rad_s",
-            fb.thruster_noise_std_rad_s,
-            "rad/s",
+        sensors(
+            "ActuatorFeedbackSpec",
+            "actuator_feedback",
+            &[
+                ("surface_noise_std_deg", fb.surface_noise_std_deg),
+                ("thruster_noise_std_rad_s", fb.thruster_noise_std_rad_s),
+            ],
         )?;
         let fd = &spec.fault_detection;
-        if !(fd.threshold_fraction > 0.0 && fd.threshold_fraction <= 1.0) {
-            return Err(bad(
-                "fault_detection.threshold_fraction".into(),
-                format!(
-                    "must be in (0, 1] (a fraction of the input range), got {}",
-                    fd.threshold_fraction
-                ),
-            ));
-        }
-        positive("fault_detection.debounce_s", fd.debounce_s, "s")?;
-        probability(
-            "navigation.complementary_gain",
-            spec.navigation.complementary_gain,
+        within(
+            "FaultDetectionSpec",
+            "threshold_fraction",
+            "fault_detection.threshold_fraction",
+            fd.threshold_fraction,
         )?;
-        positive(
+        within(
+            "FaultDetectionSpec",
+            "debounce_s",
+            "fault_detection.debounce_s",
+            fd.debounce_s,
+        )?;
+        let nav = &spec.navigation;
+        within(
+            "NavigationSpec",
+            "complementary_gain",
+            "navigation.complementary_gain",
+            nav.complementary_gain,
+        )?;
+        within(
+            "NavigationSpec",
+            "sensor_timeout_s",
             "navigation.sensor_timeout_s",
-            spec.navigation.sensor_timeout_s,
-            "s",
+            nav.sensor_timeout_s,
         )?;
         let mut dof_selected = [false; 6];
         for (i, d) in spec.e_dof.iter().enumerate() {
@@ -576,5 +687,6 @@ pub fn schema() -> serde_json::Value {
     let schema = generator.into_root_schema_for::<VehicleSpec>();
     let mut schema = serde_json::to_value(schema).unwrap_or(serde_json::Value::Null);
     seahelm_common::schema::strip_null_defaults(&mut schema);
+    limits::annotate(&mut schema);
     schema
 }

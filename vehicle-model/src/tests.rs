@@ -131,7 +131,7 @@ fn invalid_values_name_file_line_column_the_field_and_range() {
         (
             "mass_kg: 1226.0",
             "mass_kg: -1.0",
-            "`mass.mass_kg` must be > 0 kg",
+            "`mass.mass_kg` must be in [0.1, 100000] kg, got -1",
             0,
         ),
         (
@@ -174,6 +174,25 @@ fn invalid_values_name_file_line_column_the_field_and_range() {
             "model: seahelm.effector.thruster",
             "model: acme.effector.jet",
             "not `acme.effector.jet`",
+            0,
+        ),
+        // a sensor latency sizes the simulator's history buffer: bounded to 10 s
+        (
+            "latency_s: 0.05",
+            "latency_s: 1.0e9",
+            "`sensors.ahrs.latency_s` must be in [0, 10] s, got 1000000000",
+            0,
+        ),
+        (
+            "dead_zone_rad_s: 0.0",
+            "dead_zone_rad_s: 1.0e5",
+            "params.dead_zone_rad_s` must be in [0, 10000] rad/s",
+            0,
+        ),
+        (
+            "cross_flow_drag_coefficient: 1.1",
+            "cross_flow_drag_coefficient: .inf",
+            "`hull.cross_flow_drag_coefficient` must be in [0, 5], got inf",
             0,
         ),
         // a missing parameter points at its parent, `params:`, on the line above

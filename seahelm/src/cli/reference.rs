@@ -117,6 +117,7 @@ pub fn markdown(schema: &Value, plugins: &[&PluginDescription]) -> String {
     }
     w.line("- [Health checks](#health-checks)");
     w.line("- [Other types](#other-types)");
+    w.line("- [Input limits](#input-limits)");
     w.line("- [Standard plugins](#standard-plugins)");
     w.line("");
     w.quantities();
@@ -124,6 +125,7 @@ pub fn markdown(schema: &Value, plugins: &[&PluginDescription]) -> String {
     w.nodes();
     w.health();
     w.other_types();
+    limits_section(&mut w.out);
     plugins_section(&mut w.out, plugins);
     w.out
 }
@@ -520,6 +522,67 @@ fn json_text(v: &Value) -> String {
     }
 }
 
+/// The bounds on every input that the tables above do not state: file sizes, counts, and
+/// the range of every numeric key of a vehicle file.
+fn limits_section(out: &mut String) {
+    use crate::mission::{expand, fields::polygon};
+    let _ = writeln!(out, "## Input limits");
+    let _ = writeln!(out);
+    let _ = writeln!(
+        out,
+        "Every input is bounded, so that a file that passes `seahelm check` cannot make a \
+         command allocate without limit, run without end or wait forever. Only regular \
+         files are read: a device, a FIFO, a socket or a folder is refused before a byte \
+         is read (exit status 2), as is a file over its size cap."
+    );
+    let _ = writeln!(out);
+    let _ = writeln!(out, "| file | at most | why |");
+    let _ = writeln!(out, "|---|---|---|");
+    for c in crate::input::CAPS {
+        let _ = writeln!(
+            out,
+            "| {} | {} | {} |",
+            c.what,
+            crate::input::show_bytes(c.max_bytes),
+            cell(c.why)
+        );
+    }
+    let _ = writeln!(out);
+    let _ = writeln!(out, "| mission count | at most |");
+    let _ = writeln!(out, "|---|---|");
+    for (what, n) in [
+        (
+            "vertices of one polygon (no-go zone, geofence, `inside_polygon`)",
+            polygon::MAX_VERTICES,
+        ),
+        (
+            "vertices of all the polygons of the expanded mission (each subtree call counted)",
+            polygon::MAX_TOTAL_VERTICES,
+        ),
+        ("nodes of the expanded tree", expand::MAX_NODES),
+        ("nesting of subtree calls", expand::MAX_SUBTREE_DEPTH),
+    ] {
+        let _ = writeln!(out, "| {what} | {n} |");
+    }
+    let _ = writeln!(out);
+    let _ = writeln!(out, "### Vehicle file ranges");
+    let _ = writeln!(out);
+    let _ = writeln!(
+        out,
+        "The range of every numeric key of a vehicle file (`vehicles/*.yaml`), checked when \
+         the file is read; the vehicle schema states the same bounds. A list key's range \
+         applies to each element; `params.` keys are the standard effector models' \
+         parameters. `(a, b]` excludes a."
+    );
+    let _ = writeln!(out);
+    let _ = writeln!(out, "| key | range |");
+    let _ = writeln!(out, "|---|---|");
+    for l in crate::vehicle::limits::ALL {
+        let _ = writeln!(out, "| `{}` | {} |", l.path(), cell(&l.range()));
+    }
+    let _ = writeln!(out);
+}
+
 fn plugins_section(out: &mut String, plugins: &[&PluginDescription]) {
     let _ = writeln!(out, "## Standard plugins");
     let _ = writeln!(out);
@@ -628,7 +691,7 @@ mod tests {
         );
         assert!(
             track.contains(
-                "| `speed` | speed (m/s, kn) | 0 m/s … 10 m/s | no | from `defaults.speed` |"
+                "| `speed` | speed (m/s, kn) | 0.05 m/s … 10 m/s | no | from `defaults.speed` |"
             ),
             "{track}"
         );
