@@ -16,9 +16,8 @@
 //! inflated zone (≤ 8.3 % further out at a 45° step). Nodes closer than m_p to another part
 //! of any zone are dropped. Two nodes are joined, with weight their distance in metres, when
 //! the segment between them keeps ≥ m_p from every zone (exact segment–polygon distance,
-//! `seahelm_gnc::zones`). The graph is a `petgraph` undirected graph; petgraph's
-//! Floyd–Warshall (`floyd_warshall_path`) gives every node-to-node shortest distance and
-//! predecessor, stored as dense matrices.
+//! `seahelm_gnc::zones`). The graph is a `petgraph` undirected graph; Floyd–Warshall
+//! on dense matrices gives every node-to-node shortest distance and predecessor.
 //!
 //! Query (`propose`, allocation-free). The endpoints p̂ and D change every call, so they are
 //! not graph nodes: their visibility to each node is tested into buffers allocated at
@@ -37,14 +36,14 @@
 //! bends then D (the vehicle's position is not repeated), at most `MAX_PATH_POINTS`.
 
 use crate::zones::{self, Zone, NO_GO_ZONES};
-use petgraph::algo::floyd_warshall::floyd_warshall_path;
 use petgraph::graph::UnGraph;
 use seahelm_gnc::zones::{point_polygon_distance, segment_polygon_distance, signed_area, Point};
 use seahelm_plugin_api::*;
 
-/// The largest number of graph nodes: bounds the O(n²) matrices (≈ 2 MB at 400) and the
-/// O(n³) construction.
-pub const MAX_NODES: usize = 400;
+/// The largest number of graph nodes: bounds the O(n²) matrices (≈ 0.5 MB at 200) and the
+/// construction, whose O(n² · zone edges) visibility tests dominate: at 400 nodes (200 zone
+/// vertices) they took over a second, which `seahelm check` must not; at 200 about 0.2 s.
+pub const MAX_NODES: usize = 200;
 
 /// Radius factor over the margin that keeps chords strictly outside it (see the module doc).
 const RING_SLACK: f64 = 1.0e-3;
@@ -149,19 +148,36 @@ impl VisibilityGraph {
                 }
             }
         }
-        let (d, p) = floyd_warshall_path(&graph, |e| *e.weight()).map_err(|_| {
-            // Weights are distances, ≥ 0: a negative cycle cannot happen.
-            PluginError::invalid_parameter("parameter `no_go_zones`: negative cycle")
-        })?;
+        // Floyd–Warshall on dense matrices: petgraph's `floyd_warshall_path` answers in hash
+        // maps, about ten times slower at MAX_NODES, where it took over a second.
         let mut dist = vec![f64::INFINITY; n * n];
         let mut prev = vec![u32::MAX; n * n];
         for i in 0..n {
-            for j in 0..n {
-                if let Some(&x) = d.get(&(ids[i], ids[j])) {
-                    dist[i * n + j] = x;
+            dist[i * n + i] = 0.0;
+        }
+        for e in graph.edge_indices() {
+            if let (Some((a, b)), Some(&w)) = (graph.edge_endpoints(e), graph.edge_weight(e)) {
+                let (a, b) = (a.index(), b.index());
+                if w < dist[a * n + b] {
+                    dist[a * n + b] = w;
+                    dist[b * n + a] = w;
+                    prev[a * n + b] = a as u32;
+                    prev[b * n + a] = b as u32;
                 }
-                if let Some(k) = p[i][j] {
-                    prev[i * n + j] = k as u32;
+            }
+        }
+        for k in 0..n {
+            for i in 0..n {
+                let ik = dist[i * n + k];
+                if ik == f64::INFINITY {
+                    continue;
+                }
+                for j in 0..n {
+                    let through = ik + dist[k * n + j];
+                    if through < dist[i * n + j] {
+                        dist[i * n + j] = through;
+                        prev[i * n + j] = prev[k * n + j];
+                    }
                 }
             }
         }
