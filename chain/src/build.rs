@@ -8,10 +8,11 @@
 //! 3. for avoidance strategies, the mission's `avoidance.no_go_zones` as the JSON parameter
 //!    `no_go_zones`, for the plugins that declare it; the mission's `avoidance.strategies`
 //!    are built after the vehicle's `avoidance` list, in order;
-//! 4. the mission's guidance settings, for the modes that declare them: `look_ahead_m`, and
-//!    the integral cross-track gain of (9) (`integral_gain_per_s`), which the mission switches
-//!    on or off. When the mission turns it on and the vehicle gives no gain,
-//!    [`DEFAULT_K_ICT`] is used.
+//! 4. the mission's guidance settings, for the modes that declare them, **only where the
+//!    mission states them**: `look_ahead` becomes `look_ahead_m`; `integral_cross_track`
+//!    switches the integral cross-track gain of (9) (`integral_gain_per_s`) off (0) or on
+//!    (the vehicle's gain, or [`DEFAULT_K_ICT`] when it gives none). A setting the mission
+//!    leaves out leaves the parameter to 2, then 1.
 //!
 //! A fallback is built by the same rule from its **own** slot, `fallback: {plugin, params}`
 //! (its defaults where `params` is absent), never from the primary's parameters; the
@@ -55,20 +56,24 @@ fn with_mission_settings(
     id: &str,
     mut p: Map<String, Value>,
 ) -> Value {
-    if declares(registry, id, "look_ahead_m") {
-        p.insert("look_ahead_m".into(), json!(plan.guidance.look_ahead_m));
+    if let Some(l) = plan.guidance.look_ahead_m {
+        if declares(registry, id, "look_ahead_m") {
+            p.insert("look_ahead_m".into(), json!(l));
+        }
     }
-    if declares(registry, id, "integral_gain_per_s") {
-        let given = p
-            .get("integral_gain_per_s")
-            .and_then(Value::as_f64)
-            .unwrap_or(0.0);
-        let k = match (plan.guidance.integral_cross_track, given > 0.0) {
-            (false, _) => 0.0,
-            (true, true) => given,
-            (true, false) => DEFAULT_K_ICT,
-        };
-        p.insert("integral_gain_per_s".into(), json!(k));
+    if let Some(on) = plan.guidance.integral_cross_track {
+        if declares(registry, id, "integral_gain_per_s") {
+            let given = p
+                .get("integral_gain_per_s")
+                .and_then(Value::as_f64)
+                .unwrap_or(0.0);
+            let k = match (on, given > 0.0) {
+                (false, _) => 0.0,
+                (true, true) => given,
+                (true, false) => DEFAULT_K_ICT,
+            };
+            p.insert("integral_gain_per_s".into(), json!(k));
+        }
     }
     Value::Object(p)
 }

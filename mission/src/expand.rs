@@ -177,8 +177,8 @@ pub(crate) fn expand(file: &Path, m: &MissionFile) -> Result<Plan, MissionError>
     }
     let d = &m.defaults;
     let guidance = GuidanceSettings {
-        look_ahead_m: x.value(&f::defaults::LOOK_AHEAD, "defaults.", &d.look_ahead, &none)?,
-        integral_cross_track: d.integral_cross_track.unwrap_or(false),
+        look_ahead_m: x.opt(&f::defaults::LOOK_AHEAD, "defaults.", &d.look_ahead, &none)?,
+        integral_cross_track: d.integral_cross_track,
     };
     if let Some(sim) = &m.simulation {
         x.opt(

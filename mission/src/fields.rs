@@ -296,7 +296,9 @@ pub mod defaults {
     pub const HEAVE_MAX: Field<MetresPerSecond> = Field::new("heave_max", 0.0, 5.0).or(0.5);
     pub const MIN_ALTITUDE: Field<Metres> = Field::new("min_altitude", 0.0, 1000.0).or(0.0);
     pub const ROLL: Field<Radians> = Field::new("roll", -0.8, 0.8).or(0.0);
-    pub const LOOK_AHEAD: Field<Metres> = Field::new("look_ahead", 0.1, 10_000.0).or(50.0);
+    /// Absent: the horizontal mode's own `look_ahead_m` (the vehicle file's, else the
+    /// plugin's default).
+    pub const LOOK_AHEAD: Field<Metres> = Field::new("look_ahead", 0.1, 10_000.0).optional();
     pub const ALL: &[Desc] = &[
         SPEED.desc(),
         DEPTH.desc(),

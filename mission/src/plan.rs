@@ -258,10 +258,11 @@ pub enum CheckKind {
 /// Settings `run::build` passes to guidance plugins (not per behaviour in the paper's missions).
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct GuidanceSettings {
-    /// Look-ahead l of (8), m.
-    pub look_ahead_m: f64,
-    /// Integral cross-track term of (9) on.
-    pub integral_cross_track: bool,
+    /// Look-ahead l of (8), m; `None`: the mission does not state it, and the mode keeps
+    /// its own parameter.
+    pub look_ahead_m: Option<f64>,
+    /// Integral cross-track term of (9) on or off; `None`: the mission does not state it.
+    pub integral_cross_track: Option<bool>,
 }
 
 /// A no-go zone (Sec. 4.2): a simple polygon in the horizontal plane of {n}.

@@ -113,10 +113,15 @@ pub struct Defaults {
     /// Roll demand φ_des, positive starboard side down.
     #[serde(default)]
     pub roll: Option<Angle>,
-    /// Guidance look-ahead distance l of (8), passed to the horizontal mode.
+    /// Guidance look-ahead distance l of (8), for every mode that declares `look_ahead_m`.
+    /// Absent: the mode's own parameter (the vehicle file's `look_ahead_m`, else the
+    /// plugin's default).
     #[serde(default)]
     pub look_ahead: Option<Distance>,
-    /// Integral cross-track term of (9) on or off (default off).
+    /// Integral cross-track term of (9) on or off, for every mode that declares
+    /// `integral_gain_per_s`: off sets the gain to 0; on keeps the vehicle file's gain, or
+    /// 0.005 1/s where it gives none. Absent: the mode's own parameter (the vehicle
+    /// file's `integral_gain_per_s`, else the plugin's default).
     #[serde(default)]
     pub integral_cross_track: Option<bool>,
     /// The triplet of guidance modes; all three are required here.

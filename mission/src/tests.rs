@@ -308,9 +308,12 @@ fn declared_defaults_are_the_ones_the_expander_applies_and_the_schema_states() {
         c.min_altitude_m,
         schema_default::<Metres>(&schema, "Defaults", "min_altitude")
     );
-    assert_eq!(
-        m.plan.guidance.look_ahead_m,
-        schema_default::<Metres>(&schema, "Defaults", "look_ahead")
+    // Not stated: the mode keeps its own parameter, and the schema states no default.
+    assert_eq!(m.plan.guidance.look_ahead_m, None);
+    assert!(
+        schema["definitions"]["Defaults"]["properties"]["look_ahead"]
+            .get("default")
+            .is_none()
     );
     assert_eq!(
         schema_default::<Metres>(&schema, "Defaults", "depth"),

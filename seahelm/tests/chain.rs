@@ -521,3 +521,55 @@ fn at_steady_cruise_the_propellers_balance_the_hull_drag() {
         "{figures}, worked n {worked:.2}"
     );
 }
+
+/// The parameters the chain gives `seahelm.guidance.track_following` for the tutorial
+/// mission with `defaults` lines `mission_lines` added, on Autosub5 with its slot's
+/// `params` replaced by `vehicle_params`.
+fn track_following_params(mission_lines: &str, vehicle_params: &str) -> serde_json::Value {
+    let text = std::fs::read_to_string(root().join("missions/tutorial/three-legs.yaml")).unwrap();
+    let text = text.replacen(
+        "  min_altitude: 10 m\n",
+        &format!("  min_altitude: 10 m\n{mission_lines}"),
+        1,
+    );
+    let m = Mission::from_str(&text, Path::new("m.yaml")).expect("mission");
+    let v = std::fs::read_to_string(root().join("vehicles/autosub5.yaml")).unwrap();
+    let own = "params: { look_ahead_m: 50.0, integral_gain_per_s: 0.0, integral_limit_m: 50.0 }";
+    assert_eq!(
+        v.matches(own).count(),
+        1,
+        "the shipped Autosub5 changed shape"
+    );
+    let v = Vehicle::from_yaml(
+        &v.replacen(own, &format!("params: {{ {vehicle_params} }}"), 1),
+        "autosub5.yaml",
+    )
+    .expect("vehicle");
+    build::mode_params(&v, &m.plan, &registry(), "seahelm.guidance.track_following")
+}
+
+#[test]
+fn the_mission_overrides_only_the_guidance_settings_it_states() {
+    let vehicle = "look_ahead_m: 70.0, integral_gain_per_s: 0.002";
+    // Silent mission: the vehicle file's parameters, as written.
+    let p = track_following_params("", vehicle);
+    assert_eq!(p["look_ahead_m"], 70.0);
+    assert_eq!(p["integral_gain_per_s"], 0.002);
+    // Stated: the mission's look-ahead; the integral term off sets the gain to 0.
+    let p = track_following_params(
+        "  look_ahead: 30 m\n  integral_cross_track: false\n",
+        vehicle,
+    );
+    assert_eq!(p["look_ahead_m"], 30.0);
+    assert_eq!(p["integral_gain_per_s"], 0.0);
+    // On keeps the vehicle's gain ...
+    let p = track_following_params("  integral_cross_track: true\n", vehicle);
+    assert_eq!(p["integral_gain_per_s"], 0.002);
+    assert_eq!(p["look_ahead_m"], 70.0);
+    // ... or takes DEFAULT_K_ICT where the vehicle gives none.
+    let p = track_following_params("  integral_cross_track: true\n", "look_ahead_m: 70.0");
+    assert_eq!(p["integral_gain_per_s"], build::DEFAULT_K_ICT);
+    // Neither states them: nothing is added, and the plugin's own defaults apply.
+    let p = track_following_params("", "integral_limit_m: 40.0");
+    assert!(p.get("look_ahead_m").is_none() && p.get("integral_gain_per_s").is_none());
+}
