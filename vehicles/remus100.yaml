@@ -77,12 +77,12 @@ sensors:   # not part of the MSS model: a plausible REMUS 100 fit (estimates)
   gps: { model: GPS, rate_hz: 1.0, acquisition_time_s: 20.0, noise_std_m: 3.0 }
 e_dof: ["X", "M", "N"]
 guidance:
-  frontal: { plugin: seahelm.guidance.frontal.disabled }
-  vertical: { plugin: seahelm.guidance.vertical.flight_depth, params: { kp_rad_per_m: 0.1, ti_s: 0.0, td_s: 0.0, pitch_limit_deg: 20.0 } }
-  horizontal: { plugin: seahelm.guidance.horizontal.track_following, params: { look_ahead_m: 10.0, cross_track_integral_gain_per_s: 0.0, integral_limit_m: 10.0 } }
+  frontal: { plugin: seahelm.guidance.frontal_disabled }
+  vertical: { plugin: seahelm.guidance.flight_depth, params: { kp: 0.1, ti_s: 0.0, td_s: 0.0 } }   # pitch limits: the mission's pitch_min/pitch_max
+  horizontal: { plugin: seahelm.guidance.track_following, params: { look_ahead_m: 10.0, integral_gain_per_s: 0.0, integral_limit_m: 10.0 } }
 regulators:
-  velocity: { plugin: seahelm.regulator.velocity_pid, params: { kp: [20.0, 0.0, 0.0], ki: [1.0, 0.0, 0.0], kd: [0.0, 0.0, 0.0], integral_limit: [5.0, 0.0, 0.0] } }
-  orientation: { plugin: seahelm.regulator.orientation_pid, params: { kp: [0.0, 10.0, 5.0], ki: [0.0, 0.1, 0.0], kd: [0.0, 2.0, 1.0], integral_limit: [0.0, 0.2, 0.0] } }
+  velocity: { plugin: seahelm.regulator.velocity_pid, params: { kp: [20.0, 0.0, 0.0], ki: [1.0, 0.0, 0.0], kd: [0.0, 0.0, 0.0], integral_limit_m: [5.0, 0.0, 0.0] } }
+  orientation: { plugin: seahelm.regulator.orientation_pid, params: { kp: [0.0, 10.0, 5.0], ki: [0.0, 0.1, 0.0], kd: [0.0, 2.0, 1.0], integral_limit_rad_s: [0.0, 0.2, 0.0] } }
 allocation: { plugin: seahelm.allocation.pseudo_inverse }
 emergency:
   description: propeller off, stern planes nose up

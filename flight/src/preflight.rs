@@ -3,7 +3,9 @@
 //! to fly when they find anything, with the same messages.
 //!
 //! Checked here, against the loaded vehicle model and the plugin registry:
-//! - every guidance mode exists and serves the plane it is given for;
+//! - every guidance mode exists and serves the plane it is given for, in the mission and in
+//!   the vehicle file's `guidance:` slots (a slot that could never be used is an error, not
+//!   silently ignored);
 //! - no depth (a behaviour's own, a profile's `lower`, `defaults.depth`) is beyond the
 //!   vehicle's `depth_rating_m`;
 //! - `hover`, `hold_position` and `track_following_strafe` have sway authority: the
@@ -196,6 +198,32 @@ pub fn check(mission: &Mission, vehicle: &Vehicle, registry: &Registry) -> Vec<M
             "the abort branch never brings the vehicle to the surface (add a `surface` behaviour)"
                 .into(),
         ));
+    }
+    // The vehicle's guidance slots (and their fallbacks) each name a guidance mode of their
+    // plane: the slot is where that mode's parameters come from whenever a mission selects
+    // it. A slot naming no plugin, or a mode of another plane, could never be used, and its
+    // parameters would be dropped without a word.
+    let g = &vehicle.spec.guidance;
+    for (slot, plane, name) in [
+        (&g.frontal, Plane::Frontal, "frontal"),
+        (&g.vertical, Plane::Vertical, "vertical"),
+        (&g.horizontal, Plane::Horizontal, "horizontal"),
+    ] {
+        let ids = std::iter::once(&slot.plugin).chain(slot.fallback.as_ref().map(|f| &f.plugin));
+        for id in ids {
+            let message = match plane_of(registry, id) {
+                None => format!(
+                    "guidance.{name}: no guidance plugin `{id}` on the plugin search path \
+                     (`seahelm plugins` lists them); this slot could never be used"
+                ),
+                Some(p) if p != plane => format!(
+                    "guidance.{name}: `{id}` is a {p:?} guidance mode; this {plane:?} slot \
+                     could never be used"
+                ),
+                Some(_) => continue,
+            };
+            errors.push(build_error(m, vehicle, &message));
+        }
     }
     // The chain: every plugin exists and accepts its parameters. Only when the modes are
     // known, so that a misspelt mode is reported once, where it is used.

@@ -438,3 +438,36 @@ fn polygons_of_more_than_1024_vertices_in_all_are_refused() {
         "have more than 1024 vertices in all",
     );
 }
+
+#[test]
+fn a_vehicle_guidance_slot_naming_no_plugin_is_refused_at_its_id() {
+    let vehicle = edit(
+        &autosub5(),
+        "plugin: seahelm.guidance.frontal_disabled",
+        "plugin: seahelm.guidance.frontal.disabled",
+    );
+    let at = position(&vehicle, "seahelm.guidance.frontal.disabled");
+    let c = Case::new(&tutorial(), &vehicle);
+    c.refused_at(
+        &c.vehicle(),
+        at,
+        "guidance.frontal: no guidance plugin `seahelm.guidance.frontal.disabled`",
+    );
+}
+
+#[test]
+fn a_vehicle_guidance_slot_of_another_plane_is_refused_at_its_id() {
+    // The fallback of the horizontal slot names a vertical mode: it could never take over.
+    let vehicle = edit(
+        &autosub5(),
+        "fallback: seahelm.guidance.integral_los",
+        "fallback: seahelm.guidance.hover_depth",
+    );
+    let at = position(&vehicle, "seahelm.guidance.hover_depth");
+    let c = Case::new(&tutorial(), &vehicle);
+    c.refused_at(
+        &c.vehicle(),
+        at,
+        "guidance.horizontal: `seahelm.guidance.hover_depth` is a Vertical guidance mode",
+    );
+}

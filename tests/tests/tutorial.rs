@@ -201,3 +201,57 @@ fn tutorial_mission_flies_its_three_legs_and_completes() {
         );
     }
 }
+
+/// Every vehicle file in `vehicles/` is a working vehicle: `seahelm check` accepts it with the
+/// tutorial mission (every guidance slot names a mode of its plane, every parameter is one
+/// its plugin declares), and `seahelm run --vehicle` flies the tutorial on it to completion.
+#[test]
+fn every_shipped_vehicle_checks_and_completes_the_tutorial() {
+    let mission = common::root().join(MISSION);
+    let mut vehicles: Vec<PathBuf> = std::fs::read_dir(common::root().join("vehicles"))
+        .expect("vehicles/")
+        .map(|e| e.expect("an entry").path())
+        .filter(|p| p.extension().is_some_and(|x| x == "yaml"))
+        .collect();
+    vehicles.sort();
+    assert!(vehicles.len() >= 4, "{vehicles:?}");
+    for v in &vehicles {
+        let (m, v_arg) = (mission.to_str().unwrap(), v.to_str().unwrap());
+        let check = common::seahelm(&["-q", "check", m, "--vehicle", v_arg]);
+        assert_eq!(
+            check.status.code(),
+            Some(0),
+            "check with {v_arg}: {}",
+            common::stderr(&check)
+        );
+        let out = tempfile::tempdir().expect("temp dir");
+        let run = common::seahelm(&[
+            "-q",
+            "run",
+            m,
+            "--vehicle",
+            v_arg,
+            "--out",
+            out.path().to_str().unwrap(),
+        ]);
+        assert_eq!(
+            run.status.code(),
+            Some(0),
+            "run with {v_arg}: {}",
+            common::stderr(&run)
+        );
+        let summary: Value = serde_json::from_str(
+            &std::fs::read_to_string(out.path().join("summary.json")).expect("summary.json"),
+        )
+        .expect("summary JSON");
+        assert_eq!(summary["outcome"], "completed", "{v_arg}: {summary}");
+        // The three legs and the fix, each a success.
+        let statuses: Vec<&str> = summary["behaviours"]
+            .as_array()
+            .expect("behaviours")
+            .iter()
+            .map(|b| b["status"].as_str().unwrap_or(""))
+            .collect();
+        assert_eq!(statuses, ["success"; 4], "{v_arg}");
+    }
+}
