@@ -259,3 +259,137 @@ fn a_plugin_that_segfaults_at_its_100th_step_flies_plugin_fault_to_completed_on_
         .unwrap_or(f64::NAN);
     assert!(t < 60.0, "the crash is at the 100th step: {fault}");
 }
+
+// The sandbox (docs/PLUGIN_API.md, "The sandbox"): what a plugin may not do in its host.
+
+/// A regulator whose constructor tries to create a file in the system temporary folder and
+/// whose step tries a TCP connection to a listener of this test and to run `true`. In-process
+/// (no sandbox) all three work, which shows the probe can tell; isolated, the file is refused
+/// by Landlock (EACCES) and the connection and the spawn by seccomp (EPERM), each as an error
+/// the plugin sees and reports, and the host serves on.
+#[test]
+fn an_isolated_plugin_cannot_write_outside_its_scratch_folder_connect_or_spawn() {
+    let (_dir, reg) = registry(&["broken-escaping"]);
+    let id = "fixture.regulator.escaping";
+    let listener = std::net::TcpListener::bind("127.0.0.1:0").unwrap();
+    listener.set_nonblocking(true).unwrap();
+    let port = listener.local_addr().unwrap().port();
+    let probe = std::env::temp_dir().join(format!("seahelm-escape-probe-{port}"));
+    let _ = std::fs::remove_file(&probe);
+    let params = json!({ "port": port });
+
+    let mut local = reg
+        .new_regulator_placed(id, &params, Isolation::InProcess)
+        .unwrap();
+    assert!(
+        probe.is_file(),
+        "in-process, the constructor creates the probe"
+    );
+    let mut tau = [9.0; 3];
+    local.step(&regulator_input(1.0, 0.0), &mut tau).unwrap();
+    assert_eq!(tau, [0.0, 0.0, 0.0], "in-process, everything works");
+    listener
+        .accept()
+        .expect("the in-process connection arrived");
+    std::fs::remove_file(&probe).unwrap();
+
+    let mut iso = reg
+        .new_regulator_placed(id, &params, Isolation::Process)
+        .unwrap();
+    let mut tau = [9.0; 3];
+    iso.step(&regulator_input(1.0, 0.0), &mut tau).unwrap();
+    assert_eq!(
+        tau,
+        [
+            f64::from(libc::EACCES),
+            f64::from(libc::EPERM),
+            f64::from(libc::EPERM)
+        ],
+        "isolated: [file, connect, spawn] error numbers"
+    );
+    assert!(!probe.exists(), "no file outside the scratch folder");
+    assert_eq!(
+        listener.accept().unwrap_err().kind(),
+        std::io::ErrorKind::WouldBlock,
+        "no connection from the isolated plugin"
+    );
+    // The host serves on: the same answer again.
+    let mut again = [9.0; 3];
+    iso.step(&regulator_input(1.0, 0.0), &mut again).unwrap();
+    assert_eq!(again, tau);
+}
+
+/// Replacing the host process with another program is not an error the plugin may handle:
+/// seccomp kills the host (SIGSYS), a fault of the slot like any crash.
+#[test]
+fn an_exec_in_an_isolated_plugin_kills_its_host_with_sigsys() {
+    let (_dir, reg) = registry(&["broken-escaping"]);
+    let mut r = reg
+        .new_regulator_placed("fixture.regulator.exec", &json!({}), Isolation::Process)
+        .unwrap();
+    let mut tau = [0.0; 3];
+    let f = r.step(&regulator_input(1.0, 0.0), &mut tau).unwrap_err();
+    assert_eq!(
+        f.cause,
+        FaultCause::Crashed {
+            signal: libc::SIGSYS
+        }
+    );
+    assert!(f.to_string().contains("SIGSYS (signal 31)"), "{f}");
+}
+
+/// Threads are not processes: a plugin that starts and joins a thread on every call works
+/// isolated (its clone carries CLONE_THREAD; clone3 answers ENOSYS and the C library falls
+/// back to clone), and passes its input through.
+#[test]
+fn an_isolated_plugin_can_still_start_threads() {
+    use seahelm_plugin_api::{AvoidanceInput, AvoidanceOutput, AvoidanceStatus};
+    let (_dir, reg) = registry(&["broken-spawning"]);
+    let mut a = reg
+        .new_avoidance_placed("fixture.avoidance.spawning", &json!({}), Isolation::Process)
+        .unwrap();
+    let goal = Goal {
+        destination_ne_m: [120.0, -40.0],
+        target_depth_m: 15.0,
+        cruise_speed_mps: 1.5,
+        ..Goal::IDLE
+    };
+    let input = AvoidanceInput {
+        nav: NavState::AT_ORIGIN,
+        goal,
+        constraints: Constraints::DEFAULT,
+    };
+    for _ in 0..3 {
+        let mut out = AvoidanceOutput {
+            goal: Goal::IDLE,
+            constraints: Constraints::DEFAULT,
+            status: AvoidanceStatus::Clear,
+        };
+        a.react(&input, &mut out).unwrap();
+        assert_eq!(out.goal, goal);
+    }
+}
+
+/// The host reports what its sandbox enforces; on this project's machines (Linux with
+/// Landlock) that is everything.
+#[test]
+fn the_host_reports_its_sandbox_fully_enforced() {
+    use seahelm::host::isolate::proxy::{spawn, Spawn};
+    let so = common::fixture("pd-plugin");
+    let exe = common::seahelm_bin();
+    let host = spawn(&Spawn {
+        program: &exe,
+        file: &so,
+        kind: seahelm_plugin_api::PluginKind::Regulator,
+        id: "fixture.regulator.pd",
+        params: "{}",
+        deadline: std::time::Duration::from_millis(200),
+    })
+    .unwrap();
+    let s = host.sandbox();
+    assert!(s.is_complete(), "{s}");
+    assert_eq!(
+        s.to_string(),
+        "no_new_privs enforced, seccomp enforced, Landlock enforced"
+    );
+}

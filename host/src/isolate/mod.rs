@@ -6,7 +6,7 @@
 //! - [`proxy`]: the executive's side, implementing the plugin API's `*Ffi` traits, so that an
 //!   isolated instance is the same box as an in-process one;
 //! - [`serve`]: the host process (`seahelm __plugin-host ...`);
-//! - [`sandbox`]: the restrictions the host takes on before it serves;
+//! - [`sandbox`]: the restrictions the host takes on before any of the plugin's code runs;
 //! - [`logpipe`]: the plugin's log lines back to the executive;
 //! - [`status`]: why a host is gone, read by the checked wrapper as a typed fault.
 

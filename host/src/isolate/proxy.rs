@@ -9,6 +9,7 @@
 //! is restarted.
 
 use super::logpipe;
+use super::sandbox::SandboxStatus;
 use super::shm::{self, state, Mapping, Op, Shared, OUTCOME_ERROR};
 use super::status::HostStatus;
 use abi_stable::std_types::RResult::{self, RErr, ROk};
@@ -45,6 +46,7 @@ pub struct Isolated {
     seq: u32,
     deadline: Duration,
     status: Arc<HostStatus>,
+    sandbox: SandboxStatus,
     _scratch: tempfile::TempDir,
 }
 
@@ -85,8 +87,8 @@ fn pipe() -> std::io::Result<(OwnedFd, OwnedFd)> {
 }
 
 /// Starts a host process for plugin `s.id` of `s.file` and waits until it has loaded the
-/// file (with the same loader and checks as in-process), constructed the plugin and entered
-/// its sandbox. A load or construction error comes back as the plugin's own error.
+/// file (with the same loader and checks as in-process), entered its sandbox and constructed
+/// the plugin. A load or construction error comes back as the plugin's own error.
 pub fn spawn(s: &Spawn<'_>) -> Result<Isolated, PluginError> {
     let io = |what: &str, e: std::io::Error| internal(format!("plugin host: {what}: {e}"));
     let (memfd, map) = Mapping::create().map_err(|e| io("shared memory", e))?;
@@ -144,6 +146,7 @@ pub fn spawn(s: &Spawn<'_>) -> Result<Isolated, PluginError> {
         seq: 0,
         deadline: s.deadline,
         status: Arc::new(HostStatus::new()),
+        sandbox: SandboxStatus::NONE,
         _scratch: scratch,
     };
     let ready = host.await_ready();
@@ -151,10 +154,27 @@ pub fn spawn(s: &Spawn<'_>) -> Result<Isolated, PluginError> {
     // published: emit them now, so that they are never lost to an early exit.
     logpipe::drain(&log_r);
     logpipe::forward(log_r, s.id);
-    ready.map(|()| host)
+    ready?;
+    // SAFETY: the host wrote the word before publishing READY and never writes it again.
+    host.sandbox = SandboxStatus::from_word(unsafe { (*host.map.shared()).sandbox });
+    if host.sandbox.is_complete() {
+        tracing::debug!(plugin = s.id, sandbox = %host.sandbox, "plugin host sandboxed");
+    } else {
+        tracing::warn!(
+            plugin = s.id,
+            sandbox = %host.sandbox,
+            "the plugin host's sandbox is incomplete on this system"
+        );
+    }
+    Ok(host)
 }
 
 impl Isolated {
+    /// What the host's sandbox enforces, as the host reported it.
+    pub fn sandbox(&self) -> SandboxStatus {
+        self.sandbox
+    }
+
     /// The status the checked wrapper reads.
     pub fn status(&self) -> Arc<HostStatus> {
         Arc::clone(&self.status)

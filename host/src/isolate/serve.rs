@@ -1,13 +1,14 @@
 //! The plugin host process: `seahelm __plugin-host FILE KIND ID PARAMS SHM_FD LOG_FD SCRATCH`.
 //!
-//! Loads FILE with the executive's own loader (every check of [`LoadedModule::load`] runs
-//! here), constructs plugin ID of KIND with PARAMS (JSON text the executive has validated),
-//! enters the sandbox, then serves calls posted in the shared page until the executive kills
-//! it. A load or construction error is written into the page and the process exits 0.
+//! Verifies FILE with the executive's own checks (every check of [`LoadedModule::load`] runs
+//! here), enters the sandbox ([`super::sandbox`]), loads the verified bytes, constructs plugin
+//! ID of KIND with PARAMS (JSON text the executive has validated), then serves calls posted in
+//! the shared page until the executive kills it. SCRATCH is the one folder the host may
+//! write to. A load or construction error is written into the page and the process exits 0.
 
 use super::logpipe;
 use super::shm::{self, state, Mapping, Op, Shared, OUTCOME_ERROR, OUTCOME_OK};
-use crate::library::LoadedModule;
+use crate::library::{Isolation, Layout, LoadedModule};
 use abi_stable::std_types::RResult;
 use seahelm_plugin_api::{
     AllocatorBox, AvoidanceBox, EffectorBox, ErrorKind, GuidanceBox, HostServices, LogLevel,
@@ -117,8 +118,18 @@ pub fn main(args: &[OsString]) -> ! {
     unsafe { libc::close(shm_fd) };
 
     let host = HostServices { log: log_to_pipe };
-    let module = LoadedModule::load(&file)
-        .unwrap_or_else(|e| fail(&map, &PluginError::new(ErrorKind::Internal, e.to_string())));
+    let load_error = |e: crate::PluginLoadError| -> ! {
+        fail(&map, &PluginError::new(ErrorKind::Internal, e.to_string()))
+    };
+    // Every check that needs none of the file's code, on the file as named; what is loaded
+    // afterwards is the sealed memfd, so the sandbox needs no access to the file itself.
+    let verified = crate::library::verify(&file).unwrap_or_else(|e| load_error(e));
+    // Before the dynamic loader maps the file: its initialisers are its first code.
+    let sandbox = super::sandbox::enter(&scratch);
+    // SAFETY: the host's turn on the page until READY or FAILED is published.
+    unsafe { (*map.shared()).sandbox = sandbox.to_word() };
+    let module = LoadedModule::load_verified(verified, Layout::ByVersion, Isolation::Process)
+        .unwrap_or_else(|e| load_error(e));
     let built = match kind {
         "guidance" => module
             .new_guidance(id, params, host)
@@ -138,8 +149,6 @@ pub fn main(args: &[OsString]) -> ! {
         _ => usage(),
     };
     let mut instance = built.unwrap_or_else(|e| fail(&map, &e));
-
-    super::sandbox::enter(&scratch);
 
     let w = map.words();
     shm::publish(&w.state.0, &w.executive_sleeping.0, state::READY);

@@ -136,6 +136,9 @@ pub struct Shared {
     pub error: [u8; ERROR_CAPACITY],
     /// `propose`'s "has a path".
     pub flag: u32,
+    /// What the host's sandbox enforces ([`super::sandbox::SandboxStatus::to_word`]),
+    /// written before READY is published.
+    pub sandbox: u32,
     pub input: Input,
     pub output: Output,
 }
