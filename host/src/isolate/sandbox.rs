@@ -250,6 +250,13 @@ const EPERM_SYSCALLS: &[libc::c_long] = &[
     libc::SYS_io_uring_register,
 ];
 
+/// A system call number as seccompiler takes it (`c_long` is narrower than `i64` on 32-bit
+/// targets).
+#[allow(clippy::useless_conversion)]
+fn syscall_number(nr: libc::c_long) -> i64 {
+    i64::from(nr)
+}
+
 /// The filters, in the order they are installed. Stacked, the kernel takes the strictest
 /// answer of all of them for each call.
 fn filters() -> Result<Vec<BpfProgram>, seccompiler::Error> {
@@ -257,7 +264,7 @@ fn filters() -> Result<Vec<BpfProgram>, seccompiler::Error> {
     let deny = |calls: &[(libc::c_long, Vec<SeccompRule>)], action: SeccompAction| {
         let rules: BTreeMap<i64, Vec<SeccompRule>> = calls
             .iter()
-            .map(|(nr, r)| (i64::from(*nr), r.clone()))
+            .map(|(nr, r)| (syscall_number(*nr), r.clone()))
             .collect();
         SeccompFilter::new(rules, SeccompAction::Allow, action, arch)
             .and_then(BpfProgram::try_from)
