@@ -319,6 +319,23 @@ fn an_isolated_plugin_cannot_write_outside_its_scratch_folder_connect_or_spawn()
     assert_eq!(again, tau);
 }
 
+/// The scratch folder (the host's working folder) is the one place an isolated plugin may
+/// write: a 7-byte file is written, read back whole and removed.
+#[test]
+fn an_isolated_plugin_may_write_in_its_scratch_folder() {
+    let (_dir, reg) = registry(&["broken-escaping"]);
+    let mut r = reg
+        .new_regulator_placed("fixture.regulator.scratch", &json!({}), Isolation::Process)
+        .unwrap();
+    let mut tau = [9.0; 3];
+    r.step(&regulator_input(1.0, 0.0), &mut tau).unwrap();
+    assert_eq!(
+        tau,
+        [0.0, 7.0, 0.0],
+        "[write errno, bytes read, remove errno]"
+    );
+}
+
 /// Replacing the host process with another program is not an error the plugin may handle:
 /// seccomp kills the host (SIGSYS), a fault of the slot like any crash.
 #[test]
