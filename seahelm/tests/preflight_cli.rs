@@ -293,7 +293,6 @@ fn a_plugin_fault_for_a_plugin_the_chain_does_not_run_is_refused_at_the_fault() 
     assert_eq!(status, Some(0), "{first}");
 }
 
-
 // Every input is bounded: a value, a file or a count that passes the parser cannot make a
 // command allocate without limit, run without end or block.
 
