@@ -11,18 +11,12 @@ use super::{Cli, Status};
 use crate::mission::MissionError;
 use crate::run::{check, load, plugins, Ready};
 use crate::vehicle::Vehicle;
-use std::path::{Path, PathBuf};
+use std::path::Path;
 
 #[derive(Debug, clap::Args)]
 pub struct Args {
-    /// The mission file.
-    pub mission: PathBuf,
-    /// Vehicle file to use instead of the one the mission names.
-    #[arg(long, value_name = "FILE")]
-    pub vehicle: Option<PathBuf>,
-    /// Extra folder holding `<name>.yaml` vehicle files, searched first (repeatable).
-    #[arg(long = "vehicle-dir", value_name = "DIR")]
-    pub vehicle_dirs: Vec<PathBuf>,
+    #[command(flatten)]
+    pub files: super::MissionFiles,
 }
 
 pub fn run(cli: &Cli, args: &Args) -> Status {
@@ -30,11 +24,14 @@ pub fn run(cli: &Cli, args: &Args) -> Status {
     // that does not match its pin is refused before any of its code runs); guidance-mode
     // planes come from the plugins' own self-description. A registry error is itself a
     // configuration error.
-    let (mission, vehicle) = match load(&args.mission, args.vehicle.as_deref(), &args.vehicle_dirs)
-    {
+    let (mission, vehicle) = match load(
+        &args.files.mission,
+        args.files.vehicle.as_deref(),
+        &args.files.vehicle_dirs,
+    ) {
         Ok(loaded) => loaded,
         Err(errors) => {
-            print_errors(&args.mission, &errors);
+            print_errors(&args.files.mission, &errors);
             return Status::BadInput;
         }
     };
@@ -49,12 +46,12 @@ pub fn run(cli: &Cli, args: &Args) -> Status {
         Ok(Ready { mission, vehicle }) => {
             let vpath = vehicle.path.clone().unwrap_or_default();
             for w in unguarded_slots(&vehicle, &mission.plan) {
-                eprintln!("{}: warning: {w}", args.mission.display());
+                eprintln!("{}: warning: {w}", args.files.mission.display());
             }
             let placed = crate::run::build::placements(&vehicle, &mission.plan, &registry);
             super::print_stdout(&format!(
                 "{}: mission {} on {} is ready: {} behaviours, {} health checks, every plugin constructed",
-                args.mission.display(),
+                args.files.mission.display(),
                 mission.spec.name,
                 shown(&vpath).display(),
                 mission.plan.behaviours().len(),
@@ -76,7 +73,7 @@ pub fn run(cli: &Cli, args: &Args) -> Status {
             Status::Success
         }
         Err(errors) => {
-            print_errors(&args.mission, &errors);
+            print_errors(&args.files.mission, &errors);
             Status::BadInput
         }
     }

@@ -57,6 +57,32 @@ pub enum Command {
     Reference(reference::Args),
 }
 
+/// The mission and the vehicle it flies, as `run`, `check` and `sim` take them. For `sim`, the
+/// mission's vehicle and its `simulation:` section are what is simulated.
+#[derive(Debug, clap::Args)]
+pub struct MissionFiles {
+    /// The mission file.
+    pub mission: PathBuf,
+    /// Vehicle file to use instead of the one the mission names.
+    #[arg(long, value_name = "FILE")]
+    pub vehicle: Option<PathBuf>,
+    /// Extra folder holding `<name>.yaml` vehicle files, searched first (repeatable).
+    #[arg(long = "vehicle-dir", value_name = "DIR")]
+    pub vehicle_dirs: Vec<PathBuf>,
+}
+
+/// Whether each `(option, seconds)` is a number of seconds in (0, 3600]; the first that is not
+/// is reported on stderr.
+pub fn durations_ok(options: &[(&str, f64)]) -> bool {
+    for &(name, v) in options {
+        if !(v.is_finite() && v > 0.0 && v <= 3600.0) {
+            eprintln!("error: {name} must be a number of seconds in (0, 3600], not {v}");
+            return false;
+        }
+    }
+    true
+}
+
 /// Process exit status, as documented in the README.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
 pub enum Status {

@@ -35,14 +35,8 @@ fn catch_interrupts() {
 
 #[derive(Debug, clap::Args)]
 pub struct Args {
-    /// The mission file.
-    pub mission: PathBuf,
-    /// Vehicle file to use instead of the one the mission names.
-    #[arg(long, value_name = "FILE")]
-    pub vehicle: Option<PathBuf>,
-    /// Extra folder holding `<name>.yaml` vehicle files, searched first (repeatable).
-    #[arg(long = "vehicle-dir", value_name = "DIR")]
-    pub vehicle_dirs: Vec<PathBuf>,
+    #[command(flatten)]
+    pub files: super::MissionFiles,
     /// Folder for telemetry.mcap, telemetry.csv and summary.json (created if missing).
     #[arg(long, value_name = "DIR")]
     pub out: Option<PathBuf>,
@@ -84,9 +78,9 @@ pub fn run(cli: &Cli, args: &Args) -> Status {
         return Status::BadInput;
     }
     let opts = RunOptions {
-        mission: args.mission.clone(),
-        vehicle: args.vehicle.clone(),
-        vehicle_dirs: args.vehicle_dirs.clone(),
+        mission: args.files.mission.clone(),
+        vehicle: args.files.vehicle.clone(),
+        vehicle_dirs: args.files.vehicle_dirs.clone(),
         out: args.out.clone(),
         seed: args.seed,
         plugin_path: cli.plugin_path.clone(),
@@ -96,14 +90,11 @@ pub fn run(cli: &Cli, args: &Args) -> Status {
         simulated: args.connect.is_none() || args.lockstep,
         interrupt: Some(&INTERRUPTED),
     };
-    for (name, v) in [
+    if !super::durations_ok(&[
         ("--startup-timeout", args.startup_timeout_s),
         ("--link-timeout", args.link_timeout_s),
-    ] {
-        if !(v.is_finite() && v > 0.0 && v <= 3600.0) {
-            eprintln!("error: {name} must be a number of seconds in (0, 3600], not {v}");
-            return Status::BadInput;
-        }
+    ]) {
+        return Status::BadInput;
     }
     catch_interrupts();
     let result = match &args.connect {
@@ -155,11 +146,11 @@ pub fn run(cli: &Cli, args: &Args) -> Status {
         }
         Err(RunError::Preflight(errors)) => {
             // Exactly what `seahelm check` prints for the same files.
-            super::check::print_errors(&args.mission, &errors);
+            super::check::print_errors(&args.files.mission, &errors);
             Status::BadInput
         }
         Err(RunError::Mission(e)) => {
-            super::check::print_errors(&args.mission, &[e]);
+            super::check::print_errors(&args.files.mission, &[e]);
             Status::BadInput
         }
         Err(e) => {

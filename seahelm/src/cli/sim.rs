@@ -8,18 +8,11 @@
 
 use super::{Cli, Status};
 use crate::link::{serve, Serve, ServeError, Served};
-use std::path::PathBuf;
 
 #[derive(Debug, clap::Args)]
 pub struct Args {
-    /// The mission file: its vehicle and its `simulation:` section are simulated.
-    pub mission: PathBuf,
-    /// Vehicle file to use instead of the one the mission names.
-    #[arg(long, value_name = "FILE")]
-    pub vehicle: Option<PathBuf>,
-    /// Extra folder holding `<name>.yaml` vehicle files, searched first (repeatable).
-    #[arg(long = "vehicle-dir", value_name = "DIR")]
-    pub vehicle_dirs: Vec<PathBuf>,
+    #[command(flatten)]
+    pub files: super::MissionFiles,
     /// Endpoint to listen on, tcp/HOST:PORT.
     #[arg(long, value_name = "ENDPOINT")]
     pub listen: String,
@@ -38,23 +31,23 @@ pub struct Args {
 }
 
 pub fn run(_cli: &Cli, args: &Args) -> Status {
-    for (name, v) in [
+    if !super::durations_ok(&[
         ("--startup-timeout", args.startup_timeout_s),
         ("--command-timeout", args.command_timeout_s),
-    ] {
-        if !(v.is_finite() && v > 0.0 && v <= 3600.0) {
-            eprintln!("error: {name} must be a number of seconds in (0, 3600], not {v}");
+    ]) {
+        return Status::BadInput;
+    }
+    let (mission, vehicle) = match crate::run::load(
+        &args.files.mission,
+        args.files.vehicle.as_deref(),
+        &args.files.vehicle_dirs,
+    ) {
+        Ok(mv) => mv,
+        Err(errors) => {
+            super::check::print_errors(&args.files.mission, &errors);
             return Status::BadInput;
         }
-    }
-    let (mission, vehicle) =
-        match crate::run::load(&args.mission, args.vehicle.as_deref(), &args.vehicle_dirs) {
-            Ok(mv) => mv,
-            Err(errors) => {
-                super::check::print_errors(&args.mission, &errors);
-                return Status::BadInput;
-            }
-        };
+    };
     let opts = Serve {
         endpoint: args.listen.clone(),
         lockstep: args.lockstep,
@@ -65,7 +58,7 @@ pub fn run(_cli: &Cli, args: &Args) -> Status {
     match serve(&mission, &vehicle, &opts, &mut |line| eprintln!("{line}")) {
         Ok(Served::ExecutiveLeft { .. } | Served::TimeLimit { .. }) => Status::Success,
         Err(ServeError::Mission(e)) => {
-            super::check::print_errors(&args.mission, &[e]);
+            super::check::print_errors(&args.files.mission, &[e]);
             Status::BadInput
         }
         Err(e) => {
