@@ -273,6 +273,30 @@ fn a_link_that_cannot_start_is_bad_input() {
     let (status, err) = finish(sim(TUTORIAL, &ep, &[]), Duration::from_secs(30));
     assert_eq!(status.code(), Some(2), "{err}");
     assert!(err.contains("cannot start"), "{err}");
+    // A vehicle that answers but not as the mission's vehicle: the pre-dive check waits for a
+    // valid reading on every topic the mission relies on, and names those that had none.
+    let ep = endpoint();
+    let ah1 = root().join("vehicles/ah1.yaml");
+    let other = sim(TUTORIAL, &ep, &["--vehicle", ah1.to_str().unwrap()]);
+    let out = seahelm()
+        .args([
+            "-q",
+            "run",
+            TUTORIAL,
+            "--connect",
+            &ep,
+            "--startup-timeout",
+            "3",
+        ])
+        .output()
+        .unwrap();
+    let _ = finish(other, Duration::from_secs(30));
+    assert_eq!(out.status.code(), Some(2));
+    let err = String::from_utf8_lossy(&out.stderr);
+    assert!(
+        err.contains("pre-dive check") && err.contains("/seahelm/effectors/state"),
+        "{err}"
+    );
     // No executive.
     let ep = endpoint();
     let (status, err) = finish(
