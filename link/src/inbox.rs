@@ -5,7 +5,7 @@
 //! The inbox keeps, per sensor, the newest reading that arrived since the last tick, in
 //! arrival order. The DVL and the INS are each two messages paired by `header.stamp`: the
 //! twist before the range, the odometry before the fix; the second completes the reading. A
-//! message that cannot become a reading is dropped and counted by [`Drop`] kind: it never
+//! message that cannot become a reading is dropped and counted by [`Refusal`] kind: it never
 //! reaches the navigation.
 
 use crate::msg::{self, Clock, Float64MultiArray, NavSatFix, Odometry, TwistWithCovarianceStamped};
@@ -18,7 +18,7 @@ use seahelm_vehicle_io::Truth;
 
 /// Why a message was dropped.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Hash)]
-pub enum Drop {
+pub enum Refusal {
     /// Not a valid CDR payload of the topic's type (truncated, malformed, wrong type).
     Malformed,
     /// No `rmw_zenoh` attachment, or one of the wrong size.
@@ -36,27 +36,27 @@ pub enum Drop {
     OutOfOrder,
 }
 
-impl Drop {
-    pub const ALL: [Drop; 7] = [
-        Drop::Malformed,
-        Drop::Attachment,
-        Drop::Invalid,
-        Drop::Future,
-        Drop::Past,
-        Drop::SecondPublisher,
-        Drop::OutOfOrder,
+impl Refusal {
+    pub const ALL: [Refusal; 7] = [
+        Refusal::Malformed,
+        Refusal::Attachment,
+        Refusal::Invalid,
+        Refusal::Future,
+        Refusal::Past,
+        Refusal::SecondPublisher,
+        Refusal::OutOfOrder,
     ];
 
     /// Stable snake_case name, as in `summary.json`.
     pub fn name(self) -> &'static str {
         match self {
-            Drop::Malformed => "malformed",
-            Drop::Attachment => "bad_attachment",
-            Drop::Invalid => "invalid",
-            Drop::Future => "stamp_in_future",
-            Drop::Past => "stamp_too_old",
-            Drop::SecondPublisher => "second_publisher",
-            Drop::OutOfOrder => "out_of_order",
+            Refusal::Malformed => "malformed",
+            Refusal::Attachment => "bad_attachment",
+            Refusal::Invalid => "invalid",
+            Refusal::Future => "stamp_in_future",
+            Refusal::Past => "stamp_too_old",
+            Refusal::SecondPublisher => "second_publisher",
+            Refusal::OutOfOrder => "out_of_order",
         }
     }
 }
@@ -89,7 +89,7 @@ pub struct Inbox {
     clock_s: Option<f64>,
     publishers: [Option<(Gid, i64)>; TOPICS],
     received: u64,
-    dropped: [u64; Drop::ALL.len()],
+    dropped: [u64; Refusal::ALL.len()],
     /// Drops not yet reported by [`Inbox::new_drops`].
     unreported: u8,
 }
@@ -107,7 +107,7 @@ impl Inbox {
             clock_s: None,
             publishers: [None; TOPICS],
             received: 0,
-            dropped: [0; Drop::ALL.len()],
+            dropped: [0; Refusal::ALL.len()],
             unreported: 0,
         }
     }
@@ -116,7 +116,7 @@ impl Inbox {
     pub fn receive(&mut self, topic: Topic, payload: &[u8], attachment: Option<&[u8]>, t_s: f64) {
         self.received += 1;
         if let Err(d) = self.take(topic, payload, attachment, t_s) {
-            let i = Drop::ALL.iter().position(|&x| x == d).unwrap_or(0);
+            let i = Refusal::ALL.iter().position(|&x| x == d).unwrap_or(0);
             if self.dropped[i] == 0 {
                 self.unreported |= 1 << i;
             }
@@ -130,28 +130,28 @@ impl Inbox {
         payload: &[u8],
         attachment: Option<&[u8]>,
         t_s: f64,
-    ) -> Result<(), Drop> {
-        let a = Attachment::decode(attachment.ok_or(Drop::Attachment)?)
-            .map_err(|_| Drop::Attachment)?;
+    ) -> Result<(), Refusal> {
+        let a = Attachment::decode(attachment.ok_or(Refusal::Attachment)?)
+            .map_err(|_| Refusal::Attachment)?;
         let slot = &mut self.publishers[index(topic)];
         match slot {
-            Some((gid, _)) if *gid != a.gid => return Err(Drop::SecondPublisher),
-            Some((_, seq)) if a.sequence_number <= *seq => return Err(Drop::OutOfOrder),
+            Some((gid, _)) if *gid != a.gid => return Err(Refusal::SecondPublisher),
+            Some((_, seq)) if a.sequence_number <= *seq => return Err(Refusal::OutOfOrder),
             _ => {}
         }
         let e = self.epoch;
         let stamp_ok = |time_s: f64| {
             if time_s > t_s + FUTURE_S {
-                Err(Drop::Future)
+                Err(Refusal::Future)
             } else if time_s < t_s - PAST_S {
-                Err(Drop::Past)
+                Err(Refusal::Past)
             } else {
                 Ok(())
             }
         };
-        let bad = |_| Drop::Invalid;
-        fn decode<M: msg::Message>(p: &[u8]) -> Result<M, Drop> {
-            msg::decode(p).map_err(|_| Drop::Malformed)
+        let bad = |_| Refusal::Invalid;
+        fn decode<M: msg::Message>(p: &[u8]) -> Result<M, Refusal> {
+            msg::decode(p).map_err(|_| Refusal::Malformed)
         }
         match topic {
             Topic::Depth => {
@@ -192,7 +192,7 @@ impl Inbox {
                     .filter(|o| o.header.stamp == fix.header.stamp)
                 else {
                     // A fix without its odometry is half a solution.
-                    return Err(Drop::Invalid);
+                    return Err(Refusal::Invalid);
                 };
                 let r = readings::ins_reading(&odometry, &fix, &e).map_err(bad)?;
                 stamp_ok(r.time_s)?;
@@ -225,9 +225,9 @@ impl Inbox {
             }
             Topic::Truth => {
                 let m: Float64MultiArray = decode(payload)?;
-                self.truth = Some(truth::truth_from(&m).map_err(|_| Drop::Invalid)?);
+                self.truth = Some(truth::truth_from(&m).map_err(|_| Refusal::Invalid)?);
             }
-            Topic::EffectorCommand => return Err(Drop::Malformed),
+            Topic::EffectorCommand => return Err(Refusal::Malformed),
         }
         *slot = Some((a.gid, a.sequence_number));
         Ok(())
@@ -280,14 +280,17 @@ impl Inbox {
     }
 
     /// Samples dropped, by kind.
-    pub fn dropped(&self) -> impl Iterator<Item = (Drop, u64)> + '_ {
-        Drop::ALL.iter().copied().zip(self.dropped.iter().copied())
+    pub fn dropped(&self) -> impl Iterator<Item = (Refusal, u64)> + '_ {
+        Refusal::ALL
+            .iter()
+            .copied()
+            .zip(self.dropped.iter().copied())
     }
 
     /// The kinds of drop seen for the first time since the last call (to log each kind once).
-    pub fn new_drops(&mut self) -> impl Iterator<Item = Drop> {
+    pub fn new_drops(&mut self) -> impl Iterator<Item = Refusal> {
         let bits = std::mem::take(&mut self.unreported);
-        Drop::ALL
+        Refusal::ALL
             .into_iter()
             .enumerate()
             .filter(move |(i, _)| bits & (1 << i) != 0)

@@ -193,10 +193,7 @@ pub fn serve(
     }
     let n = vehicle.effectors.len();
     let mut v = SimulatedVehicle::new(sim, CONTROL_PERIOD_S / PHYSICS_STEPS as f64);
-    let command_timeout = duration(opts.command_timeout_s);
-    let mut commands = [0.0; seahelm_link::readings::MAX_EFFECTORS];
-    let mut last_command = Instant::now();
-    let mut zeroed = false;
+    let mut failsafe = Failsafe::new(duration(opts.command_timeout_s));
     let started = Instant::now();
     let mut k: u64 = 0;
     loop {
@@ -220,14 +217,7 @@ pub fn serve(
                     // A command for another tick: not this tick's.
                     Some(_) => continue,
                     None if link.executive_left() => break None,
-                    None if !zeroed && last_command.elapsed() > command_timeout => {
-                        say(format!(
-                            "sim: no command for {:.1} s at t = {t:.1} s: actuators zeroed",
-                            last_command.elapsed().as_secs_f64()
-                        ));
-                        zeroed = true;
-                    }
-                    None => {}
+                    None => failsafe.watch(t, say),
                 }
             }
         } else {
@@ -236,14 +226,7 @@ pub fn serve(
             link.latest_command()
         };
         match got {
-            Some(c) => {
-                commands = c.values;
-                last_command = Instant::now();
-                if zeroed {
-                    say(format!("sim: commands again at t = {t:.1} s"));
-                    zeroed = false;
-                }
-            }
+            Some(c) => failsafe.command(c.values, t, say),
             None if link.executive_left() => {
                 v.actuate(t, &[0.0; seahelm_link::readings::MAX_EFFECTORS][..n])
                     .map_err(|e| ServeError::Publish(e.to_string()))?;
@@ -252,24 +235,67 @@ pub fn serve(
                 ));
                 return Ok(Served::ExecutiveLeft { t_s: t });
             }
-            None if !zeroed && last_command.elapsed() > command_timeout => {
-                say(format!(
-                    "sim: no command for {:.1} s at t = {t:.1} s: actuators zeroed",
-                    last_command.elapsed().as_secs_f64()
-                ));
-                zeroed = true;
-                commands = [0.0; seahelm_link::readings::MAX_EFFECTORS];
-            }
-            None => {}
+            None => failsafe.watch(t, say),
         }
-        let applied = if zeroed {
-            [0.0; seahelm_link::readings::MAX_EFFECTORS]
-        } else {
-            commands
-        };
+        let applied = failsafe.applied();
         v.actuate(t, &applied[..n])
             .and_then(|()| v.advance(t + CONTROL_PERIOD_S))
             .map_err(|e| ServeError::Publish(e.to_string()))?;
         k += 1;
+    }
+}
+
+/// The vehicle side's failsafe: the commands in force, or zero on every actuator once no
+/// command has come for its timeout (wall-clock time), said once on stderr each way.
+struct Failsafe {
+    commands: [f64; seahelm_link::readings::MAX_EFFECTORS],
+    last: Instant,
+    timeout: Duration,
+    zeroed: bool,
+}
+
+impl Failsafe {
+    fn new(timeout: Duration) -> Self {
+        Self {
+            commands: [0.0; seahelm_link::readings::MAX_EFFECTORS],
+            last: Instant::now(),
+            timeout,
+            zeroed: false,
+        }
+    }
+
+    /// A command arrived for the tick at mission time `t`, s.
+    fn command(
+        &mut self,
+        values: [f64; seahelm_link::readings::MAX_EFFECTORS],
+        t: f64,
+        say: &mut dyn FnMut(String),
+    ) {
+        self.commands = values;
+        self.last = Instant::now();
+        if self.zeroed {
+            say(format!("sim: commands again at t = {t:.1} s"));
+            self.zeroed = false;
+        }
+    }
+
+    /// No command yet at mission time `t`, s: zeroes the actuators once the timeout is over.
+    fn watch(&mut self, t: f64, say: &mut dyn FnMut(String)) {
+        if !self.zeroed && self.last.elapsed() > self.timeout {
+            say(format!(
+                "sim: no command for {:.1} s at t = {t:.1} s: actuators zeroed",
+                self.last.elapsed().as_secs_f64()
+            ));
+            self.zeroed = true;
+        }
+    }
+
+    /// What the actuators are given this tick.
+    fn applied(&self) -> [f64; seahelm_link::readings::MAX_EFFECTORS] {
+        if self.zeroed {
+            [0.0; seahelm_link::readings::MAX_EFFECTORS]
+        } else {
+            self.commands
+        }
     }
 }

@@ -177,7 +177,7 @@ impl VehicleIo for LinkedVehicle {
     }
 
     fn actuate(&mut self, t_s: f64, commands: &[f64]) -> Result<(), VehicleIoError> {
-        let epoch = self.inbox_epoch();
+        let epoch = self.inbox.epoch();
         let m = readings::joint_state(&self.effectors, commands, t_s, &epoch)
             .map_err(|e| VehicleIoError::Refused(e.to_string()))?;
         self.command
@@ -232,10 +232,6 @@ impl VehicleIo for LinkedVehicle {
 }
 
 impl LinkedVehicle {
-    fn inbox_epoch(&self) -> Epoch {
-        self.inbox.epoch()
-    }
-
     /// Takes what arrives until the vehicle's `/clock` reaches `t_s`; everything the vehicle
     /// published for that tick came before it.
     fn await_clock(&mut self, t_s: f64) -> Result<(), VehicleIoError> {

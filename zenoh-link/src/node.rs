@@ -221,7 +221,6 @@ impl Node {
             publisher,
             gid: Gid::of_token(&token),
             sequence: 0,
-            bytes: Vec::new(),
         })
     }
 
@@ -266,22 +265,18 @@ pub(crate) struct Publisher {
     publisher: zenoh::pubsub::Publisher<'static>,
     gid: Gid,
     sequence: i64,
-    bytes: Vec<u8>,
 }
 
 impl Publisher {
     /// Publishes one message.
     pub fn put<M: seahelm_link::msg::Message>(&mut self, m: &M) -> Result<(), String> {
-        self.bytes.clear();
-        seahelm_link::msg::encode(m, &mut self.bytes);
-        let bytes = std::mem::take(&mut self.bytes);
-        let r = self.put_bytes(&bytes);
-        self.bytes = bytes;
-        r
+        let mut bytes = Vec::new();
+        seahelm_link::msg::encode(m, &mut bytes);
+        self.put_bytes(bytes)
     }
 
-    /// Publishes one CDR payload.
-    pub fn put_bytes(&mut self, payload: &[u8]) -> Result<(), String> {
+    /// Publishes one CDR payload; zenoh takes the buffer without copying it.
+    pub fn put_bytes(&mut self, payload: Vec<u8>) -> Result<(), String> {
         self.sequence += 1;
         let now = SystemTime::now()
             .duration_since(UNIX_EPOCH)
@@ -293,7 +288,7 @@ impl Publisher {
         }
         .encode();
         self.publisher
-            .put(payload.to_vec())
+            .put(payload)
             .attachment(attachment.to_vec())
             .wait()
             .map_err(|e| e.to_string())

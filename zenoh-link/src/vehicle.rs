@@ -144,7 +144,7 @@ impl VehicleEndpoint {
     pub fn publish(&mut self, r: &SensorReadings, truth: Option<&Truth>) -> Result<(), String> {
         for (topic, bytes) in outbox(r, truth, &self.effectors, &self.epoch) {
             if let Some(p) = self.publishers.get_mut(&topic) {
-                p.put_bytes(&bytes)?;
+                p.put_bytes(bytes)?;
             }
         }
         Ok(())
