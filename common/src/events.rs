@@ -214,8 +214,9 @@ pub enum Event {
     /// `detour_completed`: the detour ended; the interrupted behaviour resumes (or, when
     /// skipped, the next one starts).
     DetourCompleted { end: DetourEnd },
-    /// `events_dropped`: `count` older events were lost because the queue was full when
-    /// they came; reported ahead of the oldest event still queued.
+    /// `events_dropped`: `count` events were lost because their log was full when they came.
+    /// The helm's queue loses its oldest events and reports ahead of the oldest still queued;
+    /// the chain's per-tick log loses the last events of a tick and reports after them.
     EventsDropped { count: u64 },
     // ---- navigation (Sec. 4.1)
     /// `nav_source`: the source of the solution changed.
@@ -445,7 +446,7 @@ impl fmt::Display for Detail<'_> {
             ),
             Event::DetourCompleted { .. } => Ok(()),
             Event::EventsDropped { count } => {
-                write!(f, "{count} older events lost: the event queue was full")
+                write!(f, "{count} events lost: the event log was full")
             }
             Event::NavSourceChanged { from, to } => {
                 write!(f, "{} → {}", nav_source_name(from), nav_source_name(to))
@@ -570,6 +571,8 @@ pub struct EventLog {
     events: Vec<TimedEvent>,
     capacity: usize,
     dropped: u64,
+    /// Of `dropped`, how many [`EventLog::take_drop_report`] has reported.
+    reported: u64,
 }
 
 impl EventLog {
@@ -578,6 +581,7 @@ impl EventLog {
             events: Vec::with_capacity(capacity),
             capacity,
             dropped: 0,
+            reported: 0,
         }
     }
 
@@ -603,6 +607,14 @@ impl EventLog {
     pub fn dropped(&self) -> u64 {
         self.dropped
     }
+
+    /// An [`Event::EventsDropped`] at mission time `t`, s, when events were dropped since the
+    /// last report. Never allocates.
+    pub fn take_drop_report(&mut self, t: f64) -> Option<TimedEvent> {
+        let count = self.dropped - self.reported;
+        self.reported = self.dropped;
+        (count > 0).then(|| Event::EventsDropped { count }.at(t))
+    }
 }
 
 #[cfg(test)]
@@ -617,6 +629,11 @@ mod tests {
         }
         assert_eq!(log.drain().count(), 2);
         assert_eq!(log.dropped(), 3);
+        assert_eq!(
+            log.take_drop_report(4.0),
+            Some(Event::EventsDropped { count: 3 }.at(4.0))
+        );
+        assert_eq!(log.take_drop_report(5.0), None, "reported once");
         log.push(9.0, Event::MissionCompleted);
         assert_eq!(log.drain().next().map(|e| e.t), Some(9.0));
     }

@@ -467,6 +467,9 @@ impl Flight {
         for e in self.chain.events.drain() {
             on_event(e);
         }
+        if let Some(e) = self.chain.events.take_drop_report(t) {
+            on_event(e);
+        }
         self.fdi.commanded(&cout.commands);
         if let Err(e) = self.vehicle.actuate(t, &cout.commands[..self.n]) {
             return self.vehicle_lost(t, e, on_event);
