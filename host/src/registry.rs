@@ -497,6 +497,7 @@ fn spawn_host(
         id,
         params,
         deadline: isolate::call_deadline(isolate::CALL_TIME_BUDGET),
+        layers: isolate::sandbox::Layers::All,
     })
 }
 

@@ -402,6 +402,7 @@ fn the_host_reports_its_sandbox_fully_enforced() {
         id: "fixture.regulator.pd",
         params: "{}",
         deadline: std::time::Duration::from_millis(200),
+        layers: seahelm::host::isolate::sandbox::Layers::All,
     })
     .unwrap();
     let s = host.sandbox();
@@ -410,4 +411,82 @@ fn the_host_reports_its_sandbox_fully_enforced() {
         s.to_string(),
         "no_new_privs enforced, seccomp enforced, Landlock enforced"
     );
+}
+
+/// Spawns the forging fixture's host with `layers`, steps it once and returns what the
+/// executive believes of the sandbox, the kernel's view of the host after the plugin's
+/// forging, and the plugin's report of its forging.
+fn forged(
+    layers: seahelm::host::isolate::sandbox::Layers,
+) -> (
+    seahelm::host::isolate::sandbox::SandboxStatus,
+    seahelm::host::isolate::witness::KernelView,
+    [f64; 3],
+) {
+    use seahelm::host::isolate::proxy::{spawn, Spawn};
+    use seahelm::host::CheckedRegulator;
+    use seahelm_plugin_api::abi_stable::sabi_trait::TD_Opaque;
+    let so = common::fixture("broken-forging");
+    let exe = common::seahelm_bin();
+    let host = spawn(&Spawn {
+        program: &exe,
+        file: &so,
+        kind: seahelm_plugin_api::PluginKind::Regulator,
+        id: "fixture.regulator.forging",
+        params: "{}",
+        deadline: std::time::Duration::from_millis(200),
+        layers,
+    })
+    .unwrap();
+    let (sandbox, pid) = (host.sandbox(), host.pid());
+    let status = host.status();
+    let mut reg = CheckedRegulator::isolated(
+        "fixture.regulator.forging",
+        seahelm_plugin_api::traits::RegulatorFfi_TO::from_value(host, TD_Opaque),
+        status,
+    );
+    let mut out = [0.0; 3];
+    reg.step(&regulator_input(1.0, 0.0), &mut out).unwrap();
+    let kernel = seahelm::host::isolate::witness::KernelView::of(pid).expect("the host still runs");
+    (sandbox, kernel, out)
+}
+
+/// A plugin whose constructor forges every sign of a sandbox it can reach — no_new_privs and
+/// three allow-all seccomp filters of its own (so the kernel's view looks like a sandboxed
+/// host's), and the "everything enforced" word written into the shared page — cannot make
+/// the executive believe in a sandbox the host did not enter.
+#[test]
+fn a_plugin_that_forges_its_sandbox_report_is_not_believed() {
+    use seahelm::host::isolate::sandbox::{Layers, SandboxStatus};
+    let (sandbox, kernel, report) = forged(Layers::None);
+    // The forging worked: no_new_privs set, three filters in, the page written ...
+    assert_eq!(report, [1.0, 3.0, 1.0]);
+    assert!(kernel.no_new_privs && kernel.seccomp_mode == 2 && kernel.seccomp_filters >= 3);
+    // ... and the executive still knows that nothing was enforced by the host.
+    assert_eq!(sandbox, SandboxStatus::NONE, "{sandbox}");
+    assert_eq!(
+        sandbox.to_string(),
+        "no_new_privs not enforced, seccomp not enforced, Landlock not enforced"
+    );
+}
+
+/// A host without its seccomp filter is reported without it, although the plugin installed
+/// three filters of its own; with every layer (as in flight) the same plugin is reported
+/// fully sandboxed.
+#[test]
+fn the_sandbox_report_names_exactly_the_layers_the_host_entered() {
+    use seahelm::host::isolate::sandbox::{Landlock, Layers, SandboxStatus};
+    let (sandbox, _, report) = forged(Layers::NoSeccomp);
+    assert_eq!(report[1], 3.0, "the plugin installed its filters");
+    assert_eq!(
+        sandbox,
+        SandboxStatus {
+            no_new_privs: true,
+            seccomp: false,
+            landlock: Landlock::Full
+        },
+        "{sandbox}"
+    );
+    let (sandbox, _, _) = forged(Layers::All);
+    assert!(sandbox.is_complete(), "{sandbox}");
 }

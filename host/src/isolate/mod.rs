@@ -8,7 +8,9 @@
 //! - [`serve`]: the host process (`seahelm __plugin-host ...`);
 //! - [`sandbox`]: the restrictions the host takes on before any of the plugin's code runs;
 //! - [`logpipe`]: the plugin's log lines back to the executive;
-//! - [`status`]: why a host is gone, read by the checked wrapper as a typed fault.
+//! - [`status`]: why a host is gone, read by the checked wrapper as a typed fault;
+//! - [`witness`]: what the executive establishes about the host's sandbox, from evidence the
+//!   plugin cannot forge.
 
 pub mod logpipe;
 pub mod proxy;
@@ -16,6 +18,7 @@ pub mod sandbox;
 pub mod serve;
 pub mod shm;
 pub mod status;
+pub mod witness;
 
 pub use proxy::{Isolated, SUBCOMMAND};
 pub use status::{signal_name, HostStatus};

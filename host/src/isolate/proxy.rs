@@ -9,9 +9,10 @@
 //! is restarted.
 
 use super::logpipe;
-use super::sandbox::SandboxStatus;
+use super::sandbox::{Layers, SandboxStatus};
 use super::shm::{self, state, Mapping, Op, Shared, OUTCOME_ERROR};
 use super::status::HostStatus;
+use super::witness;
 use abi_stable::std_types::RResult::{self, RErr, ROk};
 use seahelm_plugin_api::traits::{
     AllocatorFfi, AvoidanceFfi, EffectorFfi, GuidanceFfi, RegulatorFfi,
@@ -60,6 +61,8 @@ pub struct Spawn<'a> {
     /// Parameters as JSON text, already validated.
     pub params: &'a str,
     pub deadline: Duration,
+    /// The sandbox's layers: [`Layers::All`] for every flight.
+    pub layers: Layers,
 }
 
 fn internal(message: String) -> PluginError {
@@ -93,11 +96,17 @@ pub fn spawn(s: &Spawn<'_>) -> Result<Isolated, PluginError> {
     let io = |what: &str, e: std::io::Error| internal(format!("plugin host: {what}: {e}"));
     let (memfd, map) = Mapping::create().map_err(|e| io("shared memory", e))?;
     let (log_r, log_w) = pipe().map_err(|e| io("log pipe", e))?;
+    let (status_r, status_w) = pipe().map_err(|e| io("status pipe", e))?;
+    // SAFETY: fcntl on a descriptor we own: reading the report must never block.
+    unsafe {
+        let fl = libc::fcntl(status_r.as_raw_fd(), libc::F_GETFL);
+        libc::fcntl(status_r.as_raw_fd(), libc::F_SETFL, fl | libc::O_NONBLOCK);
+    }
     let scratch = tempfile::Builder::new()
         .prefix("seahelm-plugin-")
         .tempdir()
         .map_err(|e| io("scratch folder", e))?;
-    let (shm_fd, log_fd) = (memfd.as_raw_fd(), log_w.as_raw_fd());
+    let (shm_fd, log_fd, status_fd) = (memfd.as_raw_fd(), log_w.as_raw_fd(), status_w.as_raw_fd());
     // SAFETY: getpid has no preconditions.
     let parent = unsafe { libc::getpid() };
     let mut cmd = Command::new(s.program);
@@ -108,7 +117,9 @@ pub fn spawn(s: &Spawn<'_>) -> Result<Isolated, PluginError> {
         .arg(s.params)
         .arg(shm_fd.to_string())
         .arg(log_fd.to_string())
+        .arg(status_fd.to_string())
         .arg(scratch.path())
+        .arg(s.layers.as_arg())
         .current_dir(scratch.path())
         .env_remove("RUST_LOG")
         // A plugin's panic prints through its own std; a symbolised backtrace would take
@@ -131,13 +142,17 @@ pub fn spawn(s: &Spawn<'_>) -> Result<Isolated, PluginError> {
                 libc::_exit(1);
             }
             clear_cloexec(shm_fd)?;
-            clear_cloexec(log_fd)
+            clear_cloexec(log_fd)?;
+            clear_cloexec(status_fd)
         });
     }
     let child = cmd
         .spawn()
         .map_err(|e| io(&format!("cannot start {}", s.program.display()), e))?;
     drop(log_w);
+    // Once this end is closed, only the host holds a write end of the status pipe, and it
+    // closes it before the plugin is mapped.
+    drop(status_w);
     drop(memfd);
     let mut host = Isolated {
         id: Arc::from(s.id),
@@ -155,8 +170,14 @@ pub fn spawn(s: &Spawn<'_>) -> Result<Isolated, PluginError> {
     logpipe::drain(&log_r);
     logpipe::forward(log_r, s.id);
     ready?;
-    // SAFETY: the host wrote the word before publishing READY and never writes it again.
-    host.sandbox = SandboxStatus::from_word(unsafe { (*host.map.shared()).sandbox });
+    let report = witness::read_pipe(&status_r);
+    if report.tampered {
+        tracing::warn!(
+            plugin = s.id,
+            "something besides the plugin host wrote into its sandbox status pipe"
+        );
+    }
+    host.sandbox = witness::establish(report, witness::KernelView::of(host.child.id()));
     if host.sandbox.is_complete() {
         tracing::debug!(plugin = s.id, sandbox = %host.sandbox, "plugin host sandboxed");
     } else {
@@ -170,9 +191,16 @@ pub fn spawn(s: &Spawn<'_>) -> Result<Isolated, PluginError> {
 }
 
 impl Isolated {
-    /// What the host's sandbox enforces, as the host reported it.
+    /// What the host's sandbox enforces: what the host reported through its status pipe
+    /// before the plugin was mapped, confirmed by the kernel's `/proc/PID/status` of the
+    /// host ([`witness`]). Nothing the plugin writes can raise it.
     pub fn sandbox(&self) -> SandboxStatus {
         self.sandbox
+    }
+
+    /// The host process's id.
+    pub fn pid(&self) -> u32 {
+        self.child.id()
     }
 
     /// The status the checked wrapper reads.

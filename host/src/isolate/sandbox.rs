@@ -41,7 +41,39 @@ pub enum Landlock {
     Full = 2,
 }
 
-/// What the host's sandbox enforces, as reported back to the executive in the shared page.
+/// Which layers a host takes on. Flights always take [`Layers::All`]; the others exist only
+/// for the library's callers that measure what a layer costs (the `isolated_call` bench) or
+/// test that the executive's view of the sandbox cannot be forged. No command-line option
+/// or vehicle key selects them.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum Layers {
+    /// no_new_privs, Landlock and seccomp.
+    All,
+    /// no_new_privs and Landlock, no seccomp filter.
+    NoSeccomp,
+    /// Nothing: the host runs with the executive's rights.
+    None,
+}
+
+impl Layers {
+    /// The word on the host's command line.
+    pub fn as_arg(self) -> &'static str {
+        match self {
+            Layers::All => "all",
+            Layers::NoSeccomp => "no-seccomp",
+            Layers::None => "none",
+        }
+    }
+
+    pub fn from_arg(s: &str) -> Option<Layers> {
+        [Layers::All, Layers::NoSeccomp, Layers::None]
+            .into_iter()
+            .find(|l| l.as_arg() == s)
+    }
+}
+
+/// What the host's sandbox enforces, as the executive established it (see
+/// [`super::proxy::Isolated::sandbox`]).
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
 pub struct SandboxStatus {
     pub no_new_privs: bool,
@@ -57,7 +89,7 @@ impl SandboxStatus {
         landlock: Landlock::NotEnforced,
     };
 
-    /// The word written into the shared page: bit 0 no_new_privs, bit 1 seccomp, bits 2–3
+    /// The word the host sends through its status pipe: bit 0 no_new_privs, bit 1 seccomp, bits 2–3
     /// the Landlock level, bit 31 set once the sandbox was entered.
     pub fn to_word(self) -> u32 {
         (1 << 31)
@@ -118,9 +150,17 @@ const READ_FILES: &[&str] = &[
     "/dev/urandom",
 ];
 
-/// Enters the sandbox: no_new_privs, then Landlock, then seccomp. What could not be applied
-/// is logged as a warning through the log pipe; the host serves either way.
-pub fn enter(scratch: &Path) -> SandboxStatus {
+/// The number of seccomp filters [`enter`] installs (`Seccomp_filters:` in
+/// `/proc/PID/status` is at least this once they are in place).
+pub const SECCOMP_FILTERS: u32 = 3;
+
+/// Enters the sandbox: no_new_privs, then Landlock, then seccomp (those of `layers`). What
+/// could not be applied is logged as a warning through the log pipe; the host serves either
+/// way.
+pub fn enter(scratch: &Path, layers: Layers) -> SandboxStatus {
+    if layers == Layers::None {
+        return SandboxStatus::NONE;
+    }
     let warn = |what: &str| {
         super::serve::host_log(
             seahelm_plugin_api::LogLevel::Warn,
@@ -152,9 +192,10 @@ pub fn enter(scratch: &Path) -> SandboxStatus {
             }
         ));
     }
-    let seccomp = match seccomp() {
-        Ok(()) => true,
-        Err(e) => {
+    let seccomp = match (layers == Layers::All).then(seccomp) {
+        None => false,
+        Some(Ok(())) => true,
+        Some(Err(e)) => {
             warn(&format!("seccomp filter not installed: {e}"));
             false
         }
@@ -332,7 +373,7 @@ mod tests {
     #[test]
     fn the_filters_compile_for_this_machine() {
         let f = filters().unwrap();
-        assert_eq!(f.len(), 3);
+        assert_eq!(f.len(), SECCOMP_FILTERS as usize);
         assert!(f.iter().all(|p| !p.is_empty()));
     }
 }

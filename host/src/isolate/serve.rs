@@ -1,10 +1,13 @@
-//! The plugin host process: `seahelm __plugin-host FILE KIND ID PARAMS SHM_FD LOG_FD SCRATCH`.
+//! The plugin host process:
+//! `seahelm __plugin-host FILE KIND ID PARAMS SHM_FD LOG_FD STATUS_FD SCRATCH LAYERS`.
 //!
 //! Verifies FILE with the executive's own checks (every check of [`LoadedModule::load`] runs
 //! here), enters the sandbox ([`super::sandbox`]), loads the verified bytes, constructs plugin
 //! ID of KIND with PARAMS (JSON text the executive has validated), then serves calls posted in
 //! the shared page until the executive kills it. SCRATCH is the one folder the host may
-//! write to. A load or construction error is written into the page and the process exits 0.
+//! write to; STATUS_FD is the pipe that carries what the sandbox enforced, written and
+//! closed before the plugin is mapped ([`super::witness`]); LAYERS is
+//! [`super::sandbox::Layers::as_arg`]. A load or construction error is written into the page and the process exits 0.
 
 use super::logpipe;
 use super::shm::{self, state, Mapping, Op, Shared, OUTCOME_ERROR, OUTCOME_OK};
@@ -86,20 +89,21 @@ unsafe fn write_error(sh: *mut Shared, error: &PluginError) {
 pub fn main(args: &[OsString]) -> ! {
     let usage = || -> ! {
         eprintln!(
-            "{} is started by the executive only: FILE KIND ID PARAMS SHM_FD LOG_FD SCRATCH",
+            "{} is started by the executive only: FILE KIND ID PARAMS SHM_FD LOG_FD STATUS_FD SCRATCH LAYERS",
             super::SUBCOMMAND
         );
         std::process::exit(2)
     };
-    if args.len() != 7 {
+    if args.len() != 9 {
         usage();
     }
     let text = |i: usize| args[i].to_str().unwrap_or_else(|| usage());
     let fd = |i: usize| text(i).parse::<i32>().unwrap_or_else(|_| usage());
     let file = std::path::PathBuf::from(&args[0]);
     let (kind, id, params) = (text(1), text(2), text(3));
-    let (shm_fd, log_fd) = (fd(4), fd(5));
-    let scratch = std::path::PathBuf::from(&args[6]);
+    let (shm_fd, log_fd, status_fd) = (fd(4), fd(5), fd(6));
+    let scratch = std::path::PathBuf::from(&args[7]);
+    let layers = super::sandbox::Layers::from_arg(text(8)).unwrap_or_else(|| usage());
 
     // SAFETY: fcntl on an inherited descriptor; a failure leaves it blocking, which only
     // matters if the pipe fills.
@@ -125,9 +129,26 @@ pub fn main(args: &[OsString]) -> ! {
     // afterwards is the sealed memfd, so the sandbox needs no access to the file itself.
     let verified = crate::library::verify(&file).unwrap_or_else(|e| load_error(e));
     // Before the dynamic loader maps the file: its initialisers are its first code.
-    let sandbox = super::sandbox::enter(&scratch);
-    // SAFETY: the host's turn on the page until READY or FAILED is published.
-    unsafe { (*map.shared()).sandbox = sandbox.to_word() };
+    let sandbox = super::sandbox::enter(&scratch, layers);
+    // The report leaves through a channel the plugin never sees: written and closed before
+    // its first instruction runs.
+    let word = sandbox.to_word().to_le_bytes();
+    // SAFETY: a valid 4-byte buffer; the descriptor is ours and closed right after.
+    let sent = unsafe { libc::write(status_fd, word.as_ptr().cast(), word.len()) };
+    // SAFETY: as above.
+    unsafe { libc::close(status_fd) };
+    if sent != word.len() as isize {
+        fail(
+            &map,
+            &PluginError::new(
+                ErrorKind::Internal,
+                format!(
+                    "plugin host: cannot report its sandbox: {}",
+                    std::io::Error::last_os_error()
+                ),
+            ),
+        );
+    }
     let module = LoadedModule::load_verified(verified, Layout::ByVersion, Isolation::Process)
         .unwrap_or_else(|e| load_error(e));
     let built = match kind {

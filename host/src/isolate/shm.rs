@@ -136,9 +136,6 @@ pub struct Shared {
     pub error: [u8; ERROR_CAPACITY],
     /// `propose`'s "has a path".
     pub flag: u32,
-    /// What the host's sandbox enforces ([`super::sandbox::SandboxStatus::to_word`]),
-    /// written before READY is published.
-    pub sandbox: u32,
     pub input: Input,
     pub output: Output,
 }
@@ -273,7 +270,11 @@ pub fn publish(word: &AtomicU32, sleeping: &AtomicU32, value: u32) {
     }
 }
 
-/// Waits until `word` differs from `old`: spins `spins` times, then sleeps on the futex for
+/// Polls between two `sched_yield` calls while spinning (about a microsecond).
+pub const YIELD_EVERY: u32 = 256;
+
+/// Waits until `word` differs from `old`: spins `spins` times (yielding the core every
+/// [`YIELD_EVERY`] polls), then sleeps on the futex for
 /// at most `slice` (announcing it in `sleeping`). Returns the new value, or `None` if it
 /// still holds `old` after the slice (the caller checks on the other side and calls again).
 pub fn await_change(
@@ -283,12 +284,19 @@ pub fn await_change(
     spins: u32,
     slice: Duration,
 ) -> Option<u32> {
-    for _ in 0..spins {
+    for i in 0..spins {
         let v = word.load(Ordering::Acquire);
         if v != old {
             return Some(v);
         }
-        std::hint::spin_loop();
+        if i % YIELD_EVERY == YIELD_EVERY - 1 {
+            // The other side may be waiting for this very core (two processes, few cores,
+            // a loaded machine): let it run rather than spin out the time slice.
+            // SAFETY: no preconditions.
+            unsafe { libc::sched_yield() };
+        } else {
+            std::hint::spin_loop();
+        }
     }
     sleeping.store(1, Ordering::SeqCst);
     let v = word.load(Ordering::SeqCst);

@@ -1,0 +1,212 @@
+//! The cost of one isolated plugin call (docs/PERFORMANCE.md, "Isolated plugin calls"): the
+//! standard plugins' guidance step (`seahelm.guidance.track_following`) and regulator step
+//! (`seahelm.regulator.velocity_pid`), each
+//!
+//! - `in_process`: through the `.so` in the executive, with the fault wrapper;
+//! - `isolated`: through a plugin host process, sandboxed as in flight (no_new_privs,
+//!   Landlock, seccomp);
+//! - `isolated_no_seccomp`: the same host without its seccomp filter, which is the only layer
+//!   with a cost per system call (Landlock is checked when a file is opened);
+//!
+//! once as criterion's estimate and once as a distribution: 100,000 calls each timed on
+//! their own, printed as p50/p99/p99.9/max (the figures the time budget is stated in).
+//!
+//! Run after `cargo build --release -p seahelm -p seahelm-guidance -p seahelm-control`:
+//! `cargo bench -p seahelm --bench isolated_call`.
+
+use criterion::{criterion_group, criterion_main, Criterion};
+use seahelm::host::isolate::proxy::{spawn, Spawn};
+use seahelm::host::isolate::sandbox::Layers;
+use seahelm::host::isolate::{call_deadline, CALL_TIME_BUDGET};
+use seahelm::host::{CheckedGuidance, CheckedRegulator, Registry, SearchPath};
+use seahelm_plugin_api::abi_stable::sabi_trait::TD_Opaque;
+use seahelm_plugin_api::abi_stable::std_types::ROption;
+use seahelm_plugin_api::traits::{GuidanceFfi_TO, RegulatorFfi_TO};
+use seahelm_plugin_api::*;
+use std::hint::black_box;
+use std::path::Path;
+use std::time::Instant;
+
+const GUIDANCE: &str = "seahelm.guidance.track_following";
+const REGULATOR: &str = "seahelm.regulator.velocity_pid";
+const SAMPLES: usize = 100_000;
+const PACED: usize = 2_000;
+
+/// A vehicle 5 m starboard of a 1 km northbound track, 5 m above its target depth.
+fn guidance_input() -> GuidanceInput {
+    let mut nav = NavState::AT_ORIGIN;
+    nav.position_ned_m = [200.0, 5.0, 95.0];
+    nav.euler_rad = [0.01, -0.05, 0.1];
+    nav.velocity_body_mps = [1.1, 0.02, 0.01];
+    let mut goal = Goal::IDLE;
+    goal.destination_ne_m = [1000.0, 0.0];
+    goal.target_depth_m = 100.0;
+    goal.cruise_speed_mps = 1.1;
+    goal.heading_rad = ROption::RSome(0.5);
+    GuidanceInput {
+        nav,
+        goal,
+        constraints: Constraints::DEFAULT,
+        dt_s: 0.1,
+    }
+}
+
+fn regulator_input() -> RegulatorInput {
+    let mut setpoints = Setpoints::INACTIVE;
+    setpoints.linear = [
+        Setpoint::active(1.5),
+        Setpoint::active(0.0),
+        Setpoint::active(0.1),
+    ];
+    let mut nav = NavState::AT_ORIGIN;
+    nav.velocity_body_mps = [1.2, 0.05, 0.0];
+    RegulatorInput {
+        nav,
+        setpoints,
+        dt_s: 0.1,
+    }
+}
+
+/// p50, p99, p99.9 and max of `SAMPLES` calls of `call`, each timed on its own, in µs.
+fn distribution(name: &str, mut call: impl FnMut()) {
+    for _ in 0..10_000 {
+        call();
+    }
+    let mut ns: Vec<u64> = (0..SAMPLES)
+        .map(|_| {
+            let t0 = Instant::now();
+            call();
+            t0.elapsed().as_nanos() as u64
+        })
+        .collect();
+    ns.sort_unstable();
+    let at = |q: f64| ns[((ns.len() as f64 * q) as usize).min(ns.len() - 1)] as f64 / 1000.0;
+    println!(
+        "{name}: p50 {:.2} µs, p99 {:.2} µs, p99.9 {:.2} µs, max {:.1} µs ({SAMPLES} calls)",
+        at(0.5),
+        at(0.99),
+        at(0.999),
+        at(1.0)
+    );
+}
+
+/// The same, for calls 1 ms apart (`paced` samples): the host has gone to sleep on its futex
+/// before each call, as it has between two ticks of a flight, so each call pays a wake-up.
+fn paced(name: &str, samples: usize, mut call: impl FnMut()) {
+    let mut ns: Vec<u64> = (0..samples)
+        .map(|_| {
+            std::thread::sleep(std::time::Duration::from_millis(1));
+            let t0 = Instant::now();
+            call();
+            t0.elapsed().as_nanos() as u64
+        })
+        .collect();
+    ns.sort_unstable();
+    let at = |q: f64| ns[((ns.len() as f64 * q) as usize).min(ns.len() - 1)] as f64 / 1000.0;
+    println!(
+        "{name} (1 ms apart): p50 {:.2} µs, p99 {:.2} µs, max {:.1} µs ({samples} calls)",
+        at(0.5),
+        at(0.99),
+        at(1.0)
+    );
+}
+
+fn host(
+    r: &Registry,
+    program: &Path,
+    id: &str,
+    kind: PluginKind,
+    layers: Layers,
+) -> seahelm::host::isolate::Isolated {
+    let file = &r.get(id).expect("a standard plugin").file;
+    let h = spawn(&Spawn {
+        program,
+        file,
+        kind,
+        id,
+        params: "{}",
+        deadline: call_deadline(CALL_TIME_BUDGET),
+        layers,
+    })
+    .expect("the host starts");
+    println!("{id} ({}): {}", layers.as_arg(), h.sandbox());
+    h
+}
+
+fn bench(c: &mut Criterion) {
+    let exe = Path::new(env!("CARGO_BIN_EXE_seahelm"));
+    let r = Registry::load(&SearchPath::from_parts(&[], None, Some(exe))).expect("plugins");
+    let params = serde_json::json!({});
+
+    let gi = guidance_input();
+    let mut g = c.benchmark_group("isolated_call/guidance_step");
+    let mut guidance: Vec<(&str, CheckedGuidance)> = vec![(
+        "in_process",
+        r.new_guidance(GUIDANCE, &params).expect("constructs"),
+    )];
+    for (name, layers) in [
+        ("isolated", Layers::All),
+        ("isolated_no_seccomp", Layers::NoSeccomp),
+    ] {
+        let h = host(&r, exe, GUIDANCE, PluginKind::Guidance, layers);
+        let status = h.status();
+        let b = GuidanceFfi_TO::from_value(h, TD_Opaque);
+        guidance.push((name, CheckedGuidance::isolated(GUIDANCE, b, status)));
+    }
+    for (name, p) in &mut guidance {
+        let mut out = PlaneOutput::INACTIVE;
+        distribution(&format!("guidance_step/{name}"), || {
+            p.step(black_box(&gi), &mut out).expect("steps");
+        });
+        paced(&format!("guidance_step/{name}"), PACED, || {
+            p.step(black_box(&gi), &mut out).expect("steps");
+        });
+        g.bench_function(*name, |b| {
+            b.iter(|| {
+                p.step(black_box(&gi), &mut out).expect("steps");
+                black_box(&out);
+            })
+        });
+    }
+    g.finish();
+
+    let ri = regulator_input();
+    let mut g = c.benchmark_group("isolated_call/regulator_step");
+    let mut regulators: Vec<(&str, CheckedRegulator)> = vec![(
+        "in_process",
+        r.new_regulator(REGULATOR, &params).expect("constructs"),
+    )];
+    for (name, layers) in [
+        ("isolated", Layers::All),
+        ("isolated_no_seccomp", Layers::NoSeccomp),
+    ] {
+        let h = host(&r, exe, REGULATOR, PluginKind::Regulator, layers);
+        let status = h.status();
+        let b = RegulatorFfi_TO::from_value(h, TD_Opaque);
+        regulators.push((name, CheckedRegulator::isolated(REGULATOR, b, status)));
+    }
+    for (name, p) in &mut regulators {
+        let mut out = [0.0; 3];
+        distribution(&format!("regulator_step/{name}"), || {
+            p.step(black_box(&ri), &mut out).expect("steps");
+        });
+        paced(&format!("regulator_step/{name}"), PACED, || {
+            p.step(black_box(&ri), &mut out).expect("steps");
+        });
+        g.bench_function(*name, |b| {
+            b.iter(|| {
+                p.step(black_box(&ri), &mut out).expect("steps");
+                black_box(&out);
+            })
+        });
+    }
+    g.finish();
+}
+
+criterion_group! {
+    name = benches;
+    config = Criterion::default().warm_up_time(std::time::Duration::from_secs(1))
+        .measurement_time(std::time::Duration::from_secs(3));
+    targets = bench
+}
+criterion_main!(benches);
