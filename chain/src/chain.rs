@@ -9,6 +9,7 @@
 
 use super::slot::{Slot, SlotState};
 use seahelm_common::events::{EventLog, EventNames, Instance, SlotId};
+use seahelm_host::isolate::{HostStatus, TimeWatch};
 use seahelm_host::{
     CheckedAllocator, CheckedAvoidance, CheckedEffector, CheckedGuidance, CheckedRegulator,
 };
@@ -153,6 +154,47 @@ impl Chain {
             add(&e.model.role, e.model.primary_id());
         }
         out
+    }
+
+    /// Every isolated plugin instance (primaries and fallbacks) as `(role, plugin id, its
+    /// host's status and time watch)`, in chain order.
+    pub fn isolated(&self) -> Vec<(&str, &str, &HostStatus)> {
+        let p = &self.parts;
+        let mut out = Vec::new();
+        fn add<'a, B>(
+            out: &mut Vec<(&'a str, &'a str, &'a HostStatus)>,
+            slot: &'a Slot<B>,
+            host: impl Fn(&'a B) -> Option<&'a HostStatus>,
+        ) {
+            for (id, b) in slot.instances() {
+                if let Some(h) = host(b) {
+                    out.push((slot.role.as_str(), id, h));
+                }
+            }
+        }
+        for s in p.reactive.iter().chain(&p.deliberative) {
+            add(&mut out, s, CheckedAvoidance::host);
+        }
+        for s in &p.modes {
+            add(&mut out, s, CheckedGuidance::host);
+        }
+        add(&mut out, &p.velocity, CheckedRegulator::host);
+        add(&mut out, &p.orientation, CheckedRegulator::host);
+        add(&mut out, &p.allocator, CheckedAllocator::host);
+        for e in &p.effectors {
+            add(&mut out, &e.model, CheckedEffector::host);
+        }
+        out
+    }
+
+    /// Sets the time watch of every isolated call of the chain: its rule, and the limit of
+    /// [`seahelm_host::isolate::OVERRUN_FACTOR`] × the call's time budget
+    /// (docs/PLUGIN_API.md, "The tick watch").
+    pub fn watch_time(&self, rule: TimeWatch) {
+        let limit = seahelm_host::isolate::CALL_TIME_BUDGET * seahelm_host::isolate::OVERRUN_FACTOR;
+        for (_, _, h) in self.isolated() {
+            h.watch(rule, limit);
+        }
     }
 
     /// The slot `id` names, as the names of its events.

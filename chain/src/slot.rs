@@ -72,6 +72,12 @@ impl<B> Slot<B> {
         self.faults_from_s = self.faults_from_s.min(t_s);
     }
 
+    /// Every instance of the slot with its plugin id: the primary, then the fallback.
+    pub fn instances(&self) -> impl Iterator<Item = (&str, &B)> {
+        std::iter::once((&*self.primary_id, &self.primary))
+            .chain(self.fallback.iter().map(|(id, b)| (id.as_str(), b)))
+    }
+
     /// Id of the configured (primary) plugin.
     pub fn primary_id(&self) -> &str {
         &self.primary_id

@@ -695,6 +695,7 @@ pub fn fly(
         let records = stats.dropped;
         events.push(flight.record(&Event::TelemetryDropped { records }.at(t)));
     }
+    report_overruns(flight.chain());
     let summary = RunSummary {
         mission: mission.spec.name.clone(),
         vehicle: vehicle.spec.name.clone(),
@@ -721,6 +722,31 @@ pub fn fly(
         write_summary(dir.path(), &summary)?;
     }
     Ok(summary)
+}
+
+/// Warns of every isolated plugin call that took longer than its time limit. Under the
+/// reporting time watch (every run but a real-time flight) an overrun is not a fault and no
+/// event, so that events and telemetry stay a function of the mission, the vehicle and the
+/// seed; the log is where the machine's timing goes (docs/PLUGIN_API.md, "The tick watch").
+fn report_overruns(chain: &Chain) {
+    for (role, id, host) in chain.isolated() {
+        let (count, longest) = host.overruns();
+        if count > 0 {
+            let (rule, limit) = host.watched();
+            tracing::warn!(
+                slot = role,
+                plugin = id,
+                "{count} isolated call(s) took longer than their {} µs limit (longest {} µs){}",
+                limit.as_micros(),
+                longest.as_micros(),
+                if rule == seahelm_host::isolate::TimeWatch::Report {
+                    "; not a fault in this run, whose events must not depend on the machine's load"
+                } else {
+                    ""
+                }
+            );
+        }
+    }
 }
 
 /// Sends an event to telemetry (when recording) and keeps it for the summary.

@@ -37,6 +37,9 @@ pub enum FaultCause {
     Exited { code: i32 },
     /// The isolated call did not answer within its deadline; the host process was killed.
     DeadlineMissed { deadline_ms: u32 },
+    /// The isolated call answered, but took longer than its time limit under an enforcing
+    /// time watch (a real-time flight); the host process was killed.
+    Overrun { took_us: u32, limit_us: u32 },
 }
 
 impl FaultCause {
@@ -106,6 +109,10 @@ impl std::fmt::Display for Reason<'_> {
                 f,
                 "no answer from {call} within its {deadline_ms} ms deadline; plugin host process killed"
             ),
+            FaultCause::Overrun { took_us, limit_us } => write!(
+                f,
+                "{call} took {took_us} µs, over its {limit_us} µs limit; plugin host process killed"
+            ),
         }
     }
 }
@@ -125,7 +132,8 @@ impl std::fmt::Display for Fault {
             FaultCause::Injected
             | FaultCause::Crashed { .. }
             | FaultCause::Exited { .. }
-            | FaultCause::DeadlineMissed { .. } => {
+            | FaultCause::DeadlineMissed { .. }
+            | FaultCause::Overrun { .. } => {
                 write!(f, "plugin `{id}` faulted: {}", self.reason())
             }
         }
@@ -165,6 +173,11 @@ macro_rules! checked {
                     inner,
                     host: Some(host),
                 }
+            }
+
+            /// For an isolated instance: its host's status and time watch.
+            pub fn host(&self) -> Option<&crate::isolate::HostStatus> {
+                self.host.as_deref()
             }
 
             /// Where this instance runs.

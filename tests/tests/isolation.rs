@@ -490,3 +490,100 @@ fn the_sandbox_report_names_exactly_the_layers_the_host_entered() {
     let (sandbox, _, _) = forged(Layers::All);
     assert!(sandbox.is_complete(), "{sandbox}");
 }
+
+fn slow_input() -> seahelm_plugin_api::AvoidanceInput {
+    seahelm_plugin_api::AvoidanceInput {
+        nav: NavState::AT_ORIGIN,
+        goal: Goal {
+            destination_ne_m: [120.0, -40.0],
+            target_depth_m: 15.0,
+            cruise_speed_mps: 1.5,
+            ..Goal::IDLE
+        },
+        constraints: Constraints::DEFAULT,
+    }
+}
+
+fn blank_avoidance() -> seahelm_plugin_api::AvoidanceOutput {
+    seahelm_plugin_api::AvoidanceOutput {
+        goal: Goal::IDLE,
+        constraints: Constraints::DEFAULT,
+        status: seahelm_plugin_api::AvoidanceStatus::Clear,
+    }
+}
+
+/// The slow fixture busy-waits 2 ms per call, twice the 1 ms limit (20 × the 50 µs budget).
+/// Under the reporting watch, every run's rule but a real-time flight's, its calls answer
+/// (the same answers as ever: the run stays a function of its inputs) and every one is
+/// counted as an overrun.
+#[test]
+fn an_isolated_overrun_is_counted_but_not_a_fault_under_the_reporting_watch() {
+    use seahelm::host::isolate::TimeWatch;
+    let (_dir, reg) = registry(&["broken-slow"]);
+    let mut a = reg
+        .new_avoidance_placed("fixture.avoidance.slow", &json!({}), Isolation::Process)
+        .unwrap();
+    let host = a.host().expect("isolated");
+    assert_eq!(
+        host.watched(),
+        (TimeWatch::Report, std::time::Duration::from_millis(1))
+    );
+    let input = slow_input();
+    for _ in 0..3 {
+        let mut out = blank_avoidance();
+        a.react(&input, &mut out).unwrap();
+        assert_eq!(out.goal, input.goal);
+    }
+    let (count, longest) = a.host().unwrap().overruns();
+    assert_eq!(count, 3);
+    assert!(
+        longest >= std::time::Duration::from_millis(2),
+        "{longest:?}"
+    );
+}
+
+/// Under the enforcing watch (a real-time flight's), the first overrun is a fault of the
+/// slot, handled like a missed deadline: the host is killed, the fallback answers the same
+/// call, and the event names the call, its time and its limit.
+#[test]
+fn an_isolated_overrun_is_a_fault_under_the_enforcing_watch_and_the_fallback_answers() {
+    use seahelm::host::isolate::TimeWatch;
+    let (_dir, reg) = registry(&["broken-slow"]);
+    let id = "fixture.avoidance.slow";
+    let primary = reg
+        .new_avoidance_placed(id, &json!({}), Isolation::Process)
+        .unwrap();
+    primary
+        .host()
+        .unwrap()
+        .watch(TimeWatch::Enforce, std::time::Duration::from_millis(1));
+    // The same plugin in-process stands in as the fallback: its calls are not watched.
+    let fallback = reg
+        .new_avoidance_placed(id, &json!({}), Isolation::InProcess)
+        .unwrap();
+    let slot_id = SlotId::Reactive(0);
+    let mut slot =
+        Slot::new(slot_id, "avoidance.reactive", id, primary).with_fallback(id, fallback);
+    let mut events = EventLog::with_capacity(8);
+    let input = slow_input();
+    let mut out = blank_avoidance();
+    let got = slot.call(0.1, &mut events, |a| a.react(&input, &mut out));
+    assert!(got.is_some(), "the fallback answers the same call");
+    assert_eq!(out.goal, input.goal);
+    let f = slot.last_fault().expect("the overrun is a fault");
+    match f.cause {
+        FaultCause::Overrun { took_us, limit_us } => {
+            assert_eq!(limit_us, 1000);
+            assert!(took_us >= 2000, "{took_us}");
+        }
+        ref other => panic!("not an overrun: {other:?}"),
+    }
+    let ev: Vec<_> = events.drain().collect();
+    assert_eq!(ev, [Event::PluginFault { slot: slot_id }.at(0.1)], "{ev:?}");
+    let text = ev[0].event.detail(&slot);
+    assert!(
+        text.starts_with("avoidance.reactive: `fixture.avoidance.slow` faulted (react took ")
+            && text.contains(" µs, over its 1000 µs limit; plugin host process killed)"),
+        "{text}"
+    );
+}

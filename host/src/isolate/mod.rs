@@ -21,7 +21,7 @@ pub mod status;
 pub mod witness;
 
 pub use proxy::{Isolated, SUBCOMMAND};
-pub use status::{signal_name, HostStatus};
+pub use status::{signal_name, HostStatus, TimeWatch, OVERRUN_FACTOR};
 
 use std::path::{Path, PathBuf};
 use std::time::Duration;

@@ -299,6 +299,15 @@ impl Isolated {
                 return Err(self.lost());
             }
         }
+        if self.status.timed(start.elapsed()) {
+            // An overrun under an enforcing watch: a fault like a missed deadline.
+            let _ = self.child.kill();
+            let _ = self.child.wait();
+            return Err(internal(format!(
+                "the plugin host process of `{}` overran its time limit",
+                self.id
+            )));
+        }
         debug_assert_eq!(self.map.words().response.0.load(Ordering::Acquire), seq);
         // SAFETY: the host published the response after writing it.
         if unsafe { (*sh).outcome } == OUTCOME_ERROR {

@@ -1,25 +1,113 @@
 //! What became of a plugin host process, shared between its proxy (which finds out) and the
-//! checked wrapper on the tick path (which turns it into a typed [`FaultCause`]).
+//! checked wrapper on the tick path (which turns it into a typed [`FaultCause`]), and the
+//! watch on the time of its calls ([`TimeWatch`]).
 
 use crate::fault::FaultCause;
-use std::sync::atomic::{AtomicU64, Ordering};
+use std::sync::atomic::{AtomicU32, AtomicU64, Ordering};
+use std::time::Duration;
 
 const ALIVE: u64 = 0;
 const CRASHED: u64 = 1;
 const EXITED: u64 = 2;
 const DEADLINE: u64 = 3;
+const OVERRUN: u64 = 4;
 
-/// Lock-free, allocation-free: a tag and a value in one word.
-#[derive(Debug, Default)]
-pub struct HostStatus(AtomicU64);
+/// What an isolated call that takes longer than its time limit is
+/// (docs/PLUGIN_API.md, "The tick watch").
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum TimeWatch {
+    /// Counted and reported, not a fault: the default, and the rule of every simulated or
+    /// lockstep run, whose events and telemetry must not depend on the machine's load.
+    Report,
+    /// A fault of the slot, like a missed deadline (the host is killed, the fallback
+    /// answers the same call): the rule of a real-time flight.
+    Enforce,
+}
+
+/// How many time budgets an isolated call may take before the watch takes note of it.
+pub const OVERRUN_FACTOR: u32 = 20;
+
+/// Lock-free, allocation-free: a tag and a value in one word, and the time watch's
+/// settings and counts.
+#[derive(Debug)]
+pub struct HostStatus {
+    state: AtomicU64,
+    enforce: AtomicU32,
+    limit_ns: AtomicU64,
+    overruns: AtomicU32,
+    longest_ns: AtomicU64,
+}
+
+impl Default for HostStatus {
+    fn default() -> HostStatus {
+        HostStatus::new()
+    }
+}
 
 impl HostStatus {
+    /// A live host, watched with [`TimeWatch::Report`] and a limit of [`OVERRUN_FACTOR`] ×
+    /// [`super::CALL_TIME_BUDGET`].
     pub fn new() -> HostStatus {
-        HostStatus(AtomicU64::new(ALIVE))
+        HostStatus {
+            state: AtomicU64::new(ALIVE),
+            enforce: AtomicU32::new(0),
+            limit_ns: AtomicU64::new((super::CALL_TIME_BUDGET * OVERRUN_FACTOR).as_nanos() as u64),
+            overruns: AtomicU32::new(0),
+            longest_ns: AtomicU64::new(0),
+        }
+    }
+
+    /// Sets what an overrun is, and the time limit of one call.
+    pub fn watch(&self, rule: TimeWatch, limit: Duration) {
+        self.enforce
+            .store(u32::from(rule == TimeWatch::Enforce), Ordering::Relaxed);
+        self.limit_ns.store(
+            limit.as_nanos().min(u64::MAX as u128) as u64,
+            Ordering::Relaxed,
+        );
+    }
+
+    /// The watch's rule and limit.
+    pub fn watched(&self) -> (TimeWatch, Duration) {
+        let rule = if self.enforce.load(Ordering::Relaxed) != 0 {
+            TimeWatch::Enforce
+        } else {
+            TimeWatch::Report
+        };
+        (
+            rule,
+            Duration::from_nanos(self.limit_ns.load(Ordering::Relaxed)),
+        )
+    }
+
+    /// Called by the proxy with the time of every answered call; `true` if the call is a
+    /// fault (an overrun under [`TimeWatch::Enforce`], recorded as this host's cause).
+    #[inline]
+    pub fn timed(&self, took: Duration) -> bool {
+        let ns = took.as_nanos().min(u64::MAX as u128) as u64;
+        if ns <= self.limit_ns.load(Ordering::Relaxed) {
+            return false;
+        }
+        self.overruns.fetch_add(1, Ordering::Relaxed);
+        self.longest_ns.fetch_max(ns, Ordering::Relaxed);
+        if self.enforce.load(Ordering::Relaxed) == 0 {
+            return false;
+        }
+        let us = u32::try_from(ns / 1000).unwrap_or(u32::MAX);
+        self.set(OVERRUN, us);
+        true
+    }
+
+    /// Calls that took longer than the limit, and the longest of them.
+    pub fn overruns(&self) -> (u32, Duration) {
+        (
+            self.overruns.load(Ordering::Relaxed),
+            Duration::from_nanos(self.longest_ns.load(Ordering::Relaxed)),
+        )
     }
 
     fn set(&self, tag: u64, value: u32) {
-        let _ = self.0.compare_exchange(
+        let _ = self.state.compare_exchange(
             ALIVE,
             (tag << 32) | u64::from(value),
             Ordering::SeqCst,
@@ -44,7 +132,7 @@ impl HostStatus {
 
     /// `None` while the host is alive and answering.
     pub fn cause(&self) -> Option<FaultCause> {
-        let v = self.0.load(Ordering::SeqCst);
+        let v = self.state.load(Ordering::SeqCst);
         let value = (v & 0xffff_ffff) as u32;
         match v >> 32 {
             CRASHED => Some(FaultCause::Crashed {
@@ -52,6 +140,11 @@ impl HostStatus {
             }),
             EXITED => Some(FaultCause::Exited { code: value as i32 }),
             DEADLINE => Some(FaultCause::DeadlineMissed { deadline_ms: value }),
+            OVERRUN => Some(FaultCause::Overrun {
+                took_us: value,
+                limit_us: u32::try_from(self.limit_ns.load(Ordering::Relaxed) / 1000)
+                    .unwrap_or(u32::MAX),
+            }),
             _ => None,
         }
     }
@@ -94,5 +187,30 @@ mod tests {
         let e = HostStatus::new();
         e.exited(3);
         assert_eq!(e.cause(), Some(FaultCause::Exited { code: 3 }));
+    }
+
+    #[test]
+    fn an_overrun_is_counted_always_and_a_fault_only_when_enforced() {
+        let s = HostStatus::new();
+        assert_eq!(s.watched(), (TimeWatch::Report, Duration::from_millis(1)));
+        assert!(
+            !s.timed(Duration::from_micros(1000)),
+            "at the limit is not over it"
+        );
+        assert!(!s.timed(Duration::from_micros(2500)));
+        assert!(!s.timed(Duration::from_micros(1500)));
+        assert_eq!(s.overruns(), (2, Duration::from_micros(2500)));
+        assert_eq!(s.cause(), None);
+        s.watch(TimeWatch::Enforce, Duration::from_micros(300));
+        assert!(!s.timed(Duration::from_micros(299)));
+        assert!(s.timed(Duration::from_micros(450)));
+        assert_eq!(
+            s.cause(),
+            Some(FaultCause::Overrun {
+                took_us: 450,
+                limit_us: 300
+            })
+        );
+        assert_eq!(s.overruns().0, 3);
     }
 }
