@@ -58,6 +58,9 @@ pub struct Registry {
     modules: Vec<LoadedModule>,
     entries: BTreeMap<String, Entry>,
     host: HostServices,
+    /// Where every plugin runs unless its slot says otherwise, overriding the catalogue's
+    /// rule ([`Registry::place_every_plugin`]).
+    placement: Option<Isolation>,
 }
 
 /// What the loader is told before it opens any file.
@@ -109,6 +112,7 @@ impl Registry {
             modules: Vec::new(),
             entries: BTreeMap::new(),
             host: host_services(),
+            placement: None,
         }
     }
 
@@ -287,10 +291,20 @@ impl Registry {
     /// catalogue (files in the install's own folders), in a host process for every other
     /// file. An unknown id is reported by the constructor, so it gets `Process` here.
     pub fn default_placement(&self, id: &str) -> Isolation {
+        if let Some(p) = self.placement {
+            return p;
+        }
         match self.entries.get(id) {
             Some(e) if e.standard => Isolation::InProcess,
             _ => Isolation::Process,
         }
+    }
+
+    /// Makes `placement` the default of every plugin, the standard catalogue's included (a
+    /// slot's own `isolation` still wins): to fly or measure a vehicle with every plugin
+    /// isolated, or every one in-process.
+    pub fn place_every_plugin(&mut self, placement: Isolation) {
+        self.placement = Some(placement);
     }
 
     /// The loaded files, in load order.
