@@ -170,6 +170,7 @@ pub const CHECKS: &[CheckSpec] = &[
     parent("unique_ids", Applies::File, "no id exported twice by the file, and none clashing with a plugin installed beside the executable (the standard catalogue)"),
     parent("self_description", Applies::All, "id syntax, semantic version, a valid draft-07 parameter schema whose defaults satisfy it"),
     check("constructs_with_defaults", Applies::All, 1, "the plugin constructs from `{}`", every_kind!(common::constructs_with_defaults)),
+    check("survives_isolation", Applies::All, 1, "constructed and swept in a sandboxed plugin host process, as a third party's plugin flies: no crash, no forbidden system call, outputs bit-identical to in-process", every_kind!(common::survives_isolation)),
     check("no_tick_syscalls", Applies::All, 1, "no write (stdout and stderr included), file, socket, sleep, blocking lock or spawn in tick-path calls", every_kind!(common::no_tick_syscalls)),
     check("time_budget", Applies::All, 2, "p99 of the tick-path call ≤ 50 µs; over 10× fails at every strictness from 2, otherwise advisory below strictness 5", every_kind!(common::time_budget)),
     check("rejects_invalid_parameters", Applies::All, 3, "out-of-range, wrong-type and unknown parameters are rejected with an error naming them", every_kind!(common::rejects_invalid_parameters)),

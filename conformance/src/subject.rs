@@ -700,3 +700,33 @@ impl Subject for EffectorSubject {
         out
     }
 }
+
+// ---------------------------------------------------------------------------- isolated
+
+/// A subject whose instance a plugin host process serves, as in a flight with
+/// `isolation: process` (the `survives_isolation` check).
+pub trait Hosted: Subject {
+    const KIND: PluginKind;
+    /// The subject over the host's proxy (the same `*Ffi` box as in-process).
+    fn hosted(host: seahelm_host::isolate::Isolated) -> Self;
+}
+
+macro_rules! hosted {
+    ($subject:ident, $kind:ident, $to:ident) => {
+        impl Hosted for $subject {
+            const KIND: PluginKind = PluginKind::$kind;
+            fn hosted(host: seahelm_host::isolate::Isolated) -> Self {
+                $subject(traits::$to::from_value(
+                    host,
+                    abi_stable::sabi_trait::TD_Opaque,
+                ))
+            }
+        }
+    };
+}
+
+hosted!(GuidanceSubject, Guidance, GuidanceFfi_TO);
+hosted!(RegulatorSubject, Regulator, RegulatorFfi_TO);
+hosted!(AvoidanceSubject, Avoidance, AvoidanceFfi_TO);
+hosted!(AllocatorSubject, Allocation, AllocatorFfi_TO);
+hosted!(EffectorSubject, Effector, EffectorFfi_TO);

@@ -374,3 +374,75 @@ fn a_wrong_abi_major_fails_the_abi_check_naming_both_versions() {
     assert!(r.plugins.is_empty());
     assert_eq!(r.verdict(), Verdict::Failed);
 }
+
+/// The suite on plugin `id` of the isolation fixture.
+fn escaping_suite(id: &str) -> Report {
+    let so = support::fixture("broken-escaping");
+    support::probe();
+    let opts = Options {
+        seed: Some(SEED),
+        strictness: support::STRICTNESS,
+        seahelm: Some(support::seahelm_bin()),
+        plugin: Some(id.to_string()),
+        ..Options::default()
+    };
+    run_suite(&so, &opts)
+}
+
+/// A plugin that replaces its process with another program (`execve`) is caught by
+/// `survives_isolation`: its sandboxed host is killed by SIGSYS, reported as the check's
+/// failure with the signal, before any in-process call lets it replace the suite's child.
+#[test]
+fn an_exec_fails_survives_isolation_with_sigsys() {
+    let r = escaping_suite("fixture.regulator.exec");
+    let c = r.plugins[0]
+        .check("survives_isolation")
+        .unwrap_or_else(|| panic!("{}", r.to_text()));
+    assert!(c.failed(), "{}", r.to_text());
+    assert!(
+        c.reason
+            .contains("plugin host process killed by SIGSYS (signal 31)"),
+        "{}",
+        c.reason
+    );
+    assert_eq!(r.verdict(), Verdict::Failed);
+}
+
+/// A plugin that writes outside its scratch folder, connects over TCP and spawns a process
+/// reports what happened as its output: isolated, every attempt is refused, so its outputs
+/// differ from the in-process ones and `survives_isolation` fails, naming why.
+#[test]
+fn an_escaping_plugin_fails_survives_isolation() {
+    let r = escaping_suite("fixture.regulator.escaping");
+    // The in-process calls of the other checks did escape: the probe file of port 9 (the
+    // default) is created in the system temporary folder.
+    let _ = std::fs::remove_file(std::env::temp_dir().join("seahelm-escape-probe-9"));
+    let c = r.plugins[0]
+        .check("survives_isolation")
+        .unwrap_or_else(|| panic!("{}", r.to_text()));
+    assert!(c.failed(), "{}", r.to_text());
+    assert!(
+        c.reason.contains("gave another output than in-process")
+            && c.reason.contains("something its sandbox refuses"),
+        "{}",
+        c.reason
+    );
+}
+
+/// A well-behaved plugin survives isolation, bit for bit, under the complete sandbox.
+#[test]
+fn a_correct_plugin_survives_isolation_bit_for_bit() {
+    let r = suite("pd-plugin");
+    let c = r.plugins[0].check("survives_isolation").expect("reported");
+    assert_eq!(
+        c.outcome,
+        seahelm::conformance::Outcome::Pass,
+        "{}",
+        r.to_text()
+    );
+    assert_eq!(
+        c.reason,
+        "20 calls in a sandboxed host process (no_new_privs enforced, seccomp enforced, \
+         Landlock enforced), bit-identical to in-process"
+    );
+}

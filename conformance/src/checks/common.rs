@@ -475,3 +475,119 @@ pub fn no_tick_syscalls<S: Subject>(ctx: &Ctx) -> CheckResult {
         )
     }
 }
+
+/// Calls of `survives_isolation`'s sweep: an escape shows on the first call; the check runs
+/// before `time_budget`, so a plugin that sleeps on every call must not make it take minutes.
+pub const SURVIVAL_CALLS: usize = 20;
+
+/// The plugin's host process for `survives_isolation`: the flight's own (the running
+/// `seahelm`, every sandbox layer, the flight's deadline).
+fn host<S: super::super::subject::Hosted>(
+    ctx: &Ctx,
+) -> Result<seahelm_host::isolate::Isolated, String> {
+    use seahelm_host::isolate::{self, proxy, sandbox::Layers};
+    let program = isolate::host_program()?;
+    proxy::spawn(&proxy::Spawn {
+        program: &program,
+        file: ctx.module.path(),
+        kind: S::KIND,
+        id: ctx.id,
+        params: "{}",
+        deadline: isolate::call_deadline(isolate::CALL_TIME_BUDGET),
+        layers: Layers::All,
+    })
+    .map_err(|e| e.to_string())
+}
+
+/// The plugin flown isolated, as a third party's plugin flies by default: constructed in a
+/// sandboxed plugin host process and given the sweep; then the same sweep in-process. It
+/// fails when the host is lost (a crash, a forbidden system call such as `execve`, a missed
+/// deadline: the cause is named), when an isolated call fails, or when the isolated outputs
+/// differ from the in-process ones (the plugin depends on something its sandbox refuses:
+/// files outside its scratch folder, the network, new processes). The isolated sweep runs
+/// first, so a plugin that escapes in-process has been caught before it does.
+pub fn survives_isolation<S: super::super::subject::Hosted>(ctx: &Ctx) -> CheckResult {
+    const C: &str = "survives_isolation";
+    let host = match host::<S>(ctx) {
+        Ok(h) => h,
+        Err(e) => return CheckResult::fail(C, format!("cannot start isolated: {e}")),
+    };
+    let sandbox = host.sandbox();
+    let status = host.status();
+    let lost = |call: usize, e: &PluginError| match status.cause() {
+        Some(cause) => {
+            let f = seahelm_host::Fault {
+                plugin_id: std::sync::Arc::from(ctx.id),
+                call: "the tick-path call",
+                cause,
+            };
+            format!("isolated, call {call}: {}", f.reason())
+        }
+        None => format!("isolated, call {call} returned an error: {e}"),
+    };
+    let mut iso = S::hosted(host);
+    let seq = match inputs(&mut iso, ctx, C, ctx.sweep.min(SURVIVAL_CALLS)) {
+        Ok(v) => v,
+        Err(r) => return r,
+    };
+    let mut isolated_bits = Vec::with_capacity(seq.len() * 16);
+    for (k, i) in seq.iter().enumerate() {
+        let mut o = S::blank();
+        match iso.call(i, &mut o) {
+            Ok(()) => S::bits(&o, &mut isolated_bits),
+            Err(e) if status.cause().is_some() => return CheckResult::fail(C, lost(k, &e)),
+            Err(e) => isolated_bits.extend([u64::MAX, e.kind as u64]),
+        }
+        isolated_bits.push(u64::MAX - 1);
+    }
+    drop(iso);
+    let mut local = match construct::<S>(ctx, C) {
+        Ok(s) => s,
+        Err(r) => return r,
+    };
+    let local_bits = run_bits(&mut local, &seq);
+    drop(local);
+    // A plugin whose outputs depend on more than its inputs (process-wide state, a clock)
+    // cannot be compared; `deterministic` says why.
+    let again = match construct::<S>(ctx, C) {
+        Ok(mut s) => run_bits(&mut s, &seq),
+        Err(r) => return r,
+    };
+    if again != local_bits {
+        return CheckResult::skip(
+            C,
+            "not compared: two fresh in-process instances given the same inputs disagree \
+             (see `deterministic`); the isolated sweep did not fault",
+        );
+    }
+    if local_bits != isolated_bits {
+        let k = first_difference(&local_bits, &isolated_bits);
+        return CheckResult::fail(
+            C,
+            format!(
+                "isolated, call {k} gave another output than in-process: the plugin depends on \
+                 something its sandbox refuses (files outside its scratch folder, the network, \
+                 new processes); input {}",
+                show(&seq[k.min(seq.len() - 1)])
+            ),
+        );
+    }
+    if !sandbox.is_complete() {
+        return CheckResult::new(
+            C,
+            Outcome::Advisory,
+            format!(
+                "{} calls isolated, bit-identical to in-process, but this system's sandbox is \
+                 incomplete: {sandbox}",
+                seq.len()
+            ),
+        );
+    }
+    CheckResult::pass(
+        C,
+        format!(
+            "{} calls in a sandboxed host process ({sandbox}), bit-identical to in-process",
+            seq.len()
+        ),
+    )
+}
