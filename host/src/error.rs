@@ -102,6 +102,19 @@ pub enum PluginLoadError {
     )]
     PinNotFound { id: String, expected: String },
 
+    /// A third-party file whose catalogue was read in a sandboxed child could not be
+    /// described there: the child's own message (the same text an in-process load gives).
+    #[error("{message}")]
+    Described { file: PathBuf, message: String },
+
+    /// The plugin's file was only described (its catalogue read in a sandboxed child), not
+    /// loaded: nothing of it can be constructed from this registry.
+    #[error(
+        "plugin `{id}` of `{}` was only described, not loaded; it cannot be constructed here",
+        .file.display()
+    )]
+    NotLoaded { id: String, file: PathBuf },
+
     /// The file's self-description could not be read or is malformed.
     #[error("`{}`: bad self-description: {reason}", .file.display())]
     BadCatalogue { file: PathBuf, reason: String },

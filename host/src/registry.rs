@@ -42,9 +42,33 @@ pub struct PluginDescription {
     pub schema: Value,
 }
 
+/// One plugin's self-description, as a file's catalogue gives it.
+struct Described<'a> {
+    id: String,
+    role: PluginRole,
+    version: String,
+    description: String,
+    params_schema: &'a str,
+}
+
+/// Every role, for reading a described file's role names back.
+const ALL_ROLES: [PluginRole; 9] = [
+    PluginRole::GuidanceFrontal,
+    PluginRole::GuidanceVertical,
+    PluginRole::GuidanceHorizontal,
+    PluginRole::RegulatorVelocity,
+    PluginRole::RegulatorOrientation,
+    PluginRole::AvoidanceReactive,
+    PluginRole::AvoidanceDeliberative,
+    PluginRole::Allocation,
+    PluginRole::Effector,
+];
+
 #[derive(Debug)]
 struct Entry {
-    module: usize,
+    /// Index of its file in `modules`; `None` for a file only described
+    /// ([`Registry::load_catalogue`]).
+    module: Option<usize>,
     /// Found in one of the install's own folders (the executable's folder or
     /// `../lib/seahelm/plugins`): part of the standard catalogue, in-process by default.
     standard: bool,
@@ -155,8 +179,10 @@ impl Registry {
         for (id, pin) in &pins {
             match reg.entries.get(*id) {
                 Some(e) => {
-                    let m = &reg.modules[e.module];
-                    trust::check_pin(id, m.path(), m.sha256(), pin)?;
+                    // Every entry of a registry loaded with pins is loaded.
+                    if let Some(m) = e.module.map(|i| &reg.modules[i]) {
+                        trust::check_pin(id, m.path(), m.sha256(), pin)?;
+                    }
                 }
                 None => {
                     return Err(
@@ -185,6 +211,87 @@ impl Registry {
         Ok(reg)
     }
 
+    /// The catalogue of every plugin file on `search`, for listing (`seahelm plugins`):
+    /// every file is verified as by [`Registry::load`], the standard catalogue's files are
+    /// loaded, and each third-party file (an explicit folder or file) is only *described*:
+    /// its catalogue is read in a child that enters the plugin host's sandbox before the
+    /// file is mapped ([`isolate::catalogue`]), so that none of a third party's code runs in
+    /// this process. Its plugins are listed; constructing one from this registry is
+    /// [`PluginLoadError::NotLoaded`].
+    pub fn load_catalogue(search: &SearchPath) -> Result<Registry, PluginLoadError> {
+        let mut reg = Registry::empty();
+        let mut program = None;
+        for c in search.candidates()? {
+            let v = match library::verify(&c.path) {
+                Ok(v) => v,
+                Err(e) => {
+                    skip_or_fail(&c, e)?;
+                    continue;
+                }
+            };
+            if !c.origin.is_explicit() {
+                reg.add_candidate(&c, v, Isolation::InProcess)?;
+                continue;
+            }
+            let path = v.path().to_path_buf();
+            drop(v);
+            if program.is_none() {
+                program = Some(isolate::host_program().map_err(|reason| {
+                    PluginLoadError::BadCatalogue {
+                        file: path.clone(),
+                        reason,
+                    }
+                })?);
+            }
+            let exe = program.as_deref().expect("set just above");
+            let described = isolate::catalogue::describe(exe, &path).map_err(|message| {
+                PluginLoadError::Described {
+                    file: path.clone(),
+                    message,
+                }
+            })?;
+            reg.add_described(&path, &described)?;
+        }
+        Ok(reg)
+    }
+
+    fn add_described(
+        &mut self,
+        path: &Path,
+        d: &isolate::catalogue::Described,
+    ) -> Result<(), PluginLoadError> {
+        let mut fresh: Vec<Entry> = Vec::with_capacity(d.plugins.len());
+        for p in &d.plugins {
+            let role = ALL_ROLES
+                .into_iter()
+                .find(|r| r.as_str() == p.role)
+                .ok_or_else(|| PluginLoadError::BadCatalogue {
+                    file: path.to_path_buf(),
+                    reason: format!("`{}`: unknown role `{}`", p.id, p.role),
+                })?;
+            let entry = self.entry_for(
+                path,
+                Described {
+                    id: p.id.clone(),
+                    role,
+                    version: p.version.clone(),
+                    description: p.description.clone(),
+                    params_schema: &p.params_schema,
+                },
+                d.api_version,
+                None,
+                false,
+                &fresh,
+            )?;
+            fresh.push(entry);
+        }
+        tracing::debug!(file = %path.display(), plugins = fresh.len(), "described plugin file");
+        for e in fresh {
+            self.entries.insert(e.description.id.clone(), e);
+        }
+        Ok(())
+    }
+
     fn add_candidate(
         &mut self,
         c: &Candidate,
@@ -208,56 +315,29 @@ impl Registry {
     fn add_module(&mut self, module: LoadedModule, standard: bool) -> Result<(), PluginLoadError> {
         let path = module.path().to_path_buf();
         let path = path.as_path();
-        let bad = |reason: String| PluginLoadError::BadCatalogue {
-            file: path.to_path_buf(),
-            reason,
-        };
         let infos = module
             .catalogue()
-            .map_err(|e| bad(format!("its catalogue call failed: {e}")))?;
+            .map_err(|e| PluginLoadError::BadCatalogue {
+                file: path.to_path_buf(),
+                reason: format!("its catalogue call failed: {e}"),
+            })?;
         let mut fresh: Vec<Entry> = Vec::with_capacity(infos.len());
         for info in infos {
-            let id = info.id.to_string();
-            if id.is_empty() {
-                return Err(bad("a plugin has an empty id".to_string()));
-            }
-            let schema: Value = serde_json::from_str(info.params_schema.as_str())
-                .map_err(|e| bad(format!("`{id}`: parameter schema is not JSON: {e}")))?;
-            let validator = ParamValidator::new(&schema)
-                .map_err(|e| bad(format!("`{id}`: parameter schema is invalid: {e}")))?;
-            if let Some(first) = self
-                .entries
-                .get(&id)
-                .map(|e| e.description.file.clone())
-                .or_else(|| {
-                    fresh
-                        .iter()
-                        .find(|e| e.description.id == id)
-                        .map(|e| e.description.file.clone())
-                })
-            {
-                return Err(PluginLoadError::DuplicateId {
-                    id,
-                    first,
-                    second: path.to_path_buf(),
-                });
-            }
-            fresh.push(Entry {
-                module: self.modules.len(),
-                standard,
-                description: PluginDescription {
-                    id,
-                    kind: info.role.kind(),
+            let entry = self.entry_for(
+                path,
+                Described {
+                    id: info.id.to_string(),
                     role: info.role,
                     version: info.version.to_string(),
                     description: info.description.to_string(),
-                    file: path.to_path_buf(),
-                    api_version: module.api_version(),
-                    params: validator.params().to_vec(),
-                    schema,
+                    params_schema: info.params_schema.as_str(),
                 },
-                validator,
-            });
+                module.api_version(),
+                Some(self.modules.len()),
+                standard,
+                &fresh,
+            )?;
+            fresh.push(entry);
         }
         tracing::debug!(
             file = %path.display(),
@@ -272,6 +352,65 @@ impl Registry {
             self.entries.insert(e.description.id.clone(), e);
         }
         Ok(())
+    }
+
+    /// The entry of one plugin of the file at `path`, refusing an empty id, a parameter
+    /// schema that is not a valid JSON Schema, and an id already registered (or among
+    /// `fresh`, the file's entries so far).
+    fn entry_for(
+        &self,
+        path: &Path,
+        d: Described<'_>,
+        api_version: (u32, u32, u32),
+        module: Option<usize>,
+        standard: bool,
+        fresh: &[Entry],
+    ) -> Result<Entry, PluginLoadError> {
+        let bad = |reason: String| PluginLoadError::BadCatalogue {
+            file: path.to_path_buf(),
+            reason,
+        };
+        let id = d.id;
+        if id.is_empty() {
+            return Err(bad("a plugin has an empty id".to_string()));
+        }
+        let schema: Value = serde_json::from_str(d.params_schema)
+            .map_err(|e| bad(format!("`{id}`: parameter schema is not JSON: {e}")))?;
+        let validator = ParamValidator::new(&schema)
+            .map_err(|e| bad(format!("`{id}`: parameter schema is invalid: {e}")))?;
+        if let Some(first) = self
+            .entries
+            .get(&id)
+            .map(|e| e.description.file.clone())
+            .or_else(|| {
+                fresh
+                    .iter()
+                    .find(|e| e.description.id == id)
+                    .map(|e| e.description.file.clone())
+            })
+        {
+            return Err(PluginLoadError::DuplicateId {
+                id,
+                first,
+                second: path.to_path_buf(),
+            });
+        }
+        Ok(Entry {
+            module,
+            standard,
+            description: PluginDescription {
+                id,
+                kind: d.role.kind(),
+                role: d.role,
+                version: d.version,
+                description: d.description,
+                file: path.to_path_buf(),
+                api_version,
+                params: validator.params().to_vec(),
+                schema,
+            },
+            validator,
+        })
     }
 
     /// Every plugin, sorted by kind then id.
@@ -318,7 +457,7 @@ impl Registry {
     /// loaded without them.
     pub fn verify_pin(&self, id: &str, expected_hex: &str) -> Result<(), PluginLoadError> {
         let entry = self.entry(id, None)?;
-        let m = &self.modules[entry.module];
+        let m = self.module_of(id, entry)?;
         trust::check_pin(id, m.path(), m.sha256(), expected_hex)
     }
 
@@ -333,6 +472,16 @@ impl Registry {
                 id: id.to_string(),
                 file: entry.description.file.clone(),
                 message,
+            })
+    }
+
+    fn module_of(&self, id: &str, entry: &Entry) -> Result<&LoadedModule, PluginLoadError> {
+        entry
+            .module
+            .map(|i| &self.modules[i])
+            .ok_or_else(|| PluginLoadError::NotLoaded {
+                id: id.to_string(),
+                file: entry.description.file.clone(),
             })
     }
 
@@ -385,7 +534,8 @@ impl Registry {
             params.to_string()
         };
         let file = entry.description.file.clone();
-        make(&self.modules[entry.module], &text, self.host).map_err(|error| {
+        let module = self.module_of(id, entry)?;
+        make(module, &text, self.host).map_err(|error| {
             if error.kind == ErrorKind::InvalidParameter {
                 // The export layer prefixes "<id>: "; the variant names the id already.
                 let m = error.message.as_str();

@@ -16,6 +16,13 @@ fn main() -> ExitCode {
     {
         seahelm::host::isolate::serve::main(&args[2..]);
     }
+    // A third-party file's catalogue, read in a sandboxed child (`seahelm plugins`).
+    if args
+        .get(1)
+        .is_some_and(|a| a == seahelm::host::isolate::catalogue::SUBCOMMAND)
+    {
+        seahelm::host::isolate::catalogue::main(&args[2..]);
+    }
     let cli = Cli::parse();
     seahelm::cli::init_logging(cli.verbose, cli.quiet);
     let status = match &cli.command {

@@ -52,13 +52,36 @@ fn constructor_folder() -> (tempfile::TempDir, PathBuf, tempfile::TempDir, PathB
 
 #[test]
 fn the_constructor_fixture_runs_its_constructor_when_it_is_trusted() {
-    // The control for every test below: a trusted copy does create the file, so "not
-    // created" there means "not run", not "the fixture does nothing".
+    // The control for every test below: a trusted copy loaded by the executive (`check`
+    // loads every file on the search path) does create the file, so "not created" there
+    // means "not run", not "the fixture does nothing".
+    let (dir, _file, _s, marker) = constructor_folder();
+    let pp = common::plugin_path(dir.path());
+    let out = common::seahelm_cmd(&[&pp[0], &pp[1], "check", "missions/tutorial/three-legs.yaml"])
+        .current_dir(common::root())
+        .env(MARKER_ENV, &marker)
+        .output()
+        .expect("seahelm runs");
+    assert_eq!(out.status.code(), Some(0), "{}", common::stderr(&out));
+    assert!(marker.is_file(), "the constructor ran");
+}
+
+/// `seahelm plugins` reads a third-party file's catalogue in a child that enters the plugin
+/// host's sandbox before the file is mapped: the plugin is listed, and its constructor (an
+/// `.init_array` entry that writes a file outside the child's scratch folder) ran only
+/// there, where the write was refused. Before, the listing loaded the file in the executive
+/// and the file was written.
+#[test]
+fn listing_a_third_party_file_runs_none_of_its_code_in_the_executive() {
     let (dir, _file, _s, marker) = constructor_folder();
     let out = plugins_in(dir.path(), &marker);
     assert_eq!(out.status.code(), Some(0), "{}", common::stderr(&out));
-    assert!(common::stdout(&out).contains("fixture.regulator.constructor"));
-    assert!(marker.is_file(), "the constructor ran");
+    let text = common::stdout(&out);
+    assert!(text.contains("fixture.regulator.constructor"), "{text}");
+    assert!(
+        !marker.exists(),
+        "the constructor of a listed third-party file ran outside the sandbox"
+    );
 }
 
 #[test]

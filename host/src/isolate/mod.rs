@@ -8,10 +8,12 @@
 //! - [`serve`]: the host process (`seahelm __plugin-host ...`);
 //! - [`sandbox`]: the restrictions the host takes on before any of the plugin's code runs;
 //! - [`logpipe`]: the plugin's log lines back to the executive;
+//! - [`catalogue`]: a third-party file's catalogue read in a sandboxed child, for listing;
 //! - [`status`]: why a host is gone, read by the checked wrapper as a typed fault;
 //! - [`witness`]: what the executive establishes about the host's sandbox, from evidence the
 //!   plugin cannot forge.
 
+pub mod catalogue;
 pub mod logpipe;
 pub mod proxy;
 pub mod sandbox;

@@ -13,7 +13,9 @@ pub struct Args {
 }
 
 pub fn run(cli: &Cli, args: &Args) -> Status {
-    let registry = match Registry::load(&SearchPath::standard(&cli.plugin_path)) {
+    // Third-party files are described in a sandboxed child: listing runs none of their code
+    // in this process.
+    let registry = match Registry::load_catalogue(&SearchPath::standard(&cli.plugin_path)) {
         Ok(r) => r,
         Err(e) => {
             eprintln!("error: {e}");
