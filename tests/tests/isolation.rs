@@ -402,6 +402,7 @@ fn the_host_reports_its_sandbox_fully_enforced() {
         id: "fixture.regulator.pd",
         params: "{}",
         deadline: std::time::Duration::from_millis(200),
+        layers: seahelm::host::isolate::sandbox::Layers::All,
     })
     .unwrap();
     let s = host.sandbox();
@@ -409,5 +410,180 @@ fn the_host_reports_its_sandbox_fully_enforced() {
     assert_eq!(
         s.to_string(),
         "no_new_privs enforced, seccomp enforced, Landlock enforced"
+    );
+}
+
+/// Spawns the forging fixture's host with `layers`, steps it once and returns what the
+/// executive believes of the sandbox, the kernel's view of the host after the plugin's
+/// forging, and the plugin's report of its forging.
+fn forged(
+    layers: seahelm::host::isolate::sandbox::Layers,
+) -> (
+    seahelm::host::isolate::sandbox::SandboxStatus,
+    seahelm::host::isolate::witness::KernelView,
+    [f64; 3],
+) {
+    use seahelm::host::isolate::proxy::{spawn, Spawn};
+    use seahelm::host::CheckedRegulator;
+    use seahelm_plugin_api::abi_stable::sabi_trait::TD_Opaque;
+    let so = common::fixture("broken-forging");
+    let exe = common::seahelm_bin();
+    let host = spawn(&Spawn {
+        program: &exe,
+        file: &so,
+        kind: seahelm_plugin_api::PluginKind::Regulator,
+        id: "fixture.regulator.forging",
+        params: "{}",
+        deadline: std::time::Duration::from_millis(200),
+        layers,
+    })
+    .unwrap();
+    let (sandbox, pid) = (host.sandbox(), host.pid());
+    let status = host.status();
+    let mut reg = CheckedRegulator::isolated(
+        "fixture.regulator.forging",
+        seahelm_plugin_api::traits::RegulatorFfi_TO::from_value(host, TD_Opaque),
+        status,
+    );
+    let mut out = [0.0; 3];
+    reg.step(&regulator_input(1.0, 0.0), &mut out).unwrap();
+    let kernel = seahelm::host::isolate::witness::KernelView::of(pid).expect("the host still runs");
+    (sandbox, kernel, out)
+}
+
+/// A plugin whose constructor forges every sign of a sandbox it can reach — no_new_privs and
+/// three allow-all seccomp filters of its own (so the kernel's view looks like a sandboxed
+/// host's), and the "everything enforced" word written into the shared page — cannot make
+/// the executive believe in a sandbox the host did not enter.
+#[test]
+fn a_plugin_that_forges_its_sandbox_report_is_not_believed() {
+    use seahelm::host::isolate::sandbox::{Layers, SandboxStatus};
+    let (sandbox, kernel, report) = forged(Layers::None);
+    // The forging worked: no_new_privs set, three filters in, the page written ...
+    assert_eq!(report, [1.0, 3.0, 1.0]);
+    assert!(kernel.no_new_privs && kernel.seccomp_mode == 2 && kernel.seccomp_filters >= 3);
+    // ... and the executive still knows that nothing was enforced by the host.
+    assert_eq!(sandbox, SandboxStatus::NONE, "{sandbox}");
+    assert_eq!(
+        sandbox.to_string(),
+        "no_new_privs not enforced, seccomp not enforced, Landlock not enforced"
+    );
+}
+
+/// A host without its seccomp filter is reported without it, although the plugin installed
+/// three filters of its own; with every layer (as in flight) the same plugin is reported
+/// fully sandboxed.
+#[test]
+fn the_sandbox_report_names_exactly_the_layers_the_host_entered() {
+    use seahelm::host::isolate::sandbox::{Landlock, Layers, SandboxStatus};
+    let (sandbox, _, report) = forged(Layers::NoSeccomp);
+    assert_eq!(report[1], 3.0, "the plugin installed its filters");
+    assert_eq!(
+        sandbox,
+        SandboxStatus {
+            no_new_privs: true,
+            seccomp: false,
+            landlock: Landlock::Full
+        },
+        "{sandbox}"
+    );
+    let (sandbox, _, _) = forged(Layers::All);
+    assert!(sandbox.is_complete(), "{sandbox}");
+}
+
+fn slow_input() -> seahelm_plugin_api::AvoidanceInput {
+    seahelm_plugin_api::AvoidanceInput {
+        nav: NavState::AT_ORIGIN,
+        goal: Goal {
+            destination_ne_m: [120.0, -40.0],
+            target_depth_m: 15.0,
+            cruise_speed_mps: 1.5,
+            ..Goal::IDLE
+        },
+        constraints: Constraints::DEFAULT,
+    }
+}
+
+fn blank_avoidance() -> seahelm_plugin_api::AvoidanceOutput {
+    seahelm_plugin_api::AvoidanceOutput {
+        goal: Goal::IDLE,
+        constraints: Constraints::DEFAULT,
+        status: seahelm_plugin_api::AvoidanceStatus::Clear,
+    }
+}
+
+/// The slow fixture busy-waits 2 ms per call, twice the 1 ms limit (20 × the 50 µs budget).
+/// Under the reporting watch, every run's rule but a real-time flight's, its calls answer
+/// (the same answers as ever: the run stays a function of its inputs) and every one is
+/// counted as an overrun.
+#[test]
+fn an_isolated_overrun_is_counted_but_not_a_fault_under_the_reporting_watch() {
+    use seahelm::host::isolate::TimeWatch;
+    let (_dir, reg) = registry(&["broken-slow"]);
+    let mut a = reg
+        .new_avoidance_placed("fixture.avoidance.slow", &json!({}), Isolation::Process)
+        .unwrap();
+    let host = a.host().expect("isolated");
+    assert_eq!(
+        host.watched(),
+        (TimeWatch::Report, std::time::Duration::from_millis(1))
+    );
+    let input = slow_input();
+    for _ in 0..3 {
+        let mut out = blank_avoidance();
+        a.react(&input, &mut out).unwrap();
+        assert_eq!(out.goal, input.goal);
+    }
+    let (count, longest) = a.host().unwrap().overruns();
+    assert_eq!(count, 3);
+    assert!(
+        longest >= std::time::Duration::from_millis(2),
+        "{longest:?}"
+    );
+}
+
+/// Under the enforcing watch (a real-time flight's), the first overrun is a fault of the
+/// slot, handled like a missed deadline: the host is killed, the fallback answers the same
+/// call, and the event names the call, its time and its limit.
+#[test]
+fn an_isolated_overrun_is_a_fault_under_the_enforcing_watch_and_the_fallback_answers() {
+    use seahelm::host::isolate::TimeWatch;
+    let (_dir, reg) = registry(&["broken-slow"]);
+    let id = "fixture.avoidance.slow";
+    let primary = reg
+        .new_avoidance_placed(id, &json!({}), Isolation::Process)
+        .unwrap();
+    primary
+        .host()
+        .unwrap()
+        .watch(TimeWatch::Enforce, std::time::Duration::from_millis(1));
+    // The same plugin in-process stands in as the fallback: its calls are not watched.
+    let fallback = reg
+        .new_avoidance_placed(id, &json!({}), Isolation::InProcess)
+        .unwrap();
+    let slot_id = SlotId::Reactive(0);
+    let mut slot =
+        Slot::new(slot_id, "avoidance.reactive", id, primary).with_fallback(id, fallback);
+    let mut events = EventLog::with_capacity(8);
+    let input = slow_input();
+    let mut out = blank_avoidance();
+    let got = slot.call(0.1, &mut events, |a| a.react(&input, &mut out));
+    assert!(got.is_some(), "the fallback answers the same call");
+    assert_eq!(out.goal, input.goal);
+    let f = slot.last_fault().expect("the overrun is a fault");
+    match f.cause {
+        FaultCause::Overrun { took_us, limit_us } => {
+            assert_eq!(limit_us, 1000);
+            assert!(took_us >= 2000, "{took_us}");
+        }
+        ref other => panic!("not an overrun: {other:?}"),
+    }
+    let ev: Vec<_> = events.drain().collect();
+    assert_eq!(ev, [Event::PluginFault { slot: slot_id }.at(0.1)], "{ev:?}");
+    let text = ev[0].event.detail(&slot);
+    assert!(
+        text.starts_with("avoidance.reactive: `fixture.avoidance.slow` faulted (react took ")
+            && text.contains(" µs, over its 1000 µs limit; plugin host process killed)"),
+        "{text}"
     );
 }
