@@ -53,6 +53,12 @@ pub const TELEMETRY_CSV: Cap = Cap {
     max_bytes: 4096 * MIB,
     why: "48 h at 10 Hz is 1.7 million rows",
 };
+/// A run's `telemetry.mcap`, read by `seahelm recover`.
+pub const TELEMETRY_MCAP: Cap = Cap {
+    what: "telemetry MCAP",
+    max_bytes: 4096 * MIB,
+    why: "48 h at 10 Hz is about 1 GB uncompressed",
+};
 /// A run's `summary.json`, read by `seahelm report`.
 pub const SUMMARY_JSON: Cap = Cap {
     what: "run summary",
@@ -61,7 +67,14 @@ pub const SUMMARY_JSON: Cap = Cap {
 };
 
 /// Every cap, in the order docs/REFERENCE.md lists them.
-pub const CAPS: &[Cap] = &[MISSION, VEHICLE, SEABED_GRID, TELEMETRY_CSV, SUMMARY_JSON];
+pub const CAPS: &[Cap] = &[
+    MISSION,
+    VEHICLE,
+    SEABED_GRID,
+    TELEMETRY_CSV,
+    TELEMETRY_MCAP,
+    SUMMARY_JSON,
+];
 
 /// Why a file was not read. The message says what the file should have been; the caller
 /// adds the path (and the place in the file that named it).

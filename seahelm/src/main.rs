@@ -29,6 +29,7 @@ fn main() -> ExitCode {
         Command::Run(args) => seahelm::cli::run::run(&cli, args),
         Command::Sim(args) => seahelm::cli::sim::run(&cli, args),
         Command::Report(args) => seahelm::cli::report::run(&cli, args),
+        Command::Recover(args) => seahelm::cli::recover::run(&cli, args),
         Command::Plugins(args) => seahelm::cli::plugins::run(&cli, args),
         Command::Conformance(args) => seahelm::cli::conformance::run(&cli, args),
         Command::ConformanceChild(args) => {

@@ -2,10 +2,14 @@
 //! Foxglove and PlotJuggler) and `telemetry.csv` (the same values as one flat table).
 
 pub mod record;
+pub mod recover;
 pub mod writer;
 
 pub use record::{TelemetryMeta, TickRecord, TOPICS};
-pub use writer::{OnFull, Telemetry, TelemetryError, TelemetryStats, CHUNK_RECORDS};
+pub use recover::{recover, RecoverError, Recovered};
+pub use writer::{
+    OnFull, Telemetry, TelemetryError, TelemetryStats, CHUNK_RECORDS, REAL_TIME_CHUNK_S,
+};
 
 #[cfg(test)]
 mod tests {

@@ -6,10 +6,13 @@
 //!   same bytes; a real-time flight never waits ([`OnFull::Drop`]): the record is dropped and
 //!   counted, and the count is reported in the run summary.
 //! - Nothing but the MCAP chunk being written is lost on a crash: the CSV is flushed after
-//!   every line, and the MCAP chunk is closed and flushed every [`CHUNK_RECORDS`] records, so a
-//!   reader finds every finished chunk even if the process is killed before the summary
-//!   section is written. Chunks close on record counts, never on a clock: the file is a pure
-//!   function of the records.
+//!   every line, and the MCAP chunk (zstd-compressed) is closed and flushed every
+//!   [`CHUNK_RECORDS`] records, so a reader finds every finished chunk even if the process is
+//!   killed before the summary section is written; [`recover`](crate::recover) then makes the
+//!   file whole. A real-time flight also closes its chunk once it spans
+//!   [`REAL_TIME_CHUNK_S`] of mission time, which is wall-clock time there, so a kill loses
+//!   at most about a second. Chunks close on record counts and record times, never on a
+//!   clock: the file is a pure function of the records.
 //! - A write error (a full disk, ENOSPC) stops the writer: later records are refused, and
 //!   [`Telemetry::stopped`] tells the caller, who decides whether the flight goes on.
 
@@ -24,6 +27,8 @@ use std::thread::JoinHandle;
 
 /// Records per MCAP chunk: the chunk is closed and flushed after this many records.
 pub const CHUNK_RECORDS: u64 = 64;
+/// A real-time flight's chunk closes once its records span this much mission time, s.
+pub const REAL_TIME_CHUNK_S: f64 = 1.0;
 /// Queue length, records. At 10 Hz telemetry this is ~400 s of slack for a stalled disk.
 const QUEUE: usize = 4096;
 
@@ -110,11 +115,20 @@ impl Telemetry {
         let mcap_file = File::create(&mcap_path).map_err(|e| io(&mcap_path, e))?;
         let csv_file = File::create(&csv_path).map_err(|e| io(&csv_path, e))?;
         let (tx, rx) = sync_channel::<Msg>(QUEUE);
+        let chunk_span_s = (on_full == OnFull::Drop).then_some(REAL_TIME_CHUNK_S);
         // Boxes go back to the tick thread through this channel once written.
         let (pool_tx, pool) = sync_channel::<Box<TickRecord>>(QUEUE + 1);
         let handle = std::thread::Builder::new()
             .name("telemetry".into())
-            .spawn(move || write_loop(rx, pool_tx, meta, mcap_file, mcap_path, csv_file, csv_path))
+            .spawn(move || {
+                let files = Files {
+                    mcap: mcap_file,
+                    mcap_path,
+                    csv: csv_file,
+                    csv_path,
+                };
+                write_loop(rx, pool_tx, meta, files, chunk_span_s)
+            })
             .map_err(|source| TelemetryError::Io {
                 path: dir.to_path_buf(),
                 source,
@@ -203,30 +217,48 @@ fn write_loop(
     rx: Receiver<Msg>,
     pool: SyncSender<Box<TickRecord>>,
     meta: TelemetryMeta,
-    mcap_file: File,
-    mcap_path: PathBuf,
-    csv_file: File,
-    csv_path: PathBuf,
+    files: Files,
+    chunk_span_s: Option<f64>,
 ) -> (TelemetryStats, Option<TelemetryError>) {
     let mut stats = TelemetryStats::default();
-    let r = write_all(
-        &rx, pool, meta, mcap_file, mcap_path, csv_file, csv_path, &mut stats,
-    );
+    let r = write_all(&rx, pool, meta, files, chunk_span_s, &mut stats);
     drop(rx);
     (stats, r.err())
 }
 
-#[allow(clippy::too_many_arguments)]
+/// The two files the writer owns, with their paths for its errors.
+struct Files {
+    mcap: File,
+    mcap_path: PathBuf,
+    csv: File,
+    csv_path: PathBuf,
+}
+
+/// The MCAP options of every telemetry file (and of a recovered one): zstd chunks that close
+/// only when the writer says so, compressed on the writer's own thread.
+pub(crate) fn mcap_options() -> mcap::WriteOptions {
+    mcap::WriteOptions::new()
+        .compression(Some(mcap::Compression::Zstd))
+        .compression_threads(0)
+        .chunk_size(None)
+        .profile("")
+        .library(concat!("seahelm ", env!("CARGO_PKG_VERSION")))
+}
+
 fn write_all(
     rx: &Receiver<Msg>,
     pool: SyncSender<Box<TickRecord>>,
     meta: TelemetryMeta,
-    mcap_file: File,
-    mcap_path: PathBuf,
-    csv_file: File,
-    csv_path: PathBuf,
+    files: Files,
+    chunk_span_s: Option<f64>,
     stats: &mut TelemetryStats,
 ) -> Result<(), TelemetryError> {
+    let Files {
+        mcap: mcap_file,
+        mcap_path,
+        csv: csv_file,
+        csv_path,
+    } = files;
     let mcap_err = |source| TelemetryError::Mcap {
         path: mcap_path.clone(),
         source,
@@ -235,17 +267,15 @@ fn write_all(
         path: csv_path.clone(),
         source,
     };
-    let options = mcap::WriteOptions::new()
-        .compression(None)
-        .profile("")
-        .library(concat!("seahelm ", env!("CARGO_PKG_VERSION")));
-    let mut mcap = options
+    let mut mcap = mcap_options()
         .create(BufWriter::new(mcap_file))
         .map_err(mcap_err)?;
     let mut csv = BufWriter::new(csv_file);
     let mut channels: Option<Vec<u16>> = None;
     let mut csv_header: Vec<String> = Vec::new();
     let mut in_chunk = 0u64;
+    // Mission time of the chunk's first record, s.
+    let mut chunk_t0 = 0.0;
     let mut seq = 0u32;
     let no_meta = BTreeMap::new();
     // Events logged before the first record (the first tick's) wait for the channels.
@@ -302,9 +332,13 @@ fn write_all(
                 writeln!(csv, "{}", flat_row(&csv_header, &msgs)).map_err(csv_err)?;
                 csv.flush().map_err(csv_err)?;
                 stats.records += 1;
+                if in_chunk == 0 {
+                    chunk_t0 = r.nav.time_s;
+                }
                 in_chunk += 1;
+                let spanned = chunk_span_s.is_some_and(|s| r.nav.time_s - chunk_t0 >= s);
                 let _ = pool.try_send(r);
-                if in_chunk >= CHUNK_RECORDS {
+                if in_chunk >= CHUNK_RECORDS || spanned {
                     mcap.flush().map_err(mcap_err)?;
                     in_chunk = 0;
                 }

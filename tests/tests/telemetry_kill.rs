@@ -159,4 +159,30 @@ fn sigkill_mid_run_loses_at_most_the_chunk_being_written() {
         "MCAP has {nav} records, CSV {}: {lost} lost, more than a chunk ({largest} records)",
         csv_ticks.len()
     );
+
+    // `seahelm recover` makes the file whole: the official readers' default calls (which
+    // need the summary and footer) read it, with every message the finished chunks held.
+    let recovered = common::seahelm_cmd(&["recover", out.path().to_str().unwrap()])
+        .output()
+        .expect("run seahelm recover");
+    assert!(
+        recovered.status.success(),
+        "recover: {}",
+        String::from_utf8_lossy(&recovered.stderr)
+    );
+    let whole = std::fs::read(out.path().join("telemetry.mcap")).unwrap();
+    let summary = mcap::Summary::read(&whole)
+        .expect("a readable summary")
+        .expect("the recovered file has a summary");
+    let read_back: usize = counts.values().sum();
+    assert_eq!(
+        summary.stats.map(|s| s.message_count),
+        Some(read_back as u64),
+        "the recovered file's statistics count every message read before"
+    );
+    assert_eq!(
+        std::fs::read(out.path().join("telemetry.mcap.cut")).unwrap(),
+        bytes,
+        "the cut-off file is kept as it was"
+    );
 }

@@ -3,6 +3,7 @@
 pub mod check;
 pub mod conformance;
 pub mod plugins;
+pub mod recover;
 pub mod reference;
 pub mod report;
 pub mod run;
@@ -39,6 +40,8 @@ pub enum Command {
     Sim(sim::Args),
     /// Write SVG figures and index.html for a run folder.
     Report(report::Args),
+    /// Make a cut-off telemetry.mcap whole (a killed run), keeping the original.
+    Recover(recover::Args),
     /// List the plugins found on the search path, from their own self-description.
     Plugins(plugins::Args),
     /// Run the plugin conformance suite on a plugin file (docs/CONFORMANCE.md).
