@@ -60,8 +60,22 @@ pub const SUMMARY_JSON: Cap = Cap {
     why: "a summary is a few kilobytes plus its events",
 };
 
+/// A commands table (CSV) for `seahelm replay`.
+pub const COMMANDS_CSV: Cap = Cap {
+    what: "commands CSV",
+    max_bytes: 1024 * MIB,
+    why: "48 h of eight effectors at 10 Hz is about 170 MB",
+};
+
 /// Every cap, in the order docs/REFERENCE.md lists them.
-pub const CAPS: &[Cap] = &[MISSION, VEHICLE, SEABED_GRID, TELEMETRY_CSV, SUMMARY_JSON];
+pub const CAPS: &[Cap] = &[
+    MISSION,
+    VEHICLE,
+    SEABED_GRID,
+    TELEMETRY_CSV,
+    SUMMARY_JSON,
+    COMMANDS_CSV,
+];
 
 /// Why a file was not read. The message says what the file should have been; the caller
 /// adds the path (and the place in the file that named it).

@@ -21,6 +21,7 @@ fn main() -> ExitCode {
     let status = match &cli.command {
         Command::Run(args) => seahelm::cli::run::run(&cli, args),
         Command::Sim(args) => seahelm::cli::sim::run(&cli, args),
+        Command::Replay(args) => seahelm::cli::replay::run(&cli, args),
         Command::Report(args) => seahelm::cli::report::run(&cli, args),
         Command::Plugins(args) => seahelm::cli::plugins::run(&cli, args),
         Command::Conformance(args) => seahelm::cli::conformance::run(&cli, args),

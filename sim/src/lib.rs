@@ -19,6 +19,7 @@ pub mod actuators;
 pub mod dynamics;
 pub mod environment;
 pub mod faults;
+pub mod replay;
 pub mod scenario;
 pub use seahelm_common::rng;
 pub mod sensors;

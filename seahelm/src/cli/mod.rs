@@ -4,6 +4,7 @@ pub mod check;
 pub mod conformance;
 pub mod plugins;
 pub mod reference;
+pub mod replay;
 pub mod report;
 pub mod run;
 pub mod schema;
@@ -37,6 +38,9 @@ pub enum Command {
     Run(run::Args),
     /// Serve the built-in simulator as a vehicle on the link, in this process (docs/LINK.md).
     Sim(sim::Args),
+    /// Drive a vehicle model open loop from a table of actuator commands and write its
+    /// trajectory (validation against sea-trial logs or a reference model).
+    Replay(replay::Args),
     /// Write SVG figures and index.html for a run folder.
     Report(report::Args),
     /// List the plugins found on the search path, from their own self-description.
