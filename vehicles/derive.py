@@ -83,7 +83,7 @@ torpedo("Autosub5", 5.5, 0.9, 2.5, reserve_kg=8.0, bg=0.05, cd_axial=0.25,
 box("AH-1", 1.8, 0.9, 0.8, 0.45, reserve_kg=1.0, bg=0.05, cd=1.0,
     t_lin=10, z_roll=0.5, z_pitch=0.5, t_yaw=5)
 
-# REMUS 100 (Fossen's MSS remus100.m, 2024-02-13 calibration): rho = 1026
+# REMUS 100 (Fossen's MSS remus100.m, revision 2024-06-23): rho = 1026
 rho = 1026.0
 L, D = 1.6, 0.19
 a, b = L / 2, D / 2

@@ -1,18 +1,23 @@
 # yaml-language-server: $schema=../schemas/vehicle.schema.json
 #
-# REMUS 100, as published by T. I. Fossen in the MSS toolbox, VESSELS/remus100.m (revision
-# 2024-02-13 "Calibration of the model parameters"; github.com/cybergalactic/MSS), which cites
+# REMUS 100, as published by T. I. Fossen in the MSS toolbox, remus100.m (revision
+# 2024-06-23, after the 2024-02-13 "Calibration of the model parameters";
+# github.com/cybergalactic/MSS), which cites
 # Fossen (2021) "Handbook of Marine Craft Hydrodynamics and Motion Control", 2nd ed., Sec. 8.4.2,
 # and Allen, Vorus & Prestero (2000). Numbers are transcribed or recomputed from that model's
 # formulas with vehicles/derive.py; "[MSS]" marks a number taken as published.
 #
-# Differences from the MSS model, because Seahelm's format is simpler:
+# Differences from the MSS model:
 #  - propeller: f = k|n|n with k fitted to MSS's K_T at its maximum advance ratio
 #    (K_T = 0.1798 at J = 0.6632, thrust deduction t = 0.1): k = (1 − t)·ρ·D⁴·K_T/(2π)²;
 #    the MSS advance-ratio term and the propeller roll torque are not modelled;
-#  - the MSS fade of the low-speed linear damping, exp(−3U), is not modelled;
-#  - MSS zeroes some C_A (Munk) terms; Seahelm keeps the full C_A(ν_r);
+#  - MSS zeroes the Munk moments of C_A; Seahelm keeps the full C_A(ν_r) and cancels them
+#    with the moment of the hull lift (hull.lift_centre_x_m);
+#  - Seahelm's fins also lift on their local flow (incidence), MSS's only on δ, and its hull
+#    lift acts in the horizontal plane too (MSS: vertical only);
 #  - fin drag (X_r, X_s ∝ δ²) is not modelled.
+# tools/remus100_reference/ holds an independent implementation of the MSS model, and
+# tests/tests/remus100_fossen.rs compares the two (docs/VEHICLES.md).
 name: REMUS100
 description: REMUS 100 after Fossen's MSS remus100.m — tail rudder, stern planes, one propeller.
 dimensions:
@@ -35,10 +40,15 @@ damping:
   linear: [1.5934, 3.0234, 3.0234, 0.5649, 10.7783, 7.4540]
   # surge: ½·ρ·Cd·π·b², Cd = 0.42 [MSS] (equals ½ρ·CD_0·S of forceLiftDrag at α = 0)
   quadratic: [6.1089, 0.0, 0.0, 0.0, 0.0, 0.0]
+  centre_m: [0.0, 0.0, -0.02]       # the hull's axis (CO), where MSS applies drag and thrust
+  linear_fade_per_mps: [3.0, 3.0, 0.0, 0.0, 0.0, 0.0]   # [MSS] D11, D22 · exp(−3·U_r)
 hull:
   lift_area_m2: 0.2128              # [MSS] S = 0.7·L·D
   lift_slope_per_rad: 0.2660        # MSS coeffLiftDrag: π·AR/(1 + √(1 + (AR/2)²)), AR = D²/S
-  cross_flow_drag_coefficient: 1.1  # MSS crossFlowDrag (Hoerner 2-D cylinder)
+  cross_flow_drag_coefficient: 1.2  # MSS crossFlowDrag: Hoerner's 2-D coefficient at B/(2T) = 0.5
+  # the lift's moment cancels the Munk moment, as MSS assumes when it drops it:
+  # x = −(Z_ẇ − X_u̇)/(½ρ·S·C_Lα) = −(29.4376 − 0.8389)/29.038
+  lift_centre_x_m: -0.985
 effectors:
   - name: propeller
     model: seahelm.effector.thruster
@@ -61,7 +71,8 @@ effectors:
     rate_limit_deg_s: 30.0          # not in MSS
     time_constant_s: 0.0
   - name: stern_planes
-    # MSS: Z_s = −½ρU²·A_s·CL_δs·δ_s, M = x_s·Z_s: positive δ_s is nose up; direction −z.
+    # MSS: Z_s = −½ρU²·A_s·CL_δs·δ_s, M = −x_s·Z_s: positive δ_s pushes the tail up and
+    # pitches the nose DOWN; direction −z.
     model: seahelm.effector.control_surface
     params: { area_m2: 0.0133, lift_slope_per_rad: 0.7, min_speed_m_s: 0.2 }   # [MSS] A_s, CL_δs = 0.7
     position_m: [-0.8, 0.0, -0.02]
@@ -85,7 +96,7 @@ regulators:
   orientation: { plugin: seahelm.regulator.orientation_pid, params: { kp: [0.0, 10.0, 5.0], ki: [0.0, 0.1, 0.0], kd: [0.0, 2.0, 1.0], integral_limit_rad_s: [0.0, 0.2, 0.0] } }
 allocation: { plugin: seahelm.allocation.pseudo_inverse }
 emergency:
-  description: propeller off, stern planes nose up
+  description: propeller off, stern planes nose up (−20°, see the stern planes' sign)
   actuators:
     - { effector: propeller, command_rad_s: 0.0 }
-    - { effector: stern_planes, command_deg: 20.0 }
+    - { effector: stern_planes, command_deg: -20.0 }

@@ -13,8 +13,17 @@
 //! - Effector forces come from `seahelm_gnc::effector` (the allocation side's h(u), (16)). A
 //!   control surface also gets the incidence lift of its local flow, −½ρA·C_Lδ·u_r·v_n (what
 //!   makes a finned hull stable in yaw and pitch); allocation sees only h(δ).
-//! - Everything here is energy-consistent: νᵀC(ν)ν = 0, damping, cross-flow drag and fin
-//!   incidence lift only remove energy, hull lift is perpendicular to the flow.
+//! - The hull lift acts at its centre of pressure on the hull's axis (`hull.lift_centre_x_m`),
+//!   from the angle of attack at the CG, so its moment about the CG opposes the Munk moment
+//!   of C_A when the centre is aft of the CG. The translational damping acts at the hull's
+//!   centre of drag
+//!   (`damping.centre_m`), so a thrust line off the CG balances it without a couple when the
+//!   two are on one line; its linear part fades with speed (`damping.linear_fade_per_mps`).
+//! - Energy: νᵀC(ν)ν = 0, damping, cross-flow drag and fin incidence lift only remove
+//!   energy, hull lift is perpendicular to the flow. The one exception is the moment of a
+//!   hull lift centred off the CG, a function of the angle of attack alone (as the Munk
+//!   moment it opposes), which can do work; with the lift at the CG the plant is
+//!   energy-consistent (tested).
 
 use nalgebra::{Matrix3, SMatrix, SVector, Vector3};
 use seahelm_plugin_api::MAX_EFFECTORS;
@@ -55,6 +64,12 @@ pub struct Plant {
     pub(crate) mass: f64,
     pub(crate) d_lin: Vec6,
     pub(crate) d_quad: Vec6,
+    /// Fade c_i of the linear damping, exp(−c_i·U_r), 1/(m/s).
+    pub(crate) d_fade: Vec6,
+    /// Where the translational damping acts, m from the CG.
+    pub(crate) d_centre: Vector3<f64>,
+    /// x of the hull lift's centre of pressure, m from the CG.
+    pub(crate) hull_lift_x: f64,
     pub(crate) weight: f64,
     pub(crate) buoyancy: f64,
     pub(crate) r_b: Vector3<f64>,
@@ -160,6 +175,9 @@ impl Plant {
             mass: m,
             d_lin: Vec6::from_row_slice(&s.damping.linear),
             d_quad: Vec6::from_row_slice(&s.damping.quadratic),
+            d_fade: Vec6::from_row_slice(&s.damping.linear_fade_per_mps),
+            d_centre: Vector3::from(s.damping.centre_m),
+            hull_lift_x: s.hull.as_ref().map_or(0.0, |h| h.lift_centre_x_m),
             weight: v.weight_n(),
             buoyancy: v.buoyancy_n(),
             r_b: Vector3::from(v.cb_from_cg_m()),
@@ -245,19 +263,28 @@ impl Plant {
         let mut tau = Vec6::zeros();
         let (u, v, w, q, r) = (nr[0], nr[1], nr[2], nr[4], nr[5]);
         if self.hull_lift_k > 0.0 {
-            // Lift ½ρS·C_Lα·U²·sinα·cosα = k·u·w, perpendicular to the flow in the x–z plane;
-            // likewise k·u·v in the x–y plane.
+            // Lift ½ρS·C_Lα·U²·sinα·cosα = k·u·w, perpendicular to the flow (u, w) at the CG,
+            // acting at the centre of pressure x_l on the axis: its moment about the CG is
+            // M = −x_l·Z (Prestero 2001's body lift moment M_uwl·u·w). Likewise k·u·v with
+            // N = x_l·Y. The angle of attack is the CG's, as in Fossen's and Prestero's
+            // models: the local flow at x_l would add a rotational damping k·u·x_l² that
+            // the hull does not show.
+            let xl = self.hull_lift_x;
             let uxz = (u * u + w * w).sqrt();
             if uxz > 1e-9 {
                 let l = self.hull_lift_k * u * w;
+                let z = -l * u / uxz;
                 tau[0] += l * w / uxz;
-                tau[2] -= l * u / uxz;
+                tau[2] += z;
+                tau[4] -= xl * z;
             }
             let uxy = (u * u + v * v).sqrt();
             if uxy > 1e-9 {
                 let l = self.hull_lift_k * u * v;
+                let y = -l * u / uxy;
                 tau[0] += l * v / uxy;
-                tau[1] -= l * u / uxy;
+                tau[1] += y;
+                tau[5] += xl * y;
             }
         }
         if self.cross_k > 0.0 {
@@ -318,9 +345,30 @@ impl Plant {
         Vec6::new(f[0], f[1], f[2], m[0], m[1], m[2])
     }
 
-    /// D(ν_r)·ν_r = D_l·ν_r + D_q·|ν_r|∘ν_r.
+    /// D(ν_r)·ν_r: per DOF D_l,i·e^(−c_i·U_r)·ν_i + D_q,i·|ν_i|·ν_i, U_r = |v_r|. The force
+    /// part is evaluated at the centre of drag r_d from the water velocity there,
+    /// v_d = v_r + ω × r_d, and adds its moment r_d × f to the rotational part (about the CG).
     pub fn damping(&self, nr: &Vec6) -> Vec6 {
-        Vec6::from_fn(|i, _| self.d_lin[i] * nr[i] + self.d_quad[i] * nr[i].abs() * nr[i])
+        let speed = (nr[0] * nr[0] + nr[1] * nr[1] + nr[2] * nr[2]).sqrt();
+        let w = Vector3::new(nr[3], nr[4], nr[5]);
+        let vd = Vector3::new(nr[0], nr[1], nr[2]) + w.cross(&self.d_centre);
+        let mut x = *nr;
+        x[0] = vd[0];
+        x[1] = vd[1];
+        x[2] = vd[2];
+        let mut d = Vec6::from_fn(|i, _| {
+            let lin = if self.d_fade[i] > 0.0 {
+                self.d_lin[i] * (-self.d_fade[i] * speed).exp()
+            } else {
+                self.d_lin[i]
+            };
+            lin * x[i] + self.d_quad[i] * x[i].abs() * x[i]
+        });
+        let m = self.d_centre.cross(&Vector3::new(d[0], d[1], d[2]));
+        d[3] += m[0];
+        d[4] += m[1];
+        d[5] += m[2];
+        d
     }
 
     /// ẋ = f(x, u): the state derivative, and τ of the effectors into `forces`.

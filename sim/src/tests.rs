@@ -144,6 +144,70 @@ fn positive_sternplanes_pitch_the_nose_up() {
 }
 
 #[test]
+fn remus_emergency_pitches_the_nose_up() {
+    // Stern planes at −20° (f̄ = −z at the tail: a negative deflection pushes the tail down)
+    // and the propeller off, from cruise: the nose comes up.
+    let v = vehicle("remus100.yaml");
+    let u = v.steady_surge_speed(&[120.0]);
+    let mut s = sim(&v);
+    s.set_state(
+        [0.0, 0.0, 20.0, 0.0, 0.0, 0.0],
+        [u, 0.0, 0.0, 0.0, 0.0, 0.0],
+    );
+    s.set_actuator_positions(&[120.0]);
+    let cmd: Vec<f64> = v.emergency_commands()[..3]
+        .iter()
+        .map(|c| c.unwrap_or(0.0))
+        .collect();
+    run(&mut s, &cmd, 4.0);
+    let t = s.truth();
+    assert!(
+        t.euler_rad[1] > 5f64.to_radians(),
+        "pitch {}",
+        t.euler_rad[1].to_degrees()
+    );
+}
+
+#[test]
+fn remus_hull_lift_moment_cancels_the_munk_moment_as_fossen_assumes() {
+    // u = 2, w = 0.1 m/s: Munk moment (Z_ẇ − X_u̇)·u·w = (29.4376 − 0.8389)·0.2 = 5.7197 N·m
+    // nose up; hull lift Z = −k·u·w·u/√(u² + w²), k = ½·1026·0.2128·0.2660 = 29.038,
+    // Z = −5.8004 N at x_l = −0.985 m gives M = −x_l·Z = −5.7134 N·m: the two cancel to
+    // 0.2 % (x_l = −(Z_ẇ − X_u̇)/k, as MSS drops both). The cross-flow drag of the
+    // symmetric strips has no moment from w alone.
+    let v = vehicle("remus100.yaml");
+    let p = Plant::new(&v).unwrap();
+    let nr = Vec6::new(2.0, 0.0, 0.1, 0.0, 0.0, 0.0);
+    let munk = -p.coriolis_a(&nr)[4];
+    let lift = p.hull_wrench(&nr)[4];
+    assert_relative_eq!(munk, 5.7197, epsilon = 1e-3);
+    assert_relative_eq!(
+        lift,
+        -0.985 * 29.038 * 2.0 * 0.1 * 2.0 / 4.01f64.sqrt(),
+        epsilon = 2e-3
+    );
+    assert!((munk + lift).abs() < 0.02 * munk, "{munk} + {lift}");
+}
+
+#[test]
+fn remus_drag_on_the_thrust_line_leaves_no_pitch_couple() {
+    // Drag acts on the hull's axis (2 cm above the CG), as does the propeller: at u = 2 m/s
+    // X = 6.1089·4 + 1.5934·e^(−6)·2 = 24.4395 N, and its moment about the CG is
+    // M = r_z·X = −0.02·X, the same lever the thrust has, so T = X gives no couple.
+    let v = vehicle("remus100.yaml");
+    let p = Plant::new(&v).unwrap();
+    let d = p.damping(&Vec6::new(2.0, 0.0, 0.0, 0.0, 0.0, 0.0));
+    assert_relative_eq!(
+        d[0],
+        6.1089 * 4.0 + 1.5934 * (-6f64).exp() * 2.0,
+        epsilon = 1e-9
+    );
+    assert_relative_eq!(d[4], -0.02 * d[0], epsilon = 1e-12);
+    let thrust_lever = v.effectors[0].tcm_column()[4];
+    assert_relative_eq!(thrust_lever, -0.02, epsilon = 1e-12);
+}
+
+#[test]
 fn cg_below_cb_rights_the_vehicle_in_roll_and_pitch() {
     for name in ["alr.yaml", "autosub5.yaml", "ah1.yaml"] {
         let v = neutral(name, false);
@@ -188,6 +252,18 @@ mod energy {
     use super::*;
     use proptest::prelude::*;
 
+    /// The vehicle with its hull lift at the CG. A lift centre off the CG adds a moment that
+    /// depends on the angle of attack alone (Prestero's M_uwl·u·w, as the Munk moment it
+    /// opposes), which is not a dissipative term; every other term is, and that is what
+    /// these tests pin.
+    fn lift_at_cg(v: Vehicle) -> Vehicle {
+        let mut spec = v.spec;
+        if let Some(h) = spec.hull.as_mut() {
+            h.lift_centre_x_m = 0.0;
+        }
+        Vehicle::from_spec(spec, "lift at the CG").unwrap()
+    }
+
     proptest! {
         #![proptest_config(ProptestConfig { cases: 12, .. ProptestConfig::default() })]
 
@@ -201,7 +277,7 @@ mod energy {
             phi in -0.5f64..0.5, theta in -0.5f64..0.5,
         ) {
             let name = ["alr.yaml", "autosub5.yaml", "ah1.yaml", "remus100.yaml"][which];
-            let veh = neutral(name, true);
+            let veh = lift_at_cg(neutral(name, true));
             let mut s = sim(&veh);
             s.set_state([0.0, 0.0, 500.0, phi, theta, 0.0], [u, v, w, p, q, r]);
             let mut e = s.truth().kinetic_energy_j;
@@ -222,7 +298,7 @@ mod energy {
             phi in -0.5f64..0.5, theta in -0.5f64..0.5,
         ) {
             let name = ["alr.yaml", "autosub5.yaml", "ah1.yaml", "remus100.yaml"][which];
-            let veh = vehicle(name);
+            let veh = lift_at_cg(vehicle(name));
             let mut s = sim(&veh);
             s.set_state([0.0, 0.0, 500.0, phi, theta, 0.0], [u, 0.0, w, 0.0, q, 0.0]);
             let mut e = s.mechanical_energy();

@@ -205,11 +205,24 @@ impl Vehicle {
             "damping.quadratic",
             &spec.damping.quadratic,
         )?;
+        each(
+            "Damping",
+            "centre_m",
+            "damping.centre_m",
+            &spec.damping.centre_m,
+        )?;
+        each(
+            "Damping",
+            "linear_fade_per_mps",
+            "damping.linear_fade_per_mps",
+            &spec.damping.linear_fade_per_mps,
+        )?;
         if let Some(h) = &spec.hull {
             for (key, x) in [
                 ("lift_area_m2", h.lift_area_m2),
                 ("lift_slope_per_rad", h.lift_slope_per_rad),
                 ("cross_flow_drag_coefficient", h.cross_flow_drag_coefficient),
+                ("lift_centre_x_m", h.lift_centre_x_m),
             ] {
                 within("HullHydrodynamics", key, &format!("hull.{key}"), x)?;
             }
@@ -611,8 +624,11 @@ impl Vehicle {
     /// entry as written). 0 when there is no damping to define it.
     pub fn surge_time_constant_s(&self, u_mps: f64) -> f64 {
         let inertia = self.spec.mass.mass_kg + self.spec.added_mass.diagonal[0];
-        let damping =
-            self.spec.damping.linear[0] + 2.0 * self.spec.damping.quadratic[0] * u_mps.abs();
+        // d/du of d_l·e^(−c·u)·u + d_q·u²
+        let c = self.spec.damping.linear_fade_per_mps[0];
+        let u = u_mps.abs();
+        let damping = self.spec.damping.linear[0] * (-c * u).exp() * (1.0 - c * u)
+            + 2.0 * self.spec.damping.quadratic[0] * u;
         if damping > 0.0 && inertia > 0.0 {
             inertia / damping
         } else {
@@ -621,9 +637,9 @@ impl Vehicle {
     }
 
     /// Steady surge speed through the water at which the summed thruster force along +x
-    /// balances the surge damping: X_u·u + X_uu·u² = Σ h(n_i)·f̄_i,x. This is the navigation's
-    /// steady-state model (Sec. 4.1) and the physics' own balance (no hull lift at α = 0).
-    /// Negative thrust gives the negative root.
+    /// balances the surge damping: X_u·e^(−c·u)·u + X_uu·u² = Σ h(n_i)·f̄_i,x (c the linear
+    /// fade). This is the navigation's steady-state model (Sec. 4.1) and the physics' own
+    /// balance (no hull lift at α = 0). Negative thrust gives the negative root.
     pub fn steady_surge_speed(&self, commands: &[f64]) -> f64 {
         let mut thrust = 0.0;
         for (e, &u) in self.effectors.iter().zip(commands) {
@@ -633,7 +649,22 @@ impl Vehicle {
         }
         let (a, b) = (self.spec.damping.quadratic[0], self.spec.damping.linear[0]);
         let t = thrust.abs();
-        let u = if a > 0.0 {
+        let c = self.spec.damping.linear_fade_per_mps[0];
+        let u = if a > 0.0 && c > 0.0 {
+            // The drag a·u² + b·e^(−c·u)·u grows without bound; bisect between the speed the
+            // quadratic term alone would give (an upper bound) and 0.
+            let drag = |u: f64| a * u * u + b * (-c * u).exp() * u;
+            let (mut lo, mut hi) = (0.0, (t / a).sqrt());
+            for _ in 0..80 {
+                let mid = 0.5 * (lo + hi);
+                if drag(mid) < t {
+                    lo = mid;
+                } else {
+                    hi = mid;
+                }
+            }
+            0.5 * (lo + hi)
+        } else if a > 0.0 {
             (-b + (b * b + 4.0 * a * t).sqrt()) / (2.0 * a)
         } else if b > 0.0 {
             t / b

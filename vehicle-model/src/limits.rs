@@ -155,6 +155,8 @@ pub const ALL: &[Limit] = &[
     closed("Coupling", "value", "kg, kg·m or kg·m²", -1.0e7, 1.0e7),
     closed("Damping", "linear", "N·s/m or N·m·s/rad", 0.0, 1.0e7),
     closed("Damping", "quadratic", "N·s²/m² or N·m·s²/rad²", 0.0, 1.0e7),
+    closed("Damping", "centre_m", "m", -50.0, 50.0),
+    closed("Damping", "linear_fade_per_mps", "1/(m/s)", 0.0, 20.0),
     closed("HullHydrodynamics", "lift_area_m2", "m²", 0.0, 1000.0),
     closed(
         "HullHydrodynamics",
@@ -170,6 +172,7 @@ pub const ALL: &[Limit] = &[
         0.0,
         5.0,
     ),
+    closed("HullHydrodynamics", "lift_centre_x_m", "m", -50.0, 50.0),
     closed("FixedFin", "position_m", "m", -50.0, 50.0),
     closed("FixedFin", "area_m2", "m²", 0.0, 100.0),
     closed("FixedFin", "lift_slope_per_rad", "1/rad", 0.0, 10.0),

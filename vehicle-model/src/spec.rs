@@ -135,11 +135,26 @@ pub struct Coupling {
 /// Hydrodynamic damping D(ν_r)ν_r = D_l·ν_r + D_q·|ν_r|∘ν_r (element-wise), [X, Y, Z, K, M, N].
 /// Both vectors are ≥ 0 (damping opposes motion). Units: D_l N·s/m or N·m·s/rad,
 /// D_q N·s²/m² or N·m·s²/rad².
+///
+/// The translational part (X, Y, Z) acts at `centre_m`, from the water velocity there
+/// (v_r + ω × r_d), and so has a moment r_d × f about the CG; the rotational part (K, M, N)
+/// is about the CG. Each linear coefficient fades with the speed through the water U_r as
+/// D_l,i·exp(−c_i·U_r), c = `linear_fade_per_mps` (Fossen's low-speed damping, which gives
+/// way to the quadratic drag and the lift at cruise speed).
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize, JsonSchema)]
 #[serde(deny_unknown_fields)]
 pub struct Damping {
     pub linear: [f64; 6],
     pub quadratic: [f64; 6],
+    /// Where the damping forces act (the hull's centre of drag), m from the CG, {b}.
+    /// Omitted: the CG, so they have no moment. A torpedo hull drags along its axis: its
+    /// centre, the negative of `mass.cg_m`.
+    #[serde(default)]
+    pub centre_m: [f64; 3],
+    /// Fade c_i of each linear coefficient with the speed through the water, 1/(m/s);
+    /// D_l,i·exp(−c_i·U_r). Omitted: 0 (no fade).
+    #[serde(default)]
+    pub linear_fade_per_mps: [f64; 6],
 }
 
 /// Hull lift and cross-flow drag of a torpedo hull (Fossen 2021, Sec. 8.4).
@@ -152,6 +167,12 @@ pub struct HullHydrodynamics {
     pub lift_slope_per_rad: f64,
     /// 2-D cross-flow drag coefficient C_dc of the hull section (≈ 1.0–1.2 for a cylinder).
     pub cross_flow_drag_coefficient: f64,
+    /// Where the hull lift acts (its centre of pressure) on the hull's axis, x from the CG,
+    /// m, negative aft. The lift is computed from the angle of attack at the CG; its moment
+    /// opposes the Munk moment of the added mass when the centre is aft of the CG.
+    /// Omitted: 0, at the CG (no moment).
+    #[serde(default)]
+    pub lift_centre_x_m: f64,
     /// Fixed (unactuated) fins: passive lifting surfaces that give the hull its weathervane
     /// stability.
     #[serde(default)]
