@@ -5,6 +5,7 @@ pub mod conformance;
 pub mod plugins;
 pub mod recover;
 pub mod reference;
+pub mod replay;
 pub mod report;
 pub mod run;
 pub mod schema;
@@ -38,6 +39,9 @@ pub enum Command {
     Run(run::Args),
     /// Serve the built-in simulator as a vehicle on the link, in this process (docs/LINK.md).
     Sim(sim::Args),
+    /// Drive a vehicle model open loop from a table of actuator commands and write its
+    /// trajectory (validation against sea-trial logs or a reference model).
+    Replay(replay::Args),
     /// Write SVG figures and index.html for a run folder.
     Report(report::Args),
     /// Make a cut-off telemetry.mcap whole (a killed run), keeping the original.
