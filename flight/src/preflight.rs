@@ -101,21 +101,34 @@ pub fn check(mission: &Mission, vehicle: &Vehicle, registry: &Registry) -> Vec<M
             if bad_mode[idx as usize] {
                 continue;
             }
+            // A mode is reported where it is first written (`defaults.modes` for the
+            // mission's own triplet), once, whichever behaviour flies it first.
+            let at = match m.plan.mode_at.get(idx as usize) {
+                Some(at) if at.line() > 0 => *at,
+                _ => n.at,
+            };
             match plane_of(registry, id) {
                 None => {
                     bad_mode[idx as usize] = true;
                     errors.push(err(
-                        n.at,
-                        format!("no guidance plugin `{id}` (used by {})", n.path),
+                        at,
+                        format!(
+                            "no guidance plugin `{id}` for the {plane:?} plane on the plugin search path (first \
+                             flown by {}){}",
+                            n.path,
+                            mode_suggestions(registry, id, plane)
+                        ),
                     ));
                 }
                 Some(p) if p != plane => {
                     bad_mode[idx as usize] = true;
                     errors.push(err(
-                        n.at,
+                        at,
                         format!(
-                            "`{id}` is a {p:?} guidance mode, given for the {plane:?} plane (in {})",
-                            n.path
+                            "`{id}` is a {p:?} guidance mode, given for the {plane:?} plane (first \
+                             flown by {}){}",
+                            n.path,
+                            mode_suggestions(registry, id, plane)
                         ),
                     ));
                 }
@@ -214,12 +227,14 @@ pub fn check(mission: &Mission, vehicle: &Vehicle, registry: &Registry) -> Vec<M
         for id in ids {
             let message = match plane_of(registry, id) {
                 None => format!(
-                    "guidance.{name}: no guidance plugin `{id}` on the plugin search path \
-                     (`seahelm plugins` lists them); this slot could never be used"
+                    "guidance.{name}: no guidance plugin `{id}` on the plugin search path; \
+                     this slot could never be used{}",
+                    plane_ids_suggestion(registry, id, plane)
                 ),
                 Some(p) if p != plane => format!(
                     "guidance.{name}: `{id}` is a {p:?} guidance mode; this {plane:?} slot \
-                     could never be used"
+                     could never be used{}",
+                    plane_ids_suggestion(registry, id, plane)
                 ),
                 Some(_) => continue,
             };
@@ -234,6 +249,45 @@ pub fn check(mission: &Mission, vehicle: &Vehicle, registry: &Registry) -> Vec<M
         }
     }
     errors
+}
+
+/// The guidance plugin ids of `plane` (all guidance ids when the plane has none).
+fn guidance_ids(registry: &Registry, plane: Plane) -> Vec<&str> {
+    let all: Vec<(&str, Plane)> = registry
+        .catalogue()
+        .into_iter()
+        .filter_map(|d| plane_of(registry, &d.id).map(|p| (d.id.as_str(), p)))
+        .collect();
+    let of_plane: Vec<&str> = all
+        .iter()
+        .filter(|(_, p)| *p == plane)
+        .map(|(id, _)| *id)
+        .collect();
+    if of_plane.is_empty() {
+        all.into_iter().map(|(id, _)| id).collect()
+    } else {
+        of_plane
+    }
+}
+
+/// "Did you mean" over the guidance modes of `plane`, for a mode the mission names. A mode
+/// given by its short name (`seahelm.guidance.` is added to it) is compared with, and
+/// suggested as, the short names of the standard modes.
+fn mode_suggestions(registry: &Registry, id: &str, plane: Plane) -> String {
+    const STANDARD: &str = "seahelm.guidance.";
+    let ids = guidance_ids(registry, plane);
+    match id.strip_prefix(STANDARD) {
+        Some(short) => seahelm_common::suggest::did_you_mean(
+            short,
+            ids.iter().map(|c| c.strip_prefix(STANDARD).unwrap_or(c)),
+        ),
+        None => seahelm_common::suggest::did_you_mean(id, ids),
+    }
+}
+
+/// "Did you mean" over the full ids of the guidance plugins of `plane`, for a vehicle slot.
+fn plane_ids_suggestion(registry: &Registry, id: &str, plane: Plane) -> String {
+    seahelm_common::suggest::did_you_mean(id, guidance_ids(registry, plane))
 }
 
 /// A chain-building error, located where the plugin it is about is named: the vehicle file's

@@ -24,7 +24,6 @@ pub mod library;
 pub mod params;
 pub mod registry;
 pub mod search;
-pub mod suggest;
 pub mod trust;
 
 pub use error::PluginLoadError;
@@ -37,5 +36,6 @@ pub use library::{host_api_version, LoadedModule, PanicStrategy};
 pub use params::ParamDescription;
 pub use registry::{LoadOptions, PluginDescription, Registry};
 pub use seahelm_common::plugin_slot::Isolation;
+pub use seahelm_common::suggest;
 pub use search::{DirOrigin, SearchDir, SearchPath, PLUGIN_PATH_ENV};
 pub use trust::{sha256_hex, MAX_PLUGIN_BYTES};

@@ -8,7 +8,7 @@
 //! its range. The plugin validates again and may reject combinations the schema cannot
 //! express; that rejection is passed through.
 
-use super::suggest;
+use seahelm_common::suggest;
 use serde_json::Value;
 
 /// One parameter, as listed by `seahelm plugins`.

@@ -11,10 +11,10 @@ use super::host::host_services;
 use super::library::{self, Isolation, Layout, LoadedModule, Verified};
 use super::params::{ParamDescription, ParamValidator};
 use super::search::{Candidate, SearchPath};
-use super::suggest;
 use super::trust;
 use crate::isolate;
 use abi_stable::sabi_trait::TD_Opaque;
+use seahelm_common::suggest;
 use seahelm_plugin_api::traits::{
     AllocatorFfi_TO, AvoidanceFfi_TO, EffectorFfi_TO, GuidanceFfi_TO, RegulatorFfi_TO,
 };

@@ -102,6 +102,7 @@ pub(crate) struct Expander<'a> {
     m: &'a MissionFile,
     geo: Tangent,
     modes: Vec<String>,
+    mode_at: Vec<Location>,
     stack: Vec<String>,
     nodes: usize,
     /// Polygon vertices in the expanded mission so far (zones, geofences, conditions).
@@ -126,6 +127,7 @@ pub(crate) fn expand(file: &Path, m: &MissionFile) -> Result<Plan, MissionError>
         m,
         geo: Tangent::new(0.0, 0.0),
         modes: Vec::new(),
+        mode_at: Vec::new(),
         stack: Vec::new(),
         nodes: 0,
         vertices: 0,
@@ -205,6 +207,7 @@ pub(crate) fn expand(file: &Path, m: &MissionFile) -> Result<Plan, MissionError>
         no_go_zones,
         avoidance_strategies: m.avoidance.strategies.clone(),
         modes: x.modes,
+        mode_at: x.mode_at,
         guidance,
         default_behaviour: x.defaults,
     })
@@ -327,6 +330,7 @@ impl Expander<'_> {
             return Err(self.err(s.referenced, "too many distinct guidance modes"));
         }
         self.modes.push(id);
+        self.mode_at.push(s.referenced);
         Ok((self.modes.len() - 1) as u16)
     }
 

@@ -150,13 +150,27 @@ impl Mission {
                 .map(Path::to_path_buf)
                 .filter(|p| !p.as_os_str().is_empty());
         }
+        // The vehicles that are there: every `*.yaml` beside the files looked for.
+        let mut known: Vec<String> = Vec::new();
+        for dir in tried.iter().filter_map(|p| p.parent()) {
+            let Ok(entries) = std::fs::read_dir(dir) else {
+                continue;
+            };
+            known.extend(entries.filter_map(|e| {
+                let p = e.ok()?.path();
+                (p.extension()? == "yaml").then(|| p.file_stem()?.to_str().map(String::from))?
+            }));
+        }
+        known.sort_unstable();
+        known.dedup();
         Err(err(format!(
-            "no vehicle `{name}`: looked for {}",
+            "no vehicle `{name}`: looked for {}{}",
             tried
                 .iter()
                 .map(|p| p.display().to_string())
                 .collect::<Vec<_>>()
-                .join(", ")
+                .join(", "),
+            seahelm_common::suggest::did_you_mean(name, known.iter().map(String::as_str)),
         )))
     }
 }

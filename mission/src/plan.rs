@@ -299,6 +299,9 @@ pub struct Plan {
     pub avoidance_strategies: Vec<seahelm_common::plugin_slot::PluginSlot>,
     /// Guidance-mode plugin ids (`seahelm.guidance.*`); [`ModeIds`] index this table.
     pub modes: Vec<String>,
+    /// Where each of [`Plan::modes`] is first written in the mission file (`defaults.modes`
+    /// for the mission's own triplet): the place an error about that mode points at.
+    pub mode_at: Vec<Location>,
     pub guidance: GuidanceSettings,
     /// Mission defaults as behaviours see them (used for detours and the default abort).
     pub default_behaviour: Behaviour,

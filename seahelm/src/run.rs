@@ -120,7 +120,18 @@ fn unused_plugin_faults(
         })
         .map(|(at, plugin)| {
             let e = seahelm_chain::BuildError::UnusedFault(plugin.clone());
-            MissionError::new(&mission.file, at, e.to_string()).with_source(&mission.source)
+            // The plugins a fault could hit: each primary (a fallback is never faulted), by
+            // its id, or by its last dotted word when the fault names one that way.
+            let short = !plugin.contains('.');
+            let primaries = placed.iter().filter(|p| !p.fallback).map(|p| match short {
+                true => p.id.rsplit('.').next().unwrap_or(&p.id),
+                false => p.id.as_str(),
+            });
+            let mut names: Vec<&str> = primaries.collect();
+            names.sort_unstable();
+            names.dedup();
+            let hint = seahelm_common::suggest::did_you_mean(plugin, names);
+            MissionError::new(&mission.file, at, format!("{e}{hint}")).with_source(&mission.source)
         })
         .collect()
 }

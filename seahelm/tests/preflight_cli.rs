@@ -185,12 +185,62 @@ fn a_guidance_mode_on_the_wrong_plane_is_refused() {
         "vertical: flight_depth",
         "vertical: track_following",
     );
-    let at = position(&mission, "- track:\n          name: leg 1 north");
+    // Located at the value in `defaults.modes`, where it is written, not at the first
+    // behaviour that flies it.
+    let at = position(&mission, "vertical: track_following");
     let c = Case::new(&mission, &autosub5());
     c.refused_at(
         &c.mission(),
-        (at.0, at.1 + 2),
+        (at.0, at.1 + "vertical: ".len() as u64),
         "is a Horizontal guidance mode, given for the Vertical plane",
+    );
+}
+
+#[test]
+fn a_misspelt_mode_in_defaults_is_refused_at_its_value_with_the_nearest_modes() {
+    let mission = edit(
+        &tutorial(),
+        "horizontal: track_following",
+        "horizontal: track_folowing",
+    );
+    let at = position(&mission, "horizontal: track_folowing");
+    let c = Case::new(&mission, &autosub5());
+    // The nearest horizontal modes, in the short form the mission used: one edit from
+    // `track_following`, then `track_following_strafe` (8 edits).
+    c.refused_at(
+        &c.mission(),
+        (at.0, at.1 + "horizontal: ".len() as u64),
+        "no guidance plugin `seahelm.guidance.track_folowing` for the Horizontal plane on the \
+         plugin search path (first flown by tree/triangle/leg 1 north); did you mean \
+         `track_following`, `track_following_strafe`",
+    );
+}
+
+#[test]
+fn a_misspelt_vehicle_name_lists_the_nearest_vehicles_found() {
+    let mission = edit(&tutorial(), "vehicle: autosub5", "vehicle: autosub6");
+    let at = position(&mission, "autosub6");
+    let c = Case::new(&mission, &autosub5());
+    c.refused_at(&c.mission(), at, "no vehicle `autosub6`: looked for ");
+    let (_, first) = c.seahelm("check");
+    assert!(first.ends_with("; did you mean `autosub5`?"), "{first}");
+}
+
+#[test]
+fn a_misspelt_mode_of_one_behaviour_is_refused_at_that_behaviours_value() {
+    let mission = edit(
+        &tutorial(),
+        "          name: leg 2 south-east\n",
+        "          name: leg 2 south-east\n          modes: {vertical: flight_dept}\n",
+    );
+    let at = position(&mission, "flight_dept}");
+    let c = Case::new(&mission, &autosub5());
+    c.refused_at(
+        &c.mission(),
+        at,
+        "no guidance plugin `seahelm.guidance.flight_dept` for the Vertical plane on the plugin \
+         search path (first flown by tree/triangle/leg 2 south-east); did you mean \
+         `flight_depth`",
     );
 }
 
@@ -285,6 +335,17 @@ fn a_plugin_fault_for_a_plugin_the_chain_does_not_run_is_refused_at_the_fault() 
             ),
         );
     }
+    // A misspelt name gets the nearest plugins the chain runs, in the form it was written.
+    let mission =
+        with_faults("    - {at: 2 min, fault: {plugin_fault: {plugin: track_folowing}}}\n");
+    let at = position(&mission, "{at: 2 min");
+    let c = Case::new(&mission, &autosub5());
+    c.refused_at(
+        &c.mission(),
+        at,
+        "plugin fault for `track_folowing`, which this vehicle and mission do not use; did you \
+         mean `track_following`",
+    );
     // The same entry naming a guidance mode the mission flies is accepted.
     let mission =
         with_faults("    - {at: 2 min, fault: {plugin_fault: {plugin: track_following}}}\n");
@@ -477,7 +538,9 @@ fn a_vehicle_guidance_slot_naming_no_plugin_is_refused_at_its_id() {
     c.refused_at(
         &c.vehicle(),
         at,
-        "guidance.frontal: no guidance plugin `seahelm.guidance.frontal.disabled`",
+        "guidance.frontal: no guidance plugin `seahelm.guidance.frontal.disabled` on the plugin \
+         search path; this slot could never be used; did you mean \
+         `seahelm.guidance.frontal_disabled`",
     );
 }
 

@@ -119,8 +119,12 @@ impl Simulator {
                     .position(|e| e.name == name)
                     .ok_or_else(|| {
                         err(format!(
-                            "{} has no effector named `{name}`",
-                            vehicle.spec.name
+                            "{} has no effector named `{name}`{}",
+                            vehicle.spec.name,
+                            seahelm_common::suggest::did_you_mean(
+                                name,
+                                vehicle.effectors.iter().map(|e| e.name.as_str())
+                            )
                         ))
                     })
             };

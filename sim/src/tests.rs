@@ -523,7 +523,12 @@ fn faults_naming_unknown_effectors_or_sensors_are_rejected() {
     .err()
     .unwrap()
     .to_string();
-    assert_eq!(e, "simulation: faults[0]: ALR has no effector named `fin`");
+    // The nearest names by edit distance from `fin`: rudder 6, propeller 9, sternplanes 10.
+    assert_eq!(
+        e,
+        "simulation: faults[0]: ALR has no effector named `fin`; did you mean `rudder`, \
+         `propeller` or `sternplanes`?"
+    );
     let e = Simulator::new(
         &v,
         Environment::still_water(),

@@ -514,7 +514,11 @@ impl Vehicle {
         for (i, c) in spec.emergency.actuators.iter().enumerate() {
             let f = format!("emergency.actuators[{i}]");
             let Some(e) = effectors.iter().find(|e| e.name == c.effector) else {
-                return Err(bad(f, format!("no effector named `{}`", c.effector)));
+                let hint = seahelm_common::suggest::did_you_mean(
+                    &c.effector,
+                    effectors.iter().map(|e| e.name.as_str()),
+                );
+                return Err(bad(f, format!("no effector named `{}`{hint}", c.effector)));
             };
             let value =
                 match (e.physics, c.command_rad_s, c.command_deg) {

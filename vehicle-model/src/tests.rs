@@ -167,7 +167,7 @@ fn invalid_values_name_file_line_column_the_field_and_range() {
         (
             "{ effector: rudder, command_deg: 0.0 }",
             "{ effector: rudderr, command_deg: 0.0 }",
-            "no effector named `rudderr`",
+            "no effector named `rudderr`; did you mean `rudder`",
             0,
         ),
         (

@@ -36,6 +36,19 @@ pub fn nearest<'a>(
         .collect()
 }
 
+/// The "did you mean" tail of an error that looked `target` up among `candidates`: up to
+/// three nearest names, nearest first, as `; did you mean `a`, `b` or `c`?`. Empty when there
+/// is no candidate at all.
+pub fn did_you_mean<'a>(target: &str, candidates: impl IntoIterator<Item = &'a str>) -> String {
+    let near = nearest(target, candidates, 3);
+    let quoted: Vec<String> = near.iter().map(|n| format!("`{n}`")).collect();
+    match quoted.as_slice() {
+        [] => String::new(),
+        [one] => format!("; did you mean {one}?"),
+        [init @ .., last] => format!("; did you mean {} or {last}?", init.join(", ")),
+    }
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -60,5 +73,17 @@ mod tests {
             nearest("seahelm.guidance.lso", ids, 2),
             ["seahelm.guidance.los", "seahelm.guidance.track"]
         );
+    }
+
+    #[test]
+    fn did_you_mean_lists_up_to_three_nearest_first() {
+        let names = ["thruster", "rudder", "stern_plane", "bow_plane"];
+        // Edits from "ruder": rudder 1 (insert d), thruster 4, bow_plane 9, stern_plane 10.
+        assert_eq!(
+            did_you_mean("ruder", names),
+            "; did you mean `rudder`, `thruster` or `bow_plane`?"
+        );
+        assert_eq!(did_you_mean("x", ["a"]), "; did you mean `a`?");
+        assert_eq!(did_you_mean("x", [] as [&str; 0]), "");
     }
 }
