@@ -291,7 +291,8 @@ fn plane_ids_suggestion(registry: &Registry, id: &str, plane: Plane) -> String {
 }
 
 /// A chain-building error, located where the plugin it is about is named: the vehicle file's
-/// line naming the plugin id (or the parameter), else the mission's `defaults.modes`.
+/// line naming the parameter the message is about (the first one after the plugin's id), else
+/// the line naming the plugin id, else the mission's, else the mission's `defaults.modes`.
 fn build_error(m: &Mission, vehicle: &Vehicle, message: &str) -> MissionError {
     // The plugin id or parameter name the message quotes in backticks, in order.
     let quoted: Vec<&str> = message
@@ -300,40 +301,87 @@ fn build_error(m: &Mission, vehicle: &Vehicle, message: &str) -> MissionError {
         .step_by(2)
         .filter(|q| !q.is_empty())
         .collect();
+    // "parameter `NAME`": the key that is wrong, written after the plugin's id.
+    let parameter = message
+        .split_once("parameter `")
+        .and_then(|(_, rest)| rest.split('`').next())
+        .filter(|p| !p.is_empty());
+    let located = |text: &str| -> Option<(u64, u64)> {
+        let (id_line, id_column) = quoted.iter().find_map(|q| find_word(text, q, 0))?;
+        // Within the plugin's entry: before the next plugin id or effector model is named.
+        let next = ["plugin", "model"]
+            .iter()
+            .filter_map(|w| find_word(text, w, id_line).map(|(l, _)| l))
+            .min()
+            .unwrap_or(u64::MAX);
+        let at_parameter = parameter
+            .and_then(|p| find_word(text, p, id_line - 1))
+            .filter(|(l, _)| *l < next);
+        Some(at_parameter.unwrap_or((id_line, id_column)))
+    };
     if let Some(path) = &vehicle.path {
         if let Ok(text) = seahelm_input::read_text(path, seahelm_input::VEHICLE) {
-            for q in &quoted {
-                if let Some((line, column)) = find_word(&text, q) {
-                    return MissionError {
-                        file: path.clone(),
-                        line,
-                        column,
-                        message: message.to_string(),
-                        source_text: Some(text.as_str().into()),
-                    };
-                }
+            if let Some((line, column)) = located(&text) {
+                return MissionError {
+                    file: path.clone(),
+                    line,
+                    column,
+                    message: message.to_string(),
+                    source_text: Some(text.as_str().into()),
+                };
             }
         }
     }
-    for q in &quoted {
-        if let Some((line, column)) = find_word(&m.source, q) {
-            return MissionError {
-                file: m.file.clone(),
-                line,
-                column,
-                message: message.to_string(),
-                source_text: Some(m.source.clone()),
-            };
-        }
+    if let Some((line, column)) = located(&m.source) {
+        return MissionError {
+            file: m.file.clone(),
+            line,
+            column,
+            message: message.to_string(),
+            source_text: Some(m.source.clone()),
+        };
     }
     MissionError::new(&m.file, m.spec.defaults.modes.referenced, message).with_source(&m.source)
 }
 
+/// A plugin loader's error in the `FILE:L:C: error: …` form: a pin at the vehicle file's
+/// `plugin_pins` entry for its id; any other at the plugin file (or folder) it is about, which
+/// has no lines; else at the vehicle file.
+pub fn registry_error(e: &seahelm_host::PluginLoadError, vehicle: &Vehicle) -> MissionError {
+    let message = e.to_string();
+    if let (Some(id), Some(path)) = (e.pinned_id(), &vehicle.path) {
+        if let Ok(text) = seahelm_input::read_text(path, seahelm_input::VEHICLE) {
+            let pins = find_word(&text, "plugin_pins", 0).map_or(0, |(l, _)| l - 1);
+            if let Some((line, column)) = find_word(&text, id, pins) {
+                return MissionError {
+                    file: path.clone(),
+                    line,
+                    column,
+                    message,
+                    source_text: Some(text.as_str().into()),
+                };
+            }
+        }
+    }
+    let file = e
+        .file()
+        .map(Path::to_path_buf)
+        .or_else(|| vehicle.path.clone())
+        .unwrap_or_default();
+    MissionError {
+        file,
+        line: 0,
+        column: 0,
+        message,
+        source_text: None,
+    }
+}
+
 /// The 1-based line and column of the first occurrence of `word` outside a comment, as a
-/// whole word (not part of a longer identifier).
-fn find_word(text: &str, word: &str) -> Option<(u64, u64)> {
+/// whole word (not part of a longer identifier), in the lines after the first `skip`.
+fn find_word(text: &str, word: &str, skip: u64) -> Option<(u64, u64)> {
     let ident = |c: char| c.is_ascii_alphanumeric() || c == '_' || c == '.';
-    for (i, line) in text.lines().enumerate() {
+    for (i, line) in text.lines().enumerate().skip(skip as usize) {
         let code = line.split(" #").next().unwrap_or(line);
         if code.trim_start().starts_with('#') {
             continue;
@@ -360,8 +408,9 @@ mod tests {
     #[test]
     fn find_word_skips_comments_and_longer_names() {
         let text = "# track_following here is a comment\nmodes: track_following_strafe\n  plugin: track_following # a note\n";
-        assert_eq!(find_word(text, "track_following"), Some((3, 11)));
-        assert_eq!(find_word(text, "track_following_strafe"), Some((2, 8)));
-        assert_eq!(find_word(text, "absent"), None);
+        assert_eq!(find_word(text, "track_following", 0), Some((3, 11)));
+        assert_eq!(find_word(text, "track_following_strafe", 0), Some((2, 8)));
+        assert_eq!(find_word(text, "track_following_strafe", 2), None);
+        assert_eq!(find_word(text, "absent", 0), None);
     }
 }

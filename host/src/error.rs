@@ -155,6 +155,41 @@ pub enum PluginLoadError {
     },
 }
 
+impl PluginLoadError {
+    /// The plugin file (or folder) the error is about, if it is about one.
+    pub fn file(&self) -> Option<&std::path::Path> {
+        use PluginLoadError as E;
+        match self {
+            E::Folder { dir: file, .. }
+            | E::NotAPlugin { file, .. }
+            | E::Unloadable { file, .. }
+            | E::MajorMismatch { file, .. }
+            | E::AbiIncompatible { file, .. }
+            | E::Untrusted { file, .. }
+            | E::BadFile { file, .. }
+            | E::PanicAbort { file, .. }
+            | E::PinMismatch { file, .. }
+            | E::BadCatalogue { file, .. }
+            | E::DuplicateId { second: file, .. }
+            | E::WrongKind { file, .. }
+            | E::InvalidParameter { file, .. }
+            | E::Construction { file, .. } => Some(file),
+            E::BadPin { .. } | E::PinNotFound { .. } | E::UnknownId { .. } => None,
+        }
+    }
+
+    /// The plugin id of a vehicle file's `plugin_pins` entry the error is about.
+    pub fn pinned_id(&self) -> Option<&str> {
+        use PluginLoadError as E;
+        match self {
+            E::PinMismatch { id, .. } | E::BadPin { id, .. } | E::PinNotFound { id, .. } => {
+                Some(id)
+            }
+            _ => None,
+        }
+    }
+}
+
 fn kind_word(kind: Option<PluginKind>) -> &'static str {
     kind.map_or("such", PluginKind::as_str)
 }

@@ -820,8 +820,10 @@ impl Expander<'_> {
         at: Location,
     ) -> Result<Vec<[f64; 2]>, MissionError> {
         if pts.len() < 3 {
+            // At the polygon's first point (the list as written), else at its entry.
+            let first = pts.first().map(|p| p.at).filter(|l| l.line() > 0);
             return Err(self.err(
-                at,
+                first.unwrap_or(at),
                 format!("a polygon needs at least 3 points, not {}", pts.len()),
             ));
         }

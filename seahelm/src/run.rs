@@ -17,7 +17,7 @@ pub use seahelm_flight::*;
 pub use seahelm_sim::scenario;
 
 use seahelm_chain::build::ScheduledFault;
-use seahelm_host::{LoadOptions, PluginLoadError, Registry, SearchPath};
+use seahelm_host::{LoadOptions, Registry, SearchPath};
 use seahelm_mission::simulation::FaultKind;
 use seahelm_mission::{Mission, MissionError};
 use seahelm_sim::scenario::SimulatedVehicle;
@@ -66,12 +66,13 @@ pub fn load(
 
 /// The plugin registry for `vehicle`: the search path's files, with the vehicle's pins given
 /// to the loader, so that a file that does not match its pin is refused before any of its
-/// code runs.
-pub fn plugins(plugin_path: &[PathBuf], vehicle: &Vehicle) -> Result<Registry, PluginLoadError> {
+/// code runs. A loader error is located like every other ([`preflight::registry_error`]).
+pub fn plugins(plugin_path: &[PathBuf], vehicle: &Vehicle) -> Result<Registry, MissionError> {
     Registry::load_with(
         &SearchPath::standard(plugin_path),
         &LoadOptions::pinned(&vehicle.spec.plugin_pins),
     )
+    .map_err(|e| preflight::registry_error(&e, vehicle))
 }
 
 /// Every pre-launch check on a loaded mission and vehicle: the flight's, then the simulator's.
@@ -194,7 +195,8 @@ pub fn run_linked(
 ) -> Result<RunSummary, RunError> {
     let (mission, vehicle) = load(&opts.mission, opts.vehicle.as_deref(), &opts.vehicle_dirs)
         .map_err(RunError::Preflight)?;
-    let registry = plugins(&opts.plugin_path, &vehicle)?;
+    let registry =
+        plugins(&opts.plugin_path, &vehicle).map_err(|e| RunError::Preflight(vec![e]))?;
     let ready = check(mission, vehicle, &registry).map_err(RunError::Preflight)?;
     let flight = crate::link::linked(&ready.mission, &ready.vehicle, &registry, connect)?;
     fly(&ready.mission, &ready.vehicle, flight, opts)
@@ -205,7 +207,8 @@ pub fn run_linked(
 pub fn run(opts: &RunOptions) -> Result<RunSummary, RunError> {
     let (mission, vehicle) = load(&opts.mission, opts.vehicle.as_deref(), &opts.vehicle_dirs)
         .map_err(RunError::Preflight)?;
-    let registry = plugins(&opts.plugin_path, &vehicle)?;
+    let registry =
+        plugins(&opts.plugin_path, &vehicle).map_err(|e| RunError::Preflight(vec![e]))?;
     let (ready, flight) = checked_flight(opts, mission, vehicle, &registry)?;
     fly(&ready.mission, &ready.vehicle, flight, opts)
 }

@@ -277,6 +277,23 @@ fn refusal(e: &seahelm::mission::MissionError, dir: &Path) -> Verdict {
     }
 }
 
+/// With `SEAHELM_FUZZ_KEEP=DIR`, a copy of the judged mutant's folder (`m.yaml`,
+/// `seabed.csv`, `vehicles/`) in DIR, to look at it or give it to `seahelm check`.
+fn keep(from: &Path) {
+    let Some(to) = std::env::var_os("SEAHELM_FUZZ_KEEP") else {
+        return;
+    };
+    let to = Path::new(&to);
+    std::fs::create_dir_all(to.join("vehicles")).expect("SEAHELM_FUZZ_KEEP folder");
+    for rel in ["m.yaml", "seabed.csv"] {
+        std::fs::copy(from.join(rel), to.join(rel)).expect("copy the mutant");
+    }
+    for e in std::fs::read_dir(from.join("vehicles")).expect("the mutant's vehicles") {
+        let e = e.expect("a vehicle file");
+        std::fs::copy(e.path(), to.join("vehicles").join(e.file_name())).expect("copy");
+    }
+}
+
 /// What went wrong with one mutant.
 #[derive(Debug, Default)]
 struct Tally {
@@ -330,6 +347,9 @@ fn judge(n: usize, seed: u64, only: Option<usize>) -> Tally {
         }
         let mpath = dir.path().join("m.yaml");
         std::fs::write(&mpath, &mission).unwrap();
+        if only.is_some() {
+            keep(dir.path());
+        }
         let label = format!("mutant {k} (seed {seed}) of {mname}");
         let outcome = std::panic::catch_unwind(std::panic::AssertUnwindSafe(|| {
             let check = match preflight(&mpath, None, &[], &registry) {
@@ -433,7 +453,8 @@ fn the_mutator_is_deterministic() {
 }
 
 /// The big run: `SEAHELM_FUZZ_MUTANTS` mutants (default 20000) from `SEAHELM_FUZZ_SEED`
-/// (default 1); `SEAHELM_FUZZ_ONLY=K` judges mutant K alone, to reproduce it.
+/// (default 1); `SEAHELM_FUZZ_ONLY=K` judges mutant K alone, to reproduce it, and with
+/// `SEAHELM_FUZZ_KEEP=DIR` leaves a copy of its files in DIR.
 #[test]
 #[ignore = "the big run: minutes; see docs/TESTING.md"]
 fn check_and_run_agree_on_the_big_run() {

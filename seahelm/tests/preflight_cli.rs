@@ -560,3 +560,60 @@ fn a_vehicle_guidance_slot_of_another_plane_is_refused_at_its_id() {
         "guidance.horizontal: `seahelm.guidance.hover_depth` is a Vertical guidance mode",
     );
 }
+
+/// A plugin file the loader refuses (world-writable, so anyone could replace its code) is an
+/// error of `check` and `run` alike, and of `plugins`, printed `FILE: error: …` with the
+/// plugin file first, like every other error.
+#[test]
+fn a_refused_plugin_file_is_an_error_that_starts_with_the_plugin_file() {
+    use std::os::unix::fs::PermissionsExt;
+    let c = Case::new(&tutorial(), &autosub5());
+    let plugins = c.dir.path().join("plugins");
+    std::fs::create_dir(&plugins).unwrap();
+    let built =
+        Path::new(env!("CARGO_BIN_EXE_seahelm")).with_file_name("libseahelm_los_guidance.so");
+    let so = plugins.join("libseahelm_los_guidance.so");
+    std::fs::copy(&built, &so).expect("the built LOS guidance plugin");
+    std::fs::set_permissions(&so, std::fs::Permissions::from_mode(0o666)).unwrap();
+    let path = plugins.display().to_string();
+    let head = format!("{}: error: `{}` is refused: ", so.display(), so.display());
+    let check = c.seahelm_with("check", &c.mission(), &["--plugin-path", &path]);
+    let run = c.seahelm_with("run", &c.mission(), &["--plugin-path", &path]);
+    assert_eq!(check.0, Some(2), "check: {}", check.1);
+    assert_eq!(run.0, Some(2), "run: {}", run.1);
+    assert_eq!(check.1, run.1, "check and run disagree");
+    assert!(
+        check.1.starts_with(&head),
+        "expected `{head}…` in\n{}",
+        check.1
+    );
+    assert!(
+        check.1.contains("world-writable") || check.1.contains("writable"),
+        "{}",
+        check.1
+    );
+    let out = Command::new(env!("CARGO_BIN_EXE_seahelm"))
+        .args(["plugins", "--plugin-path", &path])
+        .output()
+        .expect("seahelm plugins");
+    let err = String::from_utf8_lossy(&out.stderr);
+    assert!(err.starts_with(&head), "expected `{head}…` in\n{err}");
+}
+
+/// A parameter the plugin refuses is located at its key in the vehicle file, not at the
+/// plugin's id above it.
+#[test]
+fn a_misspelt_plugin_parameter_is_refused_at_its_key_in_the_vehicle_file() {
+    let vehicle = edit(
+        &autosub5(),
+        "integral_limit_m: 50.0 }",
+        "integral_limt_m: 50.0 }",
+    );
+    let at = position(&vehicle, "integral_limt_m");
+    let c = Case::new(&tutorial(), &vehicle);
+    c.refused_at(
+        &c.vehicle(),
+        at,
+        "unknown parameter `integral_limt_m`; did you mean `integral_limit_m`?",
+    );
+}

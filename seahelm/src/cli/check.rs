@@ -23,7 +23,7 @@ pub fn run(cli: &Cli, args: &Args) -> Status {
     // The mission and the vehicle first, then the plugins with the vehicle's pins (a file
     // that does not match its pin is refused before any of its code runs); guidance-mode
     // planes come from the plugins' own self-description. A registry error is itself a
-    // configuration error.
+    // configuration error, printed like every other.
     let (mission, vehicle) = match load(
         &args.files.mission,
         args.files.vehicle.as_deref(),
@@ -38,7 +38,7 @@ pub fn run(cli: &Cli, args: &Args) -> Status {
     let registry = match plugins(&cli.plugin_path, &vehicle) {
         Ok(r) => r,
         Err(e) => {
-            eprintln!("error: {e}");
+            print_errors(&args.files.mission, &[e]);
             return Status::BadInput;
         }
     };

@@ -16,7 +16,11 @@ pub fn run(cli: &Cli, args: &Args) -> Status {
     let registry = match Registry::load(&SearchPath::standard(&cli.plugin_path)) {
         Ok(r) => r,
         Err(e) => {
-            eprintln!("error: {e}");
+            // `FILE: error: …`, the plugin file (or folder) first, as every error begins.
+            match e.file() {
+                Some(file) => eprintln!("{}: error: {e}", file.display()),
+                None => eprintln!("error: {e}"),
+            }
             return Status::from(&e);
         }
     };
