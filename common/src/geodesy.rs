@@ -19,6 +19,13 @@ pub const WGS84_A: f64 = 6_378_137.0;
 /// WGS-84 flattening f.
 pub const WGS84_F: f64 = 1.0 / 298.257_223_563;
 
+/// The largest |latitude| of a mission origin, degrees: ±89°. Towards the pole the tangent
+/// plane's east axis turns ever faster with longitude and is undefined at ±90°, so the
+/// origin stays one degree (≈ 111 km) short of it. The mission format's range for
+/// `origin.lat` (its parser, its schema, REFERENCE.md) and the simulator's check both use
+/// this one value.
+pub const MAX_ORIGIN_LAT_DEG: f64 = 89.0;
+
 /// A geodetic position, degrees (WGS-84).
 #[derive(
     Debug, Clone, Copy, PartialEq, serde::Serialize, serde::Deserialize, schemars::JsonSchema,

@@ -269,7 +269,10 @@ pub mod polygon {
 /// `origin:`.
 pub mod origin {
     use super::*;
-    pub const LAT: Field<Number> = Field::new("lat", -90.0, 90.0).in_unit("deg");
+    use seahelm_common::geodesy::MAX_ORIGIN_LAT_DEG;
+    /// One degree short of the poles, where the tangent plane is undefined.
+    pub const LAT: Field<Number> =
+        Field::new("lat", -MAX_ORIGIN_LAT_DEG, MAX_ORIGIN_LAT_DEG).in_unit("deg");
     pub const LON: Field<Number> = Field::new("lon", -180.0, 180.0).in_unit("deg");
     pub const ALL: &[Desc] = &[LAT.desc(), LON.desc()];
 }

@@ -56,7 +56,8 @@ pub struct MissionFile {
 #[derive(Debug, Clone, Deserialize, JsonSchema)]
 #[serde(deny_unknown_fields)]
 pub struct Origin {
-    /// Latitude, degrees north, in [−90, 90].
+    /// Latitude, degrees north; one degree short of either pole, where the tangent plane is
+    /// undefined.
     pub lat: Num,
     /// Longitude, degrees east, in [−180, 180].
     pub lon: Num,

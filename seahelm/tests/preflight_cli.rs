@@ -291,7 +291,38 @@ fn an_origin_near_the_pole_is_refused_at_the_latitude() {
     let mission = edit(&tutorial(), "lat: 50.1667", "lat: 89.5");
     let at = position(&mission, "89.5");
     let c = Case::new(&mission, &autosub5());
-    c.refused_at(&c.mission(), at, "latitude must be within ±89°");
+    // The mission format's own range (one value, `MAX_ORIGIN_LAT_DEG`, for the parser, the
+    // schema, REFERENCE.md and the simulator), so refused at parse time.
+    c.refused_at(&c.mission(), at, "origin.lat");
+    let (_, first) = c.seahelm("check");
+    assert!(first.contains("[-89") && first.contains("89"), "{first}");
+    // 89° itself is inside.
+    let mission = edit(&tutorial(), "lat: 50.1667", "lat: 89.0");
+    let c = Case::new(&mission, &autosub5());
+    let (status, first) = c.seahelm("check");
+    assert_eq!(status, Some(0), "{first}");
+}
+
+#[test]
+fn a_dvl_whose_min_range_is_not_below_its_max_range_is_refused_at_min_range() {
+    let vehicle = edit(&autosub5(), "min_range_m: 0.5", "min_range_m: 200.0");
+    let at = position(&vehicle, "min_range_m: 200.0");
+    let c = Case::new(&tutorial(), &vehicle);
+    c.refused_at(
+        &c.vehicle(),
+        at,
+        "`sensors.dvl.min_range_m` must be less than max_range_m (175 m), got 200 m",
+    );
+    // Left at its default (0.5 m), above a max_range_m of 0.3 m: at the DVL's entry.
+    let vehicle = edit(&autosub5(), "    min_range_m: 0.5\n", "");
+    let vehicle = edit(&vehicle, "max_range_m: 175.0", "max_range_m: 0.3");
+    let at = position(&vehicle, "dvl:");
+    let c = Case::new(&tutorial(), &vehicle);
+    c.refused_at(
+        &c.vehicle(),
+        at,
+        "`sensors.dvl.min_range_m` must be less than max_range_m (0.3 m), got 0.5 m",
+    );
 }
 
 #[test]

@@ -5,6 +5,7 @@
 
 use schemars::JsonSchema;
 use seahelm_common::geodesy::GeoPoint;
+use seahelm_common::geodesy::MAX_ORIGIN_LAT_DEG;
 use serde::{Deserialize, Serialize};
 use std::path::Path;
 
@@ -331,11 +332,12 @@ impl Environment {
             .validate()
             .map_err(|m| EnvError::new(EnvPart::Current, m))?;
         let o = spec.origin;
-        if !(o.lat_deg.abs() <= 89.0 && o.lon_deg.abs() <= 180.0) {
+        if !(o.lat_deg.abs() <= MAX_ORIGIN_LAT_DEG && o.lon_deg.abs() <= 180.0) {
             return Err(EnvError::new(
                 EnvPart::Origin,
                 format!(
-                    "origin: latitude must be within ±89° and longitude ±180°, got ({}, {})",
+                    "origin: latitude must be within ±{MAX_ORIGIN_LAT_DEG}° and longitude ±180°, \
+                     got ({}, {})",
                     o.lat_deg, o.lon_deg
                 ),
             ));

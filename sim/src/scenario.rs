@@ -157,7 +157,11 @@ pub fn world(mission: &Mission, vehicle: &Vehicle) -> Result<World, MissionError
     let base = mission.file.parent().unwrap_or(Path::new("."));
     let environment = Environment::from_spec(&env_spec, base).map_err(|e| {
         let at = match e.part {
-            EnvPart::Origin if origin.lat_deg.abs() > 89.0 => spec.origin.lat.at,
+            EnvPart::Origin
+                if origin.lat_deg.abs() > seahelm_common::geodesy::MAX_ORIGIN_LAT_DEG =>
+            {
+                spec.origin.lat.at
+            }
             EnvPart::Origin => spec.origin.lon.at,
             EnvPart::Current => current_at,
             EnvPart::Seabed => seabed_at,

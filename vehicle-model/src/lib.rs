@@ -117,7 +117,13 @@ impl Vehicle {
                 message,
                 ..
             } => {
-                let (line, column) = locate::locate(text, &field).unwrap_or((0, 0));
+                // A key left at its default is not written: then its parent's key.
+                let (line, column) = locate::locate(text, &field)
+                    .or_else(|| {
+                        let (parent, _) = field.rsplit_once('.')?;
+                        locate::locate(text, parent)
+                    })
+                    .unwrap_or((0, 0));
                 VehicleError::Invalid {
                     path,
                     line,
@@ -410,6 +416,16 @@ impl Vehicle {
                 "sensors.dvl.velocity_bias_m_s",
                 &d.velocity_bias_m_s,
             )?;
+            // The bottom-lock window must be a window: no altitude would ever lock otherwise.
+            if d.min_range_m >= d.max_range_m {
+                return Err(bad(
+                    "sensors.dvl.min_range_m".into(),
+                    format!(
+                        "must be less than max_range_m ({} m), got {} m",
+                        d.max_range_m, d.min_range_m
+                    ),
+                ));
+            }
         }
         if let Some(d) = &s.ins {
             sensors(

@@ -572,7 +572,9 @@ fn limits_section(out: &mut String) {
         "The range of every numeric key of a vehicle file (`vehicles/*.yaml`), checked when \
          the file is read; the vehicle schema states the same bounds. A list key's range \
          applies to each element; `params.` keys are the standard effector models' \
-         parameters. `(a, b]` excludes a."
+         parameters. `(a, b]` excludes a. Pairs are ordered as well, each at the first \
+         key of the pair: an effector's `input_min_*` < `input_max_*`, and the DVL's \
+         `min_range_m` < `max_range_m` (its bottom-lock window)."
     );
     let _ = writeln!(out);
     let _ = writeln!(out, "| key | range |");
