@@ -108,10 +108,24 @@ pub struct Loaded {
     pub text: String,
 }
 
+/// The comparison's configuration file (`docs/gnc-compare.yaml` is a few kB).
+pub const CONFIG: seahelm::input::Cap = seahelm::input::Cap {
+    what: "comparison configuration",
+    max_bytes: 1024 * 1024,
+    why: "the shipped configuration is a few kilobytes",
+};
+
+/// The document whose tables the comparison regenerates (docs/GNC.md is tens of kB).
+pub const DOC: seahelm::input::Cap = seahelm::input::Cap {
+    what: "comparison document",
+    max_bytes: 4 * 1024 * 1024,
+    why: "docs/GNC.md is tens of kilobytes",
+};
+
 impl Loaded {
     /// Reads, parses and checks a configuration file.
     pub fn load(file: &Path) -> Result<Loaded, ConfigError> {
-        let text = std::fs::read_to_string(file).map_err(|e| ConfigError {
+        let text = seahelm::input::read_text(file, CONFIG).map_err(|e| ConfigError {
             file: file.to_path_buf(),
             line: 0,
             column: 0,

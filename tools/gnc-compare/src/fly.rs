@@ -51,7 +51,8 @@ pub struct Figures {
 pub struct FlyError(pub String);
 
 fn yaml_value(path: &Path) -> Result<Value, FlyError> {
-    let text = std::fs::read_to_string(path)
+    // A mission or a vehicle file, under the larger (the mission's) cap.
+    let text = seahelm::input::read_text(path, seahelm::input::MISSION)
         .map_err(|e| FlyError(format!("{}: cannot read: {e}", path.display())))?;
     serde_saphyr::from_str::<Value>(&text)
         .map_err(|e| FlyError(format!("{}: {}", path.display(), e.without_snippet())))

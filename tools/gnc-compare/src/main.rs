@@ -5,7 +5,7 @@
 //! date; 2 bad configuration, missing plugins or a row that cannot be flown.
 
 use seahelm::host::{Registry, SearchPath};
-use seahelm_gnc_compare::{config::Loaded, doc, fly, saturation};
+use seahelm_gnc_compare::{config, config::Loaded, doc, fly, saturation};
 use std::path::{Path, PathBuf};
 use std::process::{Command, ExitCode};
 use std::time::Instant;
@@ -93,7 +93,7 @@ fn run() -> Result<ExitCode, String> {
     let started = Instant::now();
     let a = args()?;
     let cfg = Loaded::load(&a.config).map_err(|e| e.to_string())?;
-    let doc_text = std::fs::read_to_string(&a.doc)
+    let doc_text = seahelm::input::read_text(&a.doc, config::DOC)
         .map_err(|e| format!("{}: cannot read: {e}", a.doc.display()))?;
     let loc = |e: String| format!("{}: {e}", a.doc.display());
     doc::section(&doc_text, doc::FLIGHTS).map_err(loc)?;

@@ -199,3 +199,31 @@ fn the_binary_exits_2_on_a_bad_configuration() {
     // Nothing was written.
     assert_eq!(std::fs::read_to_string(&doc).unwrap(), "no markers\n");
 }
+
+/// The configuration is read as every operator file is (seahelm-input): a device is refused
+/// before a byte is read, and a file over the cap is refused rather than read whole.
+#[test]
+fn a_configuration_that_is_a_device_or_too_large_is_refused_unread() {
+    let Err(e) = Loaded::load(Path::new("/dev/zero")) else {
+        panic!("a device is refused");
+    };
+    assert!(
+        e.to_string()
+            .contains("it is a character device, not a regular file"),
+        "{e}"
+    );
+    let dir = tempfile::tempdir().unwrap();
+    let big = dir.path().join("big.yaml");
+    // 1 MiB of comment and one byte more: valid YAML, over the 1 MiB cap.
+    let mut text = "#".repeat(1024 * 1024);
+    text.push('\n');
+    std::fs::write(&big, text).unwrap();
+    let Err(e) = Loaded::load(&big) else {
+        panic!("an oversized file is refused");
+    };
+    assert!(
+        e.to_string()
+            .contains("larger than the 1 MiB a comparison configuration may be"),
+        "{e}"
+    );
+}
