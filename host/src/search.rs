@@ -69,10 +69,22 @@ pub struct SearchPath {
 impl SearchPath {
     /// The standard search path: `cli_dirs`, then `SEAHELM_PLUGIN_PATH`, then the folders of
     /// the running executable.
+    ///
+    /// A relative folder is taken from the working folder, once, here: an isolated plugin's
+    /// host process starts in a scratch folder of its own, where the same relative path
+    /// would name nothing.
     pub fn standard(cli_dirs: &[PathBuf]) -> SearchPath {
         let env = std::env::var_os(PLUGIN_PATH_ENV);
         let exe = std::env::current_exe().ok();
-        SearchPath::from_parts(cli_dirs, env.as_deref(), exe.as_deref())
+        let mut search = SearchPath::from_parts(cli_dirs, env.as_deref(), exe.as_deref());
+        if let Ok(cwd) = std::env::current_dir() {
+            for d in &mut search.dirs {
+                if d.path.is_relative() {
+                    d.path = cwd.join(&d.path);
+                }
+            }
+        }
+        search
     }
 
     /// The standard search path from explicit inputs (for tests and embedding).

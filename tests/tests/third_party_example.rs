@@ -275,6 +275,29 @@ fn the_readmes_steps_install_select_and_fly_the_example_plugin() {
         said.contains(&format!("guidance.horizontal: {ID} runs isolated")),
         "step 6's check does not fly {ID}:\n{said}"
     );
+    // The same check with the plugin folder given relative to the working folder: the
+    // isolated plugin's host process, which starts elsewhere, still finds the file.
+    let relative = home.join("seahelm-plugins");
+    let relative = relative
+        .strip_prefix(&here)
+        .expect("home is inside the folder");
+    let out = Command::new(&bin)
+        .arg("check")
+        .arg("ah1m007-pure-pursuit.yaml")
+        .arg("--vehicle")
+        .arg("ah1-pure-pursuit.yaml")
+        .arg("--plugin-path")
+        .arg(relative)
+        .current_dir(&here)
+        .env_remove("SEAHELM_PLUGIN_PATH")
+        .output()
+        .expect("seahelm check runs");
+    assert_eq!(
+        out.status.code(),
+        Some(0),
+        "check with a relative --plugin-path:\n{}",
+        support::text(&out.stderr)
+    );
     let summary: Value = serde_json::from_str(
         &std::fs::read_to_string(here.join("runs/pure-pursuit/summary.json"))
             .expect("step 6 wrote summary.json"),
