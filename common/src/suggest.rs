@@ -40,8 +40,12 @@ pub fn nearest<'a>(
 /// three nearest names, nearest first, as `; did you mean `a`, `b` or `c`?`. Empty when there
 /// is no candidate at all.
 pub fn did_you_mean<'a>(target: &str, candidates: impl IntoIterator<Item = &'a str>) -> String {
-    let near = nearest(target, candidates, 3);
-    let quoted: Vec<String> = near.iter().map(|n| format!("`{n}`")).collect();
+    did_you_mean_of(&nearest(target, candidates, 3))
+}
+
+/// The "did you mean" tail for `names` already chosen (nearest first); empty when none.
+pub fn did_you_mean_of(names: &[String]) -> String {
+    let quoted: Vec<String> = names.iter().map(|n| format!("`{n}`")).collect();
     match quoted.as_slice() {
         [] => String::new(),
         [one] => format!("; did you mean {one}?"),

@@ -198,7 +198,6 @@ fn nearest_text(nearest: &[String]) -> String {
     if nearest.is_empty() {
         "; `seahelm plugins` lists what is available".to_string()
     } else {
-        let list: Vec<String> = nearest.iter().map(|n| format!("`{n}`")).collect();
-        format!("; nearest: {}", list.join(", "))
+        seahelm_common::suggest::did_you_mean_of(nearest)
     }
 }

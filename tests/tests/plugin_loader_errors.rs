@@ -132,7 +132,8 @@ fn an_unknown_id_lists_the_nearest_ids() {
     };
     assert_eq!(nearest[0], "fixture.regulator.pd", "{err}");
     assert!(
-        err.to_string().contains("nearest: `fixture.regulator.pd`"),
+        err.to_string()
+            .contains("did you mean `fixture.regulator.pd`"),
         "{err}"
     );
 }
