@@ -185,12 +185,62 @@ fn a_guidance_mode_on_the_wrong_plane_is_refused() {
         "vertical: flight_depth",
         "vertical: track_following",
     );
-    let at = position(&mission, "- track:\n          name: leg 1 north");
+    // Located at the value in `defaults.modes`, where it is written, not at the first
+    // behaviour that flies it.
+    let at = position(&mission, "vertical: track_following");
     let c = Case::new(&mission, &autosub5());
     c.refused_at(
         &c.mission(),
-        (at.0, at.1 + 2),
+        (at.0, at.1 + "vertical: ".len() as u64),
         "is a Horizontal guidance mode, given for the Vertical plane",
+    );
+}
+
+#[test]
+fn a_misspelt_mode_in_defaults_is_refused_at_its_value_with_the_nearest_modes() {
+    let mission = edit(
+        &tutorial(),
+        "horizontal: track_following",
+        "horizontal: track_folowing",
+    );
+    let at = position(&mission, "horizontal: track_folowing");
+    let c = Case::new(&mission, &autosub5());
+    // The nearest horizontal modes, in the short form the mission used: one edit from
+    // `track_following`, then `track_following_strafe` (8 edits).
+    c.refused_at(
+        &c.mission(),
+        (at.0, at.1 + "horizontal: ".len() as u64),
+        "no guidance plugin `seahelm.guidance.track_folowing` for the Horizontal plane on the \
+         plugin search path (first flown by tree/triangle/leg 1 north); did you mean \
+         `track_following`, `track_following_strafe`",
+    );
+}
+
+#[test]
+fn a_misspelt_vehicle_name_lists_the_nearest_vehicles_found() {
+    let mission = edit(&tutorial(), "vehicle: autosub5", "vehicle: autosub6");
+    let at = position(&mission, "autosub6");
+    let c = Case::new(&mission, &autosub5());
+    c.refused_at(&c.mission(), at, "no vehicle `autosub6`: looked for ");
+    let (_, first) = c.seahelm("check");
+    assert!(first.ends_with("; did you mean `autosub5`?"), "{first}");
+}
+
+#[test]
+fn a_misspelt_mode_of_one_behaviour_is_refused_at_that_behaviours_value() {
+    let mission = edit(
+        &tutorial(),
+        "          name: leg 2 south-east\n",
+        "          name: leg 2 south-east\n          modes: {vertical: flight_dept}\n",
+    );
+    let at = position(&mission, "flight_dept}");
+    let c = Case::new(&mission, &autosub5());
+    c.refused_at(
+        &c.mission(),
+        at,
+        "no guidance plugin `seahelm.guidance.flight_dept` for the Vertical plane on the plugin \
+         search path (first flown by tree/triangle/leg 2 south-east); did you mean \
+         `flight_depth`",
     );
 }
 
@@ -241,7 +291,38 @@ fn an_origin_near_the_pole_is_refused_at_the_latitude() {
     let mission = edit(&tutorial(), "lat: 50.1667", "lat: 89.5");
     let at = position(&mission, "89.5");
     let c = Case::new(&mission, &autosub5());
-    c.refused_at(&c.mission(), at, "latitude must be within ±89°");
+    // The mission format's own range (one value, `MAX_ORIGIN_LAT_DEG`, for the parser, the
+    // schema, REFERENCE.md and the simulator), so refused at parse time.
+    c.refused_at(&c.mission(), at, "origin.lat");
+    let (_, first) = c.seahelm("check");
+    assert!(first.contains("[-89") && first.contains("89"), "{first}");
+    // 89° itself is inside.
+    let mission = edit(&tutorial(), "lat: 50.1667", "lat: 89.0");
+    let c = Case::new(&mission, &autosub5());
+    let (status, first) = c.seahelm("check");
+    assert_eq!(status, Some(0), "{first}");
+}
+
+#[test]
+fn a_dvl_whose_min_range_is_not_below_its_max_range_is_refused_at_min_range() {
+    let vehicle = edit(&autosub5(), "min_range_m: 0.5", "min_range_m: 200.0");
+    let at = position(&vehicle, "min_range_m: 200.0");
+    let c = Case::new(&tutorial(), &vehicle);
+    c.refused_at(
+        &c.vehicle(),
+        at,
+        "`sensors.dvl.min_range_m` must be less than max_range_m (175 m), got 200 m",
+    );
+    // Left at its default (0.5 m), above a max_range_m of 0.3 m: at the DVL's entry.
+    let vehicle = edit(&autosub5(), "    min_range_m: 0.5\n", "");
+    let vehicle = edit(&vehicle, "max_range_m: 175.0", "max_range_m: 0.3");
+    let at = position(&vehicle, "dvl:");
+    let c = Case::new(&tutorial(), &vehicle);
+    c.refused_at(
+        &c.vehicle(),
+        at,
+        "`sensors.dvl.min_range_m` must be less than max_range_m (0.3 m), got 0.5 m",
+    );
 }
 
 #[test]
@@ -285,6 +366,17 @@ fn a_plugin_fault_for_a_plugin_the_chain_does_not_run_is_refused_at_the_fault() 
             ),
         );
     }
+    // A misspelt name gets the nearest plugins the chain runs, in the form it was written.
+    let mission =
+        with_faults("    - {at: 2 min, fault: {plugin_fault: {plugin: track_folowing}}}\n");
+    let at = position(&mission, "{at: 2 min");
+    let c = Case::new(&mission, &autosub5());
+    c.refused_at(
+        &c.mission(),
+        at,
+        "plugin fault for `track_folowing`, which this vehicle and mission do not use; did you \
+         mean `track_following`",
+    );
     // The same entry naming a guidance mode the mission flies is accepted.
     let mission =
         with_faults("    - {at: 2 min, fault: {plugin_fault: {plugin: track_following}}}\n");
@@ -477,7 +569,9 @@ fn a_vehicle_guidance_slot_naming_no_plugin_is_refused_at_its_id() {
     c.refused_at(
         &c.vehicle(),
         at,
-        "guidance.frontal: no guidance plugin `seahelm.guidance.frontal.disabled`",
+        "guidance.frontal: no guidance plugin `seahelm.guidance.frontal.disabled` on the plugin \
+         search path; this slot could never be used; did you mean \
+         `seahelm.guidance.frontal_disabled`",
     );
 }
 
@@ -495,5 +589,62 @@ fn a_vehicle_guidance_slot_of_another_plane_is_refused_at_its_id() {
         &c.vehicle(),
         at,
         "guidance.horizontal: `seahelm.guidance.hover_depth` is a Vertical guidance mode",
+    );
+}
+
+/// A plugin file the loader refuses (world-writable, so anyone could replace its code) is an
+/// error of `check` and `run` alike, and of `plugins`, printed `FILE: error: …` with the
+/// plugin file first, like every other error.
+#[test]
+fn a_refused_plugin_file_is_an_error_that_starts_with_the_plugin_file() {
+    use std::os::unix::fs::PermissionsExt;
+    let c = Case::new(&tutorial(), &autosub5());
+    let plugins = c.dir.path().join("plugins");
+    std::fs::create_dir(&plugins).unwrap();
+    let built =
+        Path::new(env!("CARGO_BIN_EXE_seahelm")).with_file_name("libseahelm_los_guidance.so");
+    let so = plugins.join("libseahelm_los_guidance.so");
+    std::fs::copy(&built, &so).expect("the built LOS guidance plugin");
+    std::fs::set_permissions(&so, std::fs::Permissions::from_mode(0o666)).unwrap();
+    let path = plugins.display().to_string();
+    let head = format!("{}: error: `{}` is refused: ", so.display(), so.display());
+    let check = c.seahelm_with("check", &c.mission(), &["--plugin-path", &path]);
+    let run = c.seahelm_with("run", &c.mission(), &["--plugin-path", &path]);
+    assert_eq!(check.0, Some(2), "check: {}", check.1);
+    assert_eq!(run.0, Some(2), "run: {}", run.1);
+    assert_eq!(check.1, run.1, "check and run disagree");
+    assert!(
+        check.1.starts_with(&head),
+        "expected `{head}…` in\n{}",
+        check.1
+    );
+    assert!(
+        check.1.contains("world-writable") || check.1.contains("writable"),
+        "{}",
+        check.1
+    );
+    let out = Command::new(env!("CARGO_BIN_EXE_seahelm"))
+        .args(["plugins", "--plugin-path", &path])
+        .output()
+        .expect("seahelm plugins");
+    let err = String::from_utf8_lossy(&out.stderr);
+    assert!(err.starts_with(&head), "expected `{head}…` in\n{err}");
+}
+
+/// A parameter the plugin refuses is located at its key in the vehicle file, not at the
+/// plugin's id above it.
+#[test]
+fn a_misspelt_plugin_parameter_is_refused_at_its_key_in_the_vehicle_file() {
+    let vehicle = edit(
+        &autosub5(),
+        "integral_limit_m: 50.0 }",
+        "integral_limt_m: 50.0 }",
+    );
+    let at = position(&vehicle, "integral_limt_m");
+    let c = Case::new(&tutorial(), &vehicle);
+    c.refused_at(
+        &c.vehicle(),
+        at,
+        "unknown parameter `integral_limt_m`; did you mean `integral_limit_m`?",
     );
 }

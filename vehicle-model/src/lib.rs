@@ -117,7 +117,13 @@ impl Vehicle {
                 message,
                 ..
             } => {
-                let (line, column) = locate::locate(text, &field).unwrap_or((0, 0));
+                // A key left at its default is not written: then its parent's key.
+                let (line, column) = locate::locate(text, &field)
+                    .or_else(|| {
+                        let (parent, _) = field.rsplit_once('.')?;
+                        locate::locate(text, parent)
+                    })
+                    .unwrap_or((0, 0));
                 VehicleError::Invalid {
                     path,
                     line,
@@ -423,6 +429,16 @@ impl Vehicle {
                 "sensors.dvl.velocity_bias_m_s",
                 &d.velocity_bias_m_s,
             )?;
+            // The bottom-lock window must be a window: no altitude would ever lock otherwise.
+            if d.min_range_m >= d.max_range_m {
+                return Err(bad(
+                    "sensors.dvl.min_range_m".into(),
+                    format!(
+                        "must be less than max_range_m ({} m), got {} m",
+                        d.max_range_m, d.min_range_m
+                    ),
+                ));
+            }
         }
         if let Some(d) = &s.ins {
             sensors(
@@ -527,7 +543,11 @@ impl Vehicle {
         for (i, c) in spec.emergency.actuators.iter().enumerate() {
             let f = format!("emergency.actuators[{i}]");
             let Some(e) = effectors.iter().find(|e| e.name == c.effector) else {
-                return Err(bad(f, format!("no effector named `{}`", c.effector)));
+                let hint = seahelm_common::suggest::did_you_mean(
+                    &c.effector,
+                    effectors.iter().map(|e| e.name.as_str()),
+                );
+                return Err(bad(f, format!("no effector named `{}`{hint}", c.effector)));
             };
             let value =
                 match (e.physics, c.command_rad_s, c.command_deg) {
