@@ -183,6 +183,8 @@ impl PluginLoadError {
             | E::PanicAbort { file, .. }
             | E::PinMismatch { file, .. }
             | E::BadCatalogue { file, .. }
+            | E::Described { file, .. }
+            | E::NotLoaded { file, .. }
             | E::DuplicateId { second: file, .. }
             | E::WrongKind { file, .. }
             | E::InvalidParameter { file, .. }
