@@ -237,8 +237,9 @@ pub fn event_schema() -> Value {
 }
 
 /// A plausible record at time `t` (north = t, east = 2t, 10 m deep), for tests of the
-/// telemetry's readers (feature `test-support`).
-#[cfg(any(test, feature = "test-support"))]
+/// telemetry's readers. Always built: a feature for it would give the test build a second
+/// copy of every crate above this one.
+#[doc(hidden)]
 pub fn sample(t: f64) -> TickRecord {
     let mut nav = NavState::AT_ORIGIN;
     nav.time_s = t;
