@@ -69,19 +69,6 @@ fn emit(v: Value) {
     let _ = out.flush();
 }
 
-/// Every role, for turning the catalogue's role names back into roles.
-pub const ROLES: [PluginRole; 9] = [
-    PluginRole::GuidanceFrontal,
-    PluginRole::GuidanceVertical,
-    PluginRole::GuidanceHorizontal,
-    PluginRole::RegulatorVelocity,
-    PluginRole::RegulatorOrientation,
-    PluginRole::AvoidanceReactive,
-    PluginRole::AvoidanceDeliberative,
-    PluginRole::Allocation,
-    PluginRole::Effector,
-];
-
 /// Runs the child. The results are on stdout; the process exits 0 when it gets to the end.
 pub fn run(args: &ChildArgs) {
     super::signals::install();

@@ -242,7 +242,7 @@ mod tests {
 
     #[test]
     fn every_kind_has_its_own_checks_and_the_common_ones() {
-        for role in child::ROLES {
+        for role in PluginRole::ALL {
             let mine: Vec<&str> = CHECKS
                 .iter()
                 .filter(|c| c.applies_to(role))

@@ -206,10 +206,6 @@ fn random_seed() -> u64 {
     r.next_u64() % 1_000_000_000
 }
 
-fn role_of(name: &str) -> Option<PluginRole> {
-    super::child::ROLES.into_iter().find(|r| r.as_str() == name)
-}
-
 /// Runs the suite on every plugin of `path` (or on `opts.plugin`). Never panics and never
 /// ends because a plugin crashed: everything that happened is in the [`Report`].
 pub fn run_suite(path: &Path, opts: &Options) -> Report {
@@ -384,7 +380,7 @@ fn check_plugin(
         version: text("version"),
         checks: Vec::new(),
     };
-    let Some(role) = role_of(&role_name) else {
+    let Some(role) = PluginRole::from_name(&role_name) else {
         out.checks.push(CheckResult::fail(
             "self_description",
             format!("unknown role `{role_name}`"),

@@ -51,19 +51,6 @@ struct Described<'a> {
     params_schema: &'a str,
 }
 
-/// Every role, for reading a described file's role names back.
-const ALL_ROLES: [PluginRole; 9] = [
-    PluginRole::GuidanceFrontal,
-    PluginRole::GuidanceVertical,
-    PluginRole::GuidanceHorizontal,
-    PluginRole::RegulatorVelocity,
-    PluginRole::RegulatorOrientation,
-    PluginRole::AvoidanceReactive,
-    PluginRole::AvoidanceDeliberative,
-    PluginRole::Allocation,
-    PluginRole::Effector,
-];
-
 #[derive(Debug)]
 struct Entry {
     /// Index of its file in `modules`; `None` for a file only described
@@ -262,10 +249,8 @@ impl Registry {
     ) -> Result<(), PluginLoadError> {
         let mut fresh: Vec<Entry> = Vec::with_capacity(d.plugins.len());
         for p in &d.plugins {
-            let role = ALL_ROLES
-                .into_iter()
-                .find(|r| r.as_str() == p.role)
-                .ok_or_else(|| PluginLoadError::BadCatalogue {
+            let role =
+                PluginRole::from_name(&p.role).ok_or_else(|| PluginLoadError::BadCatalogue {
                     file: path.to_path_buf(),
                     reason: format!("`{}`: unknown role `{}`", p.id, p.role),
                 })?;

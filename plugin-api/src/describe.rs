@@ -58,6 +58,24 @@ pub enum PluginRole {
 }
 
 impl PluginRole {
+    /// Every role, in the order of their discriminants.
+    pub const ALL: [PluginRole; 9] = [
+        PluginRole::GuidanceFrontal,
+        PluginRole::GuidanceVertical,
+        PluginRole::GuidanceHorizontal,
+        PluginRole::RegulatorVelocity,
+        PluginRole::RegulatorOrientation,
+        PluginRole::AvoidanceReactive,
+        PluginRole::AvoidanceDeliberative,
+        PluginRole::Allocation,
+        PluginRole::Effector,
+    ];
+
+    /// The role [`PluginRole::as_str`] names, if any.
+    pub fn from_name(name: &str) -> Option<PluginRole> {
+        PluginRole::ALL.into_iter().find(|r| r.as_str() == name)
+    }
+
     pub fn kind(self) -> PluginKind {
         match self {
             PluginRole::GuidanceFrontal

@@ -133,74 +133,69 @@ fn host(
     h
 }
 
+/// The isolated hosts measured beside the in-process plugin: every sandbox layer, and all
+/// but seccomp (its share of a call's cost).
+const ISOLATED: [(&str, Layers); 2] = [
+    ("isolated", Layers::All),
+    ("isolated_no_seccomp", Layers::NoSeccomp),
+];
+
+/// One criterion group `isolated_call/{group}`, plus the latency distribution of back-to-back
+/// and of paced calls, for each subject.
+fn measure<P>(
+    c: &mut Criterion,
+    group: &str,
+    subjects: &mut [(&str, P)],
+    mut step: impl FnMut(&mut P),
+) {
+    let mut g = c.benchmark_group(format!("isolated_call/{group}"));
+    for (name, p) in subjects.iter_mut() {
+        let label = format!("{group}/{name}");
+        distribution(&label, || step(p));
+        paced(&label, PACED, || step(p));
+        g.bench_function(*name, |b| b.iter(|| step(p)));
+    }
+    g.finish();
+}
+
 fn bench(c: &mut Criterion) {
     let exe = Path::new(env!("CARGO_BIN_EXE_seahelm"));
     let r = Registry::load(&SearchPath::from_parts(&[], None, Some(exe))).expect("plugins");
     let params = serde_json::json!({});
 
     let gi = guidance_input();
-    let mut g = c.benchmark_group("isolated_call/guidance_step");
     let mut guidance: Vec<(&str, CheckedGuidance)> = vec![(
         "in_process",
         r.new_guidance(GUIDANCE, &params).expect("constructs"),
     )];
-    for (name, layers) in [
-        ("isolated", Layers::All),
-        ("isolated_no_seccomp", Layers::NoSeccomp),
-    ] {
+    for (name, layers) in ISOLATED {
         let h = host(&r, exe, GUIDANCE, PluginKind::Guidance, layers);
         let status = h.status();
         let b = GuidanceFfi_TO::from_value(h, TD_Opaque);
         guidance.push((name, CheckedGuidance::isolated(GUIDANCE, b, status)));
     }
-    for (name, p) in &mut guidance {
-        let mut out = PlaneOutput::INACTIVE;
-        distribution(&format!("guidance_step/{name}"), || {
-            p.step(black_box(&gi), &mut out).expect("steps");
-        });
-        paced(&format!("guidance_step/{name}"), PACED, || {
-            p.step(black_box(&gi), &mut out).expect("steps");
-        });
-        g.bench_function(*name, |b| {
-            b.iter(|| {
-                p.step(black_box(&gi), &mut out).expect("steps");
-                black_box(&out);
-            })
-        });
-    }
-    g.finish();
+    let mut out = PlaneOutput::INACTIVE;
+    measure(c, "guidance_step", &mut guidance, |p| {
+        p.step(black_box(&gi), &mut out).expect("steps");
+        black_box(&out);
+    });
 
     let ri = regulator_input();
-    let mut g = c.benchmark_group("isolated_call/regulator_step");
     let mut regulators: Vec<(&str, CheckedRegulator)> = vec![(
         "in_process",
         r.new_regulator(REGULATOR, &params).expect("constructs"),
     )];
-    for (name, layers) in [
-        ("isolated", Layers::All),
-        ("isolated_no_seccomp", Layers::NoSeccomp),
-    ] {
+    for (name, layers) in ISOLATED {
         let h = host(&r, exe, REGULATOR, PluginKind::Regulator, layers);
         let status = h.status();
         let b = RegulatorFfi_TO::from_value(h, TD_Opaque);
         regulators.push((name, CheckedRegulator::isolated(REGULATOR, b, status)));
     }
-    for (name, p) in &mut regulators {
-        let mut out = [0.0; 3];
-        distribution(&format!("regulator_step/{name}"), || {
-            p.step(black_box(&ri), &mut out).expect("steps");
-        });
-        paced(&format!("regulator_step/{name}"), PACED, || {
-            p.step(black_box(&ri), &mut out).expect("steps");
-        });
-        g.bench_function(*name, |b| {
-            b.iter(|| {
-                p.step(black_box(&ri), &mut out).expect("steps");
-                black_box(&out);
-            })
-        });
-    }
-    g.finish();
+    let mut out = [0.0; 3];
+    measure(c, "regulator_step", &mut regulators, |p| {
+        p.step(black_box(&ri), &mut out).expect("steps");
+        black_box(&out);
+    });
 }
 
 criterion_group! {

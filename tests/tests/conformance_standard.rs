@@ -59,20 +59,8 @@ const MAY_SKIP: &[support::MaySkip] = &[(
 
 /// The plugin role a report names by its kind and role strings.
 fn role_of(kind: &str, role: &str) -> PluginRole {
-    const ROLES: [PluginRole; 9] = [
-        PluginRole::GuidanceFrontal,
-        PluginRole::GuidanceVertical,
-        PluginRole::GuidanceHorizontal,
-        PluginRole::RegulatorVelocity,
-        PluginRole::RegulatorOrientation,
-        PluginRole::AvoidanceReactive,
-        PluginRole::AvoidanceDeliberative,
-        PluginRole::Allocation,
-        PluginRole::Effector,
-    ];
-    ROLES
-        .into_iter()
-        .find(|r| r.as_str() == role && r.kind().as_str() == kind)
+    PluginRole::from_name(role)
+        .filter(|r| r.kind().as_str() == kind)
         .unwrap_or_else(|| panic!("no plugin role {kind}/{role}"))
 }
 
