@@ -248,8 +248,8 @@ pub enum Event {
     // ---- the end of a flight
     /// `emergency_surfaced`: at the surface `after_s`, s, after the emergency.
     EmergencySurfaced { after_s: f64 },
-    /// `emergency_not_surfaced`: still at `depth_m`, m, when the emergency commands reached
-    /// their limit of `limit_s`, s.
+    /// `emergency_not_surfaced`: still at `depth_m`, m (NaN: no depth reading), when the
+    /// emergency commands reached their limit of `limit_s`, s.
     EmergencyNotSurfaced { depth_m: f64, limit_s: f64 },
     /// `time_limit`: the flight stopped at its hard limit of `limit_s`, s, before the mission
     /// ended.
@@ -510,6 +510,10 @@ impl fmt::Display for Detail<'_> {
             Event::EmergencySurfaced { after_s } => {
                 write!(f, "at the surface {after_s:.0} s after the emergency")
             }
+            Event::EmergencyNotSurfaced { depth_m, limit_s } if depth_m.is_nan() => write!(
+                f,
+                "not known to be at the surface (no depth reading) after {limit_s} s of emergency commands"
+            ),
             Event::EmergencyNotSurfaced { depth_m, limit_s } => write!(
                 f,
                 "still at {depth_m:.1} m after {limit_s} s of emergency commands"

@@ -398,6 +398,7 @@ impl Flight {
             plugin_faulted: last.is_some_and(|o| o.plugin_failed),
             gps_fix_age_s: t - self.last_fix_t,
             leak: readings.leak,
+            vehicle_silent_s: self.vehicle.silent_s(),
             recommendation: last.as_ref().and_then(|o| o.recommendation.as_ref()),
         };
         let out = *self.helm.tick(&inputs);
@@ -421,11 +422,12 @@ impl Flight {
             // shows where the vehicle ended up.
             let since = *self.emergency_since.get_or_insert(t);
             // At the surface by the vehicle's true depth where it is known (simulation),
-            // else by the navigation's estimate.
-            let depth = self
-                .vehicle
-                .truth()
-                .map_or(state.position_ned_m[2], |t| t.position_ned_m[2]);
+            // else by this tick's depth reading: a vehicle that has gone silent, or whose
+            // depth sensor has, is not known to be at the surface, and the emergency goes on.
+            let depth = self.vehicle.truth().map_or_else(
+                || readings.depth.map_or(f64::NAN, |d| d.depth_m),
+                |t| t.position_ned_m[2],
+            );
             if depth <= SURFACED_DEPTH_M {
                 let after_s = t - since;
                 on_event(Event::EmergencySurfaced { after_s }.at(t));
@@ -491,7 +493,9 @@ impl Flight {
         })
     }
 
-    /// The boundary failed: the flight ends here, failed, with the reason as an event.
+    /// The boundary failed: the flight ends here, with the reason as an event. Its outcome
+    /// is `emergency` when an emergency was already in force (a `link` check that tripped on
+    /// the vehicle's silence, say), else `failed`.
     fn vehicle_lost(
         &mut self,
         t: f64,
@@ -500,7 +504,11 @@ impl Flight {
     ) -> Step {
         self.lost = Some(e);
         on_event(Event::VehicleIo.at(t));
-        Step::Finished(Outcome::Failed)
+        Step::Finished(if self.emergency_since.is_some() {
+            Outcome::Emergency
+        } else {
+            Outcome::Failed
+        })
     }
 }
 

@@ -164,6 +164,7 @@ fn bad(c: &HealthCheck, s: &mut CheckState, inp: &HelmInputs, t_start: f64) -> b
             !seahelm_gnc::zones::point_in_polygon(inp.nav.ne_m(), polygon)
         }
         CheckKind::Leak => inp.leak,
+        CheckKind::Link { silent_after_s } => inp.vehicle_silent_s > *silent_after_s,
     }
 }
 

@@ -61,6 +61,9 @@ pub struct HelmInputs<'a> {
     pub gps_fix_age_s: f64,
     /// A leak detector is wet.
     pub leak: bool,
+    /// How long the vehicle has been silent on its link (nothing of any kind from it), s;
+    /// 0 for a vehicle in this process.
+    pub vehicle_silent_s: f64,
     /// A path proposed by a deliberative avoidance strategy on this tick.
     pub recommendation: Option<&'a Path>,
 }
@@ -79,6 +82,7 @@ impl HelmInputs<'_> {
             plugin_faulted: false,
             gps_fix_age_s: f64::INFINITY,
             leak: false,
+            vehicle_silent_s: 0.0,
             recommendation: None,
         }
     }

@@ -792,3 +792,33 @@ fn event_details_name_their_subject() {
         "{details:?}"
     );
 }
+
+#[test]
+fn a_silent_vehicle_trips_the_link_check_and_its_action_runs() {
+    let mut h = long_mission("  - {check: {link: {silent_after: 1.5 s}}, action: abort}");
+    let silent = |t: f64, s: f64| {
+        let mut i = HelmInputs::nominal(t, nav(0.0, 0.0, 10.0));
+        i.vehicle_silent_s = s;
+        i
+    };
+    // Silent 1.5 s is not more than 1.5 s; a vehicle heard again starts over.
+    for (t, s) in [(0.0, 0.0), (1.0, 1.0), (2.0, 1.5), (3.0, 0.0), (4.0, 1.4)] {
+        assert_eq!(h.tick(&silent(t, s)).phase, Phase::Mission, "t={t}");
+    }
+    assert_eq!(h.tick(&silent(5.0, 1.6)).phase, Phase::Abort);
+    assert!(h.check_states()[0].tripped);
+    assert_eq!(h.output().goal.target_depth_m, 0.0, "the abort surfaces");
+}
+
+#[test]
+fn a_mission_without_a_link_check_raises_the_emergency_after_a_second_of_silence() {
+    let mut h = long_mission("  - {check: {leak: {}}, action: warn}");
+    let mut inp = HelmInputs::nominal(0.0, nav(0.0, 0.0, 10.0));
+    inp.vehicle_silent_s = 1.0;
+    assert!(!h.tick(&inp).emergency, "1 s is not more than 1 s");
+    inp.t = 0.1;
+    inp.vehicle_silent_s = 1.1;
+    let o = *h.tick(&inp);
+    assert!(o.emergency);
+    assert_eq!(o.outcome, Some(Outcome::Emergency));
+}

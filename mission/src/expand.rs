@@ -1081,6 +1081,12 @@ impl Expander<'_> {
                 },
             ),
             C::Leak(_) => ("leak", CheckKind::Leak),
+            C::Link(l) => (
+                "link",
+                CheckKind::Link {
+                    silent_after_s: self.value(&H::SILENT_AFTER, "link.", &l.silent_after, &a)?,
+                },
+            ),
         };
         Ok(HealthCheck {
             name: h.name.clone().unwrap_or_else(|| name.to_string()),

@@ -421,11 +421,13 @@ pub mod health {
     pub const FROZEN_AFTER: Field<Seconds> = Field::new("frozen_after", 0.0, 1.0e5).optional();
     pub const MAX_JUMP: Field<Metres> = Field::new("max_jump", 0.0, 11_000.0).optional();
     pub const MISSION_TIMEOUT: Field<Seconds> = Field::new("limit", 1.0, 1.0e8);
+    pub const SILENT_AFTER: Field<Seconds> = Field::new("silent_after", 0.1, 3600.0).or(1.0);
     pub const ENTRY: &[Desc] = &[DEBOUNCE.desc(), CLEAR_AFTER.desc(), ESCALATE_AFTER.desc()];
     pub const MAX_DEPTH_CHECK: &[Desc] = &[MAX_DEPTH.desc(), HYSTERESIS.desc()];
     pub const MIN_ALTITUDE_CHECK: &[Desc] = &[MIN_ALTITUDE.desc(), HYSTERESIS.desc()];
     pub const DEPTH_SENSOR: &[Desc] = &[STALE_AFTER.desc(), FROZEN_AFTER.desc(), MAX_JUMP.desc()];
     pub const MISSION_TIMEOUT_CHECK: &[Desc] = &[MISSION_TIMEOUT.desc()];
+    pub const LINK_CHECK: &[Desc] = &[SILENT_AFTER.desc()];
 }
 
 /// Which schema definition each table describes (`""`: the mission file itself). Behaviour
@@ -460,4 +462,5 @@ pub const SCHEMA: &[(&str, &[Desc])] = &[
     ("MinAltitudeSpec", health::MIN_ALTITUDE_CHECK),
     ("DepthSensorSpec", health::DEPTH_SENSOR),
     ("MissionTimeoutSpec", health::MISSION_TIMEOUT_CHECK),
+    ("LinkCheckSpec", health::LINK_CHECK),
 ];

@@ -221,6 +221,23 @@ impl HealthCheck {
             at: Location::UNKNOWN,
         }
     }
+
+    /// The `link` check the helm runs when a mission declares none: a vehicle on the link
+    /// silent for 1 s raises the emergency at once (no debounce).
+    pub fn default_link() -> HealthCheck {
+        use crate::fields::health as H;
+        HealthCheck {
+            name: "link (default)".to_string(),
+            kind: CheckKind::Link {
+                silent_after_s: H::SILENT_AFTER.default_value().unwrap_or(1.0),
+            },
+            action: Action::Emergency,
+            debounce_s: 0.0,
+            clear_after_s: H::CLEAR_AFTER.default_value().unwrap_or(0.0),
+            escalate_after_s: None,
+            at: Location::UNKNOWN,
+        }
+    }
 }
 
 #[derive(Debug, Clone, PartialEq)]
@@ -253,6 +270,10 @@ pub enum CheckKind {
         polygon: Vec<[f64; 2]>,
     },
     Leak,
+    /// Nothing from the vehicle over its link for longer than `silent_after_s`, s.
+    Link {
+        silent_after_s: f64,
+    },
 }
 
 /// Settings `run::build` passes to guidance plugins (not per behaviour in the paper's missions).
@@ -328,13 +349,33 @@ impl Plan {
     }
 
     /// The health checks the helm runs: the mission's own, then
-    /// [`HealthCheck::default_plugin`] when the mission declares no `plugin` check.
+    /// [`HealthCheck::default_plugin`] when the mission declares no `plugin` check and
+    /// [`HealthCheck::default_link`] when it declares no `link` check.
     pub fn effective_health(&self) -> Vec<HealthCheck> {
         let mut checks = self.health.clone();
         if !self.declares_plugin_check() {
             checks.push(HealthCheck::default_plugin());
         }
+        if !self
+            .health
+            .iter()
+            .any(|h| matches!(h.kind, CheckKind::Link { .. }))
+        {
+            checks.push(HealthCheck::default_link());
+        }
         checks
+    }
+
+    /// The shortest `silent_after` of the `link` checks the helm runs, s: how long a vehicle
+    /// on the link may be silent before the first of them trips.
+    pub fn link_silent_after_s(&self) -> f64 {
+        self.effective_health()
+            .iter()
+            .filter_map(|h| match h.kind {
+                CheckKind::Link { silent_after_s } => Some(silent_after_s),
+                _ => None,
+            })
+            .fold(f64::INFINITY, f64::min)
     }
 
     /// Every behaviour in the main tree and the abort branch, depth first.

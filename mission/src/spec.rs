@@ -801,6 +801,12 @@ pub enum CheckSpec {
     Geofence(GeofenceSpec),
     /// Trips on a leak.
     Leak(EmptySpec),
+    /// Trips when nothing has arrived from the vehicle over its link for `silent_after`: a
+    /// real-time flight on a vehicle over the link (`run --connect`) that has lost it. A
+    /// mission without a `link` check gets one with `silent_after: 1 s`, action `emergency`
+    /// and no debounce. It never trips in the built-in simulator, whose vehicle is always
+    /// there, nor in lockstep, where a tick waits for the vehicle's clock.
+    Link(LinkCheckSpec),
 }
 
 #[derive(Debug, Clone, Deserialize, JsonSchema)]
@@ -833,6 +839,15 @@ pub struct MissionTimeoutSpec {
 #[derive(Debug, Clone, Default, Deserialize, JsonSchema)]
 #[serde(deny_unknown_fields)]
 pub struct EmptySpec {}
+
+#[derive(Debug, Clone, Default, Deserialize, JsonSchema)]
+#[serde(deny_unknown_fields)]
+pub struct LinkCheckSpec {
+    /// How long the vehicle may be silent (no message of any kind from it) before the check
+    /// trips.
+    #[serde(default)]
+    pub silent_after: Option<Duration>,
+}
 
 #[derive(Debug, Clone, Deserialize, JsonSchema)]
 #[serde(deny_unknown_fields)]

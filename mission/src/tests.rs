@@ -366,3 +366,57 @@ fn a_range_error_names_the_field_in_the_unit_it_is_written_in() {
         "{msg}"
     );
 }
+
+#[test]
+fn a_link_check_defaults_to_one_second_and_a_mission_without_one_gets_the_default() {
+    use super::plan::{Action, CheckKind};
+    let m = load(
+        "health:\n  - {check: {link: {}}, action: abort}\n  - {check: {link: {silent_after: 0.5 s}}, action: warn}\ntree: {surface: {}}\n",
+    );
+    assert_eq!(
+        m.plan.health[0].kind,
+        CheckKind::Link {
+            silent_after_s: 1.0
+        }
+    );
+    assert_eq!(
+        m.plan.health[1].kind,
+        CheckKind::Link {
+            silent_after_s: 0.5
+        }
+    );
+    assert_eq!(m.plan.link_silent_after_s(), 0.5, "the first to trip");
+    assert_eq!(
+        m.plan.effective_health().len(),
+        3,
+        "the mission's two and the default plugin check; no default link check"
+    );
+
+    let bare = load("tree: {surface: {}}\n");
+    let link: Vec<_> = bare
+        .plan
+        .effective_health()
+        .into_iter()
+        .filter(|h| matches!(h.kind, CheckKind::Link { .. }))
+        .collect();
+    assert_eq!(link.len(), 1);
+    assert_eq!(link[0].name, "link (default)");
+    assert_eq!(link[0].action, Action::Emergency);
+    assert_eq!(link[0].debounce_s, 0.0);
+    assert_eq!(bare.plan.link_silent_after_s(), 1.0);
+}
+
+#[test]
+fn a_link_check_shorter_than_a_tenth_of_a_second_is_refused_at_its_line() {
+    let src = format!(
+        "{HEADER}health:\n  - {{check: {{link: {{silent_after: 0.02 s}}}}, action: emergency}}\ntree: {{surface: {{}}}}\n"
+    );
+    let e = Mission::from_str(&src, Path::new("t.yaml")).unwrap_err();
+    let msg = e.render();
+    assert!(msg.contains("silent_after"), "{msg}");
+    let header_lines = HEADER.lines().count();
+    assert!(
+        msg.contains(&format!("t.yaml:{}:", header_lines + 2)),
+        "located on the check's line: {msg}"
+    );
+}

@@ -78,6 +78,19 @@ pub fn linked(
 ) -> Result<Flight, RunError> {
     let endpoint =
         Endpoint::parse(&connect.endpoint).map_err(|e| RunError::Config(e.to_string()))?;
+    if !connect.lockstep {
+        // In real time the mission's `link` check is what acts on a silent vehicle; the
+        // link timeout then ends the flight. A check that cannot trip first protects nothing.
+        let silent_after_s = mission.plan.link_silent_after_s();
+        if silent_after_s >= connect.link_timeout_s {
+            return Err(RunError::Config(format!(
+                "the mission's link check trips after {silent_after_s} s of silence, but \
+                 --link-timeout ends the flight after {} s: make --link-timeout longer than \
+                 the check's silent_after",
+                connect.link_timeout_s
+            )));
+        }
+    }
     let world = scenario::world(mission, vehicle)?;
     // The chain is built (its plugins constructed) before the link waits for the vehicle. A
     // simulated plugin fault of the mission's `simulation:` section is an in-process

@@ -176,42 +176,103 @@ fn a_short_real_time_flight_completes_with_its_latency_figures() {
     assert!(t["overruns"].as_u64().is_some());
 }
 
-#[test]
-fn a_vehicle_lost_mid_flight_ends_the_flight_with_a_summary() {
+/// Flies `mission` in real time or in lockstep against a vehicle that is killed after
+/// `kill_after`; returns the executive's exit status, its stderr and the summary.
+fn flight_losing_its_vehicle(
+    lockstep: bool,
+    kill_after: Duration,
+    extra: &[&str],
+) -> (ExitStatus, String, serde_json::Value) {
     let out = tempfile::tempdir().unwrap();
     let ep = endpoint();
-    let mut vehicle = sim(TUTORIAL, &ep, &["--lockstep"]);
+    let clock: &[&str] = if lockstep { &["--lockstep"] } else { &[] };
+    let mut vehicle = sim(TUTORIAL, &ep, clock);
     let dir = out.path().join("lost");
     let run = seahelm()
-        .args([
-            "-q",
-            "run",
-            TUTORIAL,
-            "--connect",
-            &ep,
-            "--lockstep",
-            "--link-timeout",
-            "1",
-            "--out",
-        ])
+        .args(["-q", "run", TUTORIAL, "--connect", &ep])
+        .args(clock)
+        .args(extra)
+        .arg("--out")
         .arg(&dir)
         .stderr(Stdio::piped())
         .spawn()
         .unwrap();
     // Let the flight get going, then kill the vehicle.
-    std::thread::sleep(Duration::from_millis(1500));
+    std::thread::sleep(kill_after);
     vehicle.kill().unwrap();
     let _ = vehicle.wait();
     let (status, err) = finish(run, Duration::from_secs(30));
-    assert_eq!(status.code(), Some(1), "{err}");
-    let s = summary(&dir);
-    assert_eq!(s["outcome"], "failed");
+    (status, err, summary(&dir))
+}
+
+fn event<'a>(s: &'a serde_json::Value, kind: &str) -> &'a serde_json::Value {
     let events = s["events"].as_array().unwrap();
-    let lost = events
+    events
         .iter()
-        .find(|e| e["kind"] == "vehicle_io")
-        .unwrap_or_else(|| panic!("no vehicle_io event: {events:?}"));
+        .find(|e| e["kind"] == kind)
+        .unwrap_or_else(|| panic!("no {kind} event: {events:?}"))
+}
+
+#[test]
+fn a_vehicle_lost_mid_flight_in_lockstep_ends_the_flight_with_a_summary() {
+    let (status, err, s) =
+        flight_losing_its_vehicle(true, Duration::from_millis(1500), &["--link-timeout", "1"]);
+    assert_eq!(status.code(), Some(1), "{err}");
+    assert_eq!(s["outcome"], "failed");
+    let lost = event(&s, "vehicle_io");
     assert!(lost["detail"].as_str().unwrap().contains("lost"), "{lost}");
+}
+
+#[test]
+fn a_vehicle_lost_in_real_time_trips_the_link_check_then_the_flight_ends_with_a_summary() {
+    // The tutorial declares no link check: the default one (1 s, emergency) acts, and the
+    // flight ends when the vehicle has been silent for the link timeout.
+    let (status, err, s) =
+        flight_losing_its_vehicle(false, Duration::from_secs(3), &["--link-timeout", "2.5"]);
+    assert_eq!(status.code(), Some(1), "{err}");
+    assert_eq!(s["outcome"], "emergency", "{s}");
+    let tripped = event(&s, "health_tripped");
+    assert!(
+        tripped["detail"]
+            .as_str()
+            .unwrap()
+            .contains("link (default)"),
+        "{tripped}"
+    );
+    let lost = event(&s, "vehicle_io");
+    assert!(
+        tripped["t"].as_f64().unwrap() < lost["t"].as_f64().unwrap(),
+        "the check acts before the flight ends: {tripped} then {lost}"
+    );
+    assert!(
+        lost["detail"]
+            .as_str()
+            .unwrap()
+            .contains("nothing from the vehicle"),
+        "{lost}"
+    );
+}
+
+#[test]
+fn a_link_check_that_cannot_trip_before_the_link_timeout_is_refused() {
+    let out = seahelm()
+        .args([
+            "-q",
+            "run",
+            TUTORIAL,
+            "--connect",
+            &endpoint(),
+            "--link-timeout",
+            "1",
+        ])
+        .output()
+        .unwrap();
+    assert_eq!(out.status.code(), Some(2));
+    let err = String::from_utf8_lossy(&out.stderr);
+    assert!(
+        err.contains("--link-timeout") && err.contains("silent_after"),
+        "{err}"
+    );
 }
 
 #[test]

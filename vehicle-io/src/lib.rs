@@ -98,6 +98,13 @@ pub trait VehicleIo {
     /// The true state, where one is known (simulation); `None` on a real vehicle.
     fn truth(&self) -> Option<Truth>;
 
+    /// How long the vehicle had been silent when [`VehicleIo::sense`] last returned: s since
+    /// anything at all arrived from it. 0 for a vehicle in this process, which is never
+    /// silent, and in lockstep, where a tick starts only when the vehicle's clock has come.
+    fn silent_s(&self) -> f64 {
+        0.0
+    }
+
     /// What a link to the vehicle measured and refused; `None` for a vehicle in this process.
     fn link_report(&self) -> Option<LinkReport> {
         None

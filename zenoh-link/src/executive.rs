@@ -21,6 +21,9 @@ pub enum Clocking {
     Lockstep,
 }
 
+/// In real time, a simulator's true state older than this is no longer known, s.
+const TRUTH_STALE_S: f64 = 0.5;
+
 /// The ROS node name of the executive.
 pub const NODE: &str = "seahelm";
 
@@ -35,6 +38,12 @@ pub struct LinkedVehicle {
     link_timeout: Duration,
     timer: TickTimer,
     last_arrival: Instant,
+    /// Real time: how long the vehicle had been silent at the last `sense`, s.
+    silent_s: f64,
+    /// Real time: when a simulator's true state last arrived, and whether it was recent at
+    /// the last `sense` (a true state from before the vehicle went silent is not its state).
+    truth_at: Option<Instant>,
+    truth_fresh: bool,
     epoch_fixed: bool,
     /// Lockstep: when the last commands left, and how long the vehicle took to answer them
     /// with its next tick.
@@ -52,7 +61,9 @@ impl LinkedVehicle {
     /// Joins the link and waits up to `startup` for the vehicle: in lockstep its first
     /// `/clock`; in real time a valid sample on every topic of `required` (the pre-dive check:
     /// fresh readings from every sensor the mission relies on). A vehicle silent for
-    /// `link_timeout` during the flight is lost.
+    /// `link_timeout` during the flight is lost. In real time a shorter silence is reported
+    /// by [`VehicleIo::silent_s`], for the mission's `link` health check to act on while the
+    /// flight goes on.
     pub fn connect(
         options: &LinkOptions,
         clocking: Clocking,
@@ -82,6 +93,9 @@ impl LinkedVehicle {
             link_timeout,
             timer: TickTimer::new(),
             last_arrival: Instant::now(),
+            silent_s: 0.0,
+            truth_at: None,
+            truth_fresh: false,
             epoch_fixed: clocking == Clocking::Lockstep,
             commands_sent_at: None,
             round_trip: Histogram::new(),
@@ -132,6 +146,9 @@ impl LinkedVehicle {
         self.inbox
             .receive(a.topic, &a.payload, a.attachment.as_deref(), t_s);
         self.last_arrival = Instant::now();
+        if a.topic == Topic::Truth {
+            self.truth_at = Some(self.last_arrival);
+        }
     }
 
     fn lost(&self, what: &str) -> VehicleIoError {
@@ -161,9 +178,14 @@ impl VehicleIo for LinkedVehicle {
                 while let Ok(a) = self.rx.try_recv() {
                     self.take(a, t_s);
                 }
-                if self.last_arrival.elapsed() > self.link_timeout {
+                let silent = self.last_arrival.elapsed();
+                if silent > self.link_timeout {
                     return Err(self.lost("nothing from the vehicle"));
                 }
+                self.silent_s = silent.as_secs_f64();
+                self.truth_fresh = self
+                    .truth_at
+                    .is_some_and(|at| at.elapsed() < Duration::from_secs_f64(TRUTH_STALE_S));
             }
             Clocking::Lockstep => self.await_clock(t_s)?,
         }
@@ -202,7 +224,14 @@ impl VehicleIo for LinkedVehicle {
     }
 
     fn truth(&self) -> Option<Truth> {
-        self.inbox.truth()
+        match self.clocking {
+            Clocking::Lockstep => self.inbox.truth(),
+            Clocking::RealTime => self.inbox.truth().filter(|_| self.truth_fresh),
+        }
+    }
+
+    fn silent_s(&self) -> f64 {
+        self.silent_s
     }
 
     fn link_report(&self) -> Option<LinkReport> {
