@@ -1,6 +1,6 @@
 //! Plain types every layer of Seahelm shares: what the sensors report ([`readings`]), the
 //! mission's geodetic frame ([`geodesy`]), the seeded random source ([`rng`]), the events a
-//! flight reports ([`events`]), the conventions of the file schemas ([`schema`]) and the
+//! flight reports ([`events`]), the rules for a link's names ([`link_names`]), the conventions of the file schemas ([`schema`]) and the
 //! nearest-name suggestions of every lookup by name ([`suggest`]).
 //!
 //! This crate holds data and conventions only: no I/O, no plugins, no knowledge of the
@@ -8,6 +8,7 @@
 
 pub mod events;
 pub mod geodesy;
+pub mod link_names;
 pub mod plugin_slot;
 pub mod readings;
 pub mod rng;

@@ -14,44 +14,7 @@
 
 use sha2::{Digest, Sha256};
 
-/// What is wrong with a name given to the link.
-#[derive(Debug, Clone, PartialEq, Eq, thiserror::Error)]
-pub enum NameError {
-    #[error(
-        "`{0}` is not a fully qualified ROS topic name: expected `/` then parts of letters, digits and `_` (not starting with a digit), separated by `/`"
-    )]
-    Topic(String),
-    #[error("`{0}` is not a ROS node name: letters, digits and `_`, not starting with a digit")]
-    Node(String),
-    #[error("`{0}` is not a ROS message type name: expected `package/msg/Name`")]
-    Type(String),
-}
-
-fn is_token(s: &str) -> bool {
-    let mut chars = s.chars();
-    matches!(chars.next(), Some(c) if c.is_ascii_alphabetic() || c == '_')
-        && chars.all(|c| c.is_ascii_alphanumeric() || c == '_')
-}
-
-/// Checks a fully qualified topic name (`/seahelm/imu`): no empty part, no `__` (ROS
-/// reserves it).
-pub fn check_topic(topic: &str) -> Result<(), NameError> {
-    let err = || NameError::Topic(topic.to_string());
-    let rest = topic.strip_prefix('/').ok_or_else(err)?;
-    if rest.is_empty() || rest.contains("__") || !rest.split('/').all(is_token) {
-        return Err(err());
-    }
-    Ok(())
-}
-
-/// Checks a node name (`seahelm`).
-pub fn check_node(name: &str) -> Result<(), NameError> {
-    if is_token(name) {
-        Ok(())
-    } else {
-        Err(NameError::Node(name.to_string()))
-    }
-}
+pub use seahelm_common::link_names::{check_node, check_topic, is_token, NameError};
 
 /// `sensor_msgs/msg/Imu` → `sensor_msgs::msg::dds_::Imu_`, the spelling `rmw_zenoh` puts in
 /// its keys.

@@ -53,13 +53,38 @@ pub fn required_topics(vehicle: &Vehicle) -> Vec<Topic> {
 /// How `seahelm run` reaches a vehicle on the link.
 #[derive(Debug, Clone)]
 pub struct Connect {
-    /// `tcp/HOST:PORT` of the vehicle.
-    pub endpoint: String,
+    /// `tcp/HOST:PORT` of the vehicle; `None`: the vehicle file's `link.endpoint`.
+    pub endpoint: Option<String>,
     pub lockstep: bool,
     /// How long to wait for the vehicle before giving up (exit 2), s.
     pub startup_timeout_s: f64,
     /// A vehicle silent this long during the flight is lost, s.
     pub link_timeout_s: f64,
+}
+
+/// The vehicle file's `link:` section as the link's options, `endpoint` (from the command
+/// line) in place of the file's when given.
+fn options(vehicle: &Vehicle, endpoint: Option<&str>, role: Role) -> Result<LinkOptions, String> {
+    let link = &vehicle.spec.link;
+    let flag = match role {
+        Role::Connect => "--connect",
+        Role::Listen => "--listen",
+    };
+    let text = endpoint.or(link.endpoint.as_deref()).ok_or_else(|| {
+        format!(
+            "no endpoint for the link: the vehicle file `{}` has no link.endpoint; name one with {flag} tcp/HOST:PORT",
+            vehicle
+                .path
+                .as_deref()
+                .map_or_else(|| vehicle.spec.name.clone(), |p| p.display().to_string())
+        )
+    })?;
+    let endpoint = Endpoint::parse(text).map_err(|e| e.to_string())?;
+    Ok(LinkOptions {
+        domain: link.domain,
+        prefix: link.prefix.clone(),
+        ..LinkOptions::new(endpoint, role)
+    })
 }
 
 fn duration(s: f64) -> Duration {
@@ -76,8 +101,8 @@ pub fn linked(
     registry: &Registry,
     connect: &Connect,
 ) -> Result<Flight, RunError> {
-    let endpoint =
-        Endpoint::parse(&connect.endpoint).map_err(|e| RunError::Config(e.to_string()))?;
+    let options =
+        options(vehicle, connect.endpoint.as_deref(), Role::Connect).map_err(RunError::Config)?;
     if !connect.lockstep {
         // In real time the mission's `link` check is what acts on a silent vehicle; the
         // link timeout then ends the flight. A check that cannot trip first protects nothing.
@@ -106,7 +131,7 @@ pub fn linked(
         Clocking::RealTime
     };
     let io = LinkedVehicle::connect(
-        &LinkOptions::new(endpoint, Role::Connect),
+        &options,
         clocking,
         effectors(vehicle),
         &required_topics(vehicle),
@@ -134,7 +159,8 @@ pub fn linked(
 /// How `seahelm sim` serves the simulator.
 #[derive(Debug, Clone)]
 pub struct Serve {
-    pub endpoint: String,
+    /// `tcp/HOST:PORT` to listen on; `None`: the vehicle file's `link.endpoint`.
+    pub endpoint: Option<String>,
     pub lockstep: bool,
     pub seed: u64,
     /// How long to wait for the executive to join, s.
@@ -163,6 +189,8 @@ pub enum ServeError {
     NoExecutive { endpoint: String, timeout_s: f64 },
     #[error("the link failed: {0}")]
     Publish(String),
+    #[error("{0}")]
+    Config(String),
 }
 
 /// Serves `mission`'s simulation of `vehicle` on the link until the executive leaves. Lines
@@ -173,7 +201,9 @@ pub fn serve(
     opts: &Serve,
     say: &mut dyn FnMut(String),
 ) -> Result<Served, ServeError> {
-    let endpoint = Endpoint::parse(&opts.endpoint)?;
+    let options =
+        options(vehicle, opts.endpoint.as_deref(), Role::Listen).map_err(ServeError::Config)?;
+    let endpoint = options.endpoint.clone();
     let (sim, injections) = scenario::simulator(mission, vehicle, opts.seed)?;
     let max_time_s = injections
         .max_time_s
@@ -187,12 +217,7 @@ pub fn serve(
                 .map_or(0, |d| d.as_nanos() as i64),
         }
     };
-    let mut link = VehicleEndpoint::open(
-        &LinkOptions::new(endpoint.clone(), Role::Listen),
-        effectors(vehicle),
-        epoch,
-        opts.lockstep,
-    )?;
+    let mut link = VehicleEndpoint::open(&options, effectors(vehicle), epoch, opts.lockstep)?;
     say(format!(
         "sim: {} listening on {endpoint} ({}); waiting for the executive",
         vehicle.spec.name,

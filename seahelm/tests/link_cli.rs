@@ -24,10 +24,12 @@ fn endpoint() -> String {
     format!("tcp/127.0.0.1:{}", l.local_addr().unwrap().port())
 }
 
-/// `seahelm sim` on `ep` with `extra` arguments; stderr is captured.
+/// `seahelm sim` on `ep` (`""`: the vehicle file's endpoint) with `extra` arguments; stderr
+/// is captured.
 fn sim(mission: &str, ep: &str, extra: &[&str]) -> Child {
     seahelm()
-        .args(["sim", mission, "--listen", ep])
+        .args(["sim", mission, "--listen"])
+        .args((!ep.is_empty()).then_some(ep))
         .args(extra)
         .stderr(Stdio::piped())
         .stdout(Stdio::null())
@@ -366,4 +368,59 @@ fn a_link_that_cannot_start_is_bad_input() {
     );
     assert_eq!(status.code(), Some(2), "{err}");
     assert!(err.contains("no executive"), "{err}");
+}
+
+#[test]
+fn the_vehicle_files_link_section_names_the_endpoint_domain_and_prefix() {
+    let out = tempfile::tempdir().unwrap();
+    let mission = short_mission(out.path());
+    let m = mission.to_str().unwrap();
+    let ep = endpoint();
+    let alr = std::fs::read_to_string(root().join("vehicles/alr.yaml")).unwrap();
+    let vehicle_file = out.path().join("alr.yaml");
+    std::fs::write(
+        &vehicle_file,
+        format!("{alr}link:\n  endpoint: {ep}\n  domain: 7\n  prefix: /alr_7\n"),
+    )
+    .unwrap();
+    let v = vehicle_file.to_str().unwrap();
+    // Neither side names the endpoint: both take the vehicle file's.
+    let vehicle = sim(m, "", &["--vehicle", v, "--lockstep"]);
+    let dir = out.path().join("named");
+    let run = seahelm()
+        .args([
+            "-q",
+            "run",
+            m,
+            "--vehicle",
+            v,
+            "--connect",
+            "--lockstep",
+            "--out",
+        ])
+        .arg(&dir)
+        .output()
+        .unwrap();
+    let (_, sim_err) = finish(vehicle, Duration::from_secs(30));
+    assert!(
+        run.status.success(),
+        "{}\nsim:\n{sim_err}",
+        String::from_utf8_lossy(&run.stderr)
+    );
+    assert!(sim_err.contains(&format!("listening on {ep}")), "{sim_err}");
+    let s = summary(&dir);
+    assert_eq!(s["outcome"], "completed");
+    assert_eq!(s["link"]["endpoint"], ep.as_str());
+
+    // A vehicle file without an endpoint, and none on the command line.
+    let out = seahelm()
+        .args(["-q", "run", TUTORIAL, "--connect"])
+        .output()
+        .unwrap();
+    assert_eq!(out.status.code(), Some(2));
+    let err = String::from_utf8_lossy(&out.stderr);
+    assert!(
+        err.contains("no link.endpoint") && err.contains("--connect tcp/HOST:PORT"),
+        "{err}"
+    );
 }

@@ -580,6 +580,23 @@ impl Vehicle {
                 ));
             }
         }
+        let link = &spec.link;
+        if let Some(e) = &link.endpoint {
+            seahelm_common::link_names::check_endpoint(e)
+                .map_err(|e| bad("link.endpoint".into(), e.to_string()))?;
+        }
+        if link.domain > spec::MAX_ROS_DOMAIN {
+            return Err(bad(
+                "link.domain".into(),
+                format!(
+                    "{} is not a ROS domain id: expected 0–{}",
+                    link.domain,
+                    spec::MAX_ROS_DOMAIN
+                ),
+            ));
+        }
+        seahelm_common::link_names::check_topic(&link.prefix)
+            .map_err(|e| bad("link.prefix".into(), e.to_string()))?;
         Ok(Vehicle {
             spec,
             path: None,

@@ -74,7 +74,46 @@ pub struct VehicleSpec {
     /// Optional SHA-256 pins, plugin id → 64 hex digits of the `.so` file that must provide it.
     #[serde(default)]
     pub plugin_pins: BTreeMap<String, String>,
+    /// How the executive reaches this vehicle when it flies it over the link (`run --connect`,
+    /// docs/LINK.md), and how `seahelm sim` serves it. Omitted: domain 0, prefix `/seahelm`,
+    /// and the endpoint named on the command line.
+    #[serde(default)]
+    pub link: LinkSpec,
 }
+
+/// The vehicle's link: ROS 2 over Zenoh, with `rmw_zenoh`'s conventions.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize, JsonSchema)]
+#[serde(deny_unknown_fields)]
+pub struct LinkSpec {
+    /// `tcp/HOST:PORT` where the vehicle's link is: the executive connects to it, `seahelm sim`
+    /// listens on it. `run --connect ENDPOINT` and `sim --listen ENDPOINT` override it.
+    #[serde(default)]
+    pub endpoint: Option<String>,
+    /// ROS domain id (as `ROS_DOMAIN_ID`), 0–232: the first part of every key on the link.
+    #[serde(default)]
+    pub domain: u32,
+    /// Prefix of every topic but `/clock`, a fully qualified ROS name: `/auv1` gives
+    /// `/auv1/imu`, `/auv1/effectors/command`, ….
+    #[serde(default = "default_link_prefix")]
+    pub prefix: String,
+}
+
+impl Default for LinkSpec {
+    fn default() -> LinkSpec {
+        LinkSpec {
+            endpoint: None,
+            domain: 0,
+            prefix: default_link_prefix(),
+        }
+    }
+}
+
+fn default_link_prefix() -> String {
+    "/seahelm".to_string()
+}
+
+/// The highest ROS domain id (ROS 2's own limit for its default middleware's port mapping).
+pub const MAX_ROS_DOMAIN: u32 = 232;
 
 fn default_density() -> f64 {
     1025.0

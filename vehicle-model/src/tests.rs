@@ -318,3 +318,47 @@ fn torpedo_files_match_their_documented_derivation() {
         );
     }
 }
+
+#[test]
+fn a_link_section_is_read_and_a_bad_one_is_refused_at_its_line() {
+    let v = load("alr.yaml");
+    assert_eq!(v.spec.link, LinkSpec::default(), "no link: section");
+    assert_eq!(v.spec.link.prefix, "/seahelm");
+
+    let with = |link: &str| format!("{}link:\n{link}", alr_text());
+    let v = Vehicle::from_yaml(
+        &with("  endpoint: tcp/10.0.0.7:7447\n  domain: 42\n  prefix: /alr_2\n"),
+        "alr.yaml",
+    )
+    .unwrap();
+    assert_eq!(v.spec.link.endpoint.as_deref(), Some("tcp/10.0.0.7:7447"));
+    assert_eq!(
+        (v.spec.link.domain, v.spec.link.prefix.as_str()),
+        (42, "/alr_2")
+    );
+
+    for (body, key, says) in [
+        ("  endpoint: 10.0.0.7:7447\n", "endpoint", "tcp/HOST:PORT"),
+        ("  domain: 233\n", "domain", "0–232"),
+        (
+            "  prefix: alr\n",
+            "prefix",
+            "fully qualified ROS topic name",
+        ),
+        (
+            "  prefix: /alr-2\n",
+            "prefix",
+            "fully qualified ROS topic name",
+        ),
+    ] {
+        let text = with(body);
+        let line = text.lines().count();
+        let e = Vehicle::from_yaml(&text, "alr.yaml")
+            .unwrap_err()
+            .to_string();
+        assert!(
+            e.starts_with(&format!("alr.yaml:{line}:3:")) && e.contains(key) && e.contains(says),
+            "{body}: {e}"
+        );
+    }
+}

@@ -17,12 +17,8 @@ pub struct Endpoint(String);
 
 impl Endpoint {
     pub fn parse(s: &str) -> Result<Endpoint, LinkError> {
-        let bad = || LinkError::Endpoint(s.to_string());
-        let rest = s.strip_prefix("tcp/").ok_or_else(bad)?;
-        let (host, port) = rest.rsplit_once(':').ok_or_else(bad)?;
-        if host.is_empty() || port.parse::<u16>().is_err() || s.contains(char::is_whitespace) {
-            return Err(bad());
-        }
+        seahelm_common::link_names::check_endpoint(s)
+            .map_err(|_| LinkError::Endpoint(s.to_string()))?;
         Ok(Endpoint(s.to_string()))
     }
 

@@ -46,10 +46,10 @@ pub struct Args {
     /// Telemetry record period, seconds of mission time.
     #[arg(long = "telemetry-period", value_name = "S", default_value_t = 1.0)]
     pub telemetry_period_s: f64,
-    /// Fly the vehicle on the link at this endpoint (tcp/HOST:PORT) instead of the built-in
-    /// simulator, in real time (docs/LINK.md).
-    #[arg(long, value_name = "ENDPOINT")]
-    pub connect: Option<String>,
+    /// Fly the vehicle on the link at this endpoint (tcp/HOST:PORT; without one, the vehicle
+    /// file's link.endpoint) instead of the built-in simulator, in real time (docs/LINK.md).
+    #[arg(long, value_name = "ENDPOINT", num_args = 0..=1)]
+    pub connect: Option<Option<String>>,
     /// With --connect: tick on the vehicle's /clock, one tick per set of commands (a simulator
     /// run with `seahelm sim --lockstep`).
     #[arg(long, requires = "connect")]

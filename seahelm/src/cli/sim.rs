@@ -13,9 +13,9 @@ use crate::link::{serve, Serve, ServeError, Served};
 pub struct Args {
     #[command(flatten)]
     pub files: super::MissionFiles,
-    /// Endpoint to listen on, tcp/HOST:PORT.
-    #[arg(long, value_name = "ENDPOINT")]
-    pub listen: String,
+    /// Endpoint to listen on, tcp/HOST:PORT; without one, the vehicle file's link.endpoint.
+    #[arg(long, value_name = "ENDPOINT", num_args = 0..=1, required = true)]
+    pub listen: Option<Option<String>>,
     /// Publish /clock and advance one control period only when the tick's commands arrived.
     #[arg(long)]
     pub lockstep: bool,
@@ -49,7 +49,7 @@ pub fn run(_cli: &Cli, args: &Args) -> Status {
         }
     };
     let opts = Serve {
-        endpoint: args.listen.clone(),
+        endpoint: args.listen.clone().flatten(),
         lockstep: args.lockstep,
         seed: args.seed,
         startup_timeout_s: args.startup_timeout_s,
