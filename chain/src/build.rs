@@ -97,6 +97,19 @@ pub enum BuildError {
     UnusedFault(String),
 }
 
+impl BuildError {
+    /// The stable machine code of this kind of error (`seahelm check --json`): a plugin's
+    /// own code for a plugin error.
+    pub fn code(&self) -> &'static str {
+        match self {
+            BuildError::Plugin(e) => e.code(),
+            BuildError::Config(_) => "chain.config",
+            BuildError::Fault(_) => "chain.effector_fault",
+            BuildError::UnusedFault(_) => "simulation.unused_fault",
+        }
+    }
+}
+
 /// A simulated plugin fault: from `at_s`, s, on, every call of each slot whose primary plugin
 /// is `plugin` fails as a fault of that plugin would (`FaultCause::Injected`): the slot's
 /// fallback takes over, or the stage fails. Plain data, supplied by whoever builds the chain

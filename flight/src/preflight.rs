@@ -28,6 +28,22 @@ use seahelm_vehicle::{Vehicle, VehicleError};
 use serde_saphyr::Location;
 use std::path::Path;
 
+/// The codes of the pre-launch checks' errors (`seahelm check --json`), one per check.
+pub mod codes {
+    /// No guidance plugin of that id on the search path.
+    pub const UNKNOWN_MODE: &str = "preflight.unknown_mode";
+    /// A guidance mode given for a plane it does not serve.
+    pub const WRONG_PLANE: &str = "preflight.wrong_plane";
+    /// A depth beyond the vehicle's rating.
+    pub const TOO_DEEP: &str = "preflight.too_deep";
+    /// Station keeping or strafe on a vehicle without sway authority.
+    pub const NO_SWAY: &str = "preflight.no_sway_authority";
+    /// A waypoint outside a geofence.
+    pub const OUTSIDE_GEOFENCE: &str = "preflight.outside_geofence";
+    /// The abort branch never reaches the surface.
+    pub const NO_SURFACE: &str = "preflight.abort_never_surfaces";
+}
+
 /// The plane a guidance plugin serves, or `None` when the registry has no such guidance
 /// plugin.
 pub fn plane_of(registry: &Registry, id: &str) -> Option<Plane> {
@@ -47,6 +63,7 @@ pub fn vehicle_error(e: &VehicleError) -> MissionError {
         line,
         column,
         message,
+        code: e.code(),
         source_text: None,
     }
 }
@@ -69,8 +86,11 @@ pub fn check(mission: &Mission, vehicle: &Vehicle, registry: &Registry) -> Vec<M
         .map(|p| p.display().to_string())
         .unwrap_or_else(|| vehicle.spec.name.clone());
     let mut errors = Vec::new();
-    let err =
-        |at: Location, msg: String| MissionError::new(&m.file, at, msg).with_source(&m.source);
+    let err = |at: Location, code: &'static str, msg: String| {
+        MissionError::new(&m.file, at, msg)
+            .with_code(code)
+            .with_source(&m.source)
+    };
 
     let mut bad_mode = vec![false; m.plan.modes.len()];
     let mut nodes = Vec::new();
@@ -112,6 +132,7 @@ pub fn check(mission: &Mission, vehicle: &Vehicle, registry: &Registry) -> Vec<M
                     bad_mode[idx as usize] = true;
                     errors.push(err(
                         at,
+                        codes::UNKNOWN_MODE,
                         format!(
                             "no guidance plugin `{id}` for the {plane:?} plane on the plugin search path (first \
                              flown by {}){}",
@@ -124,6 +145,7 @@ pub fn check(mission: &Mission, vehicle: &Vehicle, registry: &Registry) -> Vec<M
                     bad_mode[idx as usize] = true;
                     errors.push(err(
                         at,
+                        codes::WRONG_PLANE,
                         format!(
                             "`{id}` is a {p:?} guidance mode, given for the {plane:?} plane (first \
                              flown by {}){}",
@@ -148,6 +170,7 @@ pub fn check(mission: &Mission, vehicle: &Vehicle, registry: &Registry) -> Vec<M
             };
             errors.push(err(
                 at,
+                codes::TOO_DEEP,
                 format!(
                     "{}: depth {deepest} m is beyond the vehicle's rating of {rating} m ({vpath})",
                     n.path
@@ -160,6 +183,7 @@ pub fn check(mission: &Mission, vehicle: &Vehicle, registry: &Registry) -> Vec<M
         if station_keeping && !sway_authority {
             errors.push(err(
                 n.at,
+                codes::NO_SWAY,
                 format!(
                     "{}: hover and hold_position need a strafe-capable vehicle, and no effector of {vpath} pushes sideways (its e_dof does not select Y)",
                     n.path
@@ -168,6 +192,7 @@ pub fn check(mission: &Mission, vehicle: &Vehicle, registry: &Registry) -> Vec<M
         } else if strafe && !sway_authority {
             errors.push(err(
                 n.at,
+                codes::NO_SWAY,
                 format!(
                     "{}: track_following_strafe needs sway authority, and no effector of {vpath} pushes sideways (its e_dof does not select Y)",
                     n.path
@@ -187,6 +212,7 @@ pub fn check(mission: &Mission, vehicle: &Vehicle, registry: &Registry) -> Vec<M
                 if !seahelm_gnc::zones::point_in_polygon(*p, g) {
                     errors.push(err(
                         n.at,
+                        codes::OUTSIDE_GEOFENCE,
                         format!(
                             "{}: waypoint (north {:.1} m, east {:.1} m) is outside the geofence",
                             n.path, p[0], p[1]
@@ -209,6 +235,7 @@ pub fn check(mission: &Mission, vehicle: &Vehicle, registry: &Registry) -> Vec<M
     if !surfaces {
         errors.push(err(
             m.plan.abort.at,
+            codes::NO_SURFACE,
             "the abort branch never brings the vehicle to the surface (add a `surface` behaviour)"
                 .into(),
         ));
@@ -225,27 +252,33 @@ pub fn check(mission: &Mission, vehicle: &Vehicle, registry: &Registry) -> Vec<M
     ] {
         let ids = std::iter::once(&slot.plugin).chain(slot.fallback.as_ref().map(|f| &f.plugin));
         for id in ids {
-            let message = match plane_of(registry, id) {
-                None => format!(
-                    "guidance.{name}: no guidance plugin `{id}` on the plugin search path; \
+            let (code, message) = match plane_of(registry, id) {
+                None => (
+                    codes::UNKNOWN_MODE,
+                    format!(
+                        "guidance.{name}: no guidance plugin `{id}` on the plugin search path; \
                      this slot could never be used{}",
-                    plane_ids_suggestion(registry, id, plane)
+                        plane_ids_suggestion(registry, id, plane)
+                    ),
                 ),
-                Some(p) if p != plane => format!(
-                    "guidance.{name}: `{id}` is a {p:?} guidance mode; this {plane:?} slot \
+                Some(p) if p != plane => (
+                    codes::WRONG_PLANE,
+                    format!(
+                        "guidance.{name}: `{id}` is a {p:?} guidance mode; this {plane:?} slot \
                      could never be used{}",
-                    plane_ids_suggestion(registry, id, plane)
+                        plane_ids_suggestion(registry, id, plane)
+                    ),
                 ),
                 Some(_) => continue,
             };
-            errors.push(build_error(m, vehicle, &message));
+            errors.push(build_error(m, vehicle, code, &message));
         }
     }
     // The chain: every plugin exists and accepts its parameters. Only when the modes are
     // known, so that a misspelt mode is reported once, where it is used.
     if errors.is_empty() {
         if let Err(e) = seahelm_chain::build::chain(vehicle, &m.plan, registry) {
-            errors.push(build_error(m, vehicle, &e.to_string()));
+            errors.push(build_error(m, vehicle, e.code(), &e.to_string()));
         }
     }
     errors
@@ -293,7 +326,7 @@ fn plane_ids_suggestion(registry: &Registry, id: &str, plane: Plane) -> String {
 /// A chain-building error, located where the plugin it is about is named: the vehicle file's
 /// line naming the parameter the message is about (the first one after the plugin's id), else
 /// the line naming the plugin id, else the mission's, else the mission's `defaults.modes`.
-fn build_error(m: &Mission, vehicle: &Vehicle, message: &str) -> MissionError {
+fn build_error(m: &Mission, vehicle: &Vehicle, code: &'static str, message: &str) -> MissionError {
     // The plugin id or parameter name the message quotes in backticks, in order.
     let quoted: Vec<&str> = message
         .split('`')
@@ -327,6 +360,7 @@ fn build_error(m: &Mission, vehicle: &Vehicle, message: &str) -> MissionError {
                     line,
                     column,
                     message: message.to_string(),
+                    code,
                     source_text: Some(text.as_str().into()),
                 };
             }
@@ -338,10 +372,13 @@ fn build_error(m: &Mission, vehicle: &Vehicle, message: &str) -> MissionError {
             line,
             column,
             message: message.to_string(),
+            code,
             source_text: Some(m.source.clone()),
         };
     }
-    MissionError::new(&m.file, m.spec.defaults.modes.referenced, message).with_source(&m.source)
+    MissionError::new(&m.file, m.spec.defaults.modes.referenced, message)
+        .with_code(code)
+        .with_source(&m.source)
 }
 
 /// A plugin loader's error in the `FILE:L:C: error: …` form: a pin at the vehicle file's
@@ -358,6 +395,7 @@ pub fn registry_error(e: &seahelm_host::PluginLoadError, vehicle: &Vehicle) -> M
                     line,
                     column,
                     message,
+                    code: e.code(),
                     source_text: Some(text.as_str().into()),
                 };
             }
@@ -373,6 +411,7 @@ pub fn registry_error(e: &seahelm_host::PluginLoadError, vehicle: &Vehicle) -> M
         line: 0,
         column: 0,
         message,
+        code: e.code(),
         source_text: None,
     }
 }

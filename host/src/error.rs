@@ -169,6 +169,33 @@ pub enum PluginLoadError {
 }
 
 impl PluginLoadError {
+    /// The stable machine code of this kind of error (`seahelm check --json`), one per
+    /// variant: `plugin.` and the variant's name in snake_case.
+    pub fn code(&self) -> &'static str {
+        use PluginLoadError as E;
+        match self {
+            E::Folder { .. } => "plugin.folder",
+            E::NotAPlugin { .. } => "plugin.not_a_plugin",
+            E::Unloadable { .. } => "plugin.unloadable",
+            E::MajorMismatch { .. } => "plugin.major_mismatch",
+            E::AbiIncompatible { .. } => "plugin.abi_incompatible",
+            E::Untrusted { .. } => "plugin.untrusted",
+            E::BadFile { .. } => "plugin.bad_file",
+            E::PanicAbort { .. } => "plugin.panic_abort",
+            E::PinMismatch { .. } => "plugin.pin_mismatch",
+            E::BadPin { .. } => "plugin.bad_pin",
+            E::PinNotFound { .. } => "plugin.pin_not_found",
+            E::Described { .. } => "plugin.sandbox_error",
+            E::NotLoaded { .. } => "plugin.not_loaded",
+            E::BadCatalogue { .. } => "plugin.bad_catalogue",
+            E::DuplicateId { .. } => "plugin.duplicate_id",
+            E::UnknownId { .. } => "plugin.unknown_id",
+            E::WrongKind { .. } => "plugin.wrong_kind",
+            E::InvalidParameter { .. } => "plugin.invalid_parameter",
+            E::Construction { .. } => "plugin.construction",
+        }
+    }
+
     /// The plugin file (or folder) the error is about, if it is about one.
     pub fn file(&self) -> Option<&std::path::Path> {
         use PluginLoadError as E;

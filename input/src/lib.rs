@@ -125,6 +125,18 @@ impl fmt::Display for InputError {
 
 impl std::error::Error for InputError {}
 
+impl InputError {
+    /// The stable machine code of this kind of error (`seahelm check --json`).
+    pub fn code(&self) -> &'static str {
+        match self {
+            InputError::Io(_) => "read.io",
+            InputError::NotRegular { .. } => "read.not_regular",
+            InputError::TooLarge { .. } => "read.too_large",
+            InputError::NotUtf8 { .. } => "read.not_utf8",
+        }
+    }
+}
+
 /// A size in bytes as the caps are written (`4 MiB`).
 pub fn show_bytes(n: u64) -> String {
     if n >= MIB && n.is_multiple_of(MIB) {

@@ -13,6 +13,11 @@ pub struct MissionError {
     pub line: u64,
     pub column: u64,
     pub message: String,
+    /// The stable machine code of this kind of error, `area.kind` in snake_case
+    /// (`seahelm check --json` prints it). It comes from the kind of the error that caused
+    /// it (an enum variant, or the check that failed), never from the message: the text may
+    /// be reworded, the code stays.
+    pub code: &'static str,
     /// The file's text, for the source snippet (absent for I/O errors).
     pub source_text: Option<Arc<str>>,
 }
@@ -24,8 +29,15 @@ impl MissionError {
             line: at.line(),
             column: at.column(),
             message: message.into(),
+            code: codes::MISSION_INVALID,
             source_text: None,
         }
+    }
+
+    /// The same error with another [`MissionError::code`].
+    pub fn with_code(mut self, code: &'static str) -> Self {
+        self.code = code;
+        self
     }
 
     pub fn with_source(mut self, src: &Arc<str>) -> Self {
@@ -65,6 +77,44 @@ impl MissionError {
             }
         }
         out
+    }
+}
+
+/// The codes of errors the mission crate itself finds (others come from the error types of
+/// the crates that find them: `seahelm_input::InputError::code`, the vehicle's, the plugin
+/// host's, the chain's).
+pub mod codes {
+    /// A value the expansion refuses: out of range, a wrong unit, an unknown reference.
+    pub const MISSION_INVALID: &str = "mission.invalid";
+    /// The vehicle the mission names is not found.
+    pub const VEHICLE_NOT_FOUND: &str = "mission.vehicle_not_found";
+    /// `vehicle:` is not a vehicle name.
+    pub const BAD_VEHICLE_NAME: &str = "mission.bad_vehicle_name";
+
+    /// The code of a YAML error, from serde-saphyr's kind of error.
+    pub fn yaml(e: &serde_saphyr::Error) -> &'static str {
+        use serde_saphyr::Error as E;
+        match e.without_snippet() {
+            E::SerdeUnknownField { .. } => "yaml.unknown_key",
+            E::SerdeMissingField { .. } => "yaml.missing_key",
+            E::SerdeUnknownVariant { .. } => "yaml.unknown_variant",
+            E::DuplicateMappingKey { .. } => "yaml.duplicate_key",
+            E::SerdeInvalidType { .. }
+            | E::SerdeInvalidValue { .. }
+            | E::SerdeInvalidLength { .. }
+            | E::InvalidScalar { .. }
+            | E::InvalidBooleanStrict { .. }
+            | E::NullIntoString { .. }
+            | E::NonFiniteFloat { .. } => "yaml.wrong_type",
+            E::Budget { .. }
+            | E::AliasReplayCounterOverflow { .. }
+            | E::AliasReplayLimitExceeded { .. }
+            | E::AliasExpansionLimitExceeded { .. }
+            | E::AliasReplayStackDepthExceeded { .. } => "yaml.too_complex",
+            // A message of the mission format's own parsers (a quantity without its unit).
+            E::Message { .. } | E::ExternalMessage { .. } => "yaml.invalid_value",
+            _ => "yaml.syntax",
+        }
     }
 }
 

@@ -77,6 +77,7 @@ impl Mission {
                 line: at.0,
                 column: at.1,
                 message: format!("cannot read the mission: {e}"),
+                code: e.code(),
                 source_text: None,
             }
         })?;
@@ -112,7 +113,8 @@ impl Mission {
             return if p.is_file() {
                 Ok(p)
             } else {
-                Err(err(format!("vehicle file `{}` not found", p.display())))
+                Err(err(format!("vehicle file `{}` not found", p.display()))
+                    .with_code(error::codes::VEHICLE_NOT_FOUND))
             };
         }
         if name.is_empty()
@@ -122,7 +124,8 @@ impl Mission {
         {
             return Err(err(format!(
                 "`{name}` is not a vehicle name (letters, digits, - and _)"
-            )));
+            ))
+            .with_code(error::codes::BAD_VEHICLE_NAME));
         }
         let file = format!("{name}.yaml");
         let mut tried = Vec::new();
@@ -171,7 +174,8 @@ impl Mission {
                 .collect::<Vec<_>>()
                 .join(", "),
             seahelm_common::suggest::did_you_mean(name, known.iter().map(String::as_str)),
-        )))
+        ))
+        .with_code(error::codes::VEHICLE_NOT_FOUND))
     }
 }
 
@@ -183,7 +187,7 @@ fn saphyr_error(file: &Path, e: &serde_saphyr::Error) -> MissionError {
     if let Some(i) = message.rfind(" at line ") {
         message.truncate(i);
     }
-    MissionError::new(file, at, message)
+    MissionError::new(file, at, message).with_code(error::codes::yaml(e))
 }
 
 /// The JSON Schema (draft-07) of mission files.

@@ -132,7 +132,9 @@ fn unused_plugin_faults(
             names.sort_unstable();
             names.dedup();
             let hint = seahelm_common::suggest::did_you_mean(plugin, names);
-            MissionError::new(&mission.file, at, format!("{e}{hint}")).with_source(&mission.source)
+            MissionError::new(&mission.file, at, format!("{e}{hint}"))
+                .with_code(e.code())
+                .with_source(&mission.source)
         })
         .collect()
 }

@@ -34,9 +34,14 @@ pub struct Injections {
     pub max_time_s: Option<f64>,
 }
 
+/// The code of every error the simulator's checks find (`seahelm check --json`).
+pub const SIMULATION_INVALID: &str = "simulation.invalid";
+
 /// A located error in the mission's `simulation:` section (or its origin).
 fn located(mission: &Mission, at: Location, message: String) -> MissionError {
-    MissionError::new(&mission.file, at, message).with_source(&mission.source)
+    MissionError::new(&mission.file, at, message)
+        .with_code(SIMULATION_INVALID)
+        .with_source(&mission.source)
 }
 
 /// The SI value of a quantity, which must be finite.
@@ -297,7 +302,7 @@ pub fn simulator(
         match (&e, &vehicle.path) {
             // The plant refuses the vehicle itself: name the vehicle file.
             (SimError::Vehicle(_), Some(p)) => {
-                MissionError::new(p, Location::UNKNOWN, e.to_string())
+                MissionError::new(p, Location::UNKNOWN, e.to_string()).with_code(SIMULATION_INVALID)
             }
             _ => located(mission, at, e.to_string()),
         }

@@ -52,6 +52,16 @@ fn at(path: &str, line: u64, column: u64) -> String {
 }
 
 impl VehicleError {
+    /// The stable machine code of this kind of error (`seahelm check --json`): an unreadable
+    /// file by why it could not be read, else `vehicle.parse` or `vehicle.invalid`.
+    pub fn code(&self) -> &'static str {
+        match self {
+            VehicleError::Io { source, .. } => source.code(),
+            VehicleError::Parse { .. } => "vehicle.parse",
+            VehicleError::Invalid { .. } => "vehicle.invalid",
+        }
+    }
+
     /// The file, line and column (1-based; 0 when unknown) this error is about, and what is
     /// wrong there, for a caller that prints `FILE:L:C: error: …`.
     pub fn parts(&self) -> (&str, u64, u64, String) {

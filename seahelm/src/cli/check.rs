@@ -1,82 +1,224 @@
-//! `seahelm check MISSION`: everything that can be checked before launch, by the same
-//! function `seahelm run` calls before it flies ([`crate::run::preflight`]). The file is
+//! `seahelm check MISSION...`: everything that can be checked before launch, by the same
+//! function `seahelm run` calls before it flies ([`crate::run::preflight`]). Each file is
 //! parsed and expanded (schema, units, ranges, subtrees), then checked against the vehicle
 //! model and the plugins: depths within the vehicle's rating, waypoints inside the geofence,
 //! guidance modes that exist, serve their plane and that the vehicle's effectors can serve
 //! (strafe needs sway authority), an abort branch that reaches the surface, every plugin
 //! constructed with its parameters, and the simulation section (origin, seabed, faults).
-//! Every error is printed as `file:line:column: error: …`; any error gives exit status 2.
+//! Every file is checked, whatever the ones before it gave. Every error is printed as
+//! `file:line:column: error: …` on stderr (or, with `--json`, one JSON document on stdout);
+//! any error in any file gives exit status 2.
 
 use super::{Cli, Status};
 use crate::mission::MissionError;
 use crate::run::{check, load, plugins, Ready};
 use crate::vehicle::Vehicle;
-use std::path::Path;
+use serde_json::json;
+use std::path::{Path, PathBuf};
 
 #[derive(Debug, clap::Args)]
 pub struct Args {
-    #[command(flatten)]
-    pub files: super::MissionFiles,
+    /// The mission files, each checked on its own (with the same `--vehicle` if given).
+    #[arg(required = true, value_name = "MISSION")]
+    pub missions: Vec<PathBuf>,
+    /// Vehicle file to use instead of the one each mission names.
+    #[arg(long, value_name = "FILE")]
+    pub vehicle: Option<PathBuf>,
+    /// Extra folder holding `<name>.yaml` vehicle files, searched first (repeatable).
+    #[arg(long = "vehicle-dir", value_name = "DIR")]
+    pub vehicle_dirs: Vec<PathBuf>,
+    /// Print the verdict as one JSON document on stdout (docs/MISSIONS.md, "Checking in CI")
+    /// instead of lines.
+    #[arg(long)]
+    pub json: bool,
 }
 
-pub fn run(cli: &Cli, args: &Args) -> Status {
+/// The verdict on one mission file.
+#[derive(Debug)]
+pub enum Verdict {
+    /// Every check passed.
+    Ready {
+        ready: Box<Ready>,
+        warnings: Vec<String>,
+        placed: Vec<crate::run::build::PlacedPlugin>,
+    },
+    /// The errors, in the order they were found.
+    Refused(Vec<MissionError>),
+}
+
+/// Every pre-launch check on `mission`, as `seahelm run` would make them before it flies.
+pub fn verdict(cli: &Cli, args: &Args, mission: &Path) -> Verdict {
     // The mission and the vehicle first, then the plugins with the vehicle's pins (a file
     // that does not match its pin is refused before any of its code runs); guidance-mode
     // planes come from the plugins' own self-description. A registry error is itself a
-    // configuration error, printed like every other.
-    let (mission, vehicle) = match load(
-        &args.files.mission,
-        args.files.vehicle.as_deref(),
-        &args.files.vehicle_dirs,
-    ) {
+    // configuration error, reported like every other.
+    let (m, vehicle) = match load(mission, args.vehicle.as_deref(), &args.vehicle_dirs) {
         Ok(loaded) => loaded,
-        Err(errors) => {
-            print_errors(&args.files.mission, &errors);
-            return Status::BadInput;
-        }
+        Err(errors) => return Verdict::Refused(errors),
     };
     let registry = match plugins(&cli.plugin_path, &vehicle) {
         Ok(r) => r,
-        Err(e) => {
-            print_errors(&args.files.mission, &[e]);
-            return Status::BadInput;
-        }
+        Err(e) => return Verdict::Refused(vec![e]),
     };
-    match check(mission, vehicle, &registry) {
-        Ok(Ready { mission, vehicle }) => {
-            let vpath = vehicle.path.clone().unwrap_or_default();
-            for w in unguarded_slots(&vehicle, &mission.plan) {
-                eprintln!("{}: warning: {w}", args.files.mission.display());
+    match check(m, vehicle, &registry) {
+        Ok(ready) => {
+            let warnings = unguarded_slots(&ready.vehicle, &ready.mission.plan);
+            let placed =
+                crate::run::build::placements(&ready.vehicle, &ready.mission.plan, &registry);
+            Verdict::Ready {
+                ready: Box::new(ready),
+                warnings,
+                placed,
             }
-            let placed = crate::run::build::placements(&vehicle, &mission.plan, &registry);
+        }
+        Err(errors) => Verdict::Refused(errors),
+    }
+}
+
+pub fn run(cli: &Cli, args: &Args) -> Status {
+    let verdicts: Vec<(&Path, Verdict)> = args
+        .missions
+        .iter()
+        .map(|m| (m.as_path(), verdict(cli, args, m)))
+        .collect();
+    if args.json {
+        super::print_stdout(&to_json_text(&verdicts));
+    } else {
+        for (file, v) in &verdicts {
+            print_verdict(file, v);
+        }
+    }
+    if verdicts
+        .iter()
+        .any(|(_, v)| matches!(v, Verdict::Refused(_)))
+    {
+        Status::BadInput
+    } else {
+        Status::Success
+    }
+}
+
+/// The lines of one verdict: the ready line and where each plugin runs on stdout, warnings
+/// and errors on stderr.
+fn print_verdict(file: &Path, v: &Verdict) {
+    match v {
+        Verdict::Ready {
+            ready,
+            warnings,
+            placed,
+        } => {
+            let Ready { mission, vehicle } = ready.as_ref();
+            for w in warnings {
+                eprintln!("{}: warning: {w}", file.display());
+            }
+            let vpath = vehicle.path.clone().unwrap_or_default();
             super::print_stdout(&format!(
                 "{}: mission {} on {} is ready: {} behaviours, {} health checks, every plugin constructed",
-                args.files.mission.display(),
+                file.display(),
                 mission.spec.name,
                 shown(&vpath).display(),
                 mission.plan.behaviours().len(),
                 mission.plan.health.len()
             ));
             // Where each plugin instance runs, one line each (docs/PLUGIN_API.md, "Isolation").
-            for p in &placed {
+            for p in placed {
                 let fallback = if p.fallback { " (fallback)" } else { "" };
                 super::print_stdout(&format!(
                     "  {}: {}{fallback} runs {}",
                     p.role,
                     p.id,
-                    match p.placement {
-                        seahelm_host::Isolation::InProcess => "in-process",
-                        seahelm_host::Isolation::Process => "isolated (host process)",
-                    }
+                    placement(p.placement)
                 ));
             }
-            Status::Success
         }
-        Err(errors) => {
-            print_errors(&args.files.mission, &errors);
-            Status::BadInput
-        }
+        Verdict::Refused(errors) => print_errors(file, errors),
     }
+}
+
+fn placement(p: seahelm_host::Isolation) -> &'static str {
+    match p {
+        seahelm_host::Isolation::InProcess => "in-process",
+        seahelm_host::Isolation::Process => "isolated (host process)",
+    }
+}
+
+/// The code of the warning for a slot without a fallback or a `plugin` health check.
+pub const UNGUARDED_SLOT: &str = "preflight.unguarded_slot";
+
+/// The `--json` document: `{"ok", "files": [{"file", "ok", "mission", "vehicle", "plugins",
+/// "diagnostics": [{"file", "line", "column", "severity", "message", "code"}]}]}`; a line or
+/// column that is not known is `null`.
+pub fn to_json_text(verdicts: &[(&Path, Verdict)]) -> String {
+    let files: Vec<serde_json::Value> = verdicts
+        .iter()
+        .map(|(file, v)| match v {
+            Verdict::Ready {
+                ready,
+                warnings,
+                placed,
+            } => {
+                let diagnostics: Vec<_> = warnings
+                    .iter()
+                    .map(|w| {
+                        json!({
+                            "file": file.display().to_string(),
+                            "line": null,
+                            "column": null,
+                            "severity": "warning",
+                            "message": w,
+                            "code": UNGUARDED_SLOT,
+                        })
+                    })
+                    .collect();
+                let plugins: Vec<_> = placed
+                    .iter()
+                    .map(|p| {
+                        json!({
+                            "role": p.role,
+                            "id": p.id,
+                            "fallback": p.fallback,
+                            "runs": placement(p.placement),
+                        })
+                    })
+                    .collect();
+                let vpath = ready.vehicle.path.clone().unwrap_or_default();
+                json!({
+                    "file": file.display().to_string(),
+                    "ok": true,
+                    "mission": ready.mission.spec.name,
+                    "vehicle": shown(&vpath).display().to_string(),
+                    "behaviours": ready.mission.plan.behaviours().len(),
+                    "health_checks": ready.mission.plan.health.len(),
+                    "plugins": plugins,
+                    "diagnostics": diagnostics,
+                })
+            }
+            Verdict::Refused(errors) => json!({
+                "file": file.display().to_string(),
+                "ok": false,
+                "diagnostics": errors.iter().map(error_json).collect::<Vec<_>>(),
+            }),
+        })
+        .collect();
+    let ok = verdicts
+        .iter()
+        .all(|(_, v)| matches!(v, Verdict::Ready { .. }));
+    let doc = json!({ "ok": ok, "files": files });
+    serde_json::to_string_pretty(&doc).unwrap_or_default()
+}
+
+/// One error as a `--json` diagnostic. Its file is the file the error is in, which may be the
+/// vehicle file or a plugin file rather than the mission checked.
+fn error_json(e: &MissionError) -> serde_json::Value {
+    let known = |n: u64| if e.line == 0 { None } else { Some(n.max(1)) };
+    json!({
+        "file": e.file.display().to_string(),
+        "line": known(e.line),
+        "column": known(e.column),
+        "severity": "error",
+        "message": e.message,
+        "code": e.code,
+    })
 }
 
 /// Every error, `FILE:L:C: error: …` with its snippet, then how many there were.
