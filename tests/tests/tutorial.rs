@@ -113,11 +113,12 @@ fn tutorial_mission_flies_its_three_legs_and_completes() {
     // The result line the tutorial quotes, but for the wall time (machine-dependent).
     let doc = tutorial();
     let quoted = block_after(&doc, "--out runs/tutorial\n```");
-    let err = common::stderr(&o);
-    let printed = err
+    // The result goes to stdout, logs and warnings to stderr.
+    let result = common::stdout(&o);
+    let printed = result
         .lines()
         .find(|l| l.starts_with("TUTORIAL: "))
-        .unwrap_or_else(|| panic!("no result line in:\n{err}"));
+        .unwrap_or_else(|| panic!("no result line on stdout:\n{result}"));
     let without_wall_time = |l: &str| -> (String, String) {
         let (head, rest) = l.split_once(" simulated in ").unwrap_or((l, ""));
         let tail = rest.split_once(" s (").map_or("", |(_, t)| t);

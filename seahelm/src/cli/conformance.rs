@@ -39,14 +39,14 @@ pub fn run(_cli: &Cli, args: &Args) -> Status {
     let report = run_suite(&args.file, &opts);
     if args.json {
         match serde_json::to_string_pretty(&report) {
-            Ok(t) => println!("{t}"),
+            Ok(t) => super::print_stdout(&t),
             Err(e) => {
                 eprintln!("error: cannot format the report as JSON: {e}");
                 return Status::BadInput;
             }
         }
     } else {
-        print!("{}", report.to_text());
+        super::print_stdout(&report.to_text());
     }
     if let Some(e) = &report.input_error {
         eprintln!("error: {e}");

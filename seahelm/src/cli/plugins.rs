@@ -30,14 +30,14 @@ pub fn run(cli: &Cli, args: &Args) -> Status {
     if args.json {
         let list: Vec<Value> = catalogue.iter().map(|d| to_json(d)).collect();
         match serde_json::to_string_pretty(&list) {
-            Ok(text) => println!("{text}"),
+            Ok(text) => super::print_stdout(&text),
             Err(e) => {
                 eprintln!("error: cannot format the catalogue as JSON: {e}");
                 return Status::BadInput;
             }
         }
     } else {
-        print!("{}", to_text(&catalogue));
+        super::print_stdout(&to_text(&catalogue));
     }
     Status::Success
 }

@@ -14,15 +14,18 @@ pub fn run(_cli: &Cli, args: &Args) -> Status {
     let path = args.run_dir.join("telemetry.mcap");
     match seahelm_telemetry::recover(&path) {
         Ok(seahelm_telemetry::Recovered::AlreadyWhole) => {
-            println!("{}: whole already; nothing to recover", path.display());
+            super::print_stdout(&format!(
+                "{}: whole already; nothing to recover",
+                path.display()
+            ));
             Status::Success
         }
         Ok(seahelm_telemetry::Recovered::Rewritten { messages, kept }) => {
-            println!(
+            super::print_stdout(&format!(
                 "{}: rewritten whole with {messages} messages; the cut-off file is kept as {}",
                 path.display(),
                 kept.display()
-            );
+            ));
             Status::Success
         }
         Err(e) => {

@@ -12,11 +12,11 @@ pub struct Args {
 pub fn run(_cli: &Cli, args: &Args) -> Status {
     match crate::report::generate(&args.run_dir) {
         Ok(figs) => {
-            eprintln!(
+            super::print_stdout(&format!(
                 "wrote {} figures and {}",
                 figs.len(),
                 args.run_dir.join("index.html").display()
-            );
+            ));
             Status::Success
         }
         Err(e) => {

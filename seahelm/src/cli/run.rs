@@ -1,7 +1,8 @@
 //! `seahelm run MISSION [--vehicle FILE] [--out DIR] [--seed N]`: fly the mission in the
 //! built-in simulator. Exit 0 when it completed; 1 when it did not (aborted, emergency,
 //! failed, or interrupted by SIGINT/SIGTERM); 2 for bad input, including an `--out` that is
-//! not a writable folder or is in use by another run.
+//! not a writable folder or is in use by another run. The result (the outcome line, or with
+//! `--json` the summary as JSON) goes to stdout; errors, warnings and progress to stderr.
 
 use super::{Cli, Status};
 use crate::run::{run as fly, RunError, RunOptions};
@@ -70,6 +71,10 @@ pub struct Args {
         requires = "connect"
     )]
     pub link_timeout_s: f64,
+    /// Print the run's summary (what `summary.json` holds) on stdout as JSON instead of the
+    /// outcome line; with or without --out.
+    #[arg(long)]
+    pub json: bool,
 }
 
 pub fn run(cli: &Cli, args: &Args) -> Status {
@@ -111,10 +116,21 @@ pub fn run(cli: &Cli, args: &Args) -> Status {
     };
     match result {
         Ok(s) => {
-            eprintln!(
-                "{}: {} after {:.0} s simulated in {:.2} s ({} ticks); cross-track RMS {:.2} m, max depth {:.1} m",
-                s.mission, s.outcome, s.sim_time_s, s.wall_time_s, s.ticks, s.metrics.cross_track_rms_m, s.metrics.max_depth_m
-            );
+            if args.json {
+                match serde_json::to_string_pretty(&s) {
+                    Ok(text) => super::print_stdout(&text),
+                    Err(e) => {
+                        eprintln!("error: cannot format the summary as JSON: {e}");
+                        return Status::Failed;
+                    }
+                }
+            } else {
+                super::print_stdout(&format!(
+                    "{}: {} after {:.0} s simulated in {:.2} s ({} ticks); cross-track RMS {:.2} m, max depth {:.1} m",
+                    s.mission, s.outcome, s.sim_time_s, s.wall_time_s, s.ticks, s.metrics.cross_track_rms_m, s.metrics.max_depth_m
+                ));
+            }
+            // Warnings about the run, on stderr whatever the format of the result.
             for e in s.events.iter().filter(|e| {
                 matches!(
                     e.kind,
@@ -123,11 +139,19 @@ pub fn run(cli: &Cli, args: &Args) -> Status {
             }) {
                 eprintln!("{}: {}", e.kind, e.detail);
             }
+            // The link's figures are in the JSON summary; as lines, they belong to the result.
+            let result = |line: String| {
+                if args.json {
+                    eprintln!("{line}");
+                } else {
+                    super::print_stdout(&line);
+                }
+            };
             if let Some(t) = s.link.as_ref().and_then(|l| l.timing) {
-                eprintln!(
+                result(format!(
                     "real time: {} ticks, {} overruns; latency p50 {:.2} ms, p99 {:.2} ms; lateness p99 {:.2} ms",
                     t.ticks, t.overruns, t.latency.p50_ms, t.latency.p99_ms, t.lateness.p99_ms
-                );
+                ));
             }
             if let Some(l) = s.link.as_ref().filter(|l| !l.dropped.is_empty()) {
                 eprintln!(
@@ -136,7 +160,7 @@ pub fn run(cli: &Cli, args: &Args) -> Status {
                 );
             }
             if let Some(dir) = &args.out {
-                eprintln!("wrote {}", dir.join("summary.json").display());
+                result(format!("wrote {}", dir.join("summary.json").display()));
             }
             if s.outcome == "completed" {
                 Status::Success

@@ -1,0 +1,124 @@
+//! What the binary prints where: a command's result on stdout, errors, warnings and logs on
+//! stderr; `seahelm run --json` prints the run's summary on stdout.
+
+mod common;
+
+use serde_json::Value;
+
+const TUTORIAL: &str = "missions/tutorial/three-legs.yaml";
+
+fn mission() -> String {
+    common::root().join(TUTORIAL).display().to_string()
+}
+
+#[test]
+fn run_json_prints_what_summary_json_holds_on_stdout() {
+    let out = tempfile::tempdir().expect("a temp folder");
+    let dir = out.path().display().to_string();
+    let o = common::seahelm(&["run", &mission(), "--out", &dir, "--json"]);
+    assert_eq!(o.status.code(), Some(0), "{}", common::stderr(&o));
+    let printed: Value =
+        serde_json::from_str(&common::stdout(&o)).expect("stdout is one JSON document");
+    let written: Value = serde_json::from_str(
+        &std::fs::read_to_string(out.path().join("summary.json")).expect("summary.json"),
+    )
+    .expect("summary.json is JSON");
+    assert_eq!(printed, written, "stdout holds exactly summary.json");
+    assert_eq!(printed["outcome"], "completed");
+    assert_eq!(printed["mission"], "TUTORIAL");
+    // The tutorial's four behaviours of the tree (the abort branch is not flown), at 10 Hz
+    // for 910 s of mission time.
+    let names: Vec<&str> = printed["behaviours"]
+        .as_array()
+        .expect("behaviours")
+        .iter()
+        .filter_map(|b| b["name"].as_str())
+        .collect();
+    assert_eq!(
+        names,
+        [
+            "tree/triangle/leg 1 north",
+            "tree/triangle/leg 2 south-east",
+            "tree/triangle/leg 3 home, climbing",
+            "tree/triangle/fix"
+        ]
+    );
+    assert_eq!(printed["ticks"], 9100);
+    let err = common::stderr(&o);
+    assert!(!err.contains("TUTORIAL: completed"), "{err}");
+
+    // No --out: the same summary, nothing written.
+    let o = common::seahelm(&["run", &mission(), "--json"]);
+    assert_eq!(o.status.code(), Some(0), "{}", common::stderr(&o));
+    let alone: Value = serde_json::from_str(&common::stdout(&o)).expect("JSON on stdout");
+    for key in [
+        "outcome",
+        "ticks",
+        "sim_time_s",
+        "behaviours",
+        "events",
+        "metrics",
+    ] {
+        assert_eq!(alone[key], written[key], "{key}");
+    }
+}
+
+#[test]
+fn results_go_to_stdout_and_errors_to_stderr() {
+    let out = tempfile::tempdir().expect("a temp folder");
+    let dir = out.path().display().to_string();
+    let o = common::seahelm(&["run", &mission(), "--out", &dir]);
+    assert_eq!(o.status.code(), Some(0), "{}", common::stderr(&o));
+    let result = common::stdout(&o);
+    let lines: Vec<&str> = result.lines().collect();
+    assert_eq!(lines.len(), 2, "{result}");
+    assert!(
+        lines[0].starts_with("TUTORIAL: completed after 910 s simulated in "),
+        "{result}"
+    );
+    assert_eq!(
+        lines[1],
+        format!("wrote {}", out.path().join("summary.json").display())
+    );
+    assert_eq!(
+        common::stderr(&o),
+        "",
+        "a clean run writes nothing to stderr"
+    );
+
+    // report: what it wrote, on stdout.
+    let r = common::seahelm(&["report", &dir]);
+    assert_eq!(r.status.code(), Some(0), "{}", common::stderr(&r));
+    let said = common::stdout(&r);
+    assert!(
+        said.starts_with("wrote ") && said.contains("index.html"),
+        "{said}"
+    );
+    assert_eq!(common::stderr(&r), "");
+
+    // A bad input: nothing on stdout, the located error on stderr, exit 2 (with --json too).
+    let dir = tempfile::tempdir().expect("a temp folder");
+    let bad = dir.path().join("bad.yaml");
+    let text = std::fs::read_to_string(common::root().join(TUTORIAL)).expect("the tutorial");
+    std::fs::write(
+        &bad,
+        text.replace("  pitch_min: -15 deg", "  pitch_min: -15"),
+    )
+    .expect("a scratch file");
+    let vehicles = common::root().join("vehicles").display().to_string();
+    let bad = bad.display().to_string();
+    for json in [false, true] {
+        let mut args = vec!["run", bad.as_str(), "--vehicle-dir", vehicles.as_str()];
+        if json {
+            args.push("--json");
+        }
+        let o = common::seahelm(&args);
+        assert_eq!(o.status.code(), Some(2), "{}", common::stderr(&o));
+        assert_eq!(common::stdout(&o), "", "--json {json}");
+        assert!(
+            common::stderr(&o).starts_with(&format!("{bad}:16:14: error: ")),
+            "{}",
+            common::stderr(&o)
+        );
+    }
+}
