@@ -41,6 +41,8 @@ fn main() -> ExitCode {
         Command::Tree(args) => seahelm::cli::tree::run(&cli, args),
         Command::Schema(args) => seahelm::cli::schema::run(&cli, args),
         Command::Reference(args) => seahelm::cli::reference::run(&cli, args),
+        Command::Completions(args) => seahelm::cli::completions::run(&cli, args),
+        Command::Man(args) => seahelm::cli::man::run(&cli, args),
     };
     ExitCode::from(status as u8)
 }

@@ -1,7 +1,9 @@
 //! Subcommands of the `seahelm` binary, one file each.
 
 pub mod check;
+pub mod completions;
 pub mod conformance;
+pub mod man;
 pub mod plugins;
 pub mod recover;
 pub mod reference;
@@ -17,7 +19,7 @@ use std::path::PathBuf;
 
 /// Seahelm: a mission executive for autonomous underwater vehicles.
 #[derive(Debug, Parser)]
-#[command(name = "seahelm", version, about)]
+#[command(name = "seahelm", version, about, propagate_version = true)]
 pub struct Cli {
     /// More log output (-v info, -vv debug, -vvv trace). RUST_LOG overrides.
     #[arg(short, long, action = ArgAction::Count, global = true)]
@@ -53,7 +55,7 @@ pub enum Command {
     /// Internal: runs one plugin's checks in a child process for `conformance`.
     #[command(name = "__conformance-child", hide = true)]
     ConformanceChild(crate::conformance::child::ChildArgs),
-    /// Check a mission before launch: schema, units, vehicle, plugins, abort path.
+    /// Check missions before launch: schema, units, vehicle, plugins, abort path.
     Check(check::Args),
     /// Print the expanded behaviour tree of a mission as Graphviz DOT.
     Tree(tree::Args),
@@ -62,6 +64,10 @@ pub enum Command {
     /// Print the Markdown reference of every mission element and standard plugin
     /// (docs/REFERENCE.md).
     Reference(reference::Args),
+    /// Print a shell completion script (bash, zsh, fish, elvish, powershell).
+    Completions(completions::Args),
+    /// Print the manual page in roff, or write one page per subcommand with --out.
+    Man(man::Args),
 }
 
 /// The mission and the vehicle it flies, as `run`, `check` and `sim` take them. For `sim`, the
