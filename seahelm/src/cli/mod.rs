@@ -19,7 +19,7 @@ use std::path::PathBuf;
 
 /// Seahelm: a mission executive for autonomous underwater vehicles.
 #[derive(Debug, Parser)]
-#[command(name = "seahelm", version, about, propagate_version = true)]
+#[command(name = "seahelm", version = version(), about, propagate_version = true)]
 pub struct Cli {
     /// More log output (-v info, -vv debug, -vvv trace). RUST_LOG overrides.
     #[arg(short, long, action = ArgAction::Count, global = true)]
@@ -68,6 +68,21 @@ pub enum Command {
     Completions(completions::Args),
     /// Print the manual page in roff, or write one page per subcommand with --out.
     Man(man::Args),
+}
+
+/// What `seahelm --version` prints after the name: the crate version, the git revision the
+/// binary was built from (`unknown` outside a git checkout) and the plugin API version it
+/// implements, e.g. `0.1.0 (git 1a2b3c4, plugin API 1.1.0)`.
+pub fn version() -> &'static str {
+    static TEXT: std::sync::OnceLock<String> = std::sync::OnceLock::new();
+    TEXT.get_or_init(|| {
+        let (major, minor, patch) = seahelm_plugin_api::API_VERSION;
+        format!(
+            "{} (git {}, plugin API {major}.{minor}.{patch})",
+            env!("CARGO_PKG_VERSION"),
+            env!("SEAHELM_GIT_REVISION")
+        )
+    })
 }
 
 /// The mission and the vehicle it flies, as `run`, `check` and `sim` take them. For `sim`, the
