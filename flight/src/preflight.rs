@@ -64,6 +64,7 @@ pub fn vehicle_error(e: &VehicleError) -> MissionError {
         column,
         message,
         code: e.code(),
+        width: 0,
         source_text: None,
     }
 }
@@ -361,6 +362,7 @@ fn build_error(m: &Mission, vehicle: &Vehicle, code: &'static str, message: &str
                     column,
                     message: message.to_string(),
                     code,
+                    width: 0,
                     source_text: Some(text.as_str().into()),
                 };
             }
@@ -373,6 +375,7 @@ fn build_error(m: &Mission, vehicle: &Vehicle, code: &'static str, message: &str
             column,
             message: message.to_string(),
             code,
+            width: 0,
             source_text: Some(m.source.clone()),
         };
     }
@@ -396,6 +399,7 @@ pub fn registry_error(e: &seahelm_host::PluginLoadError, vehicle: &Vehicle) -> M
                     column,
                     message,
                     code: e.code(),
+                    width: 0,
                     source_text: Some(text.as_str().into()),
                 };
             }
@@ -412,6 +416,7 @@ pub fn registry_error(e: &seahelm_host::PluginLoadError, vehicle: &Vehicle) -> M
         column: 0,
         message,
         code: e.code(),
+        width: 0,
         source_text: None,
     }
 }

@@ -78,6 +78,7 @@ impl Mission {
                 column: at.1,
                 message: format!("cannot read the mission: {e}"),
                 code: e.code(),
+                width: 0,
                 source_text: None,
             }
         })?;

@@ -223,8 +223,9 @@ fn error_json(e: &MissionError) -> serde_json::Value {
 
 /// Every error, `FILE:L:C: error: …` with its snippet, then how many there were.
 pub fn print_errors(mission: &Path, errors: &[MissionError]) {
+    let colour = super::colour_on_stderr();
     for e in errors {
-        eprint!("{}", e.render());
+        eprint!("{}", e.render_styled(colour));
     }
     eprintln!("{}: {} error(s)", mission.display(), errors.len());
 }

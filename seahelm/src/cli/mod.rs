@@ -129,10 +129,16 @@ impl From<&crate::host::PluginLoadError> for Status {
     }
 }
 
+/// Whether what goes to stderr may be coloured: only on a terminal, and never with `NO_COLOR`
+/// set (to anything; no-color.org), so a piped or CI log has no escape codes.
+pub fn colour_on_stderr() -> bool {
+    use std::io::IsTerminal;
+    std::io::stderr().is_terminal() && std::env::var_os("NO_COLOR").is_none()
+}
+
 /// Logs go to stderr; `RUST_LOG` wins over `-v`/`-q`. Colours only on a terminal, and never
 /// with `NO_COLOR` set, so a log piped to a file or a CI log has no escape codes.
 pub fn init_logging(verbose: u8, quiet: bool) {
-    use std::io::IsTerminal;
     use tracing_subscriber::EnvFilter;
     let default = match (quiet, verbose) {
         (true, _) => "error",
@@ -145,7 +151,7 @@ pub fn init_logging(verbose: u8, quiet: bool) {
     let _ = tracing_subscriber::fmt()
         .with_env_filter(filter)
         .with_writer(std::io::stderr)
-        .with_ansi(std::io::stderr().is_terminal() && std::env::var_os("NO_COLOR").is_none())
+        .with_ansi(colour_on_stderr())
         .try_init();
 }
 

@@ -18,7 +18,7 @@ pub fn run(_cli: &Cli, args: &Args) -> Status {
             Status::Success
         }
         Err(e) => {
-            eprint!("{}", e.render());
+            eprint!("{}", e.render_styled(super::colour_on_stderr()));
             Status::BadInput
         }
     }

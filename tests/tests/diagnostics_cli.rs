@@ -1,0 +1,184 @@
+//! How a mission error looks: the `FILE:L:C: error: message` line, then the source with the
+//! offending span underlined by `^` as wide as the span (else the token); in colour only when
+//! stderr is a terminal and `NO_COLOR` is not set.
+
+mod common;
+
+use std::io::Read;
+use std::os::fd::{FromRawFd, OwnedFd};
+use std::path::{Path, PathBuf};
+use std::process::Stdio;
+
+/// The tutorial mission with the unit of `defaults.depth` written wrong on line 13 and
+/// `pitch_min`'s unit dropped on line 16, in `dir`.
+fn broken(dir: &Path, edit: (&str, &str)) -> PathBuf {
+    let text = std::fs::read_to_string(common::root().join("missions/tutorial/three-legs.yaml"))
+        .expect("the tutorial mission");
+    let p = dir.join("broken.yaml");
+    std::fs::write(&p, text.replace(edit.0, edit.1)).expect("a scratch file");
+    p
+}
+
+/// The column at which the underline starts, and its width, on the snippet line after the
+/// source line `source` (both as printed, the gutter included).
+fn underline(stderr: &str, source: &str) -> (usize, usize) {
+    let lines: Vec<&str> = stderr.lines().collect();
+    let at = lines
+        .iter()
+        .position(|l| l.ends_with(source))
+        .unwrap_or_else(|| panic!("no source line `{source}` in:\n{stderr}"));
+    let marks = lines[at + 1];
+    let start = marks
+        .chars()
+        .position(|c| c == '^')
+        .unwrap_or_else(|| panic!("no underline in:\n{stderr}"));
+    let width = marks.chars().skip(start).take_while(|&c| c == '^').count();
+    // The same column of the source line, in characters.
+    let src_start = lines[at].chars().count() - source.chars().count();
+    (start - src_start, width)
+}
+
+#[test]
+fn the_span_is_underlined_as_wide_as_it_is() {
+    let dir = tempfile::tempdir().expect("a temp folder");
+    let vehicles = common::root().join("vehicles").display().to_string();
+    let check = |file: &Path| {
+        let o = common::seahelm(&[
+            "check",
+            "--vehicle-dir",
+            &vehicles,
+            &file.display().to_string(),
+        ]);
+        assert_eq!(o.status.code(), Some(2));
+        common::stderr(&o)
+    };
+    // A scalar: `-15` at column 14, three characters.
+    let f = broken(dir.path(), ("  pitch_min: -15 deg", "  pitch_min: -15"));
+    let err = check(&f);
+    assert!(
+        err.starts_with(&format!(
+            "{}:16:14: error: angle `-15` needs a unit",
+            f.display()
+        )),
+        "{err}"
+    );
+    assert!(!err.contains('\u{1b}'), "no escape codes in a pipe:\n{err}");
+    assert_eq!(underline(&err, "  pitch_min: -15"), (13, 3), "{err}");
+    // A quantity the pre-launch check refuses: its whole node, `7000 m`, from column 10.
+    let f = broken(dir.path(), ("\n  depth: 30 m", "\n  depth: 7000 m"));
+    let err = check(&f);
+    assert!(
+        err.starts_with(&format!("{}:13:10: error: ", f.display())),
+        "{err}"
+    );
+    assert_eq!(underline(&err, "  depth: 7000 m"), (9, 6), "{err}");
+    // An unknown key: the key, to the end of its token.
+    let f = broken(dir.path(), ("\nauthor:", "\nautor:"));
+    let err = check(&f);
+    assert!(
+        err.starts_with(&format!("{}:8:1: error: ", f.display())),
+        "{err}"
+    );
+    assert_eq!(underline(&err, "autor: Seahelm tutorial"), (0, 5), "{err}");
+}
+
+/// Runs `seahelm check FILE` with stderr on a pseudo-terminal; what it printed there.
+fn check_on_a_terminal(file: &Path, no_color: bool) -> String {
+    let (mut master, mut slave) = (-1, -1);
+    // SAFETY: openpty writes two descriptors into the integers passed; the name, termios and
+    // window size arguments may be null.
+    let rc = unsafe {
+        libc::openpty(
+            &mut master,
+            &mut slave,
+            std::ptr::null_mut(),
+            std::ptr::null(),
+            std::ptr::null(),
+        )
+    };
+    assert_eq!(rc, 0, "a pseudo-terminal can be opened");
+    // SAFETY: both descriptors were just opened by openpty and are owned here alone.
+    let (master, slave) = unsafe { (OwnedFd::from_raw_fd(master), OwnedFd::from_raw_fd(slave)) };
+    let vehicles = common::root().join("vehicles").display().to_string();
+    let mut cmd = common::seahelm_cmd(&[
+        "check",
+        "--vehicle-dir",
+        &vehicles,
+        &file.display().to_string(),
+    ]);
+    cmd.env_remove("NO_COLOR");
+    if no_color {
+        cmd.env("NO_COLOR", "1");
+    }
+    let status = cmd
+        .stdout(Stdio::null())
+        .stderr(Stdio::from(slave))
+        .status()
+        .expect("seahelm runs");
+    assert_eq!(status.code(), Some(2));
+    // The child has exited and our end of the slave is closed (moved into the command,
+    // dropped with it): reading the master ends with EIO once everything is read.
+    drop(cmd);
+    let mut text = Vec::new();
+    let mut master = std::fs::File::from(master);
+    let mut buf = [0u8; 4096];
+    loop {
+        match master.read(&mut buf) {
+            Ok(0) | Err(_) => break,
+            Ok(n) => text.extend_from_slice(&buf[..n]),
+        }
+    }
+    String::from_utf8_lossy(&text).replace("\r\n", "\n")
+}
+
+/// `text` without ANSI escape sequences (`ESC [ … letter`).
+fn plain(text: &str) -> String {
+    let mut out = String::new();
+    let mut chars = text.chars();
+    while let Some(c) = chars.next() {
+        if c == '\u{1b}' {
+            for d in chars.by_ref() {
+                if d.is_ascii_alphabetic() {
+                    break;
+                }
+            }
+        } else {
+            out.push(c);
+        }
+    }
+    out
+}
+
+#[test]
+fn colour_only_on_a_terminal_and_never_with_no_color() {
+    let dir = tempfile::tempdir().expect("a temp folder");
+    let f = broken(dir.path(), ("  pitch_min: -15 deg", "  pitch_min: -15"));
+    let first = format!(
+        "{}:16:14: error: angle `-15` needs a unit, for example \"15 deg\", \"-30 deg\", \"0.2 rad\"",
+        f.display()
+    );
+
+    let coloured = check_on_a_terminal(&f, false);
+    assert!(
+        coloured.contains('\u{1b}'),
+        "colour on a terminal:\n{coloured}"
+    );
+    assert!(
+        coloured.contains("\u{1b}[1;31merror:\u{1b}[0m"),
+        "`error:` in bold red:\n{coloured}"
+    );
+    let text = plain(&coloured);
+    assert_eq!(
+        text.lines().next(),
+        Some(first.as_str()),
+        "the same first line"
+    );
+    assert_eq!(underline(&text, "  pitch_min: -15"), (13, 3), "{text}");
+
+    let uncoloured = check_on_a_terminal(&f, true);
+    assert!(
+        !uncoloured.contains('\u{1b}'),
+        "NO_COLOR turns colour off:\n{uncoloured}"
+    );
+    assert_eq!(uncoloured, text, "the same text, without the colour");
+}
