@@ -675,7 +675,13 @@ pub fn fly(
             }
         }
         if let Some(pb) = &progress {
+            // Every minute of mission time: cheap next to 600 ticks, often enough for a bar.
             if flight.ticks().is_multiple_of(600) {
+                // The behaviour first, so that the redraw the position causes shows it.
+                let active = flight.helm().active_path().unwrap_or("-");
+                if pb.message() != active {
+                    pb.set_message(active.to_string());
+                }
                 pb.set_position(flight.time() as u64);
             }
         }
@@ -780,11 +786,21 @@ fn write_summary(dir: &Path, s: &RunSummary) -> Result<(), RunError> {
     std::fs::write(&path, text + "\n").map_err(|source| RunError::Io { path, source })
 }
 
+/// The terminal's progress bar (stderr): mission time flown out of `max_time` (the mission's
+/// hard stop, so a mission that completes early ends below 100 %), the percentage, the
+/// estimated wall time left at the rate so far, and the behaviour flying now.
 fn progress_bar(max_time: f64) -> indicatif::ProgressBar {
-    let pb = indicatif::ProgressBar::new(max_time.min(DEFAULT_MAX_TIME_S) as u64);
+    let max_time = if max_time.is_finite() {
+        max_time
+    } else {
+        DEFAULT_MAX_TIME_S
+    };
+    let pb = indicatif::ProgressBar::new(max_time.max(1.0) as u64);
     pb.set_style(
-        indicatif::ProgressStyle::with_template("{spinner} simulated {pos} s [{elapsed_precise}]")
-            .unwrap_or_else(|_| indicatif::ProgressStyle::default_spinner()),
+        indicatif::ProgressStyle::with_template(
+            "{bar:20} {percent:>3}% t {pos}/{len} s, ETA {eta}: {wide_msg}",
+        )
+        .unwrap_or_else(|_| indicatif::ProgressStyle::default_bar()),
     );
     pb
 }

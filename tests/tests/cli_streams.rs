@@ -122,3 +122,52 @@ fn results_go_to_stdout_and_errors_to_stderr() {
         );
     }
 }
+
+/// The progress bar, on a terminal only: mission time out of the mission's `max_time`, the
+/// percentage of it, the ETA and the behaviour flying.
+#[test]
+fn the_progress_bar_shows_mission_time_percentage_eta_and_behaviour_on_a_terminal() {
+    let (status, text) = common::stderr_on_a_terminal(common::seahelm_cmd(&["run", &mission()]));
+    assert_eq!(status.code(), Some(0), "{text}");
+    let text = common::without_escapes(&text);
+    // Each redraw starts at a carriage return.
+    let frames: Vec<&str> = text
+        .split(['\r', '\n'])
+        .map(str::trim)
+        .filter(|f| f.contains("% t "))
+        .collect();
+    assert!(!frames.is_empty(), "no progress bar on a terminal:\n{text}");
+    let mut behaviours = Vec::new();
+    for f in &frames {
+        // "█░░…   5% t 180/3600 s, ETA 1s: tree/triangle/leg 1 north"
+        let (head, behaviour) = f.split_once(": ").unwrap_or_else(|| panic!("{f}"));
+        let words: Vec<&str> = head.split_whitespace().collect();
+        let percent: f64 = words[1]
+            .trim_end_matches('%')
+            .parse()
+            .expect("a percentage");
+        let (t, max) = words[3].split_once('/').expect("t/max_time");
+        let (t, max): (f64, f64) = (t.parse().expect("t"), max.parse().expect("max"));
+        // The tutorial's `simulation: max_time: 1 h`.
+        assert_eq!(max, 3600.0, "{f}");
+        assert_eq!(percent, (100.0 * t / max).round(), "{f}");
+        assert_eq!(words[5], "ETA", "{f}");
+        behaviours.push(behaviour.to_string());
+    }
+    assert!(
+        behaviours.iter().all(|b| b.starts_with("tree/triangle/")),
+        "{behaviours:?}"
+    );
+    assert!(
+        behaviours[0] == "tree/triangle/leg 1 north",
+        "the first leg flies first: {behaviours:?}"
+    );
+
+    // Not on a pipe: stderr stays clean.
+    let o = common::seahelm(&["run", &mission()]);
+    assert!(
+        !common::stderr(&o).contains("% t "),
+        "{}",
+        common::stderr(&o)
+    );
+}

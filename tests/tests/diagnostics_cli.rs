@@ -4,10 +4,7 @@
 
 mod common;
 
-use std::io::Read;
-use std::os::fd::{FromRawFd, OwnedFd};
 use std::path::{Path, PathBuf};
-use std::process::Stdio;
 
 /// The tutorial mission with the unit of `defaults.depth` written wrong on line 13 and
 /// `pitch_min`'s unit dropped on line 16, in `dir`.
@@ -84,21 +81,6 @@ fn the_span_is_underlined_as_wide_as_it_is() {
 
 /// Runs `seahelm check FILE` with stderr on a pseudo-terminal; what it printed there.
 fn check_on_a_terminal(file: &Path, no_color: bool) -> String {
-    let (mut master, mut slave) = (-1, -1);
-    // SAFETY: openpty writes two descriptors into the integers passed; the name, termios and
-    // window size arguments may be null.
-    let rc = unsafe {
-        libc::openpty(
-            &mut master,
-            &mut slave,
-            std::ptr::null_mut(),
-            std::ptr::null(),
-            std::ptr::null(),
-        )
-    };
-    assert_eq!(rc, 0, "a pseudo-terminal can be opened");
-    // SAFETY: both descriptors were just opened by openpty and are owned here alone.
-    let (master, slave) = unsafe { (OwnedFd::from_raw_fd(master), OwnedFd::from_raw_fd(slave)) };
     let vehicles = common::root().join("vehicles").display().to_string();
     let mut cmd = common::seahelm_cmd(&[
         "check",
@@ -110,43 +92,9 @@ fn check_on_a_terminal(file: &Path, no_color: bool) -> String {
     if no_color {
         cmd.env("NO_COLOR", "1");
     }
-    let status = cmd
-        .stdout(Stdio::null())
-        .stderr(Stdio::from(slave))
-        .status()
-        .expect("seahelm runs");
+    let (status, text) = common::stderr_on_a_terminal(cmd);
     assert_eq!(status.code(), Some(2));
-    // The child has exited and our end of the slave is closed (moved into the command,
-    // dropped with it): reading the master ends with EIO once everything is read.
-    drop(cmd);
-    let mut text = Vec::new();
-    let mut master = std::fs::File::from(master);
-    let mut buf = [0u8; 4096];
-    loop {
-        match master.read(&mut buf) {
-            Ok(0) | Err(_) => break,
-            Ok(n) => text.extend_from_slice(&buf[..n]),
-        }
-    }
-    String::from_utf8_lossy(&text).replace("\r\n", "\n")
-}
-
-/// `text` without ANSI escape sequences (`ESC [ … letter`).
-fn plain(text: &str) -> String {
-    let mut out = String::new();
-    let mut chars = text.chars();
-    while let Some(c) = chars.next() {
-        if c == '\u{1b}' {
-            for d in chars.by_ref() {
-                if d.is_ascii_alphabetic() {
-                    break;
-                }
-            }
-        } else {
-            out.push(c);
-        }
-    }
-    out
+    text
 }
 
 #[test]
@@ -167,7 +115,7 @@ fn colour_only_on_a_terminal_and_never_with_no_color() {
         coloured.contains("\u{1b}[1;31merror:\u{1b}[0m"),
         "`error:` in bold red:\n{coloured}"
     );
-    let text = plain(&coloured);
+    let text = common::without_escapes(&coloured);
     assert_eq!(
         text.lines().next(),
         Some(first.as_str()),

@@ -287,3 +287,68 @@ pub fn largest_abs(v: &[f64], rows: impl IntoIterator<Item = usize>) -> f64 {
         .filter(|x| x.is_finite())
         .fold(0.0, f64::max)
 }
+
+/// Runs `cmd` with its stderr on a pseudo-terminal of 160 columns (stdout discarded); its exit
+/// status and what it printed on the terminal, with `\r\n` as `\n`.
+pub fn stderr_on_a_terminal(mut cmd: Command) -> (std::process::ExitStatus, String) {
+    use std::io::Read;
+    use std::os::fd::{FromRawFd, OwnedFd};
+    let (mut master, mut slave) = (-1, -1);
+    let size = libc::winsize {
+        ws_row: 40,
+        ws_col: 160,
+        ws_xpixel: 0,
+        ws_ypixel: 0,
+    };
+    // SAFETY: openpty writes two descriptors into the integers passed; the name and termios
+    // arguments may be null, the window size is read for the call only.
+    let rc = unsafe {
+        libc::openpty(
+            &mut master,
+            &mut slave,
+            std::ptr::null_mut(),
+            std::ptr::null(),
+            &size,
+        )
+    };
+    assert_eq!(rc, 0, "a pseudo-terminal can be opened");
+    // SAFETY: both descriptors were just opened by openpty and are owned here alone.
+    let (master, slave) = unsafe { (OwnedFd::from_raw_fd(master), OwnedFd::from_raw_fd(slave)) };
+    let mut child = cmd
+        .stdout(std::process::Stdio::null())
+        .stderr(std::process::Stdio::from(slave))
+        .spawn()
+        .expect("the command starts");
+    // Our copy of the slave must be closed for the master to end once the child has exited.
+    drop(cmd);
+    let mut master = std::fs::File::from(master);
+    let mut text = Vec::new();
+    let mut buf = [0u8; 4096];
+    // Read while the child runs (a full terminal buffer would block it); EIO once it is gone.
+    loop {
+        match master.read(&mut buf) {
+            Ok(0) | Err(_) => break,
+            Ok(n) => text.extend_from_slice(&buf[..n]),
+        }
+    }
+    let status = child.wait().expect("the command ends");
+    (status, String::from_utf8_lossy(&text).replace("\r\n", "\n"))
+}
+
+/// `text` without ANSI escape sequences (`ESC [ … letter`).
+pub fn without_escapes(text: &str) -> String {
+    let mut out = String::new();
+    let mut chars = text.chars();
+    while let Some(c) = chars.next() {
+        if c == '\u{1b}' {
+            for d in chars.by_ref() {
+                if d.is_ascii_alphabetic() {
+                    break;
+                }
+            }
+        } else {
+            out.push(c);
+        }
+    }
+    out
+}
