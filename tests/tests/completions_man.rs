@@ -124,6 +124,14 @@ fn the_manual_page_lists_every_subcommand_and_parses() {
             &format!("seahelm-{name}"),
         );
     }
+    // Every page SUBCOMMANDS refers to was written.
+    for line in listed.lines().filter(|l| l.ends_with("(1)")) {
+        let page = line.trim_end_matches("(1)").replace("\\-", "-");
+        assert!(
+            dir.path().join(format!("{page}.1")).is_file(),
+            "seahelm(1) refers to {page}(1), which was not written"
+        );
+    }
     let missing = dir.path().join("no-such-folder");
     let o = common::seahelm(&["man", "--out", &missing.display().to_string()]);
     assert_eq!(o.status.code(), Some(2));

@@ -16,7 +16,9 @@ pub struct Args {
 }
 
 pub fn run(_cli: &Cli, args: &Args) -> Status {
-    let cmd = Cli::command();
+    // No `help` subcommand: it has no page of its own, so SUBCOMMANDS must not name one
+    // (`clap_mangen::generate_to` leaves it out too).
+    let cmd = Cli::command().disable_help_subcommand(true);
     match &args.out {
         None => {
             let mut page = Vec::new();
