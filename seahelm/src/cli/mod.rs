@@ -1,7 +1,9 @@
 //! Subcommands of the `seahelm` binary, one file each.
 
 pub mod check;
+pub mod completions;
 pub mod conformance;
+pub mod man;
 pub mod plugins;
 pub mod recover;
 pub mod reference;
@@ -17,7 +19,7 @@ use std::path::PathBuf;
 
 /// Seahelm: a mission executive for autonomous underwater vehicles.
 #[derive(Debug, Parser)]
-#[command(name = "seahelm", version, about)]
+#[command(name = "seahelm", version = version(), about, propagate_version = true)]
 pub struct Cli {
     /// More log output (-v info, -vv debug, -vvv trace). RUST_LOG overrides.
     #[arg(short, long, action = ArgAction::Count, global = true)]
@@ -53,7 +55,7 @@ pub enum Command {
     /// Internal: runs one plugin's checks in a child process for `conformance`.
     #[command(name = "__conformance-child", hide = true)]
     ConformanceChild(crate::conformance::child::ChildArgs),
-    /// Check a mission before launch: schema, units, vehicle, plugins, abort path.
+    /// Check missions before launch: schema, units, vehicle, plugins, abort path.
     Check(check::Args),
     /// Print the expanded behaviour tree of a mission as Graphviz DOT.
     Tree(tree::Args),
@@ -62,6 +64,25 @@ pub enum Command {
     /// Print the Markdown reference of every mission element and standard plugin
     /// (docs/REFERENCE.md).
     Reference(reference::Args),
+    /// Print a shell completion script (bash, zsh, fish, elvish, powershell).
+    Completions(completions::Args),
+    /// Print the manual page in roff, or write one page per subcommand with --out.
+    Man(man::Args),
+}
+
+/// What `seahelm --version` prints after the name: the crate version, the git revision the
+/// binary was built from (`unknown` outside a git checkout) and the plugin API version it
+/// implements, e.g. `0.1.0 (git 1a2b3c4, plugin API 1.1.0)`.
+pub fn version() -> &'static str {
+    static TEXT: std::sync::OnceLock<String> = std::sync::OnceLock::new();
+    TEXT.get_or_init(|| {
+        let (major, minor, patch) = seahelm_plugin_api::API_VERSION;
+        format!(
+            "{} (git {}, plugin API {major}.{minor}.{patch})",
+            env!("CARGO_PKG_VERSION"),
+            env!("SEAHELM_GIT_REVISION")
+        )
+    })
 }
 
 /// The mission and the vehicle it flies, as `run`, `check` and `sim` take them. For `sim`, the
@@ -108,10 +129,16 @@ impl From<&crate::host::PluginLoadError> for Status {
     }
 }
 
+/// Whether what goes to stderr may be coloured: only on a terminal, and never with `NO_COLOR`
+/// set (to anything; no-color.org), so a piped or CI log has no escape codes.
+pub fn colour_on_stderr() -> bool {
+    use std::io::IsTerminal;
+    std::io::stderr().is_terminal() && std::env::var_os("NO_COLOR").is_none()
+}
+
 /// Logs go to stderr; `RUST_LOG` wins over `-v`/`-q`. Colours only on a terminal, and never
 /// with `NO_COLOR` set, so a log piped to a file or a CI log has no escape codes.
 pub fn init_logging(verbose: u8, quiet: bool) {
-    use std::io::IsTerminal;
     use tracing_subscriber::EnvFilter;
     let default = match (quiet, verbose) {
         (true, _) => "error",
@@ -124,7 +151,7 @@ pub fn init_logging(verbose: u8, quiet: bool) {
     let _ = tracing_subscriber::fmt()
         .with_env_filter(filter)
         .with_writer(std::io::stderr)
-        .with_ansi(std::io::stderr().is_terminal() && std::env::var_os("NO_COLOR").is_none())
+        .with_ansi(colour_on_stderr())
         .try_init();
 }
 
