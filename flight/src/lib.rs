@@ -23,7 +23,8 @@ use seahelm_mission::{Mission, MissionError};
 use seahelm_navigation::Navigator;
 use seahelm_plugin_api::{NavState, MAX_EFFECTORS};
 use seahelm_telemetry::{
-    OnFull, Telemetry, TelemetryError, TelemetryMeta, TelemetryStats, TickRecord,
+    OnFull, PlannedPath, Telemetry, TelemetryError, TelemetryMeta, TelemetryStats, TickRecord,
+    Waypoint, Zone,
 };
 use seahelm_vehicle::{Vehicle, VehicleError};
 use seahelm_vehicle_io::{Truth, VehicleIo, VehicleIoError};
@@ -238,6 +239,8 @@ pub struct Flight {
     ticks: u64,
     /// Why the vehicle was lost, once it was (the text of the `vehicle_io` event).
     lost: Option<VehicleIoError>,
+    /// Origin of {n}.
+    origin: seahelm_common::geodesy::GeoPoint,
 }
 
 /// What one control period did.
@@ -309,7 +312,13 @@ impl Flight {
             emergency_since: None,
             ticks: 0,
             lost: None,
+            origin,
         }
+    }
+
+    /// Origin of {n}, as the navigation uses it.
+    pub fn origin(&self) -> seahelm_common::geodesy::GeoPoint {
+        self.origin
     }
 
     pub fn helm(&self) -> &Helm {
@@ -574,6 +583,9 @@ pub fn fly(
                 vehicle: vehicle.spec.name.clone(),
                 effectors: vehicle.effectors.iter().map(|e| e.name.clone()).collect(),
                 behaviours: flight.helm().node_paths().to_vec(),
+                origin: Some(flight.origin()),
+                plan: planned_path(&mission.plan),
+                vehicle_length_m: vehicle.spec.dimensions.length_m,
             },
             if opts.simulated {
                 OnFull::Wait
@@ -752,6 +764,63 @@ fn report_overruns(chain: &Chain) {
     }
 }
 
+/// What the mission tree plans to fly, for telemetry's map and 3D scene: the waypoints of its
+/// behaviours in tree order (a track's or a profile's start when it is given and is not the
+/// previous waypoint, then its destination; a hover's position), at the behaviour's depth (a
+/// profile's lower depth), and the no-go zones. Behaviours that start where the vehicle is
+/// (a track without `from`, a hold) add no point of their own; the abort branch is not
+/// planned.
+pub fn planned_path(plan: &seahelm_mission::plan::Plan) -> PlannedPath {
+    use seahelm_mission::plan::{BehaviourKind, PlanKind, PlanNode};
+    fn walk(n: &PlanNode, out: &mut Vec<Waypoint>) {
+        if let PlanKind::Behaviour(b) = &n.kind {
+            let mut push = |ne: [f64; 2], depth: f64| {
+                let p = [ne[0], ne[1], depth];
+                if out.last().map(|w| w.ned_m) != Some(p) {
+                    out.push(Waypoint {
+                        name: n.path.clone(),
+                        ned_m: p,
+                    });
+                }
+            };
+            match &b.kind {
+                BehaviourKind::Track { from, to } => {
+                    if let Some(f) = from {
+                        push(*f, b.depth_m);
+                    }
+                    push(*to, b.depth_m);
+                }
+                BehaviourKind::Profile {
+                    from, to, lower_m, ..
+                } => {
+                    if let Some(f) = from {
+                        push(*f, *lower_m);
+                    }
+                    push(*to, *lower_m);
+                }
+                BehaviourKind::Hover { at: Some(a), .. } => push(*a, b.depth_m),
+                _ => {}
+            }
+        }
+        for c in &n.children {
+            walk(c, out);
+        }
+    }
+    let mut waypoints = Vec::new();
+    walk(&plan.tree, &mut waypoints);
+    PlannedPath {
+        waypoints,
+        no_go_zones: plan
+            .no_go_zones
+            .iter()
+            .map(|z| Zone {
+                name: z.name.clone(),
+                polygon_ne_m: z.polygon.clone(),
+            })
+            .collect(),
+    }
+}
+
 /// Sends an event to telemetry (when recording) and keeps it for the summary.
 fn log_event(e: EventRecord, telemetry: Option<&mut Telemetry>, events: &mut Vec<EventRecord>) {
     if let Some(tel) = telemetry {
@@ -787,4 +856,48 @@ fn progress_bar(max_time: f64) -> indicatif::ProgressBar {
             .unwrap_or_else(|_| indicatif::ProgressStyle::default_spinner()),
     );
     pb
+}
+
+#[cfg(test)]
+mod tests {
+    use super::planned_path;
+    use seahelm_mission::Mission;
+
+    /// The tutorial's triangle: leg 1 from the origin to 300 m north at 30 m, leg 2 to 300 m
+    /// east, leg 3 home at the surface; the GPS wait adds no point.
+    #[test]
+    fn the_planned_path_lists_the_tutorials_legs_in_flying_order() {
+        let m = Mission::load(std::path::Path::new("../missions/tutorial/three-legs.yaml"))
+            .unwrap_or_else(|e| panic!("{}", e.render()));
+        let p = planned_path(&m.plan);
+        let pts: Vec<[f64; 3]> = p.waypoints.iter().map(|w| w.ned_m).collect();
+        assert_eq!(
+            pts,
+            [
+                [0.0, 0.0, 30.0],
+                [300.0, 0.0, 30.0],
+                [0.0, 300.0, 30.0],
+                [0.0, 0.0, 0.0]
+            ]
+        );
+        assert!(
+            p.waypoints[1].name.ends_with("leg 1 north"),
+            "{:?}",
+            p.waypoints[1]
+        );
+        assert!(p.no_go_zones.is_empty());
+    }
+
+    #[test]
+    fn the_planned_path_keeps_the_no_go_zones() {
+        let m = Mission::load(std::path::Path::new(
+            "../missions/avoidance/no-go-detour.yaml",
+        ))
+        .unwrap_or_else(|e| panic!("{}", e.render()));
+        let p = planned_path(&m.plan);
+        assert_eq!(p.waypoints.len(), 3);
+        assert_eq!(p.no_go_zones.len(), 1);
+        assert_eq!(p.no_go_zones[0].name, "wreck field");
+        assert_eq!(p.no_go_zones[0].polygon_ne_m[2], [1050.0, 60.0]);
+    }
 }

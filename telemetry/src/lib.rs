@@ -1,11 +1,13 @@
 //! Telemetry of every run: `telemetry.mcap` (JSON channels with JSON Schemas, read by
 //! Foxglove and PlotJuggler) and `telemetry.csv` (the same values as one flat table).
 
+pub mod foxglove;
 pub mod record;
 pub mod recover;
 pub mod writer;
 
-pub use record::{TelemetryMeta, TickRecord, TOPICS};
+pub use foxglove::FOXGLOVE_TOPICS;
+pub use record::{PlannedPath, TelemetryMeta, TickRecord, Waypoint, Zone, TOPICS};
 pub use recover::{recover, RecoverError, Recovered};
 pub use writer::{
     OnFull, Telemetry, TelemetryError, TelemetryStats, CHUNK_RECORDS, REAL_TIME_CHUNK_S,
@@ -25,6 +27,7 @@ mod tests {
             vehicle: "v".into(),
             effectors: vec!["propeller".into(), "rudder".into()],
             behaviours: vec!["track 1".into()],
+            ..Default::default()
         };
         let mut tel = Telemetry::start(&dir, meta, OnFull::Wait).unwrap();
         for i in 0..50 {

@@ -4,6 +4,7 @@
 //! queue without allocating. Strings (behaviour names, effector names) travel once, at start,
 //! in [`TelemetryMeta`]; the record carries indices.
 
+use seahelm_common::geodesy::GeoPoint;
 use seahelm_plugin_api::{
     Constraints, Goal, GuidanceFeedback, NavState, Setpoint, Setpoints, Wrench, MAX_EFFECTORS,
 };
@@ -17,6 +18,35 @@ pub struct TelemetryMeta {
     pub effectors: Vec<String>,
     /// Behaviour names; `TickRecord::behaviour` indexes this list.
     pub behaviours: Vec<String>,
+    /// Origin of {n}. Without it the true position and the plan have no latitude and
+    /// longitude: their map channels (`/foxglove/truth_fix`, `/foxglove/plan`) are not written.
+    pub origin: Option<GeoPoint>,
+    /// What the mission plans to fly, for the map and the 3D scene.
+    pub plan: PlannedPath,
+    /// The vehicle's length, m, to size the 3D drawings (0 when unknown).
+    pub vehicle_length_m: f64,
+}
+
+/// The planned path of a mission, in {n}.
+#[derive(Debug, Clone, Default, PartialEq)]
+pub struct PlannedPath {
+    /// The waypoints in the order the mission tree flies them.
+    pub waypoints: Vec<Waypoint>,
+    pub no_go_zones: Vec<Zone>,
+}
+
+/// A planned waypoint: the behaviour that flies to it and where, [north, east, depth] m.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Waypoint {
+    pub name: String,
+    pub ned_m: [f64; 3],
+}
+
+/// A no-go zone: its name and its polygon's vertices [north, east], m.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Zone {
+    pub name: String,
+    pub polygon_ne_m: Vec<[f64; 2]>,
 }
 
 /// Everything one control tick produced.

@@ -155,8 +155,12 @@ mod tests {
         let dir = tempfile::tempdir().unwrap();
         let whole = write_run(dir.path(), 300, OnFull::Wait);
         let all = messages(&whole);
-        let per_record = TOPICS.len() - 1; // no events in this run
-        assert_eq!(all.len(), 300 * per_record);
+        // No events in this run; each record also writes the estimated fix, the transform and
+        // the pose (no origin: no true fix); the 3D scene is written once, first.
+        let per_record = TOPICS.len() - 1 + 3;
+        let once = 1;
+        assert_eq!(all.len(), once + 300 * per_record);
+        assert_eq!(all[0].0, "/foxglove/scene");
         let path = dir.path().join("telemetry.mcap");
         assert_eq!(recover(&path).unwrap(), Recovered::AlreadyWhole);
         let mut cuts_with_data = 0;
@@ -175,7 +179,7 @@ mod tests {
                     assert_eq!(got.len() as u64, n);
                     // Whole records only, at most one chunk short of what was written before
                     // the cut, and exactly the messages of the original, in order.
-                    assert_eq!(got.len() % per_record, 0, "cut at {cut}");
+                    assert_eq!((got.len() - once) % per_record, 0, "cut at {cut}");
                     assert_eq!(got[..], all[..got.len()], "cut at {cut}");
                     let records_before_cut = all.len() * cut / whole.len() / per_record;
                     assert!(

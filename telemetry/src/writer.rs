@@ -16,6 +16,7 @@
 //! - A write error (a full disk, ENOSPC) stops the writer: later records are refused, and
 //!   [`Telemetry::stopped`] tells the caller, who decides whether the flight goes on.
 
+use super::foxglove::{self, FOXGLOVE_TOPICS};
 use super::record::{event_schema, messages, schema_of, TelemetryMeta, TickRecord, TOPICS};
 use seahelm_common::events::EventRecord;
 use std::collections::BTreeMap;
@@ -271,7 +272,7 @@ fn write_all(
         .create(BufWriter::new(mcap_file))
         .map_err(mcap_err)?;
     let mut csv = BufWriter::new(csv_file);
-    let mut channels: Option<Vec<u16>> = None;
+    let mut channels: Option<Channels> = None;
     let mut csv_header: Vec<String> = Vec::new();
     let mut in_chunk = 0u64;
     // Mission time of the chunk's first record, s.
@@ -281,10 +282,12 @@ fn write_all(
     // Events logged before the first record (the first tick's) wait for the channels.
     let mut early: Vec<EventRecord> = Vec::new();
 
-    // Channels are declared with the first record, whose fields define the schemas.
+    // Channels are declared with the first record, whose fields define the schemas. Seahelm's
+    // channels come first, then Foxglove's (`FOXGLOVE_TOPICS` order), each with its published
+    // schema as it is.
     let ensure_channels = |mcap: &mut mcap::Writer<BufWriter<File>>,
                            first: &[serde_json::Value; 7]|
-     -> Result<Vec<u16>, mcap::McapError> {
+     -> Result<Channels, mcap::McapError> {
         let mut ids = Vec::with_capacity(TOPICS.len());
         for (i, topic) in TOPICS.iter().enumerate() {
             let schema = if i < first.len() {
@@ -299,35 +302,57 @@ fn write_all(
             )?;
             ids.push(mcap.add_channel(sid, topic.name, "json", &no_meta)?);
         }
-        Ok(ids)
+        let mut fox = [0u16; FOXGLOVE_TOPICS.len()];
+        for (id, topic) in fox.iter_mut().zip(FOXGLOVE_TOPICS.iter()) {
+            // The same schema twice (the two fixes) is stored once: `add_schema` dedupes.
+            let sid = mcap.add_schema(topic.schema_name, "jsonschema", topic.schema.as_bytes())?;
+            *id = mcap.add_channel(sid, topic.name, "json", &no_meta)?;
+        }
+        Ok(Channels {
+            seahelm: ids,
+            foxglove: fox,
+        })
     };
+    let plane = foxglove::plane_of(&meta);
 
     while let Ok(msg) = rx.recv() {
         match msg {
             Msg::Tick(r) => {
                 let msgs = messages(&r, &meta);
+                let time_ns = (r.nav.time_s.max(0.0) * 1e9) as u64;
                 if channels.is_none() {
-                    let ids = ensure_channels(&mut mcap, &msgs).map_err(mcap_err)?;
-                    for e in early.drain(..) {
-                        write_event(&mut mcap, ids[TOPICS.len() - 1], &mut seq, &e)
-                            .map_err(mcap_err)?;
+                    let ch = ensure_channels(&mut mcap, &msgs).map_err(mcap_err)?;
+                    // The plan and the scene, once, with the first record.
+                    let scene =
+                        foxglove::scene_message(r.nav.time_s, &meta.plan, meta.vehicle_length_m);
+                    let plan = plane
+                        .as_ref()
+                        .map(|p| foxglove::plan_message(&meta.plan, p));
+                    for (i, m) in [(foxglove::PLAN, plan), (foxglove::SCENE, Some(scene))] {
+                        if let Some(m) = m {
+                            write_json(&mut mcap, ch.foxglove[i], &mut seq, time_ns, &m)
+                                .map_err(mcap_err)?;
+                        }
                     }
-                    channels = Some(ids);
+                    for e in early.drain(..) {
+                        write_event(&mut mcap, &ch, &mut seq, &e).map_err(mcap_err)?;
+                    }
+                    channels = Some(ch);
                     csv_header = flat_header(&msgs);
                     writeln!(csv, "{}", csv_header.join(",")).map_err(csv_err)?;
                 }
-                let ids = channels.as_deref().unwrap_or(&[]);
-                let time_ns = (r.nav.time_s.max(0.0) * 1e9) as u64;
-                for (m, &id) in msgs.iter().zip(ids) {
-                    seq = seq.wrapping_add(1);
-                    let header = mcap::records::MessageHeader {
-                        channel_id: id,
-                        sequence: seq,
-                        log_time: time_ns,
-                        publish_time: time_ns,
-                    };
-                    mcap.write_to_known_channel(&header, m.to_string().as_bytes())
-                        .map_err(mcap_err)?;
+                let Some(ch) = channels.as_ref() else {
+                    continue;
+                };
+                for (m, &id) in msgs.iter().zip(&ch.seahelm) {
+                    write_json(&mut mcap, id, &mut seq, time_ns, m).map_err(mcap_err)?;
+                }
+                let fox = foxglove::tick_messages(&r, plane.as_ref());
+                for (i, m) in fox.iter().enumerate() {
+                    if let Some(m) = m {
+                        write_json(&mut mcap, ch.foxglove[i], &mut seq, time_ns, m)
+                            .map_err(mcap_err)?;
+                    }
                 }
                 writeln!(csv, "{}", flat_row(&csv_header, &msgs)).map_err(csv_err)?;
                 csv.flush().map_err(csv_err)?;
@@ -344,9 +369,8 @@ fn write_all(
                 }
             }
             Msg::Event(e) => {
-                match channels.as_deref() {
-                    Some(ids) => write_event(&mut mcap, ids[TOPICS.len() - 1], &mut seq, &e)
-                        .map_err(mcap_err)?,
+                match channels.as_ref() {
+                    Some(ch) => write_event(&mut mcap, ch, &mut seq, &e).map_err(mcap_err)?,
                     None => early.push(e),
                 }
                 stats.events += 1;
@@ -364,13 +388,21 @@ fn write_all(
     Ok(())
 }
 
-fn write_event(
+/// The channel ids of a file: Seahelm's in `TOPICS` order, Foxglove's in `FOXGLOVE_TOPICS`
+/// order.
+struct Channels {
+    seahelm: Vec<u16>,
+    foxglove: [u16; FOXGLOVE_TOPICS.len()],
+}
+
+/// Writes one JSON message at `time_ns` (log and publish time).
+fn write_json(
     mcap: &mut mcap::Writer<BufWriter<File>>,
     channel_id: u16,
     seq: &mut u32,
-    e: &EventRecord,
+    time_ns: u64,
+    body: &serde_json::Value,
 ) -> Result<(), mcap::McapError> {
-    let time_ns = (e.t.max(0.0) * 1e9) as u64;
     *seq = seq.wrapping_add(1);
     let header = mcap::records::MessageHeader {
         channel_id,
@@ -378,8 +410,21 @@ fn write_event(
         log_time: time_ns,
         publish_time: time_ns,
     };
-    let body = serde_json::json!({ "t": e.t, "kind": e.kind, "detail": e.detail });
     mcap.write_to_known_channel(&header, body.to_string().as_bytes())
+}
+
+/// An event on `/events` and, as a `foxglove.Log`, on `/foxglove/log`.
+fn write_event(
+    mcap: &mut mcap::Writer<BufWriter<File>>,
+    ch: &Channels,
+    seq: &mut u32,
+    e: &EventRecord,
+) -> Result<(), mcap::McapError> {
+    let time_ns = (e.t.max(0.0) * 1e9) as u64;
+    let body = serde_json::json!({ "t": e.t, "kind": e.kind, "detail": e.detail });
+    write_json(mcap, ch.seahelm[TOPICS.len() - 1], seq, time_ns, &body)?;
+    let log = foxglove::log_message(e);
+    write_json(mcap, ch.foxglove[foxglove::LOG_TOPIC], seq, time_ns, &log)
 }
 
 /// CSV columns: `topic.field` for every field of every per-tick topic, `t` once.

@@ -176,6 +176,9 @@ fn mcap_messages_validate_agree_with_the_csv_and_summary_and_carry_the_simulator
     // Ticks whose estimate is more than 10 m from the truth, horizontally.
     let mut drifted = 0usize;
     let mut last_truth = None;
+    // Foxglove's messages and /navigation's, by log time.
+    let mut foxglove: BTreeMap<String, BTreeMap<u64, Value>> = BTreeMap::new();
+    let mut navigation: BTreeMap<u64, Value> = BTreeMap::new();
     for m in mcap::MessageStream::new(&bytes).expect("an MCAP file") {
         let m = m.expect("a readable message");
         let ch = &m.channel;
@@ -191,6 +194,23 @@ fn mcap_messages_validate_agree_with_the_csv_and_summary_and_carry_the_simulator
                 .unwrap_or_else(|e| panic!("{}: the schema does not compile: {e}", ch.topic))
         });
         let msg: Value = serde_json::from_slice(&m.data).expect("a JSON message");
+        if ch.topic.starts_with("/foxglove/") {
+            // Foxglove's published schemas: optional fields stay out, and time is the
+            // message's `timestamp`; the numbers are checked against /navigation below.
+            if invalid.len() < 5 {
+                invalid.extend(
+                    validator
+                        .iter_errors(&msg)
+                        .map(|e| format!("{}: {e} at {} in {msg}", ch.topic, e.instance_path)),
+                );
+            }
+            *counts.entry(ch.topic.clone()).or_default() += 1;
+            foxglove
+                .entry(ch.topic.clone())
+                .or_default()
+                .insert(m.log_time, msg);
+            continue;
+        }
         // The schema declares exactly the message's fields (Foxglove and PlotJuggler offer
         // what the schema lists).
         let declared = declared.entry(ch.id).or_insert_with(|| {
@@ -255,6 +275,7 @@ fn mcap_messages_validate_agree_with_the_csv_and_summary_and_carry_the_simulator
                 last_truth = Some((t, got));
             }
             "/navigation" => {
+                navigation.insert(m.log_time, msg.clone());
                 let s = sim
                     .get(&tick)
                     .unwrap_or_else(|| panic!("the simulator never ran tick {tick}"));
@@ -296,6 +317,43 @@ fn mcap_messages_validate_agree_with_the_csv_and_summary_and_carry_the_simulator
         event_count,
         "/events: messages against summary.json's events"
     );
+    for topic in [
+        "/foxglove/fix",
+        "/foxglove/truth_fix",
+        "/foxglove/tf",
+        "/foxglove/pose",
+    ] {
+        assert_eq!(
+            counts.get(topic).copied(),
+            Some(records),
+            "{topic}: messages against summary.json's records"
+        );
+    }
+    for (topic, want) in [
+        ("/foxglove/plan", 1),
+        ("/foxglove/scene", 1),
+        ("/foxglove/log", event_count),
+    ] {
+        assert_eq!(counts.get(topic).copied(), Some(want), "{topic}");
+    }
+    // The Map's estimated fix is the navigation's latitude and longitude, exactly, and the 3D
+    // panel's transform puts base_link at (east, north, −depth) of the estimate.
+    for (t, nav) in &navigation {
+        let fix = &foxglove["/foxglove/fix"][t];
+        assert_eq!(fix["latitude"], nav["lat_deg"], "at {t} ns");
+        assert_eq!(fix["longitude"], nav["lon_deg"], "at {t} ns");
+        let tr = &foxglove["/foxglove/tf"][t]["translation"];
+        for (axis, key, sign) in [
+            ("x", "east_m", 1.0),
+            ("y", "north_m", 1.0),
+            ("z", "depth_m", -1.0),
+        ] {
+            assert!(
+                same(field(tr, axis), sign * field(nav, key)),
+                "tf.{axis} at {t} ns: {tr} for {nav}"
+            );
+        }
+    }
     // The model's dead reckoning drifts: by the end the estimate is well off the truth (the
     // drift measured ≈ 40 m after 5 km), so the checks above really told truth from estimate.
     assert!(
