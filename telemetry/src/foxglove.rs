@@ -255,7 +255,7 @@ pub fn plan_geojson(plan: &PlannedPath, plane: &TangentPlane) -> String {
     json!({ "type": "FeatureCollection", "features": features }).to_string()
 }
 
-/// The `foxglove.GeoJSON` message of the plan at mission time `t`.
+/// The `foxglove.GeoJSON` message of the plan ([`plan_geojson`]).
 pub fn plan_message(plan: &PlannedPath, plane: &TangentPlane) -> Value {
     json!({ "geojson": plan_geojson(plan, plane) })
 }
