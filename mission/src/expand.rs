@@ -290,6 +290,7 @@ impl Expander<'_> {
         q: &Q<Number>,
         args: &Args,
     ) -> Result<u32, MissionError> {
+        debug_assert!(field.whole, "{} is not declared a count", field.name);
         let v = self.get(field, context, q, args)?;
         if v.fract() != 0.0 {
             return Err(self.err(
@@ -435,7 +436,7 @@ impl Expander<'_> {
         path: &str,
         at: Location,
     ) -> Result<Vec<PlanNode>, MissionError> {
-        if cs.is_empty() {
+        if cs.len() < f::control::MIN_CHILDREN {
             return Err(self.err(at, "a control node needs at least one child"));
         }
         cs.iter()
@@ -593,7 +594,7 @@ impl Expander<'_> {
                 )
             }
             NodeSpec::NavSource(s) => {
-                if s.any_of.is_empty() {
+                if s.any_of.len() < f::control::MIN_CHILDREN {
                     return Err(self.err(at, "nav_source.any_of needs at least one source"));
                 }
                 mk(

@@ -29,6 +29,8 @@ pub struct Field<K> {
     pub min: f64,
     pub max: f64,
     pub default: WhenAbsent,
+    /// A count: only whole numbers (the schema's `multipleOf: 1`).
+    pub whole: bool,
     /// The unit named in messages, when the kind has none of its own (degrees of latitude).
     unit: Option<&'static str>,
     kind: PhantomData<fn() -> K>,
@@ -42,9 +44,17 @@ impl<K: Kind> Field<K> {
             min,
             max,
             default: WhenAbsent::Required,
+            whole: false,
             unit: None,
             kind: PhantomData,
         }
+    }
+
+    /// A count in `[min, max]`: whole numbers only.
+    pub const fn count(name: &'static str, min: f64, max: f64) -> Self {
+        let mut f = Self::new(name, min, max);
+        f.whole = true;
+        f
     }
 
     /// Optional, `value` (SI units) when absent.
@@ -75,6 +85,7 @@ impl<K: Kind> Field<K> {
             min: self.min,
             max,
             default: self.default,
+            whole: self.whole,
             unit: self.unit,
             kind: PhantomData,
         }
@@ -93,6 +104,8 @@ impl<K: Kind> Field<K> {
             min: self.min,
             max: self.max,
             default: self.default,
+            whole: self.whole,
+            bare: K::BARE_NUMBER,
         }
     }
 
@@ -136,6 +149,10 @@ pub struct Desc {
     pub min: f64,
     pub max: f64,
     pub default: WhenAbsent,
+    /// Whole numbers only.
+    pub whole: bool,
+    /// Whether the kind is written as a bare number at all ([`Kind::BARE_NUMBER`]).
+    pub bare: bool,
 }
 
 /// The unit values of a kind are shown in (angles in degrees, the rest SI).
@@ -168,17 +185,22 @@ fn written(kind: &str, v: f64) -> Value {
     }
 }
 
-/// Sets `minimum`, `maximum` (SI units: they constrain bare numbers), `x-range` (the range
-/// as written, for readers) and `default` on a property from its declaration.
+/// Sets `minimum`, `maximum` (SI units: they constrain bare numbers, so only kinds that may
+/// be written bare get them: an angle or a duration is always a string with a unit, and a
+/// bound in radians would only confuse), `x-range` (the range as written, for readers) and
+/// `default` on a property from its declaration.
 fn annotate_property(p: &mut Value, d: &Desc) {
     let Some(o) = p.as_object_mut() else { return };
     o.remove("default");
-    let bound = |v: f64| v.is_finite().then(|| json!(v));
+    let bound = |v: f64| (v.is_finite() && d.bare).then(|| json!(v));
     if let Some(lo) = bound(d.min) {
         o.insert("minimum".into(), lo);
     }
     if let Some(hi) = bound(d.max) {
         o.insert("maximum".into(), hi);
+    }
+    if d.whole {
+        o.insert("multipleOf".into(), json!(1));
     }
     let end = |v: f64| {
         if v.is_finite() {
@@ -197,9 +219,21 @@ fn annotate_property(p: &mut Value, d: &Desc) {
     }
 }
 
-/// Annotates every declared field of the schema's definitions ([`SCHEMA`]), and the vertex
-/// counts of every polygon ([`polygon`]).
+/// Annotates every declared field of the schema's definitions ([`SCHEMA`]), the vertex
+/// counts of every polygon ([`polygon`]) and the fewest children of a control node
+/// ([`control::MIN_CHILDREN`]).
 pub fn annotate(schema: &mut Value) {
+    for (def, prop) in control::LISTS {
+        if let Some(o) = schema
+            .get_mut("definitions")
+            .and_then(|s| s.get_mut(*def))
+            .and_then(|s| s.get_mut("properties"))
+            .and_then(|s| s.get_mut(*prop))
+            .and_then(Value::as_object_mut)
+        {
+            o.insert("minItems".into(), json!(control::MIN_CHILDREN));
+        }
+    }
     for (def, prop) in polygon::SCHEMA {
         if let Some(o) = schema
             .get_mut("definitions")
@@ -356,14 +390,22 @@ pub mod behaviour {
 /// Control nodes and decorators.
 pub mod control {
     use super::*;
+    /// Fewest children of a control node (and sources of `nav_source.any_of`).
+    pub const MIN_CHILDREN: usize = 1;
+    /// The schema definitions and properties that are lists of children.
+    pub const LISTS: &[(&str, &str)] = &[
+        ("ControlSpec", "children"),
+        ("ParallelSpec", "children"),
+        ("NavSourceSpec", "any_of"),
+    ];
     /// Bounded above by the number of children, checked where that is known.
     pub const SUCCESS_THRESHOLD: Field<Number> =
-        Field::new("success_threshold", 1.0, f64::INFINITY).optional();
+        Field::count("success_threshold", 1.0, f64::INFINITY).optional();
     /// Bounded above by the number of children, checked where that is known.
     pub const FAILURE_THRESHOLD: Field<Number> =
-        Field::new("failure_threshold", 1.0, f64::INFINITY).or(1.0);
+        Field::count("failure_threshold", 1.0, f64::INFINITY).or(1.0);
     pub const AFTER: Field<Seconds> = Field::new("after", 0.001, 1.0e7);
-    pub const TIMES: Field<Number> = Field::new("times", 1.0, 1.0e6);
+    pub const TIMES: Field<Number> = Field::count("times", 1.0, 1.0e6);
     pub const PARALLEL: &[Desc] = &[SUCCESS_THRESHOLD.desc(), FAILURE_THRESHOLD.desc()];
     pub const TIMEOUT: &[Desc] = &[AFTER.desc()];
     pub const COUNT: &[Desc] = &[TIMES.desc()];
@@ -387,7 +429,7 @@ pub mod condition {
 /// The fields of particular behaviours.
 pub mod behaviours {
     use super::*;
-    pub const LEGS: Field<Number> = Field::new("legs", 1.0, 1000.0);
+    pub const LEGS: Field<Number> = Field::count("legs", 1.0, 1000.0);
     pub const LENGTH: Field<Metres> = Field::new("length", 1.0, 1.0e6);
     pub const SPACING: Field<Metres> = Field::new("spacing", 0.1, 1.0e5);
     pub const LEG_HEADING: Field<Radians> = Field::new("leg_heading", -2.0 * PI, 2.0 * PI);

@@ -8,6 +8,7 @@
 //!    into tracks, defaults merged, positions converted to {n}, ranges checked;
 //! 3. `seahelm check` adds what needs the vehicle and the plugins.
 
+pub mod editor;
 pub mod error;
 pub mod expand;
 pub mod fields;
@@ -186,14 +187,17 @@ fn saphyr_error(file: &Path, e: &serde_saphyr::Error) -> MissionError {
     MissionError::new(file, at, message)
 }
 
-/// The JSON Schema (draft-07) of mission files.
+/// The JSON Schema (draft-07) of mission files: the types of [`spec`] as schemars derives
+/// them, then, as transforms of the generator, no `"default": null`, the ranges and
+/// defaults of [`fields`] and what editors need ([`editor`]).
 pub fn schema() -> serde_json::Value {
-    let generator = schemars::generate::SchemaSettings::draft07().into_generator();
-    let schema = generator.into_root_schema_for::<MissionFile>();
-    let mut schema = serde_json::to_value(schema).unwrap_or(serde_json::Value::Null);
-    seahelm_common::schema::strip_null_defaults(&mut schema);
-    fields::annotate(&mut schema);
-    schema
+    use seahelm_common::schema::{on_value, NoNullDefaults};
+    let generator = schemars::generate::SchemaSettings::draft07()
+        .with_transform(NoNullDefaults)
+        .with_transform(on_value(fields::annotate))
+        .with_transform(on_value(editor::annotate))
+        .into_generator();
+    generator.into_root_schema_for::<MissionFile>().to_value()
 }
 
 #[cfg(test)]

@@ -343,9 +343,21 @@ fn every_declared_field_is_a_property_of_its_schema_definition() {
             let p = &props[d.name];
             assert!(p.is_object(), "`{def}` has no field `{}`", d.name);
             assert!(p.get("x-range").is_some(), "{def}.{}", d.name);
-            if d.min.is_finite() {
+            if d.min.is_finite() && d.bare {
                 assert_eq!(p["minimum"], d.min, "{def}.{}", d.name);
             }
+            if d.max.is_finite() && d.bare {
+                assert_eq!(p["maximum"], d.max, "{def}.{}", d.name);
+            }
+            if !d.bare {
+                // Never a bare number: a numeric bound could only mislead.
+                assert!(
+                    p.get("minimum").is_none() && p.get("maximum").is_none(),
+                    "{def}.{}",
+                    d.name
+                );
+            }
+            assert_eq!(p.get("multipleOf").is_some(), d.whole, "{def}.{}", d.name);
         }
     }
 }

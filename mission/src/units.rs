@@ -15,6 +15,29 @@ use std::borrow::Cow;
 use std::fmt;
 use std::marker::PhantomData;
 
+/// The number at the start of a quantity, as Rust's `f64` parser reads what [`split_unit`]
+/// hands it: digits with at most one decimal point, an optional exponent (`1.1.1` is not one).
+macro_rules! number_re {
+    () => {
+        r"[+-]?([0-9]+(\.[0-9]*)?|\.[0-9]+)([eE][+-]?[0-9]+)?"
+    };
+}
+
+/// A subtree parameter reference, as [`Q::from_scalar`] accepts it: `$` then ASCII letters,
+/// digits and `_`.
+macro_rules! param_re {
+    () => {
+        r"^\$[A-Za-z0-9_]+$"
+    };
+}
+
+/// The JSON Schema pattern of a quantity written with `units` (a regex alternation).
+macro_rules! quantity_re {
+    ($units:literal) => {
+        concat!(r"^\s*", number_re!(), r"\s*", $units, r"\s*$|", param_re!())
+    };
+}
+
 /// A kind of quantity: how its strings parse and what it is called in messages.
 pub trait Kind: 'static {
     /// Name of the kind in messages, e.g. "duration".
@@ -37,9 +60,12 @@ fn split_unit(s: &str) -> Result<(f64, &str), String> {
     let end = s
         .char_indices()
         .find(|&(i, c)| {
+            // A sign leads the number or its exponent (`2.5e-2`). The byte before `i` is
+            // compared with ASCII only, so a multi-byte character never matches.
+            let after_exponent = i > 0 && matches!(s.as_bytes()[i - 1], b'e' | b'E');
             !(c.is_ascii_digit()
                 || c == '.'
-                || ((c == '-' || c == '+') && i == 0)
+                || ((c == '-' || c == '+') && (i == 0 || after_exponent))
                 || ((c == 'e' || c == 'E') && i > 0))
         })
         .map(|(i, _)| i)
@@ -60,7 +86,7 @@ pub struct Seconds;
 impl Kind for Seconds {
     const NAME: &'static str = "duration";
     const EXAMPLES: &'static str = "\"300 s\", \"5 min\", \"3 h\"";
-    const PATTERN: &'static str = r"^\s*[+-]?[0-9.]+([eE][+-]?[0-9]+)?\s*(s|sec|secs|seconds?|min|mins|minutes?|h|hours?)\s*$|^\$[A-Za-z_][A-Za-z0-9_]*$";
+    const PATTERN: &'static str = quantity_re!("(s|sec|secs|seconds?|min|mins|minutes?|h|hours?)");
     const BARE_NUMBER: bool = false;
     const UNITS: &'static [&'static str] = &["s", "min", "h"];
     fn parse(s: &str) -> Result<f64, String> {
@@ -81,7 +107,7 @@ pub struct Radians;
 impl Kind for Radians {
     const NAME: &'static str = "angle";
     const EXAMPLES: &'static str = "\"15 deg\", \"-30 deg\", \"0.2 rad\"";
-    const PATTERN: &'static str = r"^\s*[+-]?[0-9.]+([eE][+-]?[0-9]+)?\s*(deg|degrees?|°|rad|radians?)\s*$|^\$[A-Za-z_][A-Za-z0-9_]*$";
+    const PATTERN: &'static str = quantity_re!("(deg|degrees?|°|rad|radians?)");
     const BARE_NUMBER: bool = false;
     const UNITS: &'static [&'static str] = &["rad", "deg"];
     fn parse(s: &str) -> Result<f64, String> {
@@ -100,8 +126,7 @@ pub struct Metres;
 impl Kind for Metres {
     const NAME: &'static str = "distance";
     const EXAMPLES: &'static str = "50, \"50 m\", \"1.6 km\"";
-    const PATTERN: &'static str =
-        r"^\s*[+-]?[0-9.]+([eE][+-]?[0-9]+)?\s*(m|km)?\s*$|^\$[A-Za-z_][A-Za-z0-9_]*$";
+    const PATTERN: &'static str = quantity_re!("(m|km)?");
     const BARE_NUMBER: bool = true;
     const UNITS: &'static [&'static str] = &["m", "km"];
     fn parse(s: &str) -> Result<f64, String> {
@@ -119,8 +144,7 @@ pub struct MetresPerSecond;
 impl Kind for MetresPerSecond {
     const NAME: &'static str = "speed";
     const EXAMPLES: &'static str = "1.1, \"1.1 m/s\", \"2 kn\"";
-    const PATTERN: &'static str =
-        r"^\s*[+-]?[0-9.]+([eE][+-]?[0-9]+)?\s*(m/s|kn|knots?)?\s*$|^\$[A-Za-z_][A-Za-z0-9_]*$";
+    const PATTERN: &'static str = quantity_re!("(m/s|kn|knots?)?");
     const BARE_NUMBER: bool = true;
     const UNITS: &'static [&'static str] = &["m/s", "kn"];
     fn parse(s: &str) -> Result<f64, String> {
@@ -138,8 +162,7 @@ pub struct Number;
 impl Kind for Number {
     const NAME: &'static str = "number";
     const EXAMPLES: &'static str = "3, 0.5";
-    const PATTERN: &'static str =
-        r"^\s*[+-]?[0-9.]+([eE][+-]?[0-9]+)?\s*$|^\$[A-Za-z_][A-Za-z0-9_]*$";
+    const PATTERN: &'static str = quantity_re!("");
     const BARE_NUMBER: bool = true;
     const UNITS: &'static [&'static str] = &[];
     fn parse(s: &str) -> Result<f64, String> {
@@ -223,11 +246,7 @@ impl<K: Kind> Q<K> {
                     return Err(format!("{} must be a finite number", K::NAME));
                 }
                 if !K::BARE_NUMBER {
-                    return Err(format!(
-                        "{} `{n}` needs a unit, for example {}",
-                        K::NAME,
-                        K::EXAMPLES
-                    ));
+                    return Err(needs_unit::<K>(Some(*n)));
                 }
                 QValue::Value(*n)
             }
@@ -240,9 +259,7 @@ impl<K: Kind> Q<K> {
                     }
                     QValue::Param(name.to_string())
                 } else {
-                    QValue::Value(K::parse(s).map_err(|e| {
-                        format!("invalid {}: {e}; expected e.g. {}", K::NAME, K::EXAMPLES)
-                    })?)
+                    QValue::Value(K::parse(s).map_err(|e| invalid::<K>(Some(&e)))?)
                 }
             }
         };
@@ -251,6 +268,38 @@ impl<K: Kind> Q<K> {
             at,
             _kind: PhantomData,
         })
+    }
+}
+
+/// "angle `-15` needs a unit, for example …": the message for a bare number where the kind
+/// needs a unit. Without the value it is the schema's `errorMessage`, in the same words.
+pub fn needs_unit<K: Kind>(value: Option<f64>) -> String {
+    match value {
+        Some(n) => format!(
+            "{} `{n}` needs a unit, for example {}",
+            K::NAME,
+            K::EXAMPLES
+        ),
+        None => format!("{} needs a unit, for example {}", K::NAME, K::EXAMPLES),
+    }
+}
+
+/// "invalid distance: …; expected e.g. …": the message for a string that does not parse.
+/// Without the reason it is the schema's `patternErrorMessage`, in the same words.
+pub fn invalid<K: Kind>(why: Option<&str>) -> String {
+    match why {
+        Some(e) => format!("invalid {}: {e}; expected e.g. {}", K::NAME, K::EXAMPLES),
+        None if K::UNITS.is_empty() => format!(
+            "invalid {}: expected a plain number, e.g. {}, or a subtree parameter \"$name\"",
+            K::NAME,
+            K::EXAMPLES
+        ),
+        None => format!(
+            "invalid {}: expected a number and a unit ({}), e.g. {}, or a subtree parameter \"$name\"",
+            K::NAME,
+            K::UNITS.join(", "),
+            K::EXAMPLES
+        ),
     }
 }
 
@@ -328,10 +377,21 @@ impl<K: Kind> JsonSchema for Q<K> {
             K::NAME,
             K::EXAMPLES
         );
+        // `errorMessage` and `patternErrorMessage` (yaml-language-server's keywords) carry the
+        // loader's own messages, so the editor says what `seahelm check` says.
+        let invalid = invalid::<K>(None);
         if K::BARE_NUMBER {
             json_schema!({
                 "description": description,
-                "anyOf": [ { "type": "number" }, { "type": "string", "pattern": K::PATTERN } ],
+                "anyOf": [
+                    { "type": "number", "errorMessage": invalid },
+                    {
+                        "type": "string",
+                        "pattern": K::PATTERN,
+                        "patternErrorMessage": invalid,
+                        "errorMessage": invalid
+                    }
+                ],
                 "x-units": K::UNITS
             })
         } else {
@@ -339,6 +399,8 @@ impl<K: Kind> JsonSchema for Q<K> {
                 "description": description,
                 "type": "string",
                 "pattern": K::PATTERN,
+                "errorMessage": needs_unit::<K>(None),
+                "patternErrorMessage": invalid,
                 "x-units": K::UNITS
             })
         }
@@ -361,6 +423,10 @@ mod tests {
         assert_eq!(Seconds::parse("5 min"), Ok(300.0));
         assert_eq!(Seconds::parse("3 h"), Ok(10800.0));
         assert_eq!(Seconds::parse("1.5min"), Ok(90.0));
+        // A signed exponent, written with or without a space before the unit.
+        assert_eq!(Seconds::parse("2.5e-2 s"), Ok(0.025));
+        assert_eq!(Seconds::parse("1e+2min"), Ok(6000.0));
+        assert!(Seconds::parse("1-2 s").is_err());
         assert!(Seconds::parse("300").is_err());
         assert!(Seconds::parse("3 fortnights").is_err());
         assert!(Seconds::parse("s").is_err());
@@ -382,6 +448,64 @@ mod tests {
         assert!(Metres::parse("50 ft").is_err());
         let kn = MetresPerSecond::parse("2 kn").unwrap();
         assert!((kn - 1.028_888_9).abs() < 1e-6);
+    }
+
+    /// The schema's pattern of each kind, run by an independent engine, accepts exactly the
+    /// strings the parser accepts: every number form crossed with every unit any kind knows
+    /// and some it does not, with and without a space, and parameter references.
+    #[test]
+    fn schema_patterns_accept_exactly_what_the_parser_accepts() {
+        fn agree<K: Kind>() -> usize {
+            let schema = serde_json::json!({ "type": "string", "pattern": K::PATTERN });
+            let v = jsonschema::draft7::new(&schema).expect("the pattern compiles");
+            let numbers = [
+                "1", "15", "-15", "+2", "1.5", "1.", ".5", "0.05", "1e3", "2.5E-2", "-1.5e+2",
+                "1.1.1", "1..2", ".", "", "e3", "1e", "--1", "+-1", "1e3.5", "١",
+            ];
+            let units = [
+                "", "m", "km", "mm", "ft", "s", "sec", "seconds", "min", "minutes", "h", "hours",
+                "deg", "degrees", "°", "rad", "m/s", "kn", "knots", "mph", "x",
+            ];
+            let mut n = 0;
+            for num in numbers {
+                for unit in units {
+                    for text in [
+                        format!("{num}{unit}"),
+                        format!("{num} {unit}"),
+                        format!(" {num} {unit} "),
+                    ] {
+                        let parses =
+                            Q::<K>::from_scalar(&Scalar::Text(text.clone()), Location::UNKNOWN)
+                                .is_ok();
+                        let matches = v.is_valid(&serde_json::json!(text));
+                        assert_eq!(
+                            matches,
+                            parses,
+                            "{} `{text}`: pattern {matches}, parser {parses}",
+                            K::NAME
+                        );
+                        n += usize::from(parses);
+                    }
+                }
+            }
+            for text in ["$depth", "$leg_2", "$2", "$", "$a-b", "$ depth", "depth$"] {
+                let parses =
+                    Q::<K>::from_scalar(&Scalar::Text(text.into()), Location::UNKNOWN).is_ok();
+                assert_eq!(
+                    v.is_valid(&serde_json::json!(text)),
+                    parses,
+                    "{} `{text}`",
+                    K::NAME
+                );
+            }
+            n
+        }
+        // Each kind accepts some of the forms (the test is not vacuous).
+        assert!(agree::<Seconds>() > 50);
+        assert!(agree::<Radians>() > 50);
+        assert!(agree::<Metres>() > 50);
+        assert!(agree::<MetresPerSecond>() > 50);
+        assert!(agree::<Number>() > 10);
     }
 
     #[test]

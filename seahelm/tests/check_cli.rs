@@ -368,3 +368,77 @@ fn check_builds_every_plugin_and_names_a_rejected_parameter() {
         "{err}"
     );
 }
+
+/// The broken missions the editor check runs (tests/editor-corpus): the loader refuses every
+/// one, with exit code 2 and an error naming the file, line and column, on the line the file
+/// says the editor marks when the schema can express the mistake.
+#[test]
+fn the_loader_refuses_every_broken_mission_of_the_editor_corpus() {
+    let dir = root().join("tests/editor-corpus");
+    let mut n = 0;
+    for entry in std::fs::read_dir(&dir).expect("tests/editor-corpus") {
+        let path = entry.expect("dir entry").path();
+        if path.extension().is_none_or(|e| e != "yaml") {
+            continue;
+        }
+        n += 1;
+        let text = std::fs::read_to_string(&path).expect("corpus file");
+        let out = check(&path);
+        let err = String::from_utf8_lossy(&out.stderr);
+        assert_eq!(out.status.code(), Some(2), "{}:\n{err}", path.display());
+        assert!(!err.contains("panicked"), "{err}");
+        let name = path.file_name().unwrap().to_string_lossy().to_string();
+        let at = err
+            .find(&format!("{name}:"))
+            .map(|i| &err[i + name.len() + 1..])
+            .unwrap_or_else(|| panic!("{name}: the error names no location:\n{err}"));
+        let line: usize = at
+            .split(':')
+            .next()
+            .and_then(|l| l.parse().ok())
+            .unwrap_or_else(|| panic!("{name}: no line in {at}"));
+        let col: Option<usize> = at.split(':').nth(1).and_then(|c| c.parse().ok());
+        assert!(line > 0 && col.is_some_and(|c| c > 0), "{name}: {at}");
+        let stated = text
+            .lines()
+            .find_map(|l| l.strip_prefix("# editor: line "))
+            .and_then(|l| l.trim().parse::<usize>().ok());
+        assert!(
+            stated.is_some() || text.contains("\n# editor: none"),
+            "{name} states no expectation"
+        );
+        // The loader places a missing child list on its node, one line above the editor's
+        // mark on the empty list; everywhere else the two agree.
+        if let Some(s) = stated.filter(|_| name != "no-children.yaml") {
+            assert_eq!(
+                line, s,
+                "{name}: the loader's line differs from the editor's:\n{err}"
+            );
+        }
+    }
+    assert!(n >= 25, "only {n} corpus files");
+}
+
+/// The standard guidance modes the mission schema offers per plane are the ones the standard
+/// plugins describe.
+#[test]
+fn the_schemas_standard_modes_are_the_catalogues() {
+    let out = seahelm(&["plugins".as_ref(), "--json".as_ref()]);
+    assert_eq!(out.status.code(), Some(0));
+    let list: serde_json::Value = serde_json::from_slice(&out.stdout).expect("JSON");
+    for (key, _, names) in seahelm_mission::editor::STANDARD_MODES {
+        let mut want: Vec<String> = list
+            .as_array()
+            .unwrap()
+            .iter()
+            .filter(|p| p["kind"] == "guidance" && p["role"] == *key)
+            .filter_map(|p| p["id"].as_str()?.strip_prefix("seahelm.guidance."))
+            .map(str::to_string)
+            .collect();
+        let mut have: Vec<String> = names.iter().map(|n| n.to_string()).collect();
+        want.sort();
+        have.sort();
+        assert!(!want.is_empty(), "no standard {key} mode in the catalogue");
+        assert_eq!(have, want, "{key}");
+    }
+}

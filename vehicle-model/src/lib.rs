@@ -734,10 +734,10 @@ mod tests;
 
 /// The JSON Schema (draft-07) of vehicle files, `schemas/vehicle.schema.json`.
 pub fn schema() -> serde_json::Value {
-    let generator = schemars::generate::SchemaSettings::draft07().into_generator();
-    let schema = generator.into_root_schema_for::<VehicleSpec>();
-    let mut schema = serde_json::to_value(schema).unwrap_or(serde_json::Value::Null);
-    seahelm_common::schema::strip_null_defaults(&mut schema);
-    limits::annotate(&mut schema);
-    schema
+    use seahelm_common::schema::{on_value, NoNullDefaults};
+    let generator = schemars::generate::SchemaSettings::draft07()
+        .with_transform(NoNullDefaults)
+        .with_transform(on_value(limits::annotate))
+        .into_generator();
+    generator.into_root_schema_for::<VehicleSpec>().to_value()
 }

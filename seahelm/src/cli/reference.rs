@@ -164,8 +164,16 @@ fn text<'a>(v: &'a Value, key: &str) -> Option<&'a str> {
     v.get(key).and_then(Value::as_str)
 }
 
+/// The definition a property schema refers to: `$ref`, or through the wrappings the schema
+/// gives it, a titled `allOf: [{$ref}]` or an optional quantity's `else: {$ref}`.
 fn ref_name(v: &Value) -> Option<&str> {
-    text(v, "$ref").and_then(|r| r.strip_prefix("#/definitions/"))
+    if let Some(r) = text(v, "$ref") {
+        return r.strip_prefix("#/definitions/");
+    }
+    match v.get("allOf").and_then(Value::as_array).map(Vec::as_slice) {
+        Some([one]) => ref_name(one),
+        _ => v.get("else").and_then(ref_name),
+    }
 }
 
 struct Writer {
@@ -214,9 +222,10 @@ impl Writer {
         }
         for key in ["anyOf", "allOf", "oneOf"] {
             if let Some(alts) = s.get(key).and_then(Value::as_array) {
+                // A condition (`if`/`then`, the guidance modes' plane rules) is no type.
                 let parts: Vec<String> = alts
                     .iter()
-                    .filter(|a| text(a, "type") != Some("null"))
+                    .filter(|a| text(a, "type") != Some("null") && a.get("if").is_none())
                     .map(|a| self.type_of(a))
                     .collect();
                 if !parts.is_empty() {
