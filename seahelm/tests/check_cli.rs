@@ -262,6 +262,30 @@ fn tree_prints_the_expanded_lawnmower_as_dot() {
     // Five legs and the four crossing tracks between them.
     assert_eq!(dot.matches("track: leg ").count(), 5);
     assert_eq!(dot.matches("track: turn ").count(), 4);
+    // Behaviours are plain boxes: the dive track, the 9 lawnmower tracks, the return, the
+    // surfacing track and the fix, then the default abort's surface.
+    assert_eq!(dot.matches("shape=box style=filled ").count(), 14, "{dot}");
+    // Parameters in the units the mission writes them in.
+    assert!(
+        dot.contains("track: dive to survey start\\nto (300 m, 0 m)\\ndepth 200 m\\nspeed 1.1 m/s"),
+        "{dot}"
+    );
+    assert!(
+        dot.contains("wait_gps_fix: recovery fix\\nfix ≤ 5 s old\\nspeed 1.1 m/s\\ntimeout 10 min"),
+        "{dot}"
+    );
+    assert!(
+        dot.contains("track: surface at recovery\\nto (2000 m, 1300 m)\\ndepth 0 m"),
+        "{dot}"
+    );
+    // The tree's sequence is marked as one; the abort branch is its own dashed cluster.
+    assert!(
+        dot.contains("label=\"→ sequence: AS5M062\" shape=box style=\"rounded,filled\""),
+        "{dot}"
+    );
+    assert!(dot.contains("subgraph cluster_abort {"), "{dot}");
+    assert!(dot.contains("[label=\"abort\" style=dashed"), "{dot}");
+    assert!(dot.contains("rankdir=LR;"), "{dot}");
     let bad = seahelm(&[
         "tree".as_ref(),
         Path::new(env!("CARGO_MANIFEST_DIR"))
