@@ -134,6 +134,56 @@ pub fn parameters(n: &PlanNode) -> Vec<String> {
     }
 }
 
+/// The parameters of a condition or behaviour as named values (the BehaviorTree.CPP
+/// export's ports); a condition's one value is unnamed.
+pub fn parameters_of(n: &PlanNode) -> Vec<(&'static str, String)> {
+    match &n.kind {
+        PlanKind::Condition(_) => parameters(n).into_iter().map(|v| ("", v)).collect(),
+        PlanKind::Behaviour(b) => {
+            let mut p = Vec::new();
+            match &b.kind {
+                BehaviourKind::Track { from, to } => {
+                    if let Some(f) = from.filter(|f| f != to) {
+                        p.push(("from", point(&f)));
+                    }
+                    p.push(("to", point(to)));
+                    p.push(("depth", metres(b.depth_m)));
+                }
+                BehaviourKind::Profile {
+                    to,
+                    upper_m,
+                    lower_m,
+                    ..
+                } => {
+                    p.push(("to", point(to)));
+                    p.push((
+                        "depth",
+                        format!("{} … {}", metres(*upper_m), metres(*lower_m)),
+                    ));
+                }
+                BehaviourKind::Hover { at, duration_s } => {
+                    if let Some(a) = at {
+                        p.push(("at", point(a)));
+                    }
+                    p.push(("depth", metres(b.depth_m)));
+                    p.push(("duration", duration(*duration_s)));
+                }
+                BehaviourKind::Dive => p.push(("depth", metres(b.depth_m))),
+                BehaviourKind::Surface => {}
+                BehaviourKind::WaitGpsFix { max_age_s } => {
+                    p.push(("fix", format!("≤ {} old", duration(*max_age_s))));
+                }
+            }
+            p.push(("speed", format!("{} m/s", num(b.speed_mps))));
+            if b.constraints.timeout_s.is_finite() {
+                p.push(("timeout", duration(b.constraints.timeout_s)));
+            }
+            p
+        }
+        _ => Vec::new(),
+    }
+}
+
 /// The category of a node and its DOT attributes (shape, style, colours).
 fn style(k: &PlanKind) -> (&'static str, &'static str) {
     match k {

@@ -13,6 +13,7 @@
 //! flat arenas and the event and behaviour logs are bounded queues the caller drains.
 
 pub mod behaviours;
+pub mod btcpp;
 pub mod conditions;
 pub mod controls;
 pub mod decorators;

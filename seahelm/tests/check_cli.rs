@@ -466,3 +466,117 @@ fn the_schemas_standard_modes_are_the_catalogues() {
         assert_eq!(have, want, "{key}");
     }
 }
+
+/// BehaviorTree.CPP v4's builtin nodes this export may use, with their ports (from BT.CPP's
+/// factory and each node's `providedPorts()`), written out here independently of the
+/// exporter.
+const BTCPP_BUILTINS: &[(&str, &[&str])] = &[
+    ("Sequence", &[]),
+    ("SequenceWithMemory", &[]),
+    ("Fallback", &[]),
+    ("ReactiveSequence", &[]),
+    ("ReactiveFallback", &[]),
+    ("Parallel", &["success_count", "failure_count"]),
+    ("Timeout", &["msec"]),
+    ("RetryUntilSuccessful", &["num_attempts"]),
+    ("Repeat", &["num_cycles"]),
+    ("Inverter", &[]),
+    ("ForceSuccess", &[]),
+    ("ForceFailure", &[]),
+];
+
+fn plan_counts(n: &seahelm_mission::plan::PlanNode) -> (usize, usize) {
+    let own = usize::from(matches!(
+        n.kind,
+        seahelm_mission::plan::PlanKind::Behaviour(_)
+    ));
+    n.children.iter().fold((1, own), |(a, b), c| {
+        let (x, y) = plan_counts(c);
+        (a + x, b + y)
+    })
+}
+
+#[test]
+fn tree_exports_every_mission_as_behaviortree_cpp_v4_xml() {
+    for path in missions() {
+        let out = seahelm(&[
+            "tree".as_ref(),
+            path.as_os_str(),
+            "--format".as_ref(),
+            "btcpp-xml".as_ref(),
+        ]);
+        assert_eq!(out.status.code(), Some(0), "{}", path.display());
+        let text = String::from_utf8(out.stdout).expect("UTF-8");
+        let doc = roxmltree::Document::parse(&text)
+            .unwrap_or_else(|e| panic!("{}: not XML: {e}\n{text}", path.display()));
+        let root = doc.root_element();
+        assert_eq!(root.tag_name().name(), "root");
+        assert_eq!(root.attribute("BTCPP_format"), Some("4"));
+        let trees: Vec<_> = root
+            .children()
+            .filter(|n| n.has_tag_name("BehaviorTree"))
+            .collect();
+        let main = root.attribute("main_tree_to_execute").expect("main tree");
+        let main_tree = trees
+            .iter()
+            .find(|t| t.attribute("ID") == Some(main))
+            .unwrap_or_else(|| panic!("{}: no BehaviorTree `{main}`", path.display()));
+        // The model: every declared node with its ports.
+        let model = root
+            .children()
+            .find(|n| n.has_tag_name("TreeNodesModel"))
+            .expect("TreeNodesModel");
+        let mut declared: std::collections::HashMap<String, (String, Vec<String>)> =
+            Default::default();
+        for n in model.children().filter(roxmltree::Node::is_element) {
+            let ports = n
+                .children()
+                .filter(|p| p.has_tag_name("input_port"))
+                .filter_map(|p| p.attribute("name").map(str::to_string))
+                .collect();
+            let id = n
+                .attribute("ID")
+                .expect("a model entry has an ID")
+                .to_string();
+            declared.insert(id, (n.tag_name().name().to_string(), ports));
+        }
+        let mission = seahelm_mission::Mission::load(&path).expect("the mission loads");
+        for tree in &trees {
+            let mut nodes = 0;
+            let mut actions = 0;
+            for n in tree.descendants().filter(|n| n.is_element() && n != tree) {
+                nodes += 1;
+                let tag = n.tag_name().name();
+                let ports: Vec<String> = match BTCPP_BUILTINS.iter().find(|(b, _)| *b == tag) {
+                    Some((_, ports)) => ports.iter().map(|p| p.to_string()).collect(),
+                    None => {
+                        let (kind, ports) = declared.get(tag).unwrap_or_else(|| {
+                            panic!(
+                                "{}: `{tag}` is neither a builtin nor declared",
+                                path.display()
+                            )
+                        });
+                        assert!(n.children().all(|c| !c.is_element()), "{tag} is a leaf");
+                        actions += usize::from(kind == "Action");
+                        ports.clone()
+                    }
+                };
+                for a in n.attributes() {
+                    assert!(
+                        a.name() == "name" || ports.iter().any(|p| p == a.name()),
+                        "{}: `{tag}` has undeclared attribute `{}`",
+                        path.display(),
+                        a.name()
+                    );
+                }
+            }
+            let plan = if tree == main_tree {
+                &mission.plan.tree
+            } else {
+                &mission.plan.abort
+            };
+            assert_eq!((nodes, actions), plan_counts(plan), "{}", path.display());
+        }
+        assert_eq!(trees.len(), 2, "the mission tree and the abort branch");
+    }
+}

@@ -1,0 +1,237 @@
+//! BehaviorTree.CPP v4 XML export of an expanded mission (`seahelm tree MISSION --format
+//! btcpp-xml`), for Groot2 and other BT.CPP tools.
+//!
+//! Control nodes and decorators that mean the same as a BT.CPP builtin are written as that
+//! builtin with its own ports: `sequence` → `Sequence`, `memory_sequence` →
+//! `SequenceWithMemory`, `fallback` → `Fallback`, the reactive ones → `ReactiveSequence` /
+//! `ReactiveFallback`, `parallel` → `Parallel` (`success_count`, `failure_count`), `timeout` →
+//! `Timeout` (`msec`), `retry` → `RetryUntilSuccessful` (`num_attempts`), `repeat` → `Repeat`
+//! (`num_cycles`), `invert` → `Inverter`, `force_success`/`force_failure` → `ForceSuccess` /
+//! `ForceFailure`. Conditions and behaviours are Seahelm's own nodes (`Condition` and
+//! `Action` in `<TreeNodesModel>`), their parameters input ports holding the values in the
+//! units operators write. The mission tree is `BehaviorTree ID="MissionTree"` (the one to
+//! execute), the abort branch `BehaviorTree ID="AbortBranch"`.
+
+use crate::dot::parameters_of;
+use seahelm_mission::plan::{BehaviourKind, Condition, PlanKind, PlanNode};
+use seahelm_mission::Plan;
+use std::fmt::Write;
+
+/// The BT.CPP v4 builtins this export uses, with their ports.
+pub const BUILTINS: &[(&str, &[&str])] = &[
+    ("Sequence", &[]),
+    ("SequenceWithMemory", &[]),
+    ("Fallback", &[]),
+    ("ReactiveSequence", &[]),
+    ("ReactiveFallback", &[]),
+    ("Parallel", &["success_count", "failure_count"]),
+    ("Timeout", &["msec"]),
+    ("RetryUntilSuccessful", &["num_attempts"]),
+    ("Repeat", &["num_cycles"]),
+    ("Inverter", &[]),
+    ("ForceSuccess", &[]),
+    ("ForceFailure", &[]),
+];
+
+/// Seahelm's own nodes: (ID, `Action` or `Condition`, input ports, what it does).
+pub const MODEL: &[(&str, &str, &[&str], &str)] = &[
+    (
+        "Track",
+        "Action",
+        &["from", "to", "depth", "speed", "timeout"],
+        "follow the track S→D at a depth",
+    ),
+    (
+        "Waypoint",
+        "Action",
+        &["to", "depth", "speed", "timeout"],
+        "go to a point",
+    ),
+    (
+        "Profile",
+        "Action",
+        &["to", "depth", "speed", "timeout"],
+        "yo-yo between two depths along S→D",
+    ),
+    (
+        "Hover",
+        "Action",
+        &["at", "depth", "duration", "speed", "timeout"],
+        "keep station at a point",
+    ),
+    (
+        "HoldPosition",
+        "Action",
+        &["depth", "duration", "speed", "timeout"],
+        "keep station where it starts",
+    ),
+    (
+        "Dive",
+        "Action",
+        &["depth", "speed", "timeout"],
+        "change depth on the spot",
+    ),
+    (
+        "Surface",
+        "Action",
+        &["speed", "timeout"],
+        "go to the surface",
+    ),
+    (
+        "WaitGpsFix",
+        "Action",
+        &["fix", "speed", "timeout"],
+        "wait at the surface for a GPS fix",
+    ),
+    ("Depth", "Condition", &["range"], "depth within bounds"),
+    (
+        "Altitude",
+        "Condition",
+        &["range"],
+        "altitude within bounds",
+    ),
+    (
+        "InsidePolygon",
+        "Condition",
+        &["polygon"],
+        "position inside a polygon",
+    ),
+    (
+        "DistanceFrom",
+        "Condition",
+        &["within"],
+        "within a distance of a point",
+    ),
+    (
+        "Elapsed",
+        "Condition",
+        &["range"],
+        "mission time within bounds",
+    ),
+    (
+        "NavSource",
+        "Condition",
+        &["any_of"],
+        "navigation source one of",
+    ),
+    ("GpsFixAge", "Condition", &["max"], "GPS fix recent enough"),
+    (
+        "ActuatorsAvailable",
+        "Condition",
+        &["effectors"],
+        "effectors available",
+    ),
+];
+
+/// The element name of a node and its ports (name, value).
+fn element(n: &PlanNode) -> (&'static str, Vec<(&'static str, String)>) {
+    match &n.kind {
+        PlanKind::Sequence => ("Sequence", vec![]),
+        PlanKind::MemorySequence => ("SequenceWithMemory", vec![]),
+        PlanKind::Fallback => ("Fallback", vec![]),
+        PlanKind::ReactiveSequence => ("ReactiveSequence", vec![]),
+        PlanKind::ReactiveFallback => ("ReactiveFallback", vec![]),
+        PlanKind::Parallel {
+            success_threshold,
+            failure_threshold,
+        } => (
+            "Parallel",
+            vec![
+                ("success_count", success_threshold.to_string()),
+                ("failure_count", failure_threshold.to_string()),
+            ],
+        ),
+        PlanKind::Timeout { after_s } => (
+            "Timeout",
+            vec![("msec", format!("{}", (after_s * 1000.0).round() as u64))],
+        ),
+        PlanKind::Retry { times } => (
+            "RetryUntilSuccessful",
+            vec![("num_attempts", times.to_string())],
+        ),
+        PlanKind::Repeat { times } => ("Repeat", vec![("num_cycles", times.to_string())]),
+        PlanKind::Invert => ("Inverter", vec![]),
+        PlanKind::ForceSuccess => ("ForceSuccess", vec![]),
+        PlanKind::ForceFailure => ("ForceFailure", vec![]),
+        PlanKind::Condition(c) => {
+            let id = match c {
+                Condition::Depth { .. } => ("Depth", "range"),
+                Condition::Altitude { .. } => ("Altitude", "range"),
+                Condition::InsidePolygon { .. } => ("InsidePolygon", "polygon"),
+                Condition::DistanceFrom { .. } => ("DistanceFrom", "within"),
+                Condition::Elapsed { .. } => ("Elapsed", "range"),
+                Condition::NavSource { .. } => ("NavSource", "any_of"),
+                Condition::GpsFixAge { .. } => ("GpsFixAge", "max"),
+                Condition::ActuatorsAvailable { .. } => ("ActuatorsAvailable", "effectors"),
+            };
+            let value = parameters_of(n)
+                .into_iter()
+                .next()
+                .map(|(_, v)| v)
+                .unwrap_or_default();
+            (id.0, vec![(id.1, value)])
+        }
+        PlanKind::Behaviour(b) => {
+            let id = match &b.kind {
+                BehaviourKind::Track { from, to } if from.as_ref() == Some(to) => "Waypoint",
+                BehaviourKind::Track { .. } => "Track",
+                BehaviourKind::Profile { .. } => "Profile",
+                BehaviourKind::Hover { at: Some(_), .. } => "Hover",
+                BehaviourKind::Hover { at: None, .. } => "HoldPosition",
+                BehaviourKind::Dive => "Dive",
+                BehaviourKind::Surface => "Surface",
+                BehaviourKind::WaitGpsFix { .. } => "WaitGpsFix",
+            };
+            (id, parameters_of(n))
+        }
+    }
+}
+
+/// XML attribute text.
+fn attr(s: &str) -> String {
+    s.replace('&', "&amp;")
+        .replace('"', "&quot;")
+        .replace('<', "&lt;")
+        .replace('>', "&gt;")
+}
+
+fn write_node(out: &mut String, n: &PlanNode, depth: usize) {
+    let (id, ports) = element(n);
+    let name = n.path.rsplit('/').next().unwrap_or("");
+    let pad = "  ".repeat(depth);
+    let _ = write!(out, "{pad}<{id} name=\"{}\"", attr(name));
+    for (k, v) in &ports {
+        let _ = write!(out, " {k}=\"{}\"", attr(v));
+    }
+    if n.children.is_empty() {
+        out.push_str("/>\n");
+    } else {
+        out.push_str(">\n");
+        for c in &n.children {
+            write_node(out, c, depth + 1);
+        }
+        let _ = writeln!(out, "{pad}</{id}>");
+    }
+}
+
+/// The mission as a BehaviorTree.CPP v4 XML document.
+pub fn to_xml(plan: &Plan) -> String {
+    let mut out = String::from("<?xml version=\"1.0\" encoding=\"UTF-8\"?>\n");
+    out.push_str("<root BTCPP_format=\"4\" main_tree_to_execute=\"MissionTree\">\n");
+    for (id, node) in [("MissionTree", &plan.tree), ("AbortBranch", &plan.abort)] {
+        let _ = writeln!(out, "  <BehaviorTree ID=\"{id}\">");
+        write_node(&mut out, node, 2);
+        out.push_str("  </BehaviorTree>\n");
+    }
+    out.push_str("  <TreeNodesModel>\n");
+    for (id, kind, ports, what) in MODEL {
+        let _ = writeln!(out, "    <{kind} ID=\"{id}\">");
+        let _ = writeln!(out, "      <description>{}</description>", attr(what));
+        for p in *ports {
+            let _ = writeln!(out, "      <input_port name=\"{p}\" type=\"std::string\"/>");
+        }
+        let _ = writeln!(out, "    </{kind}>");
+    }
+    out.push_str("  </TreeNodesModel>\n</root>\n");
+    out
+}
