@@ -226,10 +226,15 @@ pub fn to_xml(plan: &Plan) -> String {
     out.push_str("  <TreeNodesModel>\n");
     for (id, kind, ports, what) in MODEL {
         let _ = writeln!(out, "    <{kind} ID=\"{id}\">");
-        let _ = writeln!(out, "      <description>{}</description>", attr(what));
         for p in *ports {
             let _ = writeln!(out, "      <input_port name=\"{p}\" type=\"std::string\"/>");
         }
+        // Where BT.CPP's own model writer puts a node's description.
+        let _ = writeln!(
+            out,
+            "      <MetadataFields>\n        <Metadata description=\"{}\"/>\n      </MetadataFields>",
+            attr(what)
+        );
         let _ = writeln!(out, "    </{kind}>");
     }
     out.push_str("  </TreeNodesModel>\n</root>\n");

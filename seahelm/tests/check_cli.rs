@@ -529,6 +529,23 @@ fn tree_exports_every_mission_as_behaviortree_cpp_v4_xml() {
         let mut declared: std::collections::HashMap<String, (String, Vec<String>)> =
             Default::default();
         for n in model.children().filter(roxmltree::Node::is_element) {
+            assert!(
+                ["Action", "Condition", "Control", "Decorator", "SubTree"]
+                    .contains(&n.tag_name().name()),
+                "{}: model entry `{}`",
+                path.display(),
+                n.tag_name().name()
+            );
+            // BT.CPP's model format: ports, then metadata.
+            for c in n.children().filter(roxmltree::Node::is_element) {
+                assert!(
+                    ["input_port", "output_port", "inout_port", "MetadataFields"]
+                        .contains(&c.tag_name().name()),
+                    "{}: `{}` in a model entry",
+                    path.display(),
+                    c.tag_name().name()
+                );
+            }
             let ports = n
                 .children()
                 .filter(|p| p.has_tag_name("input_port"))
