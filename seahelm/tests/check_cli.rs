@@ -262,6 +262,30 @@ fn tree_prints_the_expanded_lawnmower_as_dot() {
     // Five legs and the four crossing tracks between them.
     assert_eq!(dot.matches("track: leg ").count(), 5);
     assert_eq!(dot.matches("track: turn ").count(), 4);
+    // Behaviours are plain boxes: the dive track, the 9 lawnmower tracks, the return, the
+    // surfacing track and the fix, then the default abort's surface.
+    assert_eq!(dot.matches("shape=box style=filled ").count(), 14, "{dot}");
+    // Parameters in the units the mission writes them in.
+    assert!(
+        dot.contains("track: dive to survey start\\nto (300 m, 0 m)\\ndepth 200 m\\nspeed 1.1 m/s"),
+        "{dot}"
+    );
+    assert!(
+        dot.contains("wait_gps_fix: recovery fix\\nfix ≤ 5 s old\\nspeed 1.1 m/s\\ntimeout 10 min"),
+        "{dot}"
+    );
+    assert!(
+        dot.contains("track: surface at recovery\\nto (2000 m, 1300 m)\\ndepth 0 m"),
+        "{dot}"
+    );
+    // The tree's sequence is marked as one; the abort branch is its own dashed cluster.
+    assert!(
+        dot.contains("label=\"→ sequence: AS5M062\" shape=box style=\"rounded,filled\""),
+        "{dot}"
+    );
+    assert!(dot.contains("subgraph cluster_abort {"), "{dot}");
+    assert!(dot.contains("[label=\"abort\" style=dashed"), "{dot}");
+    assert!(dot.contains("rankdir=LR;"), "{dot}");
     let bad = seahelm(&[
         "tree".as_ref(),
         Path::new(env!("CARGO_MANIFEST_DIR"))
@@ -367,4 +391,209 @@ fn check_builds_every_plugin_and_names_a_rejected_parameter() {
         err.contains("integral_limit_rads") && err.contains("integral_limit_rad_s"),
         "{err}"
     );
+}
+
+/// The broken missions the editor check runs (tests/editor-corpus): the loader refuses every
+/// one, with exit code 2 and an error naming the file, line and column, on the line the file
+/// says the editor marks when the schema can express the mistake.
+#[test]
+fn the_loader_refuses_every_broken_mission_of_the_editor_corpus() {
+    let dir = root().join("tests/editor-corpus");
+    let mut n = 0;
+    for entry in std::fs::read_dir(&dir).expect("tests/editor-corpus") {
+        let path = entry.expect("dir entry").path();
+        if path.extension().is_none_or(|e| e != "yaml") {
+            continue;
+        }
+        n += 1;
+        let text = std::fs::read_to_string(&path).expect("corpus file");
+        let out = check(&path);
+        let err = String::from_utf8_lossy(&out.stderr);
+        assert_eq!(out.status.code(), Some(2), "{}:\n{err}", path.display());
+        assert!(!err.contains("panicked"), "{err}");
+        let name = path.file_name().unwrap().to_string_lossy().to_string();
+        let at = err
+            .find(&format!("{name}:"))
+            .map(|i| &err[i + name.len() + 1..])
+            .unwrap_or_else(|| panic!("{name}: the error names no location:\n{err}"));
+        let line: usize = at
+            .split(':')
+            .next()
+            .and_then(|l| l.parse().ok())
+            .unwrap_or_else(|| panic!("{name}: no line in {at}"));
+        let col: Option<usize> = at.split(':').nth(1).and_then(|c| c.parse().ok());
+        assert!(line > 0 && col.is_some_and(|c| c > 0), "{name}: {at}");
+        let stated = text
+            .lines()
+            .find_map(|l| l.strip_prefix("# editor: line "))
+            .and_then(|l| l.trim().parse::<usize>().ok());
+        assert!(
+            stated.is_some() || text.contains("\n# editor: none"),
+            "{name} states no expectation"
+        );
+        // The loader places a missing child list on its node, one line above the editor's
+        // mark on the empty list; everywhere else the two agree.
+        if let Some(s) = stated.filter(|_| name != "no-children.yaml") {
+            assert_eq!(
+                line, s,
+                "{name}: the loader's line differs from the editor's:\n{err}"
+            );
+        }
+    }
+    assert!(n >= 25, "only {n} corpus files");
+}
+
+/// The standard guidance modes the mission schema offers per plane are the ones the standard
+/// plugins describe.
+#[test]
+fn the_schemas_standard_modes_are_the_catalogues() {
+    let out = seahelm(&["plugins".as_ref(), "--json".as_ref()]);
+    assert_eq!(out.status.code(), Some(0));
+    let list: serde_json::Value = serde_json::from_slice(&out.stdout).expect("JSON");
+    for (key, _, names) in seahelm_mission::editor::STANDARD_MODES {
+        let mut want: Vec<String> = list
+            .as_array()
+            .unwrap()
+            .iter()
+            .filter(|p| p["kind"] == "guidance" && p["role"] == *key)
+            .filter_map(|p| p["id"].as_str()?.strip_prefix("seahelm.guidance."))
+            .map(str::to_string)
+            .collect();
+        let mut have: Vec<String> = names.iter().map(|n| n.to_string()).collect();
+        want.sort();
+        have.sort();
+        assert!(!want.is_empty(), "no standard {key} mode in the catalogue");
+        assert_eq!(have, want, "{key}");
+    }
+}
+
+/// BehaviorTree.CPP v4's builtin nodes this export may use, with their ports (from BT.CPP's
+/// factory and each node's `providedPorts()`), written out here independently of the
+/// exporter.
+const BTCPP_BUILTINS: &[(&str, &[&str])] = &[
+    ("Sequence", &[]),
+    ("SequenceWithMemory", &[]),
+    ("Fallback", &[]),
+    ("ReactiveSequence", &[]),
+    ("ReactiveFallback", &[]),
+    ("Parallel", &["success_count", "failure_count"]),
+    ("Timeout", &["msec"]),
+    ("RetryUntilSuccessful", &["num_attempts"]),
+    ("Repeat", &["num_cycles"]),
+    ("Inverter", &[]),
+    ("ForceSuccess", &[]),
+    ("ForceFailure", &[]),
+];
+
+fn plan_counts(n: &seahelm_mission::plan::PlanNode) -> (usize, usize) {
+    let own = usize::from(matches!(
+        n.kind,
+        seahelm_mission::plan::PlanKind::Behaviour(_)
+    ));
+    n.children.iter().fold((1, own), |(a, b), c| {
+        let (x, y) = plan_counts(c);
+        (a + x, b + y)
+    })
+}
+
+#[test]
+fn tree_exports_every_mission_as_behaviortree_cpp_v4_xml() {
+    for path in missions() {
+        let out = seahelm(&[
+            "tree".as_ref(),
+            path.as_os_str(),
+            "--format".as_ref(),
+            "btcpp-xml".as_ref(),
+        ]);
+        assert_eq!(out.status.code(), Some(0), "{}", path.display());
+        let text = String::from_utf8(out.stdout).expect("UTF-8");
+        let doc = roxmltree::Document::parse(&text)
+            .unwrap_or_else(|e| panic!("{}: not XML: {e}\n{text}", path.display()));
+        let root = doc.root_element();
+        assert_eq!(root.tag_name().name(), "root");
+        assert_eq!(root.attribute("BTCPP_format"), Some("4"));
+        let trees: Vec<_> = root
+            .children()
+            .filter(|n| n.has_tag_name("BehaviorTree"))
+            .collect();
+        let main = root.attribute("main_tree_to_execute").expect("main tree");
+        let main_tree = trees
+            .iter()
+            .find(|t| t.attribute("ID") == Some(main))
+            .unwrap_or_else(|| panic!("{}: no BehaviorTree `{main}`", path.display()));
+        // The model: every declared node with its ports.
+        let model = root
+            .children()
+            .find(|n| n.has_tag_name("TreeNodesModel"))
+            .expect("TreeNodesModel");
+        let mut declared: std::collections::HashMap<String, (String, Vec<String>)> =
+            Default::default();
+        for n in model.children().filter(roxmltree::Node::is_element) {
+            assert!(
+                ["Action", "Condition", "Control", "Decorator", "SubTree"]
+                    .contains(&n.tag_name().name()),
+                "{}: model entry `{}`",
+                path.display(),
+                n.tag_name().name()
+            );
+            // BT.CPP's model format: ports, then metadata.
+            for c in n.children().filter(roxmltree::Node::is_element) {
+                assert!(
+                    ["input_port", "output_port", "inout_port", "MetadataFields"]
+                        .contains(&c.tag_name().name()),
+                    "{}: `{}` in a model entry",
+                    path.display(),
+                    c.tag_name().name()
+                );
+            }
+            let ports = n
+                .children()
+                .filter(|p| p.has_tag_name("input_port"))
+                .filter_map(|p| p.attribute("name").map(str::to_string))
+                .collect();
+            let id = n
+                .attribute("ID")
+                .expect("a model entry has an ID")
+                .to_string();
+            declared.insert(id, (n.tag_name().name().to_string(), ports));
+        }
+        let mission = seahelm_mission::Mission::load(&path).expect("the mission loads");
+        for tree in &trees {
+            let mut nodes = 0;
+            let mut actions = 0;
+            for n in tree.descendants().filter(|n| n.is_element() && n != tree) {
+                nodes += 1;
+                let tag = n.tag_name().name();
+                let ports: Vec<String> = match BTCPP_BUILTINS.iter().find(|(b, _)| *b == tag) {
+                    Some((_, ports)) => ports.iter().map(|p| p.to_string()).collect(),
+                    None => {
+                        let (kind, ports) = declared.get(tag).unwrap_or_else(|| {
+                            panic!(
+                                "{}: `{tag}` is neither a builtin nor declared",
+                                path.display()
+                            )
+                        });
+                        assert!(n.children().all(|c| !c.is_element()), "{tag} is a leaf");
+                        actions += usize::from(kind == "Action");
+                        ports.clone()
+                    }
+                };
+                for a in n.attributes() {
+                    assert!(
+                        a.name() == "name" || ports.iter().any(|p| p == a.name()),
+                        "{}: `{tag}` has undeclared attribute `{}`",
+                        path.display(),
+                        a.name()
+                    );
+                }
+            }
+            let plan = if tree == main_tree {
+                &mission.plan.tree
+            } else {
+                &mission.plan.abort
+            };
+            assert_eq!((nodes, actions), plan_counts(plan), "{}", path.display());
+        }
+        assert_eq!(trees.len(), 2, "the mission tree and the abort branch");
+    }
 }
