@@ -8,8 +8,8 @@ the surface, publishing standard ROS 2 messages it encodes itself, and starts
 `sensor_msgs/msg/JointState` commands Seahelm sends and checks them; then it sends garbage on
 every topic (truncated, of another type, without attachment, repeated, from a second publisher,
 stamped an hour ahead, NaN, not a rotation) and goes silent. Seahelm must fly on through the
-garbage, see the vehicle lost, and write a summary whose drop counts are exactly the garbage
-sent, kind by kind: none of the valid messages rosbags encoded.
+garbage, see the vehicle lost (its default link check first), and write a summary whose drop
+counts are exactly the garbage sent, kind by kind: none of the valid messages rosbags encoded.
 
 Usage: link_peer.py SEAHELM_BINARY MISSION VEHICLE_FILE OUT_DIR
 Exit 0 when every check passed; 1 with the reason otherwise.
@@ -176,7 +176,7 @@ def main():
 
     run = subprocess.Popen(
         [seahelm, "-q", "run", mission, "--vehicle", vehicle_file, "--connect", endpoint,
-         "--link-timeout", "1", "--out", out_dir],
+         "--link-timeout", "2", "--out", out_dir],
         stderr=subprocess.PIPE, text=True)
 
     with open(vehicle_file) as f:
@@ -264,10 +264,20 @@ def main():
     if names is not None and len(names) != len(set(names)):
         problems.append(f"repeated effector names {names}")
     link = summary.get("link", {})
-    if summary.get("outcome") != "failed":
-        problems.append(f"outcome {summary.get('outcome')}, expected failed (vehicle lost)")
-    if not any(e["kind"] == "vehicle_io" for e in summary["events"]):
+    # The mission declares no link check: the default one (1 s of silence, emergency) trips
+    # first, then the 2 s link timeout ends the flight.
+    if summary.get("outcome") != "emergency":
+        problems.append(f"outcome {summary.get('outcome')}, expected emergency (vehicle lost)")
+    kinds = [(e["kind"], e["detail"]) for e in summary["events"]]
+    tripped = [i for i, (k, d) in enumerate(kinds)
+               if k == "health_tripped" and d.startswith("link (default)")]
+    lost = [i for i, (k, _) in enumerate(kinds) if k == "vehicle_io"]
+    if not tripped:
+        problems.append(f"the default link check did not trip: {kinds}")
+    if not lost:
         problems.append("no vehicle_io event in the summary")
+    if tripped and lost and tripped[0] > lost[0]:
+        problems.append(f"the flight ended before the link check acted: {kinds}")
     # Exactly the garbage was dropped, kind by kind: nothing rosbags encoded validly.
     dropped = link.get("dropped", {})
     want = {k: v for k, v in hostile.items() if v}
