@@ -158,22 +158,31 @@ fn measure<P>(
     g.finish();
 }
 
+/// The in-process plugin, then its isolated hosts, as [`measure`] takes them.
+fn subjects<P>(
+    in_process: P,
+    isolated: [(&'static str, P); ISOLATED.len()],
+) -> Vec<(&'static str, P)> {
+    std::iter::once(("in_process", in_process))
+        .chain(isolated)
+        .collect()
+}
+
 fn bench(c: &mut Criterion) {
     let exe = Path::new(env!("CARGO_BIN_EXE_seahelm"));
     let r = Registry::load(&SearchPath::from_parts(&[], None, Some(exe))).expect("plugins");
     let params = serde_json::json!({});
 
     let gi = guidance_input();
-    let mut guidance: Vec<(&str, CheckedGuidance)> = vec![(
-        "in_process",
+    let mut guidance = subjects(
         r.new_guidance(GUIDANCE, &params).expect("constructs"),
-    )];
-    for (name, layers) in ISOLATED {
-        let h = host(&r, exe, GUIDANCE, PluginKind::Guidance, layers);
-        let status = h.status();
-        let b = GuidanceFfi_TO::from_value(h, TD_Opaque);
-        guidance.push((name, CheckedGuidance::isolated(GUIDANCE, b, status)));
-    }
+        ISOLATED.map(|(name, layers)| {
+            let h = host(&r, exe, GUIDANCE, PluginKind::Guidance, layers);
+            let status = h.status();
+            let b = GuidanceFfi_TO::from_value(h, TD_Opaque);
+            (name, CheckedGuidance::isolated(GUIDANCE, b, status))
+        }),
+    );
     let mut out = PlaneOutput::INACTIVE;
     measure(c, "guidance_step", &mut guidance, |p| {
         p.step(black_box(&gi), &mut out).expect("steps");
@@ -181,16 +190,15 @@ fn bench(c: &mut Criterion) {
     });
 
     let ri = regulator_input();
-    let mut regulators: Vec<(&str, CheckedRegulator)> = vec![(
-        "in_process",
+    let mut regulators = subjects(
         r.new_regulator(REGULATOR, &params).expect("constructs"),
-    )];
-    for (name, layers) in ISOLATED {
-        let h = host(&r, exe, REGULATOR, PluginKind::Regulator, layers);
-        let status = h.status();
-        let b = RegulatorFfi_TO::from_value(h, TD_Opaque);
-        regulators.push((name, CheckedRegulator::isolated(REGULATOR, b, status)));
-    }
+        ISOLATED.map(|(name, layers)| {
+            let h = host(&r, exe, REGULATOR, PluginKind::Regulator, layers);
+            let status = h.status();
+            let b = RegulatorFfi_TO::from_value(h, TD_Opaque);
+            (name, CheckedRegulator::isolated(REGULATOR, b, status))
+        }),
+    );
     let mut out = [0.0; 3];
     measure(c, "regulator_step", &mut regulators, |p| {
         p.step(black_box(&ri), &mut out).expect("steps");

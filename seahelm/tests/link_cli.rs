@@ -57,6 +57,25 @@ fn finish(mut child: Child, limit: Duration) -> (ExitStatus, String) {
     }
 }
 
+/// Runs `seahelm -q ARGS --out DIR` against `vehicle` and waits for both; the run must
+/// succeed. Returns what the vehicle said on stderr.
+fn fly_against(vehicle: Child, args: &[&str], dir: &Path) -> String {
+    let run = seahelm()
+        .arg("-q")
+        .args(args)
+        .arg("--out")
+        .arg(dir)
+        .output()
+        .unwrap();
+    let (_, sim_err) = finish(vehicle, Duration::from_secs(30));
+    assert!(
+        run.status.success(),
+        "{}\nsim:\n{sim_err}",
+        String::from_utf8_lossy(&run.stderr)
+    );
+    sim_err
+}
+
 fn summary(dir: &Path) -> serde_json::Value {
     serde_json::from_str(&std::fs::read_to_string(dir.join("summary.json")).unwrap()).unwrap()
 }
@@ -150,17 +169,7 @@ fn a_short_real_time_flight_completes_with_its_latency_figures() {
     let v = vehicle_file.to_str().unwrap();
     let vehicle = sim(m, &ep, &["--vehicle", v]);
     let dir = out.path().join("rt");
-    let run = seahelm()
-        .args(["-q", "run", m, "--vehicle", v, "--connect", &ep, "--out"])
-        .arg(&dir)
-        .output()
-        .unwrap();
-    let (_, sim_err) = finish(vehicle, Duration::from_secs(30));
-    assert!(
-        run.status.success(),
-        "{}\nsim:\n{sim_err}",
-        String::from_utf8_lossy(&run.stderr)
-    );
+    fly_against(vehicle, &["run", m, "--vehicle", v, "--connect", &ep], &dir);
     let s = summary(&dir);
     assert_eq!(s["outcome"], "completed");
     let t = &s["link"]["timing"];
@@ -387,25 +396,10 @@ fn the_vehicle_files_link_section_names_the_endpoint_domain_and_prefix() {
     // Neither side names the endpoint: both take the vehicle file's.
     let vehicle = sim(m, "", &["--vehicle", v, "--lockstep"]);
     let dir = out.path().join("named");
-    let run = seahelm()
-        .args([
-            "-q",
-            "run",
-            m,
-            "--vehicle",
-            v,
-            "--connect",
-            "--lockstep",
-            "--out",
-        ])
-        .arg(&dir)
-        .output()
-        .unwrap();
-    let (_, sim_err) = finish(vehicle, Duration::from_secs(30));
-    assert!(
-        run.status.success(),
-        "{}\nsim:\n{sim_err}",
-        String::from_utf8_lossy(&run.stderr)
+    let sim_err = fly_against(
+        vehicle,
+        &["run", m, "--vehicle", v, "--connect", "--lockstep"],
+        &dir,
     );
     assert!(sim_err.contains(&format!("listening on {ep}")), "{sim_err}");
     let s = summary(&dir);
