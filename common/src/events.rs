@@ -161,6 +161,15 @@ pub fn nav_source_name(s: NavSource) -> &'static str {
     }
 }
 
+/// How much an event matters to an operator ([`Event::severity`]), lowest first.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, PartialOrd, Ord, Default)]
+pub enum Severity {
+    #[default]
+    Info,
+    Warning,
+    Error,
+}
+
 /// Something that happened during a flight. Mission time is kept beside it, in
 /// [`TimedEvent`]. Each variant's doc gives its [`Event::kind`].
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -302,6 +311,45 @@ impl Event {
             Event::Interrupted => "interrupted",
             Event::TelemetryError => "telemetry_error",
             Event::TelemetryDropped { .. } => "telemetry_dropped",
+        }
+    }
+
+    /// How much this event matters to an operator: [`Severity::Error`] where the vehicle or
+    /// the mission is lost or unsafe, [`Severity::Warning`] where something went wrong and
+    /// was handled, [`Severity::Info`] for the rest. Exhaustive: a new event decides its own.
+    pub fn severity(&self) -> Severity {
+        match self {
+            Event::MissionFailed
+            | Event::Emergency
+            | Event::EmergencyNotSurfaced { .. }
+            | Event::PluginFailed { .. }
+            | Event::VehicleIo
+            | Event::TelemetryError => Severity::Error,
+            Event::BehaviourTimeout { .. }
+            | Event::BehaviourSkipped { .. }
+            | Event::TimeoutExpired { .. }
+            | Event::AbortStarted { .. }
+            | Event::HealthTripped { .. }
+            | Event::HealthEscalated { .. }
+            | Event::Warning { .. }
+            | Event::RecommendationRejected { .. }
+            | Event::EventsDropped { .. }
+            | Event::PluginFault { .. }
+            | Event::ActuatorFault { .. }
+            | Event::TimeLimit { .. }
+            | Event::Interrupted
+            | Event::TelemetryDropped { .. } => Severity::Warning,
+            Event::BehaviourStarted { .. }
+            | Event::BehaviourEnded { .. }
+            | Event::Retry { .. }
+            | Event::MissionCompleted
+            | Event::AbortFinished { .. }
+            | Event::HealthCleared { .. }
+            | Event::RecommendationAccepted { .. }
+            | Event::DetourCompleted { .. }
+            | Event::NavSourceChanged { .. }
+            | Event::NavFix { .. }
+            | Event::EmergencySurfaced { .. } => Severity::Info,
         }
     }
 
@@ -552,6 +600,7 @@ impl TimedEvent {
         EventRecord {
             t: self.t,
             kind: self.event.kind(),
+            severity: self.event.severity(),
             detail: self.event.detail(names),
         }
     }
@@ -564,6 +613,10 @@ pub struct EventRecord {
     pub t: f64,
     /// [`Event::kind`].
     pub kind: &'static str,
+    /// [`Event::severity`]: the level of the event on telemetry's Foxglove log; not written
+    /// to `summary.json`.
+    #[serde(skip)]
+    pub severity: Severity,
     /// [`Event::detail`].
     pub detail: String,
 }
@@ -624,6 +677,31 @@ impl EventLog {
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    #[test]
+    fn severity_puts_loss_above_handled_faults_above_progress() {
+        assert_eq!(Event::MissionCompleted.severity(), Severity::Info);
+        assert_eq!(
+            Event::NavFix {
+                fix: FixKind::Gps,
+                innovation_m: [0.0; 2]
+            }
+            .severity(),
+            Severity::Info
+        );
+        assert_eq!(
+            Event::TimeLimit { limit_s: 1.0 }.severity(),
+            Severity::Warning
+        );
+        assert_eq!(Event::Emergency.severity(), Severity::Error);
+        assert_eq!(Event::VehicleIo.severity(), Severity::Error);
+        assert!(Severity::Error > Severity::Warning && Severity::Warning > Severity::Info);
+        let record = Event::Emergency.at(2.0).record(&NoNames);
+        assert_eq!(
+            (record.kind, record.severity),
+            ("emergency", Severity::Error)
+        );
+    }
 
     #[test]
     fn overflow_is_counted_not_silent() {

@@ -24,7 +24,7 @@
 //! and polygons.
 
 use crate::record::{PlannedPath, TelemetryMeta, TickRecord};
-use seahelm_common::events::EventRecord;
+use seahelm_common::events::{EventRecord, Severity};
 use seahelm_common::geodesy::TangentPlane;
 use seahelm_link::frames::{ned_to_enu, orientation_to_ros};
 use serde_json::{json, Value};
@@ -368,34 +368,12 @@ pub fn scene_message(t: f64, plan: &PlannedPath, length_m: f64) -> Value {
     json!({ "deletions": [], "entities": entities })
 }
 
-/// `foxglove.LogLevel` of an event, by its kind: ERROR where the vehicle or the mission is
-/// lost or unsafe, WARNING where something went wrong and was handled, INFO for the rest.
-pub fn log_level(kind: &str) -> u8 {
-    const WARNING: u8 = 3;
-    const ERROR: u8 = 4;
-    const INFO: u8 = 2;
-    match kind {
-        "mission_failed"
-        | "emergency"
-        | "emergency_not_surfaced"
-        | "plugin_failed"
-        | "vehicle_io"
-        | "telemetry_error" => ERROR,
-        "behaviour_timeout"
-        | "behaviour_skipped"
-        | "timeout_expired"
-        | "abort_started"
-        | "health_tripped"
-        | "health_escalated"
-        | "warning"
-        | "recommendation_rejected"
-        | "events_dropped"
-        | "plugin_fault"
-        | "actuator_fault"
-        | "time_limit"
-        | "interrupted"
-        | "telemetry_dropped" => WARNING,
-        _ => INFO,
+/// `foxglove.LogLevel` of an event's severity (INFO 2, WARNING 3, ERROR 4).
+pub fn log_level(severity: Severity) -> u8 {
+    match severity {
+        Severity::Info => 2,
+        Severity::Warning => 3,
+        Severity::Error => 4,
     }
 }
 
@@ -409,7 +387,7 @@ pub fn log_message(e: &EventRecord) -> Value {
     };
     json!({
         "timestamp": stamp(e.t),
-        "level": log_level(e.kind),
+        "level": log_level(e.severity),
         "message": message,
         "name": e.kind,
         "file": "",

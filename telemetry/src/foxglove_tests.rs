@@ -135,16 +135,19 @@ fn every_foxglove_message_validates_and_carries_its_records_numbers() {
         EventRecord {
             t: 1.0,
             kind: "behaviour_started",
+            severity: Severity::Info,
             detail: "tree/leg 1".into(),
         },
         EventRecord {
             t: 3.0,
             kind: "health_tripped",
+            severity: Severity::Warning,
             detail: "low altitude: abort".into(),
         },
         EventRecord {
             t: 4.0,
             kind: "emergency",
+            severity: Severity::Error,
             detail: String::new(),
         },
     ];
@@ -352,13 +355,10 @@ fn the_body_pose_is_flu_in_enu_on_worked_numbers() {
 }
 
 #[test]
-fn log_levels_follow_the_event_kinds() {
-    assert_eq!(log_level("mission_completed"), 2);
-    assert_eq!(log_level("nav_fix"), 2);
-    assert_eq!(log_level("plugin_fault"), 3);
-    assert_eq!(log_level("actuator_fault"), 3);
-    assert_eq!(log_level("mission_failed"), 4);
-    assert_eq!(log_level("vehicle_io"), 4);
+fn log_levels_are_foxgloves_numbers_for_the_severities() {
+    assert_eq!(log_level(Severity::Info), 2);
+    assert_eq!(log_level(Severity::Warning), 3);
+    assert_eq!(log_level(Severity::Error), 4);
 }
 
 #[test]

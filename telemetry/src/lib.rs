@@ -36,6 +36,7 @@ mod tests {
         tel.event(&EventRecord {
             t: 3.0,
             kind: "test",
+            severity: Default::default(),
             detail: "a, \"quoted\" detail".into(),
         });
         let stats = tel.finish().unwrap();
