@@ -20,52 +20,19 @@ use seahelm::host::isolate::sandbox::Layers;
 use seahelm::host::isolate::{call_deadline, CALL_TIME_BUDGET};
 use seahelm::host::{CheckedGuidance, CheckedRegulator, Registry, SearchPath};
 use seahelm_plugin_api::abi_stable::sabi_trait::TD_Opaque;
-use seahelm_plugin_api::abi_stable::std_types::ROption;
 use seahelm_plugin_api::traits::{GuidanceFfi_TO, RegulatorFfi_TO};
 use seahelm_plugin_api::*;
 use std::hint::black_box;
 use std::path::Path;
 use std::time::Instant;
 
+mod inputs;
+use inputs::{guidance_input, regulator_input};
+
 const GUIDANCE: &str = "seahelm.guidance.track_following";
 const REGULATOR: &str = "seahelm.regulator.velocity_pid";
 const SAMPLES: usize = 100_000;
 const PACED: usize = 2_000;
-
-/// A vehicle 5 m starboard of a 1 km northbound track, 5 m above its target depth.
-fn guidance_input() -> GuidanceInput {
-    let mut nav = NavState::AT_ORIGIN;
-    nav.position_ned_m = [200.0, 5.0, 95.0];
-    nav.euler_rad = [0.01, -0.05, 0.1];
-    nav.velocity_body_mps = [1.1, 0.02, 0.01];
-    let mut goal = Goal::IDLE;
-    goal.destination_ne_m = [1000.0, 0.0];
-    goal.target_depth_m = 100.0;
-    goal.cruise_speed_mps = 1.1;
-    goal.heading_rad = ROption::RSome(0.5);
-    GuidanceInput {
-        nav,
-        goal,
-        constraints: Constraints::DEFAULT,
-        dt_s: 0.1,
-    }
-}
-
-fn regulator_input() -> RegulatorInput {
-    let mut setpoints = Setpoints::INACTIVE;
-    setpoints.linear = [
-        Setpoint::active(1.5),
-        Setpoint::active(0.0),
-        Setpoint::active(0.1),
-    ];
-    let mut nav = NavState::AT_ORIGIN;
-    nav.velocity_body_mps = [1.2, 0.05, 0.0];
-    RegulatorInput {
-        nav,
-        setpoints,
-        dt_s: 0.1,
-    }
-}
 
 /// p50, p99, p99.9 and max of `SAMPLES` calls of `call`, each timed on its own, in µs.
 fn distribution(name: &str, mut call: impl FnMut()) {

@@ -17,12 +17,12 @@ use abi_stable::sabi_trait::TD_Opaque;
 use criterion::{criterion_group, criterion_main, Criterion};
 use seahelm::host::Registry;
 use seahelm_plugin_api::traits::{Guarded, RegulatorFfi_TO};
-use seahelm_plugin_api::{
-    Context, HostServices, Logger, NavState, Params, Plugin, Regulator, RegulatorInput, Setpoint,
-    Setpoints,
-};
+use seahelm_plugin_api::{Context, HostServices, Logger, Params, Plugin, Regulator};
 use std::hint::black_box;
 use std::path::{Path, PathBuf};
+
+mod inputs;
+use inputs::regulator_input;
 
 fn build_fixture() -> PathBuf {
     let root = Path::new(env!("CARGO_MANIFEST_DIR"))
@@ -42,28 +42,12 @@ fn build_fixture() -> PathBuf {
     target.join("release/libseahelm_fixture_pd.so")
 }
 
-fn input() -> RegulatorInput {
-    let mut setpoints = Setpoints::INACTIVE;
-    setpoints.linear = [
-        Setpoint::active(1.5),
-        Setpoint::active(0.0),
-        Setpoint::active(0.1),
-    ];
-    let mut nav = NavState::AT_ORIGIN;
-    nav.velocity_body_mps = [1.2, 0.05, 0.0];
-    RegulatorInput {
-        nav,
-        setpoints,
-        dt_s: 0.1,
-    }
-}
-
 fn plugin_call(c: &mut Criterion) {
     let so = build_fixture();
     let mut reg = Registry::empty();
     reg.add_file(&so).expect("the fixture loads");
     let params = serde_json::json!({});
-    let input = input();
+    let input = regulator_input();
     let mut g = c.benchmark_group("regulator_step");
 
     let ctx = Context {
