@@ -72,10 +72,12 @@ variants:
       - path: fault_detection.compensate_stuck
         value: false
   - name: no fault management
-    description: "no FDI: every actuator stays available, the allocation keeps commanding the stuck plane"
+    description: "no FDI and no health monitors: every actuator stays available, the allocation keeps commanding the stuck plane"
     vehicle:
       - path: fault_detection.enabled
         value: false
+      - path: sensors.actuator_health
+        value: null
   - name: deliberative avoidance
     description: "seahelm.avoidance.no_go_zones (reactive) and seahelm.avoidance.visibility_graph (deliberative) as the mission has them; the helm accepts the detour"
   - name: no avoidance

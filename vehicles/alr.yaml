@@ -125,6 +125,8 @@ sensors:
     max_depth_m: 0.3
     noise_std_m: 2.5
     latency_s: 0.2
+  actuator_health:                           # the drivers' own fault flags (Sec. 4.5)
+    delay_s: 1.0
 navigation:
   complementary_gain: 0.9
   sensor_timeout_s: 3.0

@@ -131,6 +131,8 @@ sensors:
   actuator_feedback:                         # shaft encoders, plane potentiometers (estimate)
     surface_noise_std_deg: 0.1
     thruster_noise_std_rad_s: 0.2
+  actuator_health:                           # the drivers' own fault flags (Sec. 4.5)
+    delay_s: 1.0
 navigation:
   complementary_gain: 0.9
   sensor_timeout_s: 2.0

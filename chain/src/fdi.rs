@@ -22,6 +22,14 @@
 //! **Isolation.** Latched: ε_i = 0 for the rest of the run, so the TCM (18) and the
 //! allocation are rebuilt over the others.
 //!
+//! **Health reports.** An effector with its own health monitor (`sensors.actuator_health`
+//! of the vehicle file: a thruster driver's fault flag, a fin servo's alarm) that reports
+//! itself failed is isolated on that tick, without a residual: the availability update of
+//! Sec. 4.5 "identified by the actuator's internal health system". A dead actuator at
+//! neutral, which no residual can see until it is commanded away from neutral, is known
+//! as soon as its monitor says so. The residual detection stays for the failures no
+//! monitor reports (a monitor that is itself frozen or silent, a vehicle without one).
+//!
 //! **Classification.** From the last [`WINDOW`] measured positions (1 s at the 10 Hz control
 //! rate): an isolated actuator whose measured positions span at most r̄_i/2 is holding
 //! still, at û_i = the mean of its measured positions since it stopped moving (the noise
@@ -44,6 +52,7 @@
 use super::chain::EffectorSlot;
 pub use seahelm_common::events::Diagnosis;
 use seahelm_common::events::{Event, EventLog};
+use seahelm_common::readings::ActuatorHealth;
 use seahelm_plugin_api::{FlowState, MAX_EFFECTORS};
 pub use seahelm_vehicle::actuator::{ActuatorModel, MODEL_STEP_S};
 use seahelm_vehicle::{Effector, FaultDetectionSpec};
@@ -94,6 +103,8 @@ pub struct Channel {
     pub diagnosis: Diagnosis,
     /// Time of isolation, s (NaN while healthy).
     pub isolated_at_s: f64,
+    /// Isolated on the effector's health monitor's report (not by the residual).
+    pub reported: bool,
     window: [f64; WINDOW],
     window_len: usize,
     window_head: usize,
@@ -112,6 +123,7 @@ impl Channel {
             over_s: 0.0,
             diagnosis: Diagnosis::Healthy,
             isolated_at_s: f64::NAN,
+            reported: false,
             window: [0.0; WINDOW],
             window_len: 0,
             window_head: 0,
@@ -125,32 +137,57 @@ impl Channel {
     }
 
     /// One control tick: `measured` now, after `cmd` was applied for `dt` s (`cmd` NaN on
-    /// the first tick, which only initialises the model at the measurement). Returns true
-    /// when the diagnosis changed class (healthy → isolated, unresponsive → dead, or a stuck
-    /// estimate moving by more than r̄/2).
-    pub fn update(&mut self, t: f64, measured: f64, cmd: f64, debounce_s: f64, dt: f64) -> bool {
+    /// the first tick, which only initialises the model at the measurement), and what the
+    /// effector's health monitor says. A reported failure isolates at once; otherwise the
+    /// residual decides, when `cfg.enabled`. Returns true when the diagnosis changed class
+    /// (healthy → isolated, unresponsive → dead, or a stuck estimate moving by more than
+    /// r̄/2).
+    pub fn update(
+        &mut self,
+        t: f64,
+        measured: f64,
+        cmd: f64,
+        dt: f64,
+        cfg: &FdiConfig,
+        report: ActuatorHealth,
+    ) -> bool {
+        let failed = report == ActuatorHealth::Failed;
         if !measured.is_finite() {
-            return false; // no reading: nothing to compare; timers hold
+            // No position to compare or classify by; timers hold. A reported failure still
+            // isolates: the monitor does not need the feedback.
+            if failed && !self.isolated() {
+                self.isolate(t);
+                self.diagnosis = Diagnosis::Unresponsive;
+                return true;
+            }
+            return false;
         }
         self.window[self.window_head] = measured;
         self.window_head = (self.window_head + 1) % WINDOW;
         self.window_len = (self.window_len + 1).min(WINDOW);
         if !self.isolated() {
-            if !self.reference.is_finite() {
-                self.reference = measured.clamp(self.model.bounds[0], self.model.bounds[1]);
-                return false;
-            }
-            self.reference = self.model.advance(self.reference, cmd, dt);
-            self.residual = measured - self.reference;
-            if self.residual.abs() > self.threshold {
-                self.over_s += dt;
+            if failed {
+                self.isolate(t);
             } else {
-                self.over_s = 0.0;
+                if !cfg.enabled {
+                    return false;
+                }
+                if !self.reference.is_finite() {
+                    self.reference = measured.clamp(self.model.bounds[0], self.model.bounds[1]);
+                    return false;
+                }
+                self.reference = self.model.advance(self.reference, cmd, dt);
+                self.residual = measured - self.reference;
+                if self.residual.abs() > self.threshold {
+                    self.over_s += dt;
+                } else {
+                    self.over_s = 0.0;
+                }
+                if self.over_s < cfg.debounce_s - 1e-9 {
+                    return false;
+                }
+                self.isolated_at_s = t;
             }
-            if self.over_s < debounce_s - 1e-9 {
-                return false;
-            }
-            self.isolated_at_s = t;
         }
         let before = self.diagnosis;
         self.diagnosis = self.classify();
@@ -158,6 +195,12 @@ impl Channel {
             (Diagnosis::Stuck(a), Diagnosis::Stuck(b)) => (a - b).abs() > self.threshold / 2.0,
             (a, b) => std::mem::discriminant(&a) != std::mem::discriminant(&b),
         }
+    }
+
+    /// Isolated at `t` on the health monitor's report.
+    fn isolate(&mut self, t: f64) {
+        self.isolated_at_s = t;
+        self.reported = true;
     }
 
     /// Dead, stuck at the running mean, or unresponsive, from the measured window.
@@ -208,6 +251,8 @@ pub struct FaultReport {
     pub isolated_at_s: f64,
     /// Its force is subtracted from the demand (stuck, with `compensate_stuck`).
     pub compensated: bool,
+    /// How it was found: `health_report` (its own monitor reported it) or `residual`.
+    pub found_by: &'static str,
 }
 
 /// The FDI of one vehicle: one [`Channel`] per actuator.
@@ -242,17 +287,24 @@ impl Fdi {
     }
 
     /// One control tick at mission time `t`, with the measured positions now (after the
-    /// last commands acted for `dt` s). Returns a bit mask of the actuators whose diagnosis
-    /// changed (bit i: effector i); [`Fdi::event`] gives the event.
-    pub fn update(&mut self, t: f64, measured: &[f64; MAX_EFFECTORS], dt: f64) -> u16 {
-        if !self.config.enabled {
-            return 0;
-        }
+    /// last commands acted for `dt` s) and the effectors' health reports. A reported
+    /// failure isolates whether or not the residual detection is enabled. Returns a bit
+    /// mask of the actuators whose diagnosis changed (bit i: effector i); [`Fdi::event`]
+    /// gives the event.
+    pub fn update(
+        &mut self,
+        t: f64,
+        measured: &[f64; MAX_EFFECTORS],
+        reported: &[ActuatorHealth; MAX_EFFECTORS],
+        dt: f64,
+    ) -> u16 {
         let mut changed = 0u16;
-        let debounce = self.config.debounce_s;
-        let inputs = measured.iter().zip(&self.last_commands);
-        for (i, (c, (&m, &cmd))) in self.channels[..self.n].iter_mut().zip(inputs).enumerate() {
-            if c.update(t, m, cmd, debounce, dt) {
+        let cfg = self.config;
+        let inputs = measured.iter().zip(&self.last_commands).zip(reported);
+        for (i, (c, ((&m, &cmd), &report))) in
+            self.channels[..self.n].iter_mut().zip(inputs).enumerate()
+        {
+            if c.update(t, m, cmd, dt, &cfg, report) {
                 changed |= 1 << i;
             }
         }
@@ -298,6 +350,7 @@ impl Fdi {
             residual: c.residual,
             thruster: self.thruster[i],
             compensated: self.config.compensate_stuck,
+            reported: c.reported,
         }
     }
 
@@ -327,6 +380,11 @@ impl Fdi {
                     unit: if self.thruster[i] { "rad_s" } else { "deg" },
                     isolated_at_s: c.isolated_at_s,
                     compensated: value.is_some() && self.config.compensate_stuck,
+                    found_by: if c.reported {
+                        "health_report"
+                    } else {
+                        "residual"
+                    },
                 }
             })
             .collect()

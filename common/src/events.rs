@@ -246,6 +246,8 @@ pub enum Event {
     /// u_measured − u_ref and a stuck input is in `diagnosis`, both in the effector's input
     /// unit: rad/s for a `thruster`, rad otherwise (printed in degrees). `compensated`: a
     /// stuck actuator's force is subtracted from the demand (`compensate_stuck`).
+    /// `reported`: the effector's own health monitor reported the failure (else the
+    /// residual of the fault detection found it).
     ActuatorFault {
         effector: usize,
         isolated_at_s: f64,
@@ -253,6 +255,7 @@ pub enum Event {
         residual: f64,
         thruster: bool,
         compensated: bool,
+        reported: bool,
     },
     // ---- the end of a flight
     /// `emergency_surfaced`: at the surface `after_s`, s, after the emergency.
@@ -524,16 +527,25 @@ impl fmt::Display for Detail<'_> {
                 residual,
                 thruster,
                 compensated,
+                reported,
             } => {
                 let shown = |u: f64| if thruster { u } else { u.to_degrees() };
                 let unit = if thruster { "rad/s" } else { "deg" };
+                let by = if reported {
+                    " on its health monitor's report"
+                } else {
+                    ""
+                };
                 write!(
                     f,
-                    "{} (effector {effector}) isolated at {isolated_at_s:.1} s: ",
+                    "{} (effector {effector}) isolated at {isolated_at_s:.1} s{by}: ",
                     n.effector_name(effector)
                 )?;
                 match diagnosis {
                     Diagnosis::Healthy => f.write_str("healthy"),
+                    Diagnosis::Unresponsive if reported => {
+                        f.write_str("failed, still moving (classified once it holds still)")
+                    }
                     Diagnosis::Unresponsive => write!(
                         f,
                         "unresponsive: not following its command (residual {:.1} {unit}), \
@@ -785,6 +797,7 @@ mod tests {
                 residual: 0.0,
                 thruster: true,
                 compensated: false,
+                reported: false,
             },
             Event::EmergencySurfaced { after_s: 1.0 },
             Event::EmergencyNotSurfaced {
@@ -939,7 +952,8 @@ mod tests {
                 diagnosis: Diagnosis::Stuck(0.2),
                 residual: 0.3,
                 thruster: false,
-                compensated: true
+                compensated: true,
+                reported: false
             }),
             "plane (effector 1) isolated at 61.3 s: stuck at +11.5 deg; its force is \
              subtracted from the demand"
@@ -951,10 +965,37 @@ mod tests {
                 diagnosis: Diagnosis::Unresponsive,
                 residual: -40.04,
                 thruster: true,
-                compensated: true
+                compensated: true,
+                reported: false
             }),
             "propeller (effector 0) isolated at 3.0 s: unresponsive: not following its \
              command (residual -40.0 rad/s), still moving"
+        );
+        assert_eq!(
+            d(Event::ActuatorFault {
+                effector: 1,
+                isolated_at_s: 602.0,
+                diagnosis: Diagnosis::Unresponsive,
+                residual: 0.0,
+                thruster: false,
+                compensated: true,
+                reported: true
+            }),
+            "plane (effector 1) isolated at 602.0 s on its health monitor's report: failed, \
+             still moving (classified once it holds still)"
+        );
+        assert_eq!(
+            d(Event::ActuatorFault {
+                effector: 1,
+                isolated_at_s: 602.0,
+                diagnosis: Diagnosis::Dead,
+                residual: 0.0,
+                thruster: false,
+                compensated: true,
+                reported: true
+            }),
+            "plane (effector 1) isolated at 602.0 s on its health monitor's report: dead: \
+             holding still at its neutral input, no force"
         );
         assert_eq!(
             d(Event::EmergencyNotSurfaced {

@@ -63,6 +63,19 @@ pub struct PositionFix {
     pub depth_m: f64,
 }
 
+/// What an effector's own health monitor (a thruster driver's fault flag, a fin servo's
+/// position-loop alarm) says about it on one read: the availability report of Sec. 4.5.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
+pub enum ActuatorHealth {
+    /// No report: the effector has no health monitor, or its report was lost.
+    #[default]
+    Unreported,
+    /// The monitor reports the effector working.
+    Ok,
+    /// The monitor reports the effector failed.
+    Failed,
+}
+
 /// Everything the sensors produced on one call of one read of the vehicle's sensors.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct SensorReadings {
@@ -77,6 +90,10 @@ pub struct SensorReadings {
     /// with the noise of `sensors.actuator_feedback`: the propeller speed that the
     /// navigation's steady-state model uses, and what the actuator fault detection checks.
     pub actuator_positions: [f64; MAX_EFFECTORS],
+    /// The effectors' own health reports, by effector index (`sensors.actuator_health` of
+    /// the vehicle file): a reported failure takes the effector out of the allocation at
+    /// once, without waiting for the fault detection to see it in the positions.
+    pub actuator_health: [ActuatorHealth; MAX_EFFECTORS],
     /// The leak detector reports water in the hull.
     pub leak: bool,
 }
@@ -91,6 +108,7 @@ impl SensorReadings {
         gps: None,
         usbl: None,
         actuator_positions: [0.0; MAX_EFFECTORS],
+        actuator_health: [ActuatorHealth::Unreported; MAX_EFFECTORS],
         leak: false,
     };
 }

@@ -385,11 +385,15 @@ impl Flight {
         if readings.gps.is_some() {
             self.last_fix_t = t;
         }
-        // Fault detection on the measured actuator positions against the commands sent
-        // last period (gnc/fdi.rs); its availability ε_i feeds the helm and the chain.
-        let changed = self
-            .fdi
-            .update(t, &readings.actuator_positions, CONTROL_PERIOD_S);
+        // Fault detection on the effectors' health reports and on the measured actuator
+        // positions against the commands sent last period (chain/src/fdi.rs); its
+        // availability ε_i feeds the helm and the chain.
+        let changed = self.fdi.update(
+            t,
+            &readings.actuator_positions,
+            &readings.actuator_health,
+            CONTROL_PERIOD_S,
+        );
         for i in (0..MAX_EFFECTORS).filter(|i| changed & (1 << i) != 0) {
             on_event(self.fdi.event(i).at(t));
         }

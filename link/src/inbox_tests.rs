@@ -92,6 +92,7 @@ fn readings_at(t: f64, v: [f64; 6], lock: bool, valid: bool) -> SensorReadings {
         }),
         usbl: None,
         actuator_positions,
+        actuator_health: SensorReadings::EMPTY.actuator_health,
         leak: v[0] > 0.5,
     }
 }

@@ -460,6 +460,7 @@ pub fn as_received(r: &SensorReadings, epoch: &Epoch) -> SensorReadings {
         gps: r.gps.as_ref().and_then(fix),
         usbl: r.usbl.as_ref().and_then(fix),
         actuator_positions: r.actuator_positions,
+        actuator_health: r.actuator_health,
         leak: r.leak,
     }
 }

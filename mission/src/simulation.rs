@@ -173,6 +173,8 @@ pub enum SensorName {
     Ahrs,
     /// Inertial navigation system.
     Ins,
+    /// The effectors' health monitors (the vehicle file's `sensors.actuator_health`).
+    ActuatorHealth,
 }
 
 #[derive(Debug, Clone, Deserialize, JsonSchema)]

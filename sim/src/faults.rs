@@ -29,9 +29,13 @@ pub enum SensorId {
     Ins,
     Gps,
     Usbl,
+    /// The effectors' health monitors (`sensors.actuator_health`), all of them at once:
+    /// frozen, they keep their last report; dropped out or NaN, they report nothing.
+    ActuatorHealth,
 }
 
 impl SensorId {
+    /// The navigation sensors, each with its own noise stream.
     pub const ALL: [SensorId; 6] = [
         SensorId::Depth,
         SensorId::Ahrs,

@@ -34,6 +34,7 @@ use actuators::{ActuatorFault, Actuators};
 use dynamics::{Inputs, Plant, State, Vec6};
 use nalgebra::Vector3;
 use seahelm_common::geodesy::TangentPlane;
+use seahelm_common::readings::ActuatorHealth;
 use seahelm_plugin_api::MAX_EFFECTORS;
 use seahelm_vehicle::Vehicle;
 use sensors::{SensorFault, SensorFaultKind, SensorModels, Snapshot};
@@ -87,6 +88,12 @@ pub struct Simulator {
     /// Actuator position feedback: its own random stream and 1σ per effector (rad, rad/s).
     feedback_rng: rng::Rng,
     feedback_std: [f64; MAX_EFFECTORS],
+    /// The health monitors' report delay, s (`None`: the vehicle has none).
+    health_delay_s: Option<f64>,
+    /// When each effector died or jammed, s (∞: never).
+    failed_at_s: [f64; MAX_EFFECTORS],
+    /// The monitors' last reports, which a frozen monitor repeats.
+    last_health: [ActuatorHealth; MAX_EFFECTORS],
     /// When the leak detector gets wet (a `leak` fault), s.
     leak_at_s: f64,
 }
@@ -137,7 +144,15 @@ impl Simulator {
                     SensorId::Ins => s.ins.is_some(),
                     SensorId::Gps => s.gps.is_some(),
                     SensorId::Usbl => s.usbl.is_some(),
+                    SensorId::ActuatorHealth => s.actuator_health.is_some(),
                 };
+                if !fitted && id == SensorId::ActuatorHealth {
+                    return Err(err(format!(
+                        "{} has no actuator health monitors (`sensors.actuator_health` of its \
+                         vehicle file)",
+                        vehicle.spec.name
+                    )));
+                }
                 if !fitted {
                     return Err(err(format!("{} has no {id:?} sensor", vehicle.spec.name)));
                 }
@@ -194,6 +209,13 @@ impl Simulator {
                     sensor_faults.push(sensor(*id, SensorFaultKind::Dropout)?)
                 }
                 FaultKind::SensorJump { sensor: id, offset } => {
+                    if *id == SensorId::ActuatorHealth {
+                        return Err(err(
+                            "a jump does not apply to the actuator health monitors: they \
+                             report a flag (use frozen, nan or dropout)"
+                                .into(),
+                        ));
+                    }
                     if offset.iter().any(|x| !x.is_finite()) {
                         return Err(err("offset must be finite".into()));
                     }
@@ -239,6 +261,14 @@ impl Simulator {
             wrench: Vec6::zeros(),
             // stream after the six navigation sensors' (0x5E50 + index)
             feedback_rng: rng::Rng::new(seed, 0x5E50 + SensorId::ALL.len() as u64),
+            health_delay_s: vehicle
+                .spec
+                .sensors
+                .actuator_health
+                .as_ref()
+                .map(|h| h.delay_s),
+            failed_at_s: [f64::INFINITY; MAX_EFFECTORS],
+            last_health: [ActuatorHealth::Unreported; MAX_EFFECTORS],
             feedback_std,
             leak_at_s,
         };
@@ -351,10 +381,14 @@ impl Simulator {
                 break;
             }
             match action {
-                Action::Dead(i) => self.actuators.a[*i].fault = ActuatorFault::Dead,
+                Action::Dead(i) => {
+                    self.actuators.a[*i].fault = ActuatorFault::Dead;
+                    self.failed_at_s[*i] = self.failed_at_s[*i].min(*at);
+                }
                 Action::Stuck(i, v) => {
                     let a = &mut self.actuators.a[*i];
                     a.fault = ActuatorFault::Stuck(v.unwrap_or(a.position));
+                    self.failed_at_s[*i] = self.failed_at_s[*i].min(*at);
                 }
                 Action::Reduced(i, f) => self.actuators.a[*i].effectiveness = *f,
                 // taken, not cloned: a profile's Vec moves without allocating
@@ -428,8 +462,49 @@ impl Simulator {
             out.actuator_positions[i] =
                 self.actuators.a[i].position + self.feedback_rng.gauss(self.feedback_std[i]);
         }
+        self.health_reports(t, &mut out.actuator_health);
         out.leak = t >= self.leak_at_s;
         out
+    }
+
+    /// The health monitors' reports at `t`: failed from `delay_s` after an effector died
+    /// or jammed, working otherwise (a loss of effectiveness is not seen); under a fault of
+    /// the monitors, their last report (frozen) or none (NaN, dropout).
+    fn health_reports(&mut self, t: f64, out: &mut [ActuatorHealth; MAX_EFFECTORS]) {
+        let Some(delay) = self.health_delay_s else {
+            return;
+        };
+        let (mut frozen, mut silent) = (false, false);
+        for f in self
+            .sensor_faults
+            .iter()
+            .filter(|f| f.sensor == SensorId::ActuatorHealth && t >= f.from_s && t < f.until_s)
+        {
+            match f.kind {
+                SensorFaultKind::Frozen => frozen = true,
+                SensorFaultKind::Nan | SensorFaultKind::Dropout => silent = true,
+                SensorFaultKind::Jump(_) => {} // refused when the fault is set up
+            }
+        }
+        let n = self.actuators.n;
+        let reports = out[..n]
+            .iter_mut()
+            .zip(&mut self.last_health[..n])
+            .zip(&self.failed_at_s[..n]);
+        for ((out, last), &failed_at) in reports {
+            if !frozen {
+                *last = if t >= failed_at + delay - 1e-9 {
+                    ActuatorHealth::Failed
+                } else {
+                    ActuatorHealth::Ok
+                };
+            }
+            *out = if silent {
+                ActuatorHealth::Unreported
+            } else {
+                *last
+            };
+        }
     }
 
     /// The true state.

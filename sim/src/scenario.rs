@@ -93,6 +93,7 @@ fn sensor(s: SensorName) -> SensorId {
         SensorName::Gps => SensorId::Gps,
         SensorName::Ahrs => SensorId::Ahrs,
         SensorName::Ins => SensorId::Ins,
+        SensorName::ActuatorHealth => SensorId::ActuatorHealth,
     }
 }
 

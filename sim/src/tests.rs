@@ -637,6 +637,142 @@ fn faults_naming_unknown_effectors_or_sensors_are_rejected() {
 }
 
 #[test]
+fn health_monitors_report_dead_and_jammed_effectors_after_their_delay_and_have_faults() {
+    // ALR's monitors report 1 s after a failure (vehicles/alr.yaml). The propeller dies and
+    // the rudder jams at 1 s; the sternplanes lose half their force, which no monitor sees.
+    let v = vehicle("alr.yaml");
+    assert_eq!(
+        v.spec.sensors.actuator_health.as_ref().unwrap().delay_s,
+        1.0
+    );
+    let fault = |at_s: f64, duration_s: Option<f64>, kind| Fault {
+        at_s,
+        duration_s,
+        kind,
+    };
+    let failures = || {
+        vec![
+            fault(
+                1.0,
+                None,
+                FaultKind::ActuatorDead {
+                    effector: "propeller".into(),
+                },
+            ),
+            fault(
+                1.0,
+                None,
+                FaultKind::ActuatorStuck {
+                    effector: "rudder".into(),
+                    value_deg: None,
+                    value_rad_s: None,
+                },
+            ),
+            fault(
+                1.0,
+                None,
+                FaultKind::ActuatorReduced {
+                    effector: "sternplanes".into(),
+                    factor: 0.5,
+                },
+            ),
+        ]
+    };
+    use ActuatorHealth::{Failed, Ok as Working, Unreported};
+    let reports = |faults: Vec<Fault>, times: &[f64]| -> Vec<[ActuatorHealth; 3]> {
+        let mut s = Simulator::new(&v, Environment::still_water(), faults, 1).unwrap();
+        let mut out = Vec::new();
+        for &t in times {
+            while s.time() < t - 1e-9 {
+                s.step(&[20.0, 0.0, 0.0], 0.01);
+            }
+            let r = s.sensors(s.time()).actuator_health;
+            out.push([r[0], r[1], r[2]]);
+        }
+        out
+    };
+    let times = [0.5, 1.5, 2.0, 3.0, 5.0];
+    assert_eq!(
+        reports(failures(), &times),
+        [
+            [Working; 3],
+            [Working; 3],
+            [Failed, Failed, Working],
+            [Failed, Failed, Working],
+            [Failed, Failed, Working],
+        ]
+    );
+    // Frozen from 1.5 s to 4 s: the report of 1.5 s (all working) until the fault ends.
+    let mut faults = failures();
+    faults.push(fault(
+        1.5,
+        Some(2.5),
+        FaultKind::SensorFrozen {
+            sensor: SensorId::ActuatorHealth,
+        },
+    ));
+    assert_eq!(
+        reports(faults, &times)[1..],
+        [
+            [Working; 3],
+            [Working; 3],
+            [Working; 3],
+            [Failed, Failed, Working],
+        ]
+    );
+    // Dropped out from 2.5 s on: nothing reported.
+    let mut faults = failures();
+    faults.push(fault(
+        2.5,
+        None,
+        FaultKind::SensorDropout {
+            sensor: SensorId::ActuatorHealth,
+        },
+    ));
+    assert_eq!(
+        reports(faults, &times)[3..],
+        [[Unreported; 3], [Unreported; 3]]
+    );
+    // A jump means nothing for a flag; a vehicle without monitors has none to fault.
+    let jump = vec![fault(
+        1.0,
+        None,
+        FaultKind::SensorJump {
+            sensor: SensorId::ActuatorHealth,
+            offset: [1.0, 0.0, 0.0],
+        },
+    )];
+    let e = Simulator::new(&v, Environment::still_water(), jump, 1)
+        .err()
+        .unwrap()
+        .to_string();
+    assert!(
+        e.contains("a jump does not apply to the actuator health monitors"),
+        "{e}"
+    );
+    let remus = vehicle("remus100.yaml");
+    let nan = vec![fault(
+        1.0,
+        None,
+        FaultKind::SensorNan {
+            sensor: SensorId::ActuatorHealth,
+        },
+    )];
+    let e = Simulator::new(&remus, Environment::still_water(), nan, 1)
+        .err()
+        .unwrap()
+        .to_string();
+    assert!(e.contains("has no actuator health monitors"), "{e}");
+    // Without monitors every report is "unreported".
+    let mut s = Simulator::new(&remus, Environment::still_water(), vec![], 1).unwrap();
+    assert!(s
+        .sensors(0.0)
+        .actuator_health
+        .iter()
+        .all(|h| *h == Unreported));
+}
+
+#[test]
 fn faults_parse_from_yaml() {
     let yaml = "- at_s: 600\n  kind: { actuator_dead: { effector: rudder } }\n- at_s: 700\n  duration_s: 60\n  kind: { sensor_jump: { sensor: gps, offset: [50, 0, 0] } }\n";
     let f: Vec<Fault> = serde_saphyr::from_str(yaml).unwrap();

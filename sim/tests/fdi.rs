@@ -3,6 +3,7 @@
 
 use seahelm_chain::fdi::*;
 use seahelm_common::events::Event;
+use seahelm_common::readings::ActuatorHealth;
 use seahelm_common::rng::Rng;
 use seahelm_plugin_api::MAX_EFFECTORS;
 use seahelm_sim::actuators::{Actuator, ActuatorFault};
@@ -10,6 +11,16 @@ use seahelm_vehicle::{ActuatorModel, Effector, Vehicle};
 use std::path::Path;
 
 const DT: f64 = 0.1;
+const UNREPORTED: ActuatorHealth = ActuatorHealth::Unreported;
+const NO_REPORTS: [ActuatorHealth; MAX_EFFECTORS] = [UNREPORTED; MAX_EFFECTORS];
+
+/// The detector with a 1 s debounce.
+fn one_second() -> FdiConfig {
+    FdiConfig {
+        debounce_s: 1.0,
+        ..FdiConfig::default()
+    }
+}
 
 fn autosub5() -> Vehicle {
     let p = Path::new(env!("CARGO_MANIFEST_DIR")).join("../vehicles/autosub5.yaml");
@@ -68,11 +79,11 @@ fn a_stuck_plane_is_isolated_after_the_worked_detection_time() {
     // 2/15 s, so the first tick with |r| > r̄ is t = 0.2 s (model at 3.0°); the debounce of
     // 1 s counts that tick and nine more: isolation at t = 1.1 s, not before.
     let (_, mut c) = plane();
-    c.update(0.0, 0.0, f64::NAN, 1.0, DT);
+    c.update(0.0, 0.0, f64::NAN, DT, &one_second(), UNREPORTED);
     let mut isolated_at = None;
     for k in 1..=30 {
         let t = k as f64 * DT;
-        let changed = c.update(t, 0.0, 10f64.to_radians(), 1.0, DT);
+        let changed = c.update(t, 0.0, 10f64.to_radians(), DT, &one_second(), UNREPORTED);
         if changed && isolated_at.is_none() {
             isolated_at = Some(t);
         }
@@ -101,7 +112,15 @@ fn a_plane_stuck_at_10_deg_under_noise_is_stuck_at_10_deg() {
         if k == 600 {
             a.fault = ActuatorFault::Stuck(10f64.to_radians());
         }
-        if c.update(t, a.position + rng.gauss(sigma), cmd_prev, 1.0, DT) && first.is_none() {
+        if c.update(
+            t,
+            a.position + rng.gauss(sigma),
+            cmd_prev,
+            DT,
+            &one_second(),
+            UNREPORTED,
+        ) && first.is_none()
+        {
             first = Some((t, c.diagnosis));
         }
         plant_period(&mut a, cmd);
@@ -137,7 +156,14 @@ fn no_false_alarm_under_noise_rate_limiting_and_saturation() {
         let mut worst: f64 = 0.0;
         for k in 0..36_000 {
             let t = k as f64 * DT;
-            assert!(!c.update(t, a.position + rng.gauss(sigma), cmd_prev, 1.0, DT));
+            assert!(!c.update(
+                t,
+                a.position + rng.gauss(sigma),
+                cmd_prev,
+                DT,
+                &one_second(),
+                UNREPORTED
+            ));
             worst = worst.max(c.residual.abs());
             // period 7.3 s square wave to 1.5× the bounds, plus a slow sine inside them
             let amp = if (k / 73) % 2 == 0 { 1.5 } else { -1.5 };
@@ -162,11 +188,11 @@ fn no_false_alarm_under_noise_rate_limiting_and_saturation() {
 #[test]
 fn a_single_spike_over_the_threshold_does_not_isolate() {
     let (_, mut c) = plane();
-    c.update(0.0, 0.0, f64::NAN, 1.0, DT);
+    c.update(0.0, 0.0, f64::NAN, DT, &one_second(), UNREPORTED);
     for k in 1..100 {
         // every 5th sample 3° off (> r̄ = 2°): the debounce never completes
         let m = if k % 5 == 0 { 3f64.to_radians() } else { 0.0 };
-        assert!(!c.update(k as f64 * DT, m, 0.0, 1.0, DT));
+        assert!(!c.update(k as f64 * DT, m, 0.0, DT, &one_second(), UNREPORTED));
     }
     assert!(!c.isolated());
 }
@@ -188,7 +214,7 @@ fn a_dead_propeller_is_unresponsive_while_spinning_down_then_dead() {
         if k == 100 {
             a.fault = ActuatorFault::Dead;
         }
-        if c.update(t, a.position, cmd_prev, 1.0, DT) {
+        if c.update(t, a.position, cmd_prev, DT, &one_second(), UNREPORTED) {
             seen.push((t, c.diagnosis));
         }
         plant_period(&mut a, 30.0);
@@ -209,7 +235,14 @@ fn reduced_effectiveness_moves_normally_and_is_not_isolated() {
     a.effectiveness = 0.3;
     let mut cmd_prev = f64::NAN;
     for k in 0..600 {
-        assert!(!c.update(k as f64 * DT, a.position, cmd_prev, 1.0, DT));
+        assert!(!c.update(
+            k as f64 * DT,
+            a.position,
+            cmd_prev,
+            DT,
+            &one_second(),
+            UNREPORTED
+        ));
         let cmd = 0.2 * (k as f64 * 0.05).sin();
         plant_period(&mut a, cmd);
         cmd_prev = cmd;
@@ -222,12 +255,12 @@ fn the_vehicle_level_switches() {
     let stuck_at = |cfg: FdiConfig| {
         let mut f = Fdi::new(&v.effectors, cfg);
         let mut m = [0.0; MAX_EFFECTORS];
-        f.update(0.0, &m, DT);
+        f.update(0.0, &m, &NO_REPORTS, DT);
         f.commanded(&[0.0; MAX_EFFECTORS]);
         m[2] = 10f64.to_radians();
         let mut changed = 0;
         for k in 1..=20 {
-            changed |= f.update(k as f64 * DT, &m, DT);
+            changed |= f.update(k as f64 * DT, &m, &NO_REPORTS, DT);
         }
         (f, changed)
     };
@@ -277,4 +310,56 @@ fn the_vehicle_level_switches() {
     assert_eq!(changed, 0);
     assert_eq!(&off.available()[..6], &[true; 6]);
     assert!(off.report().is_empty());
+}
+
+#[test]
+fn a_reported_failure_isolates_on_its_tick_even_with_the_residual_detection_off() {
+    let v = autosub5();
+    let off = FdiConfig {
+        enabled: false,
+        ..FdiConfig::default()
+    };
+    let mut f = Fdi::new(&v.effectors, off);
+    let m = [0.0; MAX_EFFECTORS]; // every plane at neutral, as commanded
+    f.commanded(&[0.0; MAX_EFFECTORS]);
+    let mut reports = [ActuatorHealth::Ok; MAX_EFFECTORS];
+    for k in 0..20 {
+        assert_eq!(f.update(k as f64 * DT, &m, &reports, DT), 0, "tick {k}");
+    }
+    // Plane 3 reported failed at 2.0 s: out of the allocation on that tick, dead (still at
+    // neutral) once the 1 s window of positions is full, which it already is.
+    reports[3] = ActuatorHealth::Failed;
+    assert_eq!(f.update(2.0, &m, &reports, DT), 1 << 3);
+    assert!(!f.available()[3] && f.available()[2]);
+    match f.event(3) {
+        Event::ActuatorFault {
+            effector: 3,
+            isolated_at_s,
+            diagnosis: Diagnosis::Dead,
+            reported: true,
+            ..
+        } => assert_eq!(isolated_at_s, 2.0),
+        e => panic!("{e:?}"),
+    }
+    assert_eq!(f.report()[0].found_by, "health_report");
+    // Latched: a later "working" report does not bring it back.
+    reports[3] = ActuatorHealth::Ok;
+    assert_eq!(f.update(2.1, &m, &reports, DT), 0);
+    assert!(!f.available()[3]);
+    // With no position reading the report alone isolates, as unresponsive until positions
+    // come back to classify by.
+    let mut g = Fdi::new(&v.effectors, off);
+    let mut failed = [ActuatorHealth::Unreported; MAX_EFFECTORS];
+    failed[0] = ActuatorHealth::Failed;
+    let mut nan = [0.0; MAX_EFFECTORS];
+    nan[0] = f64::NAN;
+    assert_eq!(g.update(0.0, &nan, &failed, DT), 1);
+    assert!(matches!(
+        g.event(0),
+        Event::ActuatorFault {
+            diagnosis: Diagnosis::Unresponsive,
+            reported: true,
+            ..
+        }
+    ));
 }

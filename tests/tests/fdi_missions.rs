@@ -202,3 +202,77 @@ fn as5_plane_stuck_at_10_deg_is_isolated_compensated_and_flies_like_the_healthy_
     );
     assert!(uncompensated.rms() > 2.0 * stuck.rms(), "{figures}");
 }
+
+/// The summary of `seahelm run MISSION [--vehicle V]`.
+fn summary_of(mission: &str, vehicle: Option<&Path>) -> Value {
+    let out = tempfile::tempdir().expect("temp dir");
+    let path = common::root().join(mission);
+    let (p, o) = (path.display().to_string(), out.path().display().to_string());
+    let mut args = vec!["run", p.as_str(), "--out", o.as_str()];
+    let v = vehicle.map(|v| v.display().to_string());
+    if let Some(v) = &v {
+        args.extend(["--vehicle", v.as_str()]);
+    }
+    let run = common::seahelm(&args);
+    let text = std::fs::read_to_string(out.path().join("summary.json"))
+        .unwrap_or_else(|e| panic!("{mission}: no summary ({e}): {}", common::stderr(&run)));
+    serde_json::from_str(&text).expect("summary.json is JSON")
+}
+
+/// (effector, classification, isolated_at_s, found_by) of each isolated actuator.
+fn isolations(summary: &Value) -> Vec<(String, String, f64, String)> {
+    summary["actuator_faults"]
+        .as_array()
+        .expect("actuator_faults")
+        .iter()
+        .map(|f| {
+            (
+                f["effector"].as_str().unwrap_or("").to_string(),
+                f["classification"].as_str().unwrap_or("").to_string(),
+                f["isolated_at_s"].as_f64().unwrap_or(f64::NAN),
+                f["found_by"].as_str().unwrap_or("").to_string(),
+            )
+        })
+        .collect()
+}
+
+#[test]
+fn two_planes_dead_at_neutral_are_known_from_their_health_reports_within_ten_seconds() {
+    // Both lower planes die at 600 s on a straight leg, at about neutral. Their drivers
+    // report them 1 s later (vehicles/autosub5.yaml, `sensors.actuator_health`); the
+    // allocation drops them on that tick and the mission completes.
+    let mission = "missions/faults/as5-two-planes-dead.yaml";
+    let reported = summary_of(mission, None);
+    assert_eq!(reported["outcome"], "completed", "{reported}");
+    let found = isolations(&reported);
+    assert_eq!(found.len(), 2, "{found:?}");
+    for (want, (name, class, at, by)) in ["plane_a_45", "plane_a_135"].iter().zip(&found) {
+        assert_eq!(name, want, "{found:?}");
+        assert_eq!(class, "dead", "{found:?}");
+        assert_eq!(by, "health_report", "{found:?}");
+        assert!((600.0..=610.0).contains(at), "{name} isolated at {at} s");
+    }
+
+    // The same vehicle without health monitors: only the residual can find them, and it
+    // needs them commanded away from neutral, which the first turn does, long after.
+    let dir = tempfile::tempdir().expect("temp dir");
+    let text = std::fs::read_to_string(common::root().join("vehicles/autosub5.yaml"))
+        .expect("vehicles/autosub5.yaml");
+    let start = text
+        .find("  actuator_health:")
+        .expect("autosub5 has health monitors");
+    let end = start
+        + text[start..]
+            .find("\nnavigation:")
+            .expect("navigation follows");
+    let silent = format!("{}{}", &text[..start], &text[end + 1..]);
+    let vehicle = dir.path().join("autosub5-no-monitors.yaml");
+    std::fs::write(&vehicle, silent).expect("write the vehicle");
+    let unreported = summary_of(mission, Some(&vehicle));
+    let found = isolations(&unreported);
+    assert_eq!(found.len(), 2, "{found:?}");
+    for (name, _, at, by) in &found {
+        assert_eq!(by, "residual", "{found:?}");
+        assert!(*at > 900.0, "{name} isolated at {at} s without a report");
+    }
+}

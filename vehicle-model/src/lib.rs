@@ -504,6 +504,13 @@ impl Vehicle {
                 ("thruster_noise_std_rad_s", fb.thruster_noise_std_rad_s),
             ],
         )?;
+        if let Some(h) = &s.actuator_health {
+            sensors(
+                "ActuatorHealthSpec",
+                "actuator_health",
+                &[("delay_s", h.delay_s)],
+            )?;
+        }
         let fd = &spec.fault_detection;
         within(
             "FaultDetectionSpec",

@@ -299,6 +299,26 @@ pub struct SensorSuite {
     /// fault detection compares with its reference model. Omitted: the defaults below.
     #[serde(default)]
     pub actuator_feedback: ActuatorFeedbackSpec,
+    /// The effectors' own health monitors (thruster drivers' fault flags, fin servos'
+    /// alarms), reporting each effector working or failed every control tick. Omitted: the
+    /// vehicle has none, and only the fault detection's residual finds a failed actuator.
+    #[serde(default)]
+    pub actuator_health: Option<ActuatorHealthSpec>,
+}
+
+/// A health monitor on every effector: it reports an effector failed `delay_s` after the
+/// effector dies or jams (a driver's overcurrent or a servo's position-loop alarm). It does
+/// not see a loss of effectiveness (a fouled propeller or a damaged fin moves normally).
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize, JsonSchema)]
+#[serde(deny_unknown_fields)]
+pub struct ActuatorHealthSpec {
+    /// From the failure to the monitor's report, s.
+    #[serde(default = "default_health_delay")]
+    pub delay_s: f64,
+}
+
+fn default_health_delay() -> f64 {
+    1.0
 }
 
 /// Measured actuator positions, one reading per actuator every control tick, with seeded
