@@ -215,6 +215,12 @@ impl Inbox {
                 self.readings.actuator_positions =
                     readings::effector_values(&m, &self.effectors).map_err(bad)?;
             }
+            Topic::EffectorHealth => {
+                let m: msg::DiagnosticArray = decode(payload)?;
+                stamp_ok(e.mission_time(m.header.stamp))?;
+                self.readings.actuator_health =
+                    readings::effector_health(&m, &self.effectors).map_err(bad)?;
+            }
             Topic::Leak => {
                 let m: msg::Bool = decode(payload)?;
                 self.readings.leak = m.data;
@@ -234,8 +240,8 @@ impl Inbox {
     }
 
     /// The readings of the tick at `t_s`: each sensor's newest reading since the previous
-    /// tick, `None` for a sensor that said nothing; the actuator positions and the leak
-    /// detector as last reported.
+    /// tick, `None` for a sensor that said nothing; the actuator positions, their health
+    /// reports and the leak detector as last reported.
     pub fn take_readings(&mut self, t_s: f64) -> SensorReadings {
         let r = SensorReadings {
             time_s: t_s,
@@ -243,6 +249,7 @@ impl Inbox {
         };
         self.readings = SensorReadings {
             actuator_positions: r.actuator_positions,
+            actuator_health: r.actuator_health,
             leak: r.leak,
             ..SensorReadings::EMPTY
         };
@@ -300,7 +307,8 @@ impl Inbox {
 
 /// The messages a vehicle publishes for one tick, in publication order, each as its topic and
 /// CDR payload: every reading in `r` (the DVL's twist before its range, the INS's odometry
-/// before its fix), the measured actuator positions, the leak detector, then the truth if
+/// before its fix), the measured actuator positions, their health reports (when the vehicle
+/// has monitors), the leak detector, then the truth if
 /// given; the clock is the caller's, last.
 pub fn outbox(
     r: &SensorReadings,
@@ -346,6 +354,9 @@ pub fn outbox(
     }
     if let Ok(m) = readings::joint_state(effectors, &r.actuator_positions, r.time_s, epoch) {
         put(Topic::EffectorState, &|b| msg::encode(&m, b));
+    }
+    if let Ok(Some(m)) = readings::health_message(effectors, &r.actuator_health, r.time_s, epoch) {
+        put(Topic::EffectorHealth, &|b| msg::encode(&m, b));
     }
     put(Topic::Leak, &|b| {
         msg::encode(&readings::leak_message(r.leak), b)

@@ -2,7 +2,9 @@ use super::*;
 use crate::readings::{as_received, Actuation};
 use crate::rmw::ATTACHMENT_LEN;
 use proptest::prelude::*;
-use seahelm_common::readings::{AhrsReading, DepthReading, DvlReading, InsReading, PositionFix};
+use seahelm_common::readings::{
+    ActuatorHealth, AhrsReading, DepthReading, DvlReading, InsReading, PositionFix,
+};
 
 const EPOCH: Epoch = Epoch { zero_ns: 0 };
 
@@ -53,6 +55,15 @@ fn readings_at(t: f64, v: [f64; 6], lock: bool, valid: bool) -> SensorReadings {
     let mut actuator_positions = [0.0; readings::MAX_EFFECTORS];
     actuator_positions[0] = v[0] * 30.0;
     actuator_positions[1] = v[1] * 0.3;
+    // Every combination of reports, none at all (a vehicle without monitors) included.
+    let report = |x: f64| match (x * 4.0).floor() as i32 {
+        -4 | -3 => ActuatorHealth::Unreported,
+        -2 | -1 => ActuatorHealth::Ok,
+        _ => ActuatorHealth::Failed,
+    };
+    let mut actuator_health = SensorReadings::EMPTY.actuator_health;
+    actuator_health[0] = report(v[3]);
+    actuator_health[1] = report(v[4]);
     SensorReadings {
         time_s: t,
         depth: Some(DepthReading {
@@ -92,7 +103,7 @@ fn readings_at(t: f64, v: [f64; 6], lock: bool, valid: bool) -> SensorReadings {
         }),
         usbl: None,
         actuator_positions,
-        actuator_health: SensorReadings::EMPTY.actuator_health,
+        actuator_health,
         leak: v[0] > 0.5,
     }
 }
@@ -131,8 +142,10 @@ fn a_sensor_that_said_nothing_is_none_at_the_next_tick() {
     assert!(inbox.take_readings(1.0).depth.is_some());
     let next = inbox.take_readings(1.1);
     assert!(next.depth.is_none() && next.ahrs.is_none() && next.dvl.is_none());
-    // The actuator positions and the leak detector hold their last report.
+    // The actuator positions, their health and the leak detector hold their last report.
     assert_eq!(next.actuator_positions[0], 3.0);
+    assert_eq!(next.actuator_health[..2], r.actuator_health[..2]);
+    assert_ne!(r.actuator_health[0], ActuatorHealth::Unreported);
 }
 
 #[test]

@@ -3,7 +3,8 @@
 //! [`crate::frames`] converts them to Seahelm's.
 //!
 //! Decoding is bounded: a frame id or an effector name is at most [`MAX_NAME`] bytes, a
-//! `JointState` names at most [`MAX_JOINTS`] effectors, and anything else is a
+//! `JointState` names at most [`MAX_JOINTS`] effectors (a `DiagnosticArray` carries at most
+//! [`MAX_STATUSES`] statuses, its texts at most [`MAX_TEXT`] bytes), and anything else is a
 //! [`CdrError`].
 
 use crate::cdr::{CdrError, Reader, Writer};
@@ -471,6 +472,90 @@ impl Message for Clock {
         Ok(Clock {
             clock: Time::read(r)?,
         })
+    }
+}
+
+/// `diagnostic_msgs/msg/KeyValue`.
+#[derive(Debug, Clone, PartialEq, Eq, Default)]
+pub struct KeyValue {
+    pub key: String,
+    pub value: String,
+}
+
+/// `diagnostic_msgs/msg/DiagnosticStatus`: one component's health. `level` is one of
+/// [`DiagnosticStatus::OK`], `WARN`, `ERROR`, `STALE` (a ROS `byte`).
+#[derive(Debug, Clone, PartialEq, Eq, Default)]
+pub struct DiagnosticStatus {
+    pub level: u8,
+    pub name: String,
+    pub message: String,
+    pub hardware_id: String,
+    pub values: Vec<KeyValue>,
+}
+
+impl DiagnosticStatus {
+    pub const OK: u8 = 0;
+    pub const WARN: u8 = 1;
+    pub const ERROR: u8 = 2;
+    pub const STALE: u8 = 3;
+}
+
+/// Most statuses one `DiagnosticArray` may carry, and most key/values in one status.
+pub const MAX_STATUSES: usize = MAX_JOINTS;
+/// Longest status message, hardware id, key or value accepted, bytes.
+pub const MAX_TEXT: usize = 1024;
+
+/// `diagnostic_msgs/msg/DiagnosticArray`: the health of several components at one time.
+#[derive(Debug, Clone, PartialEq, Default)]
+pub struct DiagnosticArray {
+    pub header: Header,
+    pub status: Vec<DiagnosticStatus>,
+}
+
+impl Message for DiagnosticArray {
+    const TYPE_NAME: &'static str = "diagnostic_msgs/msg/DiagnosticArray";
+    fn write(&self, w: &mut Writer<'_>) {
+        self.header.write(w);
+        w.count(self.status.len());
+        for s in &self.status {
+            w.u8(s.level);
+            w.string(&s.name);
+            w.string(&s.message);
+            w.string(&s.hardware_id);
+            w.count(s.values.len());
+            for kv in &s.values {
+                w.string(&kv.key);
+                w.string(&kv.value);
+            }
+        }
+    }
+    fn read(r: &mut Reader<'_>) -> Result<Self, CdrError> {
+        let header = Header::read(r)?;
+        // A status is at least its level, three empty strings (5 bytes each) and a count.
+        let n = r.count("status", MAX_STATUSES, 20)?;
+        let mut status = Vec::with_capacity(n);
+        for _ in 0..n {
+            let level = r.u8("status.level")?;
+            let name = r.string("status.name", MAX_NAME)?;
+            let message = r.string("status.message", MAX_TEXT)?;
+            let hardware_id = r.string("status.hardware_id", MAX_TEXT)?;
+            let k = r.count("status.values", MAX_STATUSES, 10)?;
+            let mut values = Vec::with_capacity(k);
+            for _ in 0..k {
+                values.push(KeyValue {
+                    key: r.string("status.values.key", MAX_TEXT)?,
+                    value: r.string("status.values.value", MAX_TEXT)?,
+                });
+            }
+            status.push(DiagnosticStatus {
+                level,
+                name,
+                message,
+                hardware_id,
+                values,
+            });
+        }
+        Ok(DiagnosticArray { header, status })
     }
 }
 

@@ -13,11 +13,12 @@
 
 use crate::frames;
 use crate::msg::{
-    Bool, FluidPressure, Header, Imu, JointState, NavSatFix, NavSatStatus, Odometry, PointStamped,
-    Range, Time, TwistWithCovariance, TwistWithCovarianceStamped,
+    Bool, DiagnosticArray, DiagnosticStatus, FluidPressure, Header, Imu, JointState, NavSatFix,
+    NavSatStatus, Odometry, PointStamped, Range, Time, TwistWithCovariance,
+    TwistWithCovarianceStamped,
 };
 use seahelm_common::readings::{
-    AhrsReading, DepthReading, DvlReading, InsReading, PositionFix, SensorReadings,
+    ActuatorHealth, AhrsReading, DepthReading, DvlReading, InsReading, PositionFix, SensorReadings,
 };
 use std::borrow::Cow;
 
@@ -47,6 +48,8 @@ pub enum Invalid {
     },
     #[error("the range is NaN or −∞ (REP 117: an erroneous or too-close reading)")]
     Range,
+    #[error("status {index} has level {level}; a diagnostic level is 0 (OK), 1 (WARN), 2 (ERROR) or 3 (STALE)")]
+    Level { index: usize, level: u8 },
 }
 
 /// The ROS time of mission time 0.
@@ -402,6 +405,74 @@ pub fn effector_values(
         out[i] = match e.actuation {
             Actuation::Position => finite(m.position[i], "position")?,
             Actuation::Velocity => finite(m.velocity[i], "velocity")?,
+        };
+    }
+    Ok(out)
+}
+
+/// The health monitors' reports as `‹p›/effectors/health`, one status per effector named as
+/// in the vehicle file (`name`, and `hardware_id` the same): level OK (working), ERROR
+/// (failed) or STALE (no report). `None` when no effector has a report: a vehicle without
+/// monitors publishes nothing.
+pub fn health_message(
+    effectors: &[Effector],
+    health: &[ActuatorHealth],
+    t_s: f64,
+    epoch: &Epoch,
+) -> Result<Option<DiagnosticArray>, Invalid> {
+    if health.iter().all(|h| *h == ActuatorHealth::Unreported) {
+        return Ok(None);
+    }
+    let mut m = DiagnosticArray {
+        header: epoch.header(t_s, BODY_FRAME)?,
+        status: Vec::with_capacity(effectors.len()),
+    };
+    for (e, h) in effectors.iter().zip(health) {
+        let (level, message) = match h {
+            ActuatorHealth::Ok => (DiagnosticStatus::OK, "working"),
+            ActuatorHealth::Failed => (DiagnosticStatus::ERROR, "failed"),
+            ActuatorHealth::Unreported => (DiagnosticStatus::STALE, "no report"),
+        };
+        m.status.push(DiagnosticStatus {
+            level,
+            name: e.name.clone(),
+            message: message.into(),
+            hardware_id: e.name.clone(),
+            values: Vec::new(),
+        });
+    }
+    Ok(Some(m))
+}
+
+/// A `DiagnosticArray` as one report per effector, in the vehicle file's order: one status
+/// per effector, named as the vehicle names it, in its order. OK and WARN are working (a
+/// warning is not a failure), ERROR failed, STALE no report; any other level is refused.
+pub fn effector_health(
+    m: &DiagnosticArray,
+    effectors: &[Effector],
+) -> Result<[ActuatorHealth; MAX_EFFECTORS], Invalid> {
+    let names = effectors.len().min(MAX_EFFECTORS);
+    if m.status.len() != names {
+        return Err(Invalid::Length {
+            field: "status",
+            got: m.status.len(),
+            names,
+        });
+    }
+    let mut out = [ActuatorHealth::Unreported; MAX_EFFECTORS];
+    for (i, (e, s)) in effectors.iter().zip(&m.status).enumerate() {
+        if s.name != e.name {
+            return Err(Invalid::EffectorName {
+                index: i,
+                expected: e.name.clone(),
+                got: s.name.clone(),
+            });
+        }
+        out[i] = match s.level {
+            DiagnosticStatus::OK | DiagnosticStatus::WARN => ActuatorHealth::Ok,
+            DiagnosticStatus::ERROR => ActuatorHealth::Failed,
+            DiagnosticStatus::STALE => ActuatorHealth::Unreported,
+            level => return Err(Invalid::Level { index: i, level }),
         };
     }
     Ok(out)

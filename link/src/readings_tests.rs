@@ -252,6 +252,63 @@ fn a_joint_state_that_does_not_name_the_vehicles_effectors_is_refused() {
 }
 
 #[test]
+fn health_reports_are_diagnostic_statuses_per_effector_and_bad_ones_are_refused() {
+    use ActuatorHealth::{Failed, Ok as Working, Unreported};
+    let effectors = as5_like();
+    // No monitors: nothing to publish.
+    assert_eq!(
+        health_message(&effectors, &[Unreported; 2], 0.5, &EPOCH),
+        Ok(None)
+    );
+    let m = health_message(&effectors, &[Working, Failed], 0.5, &EPOCH)
+        .unwrap()
+        .unwrap();
+    let levels: Vec<(u8, &str, &str)> = m
+        .status
+        .iter()
+        .map(|s| (s.level, s.name.as_str(), s.message.as_str()))
+        .collect();
+    assert_eq!(
+        levels,
+        [(0, "propeller", "working"), (2, "rudder", "failed")]
+    );
+    let back = effector_health(&wire(&m), &effectors).unwrap();
+    assert_eq!(back[..2], [Working, Failed]);
+    assert!(back[2..].iter().all(|h| *h == Unreported));
+
+    // A warning is not a failure; stale is no report.
+    let mut other = m.clone();
+    other.status[0].level = DiagnosticStatus::WARN;
+    other.status[1].level = DiagnosticStatus::STALE;
+    assert_eq!(
+        effector_health(&other, &effectors).unwrap()[..2],
+        [Working, Unreported]
+    );
+    let mut bad = m.clone();
+    bad.status[1].level = 7;
+    assert_eq!(
+        effector_health(&bad, &effectors),
+        Err(Invalid::Level { index: 1, level: 7 })
+    );
+    let mut renamed = m.clone();
+    renamed.status[0].name = "thruster".into();
+    assert!(matches!(
+        effector_health(&renamed, &effectors),
+        Err(Invalid::EffectorName { index: 0, .. })
+    ));
+    let mut short = m;
+    short.status.pop();
+    assert!(matches!(
+        effector_health(&short, &effectors),
+        Err(Invalid::Length {
+            field: "status",
+            got: 1,
+            names: 2
+        })
+    ));
+}
+
+#[test]
 fn the_leak_detector_is_a_bool() {
     assert_eq!(wire(&leak_message(true)), Bool { data: true });
 }

@@ -2,8 +2,8 @@
 //! its direction (`docs/LINK.md` is the user's table of the same).
 
 use crate::msg::{
-    Bool, Clock, Float64MultiArray, Imu, JointState, Message, NavSatFix, Odometry, PointStamped,
-    Range, TwistWithCovarianceStamped,
+    Bool, Clock, DiagnosticArray, Float64MultiArray, Imu, JointState, Message, NavSatFix, Odometry,
+    PointStamped, Range, TwistWithCovarianceStamped,
 };
 
 /// One topic of the link.
@@ -18,6 +18,9 @@ pub enum Topic {
     GpsFix,
     UsblFix,
     EffectorState,
+    /// The effectors' health monitors (`sensors.actuator_health`): only vehicles with them
+    /// publish it.
+    EffectorHealth,
     Leak,
     /// Lockstep only: the simulated time, `/clock` (not under the prefix, as in ROS).
     Clock,
@@ -29,7 +32,7 @@ pub enum Topic {
 
 impl Topic {
     /// What a vehicle publishes and the executive subscribes to.
-    pub const FROM_VEHICLE: [Topic; 12] = [
+    pub const FROM_VEHICLE: [Topic; 13] = [
         Topic::Depth,
         Topic::Imu,
         Topic::DvlTwist,
@@ -39,6 +42,7 @@ impl Topic {
         Topic::GpsFix,
         Topic::UsblFix,
         Topic::EffectorState,
+        Topic::EffectorHealth,
         Topic::Leak,
         Topic::Clock,
         Topic::Truth,
@@ -56,6 +60,7 @@ impl Topic {
             Topic::GpsFix => "gps/fix",
             Topic::UsblFix => "usbl/fix",
             Topic::EffectorState => "effectors/state",
+            Topic::EffectorHealth => "effectors/health",
             Topic::Leak => "leak",
             Topic::Clock => "/clock",
             Topic::Truth => "sim/truth",
@@ -81,6 +86,7 @@ impl Topic {
             Topic::InsOdometry => Odometry::TYPE_NAME,
             Topic::InsFix | Topic::GpsFix | Topic::UsblFix => NavSatFix::TYPE_NAME,
             Topic::EffectorState | Topic::EffectorCommand => JointState::TYPE_NAME,
+            Topic::EffectorHealth => DiagnosticArray::TYPE_NAME,
             Topic::Leak => Bool::TYPE_NAME,
             Topic::Clock => Clock::TYPE_NAME,
             Topic::Truth => Float64MultiArray::TYPE_NAME,

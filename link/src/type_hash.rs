@@ -22,6 +22,7 @@ pub mod field_type {
     pub const FLOAT: u8 = 10;
     pub const DOUBLE: u8 = 11;
     pub const BOOLEAN: u8 = 15;
+    pub const BYTE: u8 = 16;
     pub const STRING: u8 = 17;
     /// Added to an element type's id for a fixed-size array.
     pub const ARRAY: u8 = 48;
@@ -92,7 +93,7 @@ pub struct TypeDescription {
     pub fields: &'static [Field],
 }
 
-use field_type::{BOOLEAN, DOUBLE, FLOAT, INT32, INT8, STRING, UINT16, UINT32, UINT8};
+use field_type::{BOOLEAN, BYTE, DOUBLE, FLOAT, INT32, INT8, STRING, UINT16, UINT32, UINT8};
 
 const TIME: &str = "builtin_interfaces/msg/Time";
 const HEADER: &str = "std_msgs/msg/Header";
@@ -106,6 +107,8 @@ const TWIST_COV: &str = "geometry_msgs/msg/TwistWithCovariance";
 const NAV_SAT_STATUS: &str = "sensor_msgs/msg/NavSatStatus";
 const MULTI_ARRAY_DIMENSION: &str = "std_msgs/msg/MultiArrayDimension";
 const MULTI_ARRAY_LAYOUT: &str = "std_msgs/msg/MultiArrayLayout";
+const KEY_VALUE: &str = "diagnostic_msgs/msg/KeyValue";
+const DIAGNOSTIC_STATUS: &str = "diagnostic_msgs/msg/DiagnosticStatus";
 
 /// Every type the link uses, and every type they reference.
 pub const TYPES: &[TypeDescription] = &[
@@ -223,6 +226,27 @@ pub const TYPES: &[TypeDescription] = &[
             sequence("position", DOUBLE),
             sequence("velocity", DOUBLE),
             sequence("effort", DOUBLE),
+        ],
+    },
+    TypeDescription {
+        type_name: KEY_VALUE,
+        fields: &[basic("key", STRING), basic("value", STRING)],
+    },
+    TypeDescription {
+        type_name: DIAGNOSTIC_STATUS,
+        fields: &[
+            basic("level", BYTE),
+            basic("name", STRING),
+            basic("message", STRING),
+            basic("hardware_id", STRING),
+            nested_sequence("values", KEY_VALUE),
+        ],
+    },
+    TypeDescription {
+        type_name: "diagnostic_msgs/msg/DiagnosticArray",
+        fields: &[
+            nested("header", HEADER),
+            nested_sequence("status", DIAGNOSTIC_STATUS),
         ],
     },
     TypeDescription {
@@ -389,6 +413,20 @@ mod tests {
         (
             "sensor_msgs/msg/JointState",
             "RIHS01_a13ee3a330e346c9d87b5aa18d24e11690752bd33a0350f11c5882bc9179260e",
+        ),
+        // diagnostic_msgs: as `rosbags` (0.11.9) computes them for its Jazzy type store,
+        // which gives the Jazzy hashes above for the other types.
+        (
+            "diagnostic_msgs/msg/KeyValue",
+            "RIHS01_d68081eaa540288c5440753baecef0c4e16e81a5f78ad68902ded5100413bb42",
+        ),
+        (
+            "diagnostic_msgs/msg/DiagnosticStatus",
+            "RIHS01_b0e3e692ea2d54a8af2f4ef1930e81556a2db55216b771f8a7d2724ed47bf0e4",
+        ),
+        (
+            "diagnostic_msgs/msg/DiagnosticArray",
+            "RIHS01_5a8a36efb05fb25070fa0fb3810290c0e6cd4862b54a8fb975a1ee8dc55a333e",
         ),
         (
             "rosgraph_msgs/msg/Clock",
