@@ -452,6 +452,34 @@ fn track_start_defaults_to_the_previous_destination_then_the_position() {
 }
 
 #[test]
+fn after_a_track_times_out_the_next_starts_where_the_vehicle_is() {
+    // Track 1 to (1000, 0) times out after 1 min with the vehicle at (300, 40): the next
+    // track starts there, not at the unreached (1000, 0). A skipped track likewise.
+    let mut h = helm(
+        "tree: {sequence: {children: [\
+         {track: {to: {north: 1000, east: 0}, timeout: 1 min, on_timeout: success}},\
+         {track: {to: {north: 1000, east: 500}}},\
+         {track: {to: {north: 0, east: 500}}}]}}\n",
+    );
+    assert_eq!(
+        at(&mut h, 0.0, 0.0, 0.0, 0.0).goal.destination_ne_m,
+        [1000.0, 0.0]
+    );
+    let o = at(&mut h, 60.0, 300.0, 40.0, 0.0);
+    assert_eq!(
+        (o.goal.start_ne_m, o.goal.destination_ne_m),
+        ([300.0, 40.0], [1000.0, 500.0]),
+        "the track after the timeout starts at the vehicle"
+    );
+    // Track 2 reached: track 3 starts at its destination, as before.
+    let o = at(&mut h, 900.0, 995.0, 500.0, 0.0);
+    assert_eq!(
+        (o.goal.start_ne_m, o.goal.destination_ne_m),
+        ([1000.0, 500.0], [0.0, 500.0])
+    );
+}
+
+#[test]
 fn behaviour_timeout_counts_as_success_or_failure_and_is_logged() {
     let mut h = helm("tree: {waypoint: {at: {north: 1000, east: 0}, timeout: 1 min}}\n");
     assert_eq!(at(&mut h, 0.0, 0.0, 0.0, 0.0).outcome, None);

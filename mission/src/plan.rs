@@ -150,7 +150,8 @@ pub struct Behaviour {
 
 #[derive(Debug, Clone, PartialEq)]
 pub enum BehaviourKind {
-    /// Track S→D; `from: None` means the previous destination or the position at start.
+    /// Track S→D; `from: None` means the previous destination if reached, else the position at
+    /// start.
     Track {
         from: Option<[f64; 2]>,
         to: [f64; 2],

@@ -536,8 +536,8 @@ macro_rules! behaviour {
 behaviour!(
     /// Follow the track S→D at a depth (Sec. 4, (8)–(12)). Completes per (1)–(3).
     TrackSpec {
-        /// Track start S (default: the previous behaviour's destination, else the position at
-        /// start).
+        /// Track start S (default: the previous behaviour's destination if it got there, else
+        /// the position at start: after a timeout or a skip, where the vehicle is).
         #[serde(default)] from: Option<Position>,
         /// Track destination D.
         to: Position,
@@ -580,8 +580,8 @@ behaviour!(
     /// a depth is achieved (2) hold it for `hold`, then switch. While ascending the pitch limits
     /// are both +`pitch`, while descending both −`pitch`. Completes when the track does (3).
     ProfileSpec {
-        /// Track start S (default: the previous behaviour's destination, else the position at
-        /// start).
+        /// Track start S (default: the previous behaviour's destination if it got there, else
+        /// the position at start: after a timeout or a skip, where the vehicle is).
         #[serde(default)] from: Option<Position>,
         /// Track destination D.
         to: Position,

@@ -350,3 +350,65 @@ fn autosub5_holds_50_m_altitude_over_a_sloping_seabed() {
         "estimated heading {to_nav:.2}° off the truth"
     );
 }
+
+#[test]
+fn after_a_leg_times_out_the_next_leg_starts_from_the_vehicle_without_a_cross_track_jump() {
+    // The tutorial with its first leg (300 m north) cut by a 2 min timeout counted as success:
+    // the vehicle is about 130 m up it. Leg 2 (to 0 N, 300 E) starts where the vehicle is; from
+    // the unreached (300, 0) its line would pass about 120 m from the vehicle.
+    let text = std::fs::read_to_string(common::root().join("missions/tutorial/three-legs.yaml"))
+        .expect("the tutorial");
+    let cut = text.replace(
+        "          to: {north: 300 m, east: 0 m}\n",
+        "          to: {north: 300 m, east: 0 m}\n          timeout: 2 min\n          on_timeout: success\n",
+    );
+    assert_ne!(
+        cut, text,
+        "the tutorial's first leg is where this test expects it"
+    );
+    let dir = tempfile::tempdir().expect("temp dir");
+    let mission = dir.path().join("cut.yaml");
+    std::fs::write(&mission, cut).expect("write the mission");
+    let vehicle = common::root().join("vehicles/autosub5.yaml");
+    let out = dir.path().join("run");
+    let (m, v, o) = (
+        mission.display().to_string(),
+        vehicle.display().to_string(),
+        out.display().to_string(),
+    );
+    let run = common::seahelm(&["run", &m, "--vehicle", &v, "--out", &o]);
+    assert_eq!(run.status.code(), Some(0), "{}", common::stderr(&run));
+    let table = common::Table::read(&out.join("telemetry.csv"));
+    let leg2: Vec<usize> = (0..table.behaviour.len())
+        .filter(|&i| table.behaviour[i].ends_with("leg 2 south-east"))
+        .collect();
+    let first = *leg2.first().expect("leg 2 flown");
+    let (sn, se) = (
+        table.col("goal.start_north_m")[first],
+        table.col("goal.start_east_m")[first],
+    );
+    let (tn, te) = (
+        table.col("truth.north_m")[first],
+        table.col("truth.east_m")[first],
+    );
+    assert!(
+        (100.0..160.0).contains(&sn) && (sn - tn).hypot(se - te) < 5.0,
+        "leg 2 starts at ({sn:.1}, {se:.1}); the vehicle is at ({tn:.1}, {te:.1})"
+    );
+    // On its line at the start; the 135° turn onto it overshoots by some 20 m (about a
+    // turning radius), against the ≈ 120 m the unreached start would open with.
+    let xt = table.true_cross_track();
+    assert!(
+        xt[first].abs() < 5.0,
+        "cross-track at leg 2's start: {:.1} m",
+        xt[first]
+    );
+    let from_unreached = ((tn + te) - 300.0).abs() / 2f64.sqrt();
+    assert!(from_unreached > 100.0, "{from_unreached:.1} m");
+    let worst = common::largest_abs(&xt, leg2.iter().copied().take(60));
+    assert!(
+        worst < 30.0,
+        "|cross-track| over leg 2's first minute: {worst:.1} m (from the unreached start: \
+         {from_unreached:.1} m)"
+    );
+}

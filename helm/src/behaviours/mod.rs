@@ -97,17 +97,23 @@ fn start(b: &Behaviour, st: &mut BehaviourState, id: u32, ctx: &mut Ctx) {
         }
         _ => {}
     }
-    if matches!(
-        b.kind,
-        BehaviourKind::Track { .. }
-            | BehaviourKind::Profile { .. }
-            | BehaviourKind::Hover { at: Some(_), .. }
-    ) {
-        ctx.sh.last_destination = Some(st.to);
+    if goes_somewhere(b) {
+        // Until it gets there, there is no destination for the next track to start from.
+        ctx.sh.last_destination = None;
     }
     ctx.sh
         .logs
         .event(ctx.inp.t, Event::BehaviourStarted { node: NodeId(id) });
+}
+
+/// A behaviour with a destination of its own, where the next track starts when it gets there.
+fn goes_somewhere(b: &Behaviour) -> bool {
+    matches!(
+        b.kind,
+        BehaviourKind::Track { .. }
+            | BehaviourKind::Profile { .. }
+            | BehaviourKind::Hover { at: Some(_), .. }
+    )
 }
 
 /// Ends a running behaviour: one behaviour-log record and one `behaviour_ended` event.
@@ -165,6 +171,13 @@ pub(crate) fn tick(b: &Behaviour, st: &mut BehaviourState, id: u32, ctx: &mut Ct
             wait_gps_fix::step(st, ctx, *max_age_s, &mut goal)
         }
     };
+    if done == Some(Status::Success) && goes_somewhere(b) {
+        // Reached: the next track without a `from` starts at this destination. One that
+        // timed out, was skipped or halted left the vehicle elsewhere, and the next starts
+        // where the vehicle is (a track from the unreached point would begin with the whole
+        // miss as cross-track error).
+        ctx.sh.last_destination = Some(st.to);
+    }
     let done = done.or_else(|| {
         (ctx.inp.t - st.start_s >= c.timeout_s).then(|| {
             let ok = b.on_timeout == OnTimeout::Success;
