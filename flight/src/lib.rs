@@ -15,7 +15,7 @@ pub mod preflight;
 use metrics::{Metrics, MetricsAccumulator, MetricsSample};
 use seahelm_chain::{Chain, ChainInput, ChainOutput};
 use seahelm_common::events::{
-    CheckId, Event, EventNames, EventRecord, Instance, NodeId, SlotId, TimedEvent,
+    CheckId, Event, EventNames, EventRecord, FixKind, Instance, NodeId, SlotId, TimedEvent,
 };
 use seahelm_helm::{Helm, HelmInputs, Outcome};
 use seahelm_host::PluginLoadError;
@@ -234,6 +234,8 @@ pub struct Flight {
     emergency_cmds: [f64; MAX_EFFECTORS],
     last: Option<ChainOutput>,
     last_fix_t: f64,
+    /// |innovation| of the last GPS fix the navigation fused, m (NaN: not fused).
+    last_fix_innovation_m: f64,
     emergency_since: Option<f64>,
     max_time_s: f64,
     ticks: u64,
@@ -309,6 +311,7 @@ impl Flight {
             emergency_cmds,
             last: None,
             last_fix_t: f64::NEG_INFINITY,
+            last_fix_innovation_m: f64::NAN,
             emergency_since: None,
             ticks: 0,
             lost: None,
@@ -379,11 +382,19 @@ impl Flight {
             Err(e) => return self.vehicle_lost(t, e, on_event),
         };
         let state: NavState = self.nav.update(&readings, t);
-        for e in self.nav.events() {
-            on_event(*e);
-        }
         if readings.gps.is_some() {
             self.last_fix_t = t;
+            self.last_fix_innovation_m = f64::NAN;
+        }
+        for e in self.nav.events() {
+            if let Event::NavFix {
+                fix: FixKind::Gps,
+                innovation_m: [n, e],
+            } = e.event
+            {
+                self.last_fix_innovation_m = n.hypot(e);
+            }
+            on_event(*e);
         }
         // Fault detection on the effectors' health reports and on the measured actuator
         // positions against the commands sent last period (chain/src/fdi.rs); its
@@ -410,6 +421,7 @@ impl Flight {
             actuators_available: available,
             plugin_faulted: last.is_some_and(|o| o.plugin_failed),
             gps_fix_age_s: t - self.last_fix_t,
+            gps_fix_innovation_m: self.last_fix_innovation_m,
             leak: readings.leak,
             vehicle_silent_s: self.vehicle.silent_s(),
             recommendation: last.as_ref().and_then(|o| o.recommendation.as_ref()),

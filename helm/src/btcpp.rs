@@ -80,8 +80,8 @@ pub const MODEL: &[(&str, &str, &[&str], &str)] = &[
     (
         "WaitGpsFix",
         "Action",
-        &["fix", "speed", "timeout"],
-        "wait at the surface for a GPS fix",
+        &["fix", "converged_within", "speed", "timeout"],
+        "wait at the surface for GPS fixes until the estimate has converged onto them",
     ),
     ("Depth", "Condition", &["range"], "depth within bounds"),
     (

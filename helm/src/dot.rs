@@ -120,8 +120,15 @@ pub fn parameters(n: &PlanNode) -> Vec<String> {
                 }
                 BehaviourKind::Dive => lines.push(format!("depth {}", metres(b.depth_m))),
                 BehaviourKind::Surface => {}
-                BehaviourKind::WaitGpsFix { max_age_s } => {
-                    lines.push(format!("fix ≤ {} old", duration(*max_age_s)));
+                BehaviourKind::WaitGpsFix {
+                    max_age_s,
+                    converged_within_m,
+                } => {
+                    lines.push(format!(
+                        "fix ≤ {} old, within {}",
+                        duration(*max_age_s),
+                        metres(*converged_within_m)
+                    ));
                 }
             }
             lines.push(format!("speed {} m/s", num(b.speed_mps)));
@@ -170,8 +177,12 @@ pub fn parameters_of(n: &PlanNode) -> Vec<(&'static str, String)> {
                 }
                 BehaviourKind::Dive => p.push(("depth", metres(b.depth_m))),
                 BehaviourKind::Surface => {}
-                BehaviourKind::WaitGpsFix { max_age_s } => {
+                BehaviourKind::WaitGpsFix {
+                    max_age_s,
+                    converged_within_m,
+                } => {
                     p.push(("fix", format!("≤ {} old", duration(*max_age_s))));
+                    p.push(("converged_within", metres(*converged_within_m)));
                 }
             }
             p.push(("speed", format!("{} m/s", num(b.speed_mps))));

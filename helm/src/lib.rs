@@ -60,6 +60,9 @@ pub struct HelmInputs<'a> {
     pub plugin_faulted: bool,
     /// Age of the last GPS fix, s; `f64::INFINITY` when there has been none.
     pub gps_fix_age_s: f64,
+    /// |p_fix − p̂| of the last GPS fix before the navigation fused it (5), horizontal, m;
+    /// NaN when the navigation did not fuse it (an INS solution) or there was none.
+    pub gps_fix_innovation_m: f64,
     /// A leak detector is wet.
     pub leak: bool,
     /// How long the vehicle has been silent on its link (nothing of any kind from it), s;
@@ -82,6 +85,7 @@ impl HelmInputs<'_> {
             actuators_available: [true; MAX_EFFECTORS],
             plugin_faulted: false,
             gps_fix_age_s: f64::INFINITY,
+            gps_fix_innovation_m: f64::NAN,
             leak: false,
             vehicle_silent_s: 0.0,
             recommendation: None,

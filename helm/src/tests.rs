@@ -595,6 +595,39 @@ fn surface_dive_hover_and_gps_wait() {
     assert_eq!(h.tick(&inp).outcome, Some(Outcome::Completed));
 }
 
+#[test]
+fn wait_gps_fix_waits_until_a_fix_lands_within_its_bound_of_the_estimate() {
+    // A fused fix 800 m off the dead-reckoned estimate leaves 720 m of error at α = 0.9: not
+    // converged. The fixes that follow land closer; one within 5 m (the default) completes.
+    let mut h = helm("tree: {wait_gps_fix: {}}\n");
+    let mut inp = HelmInputs::nominal(0.0, nav(0.0, 0.0, 0.0));
+    assert_eq!(h.tick(&inp).outcome, None);
+    for (t, innovation, done) in [
+        (1.0, 800.0, false),
+        (2.0, 720.0, false),
+        (30.0, 5.2, false),
+        (31.0, 4.7, true),
+    ] {
+        inp.t = t;
+        inp.gps_fix_age_s = 0.0;
+        inp.gps_fix_innovation_m = innovation;
+        let want = done.then_some(Outcome::Completed);
+        assert_eq!(
+            h.tick(&inp).outcome,
+            want,
+            "t = {t} s, innovation {innovation} m"
+        );
+    }
+    // A navigation that does not fuse fixes (an INS) reports none: the first fresh fix does.
+    let mut h = helm("tree: {wait_gps_fix: {converged_within: 1 m}}\n");
+    let mut inp = HelmInputs::nominal(0.0, nav(0.0, 0.0, 0.0));
+    assert_eq!(h.tick(&inp).outcome, None);
+    inp.t = 1.0;
+    inp.gps_fix_age_s = 0.0;
+    assert!(inp.gps_fix_innovation_m.is_nan());
+    assert_eq!(h.tick(&inp).outcome, Some(Outcome::Completed));
+}
+
 // ---------------------------------------------------------------- health checks
 
 fn long_mission(health: &str) -> Helm {

@@ -729,11 +729,20 @@ impl Expander<'_> {
             NodeSpec::WaitGpsFix(w) => {
                 let max_age_s =
                     self.value(&f::behaviours::MAX_AGE, "wait_gps_fix.", &w.max_age, args)?;
+                let converged_within_m = self.value(
+                    &f::behaviours::CONVERGED_WITHIN,
+                    "wait_gps_fix.",
+                    &w.converged_within,
+                    args,
+                )?;
                 let b = behaviour!(
                     self,
                     w,
                     args,
-                    BehaviourKind::WaitGpsFix { max_age_s },
+                    BehaviourKind::WaitGpsFix {
+                        max_age_s,
+                        converged_within_m
+                    },
                     Some(Q::<Metres>::si(0.0))
                 )?;
                 mk(

@@ -439,6 +439,7 @@ pub mod behaviours {
     pub const PITCH: Field<Radians> = Field::new("pitch", 0.01 * DEG, 60.0 * DEG);
     pub const DURATION: Field<Seconds> = Field::new("duration", 0.0, 1.0e7);
     pub const MAX_AGE: Field<Seconds> = Field::new("max_age", 0.0, 1.0e6).or(5.0);
+    pub const CONVERGED_WITHIN: Field<Metres> = Field::new("converged_within", 0.1, 1.0e5).or(5.0);
     pub const LAWNMOWER: &[Desc] = &[
         LEGS.desc(),
         LENGTH.desc(),
@@ -447,7 +448,7 @@ pub mod behaviours {
     ];
     pub const PROFILE: &[Desc] = &[UPPER.desc(), LOWER.desc(), HOLD.desc(), PITCH.desc()];
     pub const HOVER: &[Desc] = &[DURATION.desc()];
-    pub const WAIT_GPS_FIX: &[Desc] = &[MAX_AGE.desc()];
+    pub const WAIT_GPS_FIX: &[Desc] = &[MAX_AGE.desc(), CONVERGED_WITHIN.desc()];
 }
 
 /// Health checks.

@@ -175,8 +175,12 @@ pub enum BehaviourKind {
     Dive,
     /// Go to 0 m; completes on (2).
     Surface,
-    /// Wait at the surface for a fix newer than the behaviour's start and at most `max_age_s` old.
-    WaitGpsFix { max_age_s: f64 },
+    /// Wait at the surface for a fix newer than the behaviour's start and at most `max_age_s`
+    /// old, landing within `converged_within_m`, m, of the estimate (or not fused at all).
+    WaitGpsFix {
+        max_age_s: f64,
+        converged_within_m: f64,
+    },
 }
 
 impl BehaviourKind {

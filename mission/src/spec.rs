@@ -627,10 +627,15 @@ behaviour!(
     SurfaceSpec {}
 );
 behaviour!(
-    /// Wait at the surface for a GPS fix newer than the start of the behaviour.
+    /// Wait at the surface for GPS fixes newer than the start of the behaviour, until the
+    /// navigation has converged onto them. Completes on a fix at most `max_age` old whose
+    /// innovation (fix − estimate before fusing it, (5)) is at most `converged_within`; on
+    /// the first fresh fix when the navigation does not fuse fixes (an INS solution).
     WaitGpsFixSpec {
         /// A fix counts when it is at most this old.
         #[serde(default)] max_age: Option<Duration>,
+        /// The estimate has converged when a fix lands this close to it, horizontal.
+        #[serde(default)] converged_within: Option<Distance>,
     }
 );
 

@@ -323,7 +323,7 @@ fn declared_defaults_are_the_ones_the_expander_applies_and_the_schema_states() {
     assert_eq!(max_age, want(behaviours::MAX_AGE.default_value()));
     let behaviours = m.plan.behaviours();
     assert!(
-        matches!(behaviours[0].1.kind, BehaviourKind::WaitGpsFix { max_age_s } if max_age_s == max_age),
+        matches!(behaviours[0].1.kind, BehaviourKind::WaitGpsFix { max_age_s, .. } if max_age_s == max_age),
         "{:?}",
         behaviours[0].1.kind
     );

@@ -214,8 +214,9 @@ fn alr4m130_profiles_between_500_and_1500_m_and_completes() {
     // transect 1). The RMS is dominated by the return to transect 2 after the GPS fix: with
     // the pitch held at ±30° by the anti-windup the model-based dead reckoning drifts 852 m over
     // transect 1 (369 m with the paper's clamp, which holds only ≈ 20–24°), the fix moves the
-    // estimate up to 462 m off the new track, and the RMS measures 35.0 m (1.6 m before).
-    assert!(metric(&s, "cross_track_rms_m") < 40.0, "{}", s["metrics"]);
+    // estimate (the `GPS fix` behaviour waits until it has converged onto the fixes) up to
+    // 525 m off the new track, and the RMS measures 43.1 m.
+    assert!(metric(&s, "cross_track_rms_m") < 50.0, "{}", s["metrics"]);
     // The surfacing between the transects fused a GPS fix with (5).
     assert!(kinds(&s).iter().any(|k| k == "nav_fix"));
 }
@@ -247,10 +248,10 @@ fn alr4m130_dead_reckoning_drift_and_the_gps_fix_on_the_truth() {
     );
     assert!(truth.true_cross_track_1 <= 120.0, "{figures}");
     // The fix: each 1 Hz GPS fix of (5) with α = 0.9 removes a tenth of the error, and the
-    // "GPS fix" behaviour ends on the first one, so the vehicle dives again after about 21
-    // fixes with 0.9²¹ ≈ 11 % of it left: measured 872 m before, 98 m after.
-    assert!(truth.after_fix < 0.15 * truth.before_fix, "{figures}");
-    assert!(truth.after_fix <= 150.0, "{figures}");
+    // "GPS fix" behaviour waits until a fix lands within 5 m of the estimate (its default
+    // `converged_within`), about 60 fixes: measured 872 m before, 8 m after (the GPS noise is
+    // 2.5 m, 1σ, per axis).
+    assert!(truth.after_fix <= 15.0, "{figures}");
     // Transect 2 starts from that residual and drifts again: measured ≤ 1040 m.
     assert!(truth.drift_transect_2 <= 1300.0, "{figures}");
 }

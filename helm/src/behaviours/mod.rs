@@ -167,9 +167,10 @@ pub(crate) fn tick(b: &Behaviour, st: &mut BehaviourState, id: u32, ctx: &mut Ct
         BehaviourKind::Hover { duration_s, .. } => hover::step(b, st, ctx, *duration_s, &mut goal),
         BehaviourKind::Dive => dive::step(b, st, ctx, &mut goal),
         BehaviourKind::Surface => surface::step(b, st, ctx, &mut goal, &mut c),
-        BehaviourKind::WaitGpsFix { max_age_s } => {
-            wait_gps_fix::step(st, ctx, *max_age_s, &mut goal)
-        }
+        BehaviourKind::WaitGpsFix {
+            max_age_s,
+            converged_within_m,
+        } => wait_gps_fix::step(st, ctx, *max_age_s, *converged_within_m, &mut goal),
     };
     if done == Some(Status::Success) && goes_somewhere(b) {
         // Reached: the next track without a `from` starts at this destination. One that
