@@ -225,7 +225,7 @@ fn drawable(t: &[f64], y: &[f64], wraps: bool) -> Vec<Vec<(f64, f64)>> {
 fn line_style(colour: RGBColor, line: Line) -> ShapeStyle {
     match line {
         Line::Solid | Line::Dashed => colour.stroke_width(2),
-        Line::Limit => colour.stroke_width(1),
+        Line::Limit => colour.stroke_width(2),
     }
 }
 

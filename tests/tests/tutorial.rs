@@ -177,13 +177,14 @@ fn tutorial_mission_flies_its_three_legs_and_completes() {
         }),
         "{events:?}"
     );
-    // The report the tutorial opens: index.html and its ten figures.
+    // The report the tutorial opens: index.html and its eleven figures.
     let r = common::seahelm(&["report", out.path().to_str().expect("a UTF-8 path")]);
     assert_eq!(r.status.code(), Some(0), "{}", common::stderr(&r));
     for f in [
         "index.html",
         "track.svg",
         "depth.svg",
+        "depth_rate.svg",
         "pitch.svg",
         "range_to_go.svg",
         "cross_track.svg",

@@ -1,0 +1,147 @@
+//! Every figure and the page, rendered by headless Chromium, shows something: a screenshot
+//! with many colours, a fair share of non-white pixels, and the series colours of the data.
+//! Without Chromium this test fails and says what to install; it never passes silently.
+
+use seahelm_report::{generate, png, screenshot};
+
+#[test]
+fn every_figure_renders_in_headless_chromium_and_is_not_blank() {
+    if let Err(hint) = screenshot::chromium() {
+        panic!("{hint}");
+    }
+    let dir = std::env::temp_dir().join(format!("seahelm-chromium-run-{}", std::process::id()));
+    std::fs::create_dir_all(&dir).unwrap();
+    // Every column a slow sinusoid of its own phase, so every figure has data to draw.
+    let names = [
+        "navigation.north_m",
+        "navigation.east_m",
+        "navigation.depth_m",
+        "navigation.altitude_m",
+        "navigation.heading_deg",
+        "navigation.pitch_deg",
+        "navigation.u_mps",
+        "navigation.v_mps",
+        "truth.north_m",
+        "truth.east_m",
+        "truth.depth_m",
+        "truth.altitude_m",
+        "goal.target_depth_m",
+        "goal.safe_depth_m",
+        "goal.min_altitude_m",
+        "goal.pitch_min_deg",
+        "goal.pitch_max_deg",
+        "goal.acceptance_radius_m",
+        "goal.start_north_m",
+        "goal.start_east_m",
+        "goal.dest_north_m",
+        "goal.dest_east_m",
+        "guidance.heading_deg",
+        "guidance.pitch_deg",
+        "guidance.surge_mps",
+        "guidance.sway_mps",
+        "guidance.range_to_go_m",
+        "guidance.cross_track_m",
+        "wrench.demand_x_n",
+        "wrench.allocated_x_n",
+        "wrench.demand_y_n",
+        "wrench.allocated_y_n",
+        "wrench.demand_z_n",
+        "wrench.allocated_z_n",
+        "wrench.demand_k_nm",
+        "wrench.allocated_k_nm",
+        "wrench.demand_m_nm",
+        "wrench.allocated_m_nm",
+        "wrench.demand_n_nm",
+        "wrench.allocated_n_nm",
+        "actuators.propeller_command",
+        "actuators.propeller_measured",
+        "actuators.rudder_command",
+        "actuators.rudder_measured",
+    ];
+    let mut csv = format!("t,{},helm.behaviour\n", names.join(","));
+    for i in 0..600 {
+        let t = i as f64;
+        let row: Vec<String> = (0..names.len())
+            .map(|k| format!("{}", 20.0 + 10.0 * (t / 60.0 + k as f64).sin()))
+            .collect();
+        let leg = if i < 300 {
+            "tree/render/leg 1"
+        } else {
+            "tree/render/leg 2"
+        };
+        csv.push_str(&format!("{t},{},{leg}\n", row.join(",")));
+    }
+    std::fs::write(dir.join("telemetry.csv"), csv).unwrap();
+    let summary = serde_json::json!({
+        "mission": "render", "vehicle": "alr", "outcome": "completed",
+        "behaviours": [
+            {"name": "tree/render/leg 1", "status": "success", "start_s": 0.0, "end_s": 300.0},
+            {"name": "tree/render/leg 2", "status": "success", "start_s": 300.0, "end_s": 599.0}
+        ],
+        "events": [{"t": 300.0, "kind": "health_tripped", "detail": "depth"}],
+        "plugins": [
+            {"role": "effector.propeller", "id": "seahelm.effector.thruster"},
+            {"role": "effector.rudder", "id": "seahelm.effector.control_surface"}
+        ]
+    });
+    std::fs::write(dir.join("summary.json"), summary.to_string()).unwrap();
+    let svgs = generate(&dir).unwrap();
+    let mut pages: Vec<(std::path::PathBuf, u32, u32)> = svgs
+        .iter()
+        .map(|p| {
+            let (w, h) = screenshot::svg_size(&std::fs::read_to_string(p).unwrap()).unwrap();
+            (p.clone(), w, h)
+        })
+        .collect();
+    pages.push((dir.join("index.html"), 1280, 2000));
+    // Three Chromiums at a time: each takes seconds to start.
+    let failures: Vec<String> = std::thread::scope(|scope| {
+        let handles: Vec<_> = pages
+            .chunks(pages.len().div_ceil(3))
+            .map(|chunk| scope.spawn(move || chunk.iter().filter_map(check).collect::<Vec<_>>()))
+            .collect();
+        handles
+            .into_iter()
+            .flat_map(|h| h.join().unwrap_or_else(|_| vec!["a check panicked".into()]))
+            .collect()
+    });
+    assert!(failures.is_empty(), "{}", failures.join("\n"));
+    std::fs::remove_dir_all(&dir).ok();
+}
+
+/// What is wrong with the screenshot of one page, if anything.
+fn check((page, w, h): &(std::path::PathBuf, u32, u32)) -> Option<String> {
+    let shot = page.with_extension("png");
+    if let Err(e) = screenshot::capture(page, &shot, *w, *h) {
+        return Some(e);
+    }
+    let img = match std::fs::read(&shot)
+        .map_err(|e| e.to_string())
+        .and_then(|b| png::decode(&b))
+    {
+        Ok(img) => img,
+        Err(e) => return Some(format!("{}: {e}", shot.display())),
+    };
+    let name = page.display();
+    if (img.width, img.height) != (*w as usize, *h as usize) {
+        return Some(format!(
+            "{name}: {}×{} px, not {w}×{h}",
+            img.width, img.height
+        ));
+    }
+    let non_white = img.non_white() as f64 / (img.width * img.height) as f64;
+    // Axes and text alone are about 1 %; a drawn figure is more.
+    if non_white <= 0.015 {
+        return Some(format!("{name}: only {:.2} % non-white", 100.0 * non_white));
+    }
+    if img.colours() <= 30 {
+        return Some(format!("{name}: {} colours", img.colours()));
+    }
+    // The data is there: pixels of the first two series colours (Okabe–Ito's blue 0072B2
+    // and bluish green 009E73).
+    let data = img.count_near([0, 114, 178], 12) + img.count_near([0, 158, 115], 12);
+    if data <= 100 {
+        return Some(format!("{name}: {data} pixels of the series' colours"));
+    }
+    None
+}
