@@ -432,9 +432,22 @@ fn depth_shows_the_seabed_and_the_safe_depth_and_its_rate_is_drawn() {
     assert!(figures::safe_depth(&[10.0], &[15.0], &[30.0])[0] == 0.0);
     assert!(figures::safe_depth(&[10.0], &[f64::NAN], &[30.0])[0].is_nan());
     assert!(figures::safe_depth(&[10.0], &[15.0], &[0.0])[0].is_nan());
-    let rate = figures::rate(&t, &depth);
-    assert!(rate[0].is_nan() && rate[n - 1].is_nan());
-    assert!(rate[1..n - 1].iter().all(|&r| (r - 0.5).abs() < 1e-12));
+    // A 10 s window at 1 Hz: 5 samples either side.
+    let rate = figures::rate(&t, &depth, 10.0);
+    assert!(rate[..5].iter().chain(&rate[n - 5..]).all(|r| r.is_nan()));
+    assert!(rate[5..n - 5].iter().all(|&r| (r - 0.5).abs() < 1e-12));
+    // On a sinusoid d = 10 sin(t/60) the windowed difference is 10/60 cos(t/60) to within
+    // the window's (5/60)²/6 relative error.
+    let sine: Vec<f64> = t.iter().map(|t| 10.0 * (t / 60.0).sin()).collect();
+    let r = figures::rate(&t, &sine, 10.0);
+    for i in 5..n - 5 {
+        let want = 10.0 / 60.0 * (t[i] / 60.0).cos();
+        assert!(
+            (r[i] - want).abs() < 2e-3 * 10.0 / 60.0 + 1e-12,
+            "{i}: {} {want}",
+            r[i]
+        );
+    }
     let cols = Columns::from_values(
         vec![
             ("navigation.depth_m", depth.clone()),

@@ -29,17 +29,26 @@ fn zip(a: &[f64], b: &[f64], f: impl Fn(f64, f64) -> f64) -> Vec<f64> {
         .collect()
 }
 
-/// ḋ by central differences, m/s, positive down (descending); NaN at the ends and around
+/// ḋ by central differences over about `window_s` (m/s, positive down, descending):
+/// ḋ_i = (d_{i+k} − d_{i−k}) / (t_{i+k} − t_{i−k}), with k samples making half the window. A
+/// 10 s window keeps the climbs and dives of Fig. 18 and damps the sensor noise that a
+/// one-sample difference multiplies by the telemetry rate. NaN near the ends and around
 /// missing samples.
-pub fn rate(t: &[f64], d: &[f64]) -> Vec<f64> {
+pub fn rate(t: &[f64], d: &[f64], window_s: f64) -> Vec<f64> {
+    let dt = if t.len() > 1 {
+        (t[t.len() - 1] - t[0]) / (t.len() - 1) as f64
+    } else {
+        1.0
+    };
+    let k = ((window_s / 2.0 / dt).round() as usize).max(1);
     (0..d.len())
         .map(|i| {
-            if i == 0 || i + 1 >= d.len() {
+            if i < k || i + k >= d.len() {
                 return f64::NAN;
             }
-            let dt = t[i + 1] - t[i - 1];
-            let v = (d[i + 1] - d[i - 1]) / dt;
-            if dt > 0.0 && v.is_finite() {
+            let span = t[i + k] - t[i - k];
+            let v = (d[i + k] - d[i - k]) / span;
+            if span > 0.0 && v.is_finite() {
                 v
             } else {
                 f64::NAN
@@ -222,8 +231,8 @@ pub fn time_figures(cols: &Columns, summary: &serde_json::Value) -> Vec<Figure> 
             panels: vec![Panel::new(
                 "depth rate (m/s, + descending)",
                 vec![
-                    Series::new("depth rate (estimate)", rate(&t, &depth), Solid),
-                    Series::new("true depth rate", rate(&t, &true_depth), Solid),
+                    Series::new("depth rate (estimate, 10 s)", rate(&t, &depth, 10.0), Solid),
+                    Series::new("true depth rate", rate(&t, &true_depth, 10.0), Solid),
                 ],
             )],
         },

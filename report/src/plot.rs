@@ -341,6 +341,7 @@ pub fn time_plot(
             .draw()
             .map_err(|e| err(&e))?;
         let mut last_label_px: Option<i32> = None;
+        let mut labels: Vec<(f64, String, RGBColor)> = Vec::new();
         let label_font = ("sans-serif", FONT).into_font();
         for m in marks {
             let colour = m.class.colour();
@@ -354,7 +355,8 @@ pub fn time_plot(
                     }),
                 )))
                 .map_err(|e| err(&e))?;
-            // Labels on the top panel, rotated to read downwards, none closer than 16 px.
+            // Labels on the top panel, rotated to read downwards, none closer than 16 px;
+            // drawn after the data so no trace hides them.
             let px = chart.backend_coord(&(m.t, yhi)).0;
             if k == 0 && last_label_px.is_none_or(|l| px - l >= 16) {
                 last_label_px = Some(px);
@@ -363,15 +365,7 @@ pub fn time_plot(
                 } else {
                     colour
                 };
-                let style = TextStyle::from(label_font.clone())
-                    .transform(FontTransform::Rotate90)
-                    .color(&text_colour);
-                chart
-                    .draw_series(std::iter::once(
-                        EmptyElement::at((m.t, yhi))
-                            + Text::new(short(&m.label).to_string(), (16, 4), style),
-                    ))
-                    .map_err(|e| err(&e))?;
+                labels.push((m.t, short(&m.label).to_string(), text_colour));
             }
         }
         let cols = colours(&panel.series);
@@ -390,6 +384,16 @@ pub fn time_plot(
                 .map_err(|e| err(&e))?;
             }
             entries.push((s.label.clone(), colour, s.line));
+        }
+        for (t, text, colour) in labels {
+            let style = TextStyle::from(label_font.clone())
+                .transform(FontTransform::Rotate90)
+                .color(&colour);
+            chart
+                .draw_series(std::iter::once(
+                    EmptyElement::at((t, yhi)) + Text::new(text, (16, 4), style),
+                ))
+                .map_err(|e| err(&e))?;
         }
         if k == 0 {
             for c in &classes {
