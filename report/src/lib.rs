@@ -7,7 +7,7 @@
 mod decimate;
 mod figures;
 pub mod format;
-mod html;
+pub mod html;
 mod plot;
 pub mod png;
 pub mod screenshot;

@@ -533,7 +533,6 @@ pub fn track(
             ))
             .map_err(|e| err(&e))?;
     }
-    entries.push(("start ▢, end ■".into(), BLACK, Line::Solid));
     legend(&legend_area, &entries).map_err(|e| err(&e))?;
     root.present().map_err(|e| err(&e))
 }

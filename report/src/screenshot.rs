@@ -37,13 +37,35 @@ pub fn svg_size(svg: &str) -> Option<(u32, u32)> {
 
 /// Renders `page` (an SVG or HTML file) at `width` × `height` px into `png`.
 pub fn capture(page: &Path, png: &Path, width: u32, height: u32) -> Result<(), String> {
+    let name = png.file_name().and_then(|n| n.to_str()).unwrap_or("shot");
+    run(
+        page,
+        name,
+        &[
+            format!("--window-size={width},{height}"),
+            format!("--screenshot={}", png.display()),
+        ],
+    )?;
+    if !png.is_file() {
+        return Err(format!("Chromium wrote no {}", png.display()));
+    }
+    Ok(())
+}
+
+/// The DOM of `page` once loaded and its scripts run, as Chromium serialises it.
+pub fn dump_dom(page: &Path) -> Result<String, String> {
+    run(page, "dom", &["--dump-dom".to_string()])
+}
+
+/// Runs headless Chromium on `page` with `extra` arguments; returns its standard output.
+fn run(page: &Path, tag: &str, extra: &[String]) -> Result<String, String> {
     let exe = chromium()?;
     let page = std::fs::canonicalize(page).map_err(|e| format!("{}: {e}", page.display()))?;
-    let profile = std::env::temp_dir().join(format!(
-        "seahelm-chromium-{}-{}",
-        std::process::id(),
-        png.file_name().and_then(|n| n.to_str()).unwrap_or("shot")
-    ));
+    let profile =
+        std::env::temp_dir().join(format!("seahelm-chromium-{}-{tag}", std::process::id()));
+    let out_path = profile.with_extension("out");
+    let out =
+        std::fs::File::create(&out_path).map_err(|e| format!("{}: {e}", out_path.display()))?;
     let mut child = Command::new(&exe)
         .args([
             "--headless",
@@ -55,35 +77,36 @@ pub fn capture(page: &Path, png: &Path, width: u32, height: u32) -> Result<(), S
             "--force-device-scale-factor=1",
         ])
         .arg(format!("--user-data-dir={}", profile.display()))
-        .arg(format!("--window-size={width},{height}"))
-        .arg(format!("--screenshot={}", png.display()))
+        .args(extra)
         .arg(format!("file://{}", page.display()))
-        .stdout(Stdio::null())
+        .stdout(out)
         .stderr(Stdio::null())
         .spawn()
         .map_err(|e| format!("{}: {e}", exe.display()))?;
     let started = Instant::now();
     let status = loop {
         if let Some(s) = child.try_wait().map_err(|e| e.to_string())? {
-            break s;
+            break Some(s);
         }
         if started.elapsed() > Duration::from_secs(120) {
             child.kill().ok();
             child.wait().ok();
-            std::fs::remove_dir_all(&profile).ok();
-            return Err(format!("{} did not finish within 120 s", exe.display()));
+            break None;
         }
         std::thread::sleep(Duration::from_millis(50));
     };
     std::fs::remove_dir_all(&profile).ok();
-    if !status.success() || !png.is_file() {
-        return Err(format!(
-            "{} failed ({status}) to screenshot {}",
+    let stdout = std::fs::read_to_string(&out_path).unwrap_or_default();
+    std::fs::remove_file(&out_path).ok();
+    match status {
+        None => Err(format!("{} did not finish within 120 s", exe.display())),
+        Some(s) if !s.success() => Err(format!(
+            "{} failed ({s}) on {}",
             exe.display(),
             page.display()
-        ));
+        )),
+        Some(_) => Ok(stdout),
     }
-    Ok(())
 }
 
 #[cfg(test)]

@@ -2,7 +2,7 @@
 //! with many colours, a fair share of non-white pixels, and the series colours of the data.
 //! Without Chromium this test fails and says what to install; it never passes silently.
 
-use seahelm_report::{generate, png, screenshot};
+use seahelm_report::{generate, html::ZOOM_JS, png, screenshot};
 
 #[test]
 fn every_figure_renders_in_headless_chromium_and_is_not_blank() {
@@ -144,4 +144,55 @@ fn check((page, w, h): &(std::path::PathBuf, u32, u32)) -> Option<String> {
         return Some(format!("{name}: {data} pixels of the series' colours"));
     }
     None
+}
+
+/// The page's zoom script, run by Chromium on a 400 × 200 px figure: a wheel notch up at the
+/// centre zooms to 0.8 about it (viewBox 0 0 400 200 → 40 20 320 160), dragging 40 px right
+/// pans by 40 × 320/400 = 32 units (→ 8 20 320 160), a double-click resets.
+#[test]
+fn the_page_script_zooms_pans_and_resets_a_figure() {
+    if let Err(hint) = screenshot::chromium() {
+        panic!("{hint}");
+    }
+    let page = std::env::temp_dir().join(format!("seahelm-zoom-{}.html", std::process::id()));
+    let html = format!(
+        r##"<!DOCTYPE html><html><head><title>none</title></head><body><figure class="fig">
+<svg width="400" height="200" viewBox="0 0 400 200" xmlns="http://www.w3.org/2000/svg"><rect width="400" height="200" fill="#0072B2"/></svg>
+</figure><script>{ZOOM_JS}</script><script>
+var s = document.querySelector('svg'), r = s.getBoundingClientRect();
+var at = {{ clientX: r.left + r.width / 2, clientY: r.top + r.height / 2, bubbles: true, cancelable: true }};
+s.dispatchEvent(new WheelEvent('wheel', Object.assign({{ deltaY: -100 }}, at)));
+var zoomed = s.getAttribute('viewBox');
+s.dispatchEvent(new MouseEvent('mousedown', {{ clientX: 100, clientY: 100, bubbles: true, cancelable: true }}));
+window.dispatchEvent(new MouseEvent('mousemove', {{ clientX: 140, clientY: 100 }}));
+window.dispatchEvent(new MouseEvent('mouseup', {{}}));
+var panned = s.getAttribute('viewBox');
+s.dispatchEvent(new MouseEvent('dblclick', {{ bubbles: true }}));
+document.title = [zoomed, panned, s.getAttribute('viewBox')].join('|');
+</script></body></html>"##
+    );
+    std::fs::write(&page, html).unwrap();
+    let dom = screenshot::dump_dom(&page).unwrap_or_else(|e| panic!("{e}"));
+    std::fs::remove_file(&page).ok();
+    let title = dom
+        .split("<title>")
+        .nth(1)
+        .and_then(|t| t.split("</title>").next())
+        .unwrap_or_else(|| panic!("no title in {dom}"));
+    let boxes: Vec<Vec<f64>> = title
+        .split('|')
+        .map(|b| b.split(' ').map(|x| x.parse().unwrap()).collect())
+        .collect();
+    let want = [
+        [40.0, 20.0, 320.0, 160.0],
+        [8.0, 20.0, 320.0, 160.0],
+        [0.0, 0.0, 400.0, 200.0],
+    ];
+    assert_eq!(boxes.len(), 3, "{title}");
+    for (got, want) in boxes.iter().zip(want) {
+        assert!(
+            got.iter().zip(want).all(|(g, w)| (g - w).abs() < 1e-6),
+            "{title}"
+        );
+    }
 }
