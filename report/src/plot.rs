@@ -389,9 +389,14 @@ pub fn time_plot(
             let style = TextStyle::from(label_font.clone())
                 .transform(FontTransform::Rotate90)
                 .color(&colour);
+            // A translucent white band behind the text (rotated, it runs down from the anchor
+            // and its glyphs stand to the left of it), so a trace under it does not hide it.
+            let len = (text.chars().count() as f64 * 0.6 * FONT * 0.806).ceil() as i32;
             chart
                 .draw_series(std::iter::once(
-                    EmptyElement::at((t, yhi)) + Text::new(text, (16, 4), style),
+                    EmptyElement::at((t, yhi))
+                        + Rectangle::new([(3, 3), (17, 6 + len)], WHITE.mix(0.75).filled())
+                        + Text::new(text, (16, 4), style),
                 ))
                 .map_err(|e| err(&e))?;
         }
