@@ -86,49 +86,51 @@ fn every_figure_renders_in_headless_chromium_and_is_not_blank() {
     });
     std::fs::write(dir.join("summary.json"), summary.to_string()).unwrap();
     let svgs = generate(&dir).unwrap();
-    let mut pages: Vec<(std::path::PathBuf, u32, u32)> = svgs
+    // One Chromium for all figures (each takes seconds to start): a gallery page stacks them
+    // as images, at their own size, and each figure's band of the screenshot is checked.
+    let mut gallery = String::from("<!DOCTYPE html><html><body style=\"margin:0\">");
+    let mut bands = Vec::new();
+    let (mut width, mut top) = (0, 0);
+    for p in &svgs {
+        let (w, h) = screenshot::svg_size(&std::fs::read_to_string(p).unwrap()).unwrap();
+        let name = p.file_name().unwrap().to_str().unwrap();
+        gallery.push_str(&format!(
+            "<img src=\"{name}\" width=\"{w}\" height=\"{h}\" style=\"display:block\">"
+        ));
+        bands.push((name.to_string(), top, h as usize));
+        width = width.max(w);
+        top += h as usize;
+    }
+    gallery.push_str("</body></html>");
+    std::fs::write(dir.join("gallery.html"), gallery).unwrap();
+    let shot = dir.join("gallery.png");
+    screenshot::capture(&dir.join("gallery.html"), &shot, width, top as u32)
+        .unwrap_or_else(|e| panic!("{e}"));
+    let img = png::decode(&std::fs::read(&shot).unwrap()).unwrap();
+    assert_eq!((img.width, img.height), (width as usize, top));
+    let mut failures: Vec<String> = bands
         .iter()
-        .map(|p| {
-            let (w, h) = screenshot::svg_size(&std::fs::read_to_string(p).unwrap()).unwrap();
-            (p.clone(), w, h)
+        .filter_map(|(name, top, h)| {
+            let band = png::Image {
+                width: img.width,
+                height: *h,
+                rgb: img.rgb[top * img.width..(top + h) * img.width].to_vec(),
+            };
+            not_drawn(name, &band)
         })
         .collect();
-    pages.push((dir.join("index.html"), 1280, 2000));
-    // Three Chromiums at a time: each takes seconds to start.
-    let failures: Vec<String> = std::thread::scope(|scope| {
-        let handles: Vec<_> = pages
-            .chunks(pages.len().div_ceil(3))
-            .map(|chunk| scope.spawn(move || chunk.iter().filter_map(check).collect::<Vec<_>>()))
-            .collect();
-        handles
-            .into_iter()
-            .flat_map(|h| h.join().unwrap_or_else(|_| vec!["a check panicked".into()]))
-            .collect()
-    });
+    // The page itself, with the figures inlined.
+    let shot = dir.join("index.png");
+    screenshot::capture(&dir.join("index.html"), &shot, 1280, 2000)
+        .unwrap_or_else(|e| panic!("{e}"));
+    let img = png::decode(&std::fs::read(&shot).unwrap()).unwrap();
+    failures.extend(not_drawn("index.html", &img));
     assert!(failures.is_empty(), "{}", failures.join("\n"));
     std::fs::remove_dir_all(&dir).ok();
 }
 
-/// What is wrong with the screenshot of one page, if anything.
-fn check((page, w, h): &(std::path::PathBuf, u32, u32)) -> Option<String> {
-    let shot = page.with_extension("png");
-    if let Err(e) = screenshot::capture(page, &shot, *w, *h) {
-        return Some(e);
-    }
-    let img = match std::fs::read(&shot)
-        .map_err(|e| e.to_string())
-        .and_then(|b| png::decode(&b))
-    {
-        Ok(img) => img,
-        Err(e) => return Some(format!("{}: {e}", shot.display())),
-    };
-    let name = page.display();
-    if (img.width, img.height) != (*w as usize, *h as usize) {
-        return Some(format!(
-            "{name}: {}×{} px, not {w}×{h}",
-            img.width, img.height
-        ));
-    }
+/// What says a rendered figure is blank or without data, if anything.
+fn not_drawn(name: &str, img: &png::Image) -> Option<String> {
     let non_white = img.non_white() as f64 / (img.width * img.height) as f64;
     // Axes and text alone are about 1 %; a drawn figure is more.
     if non_white <= 0.015 {
