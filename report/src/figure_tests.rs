@@ -213,6 +213,7 @@ fn marker_summary() -> serde_json::Value {
         ],
         "events": [
             {"t": 100.0, "kind": "nav_source", "detail": "ins → dead_reckoning_dvl"},
+            {"t": 0.5, "kind": "actuator_fault", "detail": "rudder stuck"},
             {"t": 250.0, "kind": "health_tripped", "detail": "depth"},
             {"t": 300.0, "kind": "emergency", "detail": ""},
             {"t": 200.0, "kind": "behaviour_started", "detail": "tree/m/leg 2"},
@@ -246,7 +247,7 @@ fn markers_are_labelled_coloured_by_severity_and_unlike_the_limits() {
     let text = svg(&figs, "pitch.svg");
     let labels: Vec<String> = texts(&text).into_iter().map(|l| l.text).collect();
     for l in [
-        "leg 1",
+        "actuator_fault",
         "leg 2",
         "nav_source",
         "health_tripped",
@@ -258,6 +259,8 @@ fn markers_are_labelled_coloured_by_severity_and_unlike_the_limits() {
     ] {
         assert!(labels.iter().any(|x| x == l), "{l} missing from {labels:?}");
     }
+    // Where labels would collide, the alarm's is kept over the behaviour switch's.
+    assert!(!labels.iter().any(|x| x == "leg 1"), "{labels:?}");
     // The behaviour_started event is the behaviour marker, not a second one.
     assert!(!labels.iter().any(|x| x == "behaviour_started"));
     // Vertical full-height lines are the markers: one colour per class, none a limit's.
@@ -533,7 +536,9 @@ fn the_page_inlines_zoomable_figures_with_human_numbers_and_no_network() {
     let (run_dir, figs) = run("page", &pitch_cols(100), &summary);
     let html = html::index(&summary, &figs).unwrap();
     std::fs::write(run_dir.0.join("index.html"), &html).unwrap();
-    for good in ["1696.3 s", "8.636 m", "9633 m", "2:26:22", "28:16", "24:14"] {
+    for good in [
+        "1696.3 s", "8.636 m", "9633 m", "2:26:22", "0:28:16", "0:24:14", "0:04:03",
+    ] {
         assert!(html.contains(good), "{good} missing");
     }
     for bad in [

@@ -40,15 +40,25 @@ pub fn escape(s: &str) -> String {
         .replace('"', "&quot;")
 }
 
-/// A time in s as `h:mm:ss (N s)`.
-fn when(v: &serde_json::Value) -> String {
+/// A time in s as `h:mm:ss (N s)`; `0:04:03` rather than `4:03` when the run lasts an hour or
+/// more, so a column reads alike.
+fn when(v: &serde_json::Value, long: bool) -> String {
     match v.as_f64() {
         Some(t) => format!(
             "{} <small>({} s)</small>",
-            format::hms(t),
+            clock(t, long),
             format::sig(t, 6)
         ),
         None => "—".into(),
+    }
+}
+
+fn clock(t: f64, long: bool) -> String {
+    let s = format::hms(t);
+    if long && t.abs() < 3599.5 {
+        format!("0:{s:0>5}")
+    } else {
+        s
     }
 }
 
@@ -70,6 +80,7 @@ pub fn index(
     );
     h.push_str(&format!("<h1>{}</h1>\n", escape(title)));
     let sim = summary["sim_time_s"].as_f64().unwrap_or(0.0);
+    let long = sim >= 3600.0;
     h.push_str(&format!(
         "<p>Vehicle: <b>{}</b>. Outcome: <b>{}</b>. Simulated {} ({} s) in {} s of wall time.</p>\n",
         escape(summary["vehicle"].as_str().unwrap_or("?")),
@@ -111,15 +122,15 @@ pub fn index(
         h.push_str("<h2>Behaviours</h2><table><tr><th>name</th><th>status</th><th>start</th><th>end</th><th>duration</th></tr>");
         for x in b {
             let dur = match (x["start_s"].as_f64(), x["end_s"].as_f64()) {
-                (Some(a), Some(b)) => format::hms(b - a),
+                (Some(a), Some(b)) => clock(b - a, long),
                 _ => "—".into(),
             };
             h.push_str(&format!(
                 "<tr><td>{}</td><td>{}</td><td class=\"n\">{}</td><td class=\"n\">{}</td><td class=\"n\">{}</td></tr>",
                 escape(x["name"].as_str().unwrap_or("")),
                 escape(x["status"].as_str().unwrap_or("")),
-                when(&x["start_s"]),
-                when(&x["end_s"]),
+                when(&x["start_s"], long),
+                when(&x["end_s"], long),
                 dur
             ));
         }
@@ -130,7 +141,7 @@ pub fn index(
         for x in e {
             h.push_str(&format!(
                 "<tr><td class=\"n\">{}</td><td>{}</td><td>{}</td></tr>",
-                when(&x["t"]),
+                when(&x["t"], long),
                 escape(x["kind"].as_str().unwrap_or("")),
                 escape(x["detail"].as_str().unwrap_or(""))
             ));

@@ -340,8 +340,6 @@ pub fn time_plot(
             .bold_line_style(RGBColor(228, 228, 228))
             .draw()
             .map_err(|e| err(&e))?;
-        let mut last_label_px: Option<i32> = None;
-        let mut labels: Vec<(f64, String, RGBColor)> = Vec::new();
         let label_font = ("sans-serif", FONT).into_font();
         for m in marks {
             let colour = m.class.colour();
@@ -355,15 +353,25 @@ pub fn time_plot(
                     }),
                 )))
                 .map_err(|e| err(&e))?;
-            // Labels on the top panel, rotated to read downwards, none closer than 16 px;
-            // drawn after the data so no trace hides them.
-            let px = chart.backend_coord(&(m.t, yhi)).0;
-            if k == 0 && last_label_px.is_none_or(|l| px - l >= 16) {
-                last_label_px = Some(px);
+        }
+        // Labels on the top panel, rotated to read downwards, none closer than 16 px to
+        // another: alarms first, then warnings, events and behaviour switches, each in time
+        // order. Drawn after the data so no trace hides them.
+        let mut labels: Vec<(f64, String, RGBColor)> = Vec::new();
+        if k == 0 {
+            let mut order: Vec<&Marker> = marks.iter().collect();
+            order.sort_by(|a, b| b.class.cmp(&a.class).then(a.t.total_cmp(&b.t)));
+            let mut placed: Vec<i32> = Vec::new();
+            for m in order {
+                let px = chart.backend_coord(&(m.t, yhi)).0;
+                if placed.iter().any(|p| (p - px).abs() < 16) {
+                    continue;
+                }
+                placed.push(px);
                 let text_colour = if m.class == MarkerClass::Behaviour {
                     RGBColor(90, 90, 90)
                 } else {
-                    colour
+                    m.class.colour()
                 };
                 labels.push((m.t, short(&m.label).to_string(), text_colour));
             }
