@@ -1,5 +1,6 @@
 //! Subcommands of the `seahelm` binary, one file each.
 
+pub mod campaign_jobs;
 pub mod check;
 pub mod completions;
 pub mod conformance;
