@@ -162,7 +162,7 @@ fn generated_scripts_run_each_shard_then_the_merge() {
 /// NEEDS `seahelm campaign` AND `seahelm campaign merge`, which land with the campaign
 /// commands: until then this test is ignored. It runs tests/campaigns/small.yaml (8 runs) as a
 /// 4-task array on the cluster, merges the shards with the generated merge job, and requires
-/// the merged table to equal that of a local run of the whole campaign.
+/// the merged table to equal that of a local run of the whole campaign, wall times aside.
 #[test]
 #[ignore = "needs `seahelm campaign` and `seahelm campaign merge`"]
 fn a_campaign_over_slurm_merges_to_the_local_table() {
@@ -234,16 +234,39 @@ fn a_campaign_over_slurm_merges_to_the_local_table() {
     // 8 runs split 2 per shard: every shard wrote its own.
     for t in 0..4 {
         let runs = std::fs::read_dir(out.join(format!("shard-{t}/runs")))
-            .map(|d| d.count())
+            .map(|d| {
+                d.filter_map(Result::ok)
+                    .filter(|e| e.path().extension().is_some_and(|x| x == "json"))
+                    .count()
+            })
             .unwrap_or(0);
         assert_eq!(runs, 2, "shard {t} holds {runs} runs, not 2");
     }
-    let merged = read(&cluster, &out.join("merged/results.csv"));
-    let whole = read(&cluster, &local.join("results.csv"));
-    assert_eq!(merged.lines().count(), 9, "a header and 8 runs:\n{merged}");
+    let merged = without_wall_time(&read(&cluster, &out.join("merged/results.csv")));
+    let whole = without_wall_time(&read(&cluster, &local.join("results.csv")));
+    assert_eq!(merged.len(), 9, "a header and 8 runs: {merged:?}");
     assert_eq!(
         merged, whole,
         "the merged table differs from the local run's"
     );
     assert!(out.join("merged/results.parquet").is_file());
+}
+
+/// The rows of a results table (header first) without its `wall_time_s` column, the one
+/// column that depends on the machine (docs/CAMPAIGNS.md).
+fn without_wall_time(csv_text: &str) -> Vec<Vec<String>> {
+    let mut rows: Vec<Vec<String>> = csv::ReaderBuilder::new()
+        .has_headers(false)
+        .from_reader(csv_text.as_bytes())
+        .records()
+        .map(|r| r.expect("a CSV row").iter().map(str::to_string).collect())
+        .collect();
+    let col = rows
+        .first()
+        .and_then(|h| h.iter().position(|c| c == "wall_time_s"))
+        .unwrap_or_else(|| panic!("the table has no wall_time_s column: {rows:?}"));
+    for row in &mut rows {
+        row.remove(col);
+    }
+    rows
 }
