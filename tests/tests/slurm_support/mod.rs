@@ -18,6 +18,7 @@ use std::ffi::OsString;
 use std::io::Read;
 use std::net::TcpListener;
 use std::os::unix::fs::OpenOptionsExt;
+use std::os::unix::process::CommandExt;
 use std::path::{Path, PathBuf};
 use std::process::{Child, Command, Output, Stdio};
 use std::time::{Duration, Instant};
@@ -239,7 +240,19 @@ impl Cluster {
                 .map(Stdio::from)
                 .expect("a log file")
         };
-        let child = Command::new(exe)
+        let mut cmd = Command::new(exe);
+        // A test process killed outright (no unwinding, no drop) takes its daemons with it.
+        // SAFETY: prctl(2) is async-signal-safe and touches no memory of the parent.
+        unsafe {
+            cmd.pre_exec(|| {
+                if libc::prctl(libc::PR_SET_PDEATHSIG, libc::SIGKILL) == 0 {
+                    Ok(())
+                } else {
+                    Err(std::io::Error::last_os_error())
+                }
+            });
+        }
+        let child = cmd
             .args(args)
             .env("SLURM_CONF", &self.conf)
             .stdin(Stdio::null())
