@@ -40,6 +40,19 @@ fn write_script(path: &Path, text: &str) {
 fn a_four_task_array_runs_every_task_once() {
     let _one = ONE_CLUSTER.lock().unwrap_or_else(|p| p.into_inner());
     let cluster = Cluster::start();
+    // The controller and the node listen on loopback only, nowhere else.
+    let mut expected: Vec<String> = cluster
+        .ports()
+        .iter()
+        .map(|p| format!("127.0.0.1:{p}"))
+        .collect();
+    expected.sort();
+    assert_eq!(
+        cluster.listening_addresses(),
+        expected,
+        "{}",
+        cluster.logs()
+    );
     let out = cluster.dir().join("out dir");
     std::fs::create_dir(&out).expect("out folder");
     let script = cluster.dir().join("array.sh");

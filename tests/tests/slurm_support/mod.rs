@@ -7,7 +7,8 @@
 //!
 //! Nothing here listens on or sends to any address but 127.0.0.1: the controller and the node
 //! are both named by that address, munge's origin is set to it, and the daemons are told not
-//! to bind the wildcard address where Slurm supports it (`NoInAddrAny`).
+//! to bind the wildcard address (`NoInAddrAny` for slurmd, `NoCtldInAddrAny` for slurmctld):
+//! [`Cluster::listening_addresses`] shows what they listen on.
 //!
 //! Without Slurm, or when not run as root (the daemons run as root, `SlurmUser=root`), the
 //! test fails and says what is missing.
@@ -101,6 +102,8 @@ pub struct Cluster {
     dir: tempfile::TempDir,
     conf: PathBuf,
     munge_socket: PathBuf,
+    /// slurmctld's and slurmd's ports.
+    ports: [u16; 2],
     daemons: Vec<(String, Child)>,
 }
 
@@ -131,6 +134,7 @@ impl Cluster {
         let mut cluster = Cluster {
             conf: d.join("slurm.conf"),
             munge_socket: d.join("munge.socket"),
+            ports: [free_port(), free_port()],
             dir,
             daemons: Vec::new(),
         };
@@ -199,7 +203,7 @@ impl Cluster {
              SlurmctldHost=localhost(127.0.0.1)\n\
              SlurmctldPort={ctld}\n\
              SlurmdPort={slurmd}\n\
-             CommunicationParameters=NoInAddrAny\n\
+             CommunicationParameters=NoInAddrAny,NoCtldInAddrAny\n\
              SlurmUser=root\n\
              SlurmdUser=root\n\
              AuthType=auth/munge\n\
@@ -223,8 +227,8 @@ impl Cluster {
              SlurmdLogFile={d}/slurmd.log\n\
              NodeName=localhost NodeAddr=127.0.0.1 NodeHostname=localhost CPUs={cpus} State=UNKNOWN\n\
              PartitionName=test Nodes=localhost Default=YES MaxTime=INFINITE State=UP\n",
-            ctld = free_port(),
-            slurmd = free_port(),
+            ctld = self.ports[0],
+            slurmd = self.ports[1],
             socket = self.munge_socket.display(),
             d = d.display(),
         );
@@ -301,6 +305,54 @@ impl Cluster {
             );
             std::thread::sleep(Duration::from_millis(200));
         }
+    }
+
+    /// The local addresses of the TCP sockets listening on slurmctld's and slurmd's ports
+    /// (from /proc/net/tcp and tcp6), e.g. `["127.0.0.1:40001", "127.0.0.1:40002"]`.
+    pub fn listening_addresses(&self) -> Vec<String> {
+        const LISTEN: &str = "0A";
+        let mut found = Vec::new();
+        for (table, v6) in [("/proc/net/tcp", false), ("/proc/net/tcp6", true)] {
+            let text = std::fs::read_to_string(table).unwrap_or_default();
+            for line in text.lines().skip(1) {
+                let cols: Vec<&str> = line.split_whitespace().collect();
+                let (Some(local), Some(state)) = (cols.get(1), cols.get(3)) else {
+                    continue;
+                };
+                let Some((addr, port)) = local.split_once(':') else {
+                    continue;
+                };
+                let Ok(port) = u16::from_str_radix(port, 16) else {
+                    continue;
+                };
+                if *state != LISTEN || !self.ports.contains(&port) {
+                    continue;
+                }
+                // The kernel prints each 32-bit word of the address in host (little-endian)
+                // byte order.
+                let bytes: Vec<u8> = (0..addr.len() / 8)
+                    .flat_map(|w| {
+                        let word = u32::from_str_radix(&addr[w * 8..w * 8 + 8], 16).unwrap_or(0);
+                        word.to_le_bytes()
+                    })
+                    .collect();
+                let ip = if v6 {
+                    let a: [u8; 16] = bytes.try_into().unwrap_or([0; 16]);
+                    std::net::IpAddr::from(a)
+                } else {
+                    let a: [u8; 4] = bytes.try_into().unwrap_or([0; 4]);
+                    std::net::IpAddr::from(a)
+                };
+                found.push(std::net::SocketAddr::new(ip, port).to_string());
+            }
+        }
+        found.sort();
+        found
+    }
+
+    /// slurmctld's and slurmd's ports.
+    pub fn ports(&self) -> [u16; 2] {
+        self.ports
     }
 
     /// A Slurm client tool (`sbatch`, `scontrol`, …) pointed at this cluster.
