@@ -54,12 +54,13 @@ fn program(name: &str) -> Option<PathBuf> {
         .find(|p| p.is_file())
 }
 
-/// A free TCP port on 127.0.0.1 (the OS picks it; the listener is closed again at once).
-fn free_port() -> u16 {
-    TcpListener::bind("127.0.0.1:0")
-        .and_then(|l| l.local_addr())
-        .map(|a| a.port())
-        .expect("a free port on 127.0.0.1")
+/// Two distinct free TCP ports on 127.0.0.1 (the OS picks them, both held open together so
+/// they differ; the listeners are closed again at once).
+fn free_ports() -> [u16; 2] {
+    let bind = || TcpListener::bind("127.0.0.1:0").expect("a free port on 127.0.0.1");
+    let (a, b) = (bind(), bind());
+    let port = |l: &TcpListener| l.local_addr().expect("a bound address").port();
+    [port(&a), port(&b)]
 }
 
 /// The tail of a log file, for a failure message.
@@ -134,7 +135,7 @@ impl Cluster {
         let mut cluster = Cluster {
             conf: d.join("slurm.conf"),
             munge_socket: d.join("munge.socket"),
-            ports: [free_port(), free_port()],
+            ports: free_ports(),
             dir,
             daemons: Vec::new(),
         };
