@@ -60,7 +60,7 @@ fn step_sensors_and_navigation_do_not_allocate() {
             let r = s.sensors(s.time());
             let _ = nav.update(&r, s.time());
             let _ = s.truth();
-            let _ = fdi.update(s.time(), &r.actuator_positions, 0.01);
+            let _ = fdi.update(s.time(), &r.actuator_positions, &r.actuator_health, 0.01);
             fdi.commanded(&sent);
             let _ = fdi.available();
             let _ = fdi.fixed_inputs();
