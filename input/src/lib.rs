@@ -73,6 +73,20 @@ pub const COMMANDS_CSV: Cap = Cap {
     why: "48 h of eight effectors at 10 Hz is about 170 MB",
 };
 
+/// A campaign file (`seahelm campaign`, docs/CAMPAIGNS.md).
+pub const CAMPAIGN: Cap = Cap {
+    what: "campaign file",
+    max_bytes: MIB,
+    why: "a campaign is a few kilobytes",
+};
+
+/// A campaign's run record or its `campaign.json` (`seahelm campaign`, resumed or merged).
+pub const CAMPAIGN_RECORD: Cap = Cap {
+    what: "campaign record",
+    max_bytes: MIB,
+    why: "a run record is about a kilobyte plus a stderr tail of at most 4 kB",
+};
+
 /// Every cap, in the order docs/REFERENCE.md lists them.
 pub const CAPS: &[Cap] = &[
     MISSION,
@@ -82,6 +96,8 @@ pub const CAPS: &[Cap] = &[
     TELEMETRY_MCAP,
     SUMMARY_JSON,
     COMMANDS_CSV,
+    CAMPAIGN,
+    CAMPAIGN_RECORD,
 ];
 
 /// Why a file was not read. The message says what the file should have been; the caller

@@ -9,6 +9,7 @@ pub mod cli;
 pub mod link;
 pub mod run;
 
+pub use seahelm_campaign as campaign;
 pub use seahelm_chain as chain;
 pub use seahelm_common::events;
 pub use seahelm_conformance as conformance;

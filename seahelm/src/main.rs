@@ -27,6 +27,8 @@ fn main() -> ExitCode {
     seahelm::cli::init_logging(cli.verbose, cli.quiet);
     let status = match &cli.command {
         Command::Run(args) => seahelm::cli::run::run(&cli, args),
+        Command::Campaign(args) => seahelm::cli::campaign::run(&cli, args),
+        Command::CampaignRun(args) => seahelm::cli::campaign::child(&cli, args),
         Command::Sim(args) => seahelm::cli::sim::run(&cli, args),
         Command::Replay(args) => seahelm::cli::replay::run(&cli, args),
         Command::Report(args) => seahelm::cli::report::run(&cli, args),

@@ -209,8 +209,52 @@ pub fn run_linked(
 pub fn run(opts: &RunOptions) -> Result<RunSummary, RunError> {
     let (mission, vehicle) = load(&opts.mission, opts.vehicle.as_deref(), &opts.vehicle_dirs)
         .map_err(RunError::Preflight)?;
+    run_loaded(opts, mission, vehicle)
+}
+
+/// [`run`] from a mission and vehicle already loaded (a campaign's patched variant): the
+/// plugins with the vehicle's pins, every pre-launch check, the flight, the outputs.
+pub fn run_loaded(
+    opts: &RunOptions,
+    mission: Mission,
+    vehicle: Vehicle,
+) -> Result<RunSummary, RunError> {
     let registry =
         plugins(&opts.plugin_path, &vehicle).map_err(|e| RunError::Preflight(vec![e]))?;
     let (ready, flight) = checked_flight(opts, mission, vehicle, &registry)?;
     fly(&ready.mission, &ready.vehicle, flight, opts)
+}
+
+/// Run `index` of `campaign` as a mission and a vehicle: the files with the run's patches
+/// applied, parsed with their own paths as origin (a seabed grid or a vehicle named by the
+/// mission resolves as it does for the file itself), and the run's flight seed.
+pub fn variant(
+    campaign: &seahelm_campaign::Campaign,
+    index: u64,
+) -> Result<(Mission, Vehicle, u64), Vec<MissionError>> {
+    let v = campaign.variant(index);
+    let mut docs = campaign.documents().map_err(|e| vec![e])?;
+    campaign.apply(&v, &mut docs).map_err(|e| vec![e])?;
+    // JSON is YAML: the mission's own parser reads the patched document.
+    let text = serde_json::to_string_pretty(&docs.mission).unwrap_or_default();
+    let mission = Mission::from_str(&text, &campaign.mission).map_err(|e| vec![e])?;
+    let vehicle = match docs.vehicle {
+        Some((path, doc)) => {
+            let text = serde_json::to_string_pretty(&doc).unwrap_or_default();
+            let origin = format!("{} (patched for run {index})", path.display());
+            Vehicle::from_yaml(&text, &origin).map(|mut veh| {
+                veh.path = Some(path.clone());
+                veh
+            })
+        }
+        None => {
+            let path = match &campaign.vehicle {
+                Some(p) => p.clone(),
+                None => mission.vehicle_path(&[]).map_err(|e| vec![e])?,
+            };
+            Vehicle::load(&path)
+        }
+    }
+    .map_err(|e| vec![preflight::vehicle_error(&e)])?;
+    Ok((mission, vehicle, v.seed))
 }

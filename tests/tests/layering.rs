@@ -20,6 +20,7 @@ const CORE: &[(&str, u32)] = &[
     ("seahelm-helm", 3),
     ("seahelm-host", 3),
     ("seahelm-link", 3),
+    ("seahelm-campaign", 3),
     ("seahelm-chain", 4),
     ("seahelm-telemetry", 4),
     ("seahelm-zenoh-link", 4),

@@ -1,5 +1,6 @@
 //! Subcommands of the `seahelm` binary, one file each.
 
+pub mod campaign;
 pub mod check;
 pub mod completions;
 pub mod conformance;
@@ -39,6 +40,12 @@ pub enum Command {
     /// Fly a mission in the built-in simulator, or on a vehicle over the link (--connect);
     /// writes telemetry and a summary with --out.
     Run(run::Args),
+    /// Fly a campaign: thousands of seeded variants of a mission, each in a child process,
+    /// recorded in --out and tabled as CSV and Parquet (docs/CAMPAIGNS.md).
+    Campaign(campaign::Args),
+    /// Internal: flies one run of a campaign in a child process for `campaign`.
+    #[command(name = "__campaign-run", hide = true)]
+    CampaignRun(campaign::ChildArgs),
     /// Serve the built-in simulator as a vehicle on the link, in this process (docs/LINK.md).
     Sim(sim::Args),
     /// Drive a vehicle model open loop from a table of actuator commands and write its

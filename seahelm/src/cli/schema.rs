@@ -1,5 +1,5 @@
-//! `seahelm schema mission|vehicle`: the JSON Schema (draft-07) of mission and vehicle files,
-//! for editor completion (yaml-language-server). `schemas/*.schema.json` are this output.
+//! `seahelm schema mission|vehicle|campaign`: the JSON Schema (draft-07) of mission, vehicle
+//! and campaign files, for editor completion (yaml-language-server). `schemas/*.schema.json` are this output.
 
 use super::{Cli, Status};
 
@@ -9,6 +9,8 @@ pub enum Which {
     Mission,
     /// Vehicle files.
     Vehicle,
+    /// Campaign files (docs/CAMPAIGNS.md).
+    Campaign,
 }
 
 #[derive(Debug, clap::Args)]
@@ -22,6 +24,7 @@ pub fn text(which: Which) -> String {
     let v = match which {
         Which::Mission => crate::mission::schema(),
         Which::Vehicle => crate::vehicle::schema(),
+        Which::Campaign => crate::campaign::schema(),
     };
     let mut s = serde_json::to_string_pretty(&v).unwrap_or_default();
     s.push('\n');

@@ -3,7 +3,7 @@
 //!
 //! The rows are data (docs/gnc-compare.yaml, [`config`]): scenarios (a mission file, an
 //! optional vehicle file, optional mission patches) and variants (patches on the vehicle
-//! and mission files, [`patch`]). Each scenario × variant is flown in-process through the
+//! and mission files, [`patch`], the campaigns' own patches). Each scenario × variant is flown in-process through the
 //! real `.so` plugins ([`fly`]) and summarised by the figures of
 //! `seahelm::run::metrics::comparison`; the allocation-under-saturation trial ([`saturation`])
 //! is the one the WLS plugin's reference test checks. [`doc`] splices the tables between
@@ -12,8 +12,9 @@
 pub mod config;
 pub mod doc;
 pub mod fly;
-pub mod patch;
 pub mod saturation;
+
+pub use seahelm::campaign::patch;
 
 use config::Loaded;
 

@@ -3,12 +3,14 @@
 //! A path is keys and array indices joined by `.`: `guidance.horizontal.plugin`,
 //! `effectors.2.params.area_m2`. Every step must exist — a misspelt key is an error naming
 //! the keys that do exist — except that with `create: true` the last key may be new in an
-//! existing mapping (to give a plugin slot `params` it did not have).
+//! existing mapping (to give a plugin slot `params` it did not have, or a mission's
+//! `simulation` the `faults` it did not have).
 
 use serde::Deserialize;
 use serde_json::Value;
 
-/// One patch of a variant or scenario (docs/gnc-compare.yaml).
+/// One patch: a campaign variation's value for one run (docs/CAMPAIGNS.md), or a variant or
+/// scenario of the GNC comparison (docs/gnc-compare.yaml).
 #[derive(Debug, Clone, PartialEq, Deserialize)]
 #[serde(deny_unknown_fields)]
 pub struct Patch {
