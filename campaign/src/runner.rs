@@ -214,6 +214,12 @@ pub fn fly_one(job: &Job, index: u64) -> Result<Option<RunRecord>, String> {
             let _ = std::fs::remove_file(&summary);
             return Ok(None);
         }
+        // The campaign is stopping (SIGINT reaches the runs of a terminal's process group
+        // too): a run that did not finish is flown again on resume, never recorded.
+        End::Exited(status) if !status.success() && job.stop.load(Ordering::Relaxed) => {
+            let _ = std::fs::remove_file(&summary);
+            return Ok(None);
+        }
         End::TimedOut => RunRecord::failed(
             &variant,
             outcome::TIMED_OUT,
