@@ -257,3 +257,52 @@ fn shards_take_every_nth_run_and_must_be_in_range() {
     all.sort_unstable();
     assert_eq!(all, (0..23).collect::<Vec<_>>());
 }
+
+#[test]
+fn a_stderr_tail_is_the_end_cut_at_a_character_boundary() {
+    use crate::record::{tail, STDERR_TAIL_BYTES};
+    assert_eq!(tail("short"), "short");
+    // "é" is two bytes: a cut in its middle moves forward to the next character.
+    let long = format!("x{}", "é".repeat(STDERR_TAIL_BYTES));
+    let t = tail(&long);
+    assert_eq!(t.len(), STDERR_TAIL_BYTES);
+    assert!(t.chars().all(|c| c == 'é'));
+    // 2048 × 2 + 1 bytes: the cut falls inside the first "é", the tail starts after it.
+    let odd = format!("{}a", "é".repeat(STDERR_TAIL_BYTES / 2));
+    assert_eq!(tail(&odd).len(), STDERR_TAIL_BYTES - 1);
+}
+
+#[test]
+fn the_table_orders_its_columns_and_quotes_structured_values() {
+    use crate::record::RunRecord;
+    use std::collections::BTreeMap;
+    let rec = |index: u64, p: Value, outcome: &str, m: Option<f64>| RunRecord {
+        index,
+        seed: 10 + index,
+        params: [("a".to_string(), json!(0.5)), ("b".to_string(), p)]
+            .into_iter()
+            .collect(),
+        outcome: outcome.into(),
+        exit: (outcome == "crashed").then(|| "signal 11 (SIGSEGV)".into()),
+        stderr_tail: None,
+        metrics: m
+            .map(|x| [("z_m".to_string(), Some(x)), ("a_m".to_string(), None)].into())
+            .unwrap_or_default(),
+        wall_time_s: 1.25,
+    };
+    let records: BTreeMap<u64, RunRecord> = [
+        (1, rec(1, json!([1, "x"]), "crashed", None)),
+        (0, rec(0, json!("s"), "completed", Some(2.5))),
+    ]
+    .into();
+    let t = crate::table::Table::new(&["a".into(), "b".into()], &records).unwrap();
+    let csv = String::from_utf8(t.csv().unwrap()).unwrap();
+    assert_eq!(
+        csv,
+        "index,seed,a,b,outcome,exit,a_m,z_m,wall_time_s\n\
+         0,10,0.5,\"\"\"s\"\"\",completed,,,2.5,1.25\n\
+         1,11,0.5,\"[1,\"\"x\"\"]\",crashed,signal 11 (SIGSEGV),,,1.25\n"
+    );
+    // A parameter named like a metric would make two columns of one name.
+    assert!(crate::table::Table::new(&["z_m".into()], &records).is_err());
+}

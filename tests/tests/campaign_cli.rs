@@ -511,3 +511,50 @@ fn the_campaign_schema_is_current_and_the_shipped_campaigns_follow_it() {
 fn serde_saphyr_value(text: &str) -> serde_json::Value {
     serde_saphyr::from_str(text).unwrap()
 }
+
+#[test]
+fn sigint_stops_a_campaign_without_recording_its_unfinished_runs() {
+    let (_, file, whole) = reference();
+    let dir = tempfile::tempdir().unwrap();
+    let out = dir.path().join("stopped");
+    let child = common::seahelm_cmd(&["campaign", s(file), "--out", s(&out), "--jobs", "2"])
+        .stderr(std::process::Stdio::piped())
+        .spawn()
+        .unwrap();
+    // Once the first run is recorded, others are flying: stop the campaign as Ctrl-C would.
+    while records_or_none(&out) == 0 {
+        std::thread::sleep(std::time::Duration::from_millis(5));
+    }
+    // SAFETY: a signal to the child this test started, by its id.
+    unsafe { libc::kill(child.id() as libc::pid_t, libc::SIGINT) };
+    let o = child.wait_with_output().unwrap();
+    let before = records(&out);
+    if before.len() < 6 {
+        assert_eq!(o.status.code(), Some(1), "{}", common::stderr(&o));
+        assert!(
+            common::stderr(&o).contains("have no record"),
+            "{}",
+            common::stderr(&o)
+        );
+    }
+    for r in before.values() {
+        assert_eq!(r["outcome"], "completed", "{r}");
+    }
+    let o = campaign(&[s(file), "--out", s(&out), "--jobs", "2"]);
+    assert_eq!(o.status.code(), Some(0), "{}", common::stderr(&o));
+    assert_eq!(
+        table_without_wall_time(&out),
+        table_without_wall_time(whole)
+    );
+}
+
+/// How many run records `out` holds (0 before its `runs/` folder exists).
+fn records_or_none(out: &Path) -> usize {
+    std::fs::read_dir(out.join("runs"))
+        .map(|d| {
+            d.filter_map(Result::ok)
+                .filter(|e| !e.file_name().to_string_lossy().starts_with('.'))
+                .count()
+        })
+        .unwrap_or(0)
+}
