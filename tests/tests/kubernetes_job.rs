@@ -29,8 +29,8 @@ fn validator() -> PathBuf {
     assert!(
         path.is_file(),
         "{} is missing: the Kubernetes manifest test needs the schema validator. Install it \
-         as .ci/run does: `python3 -m venv target/k8s-venv && target/k8s-venv/bin/pip install \
-         kubernetes-validate=={VALIDATOR_VERSION}` (or point SEAHELM_KUBERNETES_VALIDATE at one)",
+         with `bash tools/test-deps.sh` (or by hand: `python3 -m venv target/k8s-venv && target/k8s-venv/bin/pip install \
+         kubernetes-validate=={VALIDATOR_VERSION}` ; or point SEAHELM_KUBERNETES_VALIDATE at one)",
         path.display()
     );
     path
@@ -86,6 +86,44 @@ fn indexed_job_passes_the_published_kubernetes_schema() {
         // It was checked as a Job, not skipped as an unknown kind.
         assert!(
             text.contains("passed for resource job/survey-7"),
+            "Kubernetes {version}: {text}"
+        );
+    }
+}
+
+#[test]
+fn the_manifest_seahelm_campaign_jobs_writes_passes_the_published_schema() {
+    let dir = tempfile::tempdir().expect("a temp folder");
+    let jobs = common::seahelm_cmd(&[
+        "campaign",
+        "jobs",
+        "campaigns/as5m062-currents.yaml",
+        "--kubernetes",
+        "--tasks",
+        "16",
+        "--out",
+        "results/as5m062-currents",
+        "--cpus",
+        "2",
+        "--dir",
+        dir.path().to_str().expect("utf-8"),
+    ])
+    .current_dir(common::root())
+    .output()
+    .expect("seahelm runs");
+    assert!(jobs.status.success(), "{}", common::stderr(&jobs));
+    let file = dir.path().join("as5m062-currents.yaml");
+    let yaml = std::fs::read_to_string(&file).expect("the manifest is written");
+    assert!(yaml.contains("completions: 16"), "{yaml}");
+    assert!(yaml.contains("$(JOB_COMPLETION_INDEX)/16"), "{yaml}");
+    for version in KUBERNETES_VERSIONS {
+        let (ok, text) = validate(&file, version);
+        assert!(
+            ok,
+            "Kubernetes {version} rejects the manifest:\n{text}\n{yaml}"
+        );
+        assert!(
+            text.contains("passed for resource job/as5m062-currents"),
             "Kubernetes {version}: {text}"
         );
     }

@@ -172,15 +172,12 @@ fn generated_scripts_run_each_shard_then_the_merge() {
     assert!(out.join(format!("slurm-merge-{merge_id}.out")).is_file());
 }
 
-/// NEEDS `seahelm campaign` AND `seahelm campaign merge`, which land with the campaign
-/// commands: until then this test is ignored. It runs tests/campaigns/small.yaml (8 runs) as a
-/// 4-task array on the cluster, merges the shards with the generated merge job, and requires
-/// the merged table to equal that of a local run of the whole campaign, wall times aside.
+/// The whole path a user takes: tests/campaigns/small.yaml (8 runs) flown locally, then
+/// `seahelm campaign jobs --slurm` writes the 4-task array and its merge job, the cluster runs
+/// them, and the merged table must equal the local one, wall times aside.
 #[test]
-#[ignore = "needs `seahelm campaign` and `seahelm campaign merge`"]
 fn a_campaign_over_slurm_merges_to_the_local_table() {
     let _one = ONE_CLUSTER.lock().unwrap_or_else(|p| p.into_inner());
-    let seahelm = common::seahelm_bin();
     let campaign = common::root().join("tests/campaigns/small.yaml");
     let work = tempfile::tempdir().expect("a temp folder");
     let local = work.path().join("local");
@@ -201,21 +198,34 @@ fn a_campaign_over_slurm_merges_to_the_local_table() {
     let cluster = Cluster::start();
     let out = work.path().join("cluster out");
     std::fs::create_dir(&out).expect("out folder");
-    let c = ShardedCampaign {
-        campaign: &campaign,
-        out: &out,
-        tasks: 4,
-        seahelm: &seahelm,
-        limit: None,
-        job_name: "small-campaign",
-    };
-    let array = work.path().join("array.sh");
-    let merge = work.path().join("merge.sh");
-    write_script(
-        &array,
-        &slurm_script(&c, &SlurmOptions::default()).expect("script"),
+    let jobs = common::seahelm_cmd(&[
+        "campaign",
+        "jobs",
+        campaign.to_str().expect("utf-8"),
+        "--slurm",
+        "--tasks",
+        "4",
+        "--out",
+        out.to_str().expect("utf-8"),
+        "--name",
+        "small-campaign",
+        "--dir",
+        work.path().to_str().expect("utf-8"),
+    ])
+    .output()
+    .expect("seahelm runs");
+    assert!(
+        jobs.status.success(),
+        "campaign jobs: {}",
+        common::stderr(&jobs)
     );
-    write_script(&merge, &slurm_merge_script(&c).expect("merge script"));
+    assert!(
+        common::stdout(&jobs).contains("--dependency=afterok:"),
+        "the submit hint: {}",
+        common::stdout(&jobs)
+    );
+    let array = work.path().join("small-campaign.sbatch");
+    let merge = work.path().join("small-campaign-merge.sbatch");
     let (id, sbatch) = cluster.sbatch_wait(&[array.as_os_str()]);
     let task_logs = || {
         (0..4)

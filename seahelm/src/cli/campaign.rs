@@ -43,7 +43,59 @@ pub enum Sub {
     /// Fly run I of a campaign alone with full telemetry: a run folder like `seahelm run`'s,
     /// whose summary has the figures of the campaign's record of run I.
     Replay(ReplayArgs),
-    // Generators of scheduler job files (`campaign jobs`) take their place here.
+    /// Write the job files that fly this campaign on a cluster's scheduler, one shard per
+    /// task (docs/CLUSTER.md): a Slurm job array and its merge job, or a Kubernetes Indexed
+    /// Job.
+    Jobs(JobsArgs),
+}
+
+#[derive(Debug, clap::Args)]
+#[command(group = clap::ArgGroup::new("scheduler").required(true).args(["slurm", "kubernetes"]))]
+pub struct JobsArgs {
+    /// The campaign file (checked as `seahelm campaign` checks it).
+    pub campaign: PathBuf,
+    /// A Slurm job array (`sbatch --array`; the shard from SLURM_ARRAY_TASK_ID) and the job
+    /// that merges its shards: NAME.sbatch and NAME-merge.sbatch in --dir.
+    #[arg(long)]
+    pub slurm: bool,
+    /// A Kubernetes Indexed Job (batch/v1; the shard from JOB_COMPLETION_INDEX): NAME.yaml
+    /// in --dir. The campaign and --out are paths in the claim's volume, as given.
+    #[arg(long)]
+    pub kubernetes: bool,
+    /// Number of tasks (shards).
+    #[arg(long, value_name = "N")]
+    pub tasks: u32,
+    /// The output folder the tasks write: task I writes OUT/shard-I.
+    #[arg(long, value_name = "OUT")]
+    pub out: PathBuf,
+    /// Only the campaign's first L runs, split over the tasks.
+    #[arg(long, value_name = "L")]
+    pub limit: Option<u64>,
+    /// The job's name (default: the campaign file's name, lower case).
+    #[arg(long, value_name = "NAME")]
+    pub name: Option<String>,
+    /// CPUs per task, each flying one run at a time (`--jobs` of the shard).
+    #[arg(long, value_name = "C", default_value_t = 1)]
+    pub cpus: u32,
+    /// The `seahelm` binary as the tasks see it (default: this one for Slurm, `seahelm` on
+    /// the image's PATH for Kubernetes).
+    #[arg(long, value_name = "PATH")]
+    pub seahelm: Option<PathBuf>,
+    /// Slurm: the partition (default: the cluster's).
+    #[arg(long, value_name = "P")]
+    pub partition: Option<String>,
+    /// Kubernetes: the container image (default: seahelm:VERSION).
+    #[arg(long, value_name = "IMAGE")]
+    pub image: Option<String>,
+    /// Kubernetes: the PersistentVolumeClaim holding the campaign and the output folder.
+    #[arg(long, value_name = "CLAIM", default_value = "seahelm-campaigns")]
+    pub claim: String,
+    /// Kubernetes: memory requested per pod (a quantity such as 512Mi or 2Gi).
+    #[arg(long, value_name = "Q", default_value = "1Gi")]
+    pub memory: String,
+    /// Folder the job files are written to (created if missing).
+    #[arg(long, value_name = "DIR", default_value = ".")]
+    pub dir: PathBuf,
 }
 
 #[derive(Debug, clap::Args)]
@@ -128,6 +180,7 @@ pub fn run(cli: &Cli, args: &Args) -> Status {
     match &args.command {
         Some(Sub::Merge(m)) => merge(cli, m),
         Some(Sub::Replay(r)) => replay(cli, r),
+        Some(Sub::Jobs(j)) => jobs(j),
         None => match (&args.fly.campaign, &args.fly.out) {
             (Some(file), Some(out)) => fly(cli, &args.fly, file, out),
             // clap requires both without a subcommand.
@@ -565,4 +618,119 @@ pub fn child(cli: &Cli, args: &ChildArgs) -> Status {
             Status::BadInput
         }
     }
+}
+
+/// The default job name: the campaign file's stem in lower case, other characters as `-`.
+fn job_name(campaign: &Path) -> String {
+    let stem = campaign
+        .file_stem()
+        .map(|s| s.to_string_lossy().to_lowercase())
+        .unwrap_or_default();
+    let name: String = stem
+        .chars()
+        .map(|c| {
+            if c.is_ascii_lowercase() || c.is_ascii_digit() {
+                c
+            } else {
+                '-'
+            }
+        })
+        .collect();
+    let name = name.trim_matches('-').to_string();
+    if name.is_empty() {
+        "campaign".to_string()
+    } else {
+        name
+    }
+}
+
+/// `seahelm campaign jobs`: checks the campaign, writes the scheduler's job files into
+/// `--dir` and prints (stdout) how to submit them.
+fn jobs(args: &JobsArgs) -> Status {
+    use super::campaign_jobs as cj;
+    if let Err(s) = load(&args.campaign) {
+        return s;
+    }
+    let name = args
+        .name
+        .clone()
+        .unwrap_or_else(|| job_name(&args.campaign));
+    let write = |file: &Path, text: &str| -> Result<(), Status> {
+        std::fs::create_dir_all(&args.dir)
+            .and_then(|()| std::fs::write(file, text))
+            .map_err(|e| {
+                eprintln!("error: cannot write {}: {e}", file.display());
+                Status::BadInput
+            })
+    };
+    let refused = |e: cj::JobError| {
+        eprintln!("error: {e}");
+        Status::BadInput
+    };
+    if args.slurm {
+        // The tasks run on other machines of a shared file system: absolute paths.
+        let absolute = |p: &Path| std::path::absolute(p).unwrap_or_else(|_| p.to_path_buf());
+        let campaign = absolute(&args.campaign);
+        let out = absolute(&args.out);
+        let seahelm = match &args.seahelm {
+            Some(p) => absolute(p),
+            None => std::env::current_exe().unwrap_or_else(|_| PathBuf::from("seahelm")),
+        };
+        let c = cj::ShardedCampaign {
+            campaign: &campaign,
+            out: &out,
+            tasks: args.tasks,
+            seahelm: &seahelm,
+            limit: args.limit,
+            job_name: &name,
+        };
+        let o = cj::SlurmOptions {
+            cpus_per_task: args.cpus,
+            partition: args.partition.clone(),
+        };
+        let (array, merge) = match cj::slurm_script(&c, &o)
+            .and_then(|a| cj::slurm_merge_script(&c).map(|m| (a, m)))
+        {
+            Ok(x) => x,
+            Err(e) => return refused(e),
+        };
+        let array_file = args.dir.join(format!("{name}.sbatch"));
+        let merge_file = args.dir.join(format!("{name}-merge.sbatch"));
+        if let Err(s) = write(&array_file, &array).and_then(|()| write(&merge_file, &merge)) {
+            return s;
+        }
+        print!("{}", cj::slurm_submit_hint(&out, &array_file, &merge_file));
+    } else {
+        let seahelm = args
+            .seahelm
+            .clone()
+            .unwrap_or_else(|| PathBuf::from("seahelm"));
+        let c = cj::ShardedCampaign {
+            campaign: &args.campaign,
+            out: &args.out,
+            tasks: args.tasks,
+            seahelm: &seahelm,
+            limit: args.limit,
+            job_name: &name,
+        };
+        let mut o = cj::KubernetesOptions::new(&args.claim);
+        o.cpus = args.cpus;
+        o.memory = args.memory.clone();
+        if let Some(i) = &args.image {
+            o.image = i.clone();
+        }
+        let yaml = match cj::kubernetes_job_yaml(&c, &o) {
+            Ok(y) => y,
+            Err(e) => return refused(e),
+        };
+        let file = args.dir.join(format!("{name}.yaml"));
+        if let Err(s) = write(&file, &yaml) {
+            return s;
+        }
+        println!(
+            "kubectl apply -f {}",
+            cj::shell_quote(&file.to_string_lossy())
+        );
+    }
+    Status::Success
 }
