@@ -437,28 +437,14 @@ pub fn track(
     end: Option<(f64, f64)>,
 ) -> Result<(), ReportError> {
     let err = |e: &dyn std::fmt::Display| draw_err(path, e);
-    let xs = legs
-        .iter()
-        .flat_map(|l| {
-            l.planned
-                .iter()
-                .flatten()
-                .chain(l.flown.iter().flatten())
-                .map(|p| p.0)
-        })
-        .chain(truth.iter().map(|p| p.0));
-    let ys = legs
-        .iter()
-        .flat_map(|l| {
-            l.planned
-                .iter()
-                .flatten()
-                .chain(l.flown.iter().flatten())
-                .map(|p| p.1)
-        })
-        .chain(truth.iter().map(|p| p.1));
-    let (x0, x1) = y_range(xs);
-    let (y0, y1) = y_range(ys);
+    // Every point drawn: the legs' planned and flown tracks and the true track.
+    let points = || {
+        legs.iter()
+            .flat_map(|l| l.planned.iter().flatten().chain(l.flown.iter().flatten()))
+            .chain(truth.iter())
+    };
+    let (x0, x1) = y_range(points().map(|p| p.0));
+    let (y0, y1) = y_range(points().map(|p| p.1));
     // Equal scales on both axes, so tracks keep their shape.
     let span = (x1 - x0).max(y1 - y0);
     let (cx, cy) = ((x0 + x1) / 2.0, (y0 + y1) / 2.0);

@@ -10,7 +10,7 @@
 //! before (SIGINT or SIGTERM, or a record that could not be written), or `merge` found runs
 //! missing; 2 for bad input (the campaign file, the options, a folder of another campaign).
 
-use super::{Cli, Status};
+use super::{catch_interrupts, Cli, Status, INTERRUPTED};
 use crate::campaign::record::{self, CampaignRecord, RunRecord};
 use crate::campaign::runner::{self, Job, Progress, Shard};
 use crate::campaign::table::Table;
@@ -20,7 +20,7 @@ use std::collections::BTreeMap;
 use std::io::IsTerminal;
 use std::path::{Path, PathBuf};
 use std::process::Command;
-use std::sync::atomic::{AtomicBool, Ordering};
+use std::sync::atomic::Ordering;
 use std::time::{Duration, Instant};
 
 /// The hidden subcommand a campaign's child runs: one run's variant, flown.
@@ -154,28 +154,6 @@ pub struct ChildArgs {
     pub summary: PathBuf,
 }
 
-/// Set by SIGINT and SIGTERM: no run starts any more, the running ones are killed and not
-/// recorded, the table is written from the records there are.
-static STOP: AtomicBool = AtomicBool::new(false);
-
-extern "C" fn on_signal(_: libc::c_int) {
-    STOP.store(true, Ordering::Relaxed);
-}
-
-fn catch_interrupts() {
-    for sig in [libc::SIGINT, libc::SIGTERM] {
-        // SAFETY: a zeroed sigaction with a handler that only stores an atomic; the struct
-        // lives for the call, and the kernel copies it.
-        unsafe {
-            let mut sa: libc::sigaction = std::mem::zeroed();
-            sa.sa_sigaction = on_signal as *const () as libc::sighandler_t;
-            libc::sigemptyset(&mut sa.sa_mask);
-            sa.sa_flags = libc::SA_RESTART;
-            libc::sigaction(sig, &sa, std::ptr::null_mut());
-        }
-    }
-}
-
 pub fn run(cli: &Cli, args: &Args) -> Status {
     match &args.command {
         Some(Sub::Merge(m)) => merge(cli, m),
@@ -299,7 +277,7 @@ fn fly(cli: &Cli, args: &FlyArgs, file: &Path, out: &Path) -> Status {
         timeout: Duration::from_secs_f64(c.timeout_s),
         command: &command,
         variant: &variant,
-        stop: &STOP,
+        stop: &INTERRUPTED,
     };
     let progress = Progress::default();
     let total = pending.len() as u64;

@@ -187,6 +187,22 @@ fn shell_shard_dir(out: &str, index: &str) -> String {
     format!("{}{index}", shell_quote(&format!("{out}/shard-")))
 }
 
+/// The output folder, the binary and the job name of a Slurm job, checked: a task count of
+/// at least 1, UTF-8 and one line each, no backslash in the output folder.
+fn slurm_names<'a>(c: &ShardedCampaign<'a>) -> Result<(&'a str, &'a str, &'a str), JobError> {
+    check_tasks(c)?;
+    let out = one_line("the output folder", utf8("the output folder", c.out)?)?;
+    let seahelm = one_line("the seahelm path", utf8("the seahelm path", c.seahelm)?)?;
+    let name = one_line("the job name", c.job_name)?;
+    if out.contains('\\') {
+        return Err(JobError::Backslash {
+            what: "the output folder",
+            text: out.to_string(),
+        });
+    }
+    Ok((out, seahelm, name))
+}
+
 /// The `sbatch` script of the job array: `--array=0-(N-1)`, one log per task
 /// (`OUT/slurm-JOBID_TASK.out`), and each task running
 /// `seahelm campaign CAMPAIGN --out OUT/shard-$SLURM_ARRAY_TASK_ID
@@ -202,15 +218,7 @@ pub fn slurm_script(c: &ShardedCampaign, o: &SlurmOptions) -> Result<String, Job
         });
     }
     let campaign = one_line("the campaign path", utf8("the campaign path", c.campaign)?)?;
-    let out = one_line("the output folder", utf8("the output folder", c.out)?)?;
-    let seahelm = one_line("the seahelm path", utf8("the seahelm path", c.seahelm)?)?;
-    let name = one_line("the job name", c.job_name)?;
-    if out.contains('\\') {
-        return Err(JobError::Backslash {
-            what: "the output folder",
-            text: out.to_string(),
-        });
-    }
+    let (out, seahelm, name) = slurm_names(c)?;
     let n = c.tasks;
     let mut s = String::new();
     // `write!` to a String cannot fail.
@@ -267,16 +275,7 @@ pub fn slurm_script(c: &ShardedCampaign, o: &SlurmOptions) -> Result<String, Job
 /// `OUT/slurm-merge-JOBID.out`. Submit it with `--dependency=afterok:ARRAY_JOBID`
 /// ([`slurm_submit_hint`]), so it runs only once every task has succeeded.
 pub fn slurm_merge_script(c: &ShardedCampaign) -> Result<String, JobError> {
-    check_tasks(c)?;
-    let out = one_line("the output folder", utf8("the output folder", c.out)?)?;
-    let seahelm = one_line("the seahelm path", utf8("the seahelm path", c.seahelm)?)?;
-    let name = one_line("the job name", c.job_name)?;
-    if out.contains('\\') {
-        return Err(JobError::Backslash {
-            what: "the output folder",
-            text: out.to_string(),
-        });
-    }
+    let (out, seahelm, name) = slurm_names(c)?;
     let mut s = String::new();
     let _ = writeln!(s, "#!/bin/bash");
     let _ = writeln!(

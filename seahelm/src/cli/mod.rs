@@ -18,6 +18,7 @@ pub mod tree;
 
 use clap::{ArgAction, Parser, Subcommand};
 use std::path::PathBuf;
+use std::sync::atomic::{AtomicBool, Ordering};
 
 /// Seahelm: a mission executive for autonomous underwater vehicles.
 #[derive(Debug, Parser)]
@@ -172,4 +173,31 @@ pub fn print_stdout(text: &str) {
         let _ = out.write_all(b"\n");
     }
     let _ = out.flush();
+}
+
+/// Set by SIGINT and SIGTERM once [`catch_interrupts`] routes them here: a flight reads it
+/// between ticks, a campaign between runs (no run starts any more, the running ones are
+/// killed and not recorded).
+pub static INTERRUPTED: AtomicBool = AtomicBool::new(false);
+
+extern "C" fn on_signal(_: libc::c_int) {
+    // Only an atomic store: async-signal-safe.
+    INTERRUPTED.store(true, Ordering::Relaxed);
+}
+
+/// Routes SIGINT and SIGTERM to [`INTERRUPTED`], so a run ends at a tick boundary with its
+/// summary instead of dying mid-write, and a campaign writes its table from the records
+/// there are.
+pub fn catch_interrupts() {
+    for sig in [libc::SIGINT, libc::SIGTERM] {
+        // SAFETY: a zeroed sigaction with a handler that only stores an atomic; the struct
+        // lives for the call, and the kernel copies it.
+        unsafe {
+            let mut sa: libc::sigaction = std::mem::zeroed();
+            sa.sa_sigaction = on_signal as *const () as libc::sighandler_t;
+            libc::sigemptyset(&mut sa.sa_mask);
+            sa.sa_flags = libc::SA_RESTART;
+            libc::sigaction(sig, &sa, std::ptr::null_mut());
+        }
+    }
 }

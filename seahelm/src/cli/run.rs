@@ -4,35 +4,11 @@
 //! not a writable folder or is in use by another run. The result (the outcome line, or with
 //! `--json` the summary as JSON) goes to stdout; errors, warnings and progress to stderr.
 
+use super::{catch_interrupts, INTERRUPTED};
 use super::{Cli, Status};
 use crate::run::{run as fly, RunError, RunOptions};
 use std::io::IsTerminal;
 use std::path::PathBuf;
-use std::sync::atomic::{AtomicBool, Ordering};
-
-/// Set by SIGINT and SIGTERM; the flight loop reads it between ticks.
-static INTERRUPTED: AtomicBool = AtomicBool::new(false);
-
-extern "C" fn on_signal(_: libc::c_int) {
-    // Only an atomic store: async-signal-safe.
-    INTERRUPTED.store(true, Ordering::Relaxed);
-}
-
-/// Routes SIGINT and SIGTERM to [`INTERRUPTED`], so a run ends at a tick boundary with its
-/// summary instead of dying mid-write.
-fn catch_interrupts() {
-    for sig in [libc::SIGINT, libc::SIGTERM] {
-        // SAFETY: a zeroed sigaction with a handler that only stores an atomic; the struct
-        // lives for the call, and the kernel copies it.
-        unsafe {
-            let mut sa: libc::sigaction = std::mem::zeroed();
-            sa.sa_sigaction = on_signal as *const () as libc::sighandler_t;
-            libc::sigemptyset(&mut sa.sa_mask);
-            sa.sa_flags = libc::SA_RESTART;
-            libc::sigaction(sig, &sa, std::ptr::null_mut());
-        }
-    }
-}
 
 #[derive(Debug, clap::Args)]
 pub struct Args {
