@@ -271,7 +271,9 @@ fn tree_prints_the_expanded_lawnmower_as_dot() {
         "{dot}"
     );
     assert!(
-        dot.contains("wait_gps_fix: recovery fix\\nfix ≤ 5 s old\\nspeed 1.1 m/s\\ntimeout 10 min"),
+        dot.contains(
+            "wait_gps_fix: recovery fix\\nfix ≤ 5 s old, within 5 m\\nspeed 1.1 m/s\\ntimeout 10 min"
+        ),
         "{dot}"
     );
     assert!(
