@@ -68,8 +68,10 @@ fn step_sensors_and_navigation_do_not_allocate() {
         // The dead actuator spins down from its 20 rad/s command: a residual of 20 rad/s,
         // over the threshold (5 % of the range) on ALR (±40 rad/s) and Autosub5 (±50 rad/s), under it on
         // AH-1 (±250 rad/s, r̄ = 25 rad/s).
+        // Whatever the residual, a vehicle with health monitors has the failure reported.
         let e = &v.effectors[0];
-        let detectable = cmd[0] > 0.05 * (e.bounds[1] - e.bounds[0]);
+        let detectable =
+            cmd[0] > 0.05 * (e.bounds[1] - e.bounds[0]) || v.spec.sensors.actuator_health.is_some();
         assert_eq!(
             !fdi.available()[0],
             detectable,
