@@ -23,6 +23,11 @@ pub enum PluginLoadError {
     #[error("`{}` cannot be loaded as a shared library: {reason}", .file.display())]
     Unloadable { file: PathBuf, reason: String },
 
+    /// The file could not be read, or its verified copy could not be made: an error in
+    /// every folder, never a reason to skip the file.
+    #[error("`{}` cannot be read: {reason}", .file.display())]
+    Unreadable { file: PathBuf, reason: String },
+
     /// The file was built against another major version of the plugin API.
     #[error(
         "`{}` was built against plugin API {found}, but this executive implements plugin API \
@@ -131,11 +136,17 @@ pub enum PluginLoadError {
     },
 
     /// No loaded file exports this id.
-    #[error("no {} plugin `{id}` on the search path{}", kind_word(*.kind), nearest_text(.nearest))]
+    #[error(
+        "no {} plugin `{id}` on the search path{}{}",
+        kind_word(*.kind), nearest_text(.nearest), skipped_text(.skipped)
+    )]
     UnknownId {
         id: String,
         kind: Option<PluginKind>,
         nearest: Vec<String>,
+        /// Why each file of a default folder that could not be loaded was skipped: one of
+        /// them may be the file that exports `id`.
+        skipped: Vec<String>,
     },
 
     /// The id exists but is of another kind than the one asked for.
@@ -177,6 +188,7 @@ impl PluginLoadError {
             E::Folder { .. } => "plugin.folder",
             E::NotAPlugin { .. } => "plugin.not_a_plugin",
             E::Unloadable { .. } => "plugin.unloadable",
+            E::Unreadable { .. } => "plugin.unreadable",
             E::MajorMismatch { .. } => "plugin.major_mismatch",
             E::AbiIncompatible { .. } => "plugin.abi_incompatible",
             E::Untrusted { .. } => "plugin.untrusted",
@@ -203,6 +215,7 @@ impl PluginLoadError {
             E::Folder { dir: file, .. }
             | E::NotAPlugin { file, .. }
             | E::Unloadable { file, .. }
+            | E::Unreadable { file, .. }
             | E::MajorMismatch { file, .. }
             | E::AbiIncompatible { file, .. }
             | E::Untrusted { file, .. }
@@ -234,6 +247,14 @@ impl PluginLoadError {
 
 fn kind_word(kind: Option<PluginKind>) -> &'static str {
     kind.map_or("such", PluginKind::as_str)
+}
+
+fn skipped_text(skipped: &[String]) -> String {
+    if skipped.is_empty() {
+        String::new()
+    } else {
+        format!(" (files skipped as not loadable: {})", skipped.join("; "))
+    }
 }
 
 fn nearest_text(nearest: &[String]) -> String {

@@ -173,7 +173,7 @@ pub fn verify_mentioning(path: &Path, mentions: &[&str]) -> Result<Verified, Plu
 
 /// `bytes` in a fresh memfd sealed against writing, growing, shrinking and further sealing.
 fn sealed_memfd(path: &Path, bytes: &[u8]) -> Result<OwnedFd, PluginLoadError> {
-    let fail = |what: &str, e: std::io::Error| PluginLoadError::Unloadable {
+    let fail = |what: &str, e: std::io::Error| PluginLoadError::Unreadable {
         file: path.to_path_buf(),
         reason: format!("{what}: {e}"),
     };

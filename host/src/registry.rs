@@ -72,6 +72,8 @@ pub struct Registry {
     /// Where every plugin runs unless its slot says otherwise, overriding the catalogue's
     /// rule ([`Registry::place_every_plugin`]).
     placement: Option<Isolation>,
+    /// Why each file of a default folder that could not be loaded was skipped.
+    skipped: Vec<String>,
 }
 
 /// What the loader is told before it opens any file.
@@ -96,14 +98,20 @@ impl LoadOptions {
     }
 }
 
-/// `e` for candidate `c`: a foreign file in a default folder is skipped (debug log), any
-/// other problem is returned.
-fn skip_or_fail(c: &Candidate, e: PluginLoadError) -> Result<(), PluginLoadError> {
+/// `e` for candidate `c`: a foreign file in a default folder is skipped (debug log, and
+/// noted in `skipped` for the error that names an id nobody exports), any other problem is
+/// returned.
+fn skip_or_fail(
+    skipped: &mut Vec<String>,
+    c: &Candidate,
+    e: PluginLoadError,
+) -> Result<(), PluginLoadError> {
     match e {
         PluginLoadError::NotAPlugin { .. } | PluginLoadError::Unloadable { .. }
             if !c.origin.is_explicit() =>
         {
             tracing::debug!(file = %c.path.display(), origin = c.origin.as_str(), "skipped: {e}");
+            skipped.push(e.to_string());
             Ok(())
         }
         other => Err(other),
@@ -124,6 +132,7 @@ impl Registry {
             entries: BTreeMap::new(),
             host: host_services(),
             placement: None,
+            skipped: Vec::new(),
         }
     }
 
@@ -149,17 +158,17 @@ impl Registry {
         }
         let ids: Vec<&str> = pins.keys().copied().collect();
         let mut verified: Vec<(Candidate, Verified)> = Vec::new();
+        let mut reg = Registry::empty();
         for c in search.candidates()? {
             match library::verify_mentioning(&c.path, &ids) {
                 Ok(v) => verified.push((c, v)),
-                Err(e) => skip_or_fail(&c, e)?,
+                Err(e) => skip_or_fail(&mut reg.skipped, &c, e)?,
             }
         }
         let hashes: BTreeSet<&str> = pins.values().map(String::as_str).collect();
         let (first, rest): (Vec<_>, Vec<_>) = verified
             .into_iter()
             .partition(|(_, v)| hashes.contains(v.sha256()));
-        let mut reg = Registry::empty();
         for (c, v) in first {
             reg.add_candidate(&c, v, opts.isolation)?;
         }
@@ -212,7 +221,7 @@ impl Registry {
             let v = match library::verify(&c.path) {
                 Ok(v) => v,
                 Err(e) => {
-                    skip_or_fail(&c, e)?;
+                    skip_or_fail(&mut reg.skipped, &c, e)?;
                     continue;
                 }
             };
@@ -287,7 +296,7 @@ impl Registry {
             // Files found in the standard folders form the standard catalogue (in-process by
             // default); explicit folders and files are third-party (isolated by default).
             Ok(module) => self.add_module(module, !c.origin.is_explicit()),
-            Err(e) => skip_or_fail(c, e),
+            Err(e) => skip_or_fail(&mut self.skipped, c, e),
         }
     }
 
@@ -487,6 +496,7 @@ impl Registry {
                 id: id.to_string(),
                 kind,
                 nearest: suggest::nearest(id, pool, 3),
+                skipped: self.skipped.clone(),
             });
         };
         if let Some(asked) = kind {

@@ -34,7 +34,7 @@ const WORLD_WRITABLE: u32 = 0o002;
 const STICKY: u32 = 0o1000;
 
 fn io_error(file: &Path, e: std::io::Error) -> PluginLoadError {
-    PluginLoadError::Unloadable {
+    PluginLoadError::Unreadable {
         file: file.to_path_buf(),
         reason: e.to_string(),
     }

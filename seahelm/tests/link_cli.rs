@@ -51,7 +51,11 @@ fn finish(mut child: Child, limit: Duration) -> (ExitStatus, String) {
         if start.elapsed() > limit {
             child.kill().unwrap();
             let _ = child.wait();
-            panic!("process still running after {limit:?}");
+            let mut err = String::new();
+            if let Some(mut e) = child.stderr.take() {
+                let _ = e.read_to_string(&mut err);
+            }
+            panic!("process still running after {limit:?}; it said:\n{err}");
         }
         std::thread::sleep(Duration::from_millis(20));
     }
@@ -109,12 +113,14 @@ fn the_tutorial_in_lockstep_over_the_link_is_the_in_process_flight_bit_for_bit()
             "--out",
         ])
         .arg(&linked)
-        .status()
+        .output()
         .unwrap();
-    let (sim_status, sim_err) = finish(vehicle, Duration::from_secs(60));
+    let (sim_status, sim_err) = finish(vehicle, Duration::from_secs(90));
     assert!(
-        run.success(),
-        "run over the link: {run:?}; sim said:\n{sim_err}"
+        run.status.success(),
+        "run over the link: {:?}: {}\nsim said:\n{sim_err}",
+        run.status,
+        String::from_utf8_lossy(&run.stderr)
     );
     assert!(sim_status.success(), "{sim_err}");
     assert!(

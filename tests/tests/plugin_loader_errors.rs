@@ -139,6 +139,27 @@ fn an_unknown_id_lists_the_nearest_ids() {
 }
 
 #[test]
+fn a_foreign_library_beside_the_executable_is_skipped_and_named_when_an_id_is_missing() {
+    // The executable's own folder is a default folder: a foreign library there is no
+    // error, but the error for an id nobody exports says it was skipped, and why.
+    let dir = tempfile::tempdir().unwrap();
+    std::fs::copy(system_libm(), dir.path().join("libm.so")).unwrap();
+    let exe = dir.path().join("seahelm");
+    let reg = Registry::load(&SearchPath::from_parts(&[], None, Some(&exe))).unwrap();
+    let err = reg
+        .new_regulator("seahelm.control.pid", &json!({}))
+        .unwrap_err()
+        .to_string();
+    assert!(
+        err.contains("no regulator plugin `seahelm.control.pid`")
+            && err.contains("files skipped as not loadable")
+            && err.contains("libm.so")
+            && err.contains("not a Seahelm plugin"),
+        "{err}"
+    );
+}
+
+#[test]
 fn asking_for_the_wrong_kind_names_both_kinds() {
     let (_dir, reg) = fixtures();
     let err = reg
