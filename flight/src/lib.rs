@@ -769,10 +769,11 @@ pub fn fly(
     Ok(summary)
 }
 
-/// Warns of every isolated plugin call that took longer than its time limit. Under the
-/// reporting time watch (every run but a real-time flight) an overrun is not a fault and no
-/// event, so that events and telemetry stay a function of the mission, the vehicle and the
-/// seed; the log is where the machine's timing goes (docs/PLUGIN_API.md, "The tick watch").
+/// Warns of every isolated plugin call that took longer than its time limit on the wall
+/// clock. Under the CPU-time watch (every run but a real-time flight) such a call is a fault
+/// only if it also used that much CPU, so that events and telemetry stay a function of the
+/// mission, the vehicle and the seed; the log is where the machine's timing goes
+/// (docs/PLUGIN_API.md, "The tick watch").
 fn report_overruns(chain: &Chain) {
     for (role, id, host) in chain.isolated() {
         let (count, longest) = host.overruns();
@@ -784,10 +785,14 @@ fn report_overruns(chain: &Chain) {
                 "{count} isolated call(s) took longer than their {} µs limit (longest {} µs){}",
                 limit.as_micros(),
                 longest.as_micros(),
-                if rule == seahelm_host::isolate::TimeWatch::Report {
-                    "; not a fault in this run, whose events must not depend on the machine's load"
-                } else {
-                    ""
+                match rule {
+                    seahelm_host::isolate::TimeWatch::Report => {
+                        "; not a fault in this run, whose events must not depend on the machine's load"
+                    }
+                    seahelm_host::isolate::TimeWatch::CpuTime => {
+                        "; only CPU time over the limit is a fault in this run, whose events must not depend on the machine's load"
+                    }
+                    seahelm_host::isolate::TimeWatch::Enforce => "",
                 }
             );
         }

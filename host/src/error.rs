@@ -112,14 +112,6 @@ pub enum PluginLoadError {
     #[error("{message}")]
     Described { file: PathBuf, message: String },
 
-    /// The plugin's file was only described (its catalogue read in a sandboxed child), not
-    /// loaded: nothing of it can be constructed from this registry.
-    #[error(
-        "plugin `{id}` of `{}` was only described, not loaded; it cannot be constructed here",
-        .file.display()
-    )]
-    NotLoaded { id: String, file: PathBuf },
-
     /// The file's self-description could not be read or is malformed.
     #[error("`{}`: bad self-description: {reason}", .file.display())]
     BadCatalogue { file: PathBuf, reason: String },
@@ -198,7 +190,6 @@ impl PluginLoadError {
             E::BadPin { .. } => "plugin.bad_pin",
             E::PinNotFound { .. } => "plugin.pin_not_found",
             E::Described { .. } => "plugin.sandbox_error",
-            E::NotLoaded { .. } => "plugin.not_loaded",
             E::BadCatalogue { .. } => "plugin.bad_catalogue",
             E::DuplicateId { .. } => "plugin.duplicate_id",
             E::UnknownId { .. } => "plugin.unknown_id",
@@ -224,7 +215,6 @@ impl PluginLoadError {
             | E::PinMismatch { file, .. }
             | E::BadCatalogue { file, .. }
             | E::Described { file, .. }
-            | E::NotLoaded { file, .. }
             | E::DuplicateId { second: file, .. }
             | E::WrongKind { file, .. }
             | E::InvalidParameter { file, .. }

@@ -40,6 +40,9 @@ pub enum FaultCause {
     /// The isolated call answered, but took longer than its time limit under an enforcing
     /// time watch (a real-time flight); the host process was killed.
     Overrun { took_us: u32, limit_us: u32 },
+    /// The isolated call answered, but used more CPU time in its host than its time limit
+    /// (the watch of a simulated or lockstep run); the host process was killed.
+    CpuOverrun { used_us: u32, limit_us: u32 },
 }
 
 impl FaultCause {
@@ -113,6 +116,10 @@ impl std::fmt::Display for Reason<'_> {
                 f,
                 "{call} took {took_us} µs, over its {limit_us} µs limit; plugin host process killed"
             ),
+            FaultCause::CpuOverrun { used_us, limit_us } => write!(
+                f,
+                "{call} used {used_us} µs of CPU time, over its {limit_us} µs limit; plugin host process killed"
+            ),
         }
     }
 }
@@ -133,7 +140,8 @@ impl std::fmt::Display for Fault {
             | FaultCause::Crashed { .. }
             | FaultCause::Exited { .. }
             | FaultCause::DeadlineMissed { .. }
-            | FaultCause::Overrun { .. } => {
+            | FaultCause::Overrun { .. }
+            | FaultCause::CpuOverrun { .. } => {
                 write!(f, "plugin `{id}` faulted: {}", self.reason())
             }
         }

@@ -47,9 +47,21 @@ use seahelm_plugin_api::{
 };
 use std::ffi::CString;
 use std::io::Write;
-use std::os::fd::{AsRawFd, FromRawFd, IntoRawFd, OwnedFd};
+use std::os::fd::{AsRawFd, FromRawFd, IntoRawFd, OwnedFd, RawFd};
 use std::os::unix::ffi::OsStrExt;
 use std::path::{Path, PathBuf};
+
+/// Where a plugin host process finds the code it is to load: the executive's sealed,
+/// verified copy of `file`, which the host inherits as descriptor `fd`.
+#[derive(Debug, Clone, Copy)]
+pub struct Code<'a> {
+    /// The file as named on the search path (for messages).
+    pub file: &'a Path,
+    /// The SHA-256 of the verified bytes.
+    pub sha256: &'a str,
+    /// The sealed memfd, open in the executive.
+    pub fd: RawFd,
+}
 
 /// The root module of a file, in the layout of the API version it was built against.
 #[derive(Clone, Copy)]
@@ -78,6 +90,8 @@ pub struct LoadedModule {
     root: Root,
     sha256: String,
     panic: PanicStrategy,
+    /// The sealed memfd the library was mapped from, open for the life of the process.
+    code_fd: RawFd,
 }
 
 /// The panic strategy a plugin file was built with, from its build information.
@@ -130,6 +144,54 @@ impl Verified {
     /// Which of the strings asked about in [`verify_mentioning`] occur in the file.
     pub fn mentioned(&self) -> &[String] {
         &self.mentioned
+    }
+
+    /// The verified bytes, for a plugin host process.
+    pub fn code(&self) -> Code<'_> {
+        Code {
+            file: &self.path,
+            sha256: &self.sha256,
+            fd: self.memfd.as_raw_fd(),
+        }
+    }
+
+    /// A second handle on the same sealed bytes (a duplicated descriptor).
+    pub fn try_clone(&self) -> Result<Verified, PluginLoadError> {
+        Ok(Verified {
+            path: self.path.clone(),
+            sha256: self.sha256.clone(),
+            memfd: self
+                .memfd
+                .try_clone()
+                .map_err(|e| PluginLoadError::Unreadable {
+                    file: self.path.clone(),
+                    reason: format!("duplicating its verified copy: {e}"),
+                })?,
+            mentioned: self.mentioned.clone(),
+        })
+    }
+
+    /// The verified copy a plugin host process inherited as descriptor `fd` from the
+    /// executive, which verified `path` and hashed it to `sha256`. The descriptor must be
+    /// a memfd sealed against writing, growing and shrinking: anything else is refused.
+    pub fn inherited(path: &Path, sha256: &str, fd: RawFd) -> Result<Verified, String> {
+        let needed = libc::F_SEAL_SHRINK | libc::F_SEAL_GROW | libc::F_SEAL_WRITE;
+        // SAFETY: fcntl on a descriptor number; a bad one is an error result.
+        let seals = unsafe { libc::fcntl(fd, libc::F_GET_SEALS) };
+        if seals < 0 || seals & needed != needed {
+            return Err(format!(
+                "descriptor {fd} is not the executive's sealed copy of `{}`",
+                path.display()
+            ));
+        }
+        // SAFETY: the executive handed this descriptor to this process for this use only.
+        let memfd = unsafe { OwnedFd::from_raw_fd(fd) };
+        Ok(Verified {
+            path: path.to_path_buf(),
+            sha256: sha256.to_string(),
+            memfd,
+            mentioned: Vec::new(),
+        })
     }
 }
 
@@ -302,6 +364,7 @@ impl LoadedModule {
             root,
             sha256,
             panic: PanicStrategy::Unknown,
+            code_fd: fd,
         };
         let build = module.build_info();
         module.panic = PanicStrategy::of_build_info(build.as_deref());
@@ -322,6 +385,15 @@ impl LoadedModule {
     /// The SHA-256 of the bytes that were loaded (not of the file on disk now).
     pub fn sha256(&self) -> &str {
         &self.sha256
+    }
+
+    /// The sealed bytes the library was mapped from, for a plugin host process.
+    pub fn code(&self) -> Code<'_> {
+        Code {
+            file: &self.path,
+            sha256: &self.sha256,
+            fd: self.code_fd,
+        }
     }
 
     /// The panic strategy the file records in its build information.

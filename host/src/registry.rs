@@ -1,14 +1,21 @@
 //! Every plugin id from every file on the search path, and construction by id.
 //!
 //! Loading is all-or-nothing and happens at start-up: any problem is a
-//! [`PluginLoadError`] naming the file, never a half-filled registry. Construction validates
+//! [`PluginLoadError`] naming the file, never a half-filled registry.
+//!
+//! A file of the install's own folders (the standard catalogue) is loaded into this
+//! process. A third-party file (an explicit folder or file) is verified and kept as its
+//! sealed copy; its catalogue is read in a sandboxed child ([`isolate::catalogue`]), so that
+//! none of its code runs in the executive unless a slot asks for one of its plugins
+//! in-process. Then, and only then, the sealed copy is loaded here. A plugin host process
+//! maps the same sealed copy, inherited, whichever kind of file it serves. Construction validates
 //! parameters against the plugin's own schema first, then lets the plugin validate them, and
 //! returns an instance wrapped for fault containment on the tick path ([`super::fault`]).
 
 use super::error::PluginLoadError;
 use super::fault::*;
 use super::host::host_services;
-use super::library::{self, Isolation, Layout, LoadedModule, Verified};
+use super::library::{self, Code, Isolation, Layout, LoadedModule, PanicStrategy, Verified};
 use super::params::{ParamDescription, ParamValidator};
 use super::search::{Candidate, SearchPath};
 use super::trust;
@@ -22,6 +29,7 @@ use seahelm_plugin_api::{ErrorKind, HostServices, PluginError, PluginKind, Plugi
 use serde_json::Value;
 use std::collections::{BTreeMap, BTreeSet};
 use std::path::{Path, PathBuf};
+use std::sync::OnceLock;
 
 /// One plugin, as it describes itself, plus where it came from.
 #[derive(Debug, Clone, PartialEq)]
@@ -51,11 +59,27 @@ struct Described<'a> {
     params_schema: &'a str,
 }
 
+/// Where an entry's code is.
+#[derive(Debug, Clone, Copy)]
+enum Source {
+    /// Loaded into this process: index in `modules`.
+    Loaded(usize),
+    /// A third-party file kept sealed: index in `sealed`.
+    Sealed(usize),
+}
+
+/// A third-party file whose catalogue was read in a sandboxed child: its verified bytes,
+/// and the module once a slot runs one of its plugins in this process.
+#[derive(Debug)]
+struct SealedFile {
+    verified: Verified,
+    panic: PanicStrategy,
+    loaded: OnceLock<LoadedModule>,
+}
+
 #[derive(Debug)]
 struct Entry {
-    /// Index of its file in `modules`; `None` for a file only described
-    /// ([`Registry::load_catalogue`]).
-    module: Option<usize>,
+    source: Source,
     /// Found in one of the install's own folders (the executable's folder or
     /// `../lib/seahelm/plugins`): part of the standard catalogue, in-process by default.
     standard: bool,
@@ -67,6 +91,7 @@ struct Entry {
 #[derive(Debug)]
 pub struct Registry {
     modules: Vec<LoadedModule>,
+    sealed: Vec<SealedFile>,
     entries: BTreeMap<String, Entry>,
     host: HostServices,
     /// Where every plugin runs unless its slot says otherwise, overriding the catalogue's
@@ -79,9 +104,6 @@ pub struct Registry {
 /// What the loader is told before it opens any file.
 #[derive(Debug, Clone, Default, PartialEq, Eq)]
 pub struct LoadOptions {
-    /// Where the plugins will run; [`Isolation::InProcess`] refuses `panic = "abort"`
-    /// builds.
-    pub isolation: Isolation,
     /// SHA-256 pins by plugin id (the vehicle file's `plugin_pins`). Pinned files are found
     /// by hash and loaded first; a pin that no file matches is refused before any file
     /// whose hash matches no pin is loaded.
@@ -89,12 +111,9 @@ pub struct LoadOptions {
 }
 
 impl LoadOptions {
-    /// In-process loading with these pins.
+    /// Loading with these pins.
     pub fn pinned(pins: &BTreeMap<String, String>) -> LoadOptions {
-        LoadOptions {
-            isolation: Isolation::InProcess,
-            pins: pins.clone(),
-        }
+        LoadOptions { pins: pins.clone() }
     }
 }
 
@@ -129,6 +148,7 @@ impl Registry {
     pub fn empty() -> Registry {
         Registry {
             modules: Vec::new(),
+            sealed: Vec::new(),
             entries: BTreeMap::new(),
             host: host_services(),
             placement: None,
@@ -136,8 +156,7 @@ impl Registry {
         }
     }
 
-    /// Loads every plugin file on `search`, in-process and without pins
-    /// ([`Registry::load_with`]).
+    /// Loads every plugin file on `search`, without pins ([`Registry::load_with`]).
     pub fn load(search: &SearchPath) -> Result<Registry, PluginLoadError> {
         Registry::load_with(search, &LoadOptions::default())
     }
@@ -145,6 +164,8 @@ impl Registry {
     /// Loads every plugin file on `search`. In an explicit folder (`--plugin-path`,
     /// `SEAHELM_PLUGIN_PATH`) every `.so` must be a Seahelm plugin; in a default folder a
     /// foreign library is skipped with a debug log line. Every other problem is an error.
+    /// A default folder's file is loaded into this process; an explicit folder's file is
+    /// kept sealed and described by a sandboxed child (see the module documentation).
     ///
     /// Every file is verified ([`library::verify`]) before any is loaded. With pins, the
     /// files whose SHA-256 matches a pin are loaded first; each pinned id must then be
@@ -169,16 +190,15 @@ impl Registry {
         let (first, rest): (Vec<_>, Vec<_>) = verified
             .into_iter()
             .partition(|(_, v)| hashes.contains(v.sha256()));
+        let mut program = None;
         for (c, v) in first {
-            reg.add_candidate(&c, v, opts.isolation)?;
+            reg.add_candidate(&c, v, &mut program)?;
         }
         for (id, pin) in &pins {
             match reg.entries.get(*id) {
                 Some(e) => {
-                    // Every entry of a registry loaded with pins is loaded.
-                    if let Some(m) = e.module.map(|i| &reg.modules[i]) {
-                        trust::check_pin(id, m.path(), m.sha256(), pin)?;
-                    }
+                    let code = reg.code(e);
+                    trust::check_pin(id, code.file, code.sha256, pin)?;
                 }
                 None => {
                     return Err(
@@ -202,60 +222,20 @@ impl Registry {
             }
         }
         for (c, v) in rest {
-            reg.add_candidate(&c, v, opts.isolation)?;
+            reg.add_candidate(&c, v, &mut program)?;
         }
         Ok(reg)
     }
 
-    /// The catalogue of every plugin file on `search`, for listing (`seahelm plugins`):
-    /// every file is verified as by [`Registry::load`], the standard catalogue's files are
-    /// loaded, and each third-party file (an explicit folder or file) is only *described*:
-    /// its catalogue is read in a child that enters the plugin host's sandbox before the
-    /// file is mapped ([`isolate::catalogue`]), so that none of a third party's code runs in
-    /// this process. Its plugins are listed; constructing one from this registry is
-    /// [`PluginLoadError::NotLoaded`].
-    pub fn load_catalogue(search: &SearchPath) -> Result<Registry, PluginLoadError> {
-        let mut reg = Registry::empty();
-        let mut program = None;
-        for c in search.candidates()? {
-            let v = match library::verify(&c.path) {
-                Ok(v) => v,
-                Err(e) => {
-                    skip_or_fail(&mut reg.skipped, &c, e)?;
-                    continue;
-                }
-            };
-            if !c.origin.is_explicit() {
-                reg.add_candidate(&c, v, Isolation::InProcess)?;
-                continue;
-            }
-            let path = v.path().to_path_buf();
-            drop(v);
-            if program.is_none() {
-                program = Some(isolate::host_program().map_err(|reason| {
-                    PluginLoadError::BadCatalogue {
-                        file: path.clone(),
-                        reason,
-                    }
-                })?);
-            }
-            let exe = program.as_deref().expect("set just above");
-            let described = isolate::catalogue::describe(exe, &path).map_err(|message| {
-                PluginLoadError::Described {
-                    file: path.clone(),
-                    message,
-                }
-            })?;
-            reg.add_described(&path, &described)?;
-        }
-        Ok(reg)
-    }
-
-    fn add_described(
+    /// Registers the plugins of a third-party file as the sandboxed child described them,
+    /// keeping the verified copy sealed.
+    fn add_sealed(
         &mut self,
-        path: &Path,
+        v: Verified,
         d: &isolate::catalogue::Described,
     ) -> Result<(), PluginLoadError> {
+        let path = v.path().to_path_buf();
+        let path = path.as_path();
         let mut fresh: Vec<Entry> = Vec::with_capacity(d.plugins.len());
         for p in &d.plugins {
             let role =
@@ -273,31 +253,66 @@ impl Registry {
                     params_schema: &p.params_schema,
                 },
                 d.api_version,
-                None,
+                Source::Sealed(self.sealed.len()),
                 false,
                 &fresh,
             )?;
             fresh.push(entry);
         }
-        tracing::debug!(file = %path.display(), plugins = fresh.len(), "described plugin file");
+        tracing::debug!(
+            file = %path.display(),
+            api = ?d.api_version,
+            sha256 = v.sha256(),
+            build = d.build_info.as_deref().unwrap_or("(API 1.0: no build info)"),
+            plugins = fresh.len(),
+            "described plugin file (kept sealed until a slot runs it in-process)"
+        );
+        self.sealed.push(SealedFile {
+            verified: v,
+            panic: PanicStrategy::of_build_info(d.build_info.as_deref()),
+            loaded: OnceLock::new(),
+        });
         for e in fresh {
             self.entries.insert(e.description.id.clone(), e);
         }
         Ok(())
     }
 
+    /// Adds a verified file: loaded here if it is in a default folder (the standard
+    /// catalogue, in-process by default), else kept sealed and described by a sandboxed
+    /// child started from `program` (found on first use): a third-party file, isolated by
+    /// default.
     fn add_candidate(
         &mut self,
         c: &Candidate,
         v: Verified,
-        isolation: Isolation,
+        program: &mut Option<PathBuf>,
     ) -> Result<(), PluginLoadError> {
-        match LoadedModule::load_verified(v, Layout::ByVersion, isolation) {
-            // Files found in the standard folders form the standard catalogue (in-process by
-            // default); explicit folders and files are third-party (isolated by default).
-            Ok(module) => self.add_module(module, !c.origin.is_explicit()),
-            Err(e) => skip_or_fail(&mut self.skipped, c, e),
+        if !c.origin.is_explicit() {
+            // Loaded as for a host process: a `panic = "abort"` build is refused where a
+            // slot would run it in-process, not here.
+            return match LoadedModule::load_verified(v, Layout::ByVersion, Isolation::Process) {
+                Ok(module) => self.add_module(module, true),
+                Err(e) => skip_or_fail(&mut self.skipped, c, e),
+            };
         }
+        if program.is_none() {
+            *program =
+                Some(
+                    isolate::host_program().map_err(|reason| PluginLoadError::BadCatalogue {
+                        file: v.path().to_path_buf(),
+                        reason,
+                    })?,
+                );
+        }
+        let exe = program.as_deref().expect("set just above");
+        let described = isolate::catalogue::describe(exe, &v).map_err(|message| {
+            PluginLoadError::Described {
+                file: v.path().to_path_buf(),
+                message,
+            }
+        })?;
+        self.add_sealed(v, &described)
     }
 
     /// Verifies and loads one plugin file (in-process) and registers its plugins, as
@@ -327,7 +342,7 @@ impl Registry {
                     params_schema: info.params_schema.as_str(),
                 },
                 module.api_version(),
-                Some(self.modules.len()),
+                Source::Loaded(self.modules.len()),
                 standard,
                 &fresh,
             )?;
@@ -356,7 +371,7 @@ impl Registry {
         path: &Path,
         d: Described<'_>,
         api_version: (u32, u32, u32),
-        module: Option<usize>,
+        source: Source,
         standard: bool,
         fresh: &[Entry],
     ) -> Result<Entry, PluginLoadError> {
@@ -390,7 +405,7 @@ impl Registry {
             });
         }
         Ok(Entry {
-            module,
+            source,
             standard,
             description: PluginDescription {
                 id,
@@ -440,9 +455,42 @@ impl Registry {
         self.placement = Some(placement);
     }
 
-    /// The loaded files, in load order.
-    pub fn modules(&self) -> &[LoadedModule] {
-        &self.modules
+    /// The files loaded into this process, in load order: the standard catalogue's, and
+    /// each third-party file a slot has run in-process.
+    pub fn modules(&self) -> Vec<&LoadedModule> {
+        self.modules
+            .iter()
+            .chain(self.sealed.iter().filter_map(|f| f.loaded.get()))
+            .collect()
+    }
+
+    /// Whether the file that exports `id` is loaded into this process (a third-party file
+    /// is not, until a slot runs one of its plugins in-process).
+    pub fn is_loaded(&self, id: &str) -> bool {
+        self.entries.get(id).is_some_and(|e| match e.source {
+            Source::Loaded(_) => true,
+            Source::Sealed(i) => self.sealed[i].loaded.get().is_some(),
+        })
+    }
+
+    /// The verified bytes of the file that exports `id`, as a plugin host maps them.
+    pub fn code_of(&self, id: &str) -> Result<Code<'_>, PluginLoadError> {
+        Ok(self.code(self.entry(id, None)?))
+    }
+
+    /// The panic strategy the file that exports `id` records in its build information.
+    pub fn panic_strategy(&self, id: &str) -> Result<PanicStrategy, PluginLoadError> {
+        Ok(match self.entry(id, None)?.source {
+            Source::Loaded(i) => self.modules[i].panic_strategy(),
+            Source::Sealed(i) => self.sealed[i].panic,
+        })
+    }
+
+    fn code(&self, entry: &Entry) -> Code<'_> {
+        match entry.source {
+            Source::Loaded(i) => self.modules[i].code(),
+            Source::Sealed(i) => self.sealed[i].verified.code(),
+        }
     }
 
     /// Checks that the file exporting `id` had SHA-256 `expected_hex` (as a vehicle file
@@ -450,9 +498,8 @@ impl Registry {
     /// [`Registry::load_with`] checks pins before loading; this is the check for a registry
     /// loaded without them.
     pub fn verify_pin(&self, id: &str, expected_hex: &str) -> Result<(), PluginLoadError> {
-        let entry = self.entry(id, None)?;
-        let m = self.module_of(id, entry)?;
-        trust::check_pin(id, m.path(), m.sha256(), expected_hex)
+        let code = self.code(self.entry(id, None)?);
+        trust::check_pin(id, code.file, code.sha256, expected_hex)
     }
 
     /// Validates `params` for plugin `id` against its schema; the error names the
@@ -469,14 +516,35 @@ impl Registry {
             })
     }
 
-    fn module_of(&self, id: &str, entry: &Entry) -> Result<&LoadedModule, PluginLoadError> {
-        entry
-            .module
-            .map(|i| &self.modules[i])
-            .ok_or_else(|| PluginLoadError::NotLoaded {
-                id: id.to_string(),
-                file: entry.description.file.clone(),
-            })
+    /// The module of `entry` in this process, loading a sealed third-party file now (its
+    /// first code to run here). A `panic = "abort"` build is refused: a panic would end the
+    /// executive.
+    fn in_process(&self, entry: &Entry) -> Result<&LoadedModule, PluginLoadError> {
+        let module = match entry.source {
+            Source::Loaded(i) => &self.modules[i],
+            Source::Sealed(i) => {
+                let f = &self.sealed[i];
+                match f.loaded.get() {
+                    Some(m) => m,
+                    None => {
+                        let m = LoadedModule::load_verified(
+                            f.verified.try_clone()?,
+                            Layout::ByVersion,
+                            Isolation::InProcess,
+                        )?;
+                        tracing::debug!(file = %m.path().display(), "loaded a third-party plugin file in-process");
+                        f.loaded.get_or_init(|| m)
+                    }
+                }
+            }
+        };
+        if module.panic_strategy() == PanicStrategy::Abort {
+            return Err(PluginLoadError::PanicAbort {
+                file: module.path().to_path_buf(),
+                build: module.build_info().unwrap_or_default(),
+            });
+        }
+        Ok(module)
     }
 
     fn entry(&self, id: &str, kind: Option<PluginKind>) -> Result<&Entry, PluginLoadError> {
@@ -513,13 +581,14 @@ impl Registry {
     }
 
     /// Looks `id` up as a plugin of `kind`, validates `params` and calls `make` with the
-    /// module, the parameters as JSON text and the host services.
+    /// entry, the parameters as JSON text and the host services; a plugin's refusal is told
+    /// as an invalid parameter or a construction error.
     fn construct<B>(
         &self,
         id: &str,
         kind: PluginKind,
         params: &Value,
-        make: impl FnOnce(&LoadedModule, &str, HostServices) -> Result<B, PluginError>,
+        make: impl FnOnce(&Entry, &str, HostServices) -> Result<Result<B, PluginError>, PluginLoadError>,
     ) -> Result<B, PluginLoadError> {
         let entry = self.entry(id, Some(kind))?;
         self.validate_params(id, params)?;
@@ -529,8 +598,7 @@ impl Registry {
             params.to_string()
         };
         let file = entry.description.file.clone();
-        let module = self.module_of(id, entry)?;
-        make(module, &text, self.host).map_err(|error| {
+        make(entry, &text, self.host)?.map_err(|error| {
             if error.kind == ErrorKind::InvalidParameter {
                 // The export layer prefixes "<id>: "; the variant names the id already.
                 let m = error.message.as_str();
@@ -560,8 +628,8 @@ impl Registry {
         id: &str,
         params: &Value,
     ) -> Result<CheckedGuidance, PluginLoadError> {
-        self.construct(id, PluginKind::Guidance, params, |m, p, h| {
-            m.new_guidance(id, p, h)
+        self.construct(id, PluginKind::Guidance, params, |e, p, h| {
+            Ok(self.in_process(e)?.new_guidance(id, p, h))
         })
         .map(|b| CheckedGuidance::new(id, b))
     }
@@ -572,8 +640,8 @@ impl Registry {
         id: &str,
         params: &Value,
     ) -> Result<CheckedRegulator, PluginLoadError> {
-        self.construct(id, PluginKind::Regulator, params, |m, p, h| {
-            m.new_regulator(id, p, h)
+        self.construct(id, PluginKind::Regulator, params, |e, p, h| {
+            Ok(self.in_process(e)?.new_regulator(id, p, h))
         })
         .map(|b| CheckedRegulator::new(id, b))
     }
@@ -584,8 +652,8 @@ impl Registry {
         id: &str,
         params: &Value,
     ) -> Result<CheckedAvoidance, PluginLoadError> {
-        self.construct(id, PluginKind::Avoidance, params, |m, p, h| {
-            m.new_avoidance(id, p, h)
+        self.construct(id, PluginKind::Avoidance, params, |e, p, h| {
+            Ok(self.in_process(e)?.new_avoidance(id, p, h))
         })
         .map(|b| CheckedAvoidance::new(id, b))
     }
@@ -596,8 +664,8 @@ impl Registry {
         id: &str,
         params: &Value,
     ) -> Result<CheckedAllocator, PluginLoadError> {
-        self.construct(id, PluginKind::Allocation, params, |m, p, h| {
-            m.new_allocator(id, p, h)
+        self.construct(id, PluginKind::Allocation, params, |e, p, h| {
+            Ok(self.in_process(e)?.new_allocator(id, p, h))
         })
         .map(|b| CheckedAllocator::new(id, b))
     }
@@ -608,8 +676,8 @@ impl Registry {
         id: &str,
         params: &Value,
     ) -> Result<CheckedEffector, PluginLoadError> {
-        self.construct(id, PluginKind::Effector, params, |m, p, h| {
-            m.new_effector(id, p, h)
+        self.construct(id, PluginKind::Effector, params, |e, p, h| {
+            Ok(self.in_process(e)?.new_effector(id, p, h))
         })
         .map(|b| CheckedEffector::new(id, b))
     }
@@ -628,8 +696,8 @@ macro_rules! placed {
                 match placement {
                     Isolation::InProcess => self.$inproc(id, params),
                     Isolation::Process => self
-                        .construct(id, $kind, params, |m, text, _| {
-                            spawn_host(m, $kind, id, text)
+                        .construct(id, $kind, params, |e, text, _| {
+                            Ok(spawn_host(self.code(e), $kind, id, text))
                         })
                         .map(|host| {
                             let status = host.status();
@@ -643,7 +711,7 @@ macro_rules! placed {
 
 /// Starts the host process of one isolated plugin instance.
 fn spawn_host(
-    module: &LoadedModule,
+    code: Code<'_>,
     kind: PluginKind,
     id: &str,
     params: &str,
@@ -651,7 +719,7 @@ fn spawn_host(
     let program = isolate::host_program().map_err(|m| PluginError::new(ErrorKind::Internal, m))?;
     isolate::proxy::spawn(&isolate::proxy::Spawn {
         program: &program,
-        file: module.path(),
+        code,
         kind,
         id,
         params,

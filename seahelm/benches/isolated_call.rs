@@ -85,10 +85,9 @@ fn host(
     kind: PluginKind,
     layers: Layers,
 ) -> seahelm::host::isolate::Isolated {
-    let file = &r.get(id).expect("a standard plugin").file;
     let h = spawn(&Spawn {
         program,
-        file,
+        code: r.code_of(id).expect("a standard plugin"),
         kind,
         id,
         params: "{}",

@@ -124,9 +124,9 @@ pub fn linked(
     let clocking = if connect.lockstep {
         Clocking::Lockstep
     } else {
-        // Only a real-time flight makes an isolated call's overrun a fault: in lockstep the
-        // decision would depend on the machine's load, and the flight must replay exactly
-        // (docs/PLUGIN_API.md, "The tick watch").
+        // A real-time flight judges an isolated call by the wall clock. In lockstep the
+        // default watch stays: the call's CPU time, which does not depend on the machine's
+        // load, so the flight replays exactly (docs/PLUGIN_API.md, "The tick watch").
         chain.watch_time(seahelm_host::isolate::TimeWatch::Enforce);
         Clocking::RealTime
     };

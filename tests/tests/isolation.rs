@@ -393,11 +393,11 @@ fn an_isolated_plugin_can_still_start_threads() {
 #[test]
 fn the_host_reports_its_sandbox_fully_enforced() {
     use seahelm::host::isolate::proxy::{spawn, Spawn};
-    let so = common::fixture("pd-plugin");
+    let so = seahelm::host::library::verify(&common::fixture("pd-plugin")).unwrap();
     let exe = common::seahelm_bin();
     let host = spawn(&Spawn {
         program: &exe,
-        file: &so,
+        code: so.code(),
         kind: seahelm_plugin_api::PluginKind::Regulator,
         id: "fixture.regulator.pd",
         params: "{}",
@@ -426,11 +426,11 @@ fn forged(
     use seahelm::host::isolate::proxy::{spawn, Spawn};
     use seahelm::host::CheckedRegulator;
     use seahelm_plugin_api::abi_stable::sabi_trait::TD_Opaque;
-    let so = common::fixture("broken-forging");
+    let so = seahelm::host::library::verify(&common::fixture("broken-forging")).unwrap();
     let exe = common::seahelm_bin();
     let host = spawn(&Spawn {
         program: &exe,
-        file: &so,
+        code: so.code(),
         kind: seahelm_plugin_api::PluginKind::Regulator,
         id: "fixture.regulator.forging",
         params: "{}",
@@ -512,10 +512,9 @@ fn blank_avoidance() -> seahelm_plugin_api::AvoidanceOutput {
     }
 }
 
-/// The slow fixture busy-waits 2 ms per call, twice the 1 ms limit (20 × the 50 µs budget).
-/// Under the reporting watch, every run's rule but a real-time flight's, its calls answer
-/// (the same answers as ever: the run stays a function of its inputs) and every one is
-/// counted as an overrun.
+/// The slow fixture burns 2 ms of CPU per call, twice the 1 ms limit (20 × the 50 µs
+/// budget). Under the reporting watch its calls answer (the same answers as ever) and every
+/// one is counted as an overrun.
 #[test]
 fn an_isolated_overrun_is_counted_but_not_a_fault_under_the_reporting_watch() {
     use seahelm::host::isolate::TimeWatch;
@@ -524,10 +523,7 @@ fn an_isolated_overrun_is_counted_but_not_a_fault_under_the_reporting_watch() {
         .new_avoidance_placed("fixture.avoidance.slow", &json!({}), Isolation::Process)
         .unwrap();
     let host = a.host().expect("isolated");
-    assert_eq!(
-        host.watched(),
-        (TimeWatch::Report, std::time::Duration::from_millis(1))
-    );
+    host.watch(TimeWatch::Report, std::time::Duration::from_millis(1));
     let input = slow_input();
     for _ in 0..3 {
         let mut out = blank_avoidance();
@@ -538,6 +534,55 @@ fn an_isolated_overrun_is_counted_but_not_a_fault_under_the_reporting_watch() {
     assert_eq!(count, 3);
     assert!(
         longest >= std::time::Duration::from_millis(2),
+        "{longest:?}"
+    );
+}
+
+/// Under the CPU-time watch, every run's rule but a real-time flight's, a plugin that burns
+/// its CPU over the limit faults on its first call, however loaded the machine (the CPU a
+/// call uses does not depend on how long it waited); one that sleeps 50 ms per call uses
+/// no CPU, answers, and is only counted: neither outcome depends on the machine's load.
+#[test]
+fn under_the_cpu_time_watch_burning_cpu_is_a_fault_and_sleeping_is_only_counted() {
+    use seahelm::host::isolate::TimeWatch;
+    let (_dir, reg) = registry(&["broken-slow", "broken-sleeping"]);
+    let input = slow_input();
+
+    let mut slow = reg
+        .new_avoidance_placed("fixture.avoidance.slow", &json!({}), Isolation::Process)
+        .unwrap();
+    assert_eq!(
+        slow.host().unwrap().watched(),
+        (TimeWatch::CpuTime, std::time::Duration::from_millis(1)),
+        "the default watch"
+    );
+    let mut out = blank_avoidance();
+    let f = slow.react(&input, &mut out).unwrap_err();
+    match f.cause {
+        FaultCause::CpuOverrun { used_us, limit_us } => {
+            assert_eq!(limit_us, 1000);
+            assert!(used_us >= 2000, "{used_us}");
+        }
+        ref other => panic!("not a CPU overrun: {other:?}"),
+    }
+    assert!(
+        f.to_string()
+            .contains(" µs of CPU time, over its 1000 µs limit; plugin host process killed"),
+        "{f}"
+    );
+
+    let mut sleepy = reg
+        .new_avoidance_placed("fixture.avoidance.sleeping", &json!({}), Isolation::Process)
+        .unwrap();
+    for _ in 0..2 {
+        let mut out = blank_avoidance();
+        sleepy.react(&input, &mut out).unwrap();
+        assert_eq!(out.goal, input.goal);
+    }
+    let (count, longest) = sleepy.host().unwrap().overruns();
+    assert_eq!(count, 2, "both sleeps are over the limit on the wall clock");
+    assert!(
+        longest >= std::time::Duration::from_millis(50),
         "{longest:?}"
     );
 }

@@ -50,12 +50,64 @@ fn constructor_folder() -> (tempfile::TempDir, PathBuf, tempfile::TempDir, PathB
     (dir, file, scratch, marker)
 }
 
+/// A mission folder whose AutoSub5 flies the constructor fixture as its velocity
+/// regulator, the slot carrying `isolation` when given.
+fn constructor_mission(isolation: Option<&str>) -> tempfile::TempDir {
+    let dir = tempfile::tempdir().unwrap();
+    std::fs::create_dir(dir.path().join("vehicles")).unwrap();
+    let vehicle = std::fs::read_to_string(common::root().join("vehicles/autosub5.yaml")).unwrap();
+    let (start, _) = vehicle.split_once("  velocity:\n").unwrap();
+    let (_, rest) = vehicle.split_once("  orientation:\n").unwrap();
+    let slot = match isolation {
+        Some(i) => {
+            format!("  velocity: {{plugin: fixture.regulator.constructor, isolation: {i}}}\n")
+        }
+        None => "  velocity: {plugin: fixture.regulator.constructor}\n".to_string(),
+    };
+    std::fs::write(
+        dir.path().join("vehicles/autosub5.yaml"),
+        format!("{start}{slot}  orientation:\n{rest}"),
+    )
+    .unwrap();
+    std::fs::copy(
+        common::root().join("missions/tutorial/three-legs.yaml"),
+        dir.path().join("m.yaml"),
+    )
+    .unwrap();
+    dir
+}
+
+/// `seahelm check m.yaml` in `mission` with `plugins` on the path and the marker at `marker`.
+fn check_in(mission: &Path, plugins: &Path, marker: &Path) -> Output {
+    let pp = common::plugin_path(plugins);
+    common::seahelm_cmd(&[&pp[0], &pp[1], "check", "m.yaml"])
+        .current_dir(mission)
+        .env(MARKER_ENV, marker)
+        .output()
+        .expect("seahelm runs")
+}
+
 #[test]
-fn the_constructor_fixture_runs_its_constructor_when_it_is_trusted() {
-    // The control for every test below: a trusted copy loaded by the executive (`check`
-    // loads every file on the search path) does create the file, so "not created" there
-    // means "not run", not "the fixture does nothing".
+fn the_constructor_fixture_runs_its_constructor_when_a_slot_runs_it_in_process() {
+    // The control for every test below: a trusted copy loaded by the executive (a slot that
+    // asks for it in-process) does create the file, so "not created" there means "not
+    // run", not "the fixture does nothing".
     let (dir, _file, _s, marker) = constructor_folder();
+    let m = constructor_mission(Some("in_process"));
+    let out = check_in(m.path(), dir.path(), &marker);
+    assert_eq!(out.status.code(), Some(0), "{}", common::stderr(&out));
+    assert!(marker.is_file(), "the constructor ran");
+}
+
+/// A third-party file on the search path is verified and kept sealed; its catalogue is read
+/// in a sandboxed child, and a slot that flies it isolated (the default) maps it only in its
+/// sandboxed host. Its constructor runs in neither `check` nor `run` of the executive, and
+/// its write outside the host's scratch folder is refused. Before, `check` and `run`
+/// loaded every file into the executive, and the file was written.
+#[test]
+fn a_third_party_file_runs_none_of_its_code_in_the_executive_unless_a_slot_asks() {
+    let (dir, _file, _s, marker) = constructor_folder();
+    // On the path, unused.
     let pp = common::plugin_path(dir.path());
     let out = common::seahelm_cmd(&[&pp[0], &pp[1], "check", "missions/tutorial/three-legs.yaml"])
         .current_dir(common::root())
@@ -63,7 +115,36 @@ fn the_constructor_fixture_runs_its_constructor_when_it_is_trusted() {
         .output()
         .expect("seahelm runs");
     assert_eq!(out.status.code(), Some(0), "{}", common::stderr(&out));
-    assert!(marker.is_file(), "the constructor ran");
+    assert!(
+        !marker.exists(),
+        "an unused third-party file's constructor ran"
+    );
+    // Flown by a slot, isolated by default.
+    let m = constructor_mission(None);
+    let out = check_in(m.path(), dir.path(), &marker);
+    let err = common::stderr(&out);
+    assert_eq!(out.status.code(), Some(0), "{err}");
+    assert!(
+        !marker.exists(),
+        "an isolated plugin's constructor ran outside its sandbox"
+    );
+    let out = common::seahelm_cmd(&[&pp[0], &pp[1], "-q", "run", "m.yaml", "--out", "out"])
+        .current_dir(m.path())
+        .env(MARKER_ENV, &marker)
+        .output()
+        .expect("seahelm runs");
+    // The fixture answers zero forces: the mission need not complete, but the flight runs
+    // and ends with its summary.
+    assert!(
+        matches!(out.status.code(), Some(0 | 1)),
+        "{}",
+        common::stderr(&out)
+    );
+    assert!(m.path().join("out/summary.json").is_file());
+    assert!(
+        !marker.exists(),
+        "an isolated plugin's constructor ran outside its sandbox"
+    );
 }
 
 /// `seahelm plugins` reads a third-party file's catalogue in a child that enters the plugin
@@ -175,10 +256,7 @@ fn a_constructor_plugin_with_a_wrong_pin_is_refused_by_run_and_never_runs() {
     // Through the library: the pinned id found in no matching file stops the load.
     let mut pins = BTreeMap::new();
     pins.insert("fixture.regulator.constructor".to_string(), wrong.clone());
-    let opts = LoadOptions {
-        isolation: Isolation::InProcess,
-        pins,
-    };
+    let opts = LoadOptions { pins };
     let e = Registry::load_with(&SearchPath::only(&[plugins.path().into()]), &opts).unwrap_err();
     assert!(matches!(e, PluginLoadError::PinMismatch { .. }), "{e}");
     // A pin no file on the path could match, with no file naming the id.
@@ -186,7 +264,7 @@ fn a_constructor_plugin_with_a_wrong_pin_is_refused_by_run_and_never_runs() {
     pins.insert("fixture.regulator.elsewhere".to_string(), wrong);
     let e = Registry::load_with(
         &SearchPath::only(&[plugins.path().into()]),
-        &LoadOptions { pins, ..opts },
+        &LoadOptions { pins },
     )
     .unwrap_err();
     assert!(matches!(e, PluginLoadError::PinNotFound { .. }), "{e}");
@@ -204,17 +282,20 @@ fn the_right_pin_loads_and_verify_pin_checks_the_loaded_bytes() {
     );
     let reg = Registry::load_with(
         &SearchPath::only(&[dir.path().into()]),
-        &LoadOptions {
-            isolation: Isolation::InProcess,
-            pins,
-        },
+        &LoadOptions { pins },
     )
     .unwrap();
-    assert_eq!(reg.modules()[0].sha256(), good);
+    assert_eq!(reg.code_of("fixture.regulator.pd").unwrap().sha256, good);
+    // A third-party file is kept sealed until a slot runs it in-process.
+    assert!(!reg.is_loaded("fixture.regulator.pd"));
     // Replacing the file on disk after loading changes neither what runs nor the pin check:
     // the bytes came from a sealed memfd.
     std::fs::write(&so, b"replaced").unwrap();
     reg.verify_pin("fixture.regulator.pd", &good).unwrap();
+    reg.new_regulator("fixture.regulator.pd", &serde_json::json!({}))
+        .unwrap();
+    assert!(reg.is_loaded("fixture.regulator.pd"));
+    assert_eq!(reg.modules()[0].sha256(), good);
     let maps = std::fs::read_to_string("/proc/self/maps").unwrap();
     assert!(
         maps.contains("/memfd:seahelm:libseahelm_fixture_pd.so"),
@@ -324,32 +405,41 @@ fn things_named_so_that_are_not_files_are_errors_in_an_explicit_folder() {
 }
 
 #[test]
-fn a_panic_abort_build_is_refused_in_process_naming_the_fix() {
+fn a_panic_abort_build_is_refused_in_process_naming_the_fix_and_flies_isolated() {
     let so = common::fixture("broken-panic-abort");
     let dir = common::folder_with(&[&so]);
     let marker = dir.path().join("unused");
-    let err = assert_refused(
-        &plugins_in(dir.path(), &marker),
-        "libseahelm_fixture_panic_abort.so",
-    );
-    assert!(
-        err.contains("panic = \"abort\"") && err.contains("panic = \"unwind\""),
-        "{err}"
-    );
+    // Listing reads its catalogue in the sandboxed child: listed, never refused.
+    let out = plugins_in(dir.path(), &marker);
+    assert_eq!(out.status.code(), Some(0), "{}", common::stderr(&out));
+    assert!(common::stdout(&out).contains("fixture.regulator.pd"));
 
-    // A loader told its plugins run in a separate host process accepts it, and says how
-    // it was built; the unwind build of the same source says unwind.
-    let opts = LoadOptions {
-        isolation: Isolation::Process,
-        pins: BTreeMap::new(),
+    let id = "fixture.regulator.pd";
+    let reg = Registry::load(&SearchPath::only(&[dir.path().into()])).unwrap();
+    assert_eq!(reg.panic_strategy(id).unwrap(), PanicStrategy::Abort);
+    // In-process: refused, saying how to fix it; nothing of the file was loaded here.
+    let err = reg.new_regulator(id, &serde_json::json!({})).unwrap_err();
+    assert!(matches!(err, PluginLoadError::PanicAbort { .. }), "{err}");
+    let text = err.to_string();
+    assert!(
+        text.contains("panic = \"abort\"") && text.contains("panic = \"unwind\""),
+        "{text}"
+    );
+    // Isolated (the default for a third-party file): it flies.
+    assert_eq!(reg.default_placement(id), Isolation::Process);
+    let mut r = reg
+        .new_regulator_placed(id, &serde_json::json!({}), Isolation::Process)
+        .expect("an abort build runs in its own host process");
+    let input = seahelm_plugin_api::RegulatorInput {
+        nav: seahelm_plugin_api::NavState::AT_ORIGIN,
+        setpoints: seahelm_plugin_api::Setpoints::INACTIVE,
+        dt_s: 0.1,
     };
-    let reg = Registry::load_with(&SearchPath::only(&[dir.path().into()]), &opts).unwrap();
-    assert_eq!(reg.modules()[0].panic_strategy(), PanicStrategy::Abort);
-    assert!(reg.modules()[0]
-        .build_info()
-        .unwrap()
-        .contains("panic=abort"));
+    let mut out = [f64::NAN; 3];
+    assert!(r.step(&input, &mut out).is_ok());
+    assert!(out.iter().all(|v| v.is_finite()), "{out:?}");
+
     let pd = common::folder_with(&[&common::fixture("pd-plugin")]);
     let reg = Registry::load(&SearchPath::only(&[pd.path().into()])).unwrap();
-    assert_eq!(reg.modules()[0].panic_strategy(), PanicStrategy::Unwind);
+    assert_eq!(reg.panic_strategy(id).unwrap(), PanicStrategy::Unwind);
 }

@@ -33,11 +33,16 @@ fn a_plugin_built_against_api_1_0_loads_constructs_and_steps() {
 
     let d = reg.get("fixture.regulator.old_minor").expect("listed");
     assert_eq!(d.api_version, (1, 0, 0));
-    assert_eq!(reg.modules()[0].build_info(), None, "1.0 had no build_info");
+    assert_eq!(
+        reg.panic_strategy("fixture.regulator.old_minor").unwrap(),
+        seahelm::host::PanicStrategy::Unknown,
+        "1.0 had no build_info"
+    );
 
     let mut r = reg
         .new_regulator("fixture.regulator.old_minor", &json!({"gain": 3.0}))
         .unwrap();
+    assert_eq!(reg.modules()[0].build_info(), None, "1.0 had no build_info");
     let mut tau = [f64::NAN; 3];
     r.step(&surge_demand(2.0, 0.5), &mut tau).unwrap();
     // τ_x = k·(u_d − u) = 3 · (2.0 − 0.5) = 4.5 N; sway and heave inactive → 0.

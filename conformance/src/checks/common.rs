@@ -489,12 +489,17 @@ fn host<S: super::super::subject::Hosted>(
     let program = isolate::host_program()?;
     proxy::spawn(&proxy::Spawn {
         program: &program,
-        file: ctx.module.path(),
+        code: ctx.module.code(),
         kind: S::KIND,
         id: ctx.id,
         params: "{}",
         deadline: isolate::call_deadline(isolate::CALL_TIME_BUDGET),
         layers: Layers::All,
+    })
+    .inspect(|h| {
+        // Survival is about the sandbox; the time a call takes is `time_budget`'s verdict.
+        let (_, limit) = h.status().watched();
+        h.status().watch(isolate::TimeWatch::Report, limit);
     })
     .map_err(|e| e.to_string())
 }

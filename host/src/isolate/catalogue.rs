@@ -1,12 +1,13 @@
 //! A third-party plugin file's catalogue read in a child, so that listing the plugins
-//! (`seahelm plugins`) runs none of a third party's code in the executive: the child
-//! (`seahelm __plugin-catalogue FILE SCRATCH`) verifies the file with the executive's own
-//! checks, enters the plugin host's sandbox ([`super::sandbox`], every layer) before the
-//! dynamic loader maps the file, reads the root module's catalogue and prints it as one JSON
-//! line after the marker [`MARKER`]. Anything else on its standard output (a plugin's own
-//! prints) is ignored.
+//! (and `check` and `run`, for every file whose plugins run isolated) runs none of a third
+//! party's code in the executive: the child (`seahelm __plugin-catalogue FILE SHA256 CODE_FD
+//! SCRATCH`) inherits the executive's verified copy of the file (a sealed memfd), enters the
+//! plugin host's sandbox ([`super::sandbox`], every layer) before the dynamic loader maps it,
+//! reads the root module's catalogue and build information and prints them as one JSON line
+//! after the marker [`MARKER`]. Anything else on its standard output (a plugin's own prints)
+//! is ignored.
 
-use crate::library::{self, Isolation, Layout, LoadedModule};
+use crate::library::{Isolation, Layout, LoadedModule, Verified};
 use serde_json::{json, Value};
 use std::ffi::OsString;
 use std::io::Read;
@@ -38,17 +39,28 @@ pub struct DescribedPlugin {
 #[derive(Debug, Clone, PartialEq)]
 pub struct Described {
     pub api_version: (u32, u32, u32),
+    /// The file's build information line (`None` for API 1.0 files).
+    pub build_info: Option<String>,
     pub plugins: Vec<DescribedPlugin>,
 }
 
 /// Entry point of the hidden subcommand; `args` are the words after it. Never returns.
 pub fn main(args: &[OsString]) -> ! {
-    if args.len() != 2 {
-        eprintln!("{SUBCOMMAND} is started by the executive only: FILE SCRATCH");
+    let usage = || -> ! {
+        eprintln!("{SUBCOMMAND} is started by the executive only: FILE SHA256 CODE_FD SCRATCH");
         std::process::exit(2)
+    };
+    if args.len() != 4 {
+        usage();
     }
-    let (file, scratch) = (PathBuf::from(&args[0]), PathBuf::from(&args[1]));
-    let line = match describe_here(&file, &scratch) {
+    let (Some(sha256), Some(fd)) = (
+        args[1].to_str(),
+        args[2].to_str().and_then(|t| t.parse::<i32>().ok()),
+    ) else {
+        usage()
+    };
+    let (file, scratch) = (PathBuf::from(&args[0]), PathBuf::from(&args[3]));
+    let line = match describe_here(&file, sha256, fd, &scratch) {
         Ok(v) => v,
         Err(message) => json!({ "error": message }),
     };
@@ -56,12 +68,12 @@ pub fn main(args: &[OsString]) -> ! {
     std::process::exit(0)
 }
 
-fn describe_here(file: &Path, scratch: &Path) -> Result<Value, String> {
-    let verified = library::verify(file).map_err(|e| e.to_string())?;
+fn describe_here(file: &Path, sha256: &str, fd: i32, scratch: &Path) -> Result<Value, String> {
+    let verified = Verified::inherited(file, sha256, fd)?;
     let _ = super::sandbox::enter(scratch, super::sandbox::Layers::All);
-    // As the listing has always loaded it: a `panic = "abort"` build is refused with the
-    // message that says how to fix it.
-    let module = LoadedModule::load_verified(verified, Layout::ByVersion, Isolation::InProcess)
+    // Only read here, never flown: a `panic = "abort"` build is described like any other,
+    // and refused by the executive where a slot would run it in-process.
+    let module = LoadedModule::load_verified(verified, Layout::ByVersion, Isolation::Process)
         .map_err(|e| e.to_string())?;
     let infos = module
         .catalogue()
@@ -79,19 +91,28 @@ fn describe_here(file: &Path, scratch: &Path) -> Result<Value, String> {
             })
         })
         .collect();
-    Ok(json!({ "api_version": [a, b, c], "plugins": plugins }))
+    Ok(json!({
+        "api_version": [a, b, c],
+        "build_info": module.build_info(),
+        "plugins": plugins,
+    }))
 }
 
-/// Reads `file`'s catalogue in a child started from `program` (the `seahelm` executable).
-/// `Err` is the child's message for a file it could not load, or why the child failed.
-pub fn describe(program: &Path, file: &Path) -> Result<Described, String> {
+/// Reads the catalogue of the verified file `v` in a child started from `program` (the
+/// `seahelm` executable), which maps the executive's sealed copy. `Err` is the child's
+/// message for a file it could not load, or why the child failed.
+pub fn describe(program: &Path, v: &Verified) -> Result<Described, String> {
+    let code = v.code();
+    let code_fd = code.fd;
     let scratch = tempfile::Builder::new()
         .prefix("seahelm-plugin-")
         .tempdir()
         .map_err(|e| format!("cannot make a scratch folder: {e}"))?;
     let mut cmd = Command::new(program);
     cmd.arg(SUBCOMMAND)
-        .arg(file)
+        .arg(code.file)
+        .arg(code.sha256)
+        .arg(code_fd.to_string())
         .arg(scratch.path())
         .current_dir(scratch.path())
         .env_remove("RUST_LOG")
@@ -101,11 +122,11 @@ pub fn describe(program: &Path, file: &Path) -> Result<Described, String> {
         .stderr(Stdio::inherit());
     // SAFETY: prctl is async-signal-safe; the child dies with the executive.
     unsafe {
-        cmd.pre_exec(|| {
+        cmd.pre_exec(move || {
             if libc::prctl(libc::PR_SET_PDEATHSIG, libc::SIGKILL as libc::c_ulong) != 0 {
                 return Err(std::io::Error::last_os_error());
             }
-            Ok(())
+            super::proxy::clear_cloexec(code_fd)
         });
     }
     let mut child = cmd
@@ -187,6 +208,7 @@ fn parse(line: &str) -> Result<Described, String> {
         .collect::<Result<Vec<_>, String>>()?;
     Ok(Described {
         api_version: (n(0)?, n(1)?, n(2)?),
+        build_info: v["build_info"].as_str().map(str::to_string),
         plugins,
     })
 }

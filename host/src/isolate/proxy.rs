@@ -55,7 +55,8 @@ pub struct Isolated {
 pub struct Spawn<'a> {
     /// The executable that serves (`seahelm`).
     pub program: &'a std::path::Path,
-    pub file: &'a std::path::Path,
+    /// The verified bytes of the plugin file: the host maps exactly these.
+    pub code: crate::library::Code<'a>,
     pub kind: PluginKind,
     pub id: &'a str,
     /// Parameters as JSON text, already validated.
@@ -69,7 +70,7 @@ fn internal(message: String) -> PluginError {
     PluginError::new(ErrorKind::Internal, message)
 }
 
-fn clear_cloexec(fd: i32) -> std::io::Result<()> {
+pub(crate) fn clear_cloexec(fd: i32) -> std::io::Result<()> {
     // SAFETY: fcntl on a descriptor we own; async-signal-safe (called between fork and exec).
     let flags = unsafe { libc::fcntl(fd, libc::F_GETFD) };
     if flags < 0 || unsafe { libc::fcntl(fd, libc::F_SETFD, flags & !libc::FD_CLOEXEC) } < 0 {
@@ -89,9 +90,11 @@ fn pipe() -> std::io::Result<(OwnedFd, OwnedFd)> {
     Ok(unsafe { (OwnedFd::from_raw_fd(fds[0]), OwnedFd::from_raw_fd(fds[1])) })
 }
 
-/// Starts a host process for plugin `s.id` of `s.file` and waits until it has loaded the
-/// file (with the same loader and checks as in-process), entered its sandbox and constructed
-/// the plugin. A load or construction error comes back as the plugin's own error.
+/// Starts a host process for plugin `s.id` of `s.code` and waits until it has loaded the
+/// executive's verified copy of the file (inherited as a sealed memfd, so that no file on
+/// disk is read again between the executive's checks and the load), entered its sandbox and
+/// constructed the plugin. A load or construction error comes back as the plugin's own
+/// error.
 pub fn spawn(s: &Spawn<'_>) -> Result<Isolated, PluginError> {
     let io = |what: &str, e: std::io::Error| internal(format!("plugin host: {what}: {e}"));
     let (memfd, map) = Mapping::create().map_err(|e| io("shared memory", e))?;
@@ -109,9 +112,12 @@ pub fn spawn(s: &Spawn<'_>) -> Result<Isolated, PluginError> {
     let (shm_fd, log_fd, status_fd) = (memfd.as_raw_fd(), log_w.as_raw_fd(), status_w.as_raw_fd());
     // SAFETY: getpid has no preconditions.
     let parent = unsafe { libc::getpid() };
+    let code_fd = s.code.fd;
     let mut cmd = Command::new(s.program);
     cmd.arg(SUBCOMMAND)
-        .arg(s.file)
+        .arg(s.code.file)
+        .arg(s.code.sha256)
+        .arg(code_fd.to_string())
         .arg(s.kind.as_str())
         .arg(s.id)
         .arg(s.params)
@@ -141,6 +147,7 @@ pub fn spawn(s: &Spawn<'_>) -> Result<Isolated, PluginError> {
             if libc::getppid() != parent {
                 libc::_exit(1);
             }
+            clear_cloexec(code_fd)?;
             clear_cloexec(shm_fd)?;
             clear_cloexec(log_fd)?;
             clear_cloexec(status_fd)
@@ -299,7 +306,9 @@ impl Isolated {
                 return Err(self.lost());
             }
         }
-        if self.status.timed(start.elapsed()) {
+        // SAFETY: the host published the response after writing it.
+        let cpu = Duration::from_nanos(unsafe { (*sh).cpu_ns });
+        if self.status.timed(start.elapsed(), cpu) {
             // An overrun under an enforcing watch: a fault like a missed deadline.
             let _ = self.child.kill();
             let _ = self.child.wait();

@@ -89,21 +89,22 @@ unsafe fn write_error(sh: *mut Shared, error: &PluginError) {
 pub fn main(args: &[OsString]) -> ! {
     let usage = || -> ! {
         eprintln!(
-            "{} is started by the executive only: FILE KIND ID PARAMS SHM_FD LOG_FD STATUS_FD SCRATCH LAYERS",
+            "{} is started by the executive only: FILE SHA256 CODE_FD KIND ID PARAMS SHM_FD LOG_FD STATUS_FD SCRATCH LAYERS",
             super::SUBCOMMAND
         );
         std::process::exit(2)
     };
-    if args.len() != 9 {
+    if args.len() != 11 {
         usage();
     }
     let text = |i: usize| args[i].to_str().unwrap_or_else(|| usage());
     let fd = |i: usize| text(i).parse::<i32>().unwrap_or_else(|_| usage());
     let file = std::path::PathBuf::from(&args[0]);
-    let (kind, id, params) = (text(1), text(2), text(3));
-    let (shm_fd, log_fd, status_fd) = (fd(4), fd(5), fd(6));
-    let scratch = std::path::PathBuf::from(&args[7]);
-    let layers = super::sandbox::Layers::from_arg(text(8)).unwrap_or_else(|| usage());
+    let (sha256, code_fd) = (text(1), fd(2));
+    let (kind, id, params) = (text(3), text(4), text(5));
+    let (shm_fd, log_fd, status_fd) = (fd(6), fd(7), fd(8));
+    let scratch = std::path::PathBuf::from(&args[9]);
+    let layers = super::sandbox::Layers::from_arg(text(10)).unwrap_or_else(|| usage());
 
     // SAFETY: fcntl on an inherited descriptor; a failure leaves it blocking, which only
     // matters if the pipe fills.
@@ -125,9 +126,11 @@ pub fn main(args: &[OsString]) -> ! {
     let load_error = |e: crate::PluginLoadError| -> ! {
         fail(&map, &PluginError::new(ErrorKind::Internal, e.to_string()))
     };
-    // Every check that needs none of the file's code, on the file as named; what is loaded
-    // afterwards is the sealed memfd, so the sandbox needs no access to the file itself.
-    let verified = crate::library::verify(&file).unwrap_or_else(|e| load_error(e));
+    // The executive's verified copy, inherited: the bytes it checked and hashed (and
+    // compared with any pin) are the bytes mapped here, and the sandbox needs no access to
+    // the file itself.
+    let verified = crate::library::Verified::inherited(&file, sha256, code_fd)
+        .unwrap_or_else(|m| fail(&map, &PluginError::new(ErrorKind::Internal, m)));
     // Before the dynamic loader maps the file: its initialisers are its first code.
     let sandbox = super::sandbox::enter(&scratch, layers);
     // The report leaves through a channel the plugin never sees: written and closed before
@@ -187,9 +190,25 @@ pub fn main(args: &[OsString]) -> ! {
         seen = n;
         // SAFETY: the executive published request n after writing its inputs, and waits
         // for our response before touching the page again.
+        let cpu0 = thread_cpu_ns();
         unsafe { serve(&mut instance, map.shared()) };
+        // SAFETY: still the host's turn on the page.
+        unsafe { (*map.shared()).cpu_ns = thread_cpu_ns().saturating_sub(cpu0) };
         shm::publish(&w.response.0, &w.executive_sleeping.0, n);
     }
+}
+
+/// This thread's CPU time, ns.
+fn thread_cpu_ns() -> u64 {
+    let mut ts = libc::timespec {
+        tv_sec: 0,
+        tv_nsec: 0,
+    };
+    // SAFETY: a valid timespec to write; the clock id is a constant.
+    unsafe { libc::clock_gettime(libc::CLOCK_THREAD_CPUTIME_ID, &mut ts) };
+    (ts.tv_sec as u64)
+        .saturating_mul(1_000_000_000)
+        .saturating_add(ts.tv_nsec as u64)
 }
 
 /// Runs the posted call and writes its outcome.

@@ -136,6 +136,9 @@ pub struct Shared {
     pub error: [u8; ERROR_CAPACITY],
     /// `propose`'s "has a path".
     pub flag: u32,
+    /// The CPU time the host's thread spent in the call, ns (its thread CPU clock read
+    /// around the plugin's call).
+    pub cpu_ns: u64,
     pub input: Input,
     pub output: Output,
 }

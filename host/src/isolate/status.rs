@@ -11,16 +11,27 @@ const CRASHED: u64 = 1;
 const EXITED: u64 = 2;
 const DEADLINE: u64 = 3;
 const OVERRUN: u64 = 4;
+const CPU_OVERRUN: u64 = 5;
+
+const RULE_REPORT: u32 = 0;
+const RULE_CPU: u32 = 1;
+const RULE_ENFORCE: u32 = 2;
 
 /// What an isolated call that takes longer than its time limit is
 /// (docs/PLUGIN_API.md, "The tick watch").
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
 pub enum TimeWatch {
-    /// Counted and reported, not a fault: the default, and the rule of every simulated or
-    /// lockstep run, whose events and telemetry must not depend on the machine's load.
+    /// Counted and reported, never a fault.
     Report,
-    /// A fault of the slot, like a missed deadline (the host is killed, the fallback
-    /// answers the same call): the rule of a real-time flight.
+    /// A call whose CPU time in its host (the host thread's own clock, read around the
+    /// plugin's call) is over the limit is a fault of the slot; a call over the limit on the
+    /// wall clock only is counted and reported. The default, and the rule of every simulated
+    /// or lockstep run: the CPU a call burns does not depend on how long the machine's
+    /// load kept it waiting, so the run's events stay a function of its inputs.
+    CpuTime,
+    /// A call over the limit on the wall clock is a fault of the slot, like a missed
+    /// deadline (the host is killed, the fallback answers the same call): the rule of a
+    /// real-time flight.
     Enforce,
 }
 
@@ -45,12 +56,12 @@ impl Default for HostStatus {
 }
 
 impl HostStatus {
-    /// A live host, watched with [`TimeWatch::Report`] and a limit of [`OVERRUN_FACTOR`] ×
+    /// A live host, watched with [`TimeWatch::CpuTime`] and a limit of [`OVERRUN_FACTOR`] ×
     /// [`super::CALL_TIME_BUDGET`].
     pub fn new() -> HostStatus {
         HostStatus {
             state: AtomicU64::new(ALIVE),
-            enforce: AtomicU32::new(0),
+            enforce: AtomicU32::new(RULE_CPU),
             limit_ns: AtomicU64::new((super::CALL_TIME_BUDGET * OVERRUN_FACTOR).as_nanos() as u64),
             overruns: AtomicU32::new(0),
             longest_ns: AtomicU64::new(0),
@@ -59,8 +70,12 @@ impl HostStatus {
 
     /// Sets what an overrun is, and the time limit of one call.
     pub fn watch(&self, rule: TimeWatch, limit: Duration) {
-        self.enforce
-            .store(u32::from(rule == TimeWatch::Enforce), Ordering::Relaxed);
+        let code = match rule {
+            TimeWatch::Report => RULE_REPORT,
+            TimeWatch::CpuTime => RULE_CPU,
+            TimeWatch::Enforce => RULE_ENFORCE,
+        };
+        self.enforce.store(code, Ordering::Relaxed);
         self.limit_ns.store(
             limit.as_nanos().min(u64::MAX as u128) as u64,
             Ordering::Relaxed,
@@ -69,10 +84,10 @@ impl HostStatus {
 
     /// The watch's rule and limit.
     pub fn watched(&self) -> (TimeWatch, Duration) {
-        let rule = if self.enforce.load(Ordering::Relaxed) != 0 {
-            TimeWatch::Enforce
-        } else {
-            TimeWatch::Report
+        let rule = match self.enforce.load(Ordering::Relaxed) {
+            RULE_REPORT => TimeWatch::Report,
+            RULE_CPU => TimeWatch::CpuTime,
+            _ => TimeWatch::Enforce,
         };
         (
             rule,
@@ -80,22 +95,30 @@ impl HostStatus {
         )
     }
 
-    /// Called by the proxy with the time of every answered call; `true` if the call is a
-    /// fault (an overrun under [`TimeWatch::Enforce`], recorded as this host's cause).
+    /// Called by the proxy with the wall time and the host's CPU time of every answered
+    /// call; `true` if the call is a fault (an overrun under the rule in force, recorded as
+    /// this host's cause).
     #[inline]
-    pub fn timed(&self, took: Duration) -> bool {
+    pub fn timed(&self, took: Duration, cpu: Duration) -> bool {
+        let limit = self.limit_ns.load(Ordering::Relaxed);
         let ns = took.as_nanos().min(u64::MAX as u128) as u64;
-        if ns <= self.limit_ns.load(Ordering::Relaxed) {
-            return false;
+        let cpu_ns = cpu.as_nanos().min(u64::MAX as u128) as u64;
+        let us = |ns: u64| u32::try_from(ns / 1000).unwrap_or(u32::MAX);
+        if ns > limit {
+            self.overruns.fetch_add(1, Ordering::Relaxed);
+            self.longest_ns.fetch_max(ns, Ordering::Relaxed);
         }
-        self.overruns.fetch_add(1, Ordering::Relaxed);
-        self.longest_ns.fetch_max(ns, Ordering::Relaxed);
-        if self.enforce.load(Ordering::Relaxed) == 0 {
-            return false;
+        match self.enforce.load(Ordering::Relaxed) {
+            RULE_ENFORCE if ns > limit => {
+                self.set(OVERRUN, us(ns));
+                true
+            }
+            RULE_CPU if cpu_ns > limit => {
+                self.set(CPU_OVERRUN, us(cpu_ns));
+                true
+            }
+            _ => false,
         }
-        let us = u32::try_from(ns / 1000).unwrap_or(u32::MAX);
-        self.set(OVERRUN, us);
-        true
     }
 
     /// Calls that took longer than the limit, and the longest of them.
@@ -130,6 +153,10 @@ impl HostStatus {
         self.set(DEADLINE, deadline_ms)
     }
 
+    fn limit_us(&self) -> u32 {
+        u32::try_from(self.limit_ns.load(Ordering::Relaxed) / 1000).unwrap_or(u32::MAX)
+    }
+
     /// `None` while the host is alive and answering.
     pub fn cause(&self) -> Option<FaultCause> {
         let v = self.state.load(Ordering::SeqCst);
@@ -142,8 +169,11 @@ impl HostStatus {
             DEADLINE => Some(FaultCause::DeadlineMissed { deadline_ms: value }),
             OVERRUN => Some(FaultCause::Overrun {
                 took_us: value,
-                limit_us: u32::try_from(self.limit_ns.load(Ordering::Relaxed) / 1000)
-                    .unwrap_or(u32::MAX),
+                limit_us: self.limit_us(),
+            }),
+            CPU_OVERRUN => Some(FaultCause::CpuOverrun {
+                used_us: value,
+                limit_us: self.limit_us(),
             }),
             _ => None,
         }
@@ -190,20 +220,34 @@ mod tests {
     }
 
     #[test]
-    fn an_overrun_is_counted_always_and_a_fault_only_when_enforced() {
+    fn an_overrun_is_counted_always_and_a_fault_only_under_its_rule() {
+        let us = Duration::from_micros;
         let s = HostStatus::new();
-        assert_eq!(s.watched(), (TimeWatch::Report, Duration::from_millis(1)));
-        assert!(
-            !s.timed(Duration::from_micros(1000)),
-            "at the limit is not over it"
-        );
-        assert!(!s.timed(Duration::from_micros(2500)));
-        assert!(!s.timed(Duration::from_micros(1500)));
-        assert_eq!(s.overruns(), (2, Duration::from_micros(2500)));
+        assert_eq!(s.watched(), (TimeWatch::CpuTime, Duration::from_millis(1)));
+        assert!(!s.timed(us(1000), us(1000)), "at the limit is not over it");
+        // Waiting on the wall clock (a loaded machine, a sleeping plugin): counted only.
+        assert!(!s.timed(us(2500), us(20)));
+        assert!(!s.timed(us(1500), us(900)));
+        assert_eq!(s.overruns(), (2, us(2500)));
         assert_eq!(s.cause(), None);
-        s.watch(TimeWatch::Enforce, Duration::from_micros(300));
-        assert!(!s.timed(Duration::from_micros(299)));
-        assert!(s.timed(Duration::from_micros(450)));
+        // Burning CPU over the limit: a fault under the CPU-time rule.
+        let c = HostStatus::new();
+        assert!(c.timed(us(2100), us(2050)));
+        assert_eq!(
+            c.cause(),
+            Some(FaultCause::CpuOverrun {
+                used_us: 2050,
+                limit_us: 1000
+            })
+        );
+        // Reporting only: never a fault.
+        let r = HostStatus::new();
+        r.watch(TimeWatch::Report, us(1000));
+        assert!(!r.timed(us(5000), us(5000)));
+        assert_eq!((r.cause(), r.overruns().0), (None, 1));
+        s.watch(TimeWatch::Enforce, us(300));
+        assert!(!s.timed(us(299), us(299)));
+        assert!(s.timed(us(450), us(10)));
         assert_eq!(
             s.cause(),
             Some(FaultCause::Overrun {

@@ -15,7 +15,7 @@ pub struct Args {
 pub fn run(cli: &Cli, args: &Args) -> Status {
     // Third-party files are described in a sandboxed child: listing runs none of their code
     // in this process.
-    let registry = match Registry::load_catalogue(&SearchPath::standard(&cli.plugin_path)) {
+    let registry = match Registry::load(&SearchPath::standard(&cli.plugin_path)) {
         Ok(r) => r,
         Err(e) => {
             // `FILE: error: …`, the plugin file (or folder) first, as every error begins.
