@@ -54,6 +54,9 @@ pub struct RunOptions {
     pub out: Option<PathBuf>,
     pub seed: u64,
     pub plugin_path: Vec<PathBuf>,
+    /// Where every plugin runs unless its slot says otherwise; `None`: the standard
+    /// catalogue in-process, every other file isolated.
+    pub placement: Option<seahelm_host::Isolation>,
     /// Telemetry record period, s (every control tick when ≤ the control period).
     pub telemetry_period_s: f64,
     pub progress: bool,
@@ -77,6 +80,7 @@ impl RunOptions {
             out: None,
             seed: 1,
             plugin_path: Vec::new(),
+            placement: None,
             telemetry_period_s: 1.0,
             progress: false,
             simulated: true,

@@ -1,6 +1,7 @@
 //! One full tick: the helm plus the GNC chain through the standard `.so` plugins (target:
-//! median ≤ 2 µs), and one whole control period including ten RK4 physics steps, on AS5M062
-//! while its first leg runs. Run after `cargo build --release --workspace`:
+//! median ≤ 2 µs), the same with every plugin isolated in its own host process, and one
+//! whole control period including ten RK4 physics steps, on AS5M062 while its first leg
+//! runs. Run after `cargo build --release --workspace`:
 //! `cargo bench -p seahelm --bench full_tick`.
 
 use criterion::{criterion_group, criterion_main, Criterion};
@@ -14,45 +15,64 @@ use seahelm_plugin_api::{NavState, MAX_EFFECTORS};
 use std::hint::black_box;
 use std::path::Path;
 
+fn registry() -> Registry {
+    let exe = Path::new(env!("CARGO_BIN_EXE_seahelm"));
+    Registry::load(&SearchPath::from_parts(&[], None, Some(exe))).expect("plugins")
+}
+
 fn setup() -> (Mission, Vehicle, Registry) {
     let root = Path::new(env!("CARGO_MANIFEST_DIR")).join("..");
     let m = Mission::load(&root.join("missions/as5m062.yaml")).expect("mission");
     let v = Vehicle::load(root.join("vehicles/autosub5.yaml")).expect("vehicle");
-    let exe = Path::new(env!("CARGO_BIN_EXE_seahelm"));
-    let r = Registry::load(&SearchPath::from_parts(&[], None, Some(exe))).expect("plugins");
-    (m, v, r)
+    (m, v, registry())
 }
 
-fn bench(c: &mut Criterion) {
-    let (m, v, r) = setup();
-
-    let mut helm = Helm::new(&m);
-    let mut chain = build::chain(&v, &m.plan, &r).expect("chain");
+/// Benchmarks one helm tick and chain tick, as `name`, with the plugins of `r`.
+fn tick(c: &mut Criterion, name: &str, m: &Mission, v: &Vehicle, r: &Registry) {
+    let mut helm = Helm::new(m);
+    let mut chain = build::chain(v, &m.plan, r).expect("chain");
     let mut nav = NavState::AT_ORIGIN;
     nav.position_ned_m = [100.0, 2.0, 30.0];
     nav.velocity_body_mps = [1.1, 0.0, 0.0];
     let mut t = 0.0;
-    c.bench_function(
+    c.bench_function(name, |b| {
+        b.iter(|| {
+            t += CONTROL_PERIOD_S;
+            nav.time_s = t;
+            let out = *helm.tick(&HelmInputs::nominal(t, nav));
+            let cin = ChainInput {
+                nav,
+                goal: out.goal,
+                constraints: out.constraints,
+                modes: out.modes.indices(),
+                available: [true; MAX_EFFECTORS],
+                fixed_inputs: [f64::NAN; MAX_EFFECTORS],
+                dt_s: CONTROL_PERIOD_S,
+            };
+            black_box(chain.tick(&cin));
+            while helm.pop_event().is_some() {}
+            for _ in chain.events.drain() {}
+        })
+    });
+}
+
+fn bench(c: &mut Criterion) {
+    let (m, v, r) = setup();
+    tick(
+        c,
         "helm + chain through the .so plugins (AS5M062, first leg)",
-        |b| {
-            b.iter(|| {
-                t += CONTROL_PERIOD_S;
-                nav.time_s = t;
-                let out = *helm.tick(&HelmInputs::nominal(t, nav));
-                let cin = ChainInput {
-                    nav,
-                    goal: out.goal,
-                    constraints: out.constraints,
-                    modes: out.modes.indices(),
-                    available: [true; MAX_EFFECTORS],
-                    fixed_inputs: [f64::NAN; MAX_EFFECTORS],
-                    dt_s: CONTROL_PERIOD_S,
-                };
-                black_box(chain.tick(&cin));
-                while helm.pop_event().is_some() {}
-                for _ in chain.events.drain() {}
-            })
-        },
+        &m,
+        &v,
+        &r,
+    );
+    let mut isolated = registry();
+    isolated.place_every_plugin(seahelm::host::Isolation::Process);
+    tick(
+        c,
+        "helm + chain, every plugin isolated (AS5M062, first leg)",
+        &m,
+        &v,
+        &isolated,
     );
 
     let mut flight = seahelm::run::simulated(&m, &v, &r, 1).expect("flight");

@@ -67,12 +67,21 @@ pub fn load(
 /// The plugin registry for `vehicle`: the search path's files, with the vehicle's pins given
 /// to the loader, so that a file that does not match its pin is refused before any of its
 /// code runs. A loader error is located like every other ([`preflight::registry_error`]).
-pub fn plugins(plugin_path: &[PathBuf], vehicle: &Vehicle) -> Result<Registry, MissionError> {
-    Registry::load_with(
+/// With `placement`, every plugin runs there unless its slot says otherwise.
+pub fn plugins(
+    plugin_path: &[PathBuf],
+    placement: Option<crate::host::Isolation>,
+    vehicle: &Vehicle,
+) -> Result<Registry, MissionError> {
+    let mut registry = Registry::load_with(
         &SearchPath::standard(plugin_path),
         &LoadOptions::pinned(&vehicle.spec.plugin_pins),
     )
-    .map_err(|e| preflight::registry_error(&e, vehicle))
+    .map_err(|e| preflight::registry_error(&e, vehicle))?;
+    if let Some(p) = placement {
+        registry.place_every_plugin(p);
+    }
+    Ok(registry)
 }
 
 /// Every pre-launch check on a loaded mission and vehicle: the flight's, then the simulator's.
@@ -197,8 +206,8 @@ pub fn run_linked(
 ) -> Result<RunSummary, RunError> {
     let (mission, vehicle) = load(&opts.mission, opts.vehicle.as_deref(), &opts.vehicle_dirs)
         .map_err(RunError::Preflight)?;
-    let registry =
-        plugins(&opts.plugin_path, &vehicle).map_err(|e| RunError::Preflight(vec![e]))?;
+    let registry = plugins(&opts.plugin_path, opts.placement, &vehicle)
+        .map_err(|e| RunError::Preflight(vec![e]))?;
     let ready = check(mission, vehicle, &registry).map_err(RunError::Preflight)?;
     let flight = crate::link::linked(&ready.mission, &ready.vehicle, &registry, connect)?;
     fly(&ready.mission, &ready.vehicle, flight, opts)
@@ -219,8 +228,8 @@ pub fn run_loaded(
     mission: Mission,
     vehicle: Vehicle,
 ) -> Result<RunSummary, RunError> {
-    let registry =
-        plugins(&opts.plugin_path, &vehicle).map_err(|e| RunError::Preflight(vec![e]))?;
+    let registry = plugins(&opts.plugin_path, opts.placement, &vehicle)
+        .map_err(|e| RunError::Preflight(vec![e]))?;
     let (ready, flight) = checked_flight(opts, mission, vehicle, &registry)?;
     fly(&ready.mission, &ready.vehicle, flight, opts)
 }

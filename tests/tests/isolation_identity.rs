@@ -55,3 +55,42 @@ fn the_tutorial_flown_isolated_is_the_tutorial_flown_in_process() {
     );
     assert_eq!(summary_in, summary_iso);
 }
+
+/// `--isolation process` on the command line places every plugin in a host process, as
+/// `check` says line by line, and `run` then flies the flight the default placement flies.
+#[test]
+fn the_isolation_option_places_every_plugin_and_flies_the_same_flight() {
+    let mission = "missions/tutorial/three-legs.yaml";
+    let out = common::seahelm_cmd(&["check", mission, "--isolation", "process"])
+        .current_dir(common::root())
+        .output()
+        .unwrap();
+    let text = common::stdout(&out);
+    assert_eq!(out.status.code(), Some(0), "{}", common::stderr(&out));
+    let placed: Vec<&str> = text.lines().filter(|l| l.contains(" runs ")).collect();
+    assert!(placed.len() >= 10, "{text}");
+    assert!(
+        placed
+            .iter()
+            .all(|l| l.ends_with("runs isolated (host process)")),
+        "{text}"
+    );
+    let dir = tempfile::tempdir().unwrap();
+    let fly = |name: &str, extra: &[&str]| {
+        let d = dir.path().join(name);
+        let mut args = vec!["-q", "run", mission, "--seed", "5", "--out"];
+        let ds = d.to_str().unwrap().to_string();
+        args.push(&ds);
+        args.extend_from_slice(extra);
+        let out = common::seahelm_cmd(&args)
+            .current_dir(common::root())
+            .output()
+            .unwrap();
+        assert_eq!(out.status.code(), Some(0), "{}", common::stderr(&out));
+        std::fs::read(d.join("telemetry.csv")).unwrap()
+    };
+    let default = fly("default", &[]);
+    let isolated = fly("isolated", &["--isolation", "process"]);
+    assert!(default.len() > 10_000);
+    assert!(default == isolated, "telemetry.csv differs");
+}

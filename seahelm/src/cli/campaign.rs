@@ -488,6 +488,7 @@ fn options(cli: &Cli, c: &Campaign, seed: u64) -> RunOptions {
         out: None,
         seed,
         plugin_path: cli.plugin_path.clone(),
+        placement: None,
         telemetry_period_s: 1.0,
         progress: false,
         simulated: true,

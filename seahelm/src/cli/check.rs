@@ -27,6 +27,9 @@ pub struct Args {
     /// Extra folder holding `<name>.yaml` vehicle files, searched first (repeatable).
     #[arg(long = "vehicle-dir", value_name = "DIR")]
     pub vehicle_dirs: Vec<PathBuf>,
+    /// Where every plugin runs unless its slot says otherwise, as for `run`.
+    #[arg(long, value_enum, value_name = "WHERE")]
+    pub isolation: Option<super::Placement>,
     /// Print the verdict as one JSON document on stdout (docs/MISSIONS.md, "Checking in CI")
     /// instead of lines.
     #[arg(long)]
@@ -56,7 +59,11 @@ pub fn verdict(cli: &Cli, args: &Args, mission: &Path) -> Verdict {
         Ok(loaded) => loaded,
         Err(errors) => return Verdict::Refused(errors),
     };
-    let registry = match plugins(&cli.plugin_path, &vehicle) {
+    let registry = match plugins(
+        &cli.plugin_path,
+        args.isolation.map(super::Placement::isolation),
+        &vehicle,
+    ) {
         Ok(r) => r,
         Err(e) => return Verdict::Refused(vec![e]),
     };

@@ -108,6 +108,28 @@ pub struct MissionFiles {
     pub vehicle_dirs: Vec<PathBuf>,
 }
 
+/// Where every plugin runs unless its slot says otherwise (`--isolation`), overriding the
+/// default (the standard catalogue in-process, every other file isolated).
+#[derive(Debug, Clone, Copy, PartialEq, Eq, clap::ValueEnum)]
+pub enum Placement {
+    /// Every plugin in its own sandboxed host process.
+    #[value(name = "process")]
+    Process,
+    /// Every plugin in the executive's process.
+    #[value(name = "in_process")]
+    InProcess,
+}
+
+impl Placement {
+    /// The host crate's placement.
+    pub fn isolation(self) -> crate::host::Isolation {
+        match self {
+            Placement::Process => crate::host::Isolation::Process,
+            Placement::InProcess => crate::host::Isolation::InProcess,
+        }
+    }
+}
+
 /// Whether each `(option, seconds)` is a number of seconds in (0, 3600]; the first that is not
 /// is reported on stderr.
 pub fn durations_ok(options: &[(&str, f64)]) -> bool {

@@ -23,6 +23,10 @@ pub struct Args {
     /// Telemetry record period, seconds of mission time.
     #[arg(long = "telemetry-period", value_name = "S", default_value_t = 1.0)]
     pub telemetry_period_s: f64,
+    /// Where every plugin runs unless its slot says otherwise (default: the standard
+    /// catalogue in-process, every other plugin file isolated).
+    #[arg(long, value_enum, value_name = "WHERE")]
+    pub isolation: Option<super::Placement>,
     /// Fly the vehicle on the link at this endpoint (tcp/HOST:PORT; without one, the vehicle
     /// file's link.endpoint) instead of the built-in simulator, in real time (docs/LINK.md).
     #[arg(long, value_name = "ENDPOINT", num_args = 0..=1)]
@@ -65,6 +69,7 @@ pub fn run(cli: &Cli, args: &Args) -> Status {
         out: args.out.clone(),
         seed: args.seed,
         plugin_path: cli.plugin_path.clone(),
+        placement: args.isolation.map(super::Placement::isolation),
         telemetry_period_s: args.telemetry_period_s,
         progress: std::io::stderr().is_terminal() && !cli.quiet,
         // A simulator in lockstep is a simulation: telemetry waits instead of dropping.
