@@ -197,6 +197,16 @@ impl Chain {
         }
     }
 
+    /// Sets the time limit of every isolated call of the chain to `factor` × the call's time
+    /// budget, keeping each host's rule (docs/PLUGIN_API.md, "The tick watch").
+    pub fn limit_calls(&self, factor: u32) {
+        let limit = seahelm_host::isolate::CALL_TIME_BUDGET * factor;
+        for (_, _, h) in self.isolated() {
+            let (rule, _) = h.watched();
+            h.watch(rule, limit);
+        }
+    }
+
     /// The slot `id` names, as the names of its events.
     fn slot(&self, id: SlotId) -> Option<&dyn EventNames> {
         let p = &self.parts;

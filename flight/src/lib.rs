@@ -57,6 +57,9 @@ pub struct RunOptions {
     /// Where every plugin runs unless its slot says otherwise; `None`: the standard
     /// catalogue in-process, every other file isolated.
     pub placement: Option<seahelm_host::Isolation>,
+    /// The time limit of an isolated call, in time budgets (`None`:
+    /// [`seahelm_host::isolate::OVERRUN_FACTOR`]).
+    pub overrun_factor: Option<u32>,
     /// Telemetry record period, s (every control tick when ≤ the control period).
     pub telemetry_period_s: f64,
     pub progress: bool,
@@ -81,6 +84,7 @@ impl RunOptions {
             seed: 1,
             plugin_path: Vec::new(),
             placement: None,
+            overrun_factor: None,
             telemetry_period_s: 1.0,
             progress: false,
             simulated: true,

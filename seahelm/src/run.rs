@@ -195,6 +195,9 @@ fn checked_flight(
 ) -> Result<(Ready, Flight), RunError> {
     let ready = check(mission, vehicle, registry).map_err(RunError::Preflight)?;
     let flight = simulated(&ready.mission, &ready.vehicle, registry, opts.seed)?;
+    if let Some(f) = opts.overrun_factor {
+        flight.chain().limit_calls(f);
+    }
     Ok((ready, flight))
 }
 
@@ -210,6 +213,9 @@ pub fn run_linked(
         .map_err(|e| RunError::Preflight(vec![e]))?;
     let ready = check(mission, vehicle, &registry).map_err(RunError::Preflight)?;
     let flight = crate::link::linked(&ready.mission, &ready.vehicle, &registry, connect)?;
+    if let Some(f) = opts.overrun_factor {
+        flight.chain().limit_calls(f);
+    }
     fly(&ready.mission, &ready.vehicle, flight, opts)
 }
 

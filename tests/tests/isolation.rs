@@ -632,3 +632,67 @@ fn an_isolated_overrun_is_a_fault_under_the_enforcing_watch_and_the_fallback_ans
         "{text}"
     );
 }
+
+/// `seahelm run --overrun-factor N` sets the time limit of every isolated call to N time
+/// budgets: the slow fixture (2 ms of CPU per call) as AutoSub5's reactive avoidance, with
+/// no fallback, fails its slot on its first call under the default 20 (1 ms), and flies
+/// without a fault under 100 (5 ms).
+#[test]
+fn the_overrun_factor_sets_the_limit_of_every_isolated_call() {
+    let plugins = common::folder_with(&[&common::fixture("broken-slow")]);
+    let dir = tempfile::tempdir().unwrap();
+    std::fs::create_dir(dir.path().join("vehicles")).unwrap();
+    let vehicle = std::fs::read_to_string(common::root().join("vehicles/autosub5.yaml")).unwrap();
+    let vehicle = vehicle.replace(
+        "  - plugin: seahelm.avoidance.min_altitude",
+        "  - plugin: fixture.avoidance.slow",
+    );
+    assert!(vehicle.contains("fixture.avoidance.slow"));
+    std::fs::write(dir.path().join("vehicles/autosub5.yaml"), vehicle).unwrap();
+    let mission = std::fs::read_to_string(common::root().join("missions/tutorial/three-legs.yaml"))
+        .unwrap()
+        .replace("  max_time: 1 h", "  max_time: 30 s");
+    std::fs::write(dir.path().join("m.yaml"), mission).unwrap();
+    let pp = common::plugin_path(plugins.path());
+    let faults = |extra: &[&str]| -> Vec<String> {
+        let mut args = vec![
+            pp[0].as_str(),
+            pp[1].as_str(),
+            "-q",
+            "run",
+            "m.yaml",
+            "--out",
+            "out",
+        ];
+        args.extend_from_slice(extra);
+        let out = common::seahelm_cmd(&args)
+            .current_dir(dir.path())
+            .output()
+            .unwrap();
+        assert!(
+            matches!(out.status.code(), Some(0 | 1)),
+            "{}",
+            common::stderr(&out)
+        );
+        let s: serde_json::Value =
+            serde_json::from_slice(&std::fs::read(dir.path().join("out/summary.json")).unwrap())
+                .unwrap();
+        std::fs::remove_dir_all(dir.path().join("out")).unwrap();
+        s["events"]
+            .as_array()
+            .unwrap()
+            .iter()
+            .filter(|e| e["kind"] == "plugin_fault" || e["kind"] == "plugin_failed")
+            .map(|e| e["detail"].as_str().unwrap().to_string())
+            .collect()
+    };
+    let default = faults(&[]);
+    assert_eq!(default.len(), 1, "{default:?}");
+    assert!(
+        default[0].contains("fixture.avoidance.slow")
+            && default[0].contains(" µs of CPU time, over its 1000 µs limit"),
+        "{default:?}"
+    );
+    let lenient = faults(&["--overrun-factor", "100"]);
+    assert!(lenient.is_empty(), "{lenient:?}");
+}

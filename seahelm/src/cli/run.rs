@@ -27,6 +27,10 @@ pub struct Args {
     /// catalogue in-process, every other plugin file isolated).
     #[arg(long, value_enum, value_name = "WHERE")]
     pub isolation: Option<super::Placement>,
+    /// The time limit of an isolated plugin call, in time budgets of 50 µs (default 20:
+    /// 1 ms); a call over it is a fault of its slot (docs/PLUGIN_API.md, "The tick watch").
+    #[arg(long = "overrun-factor", value_name = "N", value_parser = clap::value_parser!(u32).range(2..=2000))]
+    pub overrun_factor: Option<u32>,
     /// Fly the vehicle on the link at this endpoint (tcp/HOST:PORT; without one, the vehicle
     /// file's link.endpoint) instead of the built-in simulator, in real time (docs/LINK.md).
     #[arg(long, value_name = "ENDPOINT", num_args = 0..=1)]
@@ -70,6 +74,7 @@ pub fn run(cli: &Cli, args: &Args) -> Status {
         seed: args.seed,
         plugin_path: cli.plugin_path.clone(),
         placement: args.isolation.map(super::Placement::isolation),
+        overrun_factor: args.overrun_factor,
         telemetry_period_s: args.telemetry_period_s,
         progress: std::io::stderr().is_terminal() && !cli.quiet,
         // A simulator in lockstep is a simulation: telemetry waits instead of dropping.
