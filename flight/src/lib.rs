@@ -32,7 +32,7 @@ use serde::Serialize;
 use std::fmt;
 use std::path::{Path, PathBuf};
 use std::sync::atomic::{AtomicBool, Ordering};
-use std::time::Instant;
+use std::time::{Duration, Instant};
 
 /// Control period, s: the rate of the helm and the GNC chain.
 pub const CONTROL_PERIOD_S: f64 = 0.1;
@@ -57,6 +57,12 @@ pub struct RunOptions {
     /// Where every plugin runs unless its slot says otherwise; `None`: the standard
     /// catalogue in-process, every other file isolated.
     pub placement: Option<seahelm_host::Isolation>,
+    /// Serves the telemetry live to Foxglove while flying (needs `out`: the live channels are
+    /// the MCAP file's).
+    pub live: Option<seahelm_telemetry::Live>,
+    /// Flies a simulated flight at this many times real time instead of as fast as it can
+    /// (to watch it live).
+    pub pace: Option<f64>,
     /// The time limit of an isolated call, in time budgets (`None`:
     /// [`seahelm_host::isolate::OVERRUN_FACTOR`]).
     pub overrun_factor: Option<u32>,
@@ -84,6 +90,8 @@ impl RunOptions {
             seed: 1,
             plugin_path: Vec::new(),
             placement: None,
+            live: None,
+            pace: None,
             overrun_factor: None,
             telemetry_period_s: 1.0,
             progress: false,
@@ -608,7 +616,7 @@ pub fn fly(
     let started = Instant::now();
     let out = opts.out.as_deref().map(OutputDir::open).transpose()?;
     let mut telemetry = match &out {
-        Some(dir) => Some(Telemetry::start(
+        Some(dir) => Some(Telemetry::start_live(
             dir.path(),
             TelemetryMeta {
                 mission: mission.spec.name.clone(),
@@ -624,6 +632,7 @@ pub fn fly(
             } else {
                 OnFull::Drop
             },
+            opts.live.clone(),
         )?),
         None => None,
     };
@@ -650,6 +659,11 @@ pub fn fly(
             Step::Finished(o) => break o.name(),
             Step::Flying(r) => r,
         };
+        if let Some(speed) = opts.pace {
+            // Mission time t is due at t / speed of wall time from the start.
+            let due = started + Duration::from_secs_f64((r.t / speed).max(0.0));
+            std::thread::sleep(due.saturating_duration_since(Instant::now()));
+        }
         let c = &r.chain;
         let horizontal_running = c.setpoints.linear[0].active || c.setpoints.angular[2].active;
         let cross_track = c

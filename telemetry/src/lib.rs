@@ -1,12 +1,15 @@
 //! Telemetry of every run: `telemetry.mcap` (JSON channels with JSON Schemas, read by
-//! Foxglove and PlotJuggler) and `telemetry.csv` (the same values as one flat table).
+//! Foxglove and PlotJuggler) and `telemetry.csv` (the same values as one flat table), and
+//! the same channels live over Foxglove's WebSocket protocol ([`live`]).
 
 pub mod foxglove;
+pub mod live;
 pub mod record;
 pub mod recover;
 pub mod writer;
 
 pub use foxglove::FOXGLOVE_TOPICS;
+pub use live::Live;
 pub use record::{PlannedPath, TelemetryMeta, TickRecord, Waypoint, Zone, TOPICS};
 pub use recover::{recover, RecoverError, Recovered};
 pub use writer::{

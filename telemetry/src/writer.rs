@@ -17,6 +17,7 @@
 //!   [`Telemetry::stopped`] tells the caller, who decides whether the flight goes on.
 
 use super::foxglove::{self, FOXGLOVE_TOPICS};
+use super::live::{self, Live};
 use super::record::{event_schema, messages, schema_of, TelemetryMeta, TickRecord, TOPICS};
 use seahelm_common::events::EventRecord;
 use std::collections::BTreeMap;
@@ -107,6 +108,17 @@ impl Telemetry {
         meta: TelemetryMeta,
         on_full: OnFull,
     ) -> Result<Telemetry, TelemetryError> {
+        Telemetry::start_live(dir, meta, on_full, None)
+    }
+
+    /// [`Telemetry::start`], also serving every message written to the MCAP file to the
+    /// clients of `live` ([`crate::live`]).
+    pub fn start_live(
+        dir: &Path,
+        meta: TelemetryMeta,
+        on_full: OnFull,
+        live: Option<Live>,
+    ) -> Result<Telemetry, TelemetryError> {
         let mcap_path = dir.join("telemetry.mcap");
         let csv_path = dir.join("telemetry.csv");
         let io = |path: &Path, source| TelemetryError::Io {
@@ -128,7 +140,7 @@ impl Telemetry {
                     csv: csv_file,
                     csv_path,
                 };
-                write_loop(rx, pool_tx, meta, files, chunk_span_s)
+                write_loop(rx, pool_tx, meta, files, chunk_span_s, live)
             })
             .map_err(|source| TelemetryError::Io {
                 path: dir.to_path_buf(),
@@ -220,9 +232,10 @@ fn write_loop(
     meta: TelemetryMeta,
     files: Files,
     chunk_span_s: Option<f64>,
+    live: Option<Live>,
 ) -> (TelemetryStats, Option<TelemetryError>) {
     let mut stats = TelemetryStats::default();
-    let r = write_all(&rx, pool, meta, files, chunk_span_s, &mut stats);
+    let r = write_all(&rx, pool, meta, files, chunk_span_s, live, &mut stats);
     drop(rx);
     (stats, r.err())
 }
@@ -252,6 +265,7 @@ fn write_all(
     meta: TelemetryMeta,
     files: Files,
     chunk_span_s: Option<f64>,
+    live: Option<Live>,
     stats: &mut TelemetryStats,
 ) -> Result<(), TelemetryError> {
     let Files {
@@ -268,9 +282,12 @@ fn write_all(
         path: csv_path.clone(),
         source,
     };
-    let mut mcap = mcap_options()
-        .create(BufWriter::new(mcap_file))
-        .map_err(mcap_err)?;
+    let mut mcap = Sink {
+        mcap: mcap_options()
+            .create(BufWriter::new(mcap_file))
+            .map_err(mcap_err)?,
+        live,
+    };
     let mut csv = BufWriter::new(csv_file);
     let mut channels: Option<Channels> = None;
     let mut csv_header: Vec<String> = Vec::new();
@@ -285,34 +302,52 @@ fn write_all(
     // Channels are declared with the first record, whose fields define the schemas. Seahelm's
     // channels come first, then Foxglove's (`FOXGLOVE_TOPICS` order), each with its published
     // schema as it is.
-    let ensure_channels = |mcap: &mut mcap::Writer<BufWriter<File>>,
-                           first: &[serde_json::Value; 7]|
-     -> Result<Channels, mcap::McapError> {
-        let mut ids = Vec::with_capacity(TOPICS.len());
-        for (i, topic) in TOPICS.iter().enumerate() {
-            let schema = if i < first.len() {
-                schema_of(topic.schema_name, &first[i])
-            } else {
-                event_schema()
+    let ensure_channels =
+        |sink: &mut Sink, first: &[serde_json::Value; 7]| -> Result<Channels, mcap::McapError> {
+            let mcap = &mut sink.mcap;
+            let mut advertised = Vec::new();
+            let mut add = |mcap: &mut mcap::Writer<BufWriter<File>>,
+                           topic: &str,
+                           schema_name: &str,
+                           schema: &str|
+             -> Result<u16, mcap::McapError> {
+                // The same schema twice (the two fixes) is stored once: `add_schema` dedupes.
+                let sid = mcap.add_schema(schema_name, "jsonschema", schema.as_bytes())?;
+                let id = mcap.add_channel(sid, topic, "json", &no_meta)?;
+                advertised.push(live::Channel {
+                    id,
+                    topic: topic.to_string(),
+                    schema_name: schema_name.to_string(),
+                    schema: schema.to_string(),
+                });
+                Ok(id)
             };
-            let sid = mcap.add_schema(
-                topic.schema_name,
-                "jsonschema",
-                schema.to_string().as_bytes(),
-            )?;
-            ids.push(mcap.add_channel(sid, topic.name, "json", &no_meta)?);
-        }
-        let mut fox = [0u16; FOXGLOVE_TOPICS.len()];
-        for (id, topic) in fox.iter_mut().zip(FOXGLOVE_TOPICS.iter()) {
-            // The same schema twice (the two fixes) is stored once: `add_schema` dedupes.
-            let sid = mcap.add_schema(topic.schema_name, "jsonschema", topic.schema.as_bytes())?;
-            *id = mcap.add_channel(sid, topic.name, "json", &no_meta)?;
-        }
-        Ok(Channels {
-            seahelm: ids,
-            foxglove: fox,
-        })
-    };
+            let mut ids = Vec::with_capacity(TOPICS.len());
+            for (i, topic) in TOPICS.iter().enumerate() {
+                let schema = if i < first.len() {
+                    schema_of(topic.schema_name, &first[i])
+                } else {
+                    event_schema()
+                };
+                ids.push(add(
+                    mcap,
+                    topic.name,
+                    topic.schema_name,
+                    &schema.to_string(),
+                )?);
+            }
+            let mut fox = [0u16; FOXGLOVE_TOPICS.len()];
+            for (id, topic) in fox.iter_mut().zip(FOXGLOVE_TOPICS.iter()) {
+                *id = add(mcap, topic.name, topic.schema_name, topic.schema)?;
+            }
+            if let Some(l) = &sink.live {
+                l.advertise(&advertised);
+            }
+            Ok(Channels {
+                seahelm: ids,
+                foxglove: fox,
+            })
+        };
     let plane = foxglove::plane_of(&meta);
 
     while let Ok(msg) = rx.recv() {
@@ -364,7 +399,7 @@ fn write_all(
                 let spanned = chunk_span_s.is_some_and(|s| r.nav.time_s - chunk_t0 >= s);
                 let _ = pool.try_send(r);
                 if in_chunk >= CHUNK_RECORDS || spanned {
-                    mcap.flush().map_err(mcap_err)?;
+                    mcap.mcap.flush().map_err(mcap_err)?;
                     in_chunk = 0;
                 }
             }
@@ -377,6 +412,7 @@ fn write_all(
             }
         }
     }
+    let mut mcap = mcap.mcap;
     mcap.finish().map_err(mcap_err)?;
     // `finish` leaves the summary section in the buffer; a full disk shows here.
     mcap.into_inner()
@@ -395,9 +431,15 @@ struct Channels {
     foxglove: [u16; FOXGLOVE_TOPICS.len()],
 }
 
+/// Where the writer's messages go: the MCAP file, and the live clients if any.
+struct Sink {
+    mcap: mcap::Writer<BufWriter<File>>,
+    live: Option<Live>,
+}
+
 /// Writes one JSON message at `time_ns` (log and publish time).
 fn write_json(
-    mcap: &mut mcap::Writer<BufWriter<File>>,
+    sink: &mut Sink,
     channel_id: u16,
     seq: &mut u32,
     time_ns: u64,
@@ -410,12 +452,16 @@ fn write_json(
         log_time: time_ns,
         publish_time: time_ns,
     };
-    mcap.write_to_known_channel(&header, body.to_string().as_bytes())
+    let bytes = body.to_string();
+    if let Some(l) = &sink.live {
+        l.publish(channel_id, time_ns, bytes.as_bytes());
+    }
+    sink.mcap.write_to_known_channel(&header, bytes.as_bytes())
 }
 
 /// An event on `/events` and, as a `foxglove.Log`, on `/foxglove/log`.
 fn write_event(
-    mcap: &mut mcap::Writer<BufWriter<File>>,
+    mcap: &mut Sink,
     ch: &Channels,
     seq: &mut u32,
     e: &EventRecord,

@@ -489,6 +489,8 @@ fn options(cli: &Cli, c: &Campaign, seed: u64) -> RunOptions {
         seed,
         plugin_path: cli.plugin_path.clone(),
         placement: None,
+        live: None,
+        pace: None,
         overrun_factor: None,
         telemetry_period_s: 1.0,
         progress: false,

@@ -27,6 +27,15 @@ pub struct Args {
     /// catalogue in-process, every other plugin file isolated).
     #[arg(long, value_enum, value_name = "WHERE")]
     pub isolation: Option<super::Placement>,
+    /// Serve the telemetry live over Foxglove's WebSocket protocol on ADDR (default
+    /// 127.0.0.1:8765; port 0 picks a free one) while flying: in Foxglove, "Open
+    /// connection", ws://ADDR. Needs --out: the live channels are the MCAP file's.
+    #[arg(long, value_name = "ADDR", num_args = 0..=1, default_missing_value = "127.0.0.1:8765", requires = "out")]
+    pub live: Option<String>,
+    /// Fly a simulated flight at this many times real time (to watch it live) instead of as
+    /// fast as it can.
+    #[arg(long, value_name = "FACTOR")]
+    pub speed: Option<f64>,
     /// The time limit of an isolated plugin call, in time budgets of 50 µs (default 20:
     /// 1 ms); a call over it is a fault of its slot (docs/PLUGIN_API.md, "The tick watch").
     #[arg(long = "overrun-factor", value_name = "N", value_parser = clap::value_parser!(u32).range(2..=2000))]
@@ -75,6 +84,8 @@ pub fn run(cli: &Cli, args: &Args) -> Status {
         plugin_path: cli.plugin_path.clone(),
         placement: args.isolation.map(super::Placement::isolation),
         overrun_factor: args.overrun_factor,
+        live: None,
+        pace: args.speed,
         telemetry_period_s: args.telemetry_period_s,
         progress: std::io::stderr().is_terminal() && !cli.quiet,
         // A simulator in lockstep is a simulation: telemetry waits instead of dropping.
@@ -86,6 +97,29 @@ pub fn run(cli: &Cli, args: &Args) -> Status {
         ("--link-timeout", args.link_timeout_s),
     ]) {
         return Status::BadInput;
+    }
+    if let Some(s) = args.speed {
+        if !(s.is_finite() && (0.01..=100_000.0).contains(&s)) {
+            eprintln!("error: --speed must be a factor of real time in [0.01, 100000], not {s}");
+            return Status::BadInput;
+        }
+        if args.connect.is_some() && !args.lockstep {
+            eprintln!("error: --speed is for a simulated flight; a real-time flight runs at the vehicle's time");
+            return Status::BadInput;
+        }
+    }
+    let mut opts = opts;
+    if let Some(addr) = &args.live {
+        match seahelm_telemetry::Live::bind(addr) {
+            Ok(l) => {
+                eprintln!("live: serving Foxglove WebSocket on ws://{}", l.addr());
+                opts.live = Some(l);
+            }
+            Err(e) => {
+                eprintln!("error: --live {addr}: cannot listen: {e}");
+                return Status::BadInput;
+            }
+        }
     }
     catch_interrupts();
     let result = match &args.connect {
