@@ -340,6 +340,15 @@ impl Flight {
         self.origin
     }
 
+    /// Tells the vehicle's side the helm's state (the running behaviour, the emergency) and
+    /// `events`, the records of the last step's events ([`VehicleIo::report`]).
+    pub fn report_to_vehicle(&mut self, events: &[EventRecord]) {
+        let behaviour = self.helm.active_path().unwrap_or("");
+        let emergency = self.emergency_since.is_some();
+        self.vehicle
+            .report(self.time(), behaviour, emergency, events);
+    }
+
     pub fn helm(&self) -> &Helm {
         &self.helm
     }
@@ -640,6 +649,8 @@ pub fn fly(
     let mut events: Vec<EventRecord> = Vec::with_capacity(256);
     // The events of one step, typed, printed once the step has returned.
     let mut pending: Vec<TimedEvent> = Vec::with_capacity(256);
+    // The same events as records, for the vehicle's side of the link.
+    let mut reported: Vec<EventRecord> = Vec::with_capacity(64);
     let mut behaviours: Vec<BehaviourSummary> = Vec::new();
     let mut metrics = MetricsAccumulator::default();
     let mut next_record_t = 0.0;
@@ -653,8 +664,12 @@ pub fn fly(
         }
         let step = flight.step(&mut |e| pending.push(e), &mut |b| behaviours.push(b));
         for e in pending.drain(..) {
-            log_event(flight.record(&e), telemetry.as_mut(), &mut events);
+            let record = flight.record(&e);
+            reported.push(record.clone());
+            log_event(record, telemetry.as_mut(), &mut events);
         }
+        flight.report_to_vehicle(&reported);
+        reported.clear();
         let r = match step {
             Step::Finished(o) => break o.name(),
             Step::Flying(r) => r,

@@ -233,7 +233,9 @@ impl Inbox {
                 let m: Float64MultiArray = decode(payload)?;
                 self.truth = Some(truth::truth_from(&m).map_err(|_| Refusal::Invalid)?);
             }
-            Topic::EffectorCommand => return Err(Refusal::Malformed),
+            Topic::EffectorCommand | Topic::HelmState | Topic::HelmEvents => {
+                return Err(Refusal::Malformed)
+            }
         }
         *slot = Some((a.gid, a.sequence_number));
         Ok(())

@@ -13,10 +13,11 @@
 
 use crate::frames;
 use crate::msg::{
-    Bool, DiagnosticArray, DiagnosticStatus, FluidPressure, Header, Imu, JointState, NavSatFix,
-    NavSatStatus, Odometry, PointStamped, Range, Time, TwistWithCovariance,
-    TwistWithCovarianceStamped,
+    Bool, DiagnosticArray, DiagnosticStatus, FluidPressure, Header, Imu, JointState, KeyValue,
+    NavSatFix, NavSatStatus, Odometry, PointStamped, Range, Time, TwistWithCovariance,
+    TwistWithCovarianceStamped, MAX_STATUSES, MAX_TEXT,
 };
+use seahelm_common::events::{EventRecord, Severity};
 use seahelm_common::readings::{
     ActuatorHealth, AhrsReading, DepthReading, DvlReading, InsReading, PositionFix, SensorReadings,
 };
@@ -442,6 +443,83 @@ pub fn health_message(
         });
     }
     Ok(Some(m))
+}
+
+/// The status name of the helm's state on `‹p›/helm/state`.
+pub const HELM_STATUS: &str = "seahelm/helm";
+
+/// The helm's state as `‹p›/helm/state`: one status named [`HELM_STATUS`], level OK (ERROR
+/// once the emergency is on), message the active behaviour's node path (`idle` when none
+/// runs), and the values `behaviour`, `emergency` (`true`/`false`) and `mission_time_s`.
+pub fn helm_state_message(
+    behaviour: &str,
+    emergency: bool,
+    t_s: f64,
+    epoch: &Epoch,
+) -> Result<DiagnosticArray, Invalid> {
+    let kv = |key: &str, value: String| KeyValue {
+        key: key.into(),
+        value,
+    };
+    Ok(DiagnosticArray {
+        header: epoch.header(t_s, BODY_FRAME)?,
+        status: vec![DiagnosticStatus {
+            level: if emergency {
+                DiagnosticStatus::ERROR
+            } else {
+                DiagnosticStatus::OK
+            },
+            name: HELM_STATUS.into(),
+            message: if behaviour.is_empty() {
+                "idle".into()
+            } else {
+                clipped(behaviour)
+            },
+            hardware_id: String::new(),
+            values: vec![
+                kv("behaviour", clipped(behaviour)),
+                kv("emergency", emergency.to_string()),
+                kv("mission_time_s", format!("{t_s:.1}")),
+            ],
+        }],
+    })
+}
+
+/// Events as `‹p›/helm/events`: one status per event, named `seahelm/events/KIND`, its
+/// level from the event's severity (info OK, warning WARN, error ERROR), its message the
+/// event's detail and the value `mission_time_s`; stamped at the last event's time.
+pub fn events_message(events: &[EventRecord], epoch: &Epoch) -> Result<DiagnosticArray, Invalid> {
+    let t_s = events.last().map_or(0.0, |e| e.t);
+    Ok(DiagnosticArray {
+        header: epoch.header(t_s, BODY_FRAME)?,
+        status: events
+            .iter()
+            .take(MAX_STATUSES)
+            .map(|e| DiagnosticStatus {
+                level: match e.severity {
+                    Severity::Info => DiagnosticStatus::OK,
+                    Severity::Warning => DiagnosticStatus::WARN,
+                    Severity::Error => DiagnosticStatus::ERROR,
+                },
+                name: format!("seahelm/events/{}", e.kind),
+                message: clipped(&e.detail),
+                hardware_id: String::new(),
+                values: vec![KeyValue {
+                    key: "mission_time_s".into(),
+                    value: format!("{:.1}", e.t),
+                }],
+            })
+            .collect(),
+    })
+}
+
+/// `text` cut to [`MAX_TEXT`] bytes at a character boundary, as a receiver accepts it.
+fn clipped(text: &str) -> String {
+    let mut n = text.len().min(MAX_TEXT);
+    while !text.is_char_boundary(n) {
+        n -= 1;
+    }
+    text[..n].to_string()
 }
 
 /// A `DiagnosticArray` as one report per effector, in the vehicle file's order: one status

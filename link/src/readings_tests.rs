@@ -312,3 +312,72 @@ fn health_reports_are_diagnostic_statuses_per_effector_and_bad_ones_are_refused(
 fn the_leak_detector_is_a_bool() {
     assert_eq!(wire(&leak_message(true)), Bool { data: true });
 }
+
+#[test]
+fn the_helm_state_and_events_are_diagnostic_arrays_on_worked_values() {
+    let m = wire(&helm_state_message("tree/survey/leg 2", false, 12.3, &EPOCH).unwrap());
+    assert_eq!(m.header.stamp, EPOCH.stamp(12.3).unwrap());
+    assert_eq!(m.status.len(), 1);
+    let s = &m.status[0];
+    assert_eq!(
+        (s.level, s.name.as_str(), s.message.as_str()),
+        (DiagnosticStatus::OK, HELM_STATUS, "tree/survey/leg 2")
+    );
+    let values: Vec<(&str, &str)> = s
+        .values
+        .iter()
+        .map(|kv| (kv.key.as_str(), kv.value.as_str()))
+        .collect();
+    assert_eq!(
+        values,
+        [
+            ("behaviour", "tree/survey/leg 2"),
+            ("emergency", "false"),
+            ("mission_time_s", "12.3")
+        ]
+    );
+    let idle = wire(&helm_state_message("", true, 0.0, &EPOCH).unwrap());
+    assert_eq!(
+        (idle.status[0].level, idle.status[0].message.as_str()),
+        (DiagnosticStatus::ERROR, "idle")
+    );
+
+    let record = |t: f64, kind: &'static str, severity, detail: &str| EventRecord {
+        t,
+        kind,
+        severity,
+        detail: detail.into(),
+    };
+    let events = [
+        record(40.0, "behaviour_started", Severity::Info, "tree/a"),
+        record(40.1, "health_tripped", Severity::Warning, "depth: tripped"),
+        record(40.1, "emergency", Severity::Error, ""),
+    ];
+    let m = wire(&events_message(&events, &EPOCH).unwrap());
+    assert_eq!(m.header.stamp, EPOCH.stamp(40.1).unwrap());
+    let got: Vec<(u8, &str, &str, &str)> = m
+        .status
+        .iter()
+        .map(|s| {
+            (
+                s.level,
+                s.name.as_str(),
+                s.message.as_str(),
+                s.values[0].value.as_str(),
+            )
+        })
+        .collect();
+    assert_eq!(
+        got,
+        [
+            (0, "seahelm/events/behaviour_started", "tree/a", "40.0"),
+            (1, "seahelm/events/health_tripped", "depth: tripped", "40.1"),
+            (2, "seahelm/events/emergency", "", "40.1"),
+        ]
+    );
+    // A detail longer than a receiver accepts is cut at a character boundary.
+    let long = "é".repeat(MAX_TEXT);
+    let m = wire(&events_message(&[record(1.0, "x", Severity::Info, &long)], &EPOCH).unwrap());
+    assert!(m.status[0].message.len() <= MAX_TEXT);
+    assert!(long.starts_with(&m.status[0].message));
+}

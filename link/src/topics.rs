@@ -26,8 +26,12 @@ pub enum Topic {
     Clock,
     /// Simulators only: the true state ([`crate::truth`]).
     Truth,
-    /// The one topic the executive publishes.
+    /// The executive's actuator commands.
     EffectorCommand,
+    /// The executive's helm: the active behaviour and the emergency flag.
+    HelmState,
+    /// The executive's events, as they happen.
+    HelmEvents,
 }
 
 impl Topic {
@@ -65,6 +69,8 @@ impl Topic {
             Topic::Clock => "/clock",
             Topic::Truth => "sim/truth",
             Topic::EffectorCommand => "effectors/command",
+            Topic::HelmState => "helm/state",
+            Topic::HelmEvents => "helm/events",
         }
     }
 
@@ -86,7 +92,9 @@ impl Topic {
             Topic::InsOdometry => Odometry::TYPE_NAME,
             Topic::InsFix | Topic::GpsFix | Topic::UsblFix => NavSatFix::TYPE_NAME,
             Topic::EffectorState | Topic::EffectorCommand => JointState::TYPE_NAME,
-            Topic::EffectorHealth => DiagnosticArray::TYPE_NAME,
+            Topic::EffectorHealth | Topic::HelmState | Topic::HelmEvents => {
+                DiagnosticArray::TYPE_NAME
+            }
             Topic::Leak => Bool::TYPE_NAME,
             Topic::Clock => Clock::TYPE_NAME,
             Topic::Truth => Float64MultiArray::TYPE_NAME,
@@ -120,7 +128,11 @@ mod tests {
             .unwrap(),
             format!("0/seahelm/imu/sensor_msgs::msg::dds_::Imu_/{hash}")
         );
-        for t in Topic::FROM_VEHICLE {
+        for t in Topic::FROM_VEHICLE.into_iter().chain([
+            Topic::EffectorCommand,
+            Topic::HelmState,
+            Topic::HelmEvents,
+        ]) {
             rmw::check_topic(&t.name("/seahelm")).unwrap();
             assert!(crate::type_hash::of(t.type_name()).is_ok(), "{t:?}");
         }

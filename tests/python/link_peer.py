@@ -10,6 +10,8 @@ every topic (truncated, of another type, without attachment, repeated, from a se
 stamped an hour ahead, NaN, not a rotation) and goes silent. Seahelm must fly on through the
 garbage, see the vehicle lost (its default link check first), and write a summary whose drop
 counts are exactly the garbage sent, kind by kind: none of the valid messages rosbags encoded.
+Throughout, it decodes the helm's reports Seahelm publishes (`diagnostic_msgs/msg/
+DiagnosticArray` on `helm/state` and `helm/events`) and checks them against the summary.
 
 Usage: link_peer.py SEAHELM_BINARY MISSION VEHICLE_FILE OUT_DIR
 Exit 0 when every check passed; 1 with the reason otherwise.
@@ -157,6 +159,27 @@ def main():
 
     sub = session.declare_subscriber(key(f"{PREFIX}/effectors/command",
                                          "sensor_msgs/msg/JointState"), on_command)
+
+    helm_states = []
+    helm_events = []
+
+    def on_diagnostics(into, what):
+        def take(sample):
+            try:
+                m = TS.deserialize_cdr(bytes(sample.payload.to_bytes()),
+                                       "diagnostic_msgs/msg/DiagnosticArray")
+            except Exception as e:  # noqa: BLE001 - any decode failure is the finding
+                problems.append(f"rosbags cannot decode {what}: {e}")
+                return
+            into.append(m)
+        return take
+
+    helm_subs = [
+        session.declare_subscriber(key(f"{PREFIX}/helm/state", "diagnostic_msgs/msg/DiagnosticArray"),
+                                   on_diagnostics(helm_states, "helm/state")),
+        session.declare_subscriber(key(f"{PREFIX}/helm/events", "diagnostic_msgs/msg/DiagnosticArray"),
+                                   on_diagnostics(helm_events, "helm/events")),
+    ]
     seen = threading.Event()
     live = session.liveliness().declare_subscriber(
         f"@ros2_lv/{DOMAIN}/*/*/*/NN/*/*/seahelm", lambda s: seen.set(), history=True)
@@ -285,12 +308,34 @@ def main():
         problems.append(f"Seahelm dropped {dropped}; the hostile phase sent {want}")
     if link.get("received", 0) < 5 * COMMANDS_WANTED:
         problems.append(f"Seahelm received only {link.get('received')} samples")
+    # The helm's reports: its state named seahelm/helm, the running behaviour in its values,
+    # the emergency flagged at ERROR once on; every event of the summary on helm/events, in
+    # order, named seahelm/events/KIND with its detail.
+    states = [st for m in helm_states for st in m.status]
+    if not states:
+        problems.append("no helm/state report")
+    for st in states:
+        values = {kv.key: kv.value for kv in st.values}
+        if st.name != "seahelm/helm" or set(values) != {"behaviour", "emergency", "mission_time_s"}:
+            problems.append(f"a helm state {st.name!r} with values {sorted(values)}")
+        elif (st.level == 2) != (values["emergency"] == "true"):
+            problems.append(f"helm state level {st.level} with emergency {values['emergency']}")
+    if not any(kv.key == "behaviour" and kv.value.startswith("tree/")
+               for st in states for kv in st.values):
+        problems.append("no helm state names a running behaviour")
+    if not any(kv.key == "emergency" and kv.value == "true" for st in states for kv in st.values):
+        problems.append("the emergency never shows in helm/state")
+    published = [(st.name.removeprefix("seahelm/events/"), st.message)
+                 for m in helm_events for st in m.status]
+    if published != kinds[: len(published)] or len(published) < len(kinds) - 2:
+        problems.append(f"helm/events {published} against the summary's {kinds}")
     if problems:
         fail("\n".join(sorted(set(problems))))
     print(f"link_peer: ok: {len(commands)} commands decoded by rosbags "
           f"(effectors {names}); Seahelm took {link['received']} samples and dropped exactly "
-          f"the garbage: {dropped}")
-    del sub, live
+          f"the garbage: {dropped}; {len(states)} helm states and {len(published)} of "
+          f"{len(kinds)} events decoded")
+    del sub, live, helm_subs
     session.close()
 
 

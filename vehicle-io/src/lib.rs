@@ -109,6 +109,20 @@ pub trait VehicleIo {
     fn link_report(&self) -> Option<LinkReport> {
         None
     }
+
+    /// Tells the vehicle's side what the helm is doing, after the tick at mission time
+    /// `t_s`: the active behaviour (its node path, `""` when none runs), whether the
+    /// emergency is on, and the events of the tick. A link publishes them for the vehicle's
+    /// own software and its operators; a vehicle in this process has no use for them.
+    fn report(
+        &mut self,
+        t_s: f64,
+        behaviour: &str,
+        emergency: bool,
+        events: &[seahelm_common::events::EventRecord],
+    ) {
+        let _ = (t_s, behaviour, emergency, events);
+    }
 }
 
 /// What a link measured over a flight, for `summary.json`.

@@ -49,7 +49,21 @@ pub struct LinkedVehicle {
     /// with its next tick.
     commands_sent_at: Option<Instant>,
     round_trip: Histogram,
+    /// The helm's reports (`‹p›/helm/state`, `‹p›/helm/events`) and the state last sent:
+    /// sent again when it changes, and once a second of mission time.
+    helm: HelmPublishers,
 }
+
+struct HelmPublishers {
+    state: Publisher,
+    events: Publisher,
+    behaviour: String,
+    emergency: bool,
+    sent_at_s: Option<f64>,
+}
+
+/// Mission time between two helm states when nothing changes, s.
+const HELM_STATE_PERIOD_S: f64 = 1.0;
 
 fn unix_now_ns() -> i64 {
     SystemTime::now()
@@ -75,6 +89,14 @@ impl LinkedVehicle {
         let mut node = Node::open(options, NODE)?;
         let (tx, rx) = queue();
         let command = node.publisher(Topic::EffectorCommand, clocking == Clocking::Lockstep)?;
+        // Reports for whoever listens: never waited for, in either clocking.
+        let helm = HelmPublishers {
+            state: node.publisher(Topic::HelmState, false)?,
+            events: node.publisher(Topic::HelmEvents, false)?,
+            behaviour: String::new(),
+            emergency: false,
+            sent_at_s: None,
+        };
         node.subscribe(&Topic::FROM_VEHICLE, &tx)?;
         let epoch = Epoch {
             zero_ns: if clocking == Clocking::Lockstep {
@@ -99,6 +121,7 @@ impl LinkedVehicle {
             epoch_fixed: clocking == Clocking::Lockstep,
             commands_sent_at: None,
             round_trip: Histogram::new(),
+            helm,
         };
         let started = Instant::now();
         let deadline = started + startup;
@@ -232,6 +255,38 @@ impl VehicleIo for LinkedVehicle {
 
     fn silent_s(&self) -> f64 {
         self.silent_s
+    }
+
+    fn report(
+        &mut self,
+        t_s: f64,
+        behaviour: &str,
+        emergency: bool,
+        events: &[seahelm_common::events::EventRecord],
+    ) {
+        let epoch = self.inbox.epoch();
+        let h = &mut self.helm;
+        // A report that cannot go out is the operator's loss, never the flight's.
+        if !events.is_empty() {
+            if let Ok(m) = readings::events_message(events, &epoch) {
+                let _ = h.events.put(&m);
+            }
+        }
+        let changed = behaviour != h.behaviour || emergency != h.emergency;
+        let due = h
+            .sent_at_s
+            .is_none_or(|at| t_s - at >= HELM_STATE_PERIOD_S - 1e-9);
+        if changed || due {
+            if let Ok(m) = readings::helm_state_message(behaviour, emergency, t_s, &epoch) {
+                let _ = h.state.put(&m);
+            }
+            if changed {
+                h.behaviour.clear();
+                h.behaviour.push_str(behaviour);
+                h.emergency = emergency;
+            }
+            h.sent_at_s = Some(t_s);
+        }
     }
 
     fn link_report(&self) -> Option<LinkReport> {
