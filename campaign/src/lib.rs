@@ -15,6 +15,7 @@
 pub mod campaign;
 pub mod patch;
 pub mod record;
+pub mod report;
 pub mod runner;
 pub mod spec;
 pub mod table;

@@ -135,6 +135,44 @@ fn the_uninterrupted_campaign_records_every_run_and_tables_them() {
     );
 }
 
+/// The report: every run completed (6 of 6, Wilson interval 61.0–100 %), the key metrics'
+/// distributions, and the worst run (the largest true cross-track RMS of the records) first
+/// among the worst, with the command that replays it.
+#[test]
+fn the_report_gives_rates_with_intervals_distributions_and_the_worst_runs_replay_commands() {
+    let (_, file, out) = reference();
+    let page = std::fs::read_to_string(out.join("report.html")).unwrap();
+    assert!(page.contains("6 of 6 runs recorded"), "{page}");
+    assert!(
+        page.contains("<td>completed</td><td>6</td><td>100.0 %</td><td>61.0 – 100.0 %</td>"),
+        "{page}"
+    );
+    assert!(
+        page.contains("<td>cross_track_true_rms_m</td><td>6</td>"),
+        "{page}"
+    );
+    assert!(page.contains("<svg"), "histograms");
+    let worst = records(out)
+        .into_iter()
+        .max_by(|a, b| {
+            let x =
+                |r: &serde_json::Value| r["metrics"]["cross_track_true_rms_m"].as_f64().unwrap();
+            x(&a.1).total_cmp(&x(&b.1))
+        })
+        .unwrap()
+        .0;
+    let command = format!(
+        "seahelm campaign replay {} {worst} --out replay/{worst}",
+        file.display()
+    );
+    let worst_section = page.split_once("<h2>Worst runs</h2>").unwrap().1;
+    let first_row = worst_section.split("<tr>").nth(2).unwrap();
+    assert!(
+        first_row.contains(&command),
+        "{first_row}\nwanted {command}"
+    );
+}
+
 #[test]
 fn the_parquet_table_holds_the_values_of_the_records() {
     use arrow_array::{Array, Float64Array, StringArray, UInt64Array};

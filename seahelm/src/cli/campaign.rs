@@ -208,10 +208,18 @@ fn claim(c: &Campaign, out: &Path) -> Result<(), Status> {
     }
 }
 
-fn write_table(parameters: &[String], out: &Path) -> Result<usize, String> {
+/// Writes the results table and the report of the records in `out`, of the campaign in
+/// `file` (as the user named it: the report's replay commands use it) with `runs` runs.
+fn write_table(file: &str, runs: u64, parameters: &[String], out: &Path) -> Result<usize, String> {
     let records = record::read_all(out)?;
     let t = Table::new(parameters, &records)?;
     t.write(out)?;
+    let report = out.join(crate::campaign::report::REPORT);
+    std::fs::write(
+        &report,
+        crate::campaign::report::html(file, runs, parameters, &records),
+    )
+    .map_err(|e| format!("{}: {e}", report.display()))?;
     Ok(t.rows())
 }
 
@@ -315,7 +323,7 @@ fn fly(cli: &Cli, args: &FlyArgs, file: &Path, out: &Path) -> Status {
         eprintln!();
     }
     let parameters: Vec<String> = c.parameters().iter().map(|s| s.to_string()).collect();
-    let rows = match write_table(&parameters, out) {
+    let rows = match write_table(&file.display().to_string(), c.runs, &parameters, out) {
         Ok(n) => n,
         Err(e) => {
             eprintln!("error: cannot write the results table: {e}");
@@ -453,7 +461,7 @@ fn merge(_cli: &Cli, args: &MergeArgs) -> Status {
         eprintln!("error: cannot write into {}: {e}", out.display());
         return Status::Failed;
     }
-    let rows = match write_table(&c.parameters, out) {
+    let rows = match write_table(&c.file, c.runs, &c.parameters, out) {
         Ok(n) => n,
         Err(e) => {
             eprintln!("error: cannot write the results table: {e}");
