@@ -107,6 +107,8 @@ pub struct Campaign {
     pub variations: Vec<Variation>,
     /// The matrix's axes, as indices into `variations`, slowest first.
     pub axes: Vec<usize>,
+    /// The `pair` axis: its position in `axes`.
+    pub pair: Option<usize>,
 }
 
 /// The YAML reader's options: the mission's budgets, duplicate keys are errors.
@@ -266,6 +268,25 @@ impl Campaign {
             variations[k].axis = Some(axes.len());
             axes.push(k);
         }
+        let pair = match &spec.pair {
+            None => None,
+            Some(p) => match axes.iter().position(|&k| variations[k].name == p.value) {
+                Some(a) => Some(a),
+                None => {
+                    return Err(err(
+                        p.referenced,
+                        format!(
+                            "pair: `{}` is not a matrix axis (the matrix is [{}])",
+                            p.value,
+                            axes.iter()
+                                .map(|&k| variations[k].name.as_str())
+                                .collect::<Vec<_>>()
+                                .join(", ")
+                        ),
+                    ))
+                }
+            },
+        };
         let cells: Option<u64> = (!axes.is_empty()).then(|| {
             axes.iter()
                 .map(|&k| match &variations[k].source {
@@ -300,6 +321,7 @@ impl Campaign {
             per_run_seed: per_run_seed.is_some(),
             variations,
             axes,
+            pair,
             spec,
         })
     }
@@ -307,6 +329,49 @@ impl Campaign {
     /// The parameters' names, in the file's order (the table's parameter columns).
     pub fn parameters(&self) -> Vec<&str> {
         self.variations.iter().map(|v| v.name.as_str()).collect()
+    }
+
+    /// The length of each matrix axis, in the matrix's order.
+    pub fn axis_lengths(&self) -> Vec<u64> {
+        self.axes
+            .iter()
+            .map(|&k| match &self.variations[k].source {
+                Source::Values(v) => v.len() as u64,
+                _ => 1,
+            })
+            .collect()
+    }
+
+    /// Run `index`'s matrix cell: the entry of each axis, in the matrix's order (index mod
+    /// the number of cells, the last axis fastest). Empty without a matrix.
+    pub fn cell(&self, index: u64) -> Vec<usize> {
+        let lens = self.axis_lengths();
+        let cells = lens.iter().product::<u64>().max(1);
+        let mut digits = vec![0usize; lens.len()];
+        let mut cell = index % cells;
+        for (d, len) in digits.iter_mut().zip(&lens).rev() {
+            *d = (cell % len) as usize;
+            cell /= len;
+        }
+        digits
+    }
+
+    /// The index whose random draws and flight seed run `index` takes: `index` itself, or
+    /// with a `pair` axis, the run of the same repetition and cell with that axis at its
+    /// first entry — the same for every run of a pair.
+    pub fn draw_index(&self, index: u64) -> u64 {
+        let Some(a) = self.pair else {
+            return index;
+        };
+        let lens = self.axis_lengths();
+        let cells = lens.iter().product::<u64>().max(1);
+        let mut digits = self.cell(index);
+        digits[a] = 0;
+        let cell = digits
+            .iter()
+            .zip(&lens)
+            .fold(0u64, |acc, (&d, &len)| acc * len + d as u64);
+        index - index % cells + cell
     }
 
     /// Run `index`'s variant: a pure function of the campaign and the index.
@@ -444,7 +509,8 @@ pub struct Documents {
     pub vehicle: Option<(PathBuf, Value)>,
 }
 
-fn yaml_value(path: &Path, cap: seahelm_input::Cap) -> Result<Value, MissionError> {
+/// A YAML file read into a JSON value (at most `cap` bytes), its errors located.
+pub fn yaml_value(path: &Path, cap: seahelm_input::Cap) -> Result<Value, MissionError> {
     let text = seahelm_input::read_text(path, cap).map_err(|e| MissionError {
         file: path.to_path_buf(),
         line: 0,

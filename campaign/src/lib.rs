@@ -7,12 +7,14 @@
 //! - [`patch`]: a variant's values written into the mission and vehicle files at dotted paths;
 //! - [`runner`]: the pool of child processes, one per run, and their ends;
 //! - [`record`]: each run's record, written atomically, and the folder's `campaign.json`;
-//! - [`table`]: `results.csv` and `results.parquet`.
+//! - [`table`]: `results.csv` and `results.parquet`; [`report`]: `report.html`;
+//! - [`compare`]: the paired comparison of a `pair` axis's two entries.
 //!
 //! What a child does — fly a variant through the code `seahelm run` uses — is the binary's
 //! (`seahelm campaign`): a crash or a hang of one run is a result, not the end of the campaign.
 
 pub mod campaign;
+pub mod compare;
 pub mod patch;
 pub mod record;
 pub mod report;

@@ -63,7 +63,7 @@ pub fn quantile(v: &[f64], q: f64) -> f64 {
 }
 
 /// How bad an outcome is: lower is worse.
-fn badness(o: &str) -> u8 {
+pub(crate) fn badness(o: &str) -> u8 {
     match o {
         outcome::CRASHED => 0,
         outcome::TIMED_OUT => 1,
@@ -84,7 +84,7 @@ fn esc(s: &str) -> String {
 }
 
 /// A number as a person reads it: up to 4 significant digits, no float noise.
-fn num(x: f64) -> String {
+pub fn num(x: f64) -> String {
     if !x.is_finite() {
         return "—".into();
     }

@@ -28,6 +28,12 @@ pub struct CampaignFile {
     #[serde(default)]
     #[schemars(with = "Vec<String>")]
     pub matrix: Vec<Spanned<String>>,
+    /// A `matrix` axis whose entries are compared run against run: runs whose cells differ
+    /// only in this axis share their flight seed and every random draw (common random
+    /// numbers), so each difference between them is the axis's alone.
+    #[serde(default)]
+    #[schemars(with = "Option<String>")]
+    pub pair: Option<Spanned<String>>,
     /// The campaign seed: every random draw of every run, and each run's flight seed with
     /// `seed: per_run`, is derived from it and the run index.
     pub seed: u64,

@@ -153,6 +153,63 @@ vary:
     assert_eq!(c.variant(13).params, c.variant(1).params);
 }
 
+#[test]
+fn the_runs_of_a_pair_share_their_draws_and_seed_and_differ_in_the_pair_axis_only() {
+    let text = "\
+mission: ../missions/as5m062.yaml
+seed: 9
+runs: 12
+matrix: [towards, gain]
+pair: gain
+vary:
+  - name: speed
+    path: simulation.current.constant.speed
+    unit: m/s
+    uniform: [0.0, 0.6]
+  - name: towards
+    path: simulation.current.constant.towards
+    values: [0 deg, 90 deg]
+  - name: gain
+    path: simulation.current.constant.speed
+    values: [0.1 m/s, 0.2 m/s, 0.3 m/s]
+  - seed: per_run
+";
+    let c = parse(text).unwrap();
+    // Six cells (towards × gain, gain fastest): runs 0, 1, 2 are one cell of `towards` with
+    // each `gain`, and one pair; 3, 4, 5 the next; 6 … 11 the second repetition.
+    let draws: Vec<u64> = (0..12).map(|i| c.draw_index(i)).collect();
+    assert_eq!(draws, [0, 0, 0, 3, 3, 3, 6, 6, 6, 9, 9, 9]);
+    for group in [[0, 1, 2], [3, 4, 5], [6, 7, 8], [9, 10, 11]] {
+        let v: Vec<Variant> = group.iter().map(|&i| c.variant(i)).collect();
+        assert!(v.iter().all(|x| x.seed == v[0].seed));
+        assert!(v.iter().all(|x| param(x, "speed") == param(&v[0], "speed")));
+        assert!(v
+            .iter()
+            .all(|x| param(x, "towards") == param(&v[0], "towards")));
+        let gains: Vec<Value> = v.iter().map(|x| param(x, "gain")).collect();
+        assert_eq!(
+            gains,
+            [json!("0.1 m/s"), json!("0.2 m/s"), json!("0.3 m/s")]
+        );
+    }
+    // Different pairs draw differently.
+    assert_ne!(c.variant(0).seed, c.variant(3).seed);
+    assert_ne!(c.variant(0).seed, c.variant(6).seed);
+    assert_ne!(param(&c.variant(0), "speed"), param(&c.variant(6), "speed"));
+    // Without `pair`, every run draws on its own.
+    let unpaired = parse(&text.replace("pair: gain\n", "")).unwrap();
+    assert_ne!(unpaired.variant(0).seed, unpaired.variant(1).seed);
+    assert_eq!(unpaired.draw_index(7), 7);
+    // The pair axis must be one of the matrix's.
+    let e = parse(&text.replace("pair: gain", "pair: speed")).unwrap_err();
+    assert_eq!(e.line, 5);
+    assert!(
+        e.message.contains("`speed` is not a matrix axis"),
+        "{}",
+        e.message
+    );
+}
+
 /// The error's `line:column` and message.
 fn error(text: &str) -> (u64, u64, String) {
     let e = parse(text).unwrap_err();

@@ -5,6 +5,8 @@
 //! ([`seahelm_common::rng::Rng`]) on a stream of its own: the campaign seed, and as the stream
 //! the FNV-1a hash of (run index, variation name) ([`stream`]). No state is carried from one
 //! run to the next, so run 4711 is drawn the same whether runs 0…4710 were drawn before it.
+//! With a `pair` axis, the index of the streams is the pair's ([`Campaign::draw_index`]):
+//! the runs of a pair fly the same draws and the same flight seed.
 
 use crate::campaign::{Campaign, Source};
 use seahelm_common::rng::Rng;
@@ -53,33 +55,18 @@ fn number(x: f64) -> Value {
 }
 
 pub(crate) fn of(c: &Campaign, index: u64) -> Variant {
+    // With a `pair` axis, the runs of a pair draw from the same streams.
+    let draw = c.draw_index(index);
     let seed = if c.per_run_seed {
-        rng(c.seed, index, FLIGHT_SEED).next_u64()
+        rng(c.seed, draw, FLIGHT_SEED).next_u64()
     } else {
         c.seed
     };
-    // The matrix cell of this run: the digits of (index mod cells), last axis fastest.
-    let mut digits = vec![0usize; c.axes.len()];
-    if !c.axes.is_empty() {
-        let lens: Vec<u64> = c
-            .axes
-            .iter()
-            .map(|&k| match &c.variations[k].source {
-                Source::Values(v) => v.len() as u64,
-                _ => 1,
-            })
-            .collect();
-        let cells = lens.iter().product::<u64>().max(1);
-        let mut cell = index % cells;
-        for (d, len) in digits.iter_mut().zip(&lens).rev() {
-            *d = (cell % len) as usize;
-            cell /= len;
-        }
-    }
+    let digits = c.cell(index);
     let mut params = Vec::with_capacity(c.variations.len());
     let mut written = Vec::with_capacity(c.variations.len());
     for v in &c.variations {
-        let mut r = rng(c.seed, index, &v.name);
+        let mut r = rng(c.seed, draw, &v.name);
         let value = match &v.source {
             Source::Values(list) => {
                 let k = match v.axis {

@@ -512,11 +512,23 @@ fn the_campaign_schema_is_current_and_the_shipped_campaigns_follow_it() {
     let schema: serde_json::Value = serde_json::from_str(&file).unwrap();
     let validator = jsonschema::validator_for(&schema).unwrap();
     let mut shipped = 0;
-    for e in std::fs::read_dir(common::root().join("campaigns")).unwrap() {
-        let p = e.unwrap().path();
+    // campaigns/*.yaml and the conformance battery, campaigns/conformance/*.yaml.
+    let mut files = Vec::new();
+    for (dir, up) in [("campaigns", "../"), ("campaigns/conformance", "../../")] {
+        for e in std::fs::read_dir(common::root().join(dir)).unwrap() {
+            let p = e.unwrap().path();
+            if p.extension().is_some_and(|x| x == "yaml") {
+                files.push((p, up));
+            }
+        }
+    }
+    assert!(files.len() >= 10, "{files:?}");
+    for (p, up) in files {
         let text = std::fs::read_to_string(&p).unwrap();
         assert!(
-            text.starts_with("# yaml-language-server: $schema=../schemas/campaign.schema.json\n"),
+            text.starts_with(&format!(
+                "# yaml-language-server: $schema={up}schemas/campaign.schema.json\n"
+            )),
             "{}",
             p.display()
         );

@@ -160,7 +160,7 @@ pub fn run(cli: &Cli, args: &Args) -> Status {
         Some(Sub::Replay(r)) => replay(cli, r),
         Some(Sub::Jobs(j)) => jobs(j),
         None => match (&args.fly.campaign, &args.fly.out) {
-            (Some(file), Some(out)) => fly(cli, &args.fly, file, out),
+            (Some(file), Some(out)) => fly(cli, &args.fly, file, out, &cli.plugin_path),
             // clap requires both without a subcommand.
             _ => Status::BadInput,
         },
@@ -223,7 +223,9 @@ fn write_table(file: &str, runs: u64, parameters: &[String], out: &Path) -> Resu
     Ok(t.rows())
 }
 
-fn fly(cli: &Cli, args: &FlyArgs, file: &Path, out: &Path) -> Status {
+/// Flies the campaign in `file` into `out`, each run's child searching `plugin_path` (the
+/// `--plugin-path` folders) for plugins.
+pub fn fly(cli: &Cli, args: &FlyArgs, file: &Path, out: &Path, plugin_path: &[PathBuf]) -> Status {
     let c = match load(file) {
         Ok(c) => c,
         Err(s) => return s,
@@ -268,7 +270,7 @@ fn fly(cli: &Cli, args: &FlyArgs, file: &Path, out: &Path) -> Status {
     catch_interrupts();
     let command = |index: u64, summary: &Path| {
         let mut cmd = Command::new(&exe);
-        for p in &cli.plugin_path {
+        for p in plugin_path {
             cmd.arg("--plugin-path").arg(p);
         }
         cmd.arg(CHILD)

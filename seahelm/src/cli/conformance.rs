@@ -1,5 +1,6 @@
 //! `seahelm conformance PLUGIN.so [--plugin ID] [--json] [--strictness 1..10] [--seed N]`:
-//! the plugin conformance suite (docs/CONFORMANCE.md). Exit status 0 when every check passes,
+//! the plugin conformance suite (docs/CONFORMANCE.md); with `--campaign`, the closed-loop
+//! battery instead (`conformance_campaign`). Exit status 0 when every check passes,
 //! 1 when a check fails, 2 when the file is missing or is not a Seahelm plugin.
 
 use super::{Cli, Status};
@@ -26,9 +27,20 @@ pub struct Args {
     /// Seconds a plugin's child process may take before it is killed and reported.
     #[arg(long, value_name = "SECONDS", default_value_t = 60)]
     pub timeout: u64,
+    #[command(flatten)]
+    pub closed_loop: super::conformance_campaign::CampaignArgs,
 }
 
-pub fn run(_cli: &Cli, args: &Args) -> Status {
+pub fn run(cli: &Cli, args: &Args) -> Status {
+    if args.closed_loop.campaign {
+        return super::conformance_campaign::run(
+            cli,
+            &args.file,
+            args.plugin.as_deref(),
+            args.json,
+            &args.closed_loop,
+        );
+    }
     let opts = Options {
         plugin: args.plugin.clone(),
         strictness: args.strictness,

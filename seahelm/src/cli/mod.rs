@@ -5,6 +5,7 @@ pub mod campaign_jobs;
 pub mod check;
 pub mod completions;
 pub mod conformance;
+pub mod conformance_campaign;
 pub mod man;
 pub mod plugins;
 pub mod recover;
