@@ -257,3 +257,179 @@ fn every_shipped_vehicle_checks_and_completes_the_tutorial() {
         assert_eq!(statuses, ["success"; 4], "{v_arg}");
     }
 }
+
+/// The tutorial mission's text with its vehicle named by absolute path, so that a variant of
+/// it flies from a scratch folder.
+fn in_a_scratch_folder(mission: &str) -> String {
+    let vehicle = common::root().join("vehicles/autosub5.yaml");
+    assert_eq!(mission.matches("\nvehicle: autosub5\n").count(), 1);
+    mission.replace(
+        "\nvehicle: autosub5\n",
+        &format!("\nvehicle: {}\n", vehicle.display()),
+    )
+}
+
+/// The CSV of a run, as rows of `column → value` (the `topic.field` columns).
+fn csv_rows(path: &std::path::Path) -> Vec<std::collections::BTreeMap<String, String>> {
+    let text = std::fs::read_to_string(path).expect("telemetry.csv");
+    let mut lines = text.lines();
+    let header: Vec<String> = lines
+        .next()
+        .expect("a header")
+        .split(',')
+        .map(str::to_string)
+        .collect();
+    lines
+        .map(|l| {
+            header
+                .iter()
+                .cloned()
+                .zip(l.split(',').map(str::to_string))
+                .collect()
+        })
+        .collect()
+}
+
+fn fly(mission: &std::path::Path, out: &std::path::Path, extra: &[&str]) -> std::process::Output {
+    let mut args = vec![
+        "run",
+        mission.to_str().expect("a UTF-8 path"),
+        "--out",
+        out.to_str().expect("a UTF-8 path"),
+    ];
+    args.extend_from_slice(extra);
+    common::seahelm(&args)
+}
+
+/// The tutorial's table of run files: one record per second of mission time by default (910
+/// rows for the 910 s run, t = 0 … 909 s), and every 0.1 s tick with `--telemetry-period 0.1`.
+#[test]
+fn the_tutorial_s_telemetry_period_and_row_count_are_what_a_run_writes() {
+    let doc = tutorial();
+    assert!(doc.contains("one record per second of mission time"));
+    assert!(doc.contains("910 rows here, t = 0 … 909 s"));
+    assert!(doc.contains("`--telemetry-period 0.1` records every 0.1 s tick"));
+    let mission = common::root().join(MISSION);
+    let out = tempfile::tempdir().expect("temp dir");
+    let o = fly(&mission, out.path(), &[]);
+    assert_eq!(o.status.code(), Some(0), "{}", common::stderr(&o));
+    let rows = csv_rows(&out.path().join("telemetry.csv"));
+    let t: Vec<f64> = rows.iter().map(|r| r["t"].parse().expect("t")).collect();
+    assert_eq!(t.len(), 910);
+    assert_eq!((t[0], t[909]), (0.0, 909.0));
+    assert!(t.windows(2).all(|w| (w[1] - w[0] - 1.0).abs() < 1e-9));
+    let every = tempfile::tempdir().expect("temp dir");
+    let o = fly(&mission, every.path(), &["--telemetry-period", "0.1"]);
+    assert_eq!(o.status.code(), Some(0), "{}", common::stderr(&o));
+    let s: Value = serde_json::from_str(
+        &std::fs::read_to_string(every.path().join("summary.json")).expect("summary"),
+    )
+    .expect("JSON");
+    let rows = csv_rows(&every.path().join("telemetry.csv"));
+    assert_eq!(rows.len() as u64, s["ticks"].as_u64().expect("ticks"));
+}
+
+/// The cross-track figure's caption: off leg 1 the error settles at about 9 m (the integral
+/// correction of (9) is off in the vehicle file), and `integral_cross_track: true` brings it
+/// to about 4 m before the turn for leg 2.
+#[test]
+fn the_tutorial_s_cross_track_caption_is_what_leg_1_flies() {
+    let doc = tutorial();
+    assert!(doc.contains("the error settles at about 9 m"));
+    assert!(doc.contains("to about 4 m before the turn for leg 2"));
+    let leg1 = |mission: &std::path::Path| -> Vec<(f64, f64)> {
+        let out = tempfile::tempdir().expect("temp dir");
+        let o = fly(mission, out.path(), &[]);
+        assert_eq!(o.status.code(), Some(0), "{}", common::stderr(&o));
+        csv_rows(&out.path().join("telemetry.csv"))
+            .iter()
+            .filter(|r| r["helm.behaviour"].ends_with("leg 1 north"))
+            .map(|r| {
+                (
+                    r["t"].parse().expect("t"),
+                    r["guidance.cross_track_m"].parse().expect("cross track"),
+                )
+            })
+            .collect()
+    };
+    let plain = leg1(&common::root().join(MISSION));
+    // From 150 s to 245 s the error holds at 9 m ± 0.5 m (the leg ends at 262 s; in its last
+    // 20 m, inside the acceptance radius of (3), the vehicle starts to turn for leg 2).
+    let settled: Vec<f64> = plain
+        .iter()
+        .filter(|(t, _)| (150.0..=245.0).contains(t))
+        .map(|(_, e)| *e)
+        .collect();
+    assert!(settled.len() > 50, "{}", settled.len());
+    assert!(
+        settled.iter().all(|e| (8.5..=9.5).contains(e)),
+        "{settled:?}"
+    );
+    let dir = tempfile::tempdir().expect("temp dir");
+    let text = in_a_scratch_folder(&mission_text()).replace(
+        "  min_altitude: 10 m\n",
+        "  min_altitude: 10 m\n  integral_cross_track: true\n",
+    );
+    assert!(text.contains("integral_cross_track: true"));
+    let ict = dir.path().join("three-legs.yaml");
+    std::fs::write(&ict, text).expect("write");
+    let with = leg1(&ict);
+    // Before the turn for leg 2 (at 240 s).
+    let at_240 = |v: &[(f64, f64)]| {
+        v.iter()
+            .find(|(t, _)| *t >= 240.0)
+            .expect("leg 1 flown past 240 s")
+            .1
+    };
+    assert!((3.0..=5.0).contains(&at_240(&with)), "{}", at_240(&with));
+    assert!(at_240(&with) < at_240(&plain) - 3.0);
+}
+
+/// "Try a fault": the depth sensor silent from 300 s trips `depth_sensor` 5 s later, the
+/// emergency surfaces the vehicle, and the run ends `TUTORIAL: emergency after 604 s`, exit 1.
+#[test]
+fn the_tutorial_s_suggested_fault_trips_the_check_it_names() {
+    let doc = tutorial();
+    let snippet = doc
+        .split_once("- Try a fault: add `")
+        .and_then(|(_, r)| r.split_once('`'))
+        .map(|(s, _)| s.to_string())
+        .expect("the tutorial suggests a fault");
+    assert!(snippet.starts_with("faults: ["), "{snippet}");
+    let text = mission_text();
+    assert_eq!(text.matches("\nsimulation:\n").count(), 1);
+    let text = in_a_scratch_folder(&text)
+        .replace("\nsimulation:\n", &format!("\nsimulation:\n  {snippet}\n"));
+    let dir = tempfile::tempdir().expect("temp dir");
+    let mission = dir.path().join("three-legs.yaml");
+    std::fs::write(&mission, text).expect("write");
+    let out = tempfile::tempdir().expect("temp dir");
+    let o = fly(&mission, out.path(), &[]);
+    assert_eq!(o.status.code(), Some(1), "{}", common::stderr(&o));
+    assert!(
+        common::stdout(&o).starts_with("TUTORIAL: emergency after 604 s"),
+        "{}",
+        common::stdout(&o)
+    );
+    assert!(doc.contains("`TUTORIAL: emergency after 604 s`, exit code 1"));
+    let s: Value = serde_json::from_str(
+        &std::fs::read_to_string(out.path().join("summary.json")).expect("summary"),
+    )
+    .expect("JSON");
+    let events = s["events"].as_array().expect("events");
+    let trip = events
+        .iter()
+        .find(|e| e["kind"] == "health_tripped")
+        .expect("a health check trips");
+    assert!(
+        trip["detail"]
+            .as_str()
+            .unwrap_or("")
+            .starts_with("depth_sensor: tripped, countermeasure emergency"),
+        "{trip}"
+    );
+    // 5 s after the fault (its `stale_after`), to the tick.
+    let t = trip["t"].as_f64().expect("t");
+    assert!((304.5..=305.1).contains(&t), "{t}");
+    assert!(events.iter().any(|e| e["kind"] == "emergency_surfaced"));
+}
