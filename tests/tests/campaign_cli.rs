@@ -608,3 +608,26 @@ fn records_or_none(out: &Path) -> usize {
         })
         .unwrap_or(0)
 }
+
+/// The child a campaign starts, as docs/PERFORMANCE.md times it: a bare summary file name is
+/// written in the working folder.
+#[test]
+fn a_run_s_child_writes_its_summary_to_a_bare_file_name_in_the_working_folder() {
+    let (dir, file) = scratch();
+    let o = common::seahelm_cmd(&[
+        "__campaign-run",
+        s(&file),
+        "--index",
+        "0",
+        "--summary",
+        "s.json",
+    ])
+    .current_dir(dir.path())
+    .output()
+    .unwrap();
+    assert_eq!(o.status.code(), Some(0), "{}", common::stderr(&o));
+    let summary: serde_json::Value =
+        serde_json::from_str(&std::fs::read_to_string(dir.path().join("s.json")).unwrap())
+            .unwrap();
+    assert_eq!(summary["outcome"], "completed");
+}
