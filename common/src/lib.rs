@@ -14,3 +14,4 @@ pub mod readings;
 pub mod rng;
 pub mod schema;
 pub mod suggest;
+pub mod utc;

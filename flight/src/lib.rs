@@ -221,6 +221,13 @@ pub struct RunSummary {
     pub seed: u64,
     pub sim_time_s: f64,
     pub wall_time_s: f64,
+    /// The wall clock when the flight started (mission time 0), UTC, RFC 3339 with
+    /// milliseconds (`2026-12-24T03:01:02.500Z`).
+    pub started_utc: String,
+    /// Mission seconds per wall-clock second: 1 for a real-time flight, the `--speed` of a
+    /// paced simulation, `null` for a simulation flown as fast as it goes (its mission time
+    /// is no clock time). Mission time t was at wall-clock `started_utc` + t / `clock_rate`.
+    pub clock_rate: Option<f64>,
     pub ticks: u64,
     pub behaviours: Vec<BehaviourSummary>,
     pub events: Vec<EventRecord>,
@@ -623,6 +630,9 @@ pub fn fly(
     opts: &RunOptions,
 ) -> Result<RunSummary, RunError> {
     let started = Instant::now();
+    let started_utc = std::time::SystemTime::now()
+        .duration_since(std::time::UNIX_EPOCH)
+        .map_or(0.0, |d| d.as_secs_f64());
     let out = opts.out.as_deref().map(OutputDir::open).transpose()?;
     let mut telemetry = match &out {
         Some(dir) => Some(Telemetry::start_live(
@@ -785,6 +795,8 @@ pub fn fly(
         seed: opts.seed,
         sim_time_s: t,
         wall_time_s: started.elapsed().as_secs_f64(),
+        started_utc: seahelm_common::utc::rfc3339(started_utc),
+        clock_rate: if opts.simulated { opts.pace } else { Some(1.0) },
         ticks: flight.ticks(),
         behaviours,
         events,

@@ -365,6 +365,56 @@ fn every_text_is_at_least_12_px() {
     }
 }
 
+/// A ten-hour real-time flight that started at 21:00 UTC: its hour ticks also read the time of
+/// day, through midnight; the same flight simulated as fast as it goes keeps no clock.
+#[test]
+fn a_long_real_time_flight_labels_its_hours_with_the_utc_time_of_day() {
+    let n = 3601;
+    let t = t_col(n, 10.0);
+    let cols = Columns::from_values(
+        vec![
+            (
+                "guidance.cross_track_m",
+                t.iter().map(|t| (t / 900.0).sin()).collect(),
+            ),
+            ("t", t),
+        ],
+        vec![],
+    );
+    let real = serde_json::json!({
+        "started_utc": "2026-12-23T21:00:00.000Z",
+        "clock_rate": 1.0,
+    });
+    let (_run, figs) = run("ten-hours-clock", &cols, &real);
+    let labels: Vec<String> = texts(&svg(&figs, "cross_track.svg"))
+        .into_iter()
+        .map(|l| l.text)
+        .collect();
+    assert!(
+        labels
+            .iter()
+            .any(|l| l == "elapsed time (h:mm), and (UTC time of day)"),
+        "{labels:?}"
+    );
+    for tick in ["0:00 (21:00)", "3:00 (00:00)", "10:00 (07:00)"] {
+        assert!(labels.iter().any(|l| l == tick), "{tick} in {labels:?}");
+    }
+    let fast = serde_json::json!({
+        "started_utc": "2026-12-23T21:00:00.000Z",
+        "clock_rate": null,
+    });
+    let (_run, figs) = run("ten-hours-fast", &cols, &fast);
+    let labels: Vec<String> = texts(&svg(&figs, "cross_track.svg"))
+        .into_iter()
+        .map(|l| l.text)
+        .collect();
+    assert!(labels.iter().any(|l| l == "3:00"), "{labels:?}");
+    assert!(
+        !labels.iter().any(|l| l.starts_with("3:00 (")),
+        "{labels:?}"
+    );
+}
+
 #[test]
 fn a_ten_hour_mission_has_an_elapsed_hh_mm_axis() {
     let n = 3601;

@@ -139,18 +139,53 @@ pub enum TimeAxis {
 }
 
 impl TimeAxis {
-    pub fn label(&self, t: f64) -> String {
-        match self {
-            TimeAxis::Seconds { decimals } => fixed(t, *decimals),
-            TimeAxis::HoursMinutes => hm(t),
+    /// Tick `t`'s label; on an h:mm axis of a flight that kept a clock, with its UTC time of
+    /// day in parentheses: `1:30 (04:30)`.
+    pub fn label(&self, t: f64, clock: Option<&Clock>) -> String {
+        match (self, clock) {
+            (TimeAxis::Seconds { decimals }, _) => fixed(t, *decimals),
+            (TimeAxis::HoursMinutes, None) => hm(t),
+            (TimeAxis::HoursMinutes, Some(c)) => format!("{} ({})", hm(t), c.hh_mm(t)),
         }
     }
 
-    pub fn description(&self) -> &'static str {
-        match self {
-            TimeAxis::Seconds { .. } => "elapsed time (s)",
-            TimeAxis::HoursMinutes => "elapsed time (h:mm)",
+    pub fn description(&self, clock: Option<&Clock>) -> &'static str {
+        match (self, clock) {
+            (TimeAxis::Seconds { .. }, _) => "elapsed time (s)",
+            (TimeAxis::HoursMinutes, None) => "elapsed time (h:mm)",
+            (TimeAxis::HoursMinutes, Some(_)) => "elapsed time (h:mm), and (UTC time of day)",
         }
+    }
+}
+
+/// The wall clock of a flight that kept to one: mission time t was at `start_unix_s` +
+/// t / `rate` (the summary's `started_utc` and `clock_rate`).
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Clock {
+    pub start_unix_s: f64,
+    pub rate: f64,
+}
+
+impl Clock {
+    /// The flight's clock from its `summary.json`; `None` for a simulation flown as fast as
+    /// it goes (`clock_rate` null), whose mission time is no clock time.
+    pub fn of(summary: &serde_json::Value) -> Option<Clock> {
+        let rate = summary["clock_rate"]
+            .as_f64()
+            .filter(|r| r.is_finite() && *r > 0.0)?;
+        let start = summary["started_utc"]
+            .as_str()
+            .and_then(seahelm_common::utc::parse_rfc3339)?;
+        Some(Clock {
+            start_unix_s: start,
+            rate,
+        })
+    }
+
+    /// Mission time `t` as UTC time of day, `HH:MM`.
+    pub fn hh_mm(&self, t: f64) -> String {
+        let utc = seahelm_common::utc::rfc3339(self.start_unix_s + t / self.rate);
+        utc[11..16].to_string()
     }
 }
 
@@ -219,6 +254,34 @@ mod tests {
         let (t, axis) = time_ticks(0.0, 36000.0);
         assert_eq!(axis, TimeAxis::HoursMinutes);
         assert_eq!(t.len(), 11);
-        assert_eq!(axis.label(t[10]), "10:00");
+        assert_eq!(axis.label(t[10], None), "10:00");
+    }
+
+    /// A real-time flight that started at 22:45 UTC: its 1:30 tick is 00:15 the next day; a
+    /// paced one at 10× reaches mission hour 10 after one hour of clock.
+    #[test]
+    fn a_flight_that_kept_a_clock_labels_its_hours_with_the_time_of_day() {
+        let summary = serde_json::json!({
+            "started_utc": "2026-12-23T22:45:00.000Z",
+            "clock_rate": 1.0,
+        });
+        let c = Clock::of(&summary).expect("a clock");
+        let (_, axis) = time_ticks(0.0, 36000.0);
+        assert_eq!(axis.label(5400.0, Some(&c)), "1:30 (00:15)");
+        assert_eq!(
+            axis.description(Some(&c)),
+            "elapsed time (h:mm), and (UTC time of day)"
+        );
+        let paced = Clock::of(&serde_json::json!({
+            "started_utc": "2026-12-23T22:45:00.000Z",
+            "clock_rate": 10.0,
+        }))
+        .expect("a clock");
+        assert_eq!(paced.hh_mm(36000.0), "23:45");
+        // A simulation flown as fast as it goes keeps no clock.
+        let fast =
+            serde_json::json!({"started_utc": "2026-12-23T22:45:00.000Z", "clock_rate": null});
+        assert_eq!(Clock::of(&fast), None);
+        assert_eq!(axis.label(5400.0, None), "1:30");
     }
 }

@@ -89,6 +89,26 @@ pub fn index(
         format::sig(sim, 6),
         format::sig(summary["wall_time_s"].as_f64().unwrap_or(0.0), 3),
     ));
+    if let Some(start) = summary["started_utc"].as_str() {
+        let when = start.replacen('T', " ", 1).replace('Z', " UTC");
+        let clock = match format::Clock::of(summary) {
+            Some(c) if c.rate == 1.0 => {
+                "in real time: the hour axes also read UTC time of day".to_string()
+            }
+            Some(c) => format!(
+                "paced at {}× real time: the hour axes also read UTC time of day",
+                format::sig(c.rate, 4)
+            ),
+            None => {
+                "as fast as the simulation goes, so its mission time is no clock time".to_string()
+            }
+        };
+        h.push_str(&format!(
+            "<p>Started {}, flown {}.</p>\n",
+            escape(&when),
+            escape(&clock)
+        ));
+    }
     if let Some(m) = summary["metrics"].as_object() {
         h.push_str("<h2>Metrics</h2><table>");
         for (k, v) in m {

@@ -238,13 +238,14 @@ pub fn write_figures(
         message: "telemetry has no `t` column".into(),
     })?;
     let marks = markers(summary);
+    let clock = format::Clock::of(summary);
     let mut written = Vec::new();
     let track = dir.join("track.svg");
     figures::track(&track, cols)?;
     written.push(track);
     for fig in figures::time_figures(cols, summary) {
         let path = dir.join(fig.file);
-        plot::time_plot(&path, &fig, t, &marks)?;
+        plot::time_plot(&path, &fig, t, &marks, clock.as_ref())?;
         written.push(path);
     }
     Ok(written)

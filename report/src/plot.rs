@@ -288,6 +288,7 @@ pub fn time_plot(
     fig: &Figure,
     t: &[f64],
     marks: &[Marker],
+    clock: Option<&format::Clock>,
 ) -> Result<(), ReportError> {
     let err = |e: &dyn std::fmt::Display| draw_err(path, e);
     let (t0, t1) = t
@@ -327,11 +328,11 @@ pub fn time_plot(
             .y_label_area_size(85)
             .build_cartesian_2d(ticked(t0, t1, xticks.clone()), ticked(ylo, yhi, yticks))
             .map_err(|e| err(&e))?;
-        let xfmt = |v: &f64| axis.label(*v);
+        let xfmt = |v: &f64| axis.label(*v, clock);
         let yfmt = |v: &f64| format::fixed(*v, decimals);
         chart
             .configure_mesh()
-            .x_desc(axis.description())
+            .x_desc(axis.description(clock))
             .y_desc(panel.ylabel.as_str())
             .x_label_formatter(&xfmt)
             .y_label_formatter(&yfmt)

@@ -12,6 +12,7 @@ pub mod run;
 pub use seahelm_campaign as campaign;
 pub use seahelm_chain as chain;
 pub use seahelm_common::events;
+pub use seahelm_common::utc;
 pub use seahelm_conformance as conformance;
 pub use seahelm_helm as helm;
 pub use seahelm_host as host;

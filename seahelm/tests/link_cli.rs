@@ -88,6 +88,7 @@ fn summary(dir: &Path) -> serde_json::Value {
 fn comparable(mut s: serde_json::Value) -> serde_json::Value {
     let o = s.as_object_mut().unwrap();
     o.remove("wall_time_s");
+    o.remove("started_utc");
     o.remove("link");
     s
 }

@@ -627,7 +627,6 @@ fn a_run_s_child_writes_its_summary_to_a_bare_file_name_in_the_working_folder() 
     .unwrap();
     assert_eq!(o.status.code(), Some(0), "{}", common::stderr(&o));
     let summary: serde_json::Value =
-        serde_json::from_str(&std::fs::read_to_string(dir.path().join("s.json")).unwrap())
-            .unwrap();
+        serde_json::from_str(&std::fs::read_to_string(dir.path().join("s.json")).unwrap()).unwrap();
     assert_eq!(summary["outcome"], "completed");
 }

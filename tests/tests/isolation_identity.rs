@@ -33,6 +33,11 @@ fn flown(mission: &str, placement: Isolation) -> (Vec<u8>, Value, usize) {
         .unwrap()
         .remove("wall_time_s")
         .expect("the summary has its wall time");
+    summary
+        .as_object_mut()
+        .unwrap()
+        .remove("started_utc")
+        .expect("the summary has its start time");
     (csv, summary, isolated)
 }
 

@@ -247,3 +247,46 @@ fn true_and_estimated_errors_are_both_reported() {
         "{m:?}"
     );
 }
+
+/// The summary says when the flight started (UTC, from the machine's clock) and whether its
+/// mission time kept to a clock: `null` for a simulation flown as fast as it goes, the pace
+/// of one flown with `--speed`.
+#[test]
+fn the_summary_gives_the_start_in_utc_and_the_clock_rate() {
+    let unix_now = || {
+        std::time::SystemTime::now()
+            .duration_since(std::time::UNIX_EPOCH)
+            .unwrap()
+            .as_secs_f64()
+    };
+    let mission = common::root().join(TUTORIAL);
+    for (speed, rate) in [
+        (None, Value::Null),
+        (Some("2000"), serde_json::json!(2000.0)),
+    ] {
+        let out = tempfile::tempdir().unwrap();
+        let mut args = vec![
+            "run",
+            mission.to_str().unwrap(),
+            "--out",
+            out.path().to_str().unwrap(),
+        ];
+        if let Some(s) = speed {
+            args.extend(["--speed", s]);
+        }
+        let before = unix_now();
+        let o = common::seahelm(&args);
+        let after = unix_now();
+        assert_eq!(o.status.code(), Some(0), "{}", common::stderr(&o));
+        let s = summary(out.path());
+        let started = s["started_utc"].as_str().expect("started_utc");
+        assert!(started.ends_with('Z') && started.len() == 24, "{started}");
+        let at = seahelm::utc::parse_rfc3339(started).expect("RFC 3339");
+        // Milliseconds are floored.
+        assert!(
+            before - 0.001 <= at && at <= after,
+            "{before} ≤ {at} ≤ {after}"
+        );
+        assert_eq!(s["clock_rate"], rate, "{speed:?}");
+    }
+}
