@@ -215,8 +215,22 @@ fn flight_losing_its_vehicle(
         .stderr(Stdio::piped())
         .spawn()
         .unwrap();
-    // Let the flight get going, then kill the vehicle.
-    std::thread::sleep(kill_after);
+    // Let the flight get going, then kill the vehicle: in lockstep once 100 s of mission have
+    // been recorded (a lockstep tutorial is over in about a second and a half), in real time
+    // after `kill_after`.
+    if lockstep {
+        let csv = dir.join("telemetry.csv");
+        let deadline = Instant::now() + Duration::from_secs(60);
+        while std::fs::read_to_string(&csv).map_or(0, |t| t.lines().count()) < 100 {
+            assert!(
+                Instant::now() < deadline,
+                "the lockstep flight did not get going"
+            );
+            std::thread::sleep(Duration::from_millis(2));
+        }
+    } else {
+        std::thread::sleep(kill_after);
+    }
     vehicle.kill().unwrap();
     let _ = vehicle.wait();
     let (status, err) = finish(run, Duration::from_secs(30));
@@ -234,7 +248,7 @@ fn event<'a>(s: &'a serde_json::Value, kind: &str) -> &'a serde_json::Value {
 #[test]
 fn a_vehicle_lost_mid_flight_in_lockstep_ends_the_flight_with_a_summary() {
     let (status, err, s) =
-        flight_losing_its_vehicle(true, Duration::from_millis(1500), &["--link-timeout", "1"]);
+        flight_losing_its_vehicle(true, Duration::ZERO, &["--link-timeout", "1"]);
     assert_eq!(status.code(), Some(1), "{err}");
     assert_eq!(s["outcome"], "failed");
     let lost = event(&s, "vehicle_io");

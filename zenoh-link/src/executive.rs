@@ -88,11 +88,12 @@ impl LinkedVehicle {
     ) -> Result<LinkedVehicle, LinkError> {
         let mut node = Node::open(options, NODE)?;
         let (tx, rx) = queue();
-        let command = node.publisher(Topic::EffectorCommand, clocking == Clocking::Lockstep)?;
+        let command =
+            node.publisher(Topic::EffectorCommand, clocking == Clocking::Lockstep, true)?;
         // Reports for whoever listens: never waited for, in either clocking.
         let helm = HelmPublishers {
-            state: node.publisher(Topic::HelmState, false)?,
-            events: node.publisher(Topic::HelmEvents, false)?,
+            state: node.publisher(Topic::HelmState, false, true)?,
+            events: node.publisher(Topic::HelmEvents, false, true)?,
             behaviour: String::new(),
             emergency: false,
             sent_at_s: None,

@@ -196,7 +196,15 @@ impl Node {
 
     /// A publisher on `topic`. `block` makes a full transmit queue wait (lockstep, where
     /// nothing may be lost) instead of dropping the sample (real time, where nothing may wait).
-    pub fn publisher(&mut self, topic: Topic, block: bool) -> Result<Publisher, LinkError> {
+    /// `express` sends each sample at once; without it a sample waits in Zenoh's batch for
+    /// the next express sample (or the batch's own flush), so that the samples of one tick
+    /// leave together, in order, in one write.
+    pub fn publisher(
+        &mut self,
+        topic: Topic,
+        block: bool,
+        express: bool,
+    ) -> Result<Publisher, LinkError> {
         let (key, info) = self.topic_info(topic)?;
         let token = self.token(EntityKind::Publisher, Some(info))?;
         let congestion = if block {
@@ -208,9 +216,7 @@ impl Node {
             .session
             .declare_publisher(key.clone())
             .congestion_control(congestion)
-            // Each sample leaves at once instead of waiting to be batched: a tick's messages
-            // are few and small, and latency is what matters.
-            .express(true)
+            .express(express)
             .wait()
             .map_err(|e| LinkError::Names(format!("{key}: {e}")))?;
         Ok(Publisher {

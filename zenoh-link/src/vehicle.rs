@@ -54,8 +54,11 @@ impl VehicleEndpoint {
     ) -> Result<VehicleEndpoint, LinkError> {
         let mut node = Node::open(options, NODE)?;
         let mut publishers = HashMap::new();
+        // In lockstep a tick's readings wait in the batch for its `/clock`, which ends the
+        // tick and sends them all in one write; in real time each reading leaves at once.
         for t in Topic::FROM_VEHICLE {
-            publishers.insert(t, node.publisher(t, lockstep)?);
+            let express = !lockstep || t == Topic::Clock;
+            publishers.insert(t, node.publisher(t, lockstep, express)?);
         }
         let (tx, rx) = queue();
         node.subscribe(&[Topic::EffectorCommand], &tx)?;
