@@ -365,13 +365,10 @@ fn every_text_is_at_least_12_px() {
     }
 }
 
-/// A ten-hour real-time flight that started at 21:00 UTC: its hour ticks also read the time of
-/// day, through midnight; the same flight simulated as fast as it goes keeps no clock.
-#[test]
-fn a_long_real_time_flight_labels_its_hours_with_the_utc_time_of_day() {
-    let n = 3601;
-    let t = t_col(n, 10.0);
-    let cols = Columns::from_values(
+/// Ten hours of a cross-track error, one sample every 10 s.
+fn ten_hours() -> Columns {
+    let t = t_col(3601, 10.0);
+    Columns::from_values(
         vec![
             (
                 "guidance.cross_track_m",
@@ -380,7 +377,14 @@ fn a_long_real_time_flight_labels_its_hours_with_the_utc_time_of_day() {
             ("t", t),
         ],
         vec![],
-    );
+    )
+}
+
+/// A ten-hour real-time flight that started at 21:00 UTC: its hour ticks also read the time of
+/// day, through midnight; the same flight simulated as fast as it goes keeps no clock.
+#[test]
+fn a_long_real_time_flight_labels_its_hours_with_the_utc_time_of_day() {
+    let cols = ten_hours();
     let real = serde_json::json!({
         "started_utc": "2026-12-23T21:00:00.000Z",
         "clock_rate": 1.0,
@@ -417,18 +421,7 @@ fn a_long_real_time_flight_labels_its_hours_with_the_utc_time_of_day() {
 
 #[test]
 fn a_ten_hour_mission_has_an_elapsed_hh_mm_axis() {
-    let n = 3601;
-    let t = t_col(n, 10.0);
-    let cols = Columns::from_values(
-        vec![
-            (
-                "guidance.cross_track_m",
-                t.iter().map(|t| (t / 900.0).sin()).collect(),
-            ),
-            ("t", t),
-        ],
-        vec![],
-    );
+    let cols = ten_hours();
     let (_run, figs) = run("ten-hours", &cols, &serde_json::Value::Null);
     let labels: Vec<String> = texts(&svg(&figs, "cross_track.svg"))
         .into_iter()

@@ -39,24 +39,44 @@ fn comparison(out: &Path) -> Value {
     serde_json::from_str(&std::fs::read_to_string(out.join("comparison.json")).unwrap()).unwrap()
 }
 
+/// `seahelm -q conformance FILE [--plugin ID] --campaign --battery three-legs.yaml --runs N
+/// --out OUT EXTRA...`.
+fn closed_loop(
+    file: &Path,
+    plugin: Option<&str>,
+    runs: &str,
+    out: &Path,
+    extra: &[&str],
+) -> std::process::Output {
+    let three = battery("three-legs.yaml");
+    let mut args = vec!["-q", "conformance", s(file)];
+    if let Some(id) = plugin {
+        args.extend(["--plugin", id]);
+    }
+    args.extend([
+        "--campaign",
+        "--battery",
+        s(&three),
+        "--runs",
+        runs,
+        "--out",
+        s(out),
+    ]);
+    args.extend_from_slice(extra);
+    common::seahelm(&args)
+}
+
 #[test]
 fn the_standard_plugin_against_itself_differs_by_exactly_nothing() {
     let dir = tempfile::tempdir().unwrap();
     let out = dir.path().join("out");
-    let o = common::seahelm(&[
-        "-q",
-        "conformance",
-        s(&lib("libseahelm_guidance.so")),
-        "--plugin",
-        "seahelm.guidance.track_following",
-        "--campaign",
-        "--battery",
-        s(&battery("three-legs.yaml")),
-        "--runs",
+    let o = closed_loop(
+        &lib("libseahelm_guidance.so"),
+        Some("seahelm.guidance.track_following"),
         "2",
-        "--out",
-        s(&out),
-    ]);
+        &out,
+        &[],
+    );
     let text = common::stdout(&o);
     assert_eq!(o.status.code(), Some(0), "{text}{}", common::stderr(&o));
     let c = comparison(&out);
@@ -97,21 +117,13 @@ const T95_DOF2: f64 = 4.303;
 fn an_alternative_s_differences_are_the_pairs_differences_with_their_interval() {
     let dir = tempfile::tempdir().unwrap();
     let out = dir.path().join("out");
-    let o = common::seahelm(&[
-        "-q",
-        "conformance",
-        s(&lib("libseahelm_los_guidance.so")),
-        "--plugin",
-        "seahelm.guidance.adaptive_los",
-        "--campaign",
-        "--battery",
-        s(&battery("three-legs.yaml")),
-        "--runs",
+    let o = closed_loop(
+        &lib("libseahelm_los_guidance.so"),
+        Some("seahelm.guidance.adaptive_los"),
         "3",
-        "--out",
-        s(&out),
-        "--json",
-    ]);
+        &out,
+        &["--json"],
+    );
     assert_eq!(o.status.code(), Some(0), "{}", common::stderr(&o));
     let c: Value = serde_json::from_str(&common::stdout(&o)).unwrap();
     assert_eq!(c, comparison(&out));
@@ -161,18 +173,7 @@ fn a_plugin_that_faults_ends_its_pairs_worse_and_fails() {
     let so = common::fixture("broken-segfault-late");
     let dir = tempfile::tempdir().unwrap();
     let out = dir.path().join("out");
-    let o = common::seahelm(&[
-        "-q",
-        "conformance",
-        s(&so),
-        "--campaign",
-        "--battery",
-        s(&battery("three-legs.yaml")),
-        "--runs",
-        "2",
-        "--out",
-        s(&out),
-    ]);
+    let o = closed_loop(&so, None, "2", &out, &[]);
     let text = common::stdout(&o);
     assert_eq!(o.status.code(), Some(1), "{text}{}", common::stderr(&o));
     let c = comparison(&out);
