@@ -95,6 +95,46 @@ pub enum BuildError {
     /// A scheduled plugin fault names no plugin of this chain.
     #[error("simulation: plugin fault for `{0}`, which this vehicle and mission do not use")]
     UnusedFault(String),
+    /// `error`, about the slot written at `place`.
+    #[error("{error}")]
+    At {
+        place: Place,
+        error: Box<BuildError>,
+    },
+}
+
+/// Where in the files a slot is written: a key path in the vehicle file or the mission
+/// (`guidance.horizontal.fallback`, `effectors[2]`, `avoidance.strategies[0]`).
+#[derive(Debug, Clone, PartialEq, Eq)]
+pub enum Place {
+    Vehicle(String),
+    Mission(String),
+}
+
+impl Place {
+    /// The same file, `key` below this path.
+    fn below(&self, key: &str) -> Place {
+        match self {
+            Place::Vehicle(p) => Place::Vehicle(format!("{p}.{key}")),
+            Place::Mission(p) => Place::Mission(format!("{p}.{key}")),
+        }
+    }
+}
+
+/// `e` about the slot at `place` (the innermost place is kept).
+fn at(place: &Place) -> impl Fn(BuildError) -> BuildError + '_ {
+    move |e| match e {
+        e @ BuildError::At { .. } => e,
+        e => BuildError::At {
+            place: place.clone(),
+            error: Box::new(e),
+        },
+    }
+}
+
+/// [`at`] for a registry call's error.
+fn at_plugin(place: &Place) -> impl Fn(PluginLoadError) -> BuildError + '_ {
+    move |e| at(place)(BuildError::Plugin(e))
 }
 
 impl BuildError {
@@ -106,6 +146,26 @@ impl BuildError {
             BuildError::Config(_) => "chain.config",
             BuildError::Fault(_) => "chain.effector_fault",
             BuildError::UnusedFault(_) => "simulation.unused_fault",
+            BuildError::At { error, .. } => error.code(),
+        }
+    }
+
+    /// The slot the error is about, where it is known.
+    pub fn place(&self) -> Option<&Place> {
+        match self {
+            BuildError::At { place, .. } => Some(place),
+            _ => None,
+        }
+    }
+
+    /// The parameter the error is about, where a plugin's schema named one.
+    pub fn parameter(&self) -> Option<&str> {
+        match self {
+            BuildError::At { error, .. } => error.parameter(),
+            BuildError::Plugin(PluginLoadError::InvalidParameter { parameter, .. }) => {
+                parameter.as_deref()
+            }
+            _ => None,
         }
     }
 }
@@ -340,51 +400,65 @@ fn parts(vehicle: &Vehicle, plan: &Plan, registry: &Registry) -> Result<ChainPar
         let own = [&g.frontal, &g.vertical, &g.horizontal]
             .into_iter()
             .find(|s| &s.plugin == id);
+        // The vehicle's slot for this mode, when it has one (else the mission names it, and
+        // the error is found where it does).
+        let place = own.map(|_| Place::Vehicle(plane.to_string()));
+        let here = |e: PluginLoadError| match &place {
+            Some(p) => at_plugin(p)(e),
+            None => BuildError::Plugin(e),
+        };
         let chosen = own.and_then(|s| s.isolation);
-        let m = registry.new_guidance_placed(
-            id,
-            &mode_params(vehicle, plan, registry, id),
-            placement(registry, chosen, id),
-        )?;
+        let m = registry
+            .new_guidance_placed(
+                id,
+                &mode_params(vehicle, plan, registry, id),
+                placement(registry, chosen, id),
+            )
+            .map_err(here)?;
         let mut slot = Slot::new(SlotId::Mode(modes.len()), plane, id.clone(), m);
         let fallback = own.and_then(|s| s.fallback.clone());
         if let Some(fb) = fallback {
             let fid = &fb.plugin;
+            let fb_place = Place::Vehicle(format!("{plane}.fallback"));
             if registry.get(fid).map(|d| d.role) != role {
-                return Err(BuildError::Config(format!(
+                return Err(at(&fb_place)(BuildError::Config(format!(
                     "{}: guidance fallback `{fid}` of `{id}` must serve the same plane",
                     vehicle.spec.name
-                )));
+                ))));
             }
             let p = with_mission_settings(plan, registry, fid, fb.params.clone());
-            let f = registry.new_guidance_placed(fid, &p, placement(registry, chosen, fid))?;
+            let f = registry
+                .new_guidance_placed(fid, &p, placement(registry, chosen, fid))
+                .map_err(at_plugin(&fb_place))?;
             slot = slot.with_fallback(fid.clone(), f);
         }
         modes.push(slot);
     }
     let regs = &vehicle.spec.regulators;
-    let regulator = |slot: SlotId,
-                     role: &str,
-                     s: &seahelm_vehicle::PluginSlot|
-     -> Result<_, BuildError> {
-        let mut slot = Slot::new(
-            slot,
-            role,
-            s.plugin.clone(),
-            registry.new_regulator_placed(
-                &s.plugin,
-                &slot_params(s),
-                placement(registry, s.isolation, &s.plugin),
-            )?,
-        );
-        if let Some(fb) = &s.fallback {
-            let p = placement(registry, s.isolation, &fb.plugin);
-            let f =
-                registry.new_regulator_placed(&fb.plugin, &Value::Object(fb.params.clone()), p)?;
-            slot = slot.with_fallback(fb.plugin.clone(), f);
-        }
-        Ok(slot)
-    };
+    let regulator =
+        |slot: SlotId, role: &str, s: &seahelm_vehicle::PluginSlot| -> Result<_, BuildError> {
+            let place = Place::Vehicle(role.replacen("regulator.", "regulators.", 1));
+            let mut slot = Slot::new(
+                slot,
+                role,
+                s.plugin.clone(),
+                registry
+                    .new_regulator_placed(
+                        &s.plugin,
+                        &slot_params(s),
+                        placement(registry, s.isolation, &s.plugin),
+                    )
+                    .map_err(at_plugin(&place))?,
+            );
+            if let Some(fb) = &s.fallback {
+                let p = placement(registry, s.isolation, &fb.plugin);
+                let f = registry
+                    .new_regulator_placed(&fb.plugin, &Value::Object(fb.params.clone()), p)
+                    .map_err(at_plugin(&place.below("fallback")))?;
+                slot = slot.with_fallback(fb.plugin.clone(), f);
+            }
+            Ok(slot)
+        };
     let velocity = regulator(
         SlotId::VelocityRegulator,
         "regulator.velocity",
@@ -398,17 +472,26 @@ fn parts(vehicle: &Vehicle, plan: &Plan, registry: &Registry) -> Result<ChainPar
 
     let mut reactive = Vec::new();
     let mut deliberative = Vec::new();
-    for s in vehicle
+    let places = (0..vehicle.spec.avoidance.len())
+        .map(|i| Place::Vehicle(format!("avoidance[{i}]")))
+        .chain(
+            (0..plan.avoidance_strategies.len())
+                .map(|i| Place::Mission(format!("avoidance.strategies[{i}]"))),
+        );
+    for (s, place) in vehicle
         .spec
         .avoidance
         .iter()
         .chain(&plan.avoidance_strategies)
+        .zip(places)
     {
-        let inst = registry.new_avoidance_placed(
-            &s.plugin,
-            &avoidance_params(plan, registry, &s.plugin, s),
-            placement(registry, s.isolation, &s.plugin),
-        )?;
+        let inst = registry
+            .new_avoidance_placed(
+                &s.plugin,
+                &avoidance_params(plan, registry, &s.plugin, s),
+                placement(registry, s.isolation, &s.plugin),
+            )
+            .map_err(at_plugin(&place))?;
         let deliberate = registry
             .get(&s.plugin)
             .is_some_and(|d| d.role == PluginRole::AvoidanceDeliberative);
@@ -432,7 +515,9 @@ fn parts(vehicle: &Vehicle, plan: &Plan, registry: &Registry) -> Result<ChainPar
             };
             let p = avoidance_params(plan, registry, &fb.plugin, &own);
             let at = placement(registry, s.isolation, &fb.plugin);
-            let f = registry.new_avoidance_placed(&fb.plugin, &p, at)?;
+            let f = registry
+                .new_avoidance_placed(&fb.plugin, &p, at)
+                .map_err(at_plugin(&place.below("fallback")))?;
             slot = slot.with_fallback(fb.plugin.clone(), f);
         }
         if deliberate {
@@ -443,19 +528,24 @@ fn parts(vehicle: &Vehicle, plan: &Plan, registry: &Registry) -> Result<ChainPar
     }
 
     let a = &vehicle.spec.allocation;
+    let place = Place::Vehicle("allocation".into());
     let mut allocator = Slot::new(
         SlotId::Allocation,
         "allocation",
         a.plugin.clone(),
-        registry.new_allocator_placed(
-            &a.plugin,
-            &slot_params(a),
-            placement(registry, a.isolation, &a.plugin),
-        )?,
+        registry
+            .new_allocator_placed(
+                &a.plugin,
+                &slot_params(a),
+                placement(registry, a.isolation, &a.plugin),
+            )
+            .map_err(at_plugin(&place))?,
     );
     if let Some(fb) = &a.fallback {
         let p = placement(registry, a.isolation, &fb.plugin);
-        let f = registry.new_allocator_placed(&fb.plugin, &Value::Object(fb.params.clone()), p)?;
+        let f = registry
+            .new_allocator_placed(&fb.plugin, &Value::Object(fb.params.clone()), p)
+            .map_err(at_plugin(&place.below("fallback")))?;
         allocator = allocator.with_fallback(fb.plugin.clone(), f);
     }
 
@@ -474,16 +564,23 @@ fn parts(vehicle: &Vehicle, plan: &Plan, registry: &Registry) -> Result<ChainPar
         .zip(&vehicle.spec.effectors)
         .enumerate()
     {
+        let place = Place::Vehicle(format!("effectors[{i}]"));
         if registry.get(&e.model_id).map(|d| d.kind) != Some(PluginKind::Effector) {
-            // Let the registry produce its located "unknown id / wrong kind" error.
-            registry.new_effector(&e.model_id, &Value::Null)?;
+            // Let the registry produce its "unknown id / wrong kind" error.
+            registry
+                .new_effector(&e.model_id, &Value::Null)
+                .map_err(at_plugin(&place))?;
         }
-        let mut model = registry.new_effector_placed(
-            &e.model_id,
-            &effector_params(e, &spec.params),
-            placement(registry, spec.isolation, &e.model_id),
-        )?;
-        let [input_min, input_max] = model.input_bounds()?;
+        let mut model = registry
+            .new_effector_placed(
+                &e.model_id,
+                &effector_params(e, &spec.params),
+                placement(registry, spec.isolation, &e.model_id),
+            )
+            .map_err(at_plugin(&place))?;
+        let [input_min, input_max] = model
+            .input_bounds()
+            .map_err(|f| at(&place)(BuildError::Fault(f)))?;
         let geometry = EffectorGeometry {
             position_m: e.position_m,
             direction: e.direction,

@@ -279,7 +279,7 @@ pub fn check(mission: &Mission, vehicle: &Vehicle, registry: &Registry) -> Vec<M
     // known, so that a misspelt mode is reported once, where it is used.
     if errors.is_empty() {
         if let Err(e) = seahelm_chain::build::chain(vehicle, &m.plan, registry) {
-            errors.push(build_error(m, vehicle, e.code(), &e.to_string()));
+            errors.push(chain_error(m, vehicle, &e));
         }
     }
     errors
@@ -322,6 +322,39 @@ fn mode_suggestions(registry: &Registry, id: &str, plane: Plane) -> String {
 /// "Did you mean" over the full ids of the guidance plugins of `plane`, for a vehicle slot.
 fn plane_ids_suggestion(registry: &Registry, id: &str, plane: Plane) -> String {
     seahelm_common::suggest::did_you_mean(id, guidance_ids(registry, plane))
+}
+
+/// A chain-building error at the slot it is about: the parameter it names within the slot's
+/// `params`, else the slot itself, in the vehicle file or the mission as the slot is written;
+/// an error of no known slot (a pin, a mode only the mission names) as [`build_error`] finds it.
+fn chain_error(m: &Mission, vehicle: &Vehicle, e: &seahelm_chain::BuildError) -> MissionError {
+    use seahelm_chain::build::Place;
+    let (code, message) = (e.code(), e.to_string());
+    let found = e.place().and_then(|place| {
+        let (file, text, path) = match place {
+            Place::Vehicle(p) => {
+                let file = vehicle.path.clone()?;
+                let text = seahelm_input::read_text(&file, seahelm_input::VEHICLE).ok()?;
+                (file, std::sync::Arc::<str>::from(text.as_str()), p)
+            }
+            Place::Mission(p) => (m.file.clone(), m.source.clone(), p),
+        };
+        let target = match e.parameter() {
+            Some(name) => format!("{path}.params.{name}"),
+            None => path.clone(),
+        };
+        let (line, column) = seahelm_vehicle::locate::locate(&text, &target)?;
+        Some(MissionError {
+            file,
+            line,
+            column,
+            message: message.clone(),
+            code,
+            width: 0,
+            source_text: Some(text),
+        })
+    });
+    found.unwrap_or_else(|| build_error(m, vehicle, code, &message))
 }
 
 /// A chain-building error, located where the plugin it is about is named: the vehicle file's

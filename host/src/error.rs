@@ -160,6 +160,9 @@ pub enum PluginLoadError {
         id: String,
         file: PathBuf,
         message: String,
+        /// The parameter it is about, where the schema names one (`None` for the plugin's
+        /// own refusals, whose text alone names it).
+        parameter: Option<String>,
     },
 
     /// The plugin's constructor failed for another reason (including a caught panic).

@@ -118,6 +118,14 @@ impl std::fmt::Debug for ParamValidator {
     }
 }
 
+/// Parameters a plugin's schema refused: the message, and the first parameter it is about
+/// (`None` when the object as a whole is wrong).
+#[derive(Debug, Clone, PartialEq, Eq)]
+pub struct Rejected {
+    pub message: String,
+    pub parameter: Option<String>,
+}
+
 impl ParamValidator {
     /// Compiles `schema`; the error says what is wrong with it.
     pub fn new(schema: &Value) -> Result<ParamValidator, String> {
@@ -137,13 +145,23 @@ impl ParamValidator {
 
     /// Checks `given` (an object of name: value; `null` means `{}`). The error has one line
     /// per problem, each naming the parameter, its unit and its range.
-    pub fn check(&self, given: &Value) -> Result<(), String> {
+    pub fn check(&self, given: &Value) -> Result<(), Rejected> {
         let empty = Value::Object(Default::default());
         let given = if given.is_null() { &empty } else { given };
         let mut problems: Vec<String> = Vec::new();
+        let mut first: Option<String> = None;
         for e in self.validator.iter_errors(given) {
             let path = e.instance_path.as_str();
             let name = path.trim_start_matches('/').split('/').next().unwrap_or("");
+            if first.is_none() {
+                first = match &e.kind {
+                    jsonschema::error::ValidationErrorKind::AdditionalProperties { unexpected } => {
+                        unexpected.first().cloned()
+                    }
+                    _ if name.is_empty() => None,
+                    _ => Some(name.to_string()),
+                };
+            }
             let line = match &e.kind {
                 jsonschema::error::ValidationErrorKind::AdditionalProperties { unexpected } => {
                     unexpected
@@ -167,14 +185,18 @@ impl ParamValidator {
             };
             problems.push(line);
         }
-        match problems.len() {
-            0 => Ok(()),
-            1 => Err(problems.remove(0)),
-            n => Err(format!(
+        let message = match problems.len() {
+            0 => return Ok(()),
+            1 => problems.remove(0),
+            n => format!(
                 "{n} problems with the parameters:\n  - {}",
                 problems.join("\n  - ")
-            )),
-        }
+            ),
+        };
+        Err(Rejected {
+            message,
+            parameter: first,
+        })
     }
 
     fn unknown(&self, name: &str) -> String {
@@ -275,11 +297,14 @@ mod tests {
         let e = v
             .check(&serde_json::json!({"look_ahead_m": -5}))
             .unwrap_err();
+        assert_eq!(e.parameter.as_deref(), Some("look_ahead_m"));
+        let e = e.message;
         assert!(e.contains("`look_ahead_m`"), "{e}");
         assert!(e.contains("[0.1, 1000.0] m"), "{e}");
         let e = v
             .check(&serde_json::json!({"gains": [1, 2, 30]}))
-            .unwrap_err();
+            .unwrap_err()
+            .message;
         assert!(e.contains("`gains` element 2") && e.contains("1/s"), "{e}");
     }
 
@@ -287,9 +312,12 @@ mod tests {
     fn unknown_parameter_suggests_the_nearest() {
         let v = validator();
         let e = v.check(&serde_json::json!({"look_ahead": 5})).unwrap_err();
+        // An unknown parameter is the one the error is about.
+        assert_eq!(e.parameter.as_deref(), Some("look_ahead"));
+        let e = e.message;
         assert!(e.contains("did you mean `look_ahead_m`"), "{e}");
         // Nothing is near "zz": list the parameters instead of guessing.
-        let e = v.check(&serde_json::json!({"zz": 5})).unwrap_err();
+        let e = v.check(&serde_json::json!({"zz": 5})).unwrap_err().message;
         assert_eq!(
             e,
             "unknown parameter `zz` (parameters: gains, integral, look_ahead_m)"
@@ -301,7 +329,8 @@ mod tests {
         let v = validator();
         let e = v
             .check(&serde_json::json!({"look_ahead_m": -5, "integral": 3}))
-            .unwrap_err();
+            .unwrap_err()
+            .message;
         let lines: Vec<&str> = e.lines().collect();
         assert_eq!(lines[0], "2 problems with the parameters:");
         assert!(lines[1].starts_with("  - parameter `integral`"), "{e}");
@@ -314,9 +343,8 @@ mod tests {
         v.check(&serde_json::json!({"look_ahead_m": 20, "integral": true}))
             .unwrap();
         v.check(&Value::Null).unwrap();
-        assert!(v
-            .check(&serde_json::json!([1]))
-            .unwrap_err()
-            .contains("JSON object"));
+        let e = v.check(&serde_json::json!([1])).unwrap_err();
+        assert!(e.message.contains("JSON object"));
+        assert_eq!(e.parameter, None);
     }
 }

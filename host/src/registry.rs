@@ -509,10 +509,11 @@ impl Registry {
         entry
             .validator
             .check(params)
-            .map_err(|message| PluginLoadError::InvalidParameter {
+            .map_err(|r| PluginLoadError::InvalidParameter {
                 id: id.to_string(),
                 file: entry.description.file.clone(),
-                message,
+                message: r.message,
+                parameter: r.parameter,
             })
     }
 
@@ -611,6 +612,7 @@ impl Registry {
                     id: id.to_string(),
                     file,
                     message,
+                    parameter: None,
                 }
             } else {
                 PluginLoadError::Construction {

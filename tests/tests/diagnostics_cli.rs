@@ -130,3 +130,85 @@ fn colour_only_on_a_terminal_and_never_with_no_color() {
     );
     assert_eq!(uncoloured, text, "the same text, without the colour");
 }
+
+/// `seahelm check` of the tutorial on `vehicle` (a variant of Autosub5's file): the first line
+/// of stderr, `FILE:L:C: error: …`, split into the location and the message.
+fn first_error(vehicle: &Path) -> (String, String) {
+    let mission = common::root().join("missions/tutorial/three-legs.yaml");
+    let o = common::seahelm(&[
+        "check",
+        mission.to_str().unwrap(),
+        "--vehicle",
+        vehicle.to_str().unwrap(),
+    ]);
+    assert_eq!(o.status.code(), Some(2), "{}", common::stderr(&o));
+    let err = common::stderr(&o);
+    let first = err.lines().next().unwrap_or_default().to_string();
+    let (at, message) = first
+        .split_once(": error: ")
+        .unwrap_or_else(|| panic!("no located error: {err}"));
+    (at.to_string(), message.to_string())
+}
+
+/// A plugin parameter refused while the chain is built is located in the slot it belongs to,
+/// even where the same plugin id and parameter name are written in an earlier slot: the
+/// second of two no-go strategies, and a regulator's fallback below its primary.
+#[test]
+fn a_refused_parameter_is_located_in_its_own_slot_not_the_first_with_its_id() {
+    let dir = tempfile::tempdir().expect("a temp folder");
+    let autosub5 =
+        std::fs::read_to_string(common::root().join("vehicles/autosub5.yaml")).expect("vehicle");
+    let variant = |name: &str, from: &str, to: &str| {
+        assert_eq!(autosub5.matches(from).count(), 1, "{from}");
+        let p = dir.path().join(name);
+        std::fs::write(&p, autosub5.replace(from, to)).expect("a scratch file");
+        p
+    };
+    let line_of = |p: &Path, needle: &str| {
+        let text = std::fs::read_to_string(p).unwrap();
+        let (i, l) = text
+            .lines()
+            .enumerate()
+            .find(|(_, l)| l.contains(needle))
+            .unwrap_or_else(|| panic!("{needle}"));
+        (
+            i + 1,
+            l.find("margin_m").or_else(|| l.find("kp")).unwrap() + 1,
+        )
+    };
+    let strategies = variant(
+        "strategies.yaml",
+        "avoidance:\n  - plugin: seahelm.avoidance.min_altitude\n",
+        "avoidance:\n  - plugin: seahelm.avoidance.min_altitude\n  \
+         - plugin: seahelm.avoidance.no_go_zones\n    params: {look_ahead_m: 300, margin_m: 30}\n  \
+         - plugin: seahelm.avoidance.no_go_zones\n    params: {look_ahead_m: 300, margin_m: -30}\n",
+    );
+    let (at, message) = first_error(&strategies);
+    let (line, column) = line_of(&strategies, "margin_m: -30");
+    assert_eq!(
+        at,
+        format!("{}:{line}:{column}", strategies.display()),
+        "{message}"
+    );
+    assert!(message.contains("parameter `margin_m`"), "{message}");
+
+    // The plugin's own refusal names the parameter in its text only: the error is at the
+    // fallback's entry, not at the primary's `kp` above it.
+    let fallback = variant(
+        "fallback.yaml",
+        "integral_limit_m: [20.0, 0.0, 0.0] }   # surge PI; sway, heave inactive (Sec. 5.1)\n",
+        "integral_limit_m: [20.0, 0.0, 0.0] }   # surge PI; sway, heave inactive (Sec. 5.1)\n    \
+         fallback: {plugin: seahelm.regulator.velocity_pid, params: {kp: [-1.0, 0.0, 0.0]}}\n",
+    );
+    let (at, message) = first_error(&fallback);
+    let text = std::fs::read_to_string(&fallback).unwrap();
+    let line = 1 + text
+        .lines()
+        .position(|l| {
+            l.trim_start()
+                .starts_with("fallback: {plugin: seahelm.regulator")
+        })
+        .unwrap();
+    assert_eq!(at, format!("{}:{line}:5", fallback.display()), "{message}");
+    assert!(message.contains("parameter `kp`"), "{message}");
+}

@@ -7,7 +7,7 @@
 pub mod actuator;
 mod error;
 pub mod limits;
-mod locate;
+pub mod locate;
 mod spec;
 
 pub use actuator::ActuatorModel;

@@ -58,7 +58,7 @@ enum Frame {
 }
 
 /// (line, column), 1-based, of the node at `field` (the key's position for a mapping entry).
-pub(crate) fn locate(text: &str, field: &str) -> Option<(u64, u64)> {
+pub fn locate(text: &str, field: &str) -> Option<(u64, u64)> {
     let target = parse_path(field);
     if target.is_empty() {
         return None;
