@@ -139,7 +139,10 @@ guidance:
     params: { kp: 0.05, ti_s: 0.0, td_s: 0.0 }
   horizontal:
     plugin: seahelm.guidance.track_following
-    params: { look_ahead_m: 50.0, integral_gain_per_s: 0.001, integral_limit_m: 50.0 }
+    # k_ICT of (9): 0.002 1/s takes a 0.4 m/s cross current's offset off a 5 km track dived
+    # from the surface to under 0.2 m RMS over its last 2 km (0.001 left 1.4 m there;
+    # tests/tests/closed_loop.rs, tests/scenarios/alr-cross-current.yaml).
+    params: { look_ahead_m: 50.0, integral_gain_per_s: 0.002, integral_limit_m: 50.0 }
     fallback: seahelm.guidance.integral_los   # takes over if track following faults
 regulators:
   velocity:

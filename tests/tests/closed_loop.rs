@@ -412,3 +412,79 @@ fn after_a_leg_times_out_the_next_leg_starts_from_the_vehicle_without_a_cross_tr
          {from_unreached:.1} m)"
     );
 }
+
+/// RMS of the guidance's cross-track error (of the estimate) over the last 2 km of the 5 km
+/// transect (north 2.95–4.95 km by the estimate), and the number of rows it is over.
+fn last_two_km_rms(t: &common::Table) -> (f64, usize) {
+    let north = t.col("navigation.north_m");
+    let xt = t.col("guidance.cross_track_m");
+    let v: Vec<f64> = north
+        .iter()
+        .zip(xt)
+        .filter(|(n, x)| (2950.0..4950.0).contains(*n) && x.is_finite())
+        .map(|(_, x)| *x)
+        .collect();
+    let rms = (v.iter().map(|x| x * x).sum::<f64>() / v.len().max(1) as f64).sqrt();
+    (rms, v.len())
+}
+
+/// ALR in a 0.4 m/s current at 90° to a 5 km transect at 500 m, with (9) on: within 1 m RMS of
+/// the track over its last 2 km, whether it dives on the track from the surface or on a dive
+/// leg first (measured: 0.15 m and 0.05 m with the vehicle file's k_ICT = 0.002 1/s; 1.44 m
+/// diving on the track with 0.001). With (9) off, plain track following settles where the
+/// look-ahead geometry balances the current: 18.7 m (worked below).
+#[test]
+fn alr_holds_a_cross_current_transect_within_a_metre_diving_on_it_or_not() {
+    let on_track = scenario("alr-cross-current.yaml");
+    let (t, _, _d) = fly(&on_track, &[]);
+    let (rms, n) = last_two_km_rms(&t);
+    assert!(n > 500, "only {n} rows over the last 2 km");
+    assert!(
+        rms < 1.0,
+        "diving on the track: {rms:.2} m RMS over the last 2 km"
+    );
+
+    let text = std::fs::read_to_string(&on_track).unwrap().replace(
+        "vehicle: alr\n",
+        &format!(
+            "vehicle: {}\n",
+            common::root().join("vehicles/alr.yaml").display()
+        ),
+    );
+    let dir = tempfile::tempdir().unwrap();
+    // A dive leg of 1 km first (to 500 m on its own track), then the same transect.
+    let dive_first = text.replace(
+        "      - track: {name: transect, from: {north: 0 m, east: 0 m}, to: {north: 5000 m, east: 0 m}, timeout: 3 h}\n",
+        "      - track: {name: dive, from: {north: -1000 m, east: 0 m}, to: {north: 0 m, east: 0 m}, timeout: 1 h}\n      \
+         - track: {name: transect, from: {north: 0 m, east: 0 m}, to: {north: 5000 m, east: 0 m}, timeout: 3 h}\n",
+    );
+    assert_ne!(dive_first, text);
+    let p = dir.path().join("dive-first.yaml");
+    std::fs::write(&p, &dive_first).unwrap();
+    let (t, _, _d) = fly(&p, &[]);
+    let (rms, _) = last_two_km_rms(&t);
+    assert!(
+        rms < 1.0,
+        "after a dive leg: {rms:.2} m RMS over the last 2 km"
+    );
+
+    let off = text.replace("integral_cross_track: true", "integral_cross_track: false");
+    let p = dir.path().join("off.yaml");
+    std::fs::write(&p, &off).unwrap();
+    let (t, _, _d) = fly(&p, &[]);
+    let (rms, _) = last_two_km_rms(&t);
+    // The speed is held over the ground (the DVL's bottom lock) along the body axis: with the
+    // heading ψ off the track, U/cos ψ along the track and no sway through the water, the
+    // current c is balanced where sin ψ = (c/U)·cos²ψ; the offset is then Δ·tan ψ.
+    let (c, u, delta) = (0.4f64, 1.0f64, 50.0f64);
+    let mut psi = (c / u).asin();
+    for _ in 0..100 {
+        psi = ((c / u) * psi.cos().powi(2)).asin();
+    }
+    let expected = delta * psi.tan();
+    assert!((18.0..19.5).contains(&expected), "{expected}");
+    assert!(
+        (rms - expected).abs() < 0.05 * expected,
+        "without (9): {rms:.2} m, the look-ahead geometry gives {expected:.2} m"
+    );
+}
