@@ -89,7 +89,9 @@ pub struct ModesSpec {
 #[derive(Debug, Clone, Deserialize, JsonSchema)]
 #[serde(deny_unknown_fields)]
 pub struct Defaults {
-    /// Cruise speed s_cr through the water.
+    /// Cruise speed s_cr: the surge speed u the velocity regulator (13) holds, as the
+    /// navigation measures it: over the ground while the DVL has bottom lock or an INS gives
+    /// the velocity, through the water under model dead reckoning (docs/NAVIGATION.md).
     pub speed: Speed,
     /// Target depth d_des when a behaviour gives none, positive down.
     #[serde(default)]
@@ -502,7 +504,8 @@ macro_rules! behaviour {
             $($(#[$fm])* pub $field: $ty,)*
             /// Name shown in logs (default: the kind and its index).
             #[serde(default)] pub name: Option<String>,
-            /// Cruise speed s_cr, through the water.
+            /// Cruise speed s_cr, as `defaults.speed`: the navigation's surge speed (over the
+            /// ground with DVL bottom lock or an INS, through the water otherwise).
             #[serde(default)] pub speed: Option<Speed>,
             /// Behaviour timeout t_out of (1) (default none).
             #[serde(default)] pub timeout: Option<Duration>,

@@ -443,6 +443,22 @@ fn alr_holds_a_cross_current_transect_within_a_metre_diving_on_it_or_not() {
         rms < 1.0,
         "diving on the track: {rms:.2} m RMS over the last 2 km"
     );
+    // `speed` is the navigation's, over the ground under bottom lock (docs/NAVIGATION.md):
+    // u = 1.0 m/s along the body axis, crabbed by ψ with tan ψ = 0.4 cos ψ (ψ = 20.5°), is
+    // 1/cos ψ = 1.068 m/s along the track; through the water at 1.0 m/s it would be
+    // √(1 − 0.4²) = 0.917 m/s.
+    let north = t.col("navigation.north_m");
+    let truth = t.col("truth.north_m");
+    let time = t.col("t");
+    let rows: Vec<usize> = (0..north.len())
+        .filter(|&i| (2950.0..4950.0).contains(&north[i]))
+        .collect();
+    let (a, b) = (rows[0], rows[rows.len() - 1]);
+    let along = (truth[b] - truth[a]) / (time[b] - time[a]);
+    assert!(
+        (1.05..1.085).contains(&along),
+        "along-track ground speed {along:.3} m/s"
+    );
 
     let text = std::fs::read_to_string(&on_track).unwrap().replace(
         "vehicle: alr\n",
