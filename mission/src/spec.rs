@@ -599,7 +599,9 @@ behaviour!(
     }
 );
 behaviour!(
-    /// Hover at a point and depth for a duration (strafe-capable vehicles).
+    /// Hover at a point and depth for a duration (strafe-capable vehicles). Within the
+    /// acceptance radius of the point the speed demand falls with the distance, s·r/R_tol,
+    /// so the vehicle settles on the point instead of cycling through it at cruise speed.
     HoverSpec {
         /// Where to hover (default: the position where the behaviour starts).
         #[serde(default)] at: Option<Position>,
@@ -610,7 +612,8 @@ behaviour!(
     }
 );
 behaviour!(
-    /// Hold the position where the behaviour starts, at a depth, for a duration.
+    /// Hold the position where the behaviour starts, at a depth, for a duration. The speed
+    /// demand falls with the distance within the acceptance radius, as for `hover`.
     HoldPositionSpec {
         /// Target depth d_des, positive down.
         #[serde(default)] depth: Option<Distance>,

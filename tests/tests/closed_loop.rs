@@ -70,9 +70,11 @@ fn fly(mission: &Path, extra: &[&str]) -> (common::Table, serde_json::Value, tem
         mission.to_str().unwrap(),
         "--out",
         out.path().to_str().unwrap(),
-        "--telemetry-period",
-        "0.5",
     ];
+    // Every 0.5 s unless the test asks for another period.
+    if !extra.contains(&"--telemetry-period") {
+        args.extend(["--telemetry-period", "0.5"]);
+    }
     args.extend_from_slice(extra);
     let o = common::seahelm(&args);
     assert_eq!(
@@ -503,4 +505,67 @@ fn alr_holds_a_cross_current_transect_within_a_metre_diving_on_it_or_not() {
         (rms - expected).abs() < 0.05 * expected,
         "without (9): {rms:.2} m, the look-ahead geometry gives {expected:.2} m"
     );
+}
+
+/// AH-1 holding its position for 270 s in a 0.2 m/s current: within 1 m of the point after
+/// the first minute (measured 0.20 m), and without the limit cycle a cruise-speed demand all
+/// the way in gave (the horizontal thrusters at their ±250 rad/s limits in 36 % of the samples,
+/// 600 full-range reversals of the surge demand, Σ|Δu| of 287,000 rad/s per minute). With the
+/// speed demand falling to zero at the point (`helm/src/behaviours/hover.rs`): no sample at a
+/// limit, no reversal, Σ|Δu| 65,000 rad/s per minute: what is left is the sensors' noise
+/// through the thrusters' square-root inverse near zero thrust.
+#[test]
+fn ah1_holds_its_position_in_a_current_without_a_limit_cycle() {
+    let (t, s, _d) = fly(&scenario("ah1-hold.yaml"), &["--telemetry-period", "0.1"]);
+    assert_eq!(s["outcome"], "completed", "{s}");
+    let time = t.col("t");
+    let (n, e) = (t.col("truth.north_m"), t.col("truth.east_m"));
+    let (dn, de) = (t.col("goal.dest_north_m"), t.col("goal.dest_east_m"));
+    let surge = t.col("guidance.surge_mps");
+    let b = s["behaviours"]
+        .as_array()
+        .unwrap()
+        .iter()
+        .find(|b| b["name"].as_str().unwrap().ends_with("/hold"))
+        .expect("the hold behaviour");
+    let (start, end) = (b["start_s"].as_f64().unwrap(), b["end_s"].as_f64().unwrap());
+    let hold: Vec<usize> = (0..time.len())
+        .filter(|&i| (start..end).contains(&time[i]))
+        .collect();
+    assert!(hold.len() > 2600, "{} rows of the hold", hold.len());
+    let t0 = time[hold[0]];
+    let settled: Vec<usize> = hold
+        .iter()
+        .copied()
+        .filter(|&i| time[i] - t0 >= 60.0)
+        .collect();
+    let worst = settled
+        .iter()
+        .map(|&i| (n[i] - dn[i]).hypot(e[i] - de[i]))
+        .fold(0.0, f64::max);
+    assert!(worst < 1.0, "{worst:.2} m from the point");
+    let thrusters = ["forward_port", "forward_starboard", "lateral_bow"];
+    let mut at_limit = 0;
+    let mut total = 0.0;
+    for name in thrusters {
+        let c = t.col(&format!("actuators.{name}_command"));
+        at_limit += settled.iter().filter(|&&i| c[i].abs() >= 249.0).count();
+        total += settled
+            .windows(2)
+            .map(|w| (c[w[1]] - c[w[0]]).abs())
+            .sum::<f64>();
+    }
+    assert_eq!(at_limit, 0, "thruster samples at their limits");
+    let minutes = (time[*settled.last().unwrap()] - time[settled[0]]) / 60.0;
+    let per_minute = total / minutes;
+    assert!(
+        per_minute < 100_000.0,
+        "Σ|Δu| {per_minute:.0} rad/s per minute"
+    );
+    let reversals = hold
+        .windows(2)
+        .filter(|w| (surge[w[0]] > 0.0) != (surge[w[1]] > 0.0))
+        .filter(|w| (surge[w[0]] - surge[w[1]]).abs() > 0.2)
+        .count();
+    assert_eq!(reversals, 0, "full-range reversals of the surge demand");
 }
