@@ -76,37 +76,11 @@ pub(crate) fn badness(o: &str) -> u8 {
     }
 }
 
-fn esc(s: &str) -> String {
-    s.replace('&', "&amp;")
-        .replace('<', "&lt;")
-        .replace('>', "&gt;")
-        .replace('"', "&quot;")
-}
+use seahelm_common::markup::escape as esc;
 
-/// A number as a person reads it: up to 4 significant digits, no float noise.
+/// A number as a person reads it: 4 significant digits, no float noise.
 pub fn num(x: f64) -> String {
-    if !x.is_finite() {
-        return "—".into();
-    }
-    let a = x.abs();
-    if a != 0.0 && !(1e-3..1e6).contains(&a) {
-        return format!("{x:.3e}");
-    }
-    let decimals = if a >= 1000.0 {
-        0
-    } else if a >= 100.0 {
-        1
-    } else if a >= 10.0 {
-        2
-    } else {
-        3
-    };
-    let t = format!("{x:.decimals$}");
-    if t.contains('.') {
-        t.trim_end_matches('0').trim_end_matches('.').to_string()
-    } else {
-        t
-    }
+    seahelm_common::human::sig(x, 4)
 }
 
 /// A 20-bin histogram of `v` (sorted) as an inline SVG, 320 × 90 px.

@@ -8,7 +8,9 @@
 
 pub mod events;
 pub mod geodesy;
+pub mod human;
 pub mod link_names;
+pub mod markup;
 pub mod plugin_slot;
 pub mod readings;
 pub mod rng;

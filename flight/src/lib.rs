@@ -659,8 +659,6 @@ pub fn fly(
     let mut events: Vec<EventRecord> = Vec::with_capacity(256);
     // The events of one step, typed, printed once the step has returned.
     let mut pending: Vec<TimedEvent> = Vec::with_capacity(256);
-    // The same events as records, for the vehicle's side of the link.
-    let mut reported: Vec<EventRecord> = Vec::with_capacity(64);
     let mut behaviours: Vec<BehaviourSummary> = Vec::new();
     let mut metrics = MetricsAccumulator::default();
     let mut next_record_t = 0.0;
@@ -673,13 +671,12 @@ pub fn fly(
             break "interrupted";
         }
         let step = flight.step(&mut |e| pending.push(e), &mut |b| behaviours.push(b));
+        let before = events.len();
         for e in pending.drain(..) {
-            let record = flight.record(&e);
-            reported.push(record.clone());
-            log_event(record, telemetry.as_mut(), &mut events);
+            log_event(flight.record(&e), telemetry.as_mut(), &mut events);
         }
-        flight.report_to_vehicle(&reported);
-        reported.clear();
+        // The step's events, as recorded, for the vehicle's side of the link.
+        flight.report_to_vehicle(&events[before..]);
         let r = match step {
             Step::Finished(o) => break o.name(),
             Step::Flying(r) => r,

@@ -187,13 +187,8 @@ fn element(n: &PlanNode) -> (&'static str, Vec<(&'static str, String)>) {
     }
 }
 
-/// XML attribute text.
-fn attr(s: &str) -> String {
-    s.replace('&', "&amp;")
-        .replace('"', "&quot;")
-        .replace('<', "&lt;")
-        .replace('>', "&gt;")
-}
+// XML attribute text.
+use seahelm_common::markup::escape as attr;
 
 fn write_node(out: &mut String, n: &PlanNode, depth: usize) {
     let (id, ports) = element(n);

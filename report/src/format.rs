@@ -1,49 +1,7 @@
 //! Numbers as an engineer reads them: a few significant digits, no `-0`, no float noise
 //! (`1696.3000000000002` is `1696.3`), elapsed time as h:mm:ss, and axis ticks at round values.
 
-/// `x` with `sig` significant digits, trailing zeros trimmed; whole numbers of 10⁴ and more are
-/// written in full (`9633`, not `9.633e3`). Never `-0`; NaN is `—`.
-pub fn sig(x: f64, sig: u32) -> String {
-    if !x.is_finite() {
-        return if x.is_nan() {
-            "—".into()
-        } else if x > 0.0 {
-            "∞".into()
-        } else {
-            "−∞".into()
-        };
-    }
-    if x == 0.0 {
-        return "0".into();
-    }
-    let magnitude = x.abs().log10().floor() as i32;
-    let decimals = (sig as i32 - 1 - magnitude).clamp(0, 9) as usize;
-    trim(&format!("{x:.decimals$}"))
-}
-
-/// `x` with a fixed number of decimals (for the ticks of one axis, which share a step), never
-/// `-0` and without float noise.
-pub fn fixed(x: f64, decimals: usize) -> String {
-    let s = format!("{x:.decimals$}");
-    no_negative_zero(s)
-}
-
-fn no_negative_zero(s: String) -> String {
-    if s.starts_with('-') && s[1..].chars().all(|c| c == '0' || c == '.') {
-        s[1..].to_string()
-    } else {
-        s
-    }
-}
-
-fn trim(s: &str) -> String {
-    let s = if s.contains('.') {
-        s.trim_end_matches('0').trim_end_matches('.')
-    } else {
-        s
-    };
-    no_negative_zero(s.to_string())
-}
+pub use seahelm_common::human::{fixed, sig};
 
 /// Seconds as elapsed time: `2:26:22` (h:mm:ss), or `4:03` (m:ss) under an hour; rounded to
 /// the second.

@@ -33,12 +33,7 @@ pub const ZOOM_JS: &str = r#"document.querySelectorAll('figure.fig svg').forEach
 });
 "#;
 
-pub fn escape(s: &str) -> String {
-    s.replace('&', "&amp;")
-        .replace('<', "&lt;")
-        .replace('>', "&gt;")
-        .replace('"', "&quot;")
-}
+pub use seahelm_common::markup::escape;
 
 /// A time in s as `h:mm:ss (N s)`; `0:04:03` rather than `4:03` when the run lasts an hour or
 /// more, so a column reads alike.

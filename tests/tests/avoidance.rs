@@ -237,11 +237,11 @@ fn without_the_strategies_the_same_track_crosses_the_zone() {
         .find("  strategies:\n")
         .expect("the mission lists strategies");
     let end = text[start..].find("health:").unwrap() + start;
-    let vehicle = root.join("vehicles/autosub5.yaml");
-    let off = format!("{}  strategies: []\n{}", &text[..start], &text[end..]).replace(
-        "vehicle: autosub5",
-        &format!("vehicle: {}", vehicle.display()),
-    );
+    let off = common::with_shipped_vehicle(&format!(
+        "{}  strategies: []\n{}",
+        &text[..start],
+        &text[end..]
+    ));
     let dir = tempfile::tempdir().unwrap();
     let off_path = dir.path().join("no-go-detour-off.yaml");
     std::fs::write(&off_path, off).unwrap();

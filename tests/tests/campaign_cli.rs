@@ -39,13 +39,7 @@ fn scratch() -> (tempfile::TempDir, PathBuf) {
     let text =
         std::fs::read_to_string(common::root().join("missions/tutorial/three-legs.yaml")).unwrap();
     let mission = dir.path().join("three-legs.yaml");
-    let text = text.replace(
-        "vehicle: autosub5\n",
-        &format!(
-            "vehicle: {}\n",
-            common::root().join("vehicles/autosub5.yaml").display()
-        ),
-    );
+    let text = common::with_shipped_vehicle(&text);
     std::fs::write(&mission, text).unwrap();
     let file = dir.path().join("campaign.yaml");
     std::fs::write(&file, campaign_text(&mission)).unwrap();

@@ -65,18 +65,13 @@ fn angle_diff_deg(a: f64, b: f64) -> f64 {
 
 fn fly(mission: &Path, extra: &[&str]) -> (common::Table, serde_json::Value, tempfile::TempDir) {
     let out = tempfile::tempdir().unwrap();
-    let mut args = vec![
-        "run",
-        mission.to_str().unwrap(),
-        "--out",
-        out.path().to_str().unwrap(),
-    ];
     // Every 0.5 s unless the test asks for another period.
+    let mut args: Vec<&str> = Vec::new();
     if !extra.contains(&"--telemetry-period") {
         args.extend(["--telemetry-period", "0.5"]);
     }
     args.extend_from_slice(extra);
-    let o = common::seahelm(&args);
+    let o = common::run_mission(mission, out.path(), &args);
     assert_eq!(
         o.status.code(),
         Some(0),
@@ -172,13 +167,9 @@ fn the_integral_cross_track_term_removes_the_steady_error_of_a_cross_current() {
     // the look-ahead geometry balances the current (50 m · tan(asin(0.3/1.1)) ≈ 14 m).
     let dir = tempfile::tempdir().unwrap();
     let text = std::fs::read_to_string(scenario("cross-current.yaml")).unwrap();
-    let vehicle = common::root().join("vehicles/autosub5.yaml");
-    let off = text
-        .replace("integral_cross_track: true", "integral_cross_track: false")
-        .replace(
-            "vehicle: autosub5",
-            &format!("vehicle: {}", vehicle.display()),
-        );
+    let off = common::with_shipped_vehicle(
+        &text.replace("integral_cross_track: true", "integral_cross_track: false"),
+    );
     let off_path = dir.path().join("cross-current-off.yaml");
     std::fs::write(&off_path, off).unwrap();
     let (off, _, _d2) = fly(&off_path, &[]);
@@ -462,13 +453,7 @@ fn alr_holds_a_cross_current_transect_within_a_metre_diving_on_it_or_not() {
         "along-track ground speed {along:.3} m/s"
     );
 
-    let text = std::fs::read_to_string(&on_track).unwrap().replace(
-        "vehicle: alr\n",
-        &format!(
-            "vehicle: {}\n",
-            common::root().join("vehicles/alr.yaml").display()
-        ),
-    );
+    let text = common::with_shipped_vehicle(&std::fs::read_to_string(&on_track).unwrap());
     let dir = tempfile::tempdir().unwrap();
     // A dive leg of 1 km first (to 500 m on its own track), then the same transect.
     let dive_first = text.replace(

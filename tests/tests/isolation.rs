@@ -207,11 +207,7 @@ fn a_plugin_that_segfaults_at_its_100th_step_flies_plugin_fault_to_completed_on_
     std::fs::write(&vehicle_path, vehicle).unwrap();
     let mission_text =
         std::fs::read_to_string(common::root().join("missions/faults/plugin-fault.yaml")).unwrap();
-    let mission = mission_text
-        .replace(
-            "vehicle: autosub5\n",
-            &format!("vehicle: {}\n", vehicle_path.display()),
-        )
+    let mission = common::with_vehicle(&mission_text, &vehicle_path)
         .replace(
             "horizontal: track_following",
             "horizontal: fixture.guidance.segfault_late",

@@ -17,14 +17,8 @@ fn a_foxglove_client_follows_a_flight_live() {
     // 40 s of the tutorial at 10× real time: 4 s of wall time to watch.
     let mission = std::fs::read_to_string(common::root().join("missions/tutorial/three-legs.yaml"))
         .unwrap()
-        .replace("  max_time: 1 h", "  max_time: 40 s")
-        .replace(
-            "vehicle: autosub5",
-            &format!(
-                "vehicle: {}",
-                common::root().join("vehicles/autosub5.yaml").display()
-            ),
-        );
+        .replace("  max_time: 1 h", "  max_time: 40 s");
+    let mission = common::with_shipped_vehicle(&mission);
     std::fs::write(dir.path().join("m.yaml"), mission).unwrap();
     let mut run = common::seahelm_cmd(&[
         "-q",

@@ -276,10 +276,7 @@ fn fly_alr_variant(mission: &str, from: &str, to: &str) -> (Option<i32>, Value, 
     let vehicle = dir.path().join("alr-variant.yaml");
     std::fs::write(&vehicle, variant).unwrap();
     let mission_text = std::fs::read_to_string(common::root().join(mission)).unwrap();
-    let m = mission_text.replace(
-        "vehicle: alr\n",
-        &format!("vehicle: {}\n", vehicle.display()),
-    );
+    let m = common::with_vehicle(&mission_text, &vehicle);
     assert_ne!(m, mission_text, "{mission} does not fly `vehicle: alr`");
     let path = dir.path().join(Path::new(mission).file_name().unwrap());
     std::fs::write(&path, m).unwrap();

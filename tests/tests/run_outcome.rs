@@ -265,17 +265,9 @@ fn the_summary_gives_the_start_in_utc_and_the_clock_rate() {
         (Some("2000"), serde_json::json!(2000.0)),
     ] {
         let out = tempfile::tempdir().unwrap();
-        let mut args = vec![
-            "run",
-            mission.to_str().unwrap(),
-            "--out",
-            out.path().to_str().unwrap(),
-        ];
-        if let Some(s) = speed {
-            args.extend(["--speed", s]);
-        }
+        let pace: Vec<&str> = speed.map_or(vec![], |s| vec!["--speed", s]);
         let before = unix_now();
-        let o = common::seahelm(&args);
+        let o = common::run_mission(&mission, out.path(), &pace);
         let after = unix_now();
         assert_eq!(o.status.code(), Some(0), "{}", common::stderr(&o));
         let s = summary(out.path());

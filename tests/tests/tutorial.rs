@@ -261,12 +261,8 @@ fn every_shipped_vehicle_checks_and_completes_the_tutorial() {
 /// The tutorial mission's text with its vehicle named by absolute path, so that a variant of
 /// it flies from a scratch folder.
 fn in_a_scratch_folder(mission: &str) -> String {
-    let vehicle = common::root().join("vehicles/autosub5.yaml");
     assert_eq!(mission.matches("\nvehicle: autosub5\n").count(), 1);
-    mission.replace(
-        "\nvehicle: autosub5\n",
-        &format!("\nvehicle: {}\n", vehicle.display()),
-    )
+    common::with_shipped_vehicle(mission)
 }
 
 /// The CSV of a run, as rows of `column → value` (the `topic.field` columns).
@@ -291,14 +287,7 @@ fn csv_rows(path: &std::path::Path) -> Vec<std::collections::BTreeMap<String, St
 }
 
 fn fly(mission: &std::path::Path, out: &std::path::Path, extra: &[&str]) -> std::process::Output {
-    let mut args = vec![
-        "run",
-        mission.to_str().expect("a UTF-8 path"),
-        "--out",
-        out.to_str().expect("a UTF-8 path"),
-    ];
-    args.extend_from_slice(extra);
-    common::seahelm(&args)
+    common::run_mission(mission, out, extra)
 }
 
 /// The tutorial's table of run files: one record per second of mission time by default (910

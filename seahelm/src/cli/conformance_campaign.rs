@@ -182,6 +182,11 @@ pub fn run(
     }
 }
 
+/// `p` made absolute with its links resolved, else as given.
+fn canonical(p: &Path) -> PathBuf {
+    std::fs::canonicalize(p).unwrap_or_else(|_| p.to_path_buf())
+}
+
 /// The battery's campaign files: each file given, each folder's `*.yaml` in name order.
 fn battery_files(given: &[PathBuf]) -> Result<Vec<PathBuf>, String> {
     let given = if given.is_empty() {
@@ -232,7 +237,6 @@ fn candidate(
             None => e.to_string(),
         })
     };
-    let canonical = |p: &Path| std::fs::canonicalize(p).unwrap_or_else(|_| p.to_path_buf());
     let mine = canonical(file);
     let mut path = cli.plugin_path.clone();
     let mut registry = load(&path)?;
@@ -364,81 +368,79 @@ fn place(
         } else {
             mission
         };
-        {
-            match slot {
-                Slot::Mode(path) => {
-                    let Some(name) = at(doc, path).and_then(Value::as_str) else {
-                        continue;
-                    };
-                    let id = mode_id(name);
-                    if in_place_of.is_some_and(|want| want != id) {
-                        continue;
-                    }
-                    return Ok(Some(Placement {
-                        target,
-                        path: path.to_string(),
-                        baseline: Value::String(name.to_string()),
-                        candidate: Value::String(candidate.id.clone()),
-                        replaced: vec![id],
-                    }));
+        match slot {
+            Slot::Mode(path) => {
+                let Some(name) = at(doc, path).and_then(Value::as_str) else {
+                    continue;
+                };
+                let id = mode_id(name);
+                if in_place_of.is_some_and(|want| want != id) {
+                    continue;
                 }
-                Slot::One(path) => {
-                    let Some(entry) = at(doc, path) else { continue };
-                    let Some(id) = entry.get("plugin").and_then(Value::as_str) else {
-                        continue;
-                    };
-                    if in_place_of.is_some_and(|want| want != id) {
-                        continue;
-                    }
-                    return Ok(Some(Placement {
-                        target,
-                        path: path.to_string(),
-                        baseline: entry.clone(),
-                        candidate: with_candidate(entry, "plugin", &candidate.id),
-                        replaced: vec![id.to_string()],
-                    }));
+                return Ok(Some(Placement {
+                    target,
+                    path: path.to_string(),
+                    baseline: Value::String(name.to_string()),
+                    candidate: Value::String(candidate.id.clone()),
+                    replaced: vec![id],
+                }));
+            }
+            Slot::One(path) => {
+                let Some(entry) = at(doc, path) else { continue };
+                let Some(id) = entry.get("plugin").and_then(Value::as_str) else {
+                    continue;
+                };
+                if in_place_of.is_some_and(|want| want != id) {
+                    continue;
                 }
-                Slot::List(path, key) => {
-                    let Some(list) = at(doc, path).and_then(Value::as_array) else {
-                        continue;
-                    };
-                    let fits = |e: &Value| {
-                        let id = e.get(key).and_then(Value::as_str)?;
-                        let d = registry.get(id)?;
-                        let ok = d.role == candidate.role && in_place_of.is_none_or(|w| w == id);
-                        ok.then(|| id.to_string())
-                    };
-                    let mut replaced: Vec<String> = list.iter().filter_map(fits).collect();
-                    replaced.sort();
-                    replaced.dedup();
-                    match replaced.len() {
-                        0 => continue,
-                        1 => {}
-                        _ => {
-                            return Err(format!(
-                                "the {target} file's `{path}` has {} plugins of role {} ({}): \
+                return Ok(Some(Placement {
+                    target,
+                    path: path.to_string(),
+                    baseline: entry.clone(),
+                    candidate: with_candidate(entry, "plugin", &candidate.id),
+                    replaced: vec![id.to_string()],
+                }));
+            }
+            Slot::List(path, key) => {
+                let Some(list) = at(doc, path).and_then(Value::as_array) else {
+                    continue;
+                };
+                let fits = |e: &Value| {
+                    let id = e.get(key).and_then(Value::as_str)?;
+                    let d = registry.get(id)?;
+                    let ok = d.role == candidate.role && in_place_of.is_none_or(|w| w == id);
+                    ok.then(|| id.to_string())
+                };
+                let mut replaced: Vec<String> = list.iter().filter_map(fits).collect();
+                replaced.sort();
+                replaced.dedup();
+                match replaced.len() {
+                    0 => continue,
+                    1 => {}
+                    _ => {
+                        return Err(format!(
+                            "the {target} file's `{path}` has {} plugins of role {} ({}): \
                                  name the one to replace with --in-place-of ID",
-                                replaced.len(),
-                                candidate.role.as_str(),
-                                replaced.join(", ")
-                            ))
-                        }
+                            replaced.len(),
+                            candidate.role.as_str(),
+                            replaced.join(", ")
+                        ))
                     }
-                    let with: Vec<Value> = list
-                        .iter()
-                        .map(|e| match fits(e) {
-                            Some(_) => with_candidate(e, key, &candidate.id),
-                            None => e.clone(),
-                        })
-                        .collect();
-                    return Ok(Some(Placement {
-                        target,
-                        path: path.to_string(),
-                        baseline: Value::Array(list.clone()),
-                        candidate: Value::Array(with),
-                        replaced,
-                    }));
                 }
+                let with: Vec<Value> = list
+                    .iter()
+                    .map(|e| match fits(e) {
+                        Some(_) => with_candidate(e, key, &candidate.id),
+                        None => e.clone(),
+                    })
+                    .collect();
+                return Ok(Some(Placement {
+                    target,
+                    path: path.to_string(),
+                    baseline: Value::Array(list.clone()),
+                    candidate: Value::Array(with),
+                    replaced,
+                }));
             }
         }
     }
@@ -517,15 +519,19 @@ fn scenario(
     let mut spec: Value =
         crate::campaign::campaign::yaml_value(battery_file, crate::input::MISSION)
             .map_err(located)?;
-    let abs = |p: &Path| std::fs::canonicalize(p).unwrap_or_else(|_| p.to_path_buf());
     let pairs = args.runs.unwrap_or(c.runs);
-    let obj = spec.as_object_mut().ok_or(Status::BadInput)?;
+    let Some(obj) = spec.as_object_mut() else {
+        return Err(bad(format!(
+            "{}: a campaign file is a mapping of keys",
+            battery_file.display()
+        )));
+    };
     obj.insert(
         "mission".into(),
-        json!(abs(&c.mission).display().to_string()),
+        json!(canonical(&c.mission).display().to_string()),
     );
     if let Some(v) = &c.vehicle {
-        obj.insert("vehicle".into(), json!(abs(v).display().to_string()));
+        obj.insert("vehicle".into(), json!(canonical(v).display().to_string()));
     }
     // Run i flies cell i mod cells: 2·pairs runs over the doubled cells give each of the
     // battery file's first `pairs` runs both entries.

@@ -352,3 +352,39 @@ pub fn without_escapes(text: &str) -> String {
     }
     out
 }
+
+/// `mission`'s text with its `vehicle:` line naming the file `vehicle` instead, so that a
+/// variant of the mission flies from a scratch folder. Panics unless the text has exactly one
+/// such line.
+pub fn with_vehicle(mission: &str, vehicle: &Path) -> String {
+    let lines: Vec<&str> = mission
+        .lines()
+        .filter(|l| l.starts_with("vehicle:"))
+        .collect();
+    assert_eq!(lines.len(), 1, "one `vehicle:` line in:\n{mission}");
+    mission.replacen(lines[0], &format!("vehicle: {}", vehicle.display()), 1)
+}
+
+/// `mission`'s text with the shipped vehicle it names (`vehicle: NAME`) given by the absolute
+/// path of `vehicles/NAME.yaml`.
+pub fn with_shipped_vehicle(mission: &str) -> String {
+    let name = mission
+        .lines()
+        .find_map(|l| l.strip_prefix("vehicle:"))
+        .map(str::trim)
+        .unwrap_or_else(|| panic!("no `vehicle:` line in:\n{mission}"));
+    let file = root().join("vehicles").join(format!("{name}.yaml"));
+    with_vehicle(mission, &file)
+}
+
+/// `seahelm run MISSION --out OUT EXTRA...`.
+pub fn run_mission(mission: &Path, out: &Path, extra: &[&str]) -> Output {
+    let mut args = vec![
+        "run",
+        mission.to_str().expect("a UTF-8 path"),
+        "--out",
+        out.to_str().expect("a UTF-8 path"),
+    ];
+    args.extend_from_slice(extra);
+    seahelm(&args)
+}
