@@ -3,7 +3,8 @@
 //! this process down. It writes one JSON object per line on stdout:
 //!
 //! - `{"type":"loaded", "api_version", "build_info", "plugins":[...]}` or
-//!   `{"type":"load_error", "abi": bool, "message"}` (with `--list`);
+//!   `{"type":"load_error", "abi": bool, "message"}` (with `--list`; the `loaded` line lists
+//!   the file's `plugins` and its `links`);
 //! - `{"type":"start","check"}` before each check, so the parent knows which check a crash
 //!   interrupted; `{"type":"result", "check", "outcome", "reason"}` after it;
 //! - `{"type":"panic","check","message"}` for each panic the plugin's export layer caught;
@@ -116,6 +117,28 @@ pub fn run(args: &ChildArgs) {
                 })
             })
             .collect();
+        let links: Vec<Value> = match module.links() {
+            Ok(l) => l
+                .iter()
+                .map(|i| {
+                    json!({
+                        "id": i.id.as_str(),
+                        "kind": "link",
+                        "role": "link",
+                        "version": i.version.as_str(),
+                        "description": i.description.as_str(),
+                        "params_schema": i.params_schema.as_str(),
+                    })
+                })
+                .collect(),
+            Err(e) => {
+                emit(
+                    json!({"type": "load_error", "abi": true, "message": format!("its link catalogue call failed: {e}")}),
+                );
+                emit(json!({"type": "done"}));
+                return;
+            }
+        };
         let installed = match installed_plugins(&file) {
             Ok(list) => json!(list
                 .iter()
@@ -128,6 +151,7 @@ pub fn run(args: &ChildArgs) {
             "api_version": format!("{a}.{b}.{c}"),
             "build_info": module.build_info(),
             "plugins": plugins,
+            "links": links,
             "installed": installed,
         }));
         emit(json!({"type": "done"}));
@@ -194,8 +218,10 @@ fn installed_plugins(under_test: &std::path::Path) -> Result<Vec<(String, PathBu
     Ok(registry
         .catalogue()
         .into_iter()
-        .filter(|d| std::fs::canonicalize(&d.file).ok() != me)
-        .map(|d| (d.id.clone(), d.file.clone()))
+        .map(|d| (&d.id, &d.file))
+        .chain(registry.links().into_iter().map(|l| (&l.id, &l.file)))
+        .filter(|(_, f)| std::fs::canonicalize(f).ok() != me)
+        .map(|(id, f)| (id.clone(), f.clone()))
         .collect())
 }
 

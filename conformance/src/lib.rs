@@ -164,6 +164,11 @@ const fn parent(name: &'static str, applies: Applies, proves: &'static str) -> C
     }
 }
 
+/// The checks a link plugin (the sixth kind) is given, besides the file's. A link's behaviour
+/// needs a vehicle at its other end, which the suite does not have: it is judged by flying a
+/// mission through the link in lockstep (docs/PLUGIN_API.md, "Links").
+pub const LINK_CHECKS: &[&str] = &["self_description"];
+
 /// Every check, in the order it runs and is reported.
 pub const CHECKS: &[CheckSpec] = &[
     parent("abi", Applies::File, "the file loads and its root module passes the ABI layout check for its API version"),

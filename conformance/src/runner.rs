@@ -279,15 +279,16 @@ pub fn run_suite(path: &Path, opts: &Options) -> Report {
         format!("loaded; built against plugin API {api}, root module layout checked against that version"),
     ));
     let plugins: Vec<Value> = first["plugins"].as_array().cloned().unwrap_or_default();
+    let links: Vec<Value> = first["links"].as_array().cloned().unwrap_or_default();
+    let every: Vec<Value> = plugins.iter().chain(&links).cloned().collect();
     report
         .file_checks
-        .push(unique_ids(&plugins, &first["installed"]));
-    let chosen: Vec<&Value> = plugins
-        .iter()
-        .filter(|p| opts.plugin.as_deref().is_none_or(|id| p["id"] == id))
-        .collect();
-    if chosen.is_empty() {
-        let ids: Vec<&str> = plugins.iter().filter_map(|p| p["id"].as_str()).collect();
+        .push(unique_ids(&every, &first["installed"]));
+    let wanted = |p: &&Value| opts.plugin.as_deref().is_none_or(|id| p["id"] == id);
+    let chosen: Vec<&Value> = plugins.iter().filter(wanted).collect();
+    let chosen_links: Vec<&Value> = links.iter().filter(wanted).collect();
+    if chosen.is_empty() && chosen_links.is_empty() {
+        let ids: Vec<&str> = every.iter().filter_map(|p| p["id"].as_str()).collect();
         report.input_error = Some(match &opts.plugin {
             Some(id) => format!(
                 "`{}` exports no plugin `{id}`; it exports: {}",
@@ -297,6 +298,9 @@ pub fn run_suite(path: &Path, opts: &Options) -> Report {
             None => format!("`{}` exports no plugins", path.display()),
         });
         return report;
+    }
+    for l in chosen_links {
+        report.plugins.push(check_link(l));
     }
     for p in chosen {
         report.plugins.push(check_plugin(
@@ -362,6 +366,34 @@ fn unique_ids(plugins: &[Value], installed: &Value) -> CheckResult {
     }
 }
 
+/// A link plugin's checks ([`crate::LINK_CHECKS`]): its self-description, as for every kind.
+fn check_link(p: &Value) -> PluginReport {
+    let text = |k: &str| p[k].as_str().unwrap_or("").to_string();
+    let mut out = PluginReport {
+        id: text("id"),
+        kind: "link".into(),
+        role: "link".into(),
+        version: text("version"),
+        checks: Vec::new(),
+    };
+    out.checks.push(self_description(
+        &out.id,
+        &out.version,
+        &text("params_schema"),
+    ));
+    out
+}
+
+/// The `self_description` check of one plugin or link.
+fn self_description(id: &str, version: &str, schema: &str) -> CheckResult {
+    let problems = self_description_problems(id, version, schema);
+    if problems.is_empty() {
+        CheckResult::pass("self_description", "id, semantic version and draft-07 parameter schema valid; the defaults satisfy the schema")
+    } else {
+        CheckResult::fail("self_description", problems.join("; "))
+    }
+}
+
 fn check_plugin(
     p: &Value,
     file: &str,
@@ -387,12 +419,8 @@ fn check_plugin(
         ));
         return out;
     };
-    let problems = self_description_problems(&id, &out.version, &text("params_schema"));
-    out.checks.push(if problems.is_empty() {
-        CheckResult::pass("self_description", "id, semantic version and draft-07 parameter schema valid; the defaults satisfy the schema")
-    } else {
-        CheckResult::fail("self_description", problems.join("; "))
-    });
+    out.checks
+        .push(self_description(&id, &out.version, &text("params_schema")));
 
     // Which child checks run, and which are skipped for strictness.
     let mut pending: Vec<&'static str> = Vec::new();

@@ -172,6 +172,24 @@ pub enum PluginLoadError {
         file: PathBuf,
         error: PluginError,
     },
+
+    /// No loaded file exports a link of this id.
+    #[error(
+        "no link plugin `{id}` on the search path{}{}",
+        nearest_text(.nearest), skipped_text(.skipped)
+    )]
+    UnknownLink {
+        id: String,
+        nearest: Vec<String>,
+        skipped: Vec<String>,
+    },
+
+    /// A third-party link the vehicle file did not agree to run in the executive's process.
+    #[error(
+        "link plugin `{id}` comes from `{}`, outside the install's own plugin folders, and a          link runs in the executive's process: write `isolation: in_process` in the vehicle          file's `link:` section to run it there",
+        .file.display()
+    )]
+    LinkNotInProcess { id: String, file: PathBuf },
 }
 
 impl PluginLoadError {
@@ -199,6 +217,8 @@ impl PluginLoadError {
             E::WrongKind { .. } => "plugin.wrong_kind",
             E::InvalidParameter { .. } => "plugin.invalid_parameter",
             E::Construction { .. } => "plugin.construction",
+            E::UnknownLink { .. } => "plugin.unknown_link",
+            E::LinkNotInProcess { .. } => "plugin.link_not_in_process",
         }
     }
 
@@ -221,8 +241,12 @@ impl PluginLoadError {
             | E::DuplicateId { second: file, .. }
             | E::WrongKind { file, .. }
             | E::InvalidParameter { file, .. }
-            | E::Construction { file, .. } => Some(file),
-            E::BadPin { .. } | E::PinNotFound { .. } | E::UnknownId { .. } => None,
+            | E::Construction { file, .. }
+            | E::LinkNotInProcess { file, .. } => Some(file),
+            E::BadPin { .. }
+            | E::PinNotFound { .. }
+            | E::UnknownId { .. }
+            | E::UnknownLink { .. } => None,
         }
     }
 

@@ -34,7 +34,7 @@ pub use fault::{
 pub use host::host_services;
 pub use library::{host_api_version, LoadedModule, PanicStrategy};
 pub use params::ParamDescription;
-pub use registry::{LoadOptions, PluginDescription, Registry};
+pub use registry::{LinkDescription, LoadOptions, PluginDescription, Registry};
 pub use seahelm_common::plugin_slot::Isolation;
 pub use seahelm_common::suggest;
 pub use search::{DirOrigin, SearchDir, SearchPath, PLUGIN_PATH_ENV};

@@ -16,7 +16,8 @@
 //!
 //! - major ≠ host major → refused, naming both versions;
 //! - 1.0 → checked against `compat::v1_0::SeahelmModule`;
-//! - 1.1 and later → checked against the current `SeahelmModule` (a newer minor only appends
+//! - 1.1 → checked against `compat::v1_1::SeahelmModule` (before the link fields of 1.2);
+//! - 1.2 and later → checked against the current `SeahelmModule` (a newer minor only appends
 //!   fields, which abi_stable accepts).
 //!
 //! Libraries are never unloaded: `lib_header_from_path` leaks them on purpose, because plugin
@@ -40,10 +41,10 @@ use abi_stable::library::{lib_header_from_path, LibHeader, LibraryError, RootMod
 use abi_stable::sabi_types::VersionNumber;
 use abi_stable::std_types::{RResult, RStr, RVec};
 pub use seahelm_common::plugin_slot::Isolation;
-use seahelm_plugin_api::compat::v1_0;
+use seahelm_plugin_api::compat::{v1_0, v1_1};
 use seahelm_plugin_api::{
-    AllocatorBox, AvoidanceBox, EffectorBox, GuidanceBox, HostServices, PluginError, PluginInfo,
-    RegulatorBox, SeahelmModuleRef, API_VERSION,
+    AllocatorBox, AvoidanceBox, EffectorBox, GuidanceBox, HostServices, LinkBox, LinkInfo,
+    LinkSetup, PluginError, PluginInfo, RegulatorBox, SeahelmModuleRef, API_VERSION,
 };
 use std::ffi::CString;
 use std::io::Write;
@@ -67,6 +68,7 @@ pub struct Code<'a> {
 #[derive(Clone, Copy)]
 enum Root {
     V1_0(v1_0::SeahelmModuleRef),
+    V1_1(v1_1::SeahelmModuleRef),
     Current(SeahelmModuleRef),
 }
 
@@ -346,6 +348,8 @@ impl LoadedModule {
         }
         let root = if found.1 == 0 && layout == Layout::ByVersion {
             init::<v1_0::SeahelmModuleRef>(header, &file, &found_text).map(Root::V1_0)?
+        } else if found.1 == 1 && layout == Layout::ByVersion {
+            init::<v1_1::SeahelmModuleRef>(header, &file, &found_text).map(Root::V1_1)?
         } else {
             init::<SeahelmModuleRef>(header, &file, &found_text).map(Root::Current)?
         };
@@ -410,15 +414,52 @@ impl LoadedModule {
     pub fn catalogue(&self) -> Result<Vec<PluginInfo>, PluginError> {
         let r: RResult<RVec<PluginInfo>, PluginError> = match self.root {
             Root::V1_0(m) => m.catalogue()(),
+            Root::V1_1(m) => m.catalogue()(),
             Root::Current(m) => m.catalogue()(),
         };
         r.into_result().map(RVec::into_vec)
+    }
+
+    /// The self-description of every link plugin in the file (none before API 1.2).
+    pub fn links(&self) -> Result<Vec<LinkInfo>, PluginError> {
+        match self.root {
+            Root::V1_0(_) | Root::V1_1(_) => Ok(Vec::new()),
+            Root::Current(m) => m.links()().into_result().map(RVec::into_vec),
+        }
+    }
+
+    /// Opens link `id` of this file. `params` is JSON text, already validated by the caller
+    /// against the link's schema; the link validates it again.
+    pub fn new_link(
+        &self,
+        id: &str,
+        params: &str,
+        setup: &LinkSetup,
+        host: HostServices,
+    ) -> Result<LinkBox, PluginError> {
+        let open = match self.root {
+            Root::Current(m) => Some(m.new_link()),
+            Root::V1_0(_) | Root::V1_1(_) => None,
+        };
+        let Some(open) = open else {
+            return Err(PluginError::new(
+                seahelm_plugin_api::ErrorKind::UnknownPlugin,
+                format!(
+                    "{} was built against plugin API {}.{}, which has no link plugins",
+                    self.path.display(),
+                    self.api_version.0,
+                    self.api_version.1
+                ),
+            ));
+        };
+        open(RStr::from_str(id), RStr::from_str(params), setup, host).into_result()
     }
 
     /// How the file was built, one line; `None` for files built against API 1.0.
     pub fn build_info(&self) -> Option<String> {
         match self.root {
             Root::V1_0(_) => None,
+            Root::V1_1(m) => Some(m.build_info()().into_string()),
             Root::Current(m) => Some(m.build_info()().into_string()),
         }
     }
@@ -438,6 +479,7 @@ macro_rules! constructor {
                 let (id, params) = (RStr::from_str(id), RStr::from_str(params));
                 match self.root {
                     Root::V1_0(m) => m.$name()(id, params, host),
+                    Root::V1_1(m) => m.$name()(id, params, host),
                     Root::Current(m) => m.$name()(id, params, host),
                 }
                 .into_result()

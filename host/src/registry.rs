@@ -25,7 +25,9 @@ use seahelm_common::suggest;
 use seahelm_plugin_api::traits::{
     AllocatorFfi_TO, AvoidanceFfi_TO, EffectorFfi_TO, GuidanceFfi_TO, RegulatorFfi_TO,
 };
-use seahelm_plugin_api::{ErrorKind, HostServices, PluginError, PluginKind, PluginRole};
+use seahelm_plugin_api::{
+    ErrorKind, HostServices, LinkBox, LinkSetup, PluginError, PluginKind, PluginRole,
+};
 use serde_json::Value;
 use std::collections::{BTreeMap, BTreeSet};
 use std::path::{Path, PathBuf};
@@ -50,12 +52,47 @@ pub struct PluginDescription {
     pub schema: Value,
 }
 
+/// One link plugin (the sixth kind, API 1.2), as it describes itself, plus where it came
+/// from.
+#[derive(Debug, Clone, PartialEq)]
+pub struct LinkDescription {
+    pub id: String,
+    /// The plugin's own version.
+    pub version: String,
+    pub description: String,
+    /// The `.so` file that exports it.
+    pub file: PathBuf,
+    /// The plugin API version that file was built against.
+    pub api_version: (u32, u32, u32),
+    /// Parameters, from its JSON Schema.
+    pub params: Vec<ParamDescription>,
+    /// The JSON Schema (draft-07) of its parameter object.
+    pub schema: Value,
+}
+
+#[derive(Debug)]
+struct LinkEntry {
+    source: Source,
+    /// Part of the standard catalogue (see [`Entry::standard`]).
+    standard: bool,
+    description: LinkDescription,
+    validator: ParamValidator,
+}
+
 /// One plugin's self-description, as a file's catalogue gives it.
 struct Described<'a> {
     id: String,
     role: PluginRole,
     version: String,
     description: String,
+    params_schema: &'a str,
+}
+
+/// One link's self-description, as a file's link catalogue gives it.
+struct LinkInfoText<'a> {
+    id: &'a str,
+    version: &'a str,
+    description: &'a str,
     params_schema: &'a str,
 }
 
@@ -93,6 +130,7 @@ pub struct Registry {
     modules: Vec<LoadedModule>,
     sealed: Vec<SealedFile>,
     entries: BTreeMap<String, Entry>,
+    links: BTreeMap<String, LinkEntry>,
     host: HostServices,
     /// Where every plugin runs unless its slot says otherwise, overriding the catalogue's
     /// rule ([`Registry::place_every_plugin`]).
@@ -150,6 +188,7 @@ impl Registry {
             modules: Vec::new(),
             sealed: Vec::new(),
             entries: BTreeMap::new(),
+            links: BTreeMap::new(),
             host: host_services(),
             placement: None,
             skipped: Vec::new(),
@@ -259,6 +298,24 @@ impl Registry {
             )?;
             fresh.push(entry);
         }
+        let mut fresh_links: Vec<LinkEntry> = Vec::with_capacity(d.links.len());
+        for l in &d.links {
+            let link = self.link_entry_for(
+                path,
+                LinkInfoText {
+                    id: &l.id,
+                    version: &l.version,
+                    description: &l.description,
+                    params_schema: &l.params_schema,
+                },
+                d.api_version,
+                Source::Sealed(self.sealed.len()),
+                false,
+                &fresh,
+                &fresh_links,
+            )?;
+            fresh_links.push(link);
+        }
         tracing::debug!(
             file = %path.display(),
             api = ?d.api_version,
@@ -274,6 +331,9 @@ impl Registry {
         });
         for e in fresh {
             self.entries.insert(e.description.id.clone(), e);
+        }
+        for l in fresh_links {
+            self.links.insert(l.description.id.clone(), l);
         }
         Ok(())
     }
@@ -348,6 +408,28 @@ impl Registry {
             )?;
             fresh.push(entry);
         }
+        let links = module.links().map_err(|e| PluginLoadError::BadCatalogue {
+            file: path.to_path_buf(),
+            reason: format!("its link catalogue call failed: {e}"),
+        })?;
+        let mut fresh_links: Vec<LinkEntry> = Vec::with_capacity(links.len());
+        for info in links {
+            let link = self.link_entry_for(
+                path,
+                LinkInfoText {
+                    id: info.id.as_str(),
+                    version: info.version.as_str(),
+                    description: info.description.as_str(),
+                    params_schema: info.params_schema.as_str(),
+                },
+                module.api_version(),
+                Source::Loaded(self.modules.len()),
+                standard,
+                &fresh,
+                &fresh_links,
+            )?;
+            fresh_links.push(link);
+        }
         tracing::debug!(
             file = %path.display(),
             api = ?module.api_version(),
@@ -360,7 +442,89 @@ impl Registry {
         for e in fresh {
             self.entries.insert(e.description.id.clone(), e);
         }
+        for l in fresh_links {
+            self.links.insert(l.description.id.clone(), l);
+        }
         Ok(())
+    }
+
+    /// The entry of one link of the file at `path`: the checks of
+    /// [`Registry::entry_for`], the id unique across plugins and links alike.
+    #[allow(clippy::too_many_arguments)]
+    fn link_entry_for(
+        &self,
+        path: &Path,
+        d: LinkInfoText<'_>,
+        api_version: (u32, u32, u32),
+        source: Source,
+        standard: bool,
+        fresh: &[Entry],
+        fresh_links: &[LinkEntry],
+    ) -> Result<LinkEntry, PluginLoadError> {
+        let (id, schema, validator) =
+            self.checked_description(path, d.id, d.params_schema, fresh)?;
+        if let Some(first) = fresh_links.iter().find(|l| l.description.id == id) {
+            return Err(PluginLoadError::DuplicateId {
+                id,
+                first: first.description.file.clone(),
+                second: path.to_path_buf(),
+            });
+        }
+        Ok(LinkEntry {
+            source,
+            standard,
+            description: LinkDescription {
+                id,
+                version: d.version.to_string(),
+                description: d.description.to_string(),
+                file: path.to_path_buf(),
+                api_version,
+                params: validator.params().to_vec(),
+                schema,
+            },
+            validator,
+        })
+    }
+
+    /// A plugin's id and parameter schema checked: the id not empty and not registered yet
+    /// (nor among `fresh`, the file's entries so far), the schema a valid JSON Schema.
+    fn checked_description(
+        &self,
+        path: &Path,
+        id: &str,
+        params_schema: &str,
+        fresh: &[Entry],
+    ) -> Result<(String, Value, ParamValidator), PluginLoadError> {
+        let bad = |reason: String| PluginLoadError::BadCatalogue {
+            file: path.to_path_buf(),
+            reason,
+        };
+        if id.is_empty() {
+            return Err(bad("a plugin has an empty id".to_string()));
+        }
+        let schema: Value = serde_json::from_str(params_schema)
+            .map_err(|e| bad(format!("`{id}`: parameter schema is not JSON: {e}")))?;
+        let validator = ParamValidator::new(&schema)
+            .map_err(|e| bad(format!("`{id}`: parameter schema is invalid: {e}")))?;
+        if let Some(first) = self
+            .entries
+            .get(id)
+            .map(|e| e.description.file.clone())
+            .or_else(|| self.links.get(id).map(|l| l.description.file.clone()))
+            .or_else(|| {
+                fresh
+                    .iter()
+                    .find(|e| e.description.id == id)
+                    .map(|e| e.description.file.clone())
+            })
+        {
+            return Err(PluginLoadError::DuplicateId {
+                id: id.to_string(),
+                first,
+                second: path.to_path_buf(),
+            });
+        }
+        Ok((id.to_string(), schema, validator))
     }
 
     /// The entry of one plugin of the file at `path`, refusing an empty id, a parameter
@@ -375,35 +539,8 @@ impl Registry {
         standard: bool,
         fresh: &[Entry],
     ) -> Result<Entry, PluginLoadError> {
-        let bad = |reason: String| PluginLoadError::BadCatalogue {
-            file: path.to_path_buf(),
-            reason,
-        };
-        let id = d.id;
-        if id.is_empty() {
-            return Err(bad("a plugin has an empty id".to_string()));
-        }
-        let schema: Value = serde_json::from_str(d.params_schema)
-            .map_err(|e| bad(format!("`{id}`: parameter schema is not JSON: {e}")))?;
-        let validator = ParamValidator::new(&schema)
-            .map_err(|e| bad(format!("`{id}`: parameter schema is invalid: {e}")))?;
-        if let Some(first) = self
-            .entries
-            .get(&id)
-            .map(|e| e.description.file.clone())
-            .or_else(|| {
-                fresh
-                    .iter()
-                    .find(|e| e.description.id == id)
-                    .map(|e| e.description.file.clone())
-            })
-        {
-            return Err(PluginLoadError::DuplicateId {
-                id,
-                first,
-                second: path.to_path_buf(),
-            });
-        }
+        let (id, schema, validator) =
+            self.checked_description(path, &d.id, d.params_schema, fresh)?;
         Ok(Entry {
             source,
             standard,
@@ -521,7 +658,11 @@ impl Registry {
     /// first code to run here). A `panic = "abort"` build is refused: a panic would end the
     /// executive.
     fn in_process(&self, entry: &Entry) -> Result<&LoadedModule, PluginLoadError> {
-        let module = match entry.source {
+        self.in_process_source(entry.source)
+    }
+
+    fn in_process_source(&self, source: Source) -> Result<&LoadedModule, PluginLoadError> {
+        let module = match source {
             Source::Loaded(i) => &self.modules[i],
             Source::Sealed(i) => {
                 let f = &self.sealed[i];
@@ -599,29 +740,84 @@ impl Registry {
             params.to_string()
         };
         let file = entry.description.file.clone();
-        make(entry, &text, self.host)?.map_err(|error| {
-            if error.kind == ErrorKind::InvalidParameter {
-                // The export layer prefixes "<id>: "; the variant names the id already.
-                let m = error.message.as_str();
-                let message = m
-                    .strip_prefix(id)
-                    .and_then(|r| r.strip_prefix(": "))
-                    .unwrap_or(m)
-                    .to_string();
-                PluginLoadError::InvalidParameter {
-                    id: id.to_string(),
-                    file,
-                    message,
-                    parameter: None,
-                }
-            } else {
-                PluginLoadError::Construction {
-                    id: id.to_string(),
-                    file,
-                    error,
-                }
-            }
-        })
+        make(entry, &text, self.host)?.map_err(|error| refusal(id, &file, error))
+    }
+
+    /// Every link plugin, sorted by id.
+    pub fn links(&self) -> Vec<&LinkDescription> {
+        self.links.values().map(|l| &l.description).collect()
+    }
+
+    /// One link plugin's description.
+    pub fn link(&self, id: &str) -> Option<&LinkDescription> {
+        self.links.get(id).map(|l| &l.description)
+    }
+
+    fn link_entry(&self, id: &str) -> Result<&LinkEntry, PluginLoadError> {
+        self.links
+            .get(id)
+            .ok_or_else(|| PluginLoadError::UnknownLink {
+                id: id.to_string(),
+                nearest: suggest::nearest(id, self.links.keys().map(String::as_str), 3),
+                skipped: self.skipped.clone(),
+            })
+    }
+
+    /// Validates `params` for link `id` against its schema; the error names the parameter.
+    pub fn validate_link_params(&self, id: &str, params: &Value) -> Result<(), PluginLoadError> {
+        let entry = self.link_entry(id)?;
+        entry
+            .validator
+            .check(params)
+            .map_err(|r| PluginLoadError::InvalidParameter {
+                id: id.to_string(),
+                file: entry.description.file.clone(),
+                message: r.message,
+                parameter: r.parameter,
+            })
+    }
+
+    /// Whether link `id` may run in this process as the vehicle file places it: a standard
+    /// link always; a third-party one only where `isolation` is `in_process`, the operator's
+    /// explicit consent (a link owns the vehicle's I/O, so it runs nowhere else).
+    pub fn check_link_placement(
+        &self,
+        id: &str,
+        isolation: Option<Isolation>,
+    ) -> Result<(), PluginLoadError> {
+        let entry = self.link_entry(id)?;
+        if entry.standard || isolation == Some(Isolation::InProcess) {
+            Ok(())
+        } else {
+            Err(PluginLoadError::LinkNotInProcess {
+                id: id.to_string(),
+                file: entry.description.file.clone(),
+            })
+        }
+    }
+
+    /// Opens link `id` with `params` (a JSON object; `null` for defaults) and `setup`, in this
+    /// process: the checks of [`Registry::check_link_placement`] and of the link's schema
+    /// first, then the link's own `open`, which reaches the vehicle.
+    pub fn new_link(
+        &self,
+        id: &str,
+        params: &Value,
+        setup: &LinkSetup,
+        isolation: Option<Isolation>,
+    ) -> Result<LinkBox, PluginLoadError> {
+        self.check_link_placement(id, isolation)?;
+        self.validate_link_params(id, params)?;
+        let entry = self.link_entry(id)?;
+        let text = if params.is_null() {
+            "{}".to_string()
+        } else {
+            params.to_string()
+        };
+        let module = self.in_process_source(entry.source)?;
+        module
+            .new_link(id, &text, setup, self.host)
+            .map_err(|error| refusal(id, &entry.description.file, error))
     }
 
     /// Constructs guidance mode `id` with `params` (a JSON object; `null` for defaults).
@@ -682,6 +878,31 @@ impl Registry {
             Ok(self.in_process(e)?.new_effector(id, p, h))
         })
         .map(|b| CheckedEffector::new(id, b))
+    }
+}
+
+/// A plugin's refusal at construction, told as an invalid parameter or a construction error.
+fn refusal(id: &str, file: &Path, error: PluginError) -> PluginLoadError {
+    if error.kind == ErrorKind::InvalidParameter {
+        // The export layer prefixes "<id>: "; the variant names the id already.
+        let m = error.message.as_str();
+        let message = m
+            .strip_prefix(id)
+            .and_then(|r| r.strip_prefix(": "))
+            .unwrap_or(m)
+            .to_string();
+        PluginLoadError::InvalidParameter {
+            id: id.to_string(),
+            file: file.to_path_buf(),
+            message,
+            parameter: None,
+        }
+    } else {
+        PluginLoadError::Construction {
+            id: id.to_string(),
+            file: file.to_path_buf(),
+            error,
+        }
     }
 }
 

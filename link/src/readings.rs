@@ -17,10 +17,10 @@ use crate::msg::{
     NavSatFix, NavSatStatus, Odometry, PointStamped, Range, Time, TwistWithCovariance,
     TwistWithCovarianceStamped, MAX_STATUSES, MAX_TEXT,
 };
-use seahelm_common::events::{EventRecord, Severity};
 use seahelm_common::readings::{
     ActuatorHealth, AhrsReading, DepthReading, DvlReading, InsReading, PositionFix, SensorReadings,
 };
+use seahelm_plugin_api::link::{LinkEvent, LinkSeverity};
 use std::borrow::Cow;
 
 /// Most effectors a vehicle has (the readings' and the commands' array length).
@@ -488,8 +488,8 @@ pub fn helm_state_message(
 /// Events as `‹p›/helm/events`: one status per event, named `seahelm/events/KIND`, its
 /// level from the event's severity (info OK, warning WARN, error ERROR), its message the
 /// event's detail and the value `mission_time_s`; stamped at the last event's time.
-pub fn events_message(events: &[EventRecord], epoch: &Epoch) -> Result<DiagnosticArray, Invalid> {
-    let t_s = events.last().map_or(0.0, |e| e.t);
+pub fn events_message(events: &[LinkEvent], epoch: &Epoch) -> Result<DiagnosticArray, Invalid> {
+    let t_s = events.last().map_or(0.0, |e| e.t_s);
     Ok(DiagnosticArray {
         header: epoch.header(t_s, BODY_FRAME)?,
         status: events
@@ -497,16 +497,16 @@ pub fn events_message(events: &[EventRecord], epoch: &Epoch) -> Result<Diagnosti
             .take(MAX_STATUSES)
             .map(|e| DiagnosticStatus {
                 level: match e.severity {
-                    Severity::Info => DiagnosticStatus::OK,
-                    Severity::Warning => DiagnosticStatus::WARN,
-                    Severity::Error => DiagnosticStatus::ERROR,
+                    LinkSeverity::Info => DiagnosticStatus::OK,
+                    LinkSeverity::Warning => DiagnosticStatus::WARN,
+                    LinkSeverity::Error => DiagnosticStatus::ERROR,
                 },
                 name: format!("seahelm/events/{}", e.kind),
                 message: clipped(&e.detail),
                 hardware_id: String::new(),
                 values: vec![KeyValue {
                     key: "mission_time_s".into(),
-                    value: format!("{:.1}", e.t),
+                    value: format!("{:.1}", e.t_s),
                 }],
             })
             .collect(),

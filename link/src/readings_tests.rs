@@ -342,16 +342,21 @@ fn the_helm_state_and_events_are_diagnostic_arrays_on_worked_values() {
         (DiagnosticStatus::ERROR, "idle")
     );
 
-    let record = |t: f64, kind: &'static str, severity, detail: &str| EventRecord {
-        t,
-        kind,
+    let record = |t_s: f64, kind: &str, severity, detail: &str| LinkEvent {
+        t_s,
+        kind: kind.into(),
         severity,
         detail: detail.into(),
     };
     let events = [
-        record(40.0, "behaviour_started", Severity::Info, "tree/a"),
-        record(40.1, "health_tripped", Severity::Warning, "depth: tripped"),
-        record(40.1, "emergency", Severity::Error, ""),
+        record(40.0, "behaviour_started", LinkSeverity::Info, "tree/a"),
+        record(
+            40.1,
+            "health_tripped",
+            LinkSeverity::Warning,
+            "depth: tripped",
+        ),
+        record(40.1, "emergency", LinkSeverity::Error, ""),
     ];
     let m = wire(&events_message(&events, &EPOCH).unwrap());
     assert_eq!(m.header.stamp, EPOCH.stamp(40.1).unwrap());
@@ -377,7 +382,7 @@ fn the_helm_state_and_events_are_diagnostic_arrays_on_worked_values() {
     );
     // A detail longer than a receiver accepts is cut at a character boundary.
     let long = "é".repeat(MAX_TEXT);
-    let m = wire(&events_message(&[record(1.0, "x", Severity::Info, &long)], &EPOCH).unwrap());
+    let m = wire(&events_message(&[record(1.0, "x", LinkSeverity::Info, &long)], &EPOCH).unwrap());
     assert!(m.status[0].message.len() <= MAX_TEXT);
     assert!(long.starts_with(&m.status[0].message));
 }

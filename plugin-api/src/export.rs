@@ -3,6 +3,7 @@
 
 use crate::describe::{ErrorKind, PluginError, PluginInfo, PluginKind};
 use crate::host::{Context, HostServices, Logger};
+use crate::link::{not_a_link, open_guarded, Link, LinkBox, LinkInfo, LinkSetup};
 use crate::params::{schema_json, Params};
 use crate::traits::*;
 use abi_stable::{
@@ -13,9 +14,15 @@ use std::marker::PhantomData;
 
 /// One exported plugin, type-erased inside its own file. Not part of the ABI.
 pub trait Factory: Sync {
-    fn info(&self) -> PluginInfo;
+    /// The catalogue entry of a tick-chain plugin; `None` for a link.
+    fn info(&self) -> Option<PluginInfo>;
+    /// The description of a link; `None` for the other kinds.
+    fn link_info(&self) -> Option<LinkInfo> {
+        None
+    }
     fn id(&self) -> &'static str;
-    fn kind(&self) -> PluginKind;
+    /// The tick-chain kind; `None` for a link.
+    fn kind(&self) -> Option<PluginKind>;
     fn new_guidance(&self, _: &Params, _: &Context) -> Result<GuidanceBox, PluginError> {
         Err(wrong_kind(self, PluginKind::Guidance))
     }
@@ -31,6 +38,9 @@ pub trait Factory: Sync {
     fn new_effector(&self, _: &Params, _: &Context) -> Result<EffectorBox, PluginError> {
         Err(wrong_kind(self, PluginKind::Effector))
     }
+    fn new_link(&self, _: &Params, _: &LinkSetup, _: &Context) -> Result<LinkBox, PluginError> {
+        Err(not_a_link(self.id()))
+    }
     fn params(&self) -> &'static [crate::ParamSpec];
 }
 
@@ -38,7 +48,22 @@ pub trait Factory: Sync {
 /// role is of the kind asked for, the file's `export_plugins!` lists it under the wrong kind:
 /// the message names both, so the author sees the cause.
 fn wrong_kind<F: Factory + ?Sized>(f: &F, asked: PluginKind) -> PluginError {
-    let role = f.info().role;
+    let (Some(info), Some(kind)) = (f.info(), f.kind()) else {
+        let an = if asked.as_str().starts_with(['a', 'e']) {
+            "an"
+        } else {
+            "a"
+        };
+        return PluginError::new(
+            ErrorKind::UnknownPlugin,
+            format!(
+                "`{}` is a link plugin, not {an} {} plugin",
+                f.id(),
+                asked.as_str()
+            ),
+        );
+    };
+    let role = info.role;
     let a = |k: PluginKind| {
         let w = k.as_str();
         let an = if w.starts_with(['a', 'e']) { "an" } else { "a" };
@@ -51,15 +76,15 @@ fn wrong_kind<F: Factory + ?Sized>(f: &F, asked: PluginKind) -> PluginError {
             f.id(),
             role.as_str(),
             a(asked),
-            a(f.kind()),
-            f.kind().as_str(),
+            a(kind),
+            kind.as_str(),
             asked.as_str()
         )
     } else {
         format!(
             "`{}` is {} plugin (role `{}`), not {} plugin",
             f.id(),
-            a(f.kind()),
+            a(kind),
             role.as_str(),
             a(asked)
         )
@@ -88,14 +113,14 @@ macro_rules! kind_factory {
         }
 
         impl<T: $bound> Factory for $name<T> {
-            fn info(&self) -> PluginInfo {
-                info_of::<T>()
+            fn info(&self) -> Option<PluginInfo> {
+                Some(info_of::<T>())
             }
             fn id(&self) -> &'static str {
                 T::ID
             }
-            fn kind(&self) -> PluginKind {
-                $kind
+            fn kind(&self) -> Option<PluginKind> {
+                Some($kind)
             }
             fn params(&self) -> &'static [crate::ParamSpec] {
                 T::PARAMS
@@ -160,10 +185,57 @@ kind_factory!(
     EffectorFfi_TO
 );
 
-/// The catalogue of a file.
+/// The factory of a link plugin.
+#[allow(non_camel_case_types)]
+#[doc(hidden)]
+pub struct link<T>(PhantomData<fn() -> T>);
+
+impl<T> link<T> {
+    pub const NEW: Self = link(PhantomData);
+}
+
+impl<T: Link> Factory for link<T> {
+    fn info(&self) -> Option<PluginInfo> {
+        None
+    }
+    fn link_info(&self) -> Option<LinkInfo> {
+        Some(LinkInfo {
+            id: T::ID.into(),
+            version: T::VERSION.into(),
+            description: T::DESCRIPTION.into(),
+            params_schema: schema_json(T::PARAMS).into(),
+        })
+    }
+    fn id(&self) -> &'static str {
+        T::ID
+    }
+    fn kind(&self) -> Option<PluginKind> {
+        None
+    }
+    fn params(&self) -> &'static [crate::ParamSpec] {
+        T::PARAMS
+    }
+    fn new_link(
+        &self,
+        params: &Params,
+        setup: &LinkSetup,
+        ctx: &Context,
+    ) -> Result<LinkBox, PluginError> {
+        open_guarded::<T>(params, setup, ctx)
+    }
+}
+
+/// The catalogue of a file: its tick-chain plugins.
 pub fn catalogue(factories: &[&dyn Factory]) -> RResult<RVec<PluginInfo>, PluginError> {
     guard("catalogue", || {
-        Ok(factories.iter().map(|f| f.info()).collect())
+        Ok(factories.iter().filter_map(|f| f.info()).collect())
+    })
+}
+
+/// The link plugins of a file.
+pub fn links(factories: &[&dyn Factory]) -> RResult<RVec<LinkInfo>, PluginError> {
+    guard("catalogue", || {
+        Ok(factories.iter().filter_map(|f| f.link_info()).collect())
     })
 }
 
@@ -207,7 +279,7 @@ pub fn build_info() -> RString {
 }
 
 /// One line describing how this file was built: API version, profile and panic strategy,
-/// e.g. `seahelm-plugin-api 1.1.0, release build, panic=unwind`. `panic_abort` is
+/// e.g. `seahelm-plugin-api 1.2.0, release build, panic=unwind`. `panic_abort` is
 /// `cfg!(panic = "abort")` evaluated in the plugin's crate. The host reads the
 /// [`PANIC_ABORT`] / [`PANIC_UNWIND`] word: a `panic = "abort"` build cannot be contained
 /// inside the executive and is refused there.
@@ -239,7 +311,8 @@ pub fn build_info_of(panic_abort: bool) -> RString {
 /// }
 /// ```
 ///
-/// Each type implements [`Plugin`](crate::Plugin) and the trait of its kind. Every call into
+/// Each type implements [`Plugin`](crate::Plugin) and the trait of its kind, or
+/// [`Link`](crate::Link) for `link: Type`. Every call into
 /// the plugins — catalogue, construction, tick — runs under `catch_unwind` inside this file.
 #[macro_export]
 macro_rules! export_plugins {
@@ -276,6 +349,17 @@ macro_rules! export_plugins {
                 -> RResult<$crate::EffectorBox, $crate::PluginError> {
                 $crate::export::construct(FACTORIES, id, p, h, |f, p, c| f.new_effector(p, c))
             }
+            extern "C" fn links() -> RResult<RVec<$crate::LinkInfo>, $crate::PluginError> {
+                $crate::export::links(FACTORIES)
+            }
+            extern "C" fn new_link(
+                id: RStr<'_>,
+                p: RStr<'_>,
+                setup: &$crate::LinkSetup,
+                h: $crate::HostServices,
+            ) -> RResult<$crate::LinkBox, $crate::PluginError> {
+                $crate::export::construct(FACTORIES, id, p, h, |f, p, c| f.new_link(p, setup, c))
+            }
             extern "C" fn build_info() -> RString {
                 // Evaluated here, in the plugin's own crate, with its own profile.
                 $crate::export::build_info_of(cfg!(panic = "abort"))
@@ -292,6 +376,8 @@ macro_rules! export_plugins {
                     new_allocator,
                     new_effector,
                     build_info,
+                    links,
+                    new_link,
                 }
                 .leak_into_prefix()
             }

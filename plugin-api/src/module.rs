@@ -14,10 +14,12 @@
 //!   ([`crate::compat`]), reads the version a library was built against from its header,
 //!   and checks the library against the root-module layout *of that version*.
 //!
-//! Version 1.1 added [`SeahelmModule::build_info`].
+//! Version 1.1 added [`SeahelmModule::build_info`]; 1.2 added the sixth kind, vehicle links
+//! ([`SeahelmModule::links`], [`SeahelmModule::new_link`]).
 
 use crate::describe::{PluginError, PluginInfo};
 use crate::host::HostServices;
+use crate::link::{LinkBox, LinkInfo, LinkSetup};
 use crate::traits::*;
 use abi_stable::{
     declare_root_module_statics,
@@ -49,6 +51,17 @@ pub struct SeahelmModule {
     /// Since 1.1: how the file was built (API version, rustc, profile), one line.
     #[sabi(last_prefix_field)]
     pub build_info: extern "C" fn() -> RString,
+    /// Since 1.2: self-description of every link plugin in this file (not in `catalogue`,
+    /// whose roles are the five tick-chain kinds').
+    pub links: extern "C" fn() -> RResult<RVec<LinkInfo>, PluginError>,
+    /// Since 1.2: opens a link: its id, its parameters as JSON text, what the flight needs of
+    /// it, and the host services.
+    pub new_link: extern "C" fn(
+        RStr<'_>,
+        RStr<'_>,
+        &LinkSetup,
+        HostServices,
+    ) -> RResult<LinkBox, PluginError>,
 }
 
 impl RootModule for SeahelmModuleRef {

@@ -11,12 +11,14 @@
 use crate::run::{Flight, FlightLimits, RunError, CONTROL_PERIOD_S, PHYSICS_STEPS};
 use seahelm_host::Registry;
 use seahelm_link::readings::{Actuation, Effector, Epoch};
-use seahelm_link::topics::Topic;
 use seahelm_mission::Mission;
+use seahelm_plugin_api::link::{LinkActuation, LinkEffector, LinkSensors, LinkSetup};
 use seahelm_sim::scenario::{self, SimulatedVehicle, LOCKSTEP_EPOCH};
+use seahelm_vehicle::STANDARD_LINK;
 use seahelm_vehicle::{EffectorPhysics, Vehicle};
+use seahelm_vehicle_io::plugin::PluginVehicle;
 use seahelm_vehicle_io::VehicleIo;
-use seahelm_zenoh_link::{Clocking, Endpoint, LinkOptions, LinkedVehicle, Role, VehicleEndpoint};
+use seahelm_zenoh_link::{Clocking, Endpoint, LinkOptions, Role, VehicleEndpoint};
 use std::time::{Duration, Instant, SystemTime, UNIX_EPOCH};
 
 /// The vehicle's effectors as the link names them: propellers by shaft speed, control
@@ -35,19 +37,33 @@ pub fn effectors(vehicle: &Vehicle) -> Vec<Effector> {
         .collect()
 }
 
-/// The topics a real-time flight needs a fresh reading on before it starts: the depth sensor,
-/// the AHRS, the actuator feedback, and the DVL and INS where the vehicle file has them. (A GPS
-/// or USBL fix comes only when it can; a lockstep simulator's sensors are the mission's own.)
-pub fn required_topics(vehicle: &Vehicle) -> Vec<Topic> {
+/// The sensors a real-time flight needs a fresh reading from before it starts: the depth
+/// sensor, the AHRS, the actuator feedback, and the DVL and INS where the vehicle file has
+/// them. (A GPS or USBL fix comes only when it can; a lockstep simulator's sensors are the
+/// mission's own.)
+pub fn required_sensors(vehicle: &Vehicle) -> LinkSensors {
     let s = &vehicle.spec.sensors;
-    let mut t = vec![Topic::Depth, Topic::Imu, Topic::EffectorState];
-    if s.dvl.is_some() {
-        t.push(Topic::DvlAltitude);
+    LinkSensors {
+        depth: true,
+        ahrs: true,
+        actuator_feedback: true,
+        dvl: s.dvl.is_some(),
+        ins: s.ins.is_some(),
     }
-    if s.ins.is_some() {
-        t.push(Topic::InsFix);
-    }
-    t
+}
+
+/// The vehicle's effectors as a link plugin is told them.
+fn link_effectors(vehicle: &Vehicle) -> Vec<LinkEffector> {
+    effectors(vehicle)
+        .into_iter()
+        .map(|e| LinkEffector {
+            name: e.name.into(),
+            actuation: match e.actuation {
+                Actuation::Velocity => LinkActuation::Velocity,
+                Actuation::Position => LinkActuation::Position,
+            },
+        })
+        .collect()
 }
 
 /// How `seahelm run` reaches a vehicle on the link.
@@ -62,28 +78,35 @@ pub struct Connect {
     pub link_timeout_s: f64,
 }
 
-/// The vehicle file's `link:` section as the link's options, `endpoint` (from the command
-/// line) in place of the file's when given.
-fn options(vehicle: &Vehicle, endpoint: Option<&str>, role: Role) -> Result<LinkOptions, String> {
+/// The vehicle file's `link:` section as the standard link's options, for the simulator's
+/// side (`seahelm sim --listen`), `endpoint` (from the command line) in place of the file's
+/// when given.
+fn options(vehicle: &Vehicle, endpoint: Option<&str>) -> Result<LinkOptions, String> {
     let link = &vehicle.spec.link;
-    let flag = match role {
-        Role::Connect => "--connect",
-        Role::Listen => "--listen",
+    let file = || {
+        vehicle
+            .path
+            .as_deref()
+            .map_or_else(|| vehicle.spec.name.clone(), |p| p.display().to_string())
     };
+    if link.plugin != STANDARD_LINK {
+        return Err(format!(
+            "seahelm sim serves the standard link, `{STANDARD_LINK}`; the vehicle file `{}` names the link plugin `{}`",
+            file(),
+            link.plugin
+        ));
+    }
     let text = endpoint.or(link.endpoint.as_deref()).ok_or_else(|| {
         format!(
-            "no endpoint for the link: the vehicle file `{}` has no link.endpoint; name one with {flag} tcp/HOST:PORT",
-            vehicle
-                .path
-                .as_deref()
-                .map_or_else(|| vehicle.spec.name.clone(), |p| p.display().to_string())
+            "no endpoint for the link: the vehicle file `{}` has no link.endpoint; name one with --listen tcp/HOST:PORT",
+            file()
         )
     })?;
     let endpoint = Endpoint::parse(text).map_err(|e| e.to_string())?;
     Ok(LinkOptions {
-        domain: link.domain,
-        prefix: link.prefix.clone(),
-        ..LinkOptions::new(endpoint, role)
+        domain: link.domain(),
+        prefix: link.prefix().to_string(),
+        ..LinkOptions::new(endpoint, Role::Listen)
     })
 }
 
@@ -101,8 +124,24 @@ pub fn linked(
     registry: &Registry,
     connect: &Connect,
 ) -> Result<Flight, RunError> {
-    let options =
-        options(vehicle, connect.endpoint.as_deref(), Role::Connect).map_err(RunError::Config)?;
+    let link = &vehicle.spec.link;
+    let params = link.plugin_params(connect.endpoint.as_deref());
+    if params.get("endpoint").is_none()
+        && registry
+            .link(&link.plugin)
+            .is_some_and(|l| l.params.iter().any(|p| p.name == "endpoint"))
+    {
+        return Err(RunError::Config(format!(
+            "no endpoint for the link: the vehicle file `{}` has no link.endpoint; name one with --connect tcp/HOST:PORT",
+            vehicle
+                .path
+                .as_deref()
+                .map_or_else(|| vehicle.spec.name.clone(), |p| p.display().to_string())
+        )));
+    }
+    // The link's id, placement and parameters are checked before any plugin is built.
+    registry.check_link_placement(&link.plugin, link.isolation)?;
+    registry.validate_link_params(&link.plugin, &params)?;
     if !connect.lockstep {
         // In real time the mission's `link` check is what acts on a silent vehicle; the
         // link timeout then ends the flight. A check that cannot trip first protects nothing.
@@ -130,15 +169,24 @@ pub fn linked(
         chain.watch_time(seahelm_host::isolate::TimeWatch::Enforce);
         Clocking::RealTime
     };
-    let io = LinkedVehicle::connect(
-        &options,
-        clocking,
-        effectors(vehicle),
-        &required_topics(vehicle),
-        duration(connect.startup_timeout_s),
-        duration(connect.link_timeout_s),
-    )
-    .map_err(|e| RunError::VehicleSetup(e.to_string()))?;
+    let setup = LinkSetup {
+        control_period_s: CONTROL_PERIOD_S,
+        lockstep: clocking == Clocking::Lockstep,
+        startup_timeout_s: connect.startup_timeout_s,
+        link_timeout_s: connect.link_timeout_s,
+        effectors: link_effectors(vehicle).into(),
+        required: required_sensors(vehicle),
+    };
+    let io = match registry.new_link(&link.plugin, &params, &setup, link.isolation) {
+        Ok(l) => PluginVehicle::new(l),
+        // The link could not reach the vehicle: its own words, as a set-up failure.
+        Err(seahelm_host::PluginLoadError::Construction { error, .. })
+            if error.kind != seahelm_plugin_api::ErrorKind::Panic =>
+        {
+            return Err(RunError::VehicleSetup(error.message.into_string()))
+        }
+        Err(e) => return Err(e.into()),
+    };
     let limits = FlightLimits {
         max_time_s: if connect.lockstep {
             world.injections.max_time_s
@@ -201,8 +249,7 @@ pub fn serve(
     opts: &Serve,
     say: &mut dyn FnMut(String),
 ) -> Result<Served, ServeError> {
-    let options =
-        options(vehicle, opts.endpoint.as_deref(), Role::Listen).map_err(ServeError::Config)?;
+    let options = options(vehicle, opts.endpoint.as_deref()).map_err(ServeError::Config)?;
     let endpoint = options.endpoint.clone();
     let (sim, injections) = scenario::simulator(mission, vehicle, opts.seed)?;
     let max_time_s = injections

@@ -367,7 +367,7 @@ fn a_wrong_abi_major_fails_the_abi_check_naming_both_versions() {
         .expect("abi reported");
     assert!(abi.failed());
     assert!(
-        abi.reason.contains("2.0.0") && abi.reason.contains("1.1.0"),
+        abi.reason.contains("2.0.0") && abi.reason.contains(&seahelm::host::host_api_version()),
         "{}",
         abi.reason
     );

@@ -10,7 +10,7 @@ mod common;
 mod conformance_support;
 
 use conformance_support as support;
-use seahelm::conformance::CHECKS;
+use seahelm::conformance::{CHECKS, LINK_CHECKS};
 use seahelm_plugin_api::PluginRole;
 use serde_json::Value;
 use std::collections::BTreeSet;
@@ -92,15 +92,19 @@ fn every_standard_plugin_file_passes_every_conformance_check() {
         // can go missing and so pass unseen.
         for p in report["plugins"].as_array().into_iter().flatten() {
             plugins += 1;
-            let role = role_of(
-                p["kind"].as_str().unwrap_or(""),
-                p["role"].as_str().unwrap_or(""),
-            );
-            let want: Vec<&str> = CHECKS
-                .iter()
-                .filter(|c| c.applies_to(role))
-                .map(|c| c.name)
-                .collect();
+            let want: Vec<&str> = if p["kind"] == "link" {
+                LINK_CHECKS.to_vec()
+            } else {
+                let role = role_of(
+                    p["kind"].as_str().unwrap_or(""),
+                    p["role"].as_str().unwrap_or(""),
+                );
+                CHECKS
+                    .iter()
+                    .filter(|c| c.applies_to(role))
+                    .map(|c| c.name)
+                    .collect()
+            };
             let got: Vec<&str> = p["checks"]
                 .as_array()
                 .into_iter()

@@ -42,6 +42,8 @@ const BESIDE: &[(&str, u32)] = &[
     ("seahelm-effectors", 2),
     ("seahelm-wls-allocation", 2),
     ("seahelm-los-guidance", 2),
+    // the standard link plugin: a link over the ROS 2 link's transport
+    ("seahelm-ros2-link", 5),
     // the test kit the plugins' tests share (it uses only the ABI and nalgebra)
     ("seahelm-testkit", 2),
     // tools and workspace tests

@@ -25,6 +25,7 @@ fn the_default_catalogue_is_the_standard_plugins_and_nothing_else() {
             "avoidance",
             "effector",
             "guidance",
+            "link",
             "regulator"
         ])
     );

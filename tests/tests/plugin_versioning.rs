@@ -50,6 +50,38 @@ fn a_plugin_built_against_api_1_0_loads_constructs_and_steps() {
 }
 
 #[test]
+fn a_plugin_built_against_api_1_1_loads_constructs_and_steps_and_has_no_links() {
+    assert!(
+        API_VERSION.1 >= 2,
+        "the host must be newer than 1.1 for this test to mean anything"
+    );
+    let so = common::fixture("minor-1-1-plugin");
+    let dir = common::folder_with(&[&so]);
+    let reg = Registry::load(&SearchPath::only(&[dir.path().to_path_buf()])).unwrap();
+    let id = "fixture.regulator.minor_1_1";
+    assert_eq!(reg.get(id).expect("listed").api_version, (1, 1, 0));
+    assert_eq!(
+        reg.panic_strategy(id).unwrap(),
+        seahelm::host::PanicStrategy::Unwind,
+        "1.1 records its panic strategy"
+    );
+    assert!(reg.links().is_empty(), "1.1 had no link plugins");
+    let mut r = reg.new_regulator(id, &json!({"gain": 2.0})).unwrap();
+    let mut tau = [f64::NAN; 3];
+    r.step(&surge_demand(2.0, 0.5), &mut tau).unwrap();
+    // τ_x = k·(u_d − u) = 2 · (2.0 − 0.5) = 3.0 N; sway and heave inactive → 0.
+    assert_eq!(tau, [3.0, 0.0, 0.0]);
+    // Checked against the current root module (two more prefix fields), abi_stable would
+    // refuse it: the frozen 1.1 layout is what lets it load.
+    let path = dir.path().join(so.file_name().unwrap());
+    let err = LoadedModule::load_with(&path, Layout::ForceCurrent).unwrap_err();
+    assert!(
+        matches!(err, PluginLoadError::AbiIncompatible { .. }),
+        "expected an ABI incompatibility, got {err}"
+    );
+}
+
+#[test]
 fn without_the_frozen_1_0_layout_abi_stable_refuses_the_old_plugin() {
     // Upstream issue #118: checked against the 1.1 root module (one more prefix field),
     // abi_stable rejects a 1.0 library. This is why the loader picks the layout by version.

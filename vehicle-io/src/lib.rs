@@ -16,6 +16,8 @@
 //! Units: mission time in s from the start of the flight; commands per effector in its command
 //! unit (propeller shaft speed rad/s, surface deflection rad), in the vehicle file's order.
 
+pub mod plugin;
+
 pub use seahelm_common::readings::SensorReadings;
 use seahelm_plugin_api::MAX_EFFECTORS;
 
@@ -126,17 +128,18 @@ pub trait VehicleIo {
 }
 
 /// What a link measured over a flight, for `summary.json`.
-#[derive(Debug, Clone, PartialEq, serde::Serialize)]
+#[derive(Debug, Clone, PartialEq, serde::Serialize, serde::Deserialize)]
+#[serde(deny_unknown_fields)]
 pub struct LinkReport {
-    /// `tcp/HOST:PORT`.
+    /// Where the vehicle is, in the link's own words (`tcp/HOST:PORT` for the standard link).
     pub endpoint: String,
     /// `real_time` or `lockstep`.
-    pub clock: &'static str,
+    pub clock: String,
     /// Samples received from the vehicle, valid or not.
     pub received: u64,
     /// Samples dropped, by kind (`malformed`, `stamp_in_future`, …), and samples the receive
     /// queue had no room for (`queue_full`); kinds never seen are left out.
-    pub dropped: std::collections::BTreeMap<&'static str, u64>,
+    pub dropped: std::collections::BTreeMap<String, u64>,
     /// Real-time ticking, measured on the monotonic clock; `None` in lockstep.
     pub timing: Option<TickTiming>,
     /// Lockstep: from a tick's commands leaving to the vehicle's next tick arriving (its
@@ -145,7 +148,7 @@ pub struct LinkReport {
 }
 
 /// Real-time tick measurements.
-#[derive(Debug, Clone, Copy, PartialEq, serde::Serialize)]
+#[derive(Debug, Clone, Copy, PartialEq, serde::Serialize, serde::Deserialize)]
 pub struct TickTiming {
     pub ticks: u64,
     /// Ticks whose work ran past the next tick's due time.
@@ -157,7 +160,7 @@ pub struct TickTiming {
 }
 
 /// A duration's distribution over a flight, ms.
-#[derive(Debug, Clone, Copy, PartialEq, serde::Serialize)]
+#[derive(Debug, Clone, Copy, PartialEq, serde::Serialize, serde::Deserialize)]
 pub struct Distribution {
     pub p50_ms: f64,
     pub p99_ms: f64,

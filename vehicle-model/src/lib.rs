@@ -588,22 +588,33 @@ impl Vehicle {
             }
         }
         let link = &spec.link;
-        if let Some(e) = &link.endpoint {
-            seahelm_common::link_names::check_endpoint(e)
-                .map_err(|e| bad("link.endpoint".into(), e.to_string()))?;
-        }
-        if link.domain > spec::MAX_ROS_DOMAIN {
+        if link.isolation == Some(seahelm_common::plugin_slot::Isolation::Process) {
             return Err(bad(
-                "link.domain".into(),
-                format!(
-                    "{} is not a ROS domain id: expected 0–{}",
-                    link.domain,
-                    spec::MAX_ROS_DOMAIN
-                ),
+                "link.isolation".into(),
+                "a link owns the vehicle's I/O and runs in the executive's process: expected `in_process`, or no isolation"
+                    .into(),
             ));
         }
-        seahelm_common::link_names::check_topic(&link.prefix)
-            .map_err(|e| bad("link.prefix".into(), e.to_string()))?;
+        // The standard link's settings are checked here, by the link's own rules, so that an
+        // error points at its line; another link's are its schema's and its own to check.
+        if link.plugin == spec::STANDARD_LINK {
+            if let Some(e) = &link.endpoint {
+                seahelm_common::link_names::check_endpoint(e)
+                    .map_err(|e| bad("link.endpoint".into(), e.to_string()))?;
+            }
+            if link.domain() > spec::MAX_ROS_DOMAIN {
+                return Err(bad(
+                    "link.domain".into(),
+                    format!(
+                        "{} is not a ROS domain id: expected 0–{}",
+                        link.domain(),
+                        spec::MAX_ROS_DOMAIN
+                    ),
+                ));
+            }
+            seahelm_common::link_names::check_topic(link.prefix())
+                .map_err(|e| bad("link.prefix".into(), e.to_string()))?;
+        }
         Ok(Vehicle {
             spec,
             path: None,

@@ -81,35 +81,89 @@ pub struct VehicleSpec {
     pub link: LinkSpec,
 }
 
-/// The vehicle's link: ROS 2 over Zenoh, with `rmw_zenoh`'s conventions.
+/// The vehicle's link: which link plugin reaches the vehicle, and its settings. The standard
+/// link, `seahelm.link.ros2`, is ROS 2 over Zenoh with `rmw_zenoh`'s conventions
+/// (docs/LINK.md); a vehicle team's own bus is a link plugin of its own (docs/PLUGIN_API.md).
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize, JsonSchema)]
 #[serde(deny_unknown_fields)]
 pub struct LinkSpec {
-    /// `tcp/HOST:PORT` where the vehicle's link is: the executive connects to it, `seahelm sim`
-    /// listens on it. `run --connect ENDPOINT` and `sim --listen ENDPOINT` override it.
+    /// The link plugin's id.
+    #[serde(default = "default_link_plugin")]
+    pub plugin: String,
+    /// Where the link plugin runs: a link owns the vehicle's I/O, so always in the executive's
+    /// process. A link from outside the install's own plugin folders runs only where this
+    /// says `in_process`, the operator's explicit consent; `process` is refused.
+    #[serde(default)]
+    pub isolation: Option<seahelm_common::plugin_slot::Isolation>,
+    /// Where the vehicle's link is, in the link's words (`tcp/HOST:PORT` for the standard
+    /// link): the executive connects to it, `seahelm sim` listens on it. `run --connect
+    /// ENDPOINT` and `sim --listen ENDPOINT` override it. Passed to the plugin as its
+    /// `endpoint` parameter.
     #[serde(default)]
     pub endpoint: Option<String>,
-    /// ROS domain id (as `ROS_DOMAIN_ID`), 0–232: the first part of every key on the link.
+    /// The standard link's ROS domain id (as `ROS_DOMAIN_ID`), 0–232, default 0: the first
+    /// part of every key on the link. Passed to the plugin as its `domain` parameter.
     #[serde(default)]
-    pub domain: u32,
-    /// Prefix of every topic but `/clock`, a fully qualified ROS name: `/auv1` gives
-    /// `/auv1/imu`, `/auv1/effectors/command`, ….
-    #[serde(default = "default_link_prefix")]
-    pub prefix: String,
+    pub domain: Option<u32>,
+    /// The standard link's prefix of every topic but `/clock`, a fully qualified ROS name,
+    /// default `/seahelm`: `/auv1` gives `/auv1/imu`, `/auv1/effectors/command`, ….
+    /// Passed to the plugin as its `prefix` parameter.
+    #[serde(default)]
+    pub prefix: Option<String>,
+    /// Any further parameters of the link plugin, by name.
+    #[serde(default)]
+    pub params: Map<String, Value>,
 }
 
 impl Default for LinkSpec {
     fn default() -> LinkSpec {
         LinkSpec {
+            plugin: default_link_plugin(),
+            isolation: None,
             endpoint: None,
-            domain: 0,
-            prefix: default_link_prefix(),
+            domain: None,
+            prefix: None,
+            params: Map::new(),
         }
     }
 }
 
-fn default_link_prefix() -> String {
-    "/seahelm".to_string()
+impl LinkSpec {
+    /// The ROS domain id, 0 unless given.
+    pub fn domain(&self) -> u32 {
+        self.domain.unwrap_or(0)
+    }
+
+    /// The topic prefix, `/seahelm` unless given.
+    pub fn prefix(&self) -> &str {
+        self.prefix.as_deref().unwrap_or(DEFAULT_LINK_PREFIX)
+    }
+
+    /// The link plugin's parameters: `params`, with `endpoint` (`endpoint` in place of the
+    /// file's when given, as `--connect` says), `domain` and `prefix` where given.
+    pub fn plugin_params(&self, endpoint: Option<&str>) -> Value {
+        let mut p = self.params.clone();
+        if let Some(e) = endpoint.or(self.endpoint.as_deref()) {
+            p.insert("endpoint".into(), Value::from(e));
+        }
+        if let Some(d) = self.domain {
+            p.insert("domain".into(), Value::from(d));
+        }
+        if let Some(x) = &self.prefix {
+            p.insert("prefix".into(), Value::from(x.as_str()));
+        }
+        Value::Object(p)
+    }
+}
+
+/// The id of the standard link plugin, ROS 2 over Zenoh.
+pub const STANDARD_LINK: &str = "seahelm.link.ros2";
+
+/// The standard link's topic prefix when the vehicle file names none.
+pub const DEFAULT_LINK_PREFIX: &str = "/seahelm";
+
+fn default_link_plugin() -> String {
+    STANDARD_LINK.to_string()
 }
 
 /// The highest ROS domain id (ROS 2's own limit for its default middleware's port mapping).

@@ -323,7 +323,8 @@ fn torpedo_files_match_their_documented_derivation() {
 fn a_link_section_is_read_and_a_bad_one_is_refused_at_its_line() {
     let v = load("alr.yaml");
     assert_eq!(v.spec.link, LinkSpec::default(), "no link: section");
-    assert_eq!(v.spec.link.prefix, "/seahelm");
+    assert_eq!(v.spec.link.prefix(), "/seahelm");
+    assert_eq!(v.spec.link.plugin, "seahelm.link.ros2");
 
     let with = |link: &str| format!("{}link:\n{link}", alr_text());
     let v = Vehicle::from_yaml(
@@ -332,9 +333,11 @@ fn a_link_section_is_read_and_a_bad_one_is_refused_at_its_line() {
     )
     .unwrap();
     assert_eq!(v.spec.link.endpoint.as_deref(), Some("tcp/10.0.0.7:7447"));
+    assert_eq!((v.spec.link.domain(), v.spec.link.prefix()), (42, "/alr_2"));
     assert_eq!(
-        (v.spec.link.domain, v.spec.link.prefix.as_str()),
-        (42, "/alr_2")
+        v.spec.link.plugin_params(Some("tcp/127.0.0.1:9000")),
+        serde_json::json!({"endpoint": "tcp/127.0.0.1:9000", "domain": 42, "prefix": "/alr_2"}),
+        "the command line's endpoint in place of the file's"
     );
 
     for (body, key, says) in [

@@ -6,6 +6,7 @@ use crate::LinkError;
 use seahelm_link::inbox::Inbox;
 use seahelm_link::readings::{self, Effector, Epoch};
 use seahelm_link::topics::Topic;
+use seahelm_plugin_api::link::LinkEvent;
 use seahelm_vehicle_io::{LinkReport, SensorReadings, Truth, VehicleIo, VehicleIoError};
 use std::sync::atomic::Ordering;
 use std::sync::mpsc::{Receiver, RecvTimeoutError};
@@ -52,6 +53,8 @@ pub struct LinkedVehicle {
     /// The helm's reports (`‹p›/helm/state`, `‹p›/helm/events`) and the state last sent:
     /// sent again when it changes, and once a second of mission time.
     helm: HelmPublishers,
+    /// Where warnings go: the executive's log, or a link plugin's host log.
+    warn: Box<dyn Fn(&str) + Send>,
 }
 
 struct HelmPublishers {
@@ -123,6 +126,7 @@ impl LinkedVehicle {
             commands_sent_at: None,
             round_trip: Histogram::new(),
             helm,
+            warn: Box::new(|m: &str| tracing::warn!("{m}")),
         };
         let started = Instant::now();
         let deadline = started + startup;
@@ -214,10 +218,10 @@ impl VehicleIo for LinkedVehicle {
             Clocking::Lockstep => self.await_clock(t_s)?,
         }
         for d in self.inbox.new_drops() {
-            tracing::warn!(
+            (self.warn)(&format!(
                 "link: dropped a message from the vehicle ({}); such drops are counted in summary.json and not logged again",
                 d.name()
-            );
+            ));
         }
         Ok(self.inbox.take_readings(t_s))
     }
@@ -240,7 +244,9 @@ impl VehicleIo for LinkedVehicle {
     fn advance(&mut self, t_s: f64) -> Result<(), VehicleIoError> {
         match self.clocking {
             Clocking::RealTime => {
-                self.timer.wait_until(t_s);
+                if let Some(w) = self.timer.wait_until(t_s) {
+                    (self.warn)(&w);
+                }
                 Ok(())
             }
             Clocking::Lockstep => self.await_clock(t_s),
@@ -258,12 +264,21 @@ impl VehicleIo for LinkedVehicle {
         self.silent_s
     }
 
-    fn report(
+    fn link_report(&self) -> Option<LinkReport> {
+        Some(self.measured())
+    }
+}
+
+impl LinkedVehicle {
+    /// Publishes what the helm is doing after the tick at `t_s` ([`VehicleIo::report`]'s
+    /// job, in the plugin ABI's words): the events of the tick on `‹p›/helm/events`, and the
+    /// state on `‹p›/helm/state` when it changes and once a second of mission time.
+    pub fn report_helm(
         &mut self,
         t_s: f64,
         behaviour: &str,
         emergency: bool,
-        events: &[seahelm_common::events::EventRecord],
+        events: &[LinkEvent],
     ) {
         let epoch = self.inbox.epoch();
         let h = &mut self.helm;
@@ -290,29 +305,37 @@ impl VehicleIo for LinkedVehicle {
         }
     }
 
-    fn link_report(&self) -> Option<LinkReport> {
-        let mut dropped: std::collections::BTreeMap<&'static str, u64> = self
+    /// Sends the link's warnings (a dropped message's kind, an overrun) to `sink` instead of
+    /// this crate's `tracing` (a link plugin's own `tracing` never reaches the executive).
+    pub fn warn_with(&mut self, sink: Box<dyn Fn(&str) + Send>) {
+        self.warn = sink;
+    }
+
+    /// What the link measured over the flight.
+    pub fn measured(&self) -> LinkReport {
+        let mut dropped: std::collections::BTreeMap<String, u64> = self
             .inbox
             .dropped()
             .filter(|&(_, n)| n > 0)
-            .map(|(d, n)| (d.name(), n))
+            .map(|(d, n)| (d.name().to_string(), n))
             .collect();
         let full = self.node.overflow.load(Ordering::Relaxed);
         if full > 0 {
-            dropped.insert("queue_full", full);
+            dropped.insert("queue_full".to_string(), full);
         }
-        Some(LinkReport {
+        LinkReport {
             endpoint: self.node.options.endpoint.to_string(),
             clock: match self.clocking {
                 Clocking::RealTime => "real_time",
                 Clocking::Lockstep => "lockstep",
-            },
+            }
+            .to_string(),
             received: self.inbox.received(),
             dropped,
             timing: (self.clocking == Clocking::RealTime).then(|| self.timer.report()),
             round_trip: (self.clocking == Clocking::Lockstep)
                 .then(|| self.round_trip.distribution()),
-        })
+        }
     }
 }
 

@@ -123,26 +123,27 @@ impl TickTimer {
 
     /// Waits until mission time `t_s` is due. A tick that is already late is an overrun: it is
     /// counted, and the flight goes on at once (the grid is kept; nothing is absorbed).
-    pub fn wait_until(&mut self, t_s: f64) {
-        let Some(t0) = self.t0 else {
-            return;
-        };
+    /// Returns the warning to log when this tick overran and the count is a power of ten.
+    pub fn wait_until(&mut self, t_s: f64) -> Option<String> {
+        let t0 = self.t0?;
+        let mut warning = None;
         let due = t0 + Duration::from_secs_f64(t_s.max(0.0));
         let now = Instant::now();
         if now > due {
             self.overruns += 1;
             // Logged on the 1st, 10th, 100th… so that a month of overruns is a few lines.
             if power_of_ten(self.overruns) {
-                tracing::warn!(
+                warning = Some(format!(
                     "real time: tick at {t_s:.1} s due {:.1} ms ago ({} overruns so far)",
                     (now - due).as_secs_f64() * 1e3,
                     self.overruns
-                );
+                ));
             }
         }
         if due > now {
             std::thread::sleep(due - now);
         }
+        warning
     }
 
     pub fn report(&self) -> TickTiming {

@@ -42,6 +42,8 @@ pub struct Described {
     /// The file's build information line (`None` for API 1.0 files).
     pub build_info: Option<String>,
     pub plugins: Vec<DescribedPlugin>,
+    /// The file's link plugins (API 1.2 and later), with role `link`.
+    pub links: Vec<DescribedPlugin>,
 }
 
 /// Entry point of the hidden subcommand; `args` are the words after it. Never returns.
@@ -91,10 +93,25 @@ fn describe_here(file: &Path, sha256: &str, fd: i32, scratch: &Path) -> Result<V
             })
         })
         .collect();
+    let links: Vec<Value> = module
+        .links()
+        .map_err(|e| format!("its link catalogue call failed: {e}"))?
+        .iter()
+        .map(|i| {
+            json!({
+                "id": i.id.as_str(),
+                "role": "link",
+                "version": i.version.as_str(),
+                "description": i.description.as_str(),
+                "params_schema": i.params_schema.as_str(),
+            })
+        })
+        .collect();
     Ok(json!({
         "api_version": [a, b, c],
         "build_info": module.build_info(),
         "plugins": plugins,
+        "links": links,
     }))
 }
 
@@ -192,24 +209,31 @@ fn parse(line: &str) -> Result<Described, String> {
             .map(str::to_string)
             .ok_or_else(|| format!("catalogue entry without `{k}`"))
     };
-    let plugins = v["plugins"]
-        .as_array()
-        .ok_or_else(|| "catalogue line without plugins".to_string())?
-        .iter()
-        .map(|p| {
-            Ok(DescribedPlugin {
-                id: text(p, "id")?,
-                role: text(p, "role")?,
-                version: text(p, "version")?,
-                description: text(p, "description")?,
-                params_schema: text(p, "params_schema")?,
+    let entries = |list: &[Value]| {
+        list.iter()
+            .map(|p| {
+                Ok(DescribedPlugin {
+                    id: text(p, "id")?,
+                    role: text(p, "role")?,
+                    version: text(p, "version")?,
+                    description: text(p, "description")?,
+                    params_schema: text(p, "params_schema")?,
+                })
             })
-        })
-        .collect::<Result<Vec<_>, String>>()?;
+            .collect::<Result<Vec<_>, String>>()
+    };
+    let plugins = entries(
+        v["plugins"]
+            .as_array()
+            .ok_or_else(|| "catalogue line without plugins".to_string())?,
+    )?;
+    // A line without links is a file without link plugins.
+    let links = entries(v["links"].as_array().map_or(&[][..], Vec::as_slice))?;
     Ok(Described {
         api_version: (n(0)?, n(1)?, n(2)?),
         build_info: v["build_info"].as_str().map(str::to_string),
         plugins,
+        links,
     })
 }
 

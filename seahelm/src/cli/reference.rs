@@ -9,8 +9,9 @@
 //! (source order for node kinds and checks, required fields first, then by name) and the
 //! catalogue's, so the text is stable.
 
+use super::plugins::{listed, Listed};
 use super::{Cli, Status};
-use crate::host::{PluginDescription, Registry, SearchPath};
+use crate::host::{Registry, SearchPath};
 use serde_json::{Map, Value};
 use std::collections::BTreeSet;
 use std::fmt::Write;
@@ -33,8 +34,7 @@ pub fn run(cli: &Cli, _args: &Args) -> Status {
             return Status::from(&e);
         }
     };
-    let standard: Vec<&PluginDescription> = registry
-        .catalogue()
+    let standard: Vec<Listed<'_>> = listed(&registry)
         .into_iter()
         .filter(|d| d.id.starts_with(STANDARD_PREFIX))
         .collect();
@@ -83,7 +83,7 @@ const CATEGORIES: [(&str, &str, &str); 5] = [
 ];
 
 /// The whole reference as Markdown.
-pub fn markdown(schema: &Value, plugins: &[&PluginDescription]) -> String {
+pub fn markdown(schema: &Value, plugins: &[Listed<'_>]) -> String {
     let mut w = Writer {
         defs: schema
             .get("definitions")
@@ -594,7 +594,7 @@ fn limits_section(out: &mut String) {
     let _ = writeln!(out);
 }
 
-fn plugins_section(out: &mut String, plugins: &[&PluginDescription]) {
+fn plugins_section(out: &mut String, plugins: &[Listed<'_>]) {
     let _ = writeln!(out, "## Standard plugins");
     let _ = writeln!(out);
     let _ = writeln!(
@@ -610,10 +610,10 @@ fn plugins_section(out: &mut String, plugins: &[&PluginDescription]) {
         let _ = writeln!(
             out,
             "{} / {}, version {}. {}",
-            d.kind.as_str(),
-            d.role.as_str(),
+            d.kind,
+            d.role,
             d.version,
-            cell(&d.description)
+            cell(d.description)
         );
         let _ = writeln!(out);
         if d.params.is_empty() {
@@ -623,7 +623,7 @@ fn plugins_section(out: &mut String, plugins: &[&PluginDescription]) {
         }
         let _ = writeln!(out, "| parameter | unit | range | default | description |");
         let _ = writeln!(out, "|---|---|---|---|---|");
-        for p in &d.params {
+        for p in d.params {
             let range = match (&p.choices, &p.minimum, &p.maximum) {
                 (Some(c), _, _) => c.iter().map(json_text).collect::<Vec<_>>().join(", "),
                 (None, Some(lo), Some(hi)) => format!("[{lo}, {hi}]"),
