@@ -79,21 +79,22 @@ struct LinkEntry {
     validator: ParamValidator,
 }
 
-/// One plugin's self-description, as a file's catalogue gives it.
+/// One plugin's or link's self-description, as a file's catalogue gives it.
 struct Described<'a> {
-    id: String,
-    role: PluginRole,
-    version: String,
-    description: String,
-    params_schema: &'a str,
-}
-
-/// One link's self-description, as a file's link catalogue gives it.
-struct LinkInfoText<'a> {
     id: &'a str,
     version: &'a str,
     description: &'a str,
     params_schema: &'a str,
+}
+
+/// Where an entry comes from: its file, the API version the file was built against, where
+/// its code is, and whether it is of the standard catalogue.
+#[derive(Clone, Copy)]
+struct Origin<'a> {
+    path: &'a Path,
+    api_version: (u32, u32, u32),
+    source: Source,
+    standard: bool,
 }
 
 /// Where an entry's code is.
@@ -275,6 +276,12 @@ impl Registry {
     ) -> Result<(), PluginLoadError> {
         let path = v.path().to_path_buf();
         let path = path.as_path();
+        let origin = Origin {
+            path,
+            api_version: d.api_version,
+            source: Source::Sealed(self.sealed.len()),
+            standard: false,
+        };
         let mut fresh: Vec<Entry> = Vec::with_capacity(d.plugins.len());
         for p in &d.plugins {
             let role =
@@ -283,17 +290,14 @@ impl Registry {
                     reason: format!("`{}`: unknown role `{}`", p.id, p.role),
                 })?;
             let entry = self.entry_for(
-                path,
+                origin,
                 Described {
-                    id: p.id.clone(),
-                    role,
-                    version: p.version.clone(),
-                    description: p.description.clone(),
+                    id: &p.id,
+                    version: &p.version,
+                    description: &p.description,
                     params_schema: &p.params_schema,
                 },
-                d.api_version,
-                Source::Sealed(self.sealed.len()),
-                false,
+                role,
                 &fresh,
             )?;
             fresh.push(entry);
@@ -301,16 +305,13 @@ impl Registry {
         let mut fresh_links: Vec<LinkEntry> = Vec::with_capacity(d.links.len());
         for l in &d.links {
             let link = self.link_entry_for(
-                path,
-                LinkInfoText {
+                origin,
+                Described {
                     id: &l.id,
                     version: &l.version,
                     description: &l.description,
                     params_schema: &l.params_schema,
                 },
-                d.api_version,
-                Source::Sealed(self.sealed.len()),
-                false,
                 &fresh,
                 &fresh_links,
             )?;
@@ -390,20 +391,23 @@ impl Registry {
                 file: path.to_path_buf(),
                 reason: format!("its catalogue call failed: {e}"),
             })?;
+        let origin = Origin {
+            path,
+            api_version: module.api_version(),
+            source: Source::Loaded(self.modules.len()),
+            standard,
+        };
         let mut fresh: Vec<Entry> = Vec::with_capacity(infos.len());
         for info in infos {
             let entry = self.entry_for(
-                path,
+                origin,
                 Described {
-                    id: info.id.to_string(),
-                    role: info.role,
-                    version: info.version.to_string(),
-                    description: info.description.to_string(),
+                    id: info.id.as_str(),
+                    version: info.version.as_str(),
+                    description: info.description.as_str(),
                     params_schema: info.params_schema.as_str(),
                 },
-                module.api_version(),
-                Source::Loaded(self.modules.len()),
-                standard,
+                info.role,
                 &fresh,
             )?;
             fresh.push(entry);
@@ -415,16 +419,13 @@ impl Registry {
         let mut fresh_links: Vec<LinkEntry> = Vec::with_capacity(links.len());
         for info in links {
             let link = self.link_entry_for(
-                path,
-                LinkInfoText {
+                origin,
+                Described {
                     id: info.id.as_str(),
                     version: info.version.as_str(),
                     description: info.description.as_str(),
                     params_schema: info.params_schema.as_str(),
                 },
-                module.api_version(),
-                Source::Loaded(self.modules.len()),
-                standard,
                 &fresh,
                 &fresh_links,
             )?;
@@ -450,17 +451,19 @@ impl Registry {
 
     /// The entry of one link of the file at `path`: the checks of
     /// [`Registry::entry_for`], the id unique across plugins and links alike.
-    #[allow(clippy::too_many_arguments)]
     fn link_entry_for(
         &self,
-        path: &Path,
-        d: LinkInfoText<'_>,
-        api_version: (u32, u32, u32),
-        source: Source,
-        standard: bool,
+        origin: Origin<'_>,
+        d: Described<'_>,
         fresh: &[Entry],
         fresh_links: &[LinkEntry],
     ) -> Result<LinkEntry, PluginLoadError> {
+        let Origin {
+            path,
+            api_version,
+            source,
+            standard,
+        } = origin;
         let (id, schema, validator) =
             self.checked_description(path, d.id, d.params_schema, fresh)?;
         if let Some(first) = fresh_links.iter().find(|l| l.description.id == id) {
@@ -532,24 +535,28 @@ impl Registry {
     /// `fresh`, the file's entries so far).
     fn entry_for(
         &self,
-        path: &Path,
+        origin: Origin<'_>,
         d: Described<'_>,
-        api_version: (u32, u32, u32),
-        source: Source,
-        standard: bool,
+        role: PluginRole,
         fresh: &[Entry],
     ) -> Result<Entry, PluginLoadError> {
+        let Origin {
+            path,
+            api_version,
+            source,
+            standard,
+        } = origin;
         let (id, schema, validator) =
-            self.checked_description(path, &d.id, d.params_schema, fresh)?;
+            self.checked_description(path, d.id, d.params_schema, fresh)?;
         Ok(Entry {
             source,
             standard,
             description: PluginDescription {
                 id,
-                kind: d.role.kind(),
-                role: d.role,
-                version: d.version,
-                description: d.description,
+                kind: role.kind(),
+                role,
+                version: d.version.to_string(),
+                description: d.description.to_string(),
                 file: path.to_path_buf(),
                 api_version,
                 params: validator.params().to_vec(),

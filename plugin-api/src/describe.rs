@@ -2,7 +2,8 @@
 
 use abi_stable::{std_types::RString, StableAbi};
 
-/// The five plugin kinds (docs/PLUGIN_API.md, "The five kinds").
+/// The five tick-chain plugin kinds (docs/PLUGIN_API.md, "The five tick-chain kinds"); the
+/// sixth, a vehicle link, has no role in the chain and is described apart ([`crate::link`]).
 #[repr(u8)]
 #[derive(StableAbi, Debug, Clone, Copy, PartialEq, Eq, Hash)]
 pub enum PluginKind {

@@ -22,7 +22,7 @@
 use crate::describe::{ErrorKind, PluginError};
 use crate::host::{Context, Logger};
 use crate::params::{ParamSpec, Params};
-use crate::traits::panic_message;
+use crate::traits::{contain, panic_message};
 use crate::types::MAX_EFFECTORS;
 use abi_stable::{
     sabi_trait,
@@ -352,21 +352,14 @@ impl<T: Link> GuardedLink<T> {
         what: &str,
         f: impl FnOnce(&mut T) -> Result<R, LinkFailure>,
     ) -> RResult<R, LinkFailure> {
-        if self.poisoned {
-            return RResult::RErr(LinkFailure::lost(format!(
-                "{}: unusable after an earlier panic",
-                T::ID
-            )));
-        }
-        match catch_unwind(AssertUnwindSafe(|| f(&mut self.inner))) {
-            Ok(r) => r.into(),
-            Err(payload) => {
-                self.poisoned = true;
-                let msg = format!("{} panicked in {what}: {}", T::ID, panic_message(&*payload));
-                self.log.error(&msg);
-                RResult::RErr(LinkFailure::lost(msg))
-            }
-        }
+        contain(
+            T::ID,
+            &mut self.poisoned,
+            self.log,
+            what,
+            || f(&mut self.inner),
+            LinkFailure::lost,
+        )
     }
 
     /// A read-only call: a panic poisons nothing it could see, so the fallback is returned.

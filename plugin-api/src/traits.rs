@@ -170,20 +170,37 @@ impl<T: Plugin> Guarded<T> {
         what: &str,
         f: impl FnOnce(&mut T) -> Result<R, PluginError>,
     ) -> RResult<R, PluginError> {
-        if self.poisoned {
-            return RResult::RErr(PluginError::new(
-                ErrorKind::Panic,
-                format!("{}: unusable after an earlier panic", T::ID),
-            ));
-        }
-        match catch_unwind(AssertUnwindSafe(|| f(&mut self.inner))) {
-            Ok(r) => r.into(),
-            Err(payload) => {
-                self.poisoned = true;
-                let msg = format!("{} panicked in {what}: {}", T::ID, panic_message(&*payload));
-                self.log.error(&msg);
-                RResult::RErr(PluginError::new(ErrorKind::Panic, msg))
-            }
+        contain(
+            T::ID,
+            &mut self.poisoned,
+            self.log,
+            what,
+            || f(&mut self.inner),
+            |m| PluginError::new(ErrorKind::Panic, m),
+        )
+    }
+}
+
+/// Runs one call of plugin `id` under `catch_unwind`: refused once `poisoned`; a panic
+/// poisons the instance, is logged, and becomes the error `panicked` makes of its message.
+pub(crate) fn contain<R, E>(
+    id: &str,
+    poisoned: &mut bool,
+    log: Logger,
+    what: &str,
+    f: impl FnOnce() -> Result<R, E>,
+    panicked: impl FnOnce(String) -> E,
+) -> RResult<R, E> {
+    if *poisoned {
+        return RResult::RErr(panicked(format!("{id}: unusable after an earlier panic")));
+    }
+    match catch_unwind(AssertUnwindSafe(f)) {
+        Ok(r) => r.into(),
+        Err(payload) => {
+            *poisoned = true;
+            let msg = format!("{id} panicked in {what}: {}", panic_message(&*payload));
+            log.error(&msg);
+            RResult::RErr(panicked(msg))
         }
     }
 }

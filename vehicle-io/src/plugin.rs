@@ -17,51 +17,75 @@ use seahelm_plugin_api::link::{
 };
 use seahelm_plugin_api::{LinkBox, LinkReadings, LinkTruth};
 
+/// `$from` as a `$to` whose fields are the same plain values under the same names.
+macro_rules! same_fields {
+    ($from:expr, $to:ident { $($f:ident),+ $(,)? }) => {
+        $to { $($f: $from.$f),+ }
+    };
+}
+
 /// The readings as they cross the boundary.
 pub fn to_abi(r: &SensorReadings) -> LinkReadings {
-    let fix = |f: &PositionFix| LinkFix {
-        time_s: f.time_s,
-        lat_deg: f.lat_deg,
-        lon_deg: f.lon_deg,
-        depth_m: f.depth_m,
+    let fix = |f: &PositionFix| {
+        same_fields!(
+            f,
+            LinkFix {
+                time_s,
+                lat_deg,
+                lon_deg,
+                depth_m
+            }
+        )
     };
     LinkReadings {
         time_s: r.time_s,
         depth: r
             .depth
-            .map(|d| LinkDepth {
-                time_s: d.time_s,
-                depth_m: d.depth_m,
-            })
+            .map(|d| same_fields!(d, LinkDepth { time_s, depth_m }))
             .into(),
         ahrs: r
             .ahrs
-            .map(|a| LinkAhrs {
-                time_s: a.time_s,
-                euler_rad: a.euler_rad,
-                rates_radps: a.rates_radps,
+            .map(|a| {
+                same_fields!(
+                    a,
+                    LinkAhrs {
+                        time_s,
+                        euler_rad,
+                        rates_radps
+                    }
+                )
             })
             .into(),
         dvl: r
             .dvl
-            .map(|d| LinkDvl {
-                time_s: d.time_s,
-                bottom_lock: d.bottom_lock,
-                velocity_body_mps: d.velocity_body_mps,
-                altitude_m: d.altitude_m,
+            .map(|d| {
+                same_fields!(
+                    d,
+                    LinkDvl {
+                        time_s,
+                        bottom_lock,
+                        velocity_body_mps,
+                        altitude_m
+                    }
+                )
             })
             .into(),
         ins: r
             .ins
-            .map(|i| LinkIns {
-                time_s: i.time_s,
-                valid: i.valid,
-                lat_deg: i.lat_deg,
-                lon_deg: i.lon_deg,
-                depth_m: i.depth_m,
-                euler_rad: i.euler_rad,
-                velocity_body_mps: i.velocity_body_mps,
-                rates_radps: i.rates_radps,
+            .map(|i| {
+                same_fields!(
+                    i,
+                    LinkIns {
+                        time_s,
+                        valid,
+                        lat_deg,
+                        lon_deg,
+                        depth_m,
+                        euler_rad,
+                        velocity_body_mps,
+                        rates_radps
+                    }
+                )
             })
             .into(),
         gps: r.gps.as_ref().map(fix).into(),
@@ -78,38 +102,58 @@ pub fn to_abi(r: &SensorReadings) -> LinkReadings {
 
 /// The readings as the executive reads them.
 pub fn from_abi(r: &LinkReadings) -> SensorReadings {
-    let fix = |f: &LinkFix| PositionFix {
-        time_s: f.time_s,
-        lat_deg: f.lat_deg,
-        lon_deg: f.lon_deg,
-        depth_m: f.depth_m,
+    let fix = |f: &LinkFix| {
+        same_fields!(
+            f,
+            PositionFix {
+                time_s,
+                lat_deg,
+                lon_deg,
+                depth_m
+            }
+        )
     };
     SensorReadings {
         time_s: r.time_s,
-        depth: r.depth.into_option().map(|d| DepthReading {
-            time_s: d.time_s,
-            depth_m: d.depth_m,
+        depth: r
+            .depth
+            .into_option()
+            .map(|d| same_fields!(d, DepthReading { time_s, depth_m })),
+        ahrs: r.ahrs.into_option().map(|a| {
+            same_fields!(
+                a,
+                AhrsReading {
+                    time_s,
+                    euler_rad,
+                    rates_radps
+                }
+            )
         }),
-        ahrs: r.ahrs.into_option().map(|a| AhrsReading {
-            time_s: a.time_s,
-            euler_rad: a.euler_rad,
-            rates_radps: a.rates_radps,
+        dvl: r.dvl.into_option().map(|d| {
+            same_fields!(
+                d,
+                DvlReading {
+                    time_s,
+                    bottom_lock,
+                    velocity_body_mps,
+                    altitude_m
+                }
+            )
         }),
-        dvl: r.dvl.into_option().map(|d| DvlReading {
-            time_s: d.time_s,
-            bottom_lock: d.bottom_lock,
-            velocity_body_mps: d.velocity_body_mps,
-            altitude_m: d.altitude_m,
-        }),
-        ins: r.ins.into_option().map(|i| InsReading {
-            time_s: i.time_s,
-            valid: i.valid,
-            lat_deg: i.lat_deg,
-            lon_deg: i.lon_deg,
-            depth_m: i.depth_m,
-            euler_rad: i.euler_rad,
-            velocity_body_mps: i.velocity_body_mps,
-            rates_radps: i.rates_radps,
+        ins: r.ins.into_option().map(|i| {
+            same_fields!(
+                i,
+                InsReading {
+                    time_s,
+                    valid,
+                    lat_deg,
+                    lon_deg,
+                    depth_m,
+                    euler_rad,
+                    velocity_body_mps,
+                    rates_radps
+                }
+            )
         }),
         gps: r.gps.as_ref().into_option().map(fix),
         usbl: r.usbl.as_ref().into_option().map(fix),
@@ -125,42 +169,48 @@ pub fn from_abi(r: &LinkReadings) -> SensorReadings {
 
 /// A true state as it crosses the boundary.
 pub fn truth_to_abi(t: &Truth) -> LinkTruth {
-    LinkTruth {
-        time_s: t.time_s,
-        position_ned_m: t.position_ned_m,
-        euler_rad: t.euler_rad,
-        velocity_body_mps: t.velocity_body_mps,
-        velocity_water_body_mps: t.velocity_water_body_mps,
-        angular_velocity_body_radps: t.angular_velocity_body_radps,
-        lat_deg: t.lat_deg,
-        lon_deg: t.lon_deg,
-        seabed_depth_m: t.seabed_depth_m,
-        altitude_m: t.altitude_m,
-        actuator_positions: t.actuator_positions,
-        effector_forces_n: t.effector_forces_n,
-        effector_wrench: t.effector_wrench,
-        kinetic_energy_j: t.kinetic_energy_j,
-    }
+    same_fields!(
+        t,
+        LinkTruth {
+            time_s,
+            position_ned_m,
+            euler_rad,
+            velocity_body_mps,
+            velocity_water_body_mps,
+            angular_velocity_body_radps,
+            lat_deg,
+            lon_deg,
+            seabed_depth_m,
+            altitude_m,
+            actuator_positions,
+            effector_forces_n,
+            effector_wrench,
+            kinetic_energy_j
+        }
+    )
 }
 
 /// A true state as the executive reads it.
 pub fn truth_from_abi(t: &LinkTruth) -> Truth {
-    Truth {
-        time_s: t.time_s,
-        position_ned_m: t.position_ned_m,
-        euler_rad: t.euler_rad,
-        velocity_body_mps: t.velocity_body_mps,
-        velocity_water_body_mps: t.velocity_water_body_mps,
-        angular_velocity_body_radps: t.angular_velocity_body_radps,
-        lat_deg: t.lat_deg,
-        lon_deg: t.lon_deg,
-        seabed_depth_m: t.seabed_depth_m,
-        altitude_m: t.altitude_m,
-        actuator_positions: t.actuator_positions,
-        effector_forces_n: t.effector_forces_n,
-        effector_wrench: t.effector_wrench,
-        kinetic_energy_j: t.kinetic_energy_j,
-    }
+    same_fields!(
+        t,
+        Truth {
+            time_s,
+            position_ned_m,
+            euler_rad,
+            velocity_body_mps,
+            velocity_water_body_mps,
+            angular_velocity_body_radps,
+            lat_deg,
+            lon_deg,
+            seabed_depth_m,
+            altitude_m,
+            actuator_positions,
+            effector_forces_n,
+            effector_wrench,
+            kinetic_energy_j
+        }
+    )
 }
 
 /// An event as it crosses the boundary.
