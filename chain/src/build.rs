@@ -21,6 +21,8 @@
 use crate::{AllocationConfig, Chain, ChainParts, EffectorSlot, Slot};
 use seahelm_common::events::SlotId;
 use seahelm_common::plugin_slot::Isolation;
+use seahelm_common::plugin_slot::{Fallback, Params, PluginSlot};
+use seahelm_common::spans::{Keyed, Location};
 use seahelm_host::{PluginLoadError, Registry};
 use seahelm_mission::plan::Plan;
 use seahelm_plugin_api::{EffectorGeometry, PluginKind, PluginRole, MAX_EFFECTORS};
@@ -44,7 +46,7 @@ pub fn mode_params(vehicle: &Vehicle, plan: &Plan, registry: &Registry, id: &str
     let own = [&g.frontal, &g.vertical, &g.horizontal]
         .into_iter()
         .find(|s| s.plugin == id)
-        .map(|s| s.params.clone())
+        .map(|s| (*s.params).clone())
         .unwrap_or_default();
     with_mission_settings(plan, registry, id, own)
 }
@@ -103,38 +105,81 @@ pub enum BuildError {
     },
 }
 
-/// Where in the files a slot is written: a key path in the vehicle file or the mission
-/// (`guidance.horizontal.fallback`, `effectors[2]`, `avoidance.strategies[0]`).
-#[derive(Debug, Clone, PartialEq, Eq)]
+/// Where in the files the slot an error is about is written (or the parameter of it the
+/// error names), as the parsed vehicle file and mission keep it.
+#[derive(Debug, Clone, Copy, PartialEq)]
 pub enum Place {
-    Vehicle(String),
-    Mission(String),
+    Vehicle(Location),
+    Mission(Location),
 }
 
-impl Place {
-    /// The same file, `key` below this path.
-    fn below(&self, key: &str) -> Place {
-        match self {
-            Place::Vehicle(p) => Place::Vehicle(format!("{p}.{key}")),
-            Place::Mission(p) => Place::Mission(format!("{p}.{key}")),
+/// Where one slot is written, to place an error about it: an error naming a parameter is
+/// at that parameter's key, else at `params:`, else at the slot; any other at the slot (its
+/// key in its section, or its item in a list).
+struct Written<'a> {
+    file: fn(Location) -> Place,
+    at: Location,
+    params_at: Option<Location>,
+    params: Option<&'a Params>,
+}
+
+impl<'a> Written<'a> {
+    /// A plugin slot written at `at`.
+    fn slot(file: fn(Location) -> Place, at: Location, s: &'a Keyed<PluginSlot>) -> Written<'a> {
+        Written {
+            file,
+            at,
+            params_at: s.key("params"),
+            params: Some(&s.params),
         }
+    }
+
+    /// The fallback of slot `s` (written at `at`), at its `fallback:` key.
+    fn fallback(
+        file: fn(Location) -> Place,
+        at: Location,
+        s: &Keyed<PluginSlot>,
+        fb: &'a Fallback,
+    ) -> Written<'a> {
+        Written {
+            file,
+            at: s.key_or("fallback", at),
+            params_at: fb.params_at,
+            params: Some(&fb.params),
+        }
+    }
+
+    fn place(&self, parameter: Option<&str>) -> Place {
+        let at = parameter
+            .and_then(|p| self.params.and_then(|ps| ps.key(p)).or(self.params_at))
+            .unwrap_or(self.at);
+        (self.file)(at)
     }
 }
 
-/// `e` about the slot at `place` (the innermost place is kept).
-fn at(place: &Place) -> impl Fn(BuildError) -> BuildError + '_ {
+/// `e` about the slot written at `w` (the innermost place is kept).
+fn at<'w>(w: &'w Written<'_>) -> impl Fn(BuildError) -> BuildError + 'w {
     move |e| match e {
         e @ BuildError::At { .. } => e,
         e => BuildError::At {
-            place: place.clone(),
+            place: w.place(None),
             error: Box::new(e),
         },
     }
 }
 
-/// [`at`] for a registry call's error.
-fn at_plugin(place: &Place) -> impl Fn(PluginLoadError) -> BuildError + '_ {
-    move |e| at(place)(BuildError::Plugin(e))
+/// [`at`] for a registry call's error, at the parameter it names when it names one.
+fn at_plugin<'w>(w: &'w Written<'_>) -> impl Fn(PluginLoadError) -> BuildError + 'w {
+    move |e| {
+        let parameter = match &e {
+            PluginLoadError::InvalidParameter { parameter, .. } => parameter.as_deref(),
+            _ => None,
+        };
+        BuildError::At {
+            place: w.place(parameter),
+            error: Box::new(BuildError::Plugin(e)),
+        }
+    }
 }
 
 impl BuildError {
@@ -154,17 +199,6 @@ impl BuildError {
     pub fn place(&self) -> Option<&Place> {
         match self {
             BuildError::At { place, .. } => Some(place),
-            _ => None,
-        }
-    }
-
-    /// The parameter the error is about, where a plugin's schema named one.
-    pub fn parameter(&self) -> Option<&str> {
-        match self {
-            BuildError::At { error, .. } => error.parameter(),
-            BuildError::Plugin(PluginLoadError::InvalidParameter { parameter, .. }) => {
-                parameter.as_deref()
-            }
             _ => None,
         }
     }
@@ -249,13 +283,8 @@ fn effector_params(e: &seahelm_vehicle::Effector, spec_params: &Map<String, Valu
 /// Parameters of avoidance strategy `id` in slot `s`: the slot's own, plus the mission's
 /// no-go zones as `no_go_zones` when the plugin declares that parameter and the slot does not
 /// set it (a slot's own zones win, for a vehicle that carries a permanent exclusion area).
-pub fn avoidance_params(
-    plan: &Plan,
-    registry: &Registry,
-    id: &str,
-    s: &seahelm_vehicle::PluginSlot,
-) -> Value {
-    let mut p = s.params.clone();
+pub fn avoidance_params(plan: &Plan, registry: &Registry, id: &str, s: &PluginSlot) -> Value {
+    let mut p = (*s.params).clone();
     if declares(registry, id, "no_go_zones") && !p.contains_key("no_go_zones") {
         p.insert(
             "no_go_zones".into(),
@@ -265,8 +294,8 @@ pub fn avoidance_params(
     Value::Object(p)
 }
 
-fn slot_params(s: &seahelm_vehicle::PluginSlot) -> Value {
-    Value::Object(s.params.clone())
+fn slot_params(s: &PluginSlot) -> Value {
+    Value::Object((*s.params).clone())
 }
 
 /// Where plugin `id` runs: as its slot's `isolation` says, else the registry's default
@@ -397,16 +426,26 @@ fn parts(vehicle: &Vehicle, plan: &Plan, registry: &Registry) -> Result<ChainPar
             _ => "guidance",
         };
         let g = &vehicle.spec.guidance;
-        let own = [&g.frontal, &g.vertical, &g.horizontal]
-            .into_iter()
-            .find(|s| &s.plugin == id);
+        let own = [
+            (&g.frontal, "frontal"),
+            (&g.vertical, "vertical"),
+            (&g.horizontal, "horizontal"),
+        ]
+        .into_iter()
+        .find(|(s, _)| &s.plugin == id)
+        .map(|(s, key)| {
+            let at = g.key_or(key, vehicle.spec.key_or("guidance", Location::UNKNOWN));
+            (s, at)
+        });
         // The vehicle's slot for this mode, when it has one (else the mission names it, and
         // the error is found where it does).
-        let place = own.map(|_| Place::Vehicle(plane.to_string()));
-        let here = |e: PluginLoadError| match &place {
-            Some(p) => at_plugin(p)(e),
+        let written = own.map(|(s, at)| Written::slot(Place::Vehicle, at, s));
+        let here = |e: PluginLoadError| match &written {
+            Some(w) => at_plugin(w)(e),
             None => BuildError::Plugin(e),
         };
+        let own_at = own.map(|(_, at)| at);
+        let own = own.map(|(s, _)| s);
         let chosen = own.and_then(|s| s.isolation);
         let m = registry
             .new_guidance_placed(
@@ -416,17 +455,18 @@ fn parts(vehicle: &Vehicle, plan: &Plan, registry: &Registry) -> Result<ChainPar
             )
             .map_err(here)?;
         let mut slot = Slot::new(SlotId::Mode(modes.len()), plane, id.clone(), m);
-        let fallback = own.and_then(|s| s.fallback.clone());
-        if let Some(fb) = fallback {
+        if let (Some(s), Some(slot_at), Some(fb)) =
+            (own, own_at, own.and_then(|s| s.fallback.as_ref()))
+        {
             let fid = &fb.plugin;
-            let fb_place = Place::Vehicle(format!("{plane}.fallback"));
+            let fb_place = Written::fallback(Place::Vehicle, slot_at, s, fb);
             if registry.get(fid).map(|d| d.role) != role {
                 return Err(at(&fb_place)(BuildError::Config(format!(
                     "{}: guidance fallback `{fid}` of `{id}` must serve the same plane",
                     vehicle.spec.name
                 ))));
             }
-            let p = with_mission_settings(plan, registry, fid, fb.params.clone());
+            let p = with_mission_settings(plan, registry, fid, (*fb.params).clone());
             let f = registry
                 .new_guidance_placed(fid, &p, placement(registry, chosen, fid))
                 .map_err(at_plugin(&fb_place))?;
@@ -435,30 +475,36 @@ fn parts(vehicle: &Vehicle, plan: &Plan, registry: &Registry) -> Result<ChainPar
         modes.push(slot);
     }
     let regs = &vehicle.spec.regulators;
-    let regulator =
-        |slot: SlotId, role: &str, s: &seahelm_vehicle::PluginSlot| -> Result<_, BuildError> {
-            let place = Place::Vehicle(role.replacen("regulator.", "regulators.", 1));
-            let mut slot = Slot::new(
-                slot,
-                role,
-                s.plugin.clone(),
-                registry
-                    .new_regulator_placed(
-                        &s.plugin,
-                        &slot_params(s),
-                        placement(registry, s.isolation, &s.plugin),
-                    )
-                    .map_err(at_plugin(&place))?,
-            );
-            if let Some(fb) = &s.fallback {
-                let p = placement(registry, s.isolation, &fb.plugin);
-                let f = registry
-                    .new_regulator_placed(&fb.plugin, &Value::Object(fb.params.clone()), p)
-                    .map_err(at_plugin(&place.below("fallback")))?;
-                slot = slot.with_fallback(fb.plugin.clone(), f);
-            }
-            Ok(slot)
-        };
+    let regulators_at = vehicle.spec.key_or("regulators", Location::UNKNOWN);
+    let regulator = |slot: SlotId, role: &str, s: &Keyed<PluginSlot>| -> Result<_, BuildError> {
+        let slot_at = regs.key_or(role.trim_start_matches("regulator."), regulators_at);
+        let place = Written::slot(Place::Vehicle, slot_at, s);
+        let mut slot = Slot::new(
+            slot,
+            role,
+            s.plugin.clone(),
+            registry
+                .new_regulator_placed(
+                    &s.plugin,
+                    &slot_params(s),
+                    placement(registry, s.isolation, &s.plugin),
+                )
+                .map_err(at_plugin(&place))?,
+        );
+        if let Some(fb) = &s.fallback {
+            let p = placement(registry, s.isolation, &fb.plugin);
+            let f = registry
+                .new_regulator_placed(&fb.plugin, &Value::Object((*fb.params).clone()), p)
+                .map_err(at_plugin(&Written::fallback(
+                    Place::Vehicle,
+                    slot_at,
+                    s,
+                    fb,
+                )))?;
+            slot = slot.with_fallback(fb.plugin.clone(), f);
+        }
+        Ok(slot)
+    };
     let velocity = regulator(
         SlotId::VelocityRegulator,
         "regulator.velocity",
@@ -472,19 +518,22 @@ fn parts(vehicle: &Vehicle, plan: &Plan, registry: &Registry) -> Result<ChainPar
 
     let mut reactive = Vec::new();
     let mut deliberative = Vec::new();
-    let places = (0..vehicle.spec.avoidance.len())
-        .map(|i| Place::Vehicle(format!("avoidance[{i}]")))
-        .chain(
-            (0..plan.avoidance_strategies.len())
-                .map(|i| Place::Mission(format!("avoidance.strategies[{i}]"))),
-        );
-    for (s, place) in vehicle
+    let files = std::iter::repeat_n(
+        Place::Vehicle as fn(Location) -> Place,
+        vehicle.spec.avoidance.len(),
+    )
+    .chain(std::iter::repeat_n(
+        Place::Mission as fn(Location) -> Place,
+        plan.avoidance_strategies.len(),
+    ));
+    for (s, file) in vehicle
         .spec
         .avoidance
         .iter()
         .chain(&plan.avoidance_strategies)
-        .zip(places)
+        .zip(files)
     {
+        let place = Written::slot(file, s.at, s);
         let inst = registry
             .new_avoidance_placed(
                 &s.plugin,
@@ -507,7 +556,7 @@ fn parts(vehicle: &Vehicle, plan: &Plan, registry: &Registry) -> Result<ChainPar
         };
         let mut slot = Slot::new(id, role, s.plugin.clone(), inst);
         if let Some(fb) = &s.fallback {
-            let own = seahelm_vehicle::PluginSlot {
+            let own = PluginSlot {
                 plugin: fb.plugin.clone(),
                 params: fb.params.clone(),
                 fallback: None,
@@ -517,7 +566,7 @@ fn parts(vehicle: &Vehicle, plan: &Plan, registry: &Registry) -> Result<ChainPar
             let at = placement(registry, s.isolation, &fb.plugin);
             let f = registry
                 .new_avoidance_placed(&fb.plugin, &p, at)
-                .map_err(at_plugin(&place.below("fallback")))?;
+                .map_err(at_plugin(&Written::fallback(file, s.at, s, fb)))?;
             slot = slot.with_fallback(fb.plugin.clone(), f);
         }
         if deliberate {
@@ -528,7 +577,8 @@ fn parts(vehicle: &Vehicle, plan: &Plan, registry: &Registry) -> Result<ChainPar
     }
 
     let a = &vehicle.spec.allocation;
-    let place = Place::Vehicle("allocation".into());
+    let allocation_at = vehicle.spec.key_or("allocation", Location::UNKNOWN);
+    let place = Written::slot(Place::Vehicle, allocation_at, a);
     let mut allocator = Slot::new(
         SlotId::Allocation,
         "allocation",
@@ -544,8 +594,13 @@ fn parts(vehicle: &Vehicle, plan: &Plan, registry: &Registry) -> Result<ChainPar
     if let Some(fb) = &a.fallback {
         let p = placement(registry, a.isolation, &fb.plugin);
         let f = registry
-            .new_allocator_placed(&fb.plugin, &Value::Object(fb.params.clone()), p)
-            .map_err(at_plugin(&place.below("fallback")))?;
+            .new_allocator_placed(&fb.plugin, &Value::Object((*fb.params).clone()), p)
+            .map_err(at_plugin(&Written::fallback(
+                Place::Vehicle,
+                allocation_at,
+                a,
+                fb,
+            )))?;
         allocator = allocator.with_fallback(fb.plugin.clone(), f);
     }
 
@@ -564,7 +619,12 @@ fn parts(vehicle: &Vehicle, plan: &Plan, registry: &Registry) -> Result<ChainPar
         .zip(&vehicle.spec.effectors)
         .enumerate()
     {
-        let place = Place::Vehicle(format!("effectors[{i}]"));
+        let place = Written {
+            file: Place::Vehicle,
+            at: spec.at,
+            params_at: spec.key("params"),
+            params: Some(&spec.params),
+        };
         if registry.get(&e.model_id).map(|d| d.kind) != Some(PluginKind::Effector) {
             // Let the registry produce its "unknown id / wrong kind" error.
             registry

@@ -15,5 +15,6 @@ pub mod plugin_slot;
 pub mod readings;
 pub mod rng;
 pub mod schema;
+pub mod spans;
 pub mod suggest;
 pub mod utc;

@@ -8,10 +8,15 @@
 //! executive passes to every plugin declaring them (a guidance mode's look-ahead, an
 //! avoidance strategy's no-go zones) reach the fallback too.
 
+use crate::spans::Keyed;
 use schemars::JsonSchema;
 use serde::{Deserialize, Deserializer, Serialize};
 use serde_json::{Map, Value};
+use serde_saphyr::Location;
 use std::collections::BTreeMap;
+
+/// A plugin's parameters as written, each with the place of its key.
+pub type Params = Keyed<Map<String, Value>>;
 
 /// A plugin chosen for one slot, with its parameters (passed to the plugin as JSON).
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize, JsonSchema)]
@@ -20,7 +25,7 @@ pub struct PluginSlot {
     pub plugin: String,
     #[serde(default)]
     #[schemars(with = "BTreeMap<String, Value>")]
-    pub params: Map<String, Value>,
+    pub params: Params,
     /// The plugin that takes over if this one faults, with its own parameters:
     /// `{plugin: ID, params: {...}}`, or just `ID` for its defaults. Never given the
     /// primary's parameters.
@@ -62,7 +67,10 @@ impl Isolation {
 #[schemars(with = "FallbackForm")]
 pub struct Fallback {
     pub plugin: String,
-    pub params: Map<String, Value>,
+    pub params: Params,
+    /// Where `params:` is written, when it is.
+    #[serde(skip)]
+    pub params_at: Option<Location>,
 }
 
 impl Fallback {
@@ -70,7 +78,8 @@ impl Fallback {
     pub fn id(plugin: impl Into<String>) -> Fallback {
         Fallback {
             plugin: plugin.into(),
-            params: Map::new(),
+            params: Params::default(),
+            params_at: None,
         }
     }
 }
@@ -95,7 +104,7 @@ struct FallbackSpec {
     /// The fallback's own parameters (its defaults where absent).
     #[serde(default)]
     #[schemars(with = "BTreeMap<String, Value>")]
-    params: Map<String, Value>,
+    params: Params,
 }
 
 impl<'de> Deserialize<'de> for Fallback {
@@ -110,10 +119,13 @@ impl<'de> Deserialize<'de> for Fallback {
                 Ok(Fallback::id(s))
             }
             fn visit_map<A: serde::de::MapAccess<'de>>(self, m: A) -> Result<Fallback, A::Error> {
-                let s = FallbackSpec::deserialize(serde::de::value::MapAccessDeserializer::new(m))?;
+                let s = Keyed::<FallbackSpec>::from_map(m)?;
+                let params_at = s.key("params");
+                let FallbackSpec { plugin, params } = s.into_inner();
                 Ok(Fallback {
-                    plugin: s.plugin,
-                    params: s.params,
+                    plugin,
+                    params,
+                    params_at,
                 })
             }
         }
@@ -128,25 +140,24 @@ mod tests {
     #[test]
     fn a_fallback_is_an_id_or_a_mapping_with_its_own_params() {
         let bare: PluginSlot =
-            serde_json::from_str(r#"{"plugin": "a", "params": {"k": 1}, "fallback": "b"}"#)
-                .unwrap();
+            serde_saphyr::from_str("{plugin: a, params: {k: 1}, fallback: b}").unwrap();
         assert_eq!(bare.fallback, Some(Fallback::id("b")));
-        let full: PluginSlot = serde_json::from_str(
-            r#"{"plugin": "a", "fallback": {"plugin": "b", "params": {"k": 2}}}"#,
-        )
-        .unwrap();
+        let full: PluginSlot =
+            serde_saphyr::from_str("plugin: a\nfallback: {plugin: b, params: {k: 2}}\n").unwrap();
         let fb = full.fallback.unwrap();
         assert_eq!(
             (fb.plugin.as_str(), &fb.params["k"]),
             ("b", &Value::from(2))
         );
-        let e = serde_json::from_str::<PluginSlot>(
-            r#"{"plugin": "a", "fallback": {"plugin": "b", "param": {}}}"#,
-        )
-        .unwrap_err();
-        assert!(e.to_string().contains("param"), "{e}");
+        // where its parameters are written
+        let at = |l: Option<Location>| l.map(|l| (l.line(), l.column()));
+        assert_eq!(at(fb.params_at), Some((2, 23)));
+        assert_eq!(at(fb.params.key("k")), Some((2, 32)));
         let e =
-            serde_json::from_str::<PluginSlot>(r#"{"plugin": "a", "fallback": 3}"#).unwrap_err();
+            serde_saphyr::from_str::<PluginSlot>("{plugin: a, fallback: {plugin: b, param: {}}}")
+                .unwrap_err();
+        assert!(e.to_string().contains("param"), "{e}");
+        let e = serde_saphyr::from_str::<PluginSlot>("{plugin: a, fallback: 3}").unwrap_err();
         assert!(e.to_string().contains("a plugin id, or a mapping"), "{e}");
     }
 }

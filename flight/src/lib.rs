@@ -321,7 +321,7 @@ impl Flight {
         }
         let fdi = seahelm_chain::Fdi::new(
             &vehicle.effectors,
-            seahelm_chain::FdiConfig::from(&vehicle.spec.fault_detection),
+            seahelm_chain::FdiConfig::from(&*vehicle.spec.fault_detection),
         );
         Flight {
             chain,

@@ -324,49 +324,38 @@ fn plane_ids_suggestion(registry: &Registry, id: &str, plane: Plane) -> String {
     seahelm_common::suggest::did_you_mean(id, guidance_ids(registry, plane))
 }
 
-/// A chain-building error at the slot it is about: the parameter it names within the slot's
-/// `params`, else the slot itself, in the vehicle file or the mission as the slot is written;
-/// an error of no known slot (a pin, a mode only the mission names) as [`build_error`] finds it.
+/// A chain-building error at the slot it is about (at the parameter it names, where that is
+/// written), in the vehicle file or the mission, as the parsed files keep the places; an
+/// error of no known slot (a pin, a mode only the mission names) as [`build_error`] finds it.
 fn chain_error(m: &Mission, vehicle: &Vehicle, e: &seahelm_chain::BuildError) -> MissionError {
-    let (code, message) = (e.code(), e.to_string());
-    e.place()
-        .and_then(|place| located_at(m, vehicle, place, e.parameter(), code, &message))
-        .unwrap_or_else(|| build_error(m, vehicle, code, &message))
-}
-
-/// `message` at `place` (at its `params.PARAMETER` when given and written), in the vehicle
-/// file or the mission; `None` when the file cannot be read or the path is not in it.
-fn located_at(
-    m: &Mission,
-    vehicle: &Vehicle,
-    place: &seahelm_chain::build::Place,
-    parameter: Option<&str>,
-    code: &'static str,
-    message: &str,
-) -> Option<MissionError> {
     use seahelm_chain::build::Place;
-    let (file, text, path) = match place {
-        Place::Vehicle(p) => {
-            let file = vehicle.path.clone()?;
-            let text = seahelm_input::read_text(&file, seahelm_input::VEHICLE).ok()?;
-            (file, std::sync::Arc::<str>::from(text.as_str()), p)
-        }
-        Place::Mission(p) => (m.file.clone(), m.source.clone(), p),
+    let (code, message) = (e.code(), e.to_string());
+    let located = match e.place() {
+        Some(Place::Vehicle(at)) if at.line() > 0 => vehicle.path.as_ref().map(|file| {
+            // The text is read again only to show the line under the message.
+            let text = seahelm_input::read_text(file, seahelm_input::VEHICLE).ok();
+            MissionError {
+                file: file.clone(),
+                line: at.line(),
+                column: at.column(),
+                message: message.clone(),
+                code,
+                width: 0,
+                source_text: text.map(|t| t.as_str().into()),
+            }
+        }),
+        Some(Place::Mission(at)) if at.line() > 0 => Some(MissionError {
+            file: m.file.clone(),
+            line: at.line(),
+            column: at.column(),
+            message: message.clone(),
+            code,
+            width: 0,
+            source_text: Some(m.source.clone()),
+        }),
+        _ => None,
     };
-    let target = match parameter {
-        Some(name) => format!("{path}.params.{name}"),
-        None => path.clone(),
-    };
-    let (line, column) = seahelm_vehicle::locate::locate(&text, &target)?;
-    Some(MissionError {
-        file,
-        line,
-        column,
-        message: message.to_string(),
-        code,
-        width: 0,
-        source_text: Some(text),
-    })
+    located.unwrap_or_else(|| build_error(m, vehicle, code, &message))
 }
 
 /// A chain-building error, located where the plugin it is about is named: the vehicle file's

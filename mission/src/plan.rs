@@ -322,7 +322,8 @@ pub struct Plan {
     /// No-go zones of `avoidance.no_go_zones`, validated simple polygons in {n}.
     pub no_go_zones: Vec<NoGoZone>,
     /// Avoidance strategies the mission adds after the vehicle's (`avoidance.strategies`).
-    pub avoidance_strategies: Vec<seahelm_common::plugin_slot::PluginSlot>,
+    pub avoidance_strategies:
+        Vec<seahelm_common::spans::Keyed<seahelm_common::plugin_slot::PluginSlot>>,
     /// Guidance-mode plugin ids (`seahelm.guidance.*`); [`ModeIds`] index this table.
     pub modes: Vec<String>,
     /// Where each of [`Plan::modes`] is first written in the mission file (`defaults.modes`

@@ -735,7 +735,7 @@ pub struct AvoidancePolicySpec {
     /// e.g. `seahelm.avoidance.no_go_zones` and `seahelm.avoidance.visibility_graph`. Zones
     /// and the margins kept from them belong to the operating area, so they live here.
     #[serde(default)]
-    pub strategies: Vec<seahelm_common::plugin_slot::PluginSlot>,
+    pub strategies: Vec<seahelm_common::spans::Keyed<seahelm_common::plugin_slot::PluginSlot>>,
 }
 
 /// One no-go zone as written.

@@ -64,7 +64,7 @@ impl SensorModels {
     pub fn new(v: &Vehicle, plane: TangentPlane, seed: u64) -> SensorModels {
         let rng = SensorId::ALL.map(|s| Rng::new(seed, 0x5E50 + s.index() as u64));
         SensorModels {
-            spec: v.spec.sensors.clone(),
+            spec: (*v.spec.sensors).clone(),
             plane,
             rng,
             next_due: [0.0; 6],

@@ -212,3 +212,38 @@ fn a_refused_parameter_is_located_in_its_own_slot_not_the_first_with_its_id() {
     assert_eq!(at, format!("{}:{line}:5", fallback.display()), "{message}");
     assert!(message.contains("parameter `kp`"), "{message}");
 }
+
+/// A strategy the mission adds is located in the mission as the parser kept it: a refused
+/// parameter at its key, an unknown plugin at the strategy's item.
+#[test]
+fn a_mission_strategy_is_refused_at_its_parameter_or_its_item() {
+    let dir = tempfile::tempdir().expect("a temp folder");
+    let text = std::fs::read_to_string(common::root().join("missions/avoidance/no-go-detour.yaml"))
+        .expect("the detour mission");
+    let vehicles = common::root().join("vehicles").display().to_string();
+    for (from, to, needle, column) in [
+        (
+            "params: {margin_m: 60}",
+            "params: {margin_m: -60}",
+            "margin_m: -60",
+            16,
+        ),
+        (
+            "- plugin: seahelm.avoidance.visibility_graph",
+            "- plugin: seahelm.avoidance.visibility_grap",
+            "- plugin: seahelm.avoidance.visibility_grap",
+            7,
+        ),
+    ] {
+        assert_eq!(text.matches(from).count(), 1, "{from}");
+        let changed = text.replace(from, to);
+        let p = dir.path().join("m.yaml");
+        std::fs::write(&p, &changed).expect("a scratch file");
+        let o = common::seahelm(&["check", "--vehicle-dir", &vehicles, p.to_str().unwrap()]);
+        assert_eq!(o.status.code(), Some(2), "{}", common::stderr(&o));
+        let line = 1 + changed.lines().position(|l| l.contains(needle)).unwrap();
+        let head = format!("{}:{line}:{column}: error: ", p.display());
+        let err = common::stderr(&o);
+        assert!(err.starts_with(&head), "expected `{head}…` in\n{err}");
+    }
+}

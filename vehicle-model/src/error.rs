@@ -1,5 +1,5 @@
-//! Errors from loading a vehicle file. Every message names the file, and the line and column
-//! (parse errors) or the key path with its unit and range (validation errors).
+//! Errors from loading a vehicle file. Every message names the file, line and column, and a
+//! validation error also the key path with its unit and range.
 
 /// Why a vehicle file was rejected.
 #[derive(Debug, thiserror::Error)]
@@ -20,7 +20,8 @@ pub enum VehicleError {
         message: String,
     },
     /// A value out of range or inconsistent with the rest of the file; `line` and `column`
-    /// (1-based, 0 when unknown) are where `field` is written.
+    /// (1-based, 0 when unknown: a spec built in code) are where `field` is written, as the
+    /// parsed spec keeps it.
     #[error("{}: `{field}` {message}", at(.path, *.line, *.column))]
     Invalid {
         path: String,

@@ -7,7 +7,6 @@
 pub mod actuator;
 mod error;
 pub mod limits;
-pub mod locate;
 mod spec;
 
 pub use actuator::ActuatorModel;
@@ -16,6 +15,7 @@ pub use spec::*;
 
 use seahelm_gnc::effector::{ControlSurface, Thruster};
 use seahelm_plugin_api::{EffectorGeometry, MAX_EFFECTORS};
+use serde_saphyr::Location;
 use std::path::{Path, PathBuf};
 
 /// Plugin id of the standard thruster model.
@@ -79,8 +79,8 @@ impl Effector {
 /// A validated vehicle.
 #[derive(Debug, Clone, PartialEq)]
 pub struct Vehicle {
-    /// The file as parsed (angles still in degrees).
-    pub spec: VehicleSpec,
+    /// The file as parsed (angles still in degrees), with where each key is written.
+    pub spec: Keyed<VehicleSpec>,
     /// Where it was loaded from, when it was.
     pub path: Option<PathBuf>,
     /// Effectors, in file order (index = actuator command index), ≤ MAX_EFFECTORS.
@@ -107,57 +107,37 @@ impl Vehicle {
 
     /// Parses and validates YAML text; `origin` names the source in messages.
     pub fn from_yaml(text: &str, origin: &str) -> Result<Vehicle, VehicleError> {
-        let spec: VehicleSpec =
+        let spec: Keyed<VehicleSpec> =
             serde_saphyr::from_str(text).map_err(|e| VehicleError::parse(origin, &e))?;
-        Vehicle::from_spec(spec, origin).map_err(|e| match e {
-            // name the line and column of the offending key, as parse errors do
-            VehicleError::Invalid {
-                path,
-                field,
-                message,
-                ..
-            } => {
-                // A key left at its default is not written: then its parent's key.
-                let (line, column) = locate::locate(text, &field)
-                    .or_else(|| {
-                        let (parent, _) = field.rsplit_once('.')?;
-                        locate::locate(text, parent)
-                    })
-                    .unwrap_or((0, 0));
-                VehicleError::Invalid {
-                    path,
-                    line,
-                    column,
-                    field,
-                    message,
-                }
-            }
-            other => other,
-        })
+        Vehicle::from_spec(spec, origin)
     }
 
-    /// Validates a parsed spec.
-    pub fn from_spec(spec: VehicleSpec, origin: &str) -> Result<Vehicle, VehicleError> {
-        let bad = |field: String, message: String| VehicleError::Invalid {
+    /// Validates a parsed spec. Each error is at the key it names, as the spec keeps it
+    /// ([`Keyed`]); a key left at its default is not written, and then its parent's key.
+    pub fn from_spec(spec: Keyed<VehicleSpec>, origin: &str) -> Result<Vehicle, VehicleError> {
+        let bad = |at: Location, field: String, message: String| VehicleError::Invalid {
             path: origin.to_string(),
-            line: 0,
-            column: 0,
+            line: at.line(),
+            column: at.column(),
             field,
             message,
         };
-        // `field` (the key path named in the message) checked against the limit of
-        // `def`.`key` ([`limits::ALL`]).
-        let within = |def: &str, key: &str, field: &str, x: f64| {
+        // `field` (the key path named in the message), written at `at`, checked against
+        // the limit of `def`.`key` ([`limits::ALL`]).
+        let within = |at: Location, def: &str, key: &str, field: &str, x: f64| {
             limits::of(def, key)
                 .check(x)
-                .map_err(|m| bad(field.to_string(), m))
+                .map_err(|m| bad(at, field.to_string(), m))
         };
-        let each = |def: &str, key: &str, field: &str, xs: &[f64]| {
+        // Each item of a numeric list, at the list's key.
+        let each = |at: Location, def: &str, key: &str, field: &str, xs: &[f64]| {
             for (i, x) in xs.iter().enumerate() {
-                within(def, key, &format!("{field}[{i}]"), *x)?;
+                within(at, def, key, &format!("{field}[{i}]"), *x)?;
             }
             Ok::<(), VehicleError>(())
         };
+        // A top-level key, and the place of each section's key.
+        let top = |key: &str| spec.key_or(key, Location::UNKNOWN);
         let d = &spec.dimensions;
         for (key, x) in [
             ("length_m", d.length_m),
@@ -165,64 +145,65 @@ impl Vehicle {
             ("displacement_m3", d.displacement_m3),
             ("depth_rating_m", d.depth_rating_m),
         ] {
-            within("Dimensions", key, &format!("dimensions.{key}"), x)?;
+            let at = d.key_or(key, top("dimensions"));
+            within(at, "Dimensions", key, &format!("dimensions.{key}"), x)?;
         }
-        within(
-            "",
-            "water_density_kgpm3",
-            "water_density_kgpm3",
-            spec.water_density_kgpm3,
-        )?;
-        within("", "gravity_mps2", "gravity_mps2", spec.gravity_mps2)?;
+        for (key, x) in [
+            ("water_density_kgpm3", spec.water_density_kgpm3),
+            ("gravity_mps2", spec.gravity_mps2),
+        ] {
+            within(top(key), "", key, key, x)?;
+        }
         let m = &spec.mass;
-        within("MassProperties", "mass_kg", "mass.mass_kg", m.mass_kg)?;
-        each(
+        let at = |key: &str| m.key_or(key, top("mass"));
+        within(
+            at("mass_kg"),
             "MassProperties",
-            "inertia_kgm2",
-            "mass.inertia_kgm2",
-            &m.inertia_kgm2,
+            "mass_kg",
+            "mass.mass_kg",
+            m.mass_kg,
         )?;
-        each("MassProperties", "cg_m", "mass.cg_m", &m.cg_m)?;
-        each("MassProperties", "cb_m", "mass.cb_m", &m.cb_m)?;
+        for (key, xs) in [
+            ("inertia_kgm2", &m.inertia_kgm2),
+            ("cg_m", &m.cg_m),
+            ("cb_m", &m.cb_m),
+        ] {
+            each(at(key), "MassProperties", key, &format!("mass.{key}"), xs)?;
+        }
+        let a = &spec.added_mass;
         each(
+            a.key_or("diagonal", top("added_mass")),
             "AddedMass",
             "diagonal",
             "added_mass.diagonal",
-            &spec.added_mass.diagonal,
+            &a.diagonal,
         )?;
-        for (i, c) in spec.added_mass.coupling.iter().enumerate() {
+        for (i, c) in a.coupling.iter().enumerate() {
             if c.row == c.col {
                 return Err(bad(
+                    c.at,
                     format!("added_mass.coupling[{i}]"),
                     "must be off-diagonal (row ≠ col)".into(),
                 ));
             }
             within(
+                c.key_or("value", c.at),
                 "Coupling",
                 "value",
                 &format!("added_mass.coupling[{i}].value"),
                 c.value,
             )?;
         }
-        each("Damping", "linear", "damping.linear", &spec.damping.linear)?;
-        each(
-            "Damping",
-            "quadratic",
-            "damping.quadratic",
-            &spec.damping.quadratic,
-        )?;
-        each(
-            "Damping",
-            "centre_m",
-            "damping.centre_m",
-            &spec.damping.centre_m,
-        )?;
-        each(
-            "Damping",
-            "linear_fade_per_mps",
-            "damping.linear_fade_per_mps",
-            &spec.damping.linear_fade_per_mps,
-        )?;
+        let dm = &spec.damping;
+        for (key, xs) in [
+            ("linear", &dm.linear[..]),
+            ("quadratic", &dm.quadratic[..]),
+            ("centre_m", &dm.centre_m[..]),
+            ("linear_fade_per_mps", &dm.linear_fade_per_mps[..]),
+        ] {
+            let at = dm.key_or(key, top("damping"));
+            each(at, "Damping", key, &format!("damping.{key}"), xs)?;
+        }
         if let Some(h) = &spec.hull {
             for (key, x) in [
                 ("lift_area_m2", h.lift_area_m2),
@@ -230,10 +211,12 @@ impl Vehicle {
                 ("cross_flow_drag_coefficient", h.cross_flow_drag_coefficient),
                 ("lift_centre_x_m", h.lift_centre_x_m),
             ] {
-                within("HullHydrodynamics", key, &format!("hull.{key}"), x)?;
+                let at = h.key_or(key, top("hull"));
+                within(at, "HullHydrodynamics", key, &format!("hull.{key}"), x)?;
             }
             if h.fixed_fins.len() > MAX_FIXED_FINS {
                 return Err(bad(
+                    h.key_or("fixed_fins", top("hull")),
                     "hull.fixed_fins".into(),
                     format!(
                         "at most {MAX_FIXED_FINS} fixed fins, got {}",
@@ -243,25 +226,33 @@ impl Vehicle {
             }
             for (i, fin) in h.fixed_fins.iter().enumerate() {
                 let f = |k: &str| format!("hull.fixed_fins[{i}] ({}).{k}", fin.name);
+                let at = |k: &str| fin.key_or(k, fin.at);
                 let n = fin.normal.iter().map(|x| x * x).sum::<f64>().sqrt();
                 if !n.is_finite() || (n - 1.0).abs() > 1e-3 {
                     return Err(bad(
+                        at("normal"),
                         f("normal"),
                         format!("must be a unit vector, its length is {n}"),
                     ));
                 }
-                each("FixedFin", "position_m", &f("position_m"), &fin.position_m)?;
-                within("FixedFin", "area_m2", &f("area_m2"), fin.area_m2)?;
-                within(
+                each(
+                    at("position_m"),
                     "FixedFin",
-                    "lift_slope_per_rad",
-                    &f("lift_slope_per_rad"),
-                    fin.lift_slope_per_rad,
+                    "position_m",
+                    &f("position_m"),
+                    &fin.position_m,
                 )?;
+                for (key, x) in [
+                    ("area_m2", fin.area_m2),
+                    ("lift_slope_per_rad", fin.lift_slope_per_rad),
+                ] {
+                    within(at(key), "FixedFin", key, &f(key), x)?;
+                }
             }
         }
         if spec.effectors.is_empty() || spec.effectors.len() > MAX_EFFECTORS {
             return Err(bad(
+                top("effectors"),
                 "effectors".into(),
                 format!(
                     "a vehicle has 1 to {MAX_EFFECTORS} effectors, got {}",
@@ -272,18 +263,21 @@ impl Vehicle {
         let mut effectors = Vec::with_capacity(spec.effectors.len());
         for (i, e) in spec.effectors.iter().enumerate() {
             let f = |k: &str| format!("effectors[{i}] ({}).{k}", e.name);
+            let at = |k: &str| e.key_or(k, e.at);
             if spec.effectors[..i].iter().any(|o| o.name == e.name) {
-                return Err(bad(f("name"), "duplicate effector name".into()));
+                return Err(bad(at("name"), f("name"), "duplicate effector name".into()));
             }
             let norm = e.direction.iter().map(|x| x * x).sum::<f64>().sqrt();
             if !norm.is_finite() || (norm - 1.0).abs() > 1e-3 {
                 return Err(bad(
+                    at("direction"),
                     f("direction"),
                     format!("must be a unit vector, its length is {norm}"),
                 ));
             }
-            let eff = |key: &str, x: f64| within("EffectorSpec", key, &f(key), x);
+            let eff = |key: &str, x: f64| within(at(key), "EffectorSpec", key, &f(key), x);
             each(
+                at("position_m"),
                 "EffectorSpec",
                 "position_m",
                 &f("position_m"),
@@ -303,31 +297,45 @@ impl Vehicle {
                     eff(key, x)?;
                 }
             }
-            // A model parameter, checked against its limit when it is a standard model's.
-            let param = |k: &str, x: f64| eff(&format!("params.{k}"), x);
+            // A model parameter, at its key (else at `params:`), checked against its limit
+            // when it is a standard model's.
+            let params_at = at("params");
+            let param = |k: &str, x: f64| {
+                let key = format!("params.{k}");
+                within(
+                    e.params.key_or(k, params_at),
+                    "EffectorSpec",
+                    &key,
+                    &f(&key),
+                    x,
+                )
+            };
             let number = |k: &str, default: Option<f64>| -> Result<f64, VehicleError> {
                 match e.params.get(k) {
                     Some(v) => v.as_f64().ok_or_else(|| {
                         bad(
+                            e.params.key_or(k, params_at),
                             f(&format!("params.{k}")),
                             format!("must be a number, got {v}"),
                         )
                     }),
-                    None => {
-                        default.ok_or_else(|| bad(f("params"), format!("missing parameter `{k}`")))
-                    }
+                    None => default.ok_or_else(|| {
+                        bad(params_at, f("params"), format!("missing parameter `{k}`"))
+                    }),
                 }
             };
             let rad = (e.input_min_rad_s, e.input_max_rad_s, e.rate_limit_rad_s2);
             let deg = (e.input_min_deg, e.input_max_deg, e.rate_limit_deg_s);
+            let picked = |given, other, unit, rate_unit| {
+                pick(given, other, unit, rate_unit).map_err(|(k, m)| bad(at(&k), f(&k), m))
+            };
             let (physics, bounds, rate) = match e.model.as_str() {
                 THRUSTER_MODEL => {
                     let k = number("thrust_coefficient_n_s2", None)?;
                     param("thrust_coefficient_n_s2", k)?;
                     let dz = number("dead_zone_rad_s", Some(0.0))?;
                     param("dead_zone_rad_s", dz)?;
-                    let (lo, hi, rate) =
-                        pick(&f, rad, deg, "rad_s", "rad_s2").map_err(|(k, m)| bad(k, m))?;
+                    let (lo, hi, rate) = picked(rad, deg, "rad_s", "rad_s2")?;
                     (
                         EffectorPhysics::Thruster(Thruster { k, dead_zone: dz }),
                         [lo, hi],
@@ -341,8 +349,7 @@ impl Vehicle {
                     param("lift_slope_per_rad", slope)?;
                     let vmin = number("min_speed_m_s", Some(0.2))?;
                     param("min_speed_m_s", vmin)?;
-                    let (lo, hi, rate) =
-                        pick(&f, deg, rad, "deg", "deg_s").map_err(|(k, m)| bad(k, m))?;
+                    let (lo, hi, rate) = picked(deg, rad, "deg", "deg_s")?;
                     (
                         EffectorPhysics::ControlSurface(ControlSurface {
                             area,
@@ -355,6 +362,7 @@ impl Vehicle {
                 }
                 other => {
                     return Err(bad(
+                        at("model"),
                         f("model"),
                         format!(
                             "the built-in simulator models `{THRUSTER_MODEL}` and \
@@ -376,17 +384,30 @@ impl Vehicle {
             });
         }
         let s = &spec.sensors;
-        let sensor = |def: &str, name: &str, key: &str, x: f64| {
-            within(def, key, &format!("sensors.{name}.{key}"), x)
-        };
-        let sensors = |def: &str, name: &str, keys: &[(&str, f64)]| {
-            keys.iter()
-                .try_for_each(|(key, x)| sensor(def, name, key, *x))
+        let sensors_at = top("sensors");
+        let under = |name: &str| s.key_or(name, sensors_at);
+        // The keys of sensor `name` (the place of each by `key_of`), checked against
+        // `def`'s limits.
+        let sensor = |name: &str,
+                      def: &str,
+                      key_of: &dyn Fn(&str) -> Option<Location>,
+                      keys: &[(&str, f64)],
+                      lists: &[(&str, &[f64])]| {
+            for (key, x) in keys {
+                let at = key_of(key).unwrap_or(under(name));
+                within(at, def, key, &format!("sensors.{name}.{key}"), *x)?;
+            }
+            for (key, xs) in lists {
+                let at = key_of(key).unwrap_or(under(name));
+                each(at, def, key, &format!("sensors.{name}.{key}"), xs)?;
+            }
+            Ok::<(), VehicleError>(())
         };
         let d = &s.depth;
-        sensors(
-            "DepthSensorSpec",
+        sensor(
             "depth",
+            "DepthSensorSpec",
+            &|k| d.key(k),
             &[
                 ("rate_hz", d.rate_hz),
                 ("noise_std_m", d.noise_std_m),
@@ -394,11 +415,13 @@ impl Vehicle {
                 ("latency_s", d.latency_s),
                 ("dropout_probability", d.dropout_probability),
             ],
+            &[],
         )?;
         let a = &s.ahrs;
-        sensors(
-            "AhrsSpec",
+        sensor(
             "ahrs",
+            "AhrsSpec",
+            &|k| a.key(k),
             &[
                 ("rate_hz", a.rate_hz),
                 ("attitude_noise_std_deg", a.attitude_noise_std_deg),
@@ -408,11 +431,13 @@ impl Vehicle {
                 ("latency_s", a.latency_s),
                 ("dropout_probability", a.dropout_probability),
             ],
+            &[],
         )?;
         if let Some(d) = &s.dvl {
-            sensors(
-                "DvlSpec",
+            sensor(
                 "dvl",
+                "DvlSpec",
+                &|k| d.key(k),
                 &[
                     ("rate_hz", d.rate_hz),
                     ("max_range_m", d.max_range_m),
@@ -422,16 +447,12 @@ impl Vehicle {
                     ("latency_s", d.latency_s),
                     ("dropout_probability", d.dropout_probability),
                 ],
-            )?;
-            each(
-                "DvlSpec",
-                "velocity_bias_m_s",
-                "sensors.dvl.velocity_bias_m_s",
-                &d.velocity_bias_m_s,
+                &[("velocity_bias_m_s", &d.velocity_bias_m_s)],
             )?;
             // The bottom-lock window must be a window: no altitude would ever lock otherwise.
             if d.min_range_m >= d.max_range_m {
                 return Err(bad(
+                    d.key_or("min_range_m", under("dvl")),
                     "sensors.dvl.min_range_m".into(),
                     format!(
                         "must be less than max_range_m ({} m), got {} m",
@@ -441,9 +462,10 @@ impl Vehicle {
             }
         }
         if let Some(d) = &s.ins {
-            sensors(
-                "InsSpec",
+            sensor(
                 "ins",
+                "InsSpec",
+                &|k| d.key(k),
                 &[
                     ("rate_hz", d.rate_hz),
                     ("position_noise_std_m", d.position_noise_std_m),
@@ -458,18 +480,14 @@ impl Vehicle {
                     ("latency_s", d.latency_s),
                     ("dropout_probability", d.dropout_probability),
                 ],
-            )?;
-            each(
-                "InsSpec",
-                "position_bias_m",
-                "sensors.ins.position_bias_m",
-                &d.position_bias_m,
+                &[("position_bias_m", &d.position_bias_m)],
             )?;
         }
         if let Some(d) = &s.gps {
-            sensors(
-                "GpsSpec",
+            sensor(
                 "gps",
+                "GpsSpec",
+                &|k| d.key(k),
                 &[
                     ("rate_hz", d.rate_hz),
                     ("acquisition_time_s", d.acquisition_time_s),
@@ -478,13 +496,14 @@ impl Vehicle {
                     ("latency_s", d.latency_s),
                     ("dropout_probability", d.dropout_probability),
                 ],
+                &[("bias_m", &d.bias_m)],
             )?;
-            each("GpsSpec", "bias_m", "sensors.gps.bias_m", &d.bias_m)?;
         }
         if let Some(d) = &s.usbl {
-            sensors(
-                "UsblSpec",
+            sensor(
                 "usbl",
+                "UsblSpec",
+                &|k| d.key(k),
                 &[
                     ("period_s", d.period_s),
                     ("noise_std_m", d.noise_std_m),
@@ -492,60 +511,69 @@ impl Vehicle {
                     ("latency_s", d.latency_s),
                     ("dropout_probability", d.dropout_probability),
                 ],
+                &[("bias_m", &d.bias_m)],
             )?;
-            each("UsblSpec", "bias_m", "sensors.usbl.bias_m", &d.bias_m)?;
         }
         let fb = &s.actuator_feedback;
-        sensors(
-            "ActuatorFeedbackSpec",
+        sensor(
             "actuator_feedback",
+            "ActuatorFeedbackSpec",
+            &|k| fb.key(k),
             &[
                 ("surface_noise_std_deg", fb.surface_noise_std_deg),
                 ("thruster_noise_std_rad_s", fb.thruster_noise_std_rad_s),
             ],
+            &[],
         )?;
         if let Some(h) = &s.actuator_health {
-            sensors(
-                "ActuatorHealthSpec",
+            sensor(
                 "actuator_health",
+                "ActuatorHealthSpec",
+                &|k| h.key(k),
                 &[("delay_s", h.delay_s)],
+                &[],
             )?;
         }
         let fd = &spec.fault_detection;
-        within(
-            "FaultDetectionSpec",
-            "threshold_fraction",
-            "fault_detection.threshold_fraction",
-            fd.threshold_fraction,
-        )?;
-        within(
-            "FaultDetectionSpec",
-            "debounce_s",
-            "fault_detection.debounce_s",
-            fd.debounce_s,
-        )?;
+        for (key, x) in [
+            ("threshold_fraction", fd.threshold_fraction),
+            ("debounce_s", fd.debounce_s),
+        ] {
+            let at = fd.key_or(key, top("fault_detection"));
+            within(
+                at,
+                "FaultDetectionSpec",
+                key,
+                &format!("fault_detection.{key}"),
+                x,
+            )?;
+        }
         let nav = &spec.navigation;
-        within(
-            "NavigationSpec",
-            "complementary_gain",
-            "navigation.complementary_gain",
-            nav.complementary_gain,
-        )?;
-        within(
-            "NavigationSpec",
-            "sensor_timeout_s",
-            "navigation.sensor_timeout_s",
-            nav.sensor_timeout_s,
-        )?;
+        for (key, x) in [
+            ("complementary_gain", nav.complementary_gain),
+            ("sensor_timeout_s", nav.sensor_timeout_s),
+        ] {
+            let at = nav.key_or(key, top("navigation"));
+            within(at, "NavigationSpec", key, &format!("navigation.{key}"), x)?;
+        }
         let mut dof_selected = [false; 6];
         for (i, d) in spec.e_dof.iter().enumerate() {
+            let (at, d) = (d.referenced, d.value);
             if dof_selected[d.index()] {
-                return Err(bad(format!("e_dof[{i}]"), format!("{d:?} is listed twice")));
+                return Err(bad(
+                    at,
+                    format!("e_dof[{i}]"),
+                    format!("{d:?} is listed twice"),
+                ));
             }
             dof_selected[d.index()] = true;
         }
         if spec.e_dof.is_empty() {
-            return Err(bad("e_dof".into(), "select at least one DOF".into()));
+            return Err(bad(
+                top("e_dof"),
+                "e_dof".into(),
+                "select at least one DOF".into(),
+            ));
         }
         for (i, c) in spec.emergency.actuators.iter().enumerate() {
             let f = format!("emergency.actuators[{i}]");
@@ -554,7 +582,11 @@ impl Vehicle {
                     &c.effector,
                     effectors.iter().map(|e| e.name.as_str()),
                 );
-                return Err(bad(f, format!("no effector named `{}`{hint}", c.effector)));
+                return Err(bad(
+                    c.at,
+                    f,
+                    format!("no effector named `{}`{hint}", c.effector),
+                ));
             };
             let value =
                 match (e.physics, c.command_rad_s, c.command_deg) {
@@ -562,6 +594,7 @@ impl Vehicle {
                     (EffectorPhysics::ControlSurface(_), None, Some(v)) => v.to_radians(),
                     _ => {
                         return Err(bad(
+                            c.at,
                             f,
                             format!(
                             "give `command_rad_s` for a thruster or `command_deg` for a control \
@@ -574,22 +607,26 @@ impl Vehicle {
                 };
             if !(e.bounds[0]..=e.bounds[1]).contains(&value) {
                 return Err(bad(
+                    c.at,
                     f,
                     format!("command is outside the bounds of `{}`", e.name),
                 ));
             }
         }
-        for (id, pin) in &spec.plugin_pins {
+        for (id, pin) in spec.plugin_pins.iter() {
             if pin.len() != 64 || !pin.bytes().all(|b| b.is_ascii_hexdigit()) {
                 return Err(bad(
+                    spec.plugin_pins.key_or(id, top("plugin_pins")),
                     format!("plugin_pins.{id}"),
                     "must be 64 hexadecimal digits (SHA-256)".into(),
                 ));
             }
         }
         let link = &spec.link;
+        let at = |key: &str| link.key_or(key, top("link"));
         if link.isolation == Some(seahelm_common::plugin_slot::Isolation::Process) {
             return Err(bad(
+                at("isolation"),
                 "link.isolation".into(),
                 "a link owns the vehicle's I/O and runs in the executive's process: expected `in_process`, or no isolation"
                     .into(),
@@ -600,10 +637,11 @@ impl Vehicle {
         if link.plugin == spec::STANDARD_LINK {
             if let Some(e) = &link.endpoint {
                 seahelm_common::link_names::check_endpoint(e)
-                    .map_err(|e| bad("link.endpoint".into(), e.to_string()))?;
+                    .map_err(|e| bad(at("endpoint"), "link.endpoint".into(), e.to_string()))?;
             }
             if link.domain() > spec::MAX_ROS_DOMAIN {
                 return Err(bad(
+                    at("domain"),
                     "link.domain".into(),
                     format!(
                         "{} is not a ROS domain id: expected 0–{}",
@@ -613,7 +651,7 @@ impl Vehicle {
                 ));
             }
             seahelm_common::link_names::check_topic(link.prefix())
-                .map_err(|e| bad("link.prefix".into(), e.to_string()))?;
+                .map_err(|e| bad(at("prefix"), "link.prefix".into(), e.to_string()))?;
         }
         Ok(Vehicle {
             spec,
@@ -640,7 +678,7 @@ impl Vehicle {
         self.spec
             .effectors
             .get(i)
-            .map(|e| serde_json::Value::Object(e.params.clone()).to_string())
+            .map(|e| serde_json::Value::Object((*e.params).clone()).to_string())
     }
 
     /// Weight W = m·g, N.
@@ -731,9 +769,8 @@ impl Vehicle {
 }
 
 /// Picks one effector's bounds and rate limit from the optional keys of its unit family;
-/// an error is (field, message).
+/// an error is (the effector's key it is about, message).
 fn pick(
-    f: &dyn Fn(&str) -> String,
     given: (Option<f64>, Option<f64>, Option<f64>),
     other: (Option<f64>, Option<f64>, Option<f64>),
     unit: &str,
@@ -741,23 +778,23 @@ fn pick(
 ) -> Result<(f64, f64, f64), (String, String)> {
     if other.0.is_some() || other.1.is_some() || other.2.is_some() {
         return Err((
-            f("input_min"),
+            "input_min".into(),
             format!("this effector model takes bounds in `_{unit}` keys, not the other unit's"),
         ));
     }
     let need = |v: Option<f64>, k: String| v.ok_or((k, "missing for this effector model".into()));
-    let lo = need(given.0, f(&format!("input_min_{unit}")))?;
-    let hi = need(given.1, f(&format!("input_max_{unit}")))?;
-    let rate = need(given.2, f(&format!("rate_limit_{rate_unit}")))?;
+    let lo = need(given.0, format!("input_min_{unit}"))?;
+    let hi = need(given.1, format!("input_max_{unit}"))?;
+    let rate = need(given.2, format!("rate_limit_{rate_unit}"))?;
     if !(lo.is_finite() && hi.is_finite() && lo < hi) {
         return Err((
-            f(&format!("input_min_{unit}")),
+            format!("input_min_{unit}"),
             format!("need input_min < input_max, got [{lo}, {hi}]"),
         ));
     }
     if !(rate.is_finite() && rate > 0.0) {
         return Err((
-            f(&format!("rate_limit_{rate_unit}")),
+            format!("rate_limit_{rate_unit}"),
             format!("must be > 0, got {rate}"),
         ));
     }

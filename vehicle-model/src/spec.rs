@@ -3,11 +3,16 @@
 //! Conventions: body frame {b} is SNAME (x forward, y starboard, z down) with its origin at the
 //! centre of gravity (CG); effector positions are metres from the CG. SI units everywhere
 //! except angles, which are degrees in keys ending `_deg` (`_deg_s` for rates). Every struct
-//! denies unknown keys, so a misspelt key is an error with its line and column.
+//! denies unknown keys, so a misspelt key is an error with its line and column. Each mapping a
+//! later check may point into is read as a [`Keyed`] (the place of each of its keys), each
+//! list item a check may name as a `Spanned` value.
 
 use schemars::JsonSchema;
+pub use seahelm_common::plugin_slot::Params;
+pub use seahelm_common::spans::Keyed;
 use serde::{Deserialize, Serialize};
 use serde_json::{Map, Value};
+use serde_saphyr::Spanned;
 use std::collections::BTreeMap;
 
 /// One of the six degrees of freedom, named as the wrench component it carries
@@ -39,46 +44,47 @@ pub struct VehicleSpec {
     pub name: String,
     #[serde(default)]
     pub description: String,
-    pub dimensions: Dimensions,
+    pub dimensions: Keyed<Dimensions>,
     /// Sea-water density ρ, kg/m³.
     #[serde(default = "default_density")]
     pub water_density_kgpm3: f64,
     /// Gravity g, m/s².
     #[serde(default = "default_gravity")]
     pub gravity_mps2: f64,
-    pub mass: MassProperties,
-    pub added_mass: AddedMass,
-    pub damping: Damping,
+    pub mass: Keyed<MassProperties>,
+    pub added_mass: Keyed<AddedMass>,
+    pub damping: Keyed<Damping>,
     /// Hull lift and cross-flow drag of a slender (torpedo) hull; omit for box-shaped hovering
     /// vehicles, whose damping is then entirely `damping`.
     #[serde(default)]
-    pub hull: Option<HullHydrodynamics>,
-    pub effectors: Vec<EffectorSpec>,
-    pub sensors: SensorSuite,
+    pub hull: Option<Keyed<HullHydrodynamics>>,
+    pub effectors: Vec<Keyed<EffectorSpec>>,
+    pub sensors: Keyed<SensorSuite>,
     #[serde(default)]
-    pub navigation: NavigationSpec,
+    pub navigation: Keyed<NavigationSpec>,
     /// DOF selection E_DOF of (22): the wrench components allocated.
-    pub e_dof: Vec<Dof>,
-    pub guidance: GuidanceSlots,
-    pub regulators: RegulatorSlots,
-    pub allocation: PluginSlot,
+    #[schemars(with = "Vec<Dof>")]
+    pub e_dof: Vec<Spanned<Dof>>,
+    pub guidance: Keyed<GuidanceSlots>,
+    pub regulators: Keyed<RegulatorSlots>,
+    pub allocation: Keyed<PluginSlot>,
     /// Avoidance strategies, reactive and deliberative, in order.
     #[serde(default)]
-    pub avoidance: Vec<PluginSlot>,
-    pub emergency: Emergency,
+    pub avoidance: Vec<Keyed<PluginSlot>>,
+    pub emergency: Keyed<Emergency>,
     /// Actuator fault detection and isolation in the executive: a reference
     /// model of each healthy actuator against its measured position. Omitted: on, with the
     /// defaults below.
     #[serde(default)]
-    pub fault_detection: FaultDetectionSpec,
+    pub fault_detection: Keyed<FaultDetectionSpec>,
     /// Optional SHA-256 pins, plugin id → 64 hex digits of the `.so` file that must provide it.
     #[serde(default)]
-    pub plugin_pins: BTreeMap<String, String>,
+    pub plugin_pins: Keyed<BTreeMap<String, String>>,
     /// How the executive reaches this vehicle when it flies it over the link (`run --connect`,
     /// docs/LINK.md), and how `seahelm sim` serves it. Omitted: domain 0, prefix `/seahelm`,
     /// and the endpoint named on the command line.
     #[serde(default)]
-    pub link: LinkSpec,
+    pub link: Keyed<LinkSpec>,
 }
 
 /// The vehicle's link: which link plugin reaches the vehicle, and its settings. The standard
@@ -212,7 +218,7 @@ pub struct AddedMass {
     pub diagonal: [f64; 6],
     /// Off-diagonal terms, each entered once and mirrored (M_A is symmetric).
     #[serde(default)]
-    pub coupling: Vec<Coupling>,
+    pub coupling: Vec<Keyed<Coupling>>,
 }
 
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize, JsonSchema)]
@@ -269,7 +275,7 @@ pub struct HullHydrodynamics {
     /// Fixed (unactuated) fins: passive lifting surfaces that give the hull its weathervane
     /// stability.
     #[serde(default)]
-    pub fixed_fins: Vec<FixedFin>,
+    pub fixed_fins: Vec<Keyed<FixedFin>>,
 }
 
 /// A fixed fin: lift f = −½ρ·A·C_Lα·u_r·v_n along `normal`, with v_n the water-relative
@@ -299,7 +305,7 @@ pub struct EffectorSpec {
     /// control surface: `area_m2`, `lift_slope_per_rad`, `min_speed_m_s`.
     #[serde(default)]
     #[schemars(with = "BTreeMap<String, Value>")]
-    pub params: Map<String, Value>,
+    pub params: Params,
     /// Where the model plugin runs: `process` or `in_process` (as for a plugin slot).
     /// Omitted: `in_process` for the standard models, `process` for a third party's.
     #[serde(default)]
@@ -339,25 +345,25 @@ fn one() -> f64 {
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize, JsonSchema)]
 #[serde(deny_unknown_fields)]
 pub struct SensorSuite {
-    pub depth: DepthSensorSpec,
-    pub ahrs: AhrsSpec,
+    pub depth: Keyed<DepthSensorSpec>,
+    pub ahrs: Keyed<AhrsSpec>,
     #[serde(default)]
-    pub dvl: Option<DvlSpec>,
+    pub dvl: Option<Keyed<DvlSpec>>,
     #[serde(default)]
-    pub ins: Option<InsSpec>,
+    pub ins: Option<Keyed<InsSpec>>,
     #[serde(default)]
-    pub gps: Option<GpsSpec>,
+    pub gps: Option<Keyed<GpsSpec>>,
     #[serde(default)]
-    pub usbl: Option<UsblSpec>,
+    pub usbl: Option<Keyed<UsblSpec>>,
     /// Actuator position feedback (shaft encoders, fin potentiometers): what the executive's
     /// fault detection compares with its reference model. Omitted: the defaults below.
     #[serde(default)]
-    pub actuator_feedback: ActuatorFeedbackSpec,
+    pub actuator_feedback: Keyed<ActuatorFeedbackSpec>,
     /// The effectors' own health monitors (thruster drivers' fault flags, fin servos'
     /// alarms), reporting each effector working or failed every control tick. Omitted: the
     /// vehicle has none, and only the fault detection's residual finds a failed actuator.
     #[serde(default)]
-    pub actuator_health: Option<ActuatorHealthSpec>,
+    pub actuator_health: Option<Keyed<ActuatorHealthSpec>>,
 }
 
 /// A health monitor on every effector: it reports an effector failed `delay_s` after the
@@ -617,17 +623,17 @@ pub use seahelm_common::plugin_slot::PluginSlot;
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize, JsonSchema)]
 #[serde(deny_unknown_fields)]
 pub struct GuidanceSlots {
-    pub frontal: PluginSlot,
-    pub vertical: PluginSlot,
-    pub horizontal: PluginSlot,
+    pub frontal: Keyed<PluginSlot>,
+    pub vertical: Keyed<PluginSlot>,
+    pub horizontal: Keyed<PluginSlot>,
 }
 
 /// The two 3-DOF regulators of Sec. 4.4: linear velocity (13) and orientation (14).
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize, JsonSchema)]
 #[serde(deny_unknown_fields)]
 pub struct RegulatorSlots {
-    pub velocity: PluginSlot,
-    pub orientation: PluginSlot,
+    pub velocity: Keyed<PluginSlot>,
+    pub orientation: Keyed<PluginSlot>,
 }
 
 /// What the helm's emergency drives directly, bypassing the chain.
@@ -636,7 +642,7 @@ pub struct RegulatorSlots {
 pub struct Emergency {
     #[serde(default)]
     pub description: String,
-    pub actuators: Vec<EmergencyCommand>,
+    pub actuators: Vec<Keyed<EmergencyCommand>>,
 }
 
 /// One effector's emergency command: `command_rad_s` for thrusters, `command_deg` for surfaces.

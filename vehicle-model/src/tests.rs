@@ -322,7 +322,7 @@ fn torpedo_files_match_their_documented_derivation() {
 #[test]
 fn a_link_section_is_read_and_a_bad_one_is_refused_at_its_line() {
     let v = load("alr.yaml");
-    assert_eq!(v.spec.link, LinkSpec::default(), "no link: section");
+    assert_eq!(*v.spec.link, LinkSpec::default(), "no link: section");
     assert_eq!(v.spec.link.prefix(), "/seahelm");
     assert_eq!(v.spec.link.plugin, "seahelm.link.ros2");
 
@@ -363,5 +363,37 @@ fn a_link_section_is_read_and_a_bad_one_is_refused_at_its_line() {
             e.starts_with(&format!("alr.yaml:{line}:3:")) && e.contains(key) && e.contains(says),
             "{body}: {e}"
         );
+    }
+}
+
+/// The place of each kind of error, as the parsed file keeps it: a key's error at the key,
+/// a list item's at the item, a DOF at the DOF, a parameter left out at `params:`.
+#[test]
+fn each_error_is_at_the_key_item_or_value_the_parser_kept() {
+    let cases = [
+        ("mass_kg: 1226.0", "mass_kg: 0.0", (18, 3)),
+        (
+            r#"e_dof: ["X", "M", "N"]"#,
+            r#"e_dof: ["X", "M", "M"]"#,
+            (133, 19),
+        ),
+        (
+            "{ effector: rudder, command_deg: 0.0 }",
+            "{ effector: ruder, command_deg: 0.0 }",
+            (176, 7),
+        ),
+        (
+            "thrust_coefficient_n_s2: 0.1 ",
+            "thrust_coefficient: 0.1 ",
+            (57, 5),
+        ),
+    ];
+    for (from, to, (line, column)) in cases {
+        match Vehicle::from_yaml(&alr_text().replacen(from, to, 1), "alr.yaml") {
+            Err(VehicleError::Invalid {
+                line: l, column: c, ..
+            }) => assert_eq!((l, c), (line, column), "{to}"),
+            other => panic!("{to}: expected an invalid value, got {other:?}"),
+        }
     }
 }
