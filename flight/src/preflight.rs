@@ -319,6 +319,32 @@ fn mode_suggestions(registry: &Registry, id: &str, plane: Plane) -> String {
     }
 }
 
+/// An error at place `at` of the vehicle's file, with the line under the message; `None` for
+/// a vehicle with no file or a place not known.
+pub fn vehicle_error_at(
+    vehicle: &Vehicle,
+    at: Location,
+    message: &str,
+    code: &'static str,
+) -> Option<MissionError> {
+    if at.line() == 0 {
+        return None;
+    }
+    vehicle.path.as_ref().map(|file| {
+        // The text is read again only to show the line under the message.
+        let text = seahelm_input::read_text(file, seahelm_input::VEHICLE).ok();
+        MissionError {
+            file: file.clone(),
+            line: at.line(),
+            column: at.column(),
+            message: message.to_string(),
+            code,
+            width: 0,
+            source_text: text.map(|t| t.as_str().into()),
+        }
+    })
+}
+
 /// "Did you mean" over the full ids of the guidance plugins of `plane`, for a vehicle slot.
 fn plane_ids_suggestion(registry: &Registry, id: &str, plane: Plane) -> String {
     seahelm_common::suggest::did_you_mean(id, guidance_ids(registry, plane))
@@ -331,19 +357,7 @@ fn chain_error(m: &Mission, vehicle: &Vehicle, e: &seahelm_chain::BuildError) ->
     use seahelm_chain::build::Place;
     let (code, message) = (e.code(), e.to_string());
     let located = match e.place() {
-        Some(Place::Vehicle(at)) if at.line() > 0 => vehicle.path.as_ref().map(|file| {
-            // The text is read again only to show the line under the message.
-            let text = seahelm_input::read_text(file, seahelm_input::VEHICLE).ok();
-            MissionError {
-                file: file.clone(),
-                line: at.line(),
-                column: at.column(),
-                message: message.clone(),
-                code,
-                width: 0,
-                source_text: text.map(|t| t.as_str().into()),
-            }
-        }),
+        Some(Place::Vehicle(at)) => vehicle_error_at(vehicle, *at, &message, code),
         Some(Place::Mission(at)) if at.line() > 0 => Some(MissionError {
             file: m.file.clone(),
             line: at.line(),

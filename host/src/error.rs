@@ -186,7 +186,9 @@ pub enum PluginLoadError {
 
     /// A third-party link the vehicle file did not agree to run in the executive's process.
     #[error(
-        "link plugin `{id}` comes from `{}`, outside the install's own plugin folders, and a          link runs in the executive's process: write `isolation: in_process` in the vehicle          file's `link:` section to run it there",
+        "link plugin `{id}` comes from `{}`, outside the install's own plugin folders, and a \
+         link runs in the executive's process: write `isolation: in_process` in the vehicle \
+         file's `link:` section to run it there",
         .file.display()
     )]
     LinkNotInProcess { id: String, file: PathBuf },

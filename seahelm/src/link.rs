@@ -139,9 +139,12 @@ pub fn linked(
                 .map_or_else(|| vehicle.spec.name.clone(), |p| p.display().to_string())
         )));
     }
-    // The link's id, placement and parameters are checked before any plugin is built.
-    registry.check_link_placement(&link.plugin, link.isolation)?;
-    registry.validate_link_params(&link.plugin, &params)?;
+    // The link's id, placement and parameters are checked before any plugin is built, and
+    // an error is shown at the vehicle file's line it is about.
+    registry
+        .check_link_placement(&link.plugin, link.isolation)
+        .and_then(|()| registry.validate_link_params(&link.plugin, &params))
+        .map_err(|e| link_error(vehicle, e))?;
     if !connect.lockstep {
         // In real time the mission's `link` check is what acts on a silent vehicle; the
         // link timeout then ends the flight. A check that cannot trip first protects nothing.
@@ -185,7 +188,7 @@ pub fn linked(
         {
             return Err(RunError::VehicleSetup(error.message.into_string()))
         }
-        Err(e) => return Err(e.into()),
+        Err(e) => return Err(link_error(vehicle, e)),
     };
     let limits = FlightLimits {
         max_time_s: if connect.lockstep {
@@ -202,6 +205,30 @@ pub fn linked(
         &limits,
         world.environment.origin,
     ))
+}
+
+/// A link plugin's refusal, at the key of the vehicle file's `link:` section it is about: the
+/// plugin's id, the isolation, or the parameter it names (a parameter of `params:` at that
+/// key); where the file has no such key, at the section.
+fn link_error(vehicle: &Vehicle, e: seahelm_host::PluginLoadError) -> RunError {
+    use seahelm_host::PluginLoadError as E;
+    let link = &vehicle.spec.link;
+    let key = match &e {
+        E::UnknownLink { .. } => Some("plugin"),
+        E::LinkNotInProcess { .. } => Some("isolation"),
+        E::InvalidParameter {
+            parameter: Some(p), ..
+        } if link.params.contains_key(p.as_str()) => Some("params"),
+        E::InvalidParameter {
+            parameter: Some(p), ..
+        } => Some(p.as_str()),
+        _ => None,
+    };
+    let at = key.and_then(|k| link.key(k)).unwrap_or(link.at);
+    match seahelm_flight::preflight::vehicle_error_at(vehicle, at, &e.to_string(), e.code()) {
+        Some(located) => RunError::Preflight(vec![located]),
+        None => RunError::Plugin(e),
+    }
 }
 
 /// How `seahelm sim` serves the simulator.

@@ -40,6 +40,16 @@ fn bench_files(dir: &Path, link: &str) -> std::path::PathBuf {
     mission
 }
 
+/// The number of lines of the shipped vehicle file, before the test's `link:` section (the
+/// blank line that `bench_files` writes ends it).
+fn vehicle_lines() -> usize {
+    std::fs::read_to_string(common::root().join("vehicles/autosub5.yaml"))
+        .unwrap()
+        .lines()
+        .count()
+        + 1
+}
+
 fn fly(mission: &Path, out: &Path, plugins: &Path) -> std::process::Output {
     let path = common::plugin_path(plugins);
     common::run_mission(
@@ -96,6 +106,13 @@ fn a_third_party_link_runs_in_the_executive_only_with_the_vehicle_files_consent(
         err.contains("fixture.link.bench") && err.contains("isolation: in_process"),
         "{err}"
     );
+    // At the section's `isolation`, which is not written, so at the section: its first key.
+    let section = vehicle_lines() + 2;
+    assert!(
+        err.contains(&format!("bench-autosub5.yaml:{section}:3:")),
+        "at the link: section (line {section}): {err}"
+    );
+    assert!(!err.contains("  link runs"), "one line of text: {err}");
     assert!(!out.join("summary.json").exists(), "nothing flew");
 
     // `process` is refused in the vehicle file itself, at its line.
@@ -128,6 +145,11 @@ fn an_unknown_link_or_a_bad_link_parameter_is_bad_input() {
         err.contains("no link plugin `fixture.link.bnch`") && err.contains("fixture.link.bench"),
         "the nearest id is suggested: {err}"
     );
+    let plugin_line = vehicle_lines() + 2;
+    assert!(
+        err.contains(&format!("bench-autosub5.yaml:{plugin_line}:3:")),
+        "at `plugin:` (line {plugin_line}): {err}"
+    );
 
     let mission = bench_files(
         dir.path(),
@@ -137,6 +159,11 @@ fn an_unknown_link_or_a_bad_link_parameter_is_bad_input() {
     assert_eq!(o.status.code(), Some(2), "{}", common::stderr(&o));
     let err = common::stderr(&o);
     assert!(err.contains("lat_deg"), "{err}");
+    let params_line = vehicle_lines() + 4;
+    assert!(
+        err.contains(&format!("bench-autosub5.yaml:{params_line}:3:")),
+        "at `params:` (line {params_line}): {err}"
+    );
 }
 
 #[test]
