@@ -228,7 +228,7 @@ pub fn check(mission: &Mission, vehicle: &Vehicle, registry: &Registry) -> Vec<M
     walk(&m.plan.abort, &mut abort_nodes);
     let surfaces = abort_nodes.iter().any(|n| match &n.kind {
         PlanKind::Behaviour(b) => {
-            matches!(b.kind, BehaviourKind::Surface)
+            matches!(b.kind, BehaviourKind::Surface { .. })
                 || (b.depth_m == 0.0 && !matches!(b.kind, BehaviourKind::Profile { .. }))
         }
         _ => false,

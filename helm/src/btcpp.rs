@@ -74,8 +74,8 @@ pub const MODEL: &[(&str, &str, &[&str], &str)] = &[
     (
         "Surface",
         "Action",
-        &["speed", "timeout"],
-        "go to the surface",
+        &["await_fix", "speed", "timeout"],
+        "go to the surface and stay there for a GPS fix",
     ),
     (
         "WaitGpsFix",
@@ -179,7 +179,7 @@ fn element(n: &PlanNode) -> (&'static str, Vec<(&'static str, String)>) {
                 BehaviourKind::Hover { at: Some(_), .. } => "Hover",
                 BehaviourKind::Hover { at: None, .. } => "HoldPosition",
                 BehaviourKind::Dive => "Dive",
-                BehaviourKind::Surface => "Surface",
+                BehaviourKind::Surface { .. } => "Surface",
                 BehaviourKind::WaitGpsFix { .. } => "WaitGpsFix",
             };
             (id, parameters_of(n))

@@ -119,7 +119,11 @@ pub fn parameters(n: &PlanNode) -> Vec<String> {
                     ));
                 }
                 BehaviourKind::Dive => lines.push(format!("depth {}", metres(b.depth_m))),
-                BehaviourKind::Surface => {}
+                BehaviourKind::Surface { await_fix_s } => {
+                    if *await_fix_s > 0.0 {
+                        lines.push(format!("awaits a fix for {}", duration(*await_fix_s)));
+                    }
+                }
                 BehaviourKind::WaitGpsFix {
                     max_age_s,
                     converged_within_m,
@@ -176,7 +180,9 @@ pub fn parameters_of(n: &PlanNode) -> Vec<(&'static str, String)> {
                     p.push(("duration", duration(*duration_s)));
                 }
                 BehaviourKind::Dive => p.push(("depth", metres(b.depth_m))),
-                BehaviourKind::Surface => {}
+                BehaviourKind::Surface { await_fix_s } => {
+                    p.push(("await_fix", duration(*await_fix_s)));
+                }
                 BehaviourKind::WaitGpsFix {
                     max_age_s,
                     converged_within_m,

@@ -560,7 +560,7 @@ fn surface_dive_hover_and_gps_wait() {
     let mut h = helm(
         "tree: {sequence: {children: [\
          {dive: {depth: 20}}, {hover: {at: {north: 5, east: 5}, duration: 10 s}}, \
-         {surface: {}}, {wait_gps_fix: {max_age: 2 s}}]}}\n",
+         {surface: {await_fix: 0 s}}, {wait_gps_fix: {max_age: 2 s}}]}}\n",
     );
     let o = at(&mut h, 0.0, 0.0, 0.0, 0.0);
     assert_eq!(
@@ -596,9 +596,53 @@ fn surface_dive_hover_and_gps_wait() {
 }
 
 #[test]
+fn surface_stays_up_for_a_fix_that_lands_on_the_estimate_or_for_await_fix() {
+    // Default: on reaching the surface (|d̄| = 0.5 ≤ 1 m at 1 s) it waits at zero speed. A fix
+    // older than the behaviour does not count, nor one 800 m off the estimate (the first after
+    // a long leg); one within 5 m completes.
+    let mut h = helm("tree: {surface: {}}\n");
+    assert_eq!(at(&mut h, 0.0, 0.0, 0.0, 5.0).goal.cruise_speed_mps, 1.0);
+    let mut inp = HelmInputs::nominal(1.0, nav(0.0, 0.0, 0.5));
+    assert_eq!(h.tick(&inp).outcome, None);
+    assert_eq!(h.output().goal.cruise_speed_mps, 0.0);
+    for (t, age, innovation, done) in [
+        (2.0, 5.0, f64::NAN, false),
+        (3.0, 0.0, 800.0, false),
+        (4.0, 0.0, 3.0, true),
+    ] {
+        inp.t = t;
+        inp.gps_fix_age_s = age;
+        inp.gps_fix_innovation_m = innovation;
+        let want = done.then_some(Outcome::Completed);
+        assert_eq!(h.tick(&inp).outcome, want, "t = {t} s");
+    }
+    // No fix: it completes `await_fix` after reaching the surface (at 1 s), still a success.
+    let mut h = helm("tree: {surface: {await_fix: 10 s}}\n");
+    at(&mut h, 0.0, 0.0, 0.0, 5.0);
+    let o = h
+        .tick(&HelmInputs::nominal(1.0, nav(0.0, 0.0, 0.5)))
+        .outcome;
+    assert_eq!(o, None);
+    let o = h
+        .tick(&HelmInputs::nominal(10.9, nav(0.0, 0.0, 0.5)))
+        .outcome;
+    assert_eq!(o, None);
+    let o = h
+        .tick(&HelmInputs::nominal(11.0, nav(0.0, 0.0, 0.5)))
+        .outcome;
+    assert_eq!(o, Some(Outcome::Completed));
+    // await_fix 0 s: on the depth alone.
+    let mut h = helm("tree: {surface: {await_fix: 0 s}}\n");
+    let o = h
+        .tick(&HelmInputs::nominal(0.0, nav(0.0, 0.0, 0.5)))
+        .outcome;
+    assert_eq!(o, Some(Outcome::Completed));
+}
+
+#[test]
 fn wait_gps_fix_waits_until_a_fix_lands_within_its_bound_of_the_estimate() {
-    // A fused fix 800 m off the dead-reckoned estimate leaves 720 m of error at α = 0.9: not
-    // converged. The fixes that follow land closer; one within 5 m (the default) completes.
+    // A fused fix 800 m off the estimate is not converged, nor the next ones until one lands
+    // within 5 m (the default), which completes.
     let mut h = helm("tree: {wait_gps_fix: {}}\n");
     let mut inp = HelmInputs::nominal(0.0, nav(0.0, 0.0, 0.0));
     assert_eq!(h.tick(&inp).outcome, None);

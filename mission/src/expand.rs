@@ -132,7 +132,7 @@ pub(crate) fn expand(file: &Path, m: &MissionFile) -> Result<Plan, MissionError>
         nodes: 0,
         vertices: 0,
         defaults: Behaviour {
-            kind: BehaviourKind::Surface,
+            kind: BehaviourKind::Surface { await_fix_s: 0.0 },
             depth_m: 0.0,
             depth_at: Location::UNKNOWN,
             speed_mps: 1.0,
@@ -157,7 +157,8 @@ pub(crate) fn expand(file: &Path, m: &MissionFile) -> Result<Plan, MissionError>
         None => PlanNode {
             path: "abort/surface".into(),
             kind: PlanKind::Behaviour(Behaviour {
-                kind: BehaviourKind::Surface,
+                // An abort brings the vehicle up and ends; it does not stay for a fix.
+                kind: BehaviourKind::Surface { await_fix_s: 0.0 },
                 depth_m: 0.0,
                 depth_at: Location::UNKNOWN,
                 // At the surface means within 1 m, whatever tolerance the mission flies with
@@ -374,7 +375,7 @@ impl Expander<'_> {
         use f::defaults as D;
         let at = "defaults.";
         Ok(Behaviour {
-            kind: BehaviourKind::Surface,
+            kind: BehaviourKind::Surface { await_fix_s: 0.0 },
             depth_m: self.value(&D::DEPTH, at, &d.depth, &a)?,
             depth_at: d.depth.as_ref().map_or(Location::UNKNOWN, |q| q.at),
             speed_mps: self.get(&D::SPEED, at, &d.speed, &a)?,
@@ -717,11 +718,13 @@ impl Expander<'_> {
                 mk(join(&d.name, "dive"), PlanKind::Behaviour(b), vec![])
             }
             NodeSpec::Surface(s) => {
+                let await_fix_s =
+                    self.value(&f::behaviours::AWAIT_FIX, "surface.", &s.await_fix, args)?;
                 let b = behaviour!(
                     self,
                     s,
                     args,
-                    BehaviourKind::Surface,
+                    BehaviourKind::Surface { await_fix_s },
                     Some(Q::<Metres>::si(0.0))
                 )?;
                 mk(join(&s.name, "surface"), PlanKind::Behaviour(b), vec![])
@@ -969,7 +972,13 @@ impl Expander<'_> {
         } else {
             1.0
         };
-        let template = behaviour!(self, l, args, BehaviourKind::Surface, l.depth.clone())?;
+        let template = behaviour!(
+            self,
+            l,
+            args,
+            BehaviourKind::Surface { await_fix_s: 0.0 },
+            l.depth.clone()
+        )?;
         // Leg i runs along ±`heading`, offset i·spacing to the chosen side.
         let (along, across) = (
             [heading.cos(), heading.sin()],

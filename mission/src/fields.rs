@@ -440,6 +440,8 @@ pub mod behaviours {
     pub const DURATION: Field<Seconds> = Field::new("duration", 0.0, 1.0e7);
     pub const MAX_AGE: Field<Seconds> = Field::new("max_age", 0.0, 1.0e6).or(5.0);
     pub const CONVERGED_WITHIN: Field<Metres> = Field::new("converged_within", 0.1, 1.0e5).or(5.0);
+    /// `surface`: how long to stay at the surface for a fix; 0 completes on the depth alone.
+    pub const AWAIT_FIX: Field<Seconds> = Field::new("await_fix", 0.0, 1.0e6).or(300.0);
     pub const LAWNMOWER: &[Desc] = &[
         LEGS.desc(),
         LENGTH.desc(),
@@ -449,6 +451,7 @@ pub mod behaviours {
     pub const PROFILE: &[Desc] = &[UPPER.desc(), LOWER.desc(), HOLD.desc(), PITCH.desc()];
     pub const HOVER: &[Desc] = &[DURATION.desc()];
     pub const WAIT_GPS_FIX: &[Desc] = &[MAX_AGE.desc(), CONVERGED_WITHIN.desc()];
+    pub const SURFACE: &[Desc] = &[AWAIT_FIX.desc()];
 }
 
 /// Health checks.
@@ -498,6 +501,7 @@ pub const SCHEMA: &[(&str, &[Desc])] = &[
     ("HoldPositionSpec", behaviours::HOVER),
     ("DiveSpec", behaviour::ALL),
     ("SurfaceSpec", behaviour::ALL),
+    ("SurfaceSpec", behaviours::SURFACE),
     ("WaitGpsFixSpec", behaviour::ALL),
     ("WaitGpsFixSpec", behaviours::WAIT_GPS_FIX),
     ("HealthSpec", health::ENTRY),

@@ -173,8 +173,11 @@ pub enum BehaviourKind {
     },
     /// Change depth on the spot; completes on (2).
     Dive,
-    /// Go to 0 m; completes on (2).
-    Surface,
+    /// Go to 0 m; completes on (2), then once at the surface on the first fix newer than the
+    /// behaviour's start, at most [`SURFACE_FIX_MAX_AGE_S`] old, landing within
+    /// [`SURFACE_FIX_CONVERGED_WITHIN_M`] of the estimate (or not fused at all), or when
+    /// `await_fix_s` has passed at the surface without one. `await_fix_s` = 0: on (2) alone.
+    Surface { await_fix_s: f64 },
     /// Wait at the surface for a fix newer than the behaviour's start and at most `max_age_s`
     /// old, landing within `converged_within_m`, m, of the estimate (or not fused at all).
     WaitGpsFix {
@@ -182,6 +185,12 @@ pub enum BehaviourKind {
         converged_within_m: f64,
     },
 }
+
+/// The age limit a `surface` puts on the fix it waits for, s (as `wait_gps_fix`'s default).
+pub const SURFACE_FIX_MAX_AGE_S: f64 = 5.0;
+/// How close to the estimate the fix a `surface` waits for must land, m (as
+/// `wait_gps_fix`'s default).
+pub const SURFACE_FIX_CONVERGED_WITHIN_M: f64 = 5.0;
 
 impl BehaviourKind {
     pub fn name(&self) -> &'static str {
@@ -192,7 +201,7 @@ impl BehaviourKind {
             BehaviourKind::Hover { at: Some(_), .. } => "hover",
             BehaviourKind::Hover { at: None, .. } => "hold_position",
             BehaviourKind::Dive => "dive",
-            BehaviourKind::Surface => "surface",
+            BehaviourKind::Surface { .. } => "surface",
             BehaviourKind::WaitGpsFix { .. } => "wait_gps_fix",
         }
     }

@@ -629,8 +629,17 @@ behaviour!(
     }
 );
 behaviour!(
-    /// Go to the surface; completes when the depth (0 m) is achieved (2).
-    SurfaceSpec {}
+    /// Go to the surface and stay there for a GPS fix: completes when the depth (0 m) is
+    /// achieved (2) and then a fix newer than the start of the behaviour, at most 5 s old,
+    /// lands within 5 m of the estimate (as `wait_gps_fix` with its defaults), or when
+    /// `await_fix` has passed at the surface without one (still a success: the vehicle is up;
+    /// follow with `wait_gps_fix` to fail without a fix). While it waits it holds the spot at
+    /// zero speed. A mission that ends here thus ends with the estimate reset onto the fix.
+    SurfaceSpec {
+        /// Longest stay at the surface for a fix, from when the depth is achieved; `0 s`
+        /// completes on the depth alone.
+        #[serde(default)] await_fix: Option<Duration>,
+    }
 );
 behaviour!(
     /// Wait at the surface for GPS fixes newer than the start of the behaviour, until the

@@ -108,7 +108,7 @@ fn default_abort_surfaces_within_one_metre_nose_level_or_up() {
     let PlanKind::Behaviour(b) = &m.plan.abort.kind else {
         panic!("abort is a behaviour")
     };
-    assert_eq!(b.kind, BehaviourKind::Surface);
+    assert_eq!(b.kind, BehaviourKind::Surface { await_fix_s: 0.0 });
     assert_eq!(b.constraints.depth_tolerance_m, 1.0);
     assert_eq!(b.constraints.pitch_min_rad, 0.0);
     assert_eq!(b.depth_m, 0.0);

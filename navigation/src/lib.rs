@@ -19,6 +19,28 @@
 //! p̂ = α·p̂_dr + (1 − α)·p_fix, on the horizontal position; depth always comes from the
 //! depth sensor (or the INS). Non-finite readings are rejected (treated as missing). Every
 //! change of source is an [`Event::NavSourceChanged`]; a fused fix is an [`Event::NavFix`].
+//!
+//! **The gain α of (5).** The paper calls α "the filter gain" and leaves its value open. A
+//! fixed α = 0.9 takes 10 % of a fix however long the vehicle has dead reckoned, so the first
+//! fix at the surface after a 4 h leg leaves 90 % of a kilometre of drift. Here α is the
+//! Kalman weight of the two uncertainties, a dead-reckoned one that grows and the fix's, capped by the
+//! vehicle's `navigation.complementary_gain`:
+//!
+//! - σ_dr, the 1σ horizontal uncertainty per axis (m), starts at 0 (the launch point is taken
+//!   as known) and grows by r·dt on every step outside the INS mode: r =
+//!   `navigation.drift_rate_dvl_m_s` with DVL bottom track, `navigation.drift_rate_model_m_s`
+//!   on the model or with no attitude. Linear growth of σ is the drift of a bias (heading,
+//!   velocity, current), which is what dominates dead reckoning; the INS mode sets it to 0.
+//! - σ_fix is the fix's own 1σ per axis from the vehicle file: `sensors.gps.noise_std_m`, or
+//!   for USBL √(`noise_std_m`² + (`range_noise_fraction`·|p̂|)²) with |p̂| the slant range
+//!   from the origin.
+//! - α = min(`complementary_gain`, σ_fix² / (σ_dr² + σ_fix²)); after the fix
+//!   σ_dr² ← α²·σ_dr² + (1 − α)²·σ_fix² (the variance of (5) for any α, which is the Kalman
+//!   posterior (1 − K)·σ_dr² when α is the Kalman weight).
+//!
+//! So a fix after a long leg lands with α ≈ 0 and the estimate takes the fix (its error is
+//! then the fix's noise), while fixes in quick succession on a settled estimate are fused
+//! with the paper's fixed gain at most.
 
 pub use seahelm_common::geodesy;
 
@@ -41,6 +63,8 @@ pub struct Navigator {
     alpha: f64,
     timeout: f64,
     has_ins: bool,
+    /// 1σ horizontal uncertainty per axis of the dead-reckoned position, m.
+    sigma_dr_m: f64,
     state: NavState,
     last_t: Option<f64>,
     /// The lagged model surge speed of DR(model), m/s; `None` outside that mode.
@@ -72,6 +96,7 @@ impl Navigator {
             alpha: vehicle.spec.navigation.complementary_gain,
             timeout: vehicle.spec.navigation.sensor_timeout_s,
             has_ins: vehicle.spec.sensors.ins.is_some(),
+            sigma_dr_m: 0.0,
             state,
             last_t: None,
             model_surge_mps: None,
@@ -102,6 +127,26 @@ impl Navigator {
     /// The latest estimate.
     pub fn state(&self) -> &NavState {
         &self.state
+    }
+
+    /// The 1σ horizontal uncertainty per axis of the dead-reckoned position, m (0 in the INS
+    /// mode, where the INS's own figure is not reported).
+    pub fn horizontal_sigma_m(&self) -> f64 {
+        self.sigma_dr_m
+    }
+
+    /// The 1σ per horizontal axis of a fix of `kind`, m, from the vehicle file; `None` when
+    /// the vehicle has no such sensor declared (the fix is then fused with the fixed gain).
+    fn fix_sigma_m(&self, kind: FixKind) -> Option<f64> {
+        let sensors = &self.vehicle.spec.sensors;
+        match kind {
+            FixKind::Gps => sensors.gps.as_ref().map(|g| g.noise_std_m),
+            FixKind::Usbl => sensors.usbl.as_ref().map(|u| {
+                let p = self.state.position_ned_m;
+                let range = (p[0] * p[0] + p[1] * p[1] + p[2] * p[2]).sqrt();
+                u.noise_std_m.hypot(u.range_noise_fraction * range)
+            }),
+        }
     }
 
     /// Events of the latest update, oldest first.
@@ -240,6 +285,14 @@ impl Navigator {
             }
         }
         s.source = source;
+        let nav = &self.vehicle.spec.navigation;
+        self.sigma_dr_m = match source {
+            NavSource::Ins => 0.0,
+            NavSource::DeadReckoningDvl => self.sigma_dr_m + nav.drift_rate_dvl_m_s * dt,
+            NavSource::DeadReckoningModel | NavSource::Invalid => {
+                self.sigma_dr_m + nav.drift_rate_model_m_s * dt
+            }
+        };
         if source != NavSource::DeadReckoningModel {
             self.model_surge_mps = None;
         }
@@ -254,10 +307,25 @@ impl Navigator {
                     continue;
                 };
                 let p = self.plane.to_ned(f.lat_deg, f.lon_deg, 0.0);
+                let var_dr = self.sigma_dr_m * self.sigma_dr_m;
+                let alpha = match self.fix_sigma_m(kind) {
+                    Some(sf) if sf > 0.0 => {
+                        let var_fix = sf * sf;
+                        let a = self.alpha.min(var_fix / (var_dr + var_fix));
+                        self.sigma_dr_m = (a * a * var_dr + (1.0 - a) * (1.0 - a) * var_fix).sqrt();
+                        a
+                    }
+                    // a noiseless fix is the truth; an undeclared sensor gets the fixed gain
+                    Some(_) => {
+                        self.sigma_dr_m = 0.0;
+                        0.0
+                    }
+                    None => self.alpha,
+                };
                 let s = &mut self.state;
                 let innovation = [p[0] - s.position_ned_m[0], p[1] - s.position_ned_m[1]];
-                s.position_ned_m[0] = self.alpha * s.position_ned_m[0] + (1.0 - self.alpha) * p[0];
-                s.position_ned_m[1] = self.alpha * s.position_ned_m[1] + (1.0 - self.alpha) * p[1];
+                s.position_ned_m[0] = alpha * s.position_ned_m[0] + (1.0 - alpha) * p[0];
+                s.position_ned_m[1] = alpha * s.position_ned_m[1] + (1.0 - alpha) * p[1];
                 self.push(
                     t,
                     Event::NavFix {

@@ -137,6 +137,50 @@ fn a_gps_fix_pulls_the_estimate_as_equation_5_says() {
     assert!(nav.events().is_empty());
 }
 
+#[test]
+fn a_fix_after_a_long_leg_is_fused_with_the_weight_of_the_grown_uncertainty() {
+    // ALR (drift_rate_dvl_m_s 0.01 by default, GPS σ 2.5 m): 1000 s of DVL dead reckoning
+    // grow σ_dr from 0 to 0.01·1000 = 10 m. A fix 10 m north of the estimate then gets
+    // α = 2.5² / (10² + 2.5²) = 6.25 / 106.25 = 0.0588 (below the cap 0.9): the estimate moves
+    // 0.9412·10 = 9.41 m, and σ_dr² becomes α²·100 + (1 − α)²·6.25 = 5.882 m²
+    // (= 100·6.25/106.25, the Kalman posterior), σ_dr = 2.425 m.
+    let v = vehicle("alr.yaml");
+    assert_eq!(v.spec.navigation.drift_rate_dvl_m_s, 0.01);
+    assert_eq!(v.spec.sensors.gps.as_ref().unwrap().noise_std_m, 2.5);
+    let mut nav = Navigator::new(&v, ORIGIN);
+    nav.update(&dr_readings(0.0, 0.0, [0.0; 3]), 0.0);
+    nav.set_position([100.0, 0.0, 0.0]);
+    for k in 1..=1000 {
+        nav.update(&dr_readings(k as f64, 0.0, [0.0; 3]), k as f64);
+    }
+    assert_relative_eq!(nav.horizontal_sigma_m(), 10.0, epsilon = 1e-9);
+    let (lat, lon, _) = nav.plane().to_geodetic([110.0, 0.0, 0.0]);
+    let mut r = dr_readings(1001.0, 0.0, [0.0; 3]);
+    r.gps = Some(PositionFix {
+        time_s: 1001.0,
+        lat_deg: lat,
+        lon_deg: lon,
+        depth_m: 0.0,
+    });
+    let s = nav.update(&r, 1001.0);
+    // σ_dr grew to 10.01 m in the step before the fix: α = 6.25 / (10.01² + 6.25)
+    let var = 10.01f64 * 10.01;
+    let alpha = 6.25 / (var + 6.25);
+    assert_relative_eq!(alpha, 0.0587, epsilon = 1e-4);
+    assert_relative_eq!(
+        s.position_ned_m[0],
+        100.0 + 10.0 * (1.0 - alpha),
+        epsilon = 1e-6
+    );
+    assert_relative_eq!(s.position_ned_m[1], 0.0, epsilon = 1e-6);
+    assert_relative_eq!(
+        nav.horizontal_sigma_m(),
+        (var * 6.25 / (var + 6.25)).sqrt(),
+        epsilon = 1e-9
+    );
+    assert_relative_eq!(nav.horizontal_sigma_m(), 2.425, epsilon = 1e-3);
+}
+
 fn switches(nav: &Navigator) -> Vec<(NavSource, NavSource)> {
     nav.events()
         .iter()

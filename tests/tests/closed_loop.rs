@@ -554,3 +554,65 @@ fn ah1_holds_its_position_in_a_current_without_a_limit_cycle() {
         .count();
     assert_eq!(reversals, 0, "full-range reversals of the surge demand");
 }
+
+/// `tests/scenarios/alr-surface-fix.yaml`: ALR dead reckons on its model for 3 km in a 0.2 m/s
+/// cross current it cannot see, then ends on a `surface`. The GPS gives nothing until the
+/// antenna has been clear of the water for its acquisition time (30 s on ALR), so the surface
+/// waits for a fix (`await_fix`, 5 min by default) and the navigation fuses it with the weight
+/// of the grown dead-reckoning uncertainty (NAVIGATION.md). The surfaced estimate is then the
+/// fixes' average: at most σ_gps per axis, so its horizontal error exceeds 3·σ_gps with a
+/// probability of at most exp(−3²/2) = 1.1 % (a 2-D Gaussian's radius). Without the wait
+/// (`await_fix: 0 s`) the mission ends with the whole drift in the estimate.
+#[test]
+fn a_mission_ending_on_surface_ends_with_the_estimate_within_the_gps_noise() {
+    let mission = scenario("alr-surface-fix.yaml");
+    let v = Vehicle::load(common::root().join("vehicles/alr.yaml")).expect("vehicle");
+    let sigma_gps = v
+        .spec
+        .sensors
+        .gps
+        .as_ref()
+        .expect("ALR has a GPS")
+        .noise_std_m;
+    assert_eq!(sigma_gps, 2.5);
+
+    let (t, summary, _d) = fly(&mission, &["--telemetry-period", "0.1"]);
+    let err = t.position_error();
+    let time = t.col("t");
+    let at_surface = (0..t.behaviour.len())
+        .find(|&i| t.behaviour[i].ends_with("surface at end"))
+        .expect("the surface ran");
+    let drift = err[at_surface];
+    assert!(drift > 100.0, "drift on reaching the surface {drift:.1} m");
+    let end = *err.last().unwrap();
+    assert!(
+        end <= 3.0 * sigma_gps,
+        "surfaced estimate {end:.2} m off the truth (3σ_gps = {:.1} m)",
+        3.0 * sigma_gps
+    );
+    // it stayed up for the fix: at least the GPS acquisition time with the antenna clear
+    let gps = v.spec.sensors.gps.as_ref().unwrap();
+    let depth = t.col("truth.depth_m");
+    let clear = (at_surface..depth.len())
+        .find(|&i| depth[i] <= gps.max_depth_m)
+        .expect("the antenna came clear of the water");
+    let ends = summary["behaviours"].as_array().unwrap();
+    let up = ends.last().unwrap()["end_s"].as_f64().unwrap() - time[clear];
+    assert!(
+        up >= gps.acquisition_time_s,
+        "completed {up:.1} s after the antenna came clear"
+    );
+
+    let text = common::with_shipped_vehicle(&std::fs::read_to_string(&mission).unwrap());
+    let no_wait = text.replace("timeout: 1 h}", "timeout: 1 h, await_fix: 0 s}");
+    assert_ne!(no_wait, text);
+    let dir = tempfile::tempdir().unwrap();
+    let p = dir.path().join("no-wait.yaml");
+    std::fs::write(&p, &no_wait).unwrap();
+    let (t, _, _d) = fly(&p, &["--telemetry-period", "0.1"]);
+    let end = *t.position_error().last().unwrap();
+    assert!(
+        end > 0.9 * drift,
+        "without the wait the estimate keeps the drift: {end:.1} m (drift {drift:.1} m)"
+    );
+}

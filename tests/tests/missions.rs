@@ -67,6 +67,8 @@ struct AlrTruth {
     after_fix: f64,
     /// Largest |estimate − truth| over transect 2.
     drift_transect_2: f64,
+    /// |estimate − truth| on the last record, after the final surfacing's fixes.
+    at_end: f64,
     /// Largest true |cross-track| over transect 1.
     true_cross_track_1: f64,
     /// Largest |estimated − true depth| over the whole mission.
@@ -79,12 +81,21 @@ fn alr4m130() -> (&'static Value, &'static AlrTruth) {
     let (code, s, truth) = RUN.get_or_init(|| {
         let (code, s, dir) = fly("missions/alr4m130.yaml");
         let t = table(&dir);
+        let transect_2_start = s["behaviours"]
+            .as_array()
+            .expect("behaviours")
+            .iter()
+            .find(|b| b["name"].as_str().unwrap().ends_with("/transect 2 (north)"))
+            .and_then(|b| b["start_s"].as_f64())
+            .expect("transect 2 ran");
+        // the fixes of the surfacing between the transects
         let fixes: Vec<f64> = s["events"]
             .as_array()
             .expect("events")
             .iter()
             .filter(|e| e["kind"] == "nav_fix")
             .map(|e| e["t"].as_f64().expect("t"))
+            .filter(|t| *t <= transect_2_start)
             .collect();
         let (first, last) = (
             fixes.iter().cloned().fold(f64::INFINITY, f64::min),
@@ -111,6 +122,7 @@ fn alr4m130() -> (&'static Value, &'static AlrTruth) {
             before_fix: err[before],
             after_fix: err[at_or_after(last)],
             drift_transect_2: common::largest_abs(&err, transect_2.iter().copied()),
+            at_end: *err.last().expect("records"),
             true_cross_track_1: common::largest_abs(&t.true_cross_track(), transect_1),
             depth_estimate: common::largest_abs(&depth_estimate, 0..time.len()),
         };
@@ -214,8 +226,8 @@ fn alr4m130_profiles_between_500_and_1500_m_and_completes() {
     // transect 1). The RMS is dominated by the return to transect 2 after the GPS fix: with
     // the pitch held at ±30° by the anti-windup the model-based dead reckoning drifts 852 m over
     // transect 1 (369 m with the paper's clamp, which holds only ≈ 20–24°), the fix moves the
-    // estimate (the `GPS fix` behaviour waits until it has converged onto the fixes) up to
-    // 525 m off the new track, and the RMS measures 43.1 m.
+    // estimate (the surface and the `GPS fix` behaviour wait until it has converged onto the
+    // fixes) up to 528 m off the new track, and the RMS measures 43.3 m.
     assert!(metric(&s, "cross_track_rms_m") < 50.0, "{}", s["metrics"]);
     // The surfacing between the transects fused a GPS fix with (5).
     assert!(kinds(&s).iter().any(|k| k == "nav_fix"));
@@ -225,13 +237,14 @@ fn alr4m130_profiles_between_500_and_1500_m_and_completes() {
 fn alr4m130_dead_reckoning_drift_and_the_gps_fix_on_the_truth() {
     let (_, truth) = alr4m130();
     let figures = format!(
-        "estimate − truth: ≤ {:.0} m over transect 1, {:.0} m before the fix, {:.0} m after it, \
-         ≤ {:.0} m over transect 2; true |cross-track| ≤ {:.1} m on transect 1; depth \
-         estimate ≤ {:.2} m off",
+        "estimate − truth: ≤ {:.0} m over transect 1, {:.0} m before the fix, {:.1} m after it, \
+         ≤ {:.0} m over transect 2, {:.1} m at the end; true |cross-track| ≤ {:.1} m on \
+         transect 1; depth estimate ≤ {:.2} m off",
         truth.drift_transect_1,
         truth.before_fix,
         truth.after_fix,
         truth.drift_transect_2,
+        truth.at_end,
         truth.true_cross_track_1,
         truth.depth_estimate
     );
@@ -247,13 +260,18 @@ fn alr4m130_dead_reckoning_drift_and_the_gps_fix_on_the_truth() {
         "{figures}"
     );
     assert!(truth.true_cross_track_1 <= 120.0, "{figures}");
-    // The fix: each 1 Hz GPS fix of (5) with α = 0.9 removes a tenth of the error, and the
-    // "GPS fix" behaviour waits until a fix lands within 5 m of the estimate (its default
-    // `converged_within`), about 60 fixes: measured 872 m before, 8 m after (the GPS noise is
-    // 2.5 m, 1σ, per axis).
-    assert!(truth.after_fix <= 15.0, "{figures}");
+    // The fix: the first 1 Hz GPS fix after the transect is fused with the weight of the grown
+    // dead-reckoning uncertainty (σ_dr ≈ 0.1 m/s × 1.8 h against the GPS's 2.5 m, 1σ per
+    // axis: α ≈ 4e-6 in (5)), so the estimate takes it; the surface and the "GPS fix"
+    // behaviour complete on the next fix, landing within 5 m. Measured: 870 m before, 2.6 m
+    // after (the GPS noise; with α fixed at 0.9 it took 60 fixes to come within 8 m).
+    assert!(truth.after_fix <= 7.5, "{figures}");
     // Transect 2 starts from that residual and drifts again: measured ≤ 1040 m.
     assert!(truth.drift_transect_2 <= 1300.0, "{figures}");
+    // The mission ends on a `surface`, which stays up for a fix: measured 3.8 m off the truth
+    // (969 m when it completed on the depth, before any fix had arrived). 7.5 m is 3σ of
+    // the GPS per axis; the fused estimate's own σ is at most that of one fix.
+    assert!(truth.at_end <= 7.5, "{figures}");
 }
 
 /// The orientation regulator of the committed ALR file, as one line of it: PI on pitch with

@@ -552,6 +552,8 @@ impl Vehicle {
         for (key, x) in [
             ("complementary_gain", nav.complementary_gain),
             ("sensor_timeout_s", nav.sensor_timeout_s),
+            ("drift_rate_dvl_m_s", nav.drift_rate_dvl_m_s),
+            ("drift_rate_model_m_s", nav.drift_rate_model_m_s),
         ] {
             let at = nav.key_or(key, top("navigation"));
             within(at, "NavigationSpec", key, &format!("navigation.{key}"), x)?;

@@ -277,6 +277,8 @@ pub const ALL: &[Limit] = &[
     above("FaultDetectionSpec", "debounce_s", "s", 0.0, 3600.0),
     closed("NavigationSpec", "complementary_gain", "", 0.0, 1.0),
     above("NavigationSpec", "sensor_timeout_s", "s", 0.0, 600.0),
+    closed("NavigationSpec", "drift_rate_dvl_m_s", "m/s", 0.0, 10.0),
+    closed("NavigationSpec", "drift_rate_model_m_s", "m/s", 0.0, 10.0),
 ];
 
 /// Writes `minimum` (or `exclusiveMinimum`) and `maximum` on every declared property of the

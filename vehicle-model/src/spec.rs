@@ -593,12 +593,29 @@ pub struct UsblSpec {
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize, JsonSchema)]
 #[serde(deny_unknown_fields)]
 pub struct NavigationSpec {
-    /// Complementary filter gain α of (5), in [0, 1]: weight on the dead-reckoned position.
+    /// Complementary filter gain α of (5), in [0, 1]: the largest weight the dead-reckoned
+    /// position keeps when a fix is fused. The weight actually used is the smaller of this and
+    /// the Kalman weight σ_fix² / (σ_dr² + σ_fix²) of the grown dead-reckoning uncertainty.
     #[serde(default = "default_alpha")]
     pub complementary_gain: f64,
     /// A DVL or INS sample older than this is stale, s.
     #[serde(default = "default_timeout")]
     pub sensor_timeout_s: f64,
+    /// How fast the horizontal position uncertainty (1σ per axis) grows while dead reckoning
+    /// with DVL bottom track, m/s: the drift speed of a heading bias and a velocity bias.
+    #[serde(default = "default_drift_dvl")]
+    pub drift_rate_dvl_m_s: f64,
+    /// How fast it grows while dead reckoning on the vehicle model (or with no valid
+    /// attitude), m/s: dominated by the current, which the model does not see.
+    #[serde(default = "default_drift_model")]
+    pub drift_rate_model_m_s: f64,
+}
+
+fn default_drift_dvl() -> f64 {
+    0.01
+}
+fn default_drift_model() -> f64 {
+    0.1
 }
 
 fn default_alpha() -> f64 {
@@ -613,6 +630,8 @@ impl Default for NavigationSpec {
         NavigationSpec {
             complementary_gain: default_alpha(),
             sensor_timeout_s: default_timeout(),
+            drift_rate_dvl_m_s: default_drift_dvl(),
+            drift_rate_model_m_s: default_drift_model(),
         }
     }
 }

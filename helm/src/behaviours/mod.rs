@@ -49,7 +49,8 @@ pub struct BehaviourState {
     pub target_m: f64,
     /// Profile: true while the demand is the lower (deeper) depth.
     pub descending: bool,
-    /// Profile: time the current depth was achieved (2), NaN while changing depth.
+    /// Profile: time the current depth was achieved (2), NaN while changing depth. Surface:
+    /// time the surface was reached, NaN before.
     pub holding_since: f64,
 }
 
@@ -166,7 +167,9 @@ pub(crate) fn tick(b: &Behaviour, st: &mut BehaviourState, id: u32, ctx: &mut Ct
         BehaviourKind::Profile { .. } => profile::step(b, st, ctx, &mut goal, &mut c),
         BehaviourKind::Hover { duration_s, .. } => hover::step(b, st, ctx, *duration_s, &mut goal),
         BehaviourKind::Dive => dive::step(b, st, ctx, &mut goal),
-        BehaviourKind::Surface => surface::step(b, st, ctx, &mut goal, &mut c),
+        BehaviourKind::Surface { await_fix_s } => {
+            surface::step(b, st, ctx, *await_fix_s, &mut goal, &mut c)
+        }
         BehaviourKind::WaitGpsFix {
             max_age_s,
             converged_within_m,
