@@ -140,7 +140,10 @@ guidance:
 regulators:
   velocity:
     plugin: seahelm.regulator.velocity_pid
-    params: { kp: [400.0, 600.0, 700.0], ki: [20.0, 30.0, 40.0], kd: [0.0, 0.0, 0.0], integral_limit_m: [5.0, 5.0, 5.0] }   # diagonal (Sec. 5.3)
+    # diagonal (Sec. 5.3). error_filter_s: a 0.5 s low-pass on the velocity error keeps the
+    # INS noise that the hold and depth loops pass on (±0.015 m/s) from stepping the thrusters
+    # every tick; the loop itself has a time constant of (m + X_u̇)/K_p ≈ 1.5 s.
+    params: { kp: [400.0, 600.0, 700.0], ki: [20.0, 30.0, 40.0], kd: [0.0, 0.0, 0.0], integral_limit_m: [5.0, 5.0, 5.0], error_filter_s: 0.5 }
   orientation:
     plugin: seahelm.regulator.orientation_pid
     params: { kp: [150.0, 300.0, 200.0], ki: [5.0, 10.0, 5.0], kd: [30.0, 60.0, 60.0], integral_limit_rad_s: [0.2, 0.2, 0.3] }  # diagonal (Sec. 5.3)

@@ -495,10 +495,13 @@ fn alr_holds_a_cross_current_transect_within_a_metre_diving_on_it_or_not() {
 /// AH-1 holding its position for 270 s in a 0.2 m/s current: within 1 m of the point after
 /// the first minute (measured 0.20 m), and without the limit cycle a cruise-speed demand all
 /// the way in gave (the horizontal thrusters at their ±250 rad/s limits in 36 % of the samples,
-/// 600 full-range reversals of the surge demand, Σ|Δu| of 287,000 rad/s per minute). With the
-/// speed demand falling to zero at the point (`helm/src/behaviours/hover.rs`): no sample at a
-/// limit, no reversal, Σ|Δu| 65,000 rad/s per minute: what is left is the sensors' noise
-/// through the thrusters' square-root inverse near zero thrust.
+/// 600 full-range reversals of the surge demand, Σ|Δu| of the six thrusters 328,000 rad/s per
+/// minute). With the speed demand falling to zero at the point (`helm/src/behaviours/hover.rs`):
+/// no sample at a limit, no reversal, Σ|Δu| 115,000 rad/s per minute, all of it the INS noise
+/// (0.05 m of position, ±0.015 m/s through the hold and depth loops) times K_p, ±6–11 N of
+/// force stepping every tick. With the velocity regulator's 0.5 s error filter
+/// (`error_filter_s` in vehicles/ah1.yaml): 14,500 rad/s per minute, asserted below a tenth of
+/// the 328,000.
 #[test]
 fn ah1_holds_its_position_in_a_current_without_a_limit_cycle() {
     let (t, s, _d) = fly(&scenario("ah1-hold.yaml"), &["--telemetry-period", "0.1"]);
@@ -529,7 +532,14 @@ fn ah1_holds_its_position_in_a_current_without_a_limit_cycle() {
         .map(|&i| (n[i] - dn[i]).hypot(e[i] - de[i]))
         .fold(0.0, f64::max);
     assert!(worst < 1.0, "{worst:.2} m from the point");
-    let thrusters = ["forward_port", "forward_starboard", "lateral_bow"];
+    let thrusters = [
+        "forward_port",
+        "forward_starboard",
+        "lateral_bow",
+        "vertical_bow",
+        "vertical_stern_port",
+        "vertical_stern_starboard",
+    ];
     let mut at_limit = 0;
     let mut total = 0.0;
     for name in thrusters {
@@ -544,8 +554,8 @@ fn ah1_holds_its_position_in_a_current_without_a_limit_cycle() {
     let minutes = (time[*settled.last().unwrap()] - time[settled[0]]) / 60.0;
     let per_minute = total / minutes;
     assert!(
-        per_minute < 100_000.0,
-        "Σ|Δu| {per_minute:.0} rad/s per minute"
+        per_minute <= 32_800.0,
+        "Σ|Δu| of the six thrusters {per_minute:.0} rad/s per minute (a tenth of 328,000 allowed)"
     );
     let reversals = hold
         .windows(2)

@@ -16,6 +16,17 @@
 //!   step after construction or reset. Autosub5 runs (13) as a PI (K_d = 0, the default).
 //! - An inactive set-point (Autosub5: sway and heave) outputs 0 N and its integral is reset;
 //!   with full gains its error does not leak into the other DOFs.
+//! - Error filter (beyond the paper, which leaves the signals unfiltered): with
+//!   `error_filter_s` = T_f > 0 the P and I terms act on ṽ_f, a first-order low-pass of ṽ,
+//!   ṽ_f ← ṽ_f + (1 − e^(−Δt/T_f))·(ṽ − ṽ_f), started at ṽ on the first step (and for a DOF
+//!   whose set-point was inactive). On a hovering vehicle both halves of ṽ carry the
+//!   navigation's noise: the demand ν₁,d through the position and depth loops (AH-1: 0.05 m of
+//!   INS position noise × 0.3 1/s = 0.015 m/s), the measurement directly. At K_p = 400 N·s/m
+//!   that is ±6 N of force changing every tick, which the thrusters' inverse (16) turns into
+//!   shaft-speed steps. T_f = 1 s cuts a white error's tick-to-tick change by
+//!   (1 − a)/√(1 + a) = 0.07 (a = e^(−Δt/T_f), Δt = 0.1 s) and lags the loop by about T_f;
+//!   keep it well below the loop's own time constant (m + X_u̇)/K_p, ≈ 1.5 s on AH-1 surge).
+//!   The default 0 is the paper's (13) exactly. The derivative term is not filtered.
 
 use crate::gains;
 use seahelm_gnc::nalgebra::Vector3;
@@ -25,6 +36,10 @@ use seahelm_plugin_api::*;
 pub struct VelocityPid {
     pid: Pid3,
     previous: Option<Vector3<f64>>,
+    /// T_f of the error filter, s (0: none).
+    filter_s: f64,
+    /// ṽ_f per DOF, m/s; `None` before the first step.
+    filtered: Option<Vector3<f64>>,
 }
 
 impl VelocityPid {
@@ -37,9 +52,9 @@ impl VelocityPid {
 impl Plugin for VelocityPid {
     const ID: &'static str = "seahelm.regulator.velocity_pid";
     const ROLE: PluginRole = PluginRole::RegulatorVelocity;
-    const VERSION: &'static str = "1.1.0";
+    const VERSION: &'static str = "1.2.0";
     const DESCRIPTION: &'static str =
-        "3-DOF PID (13): body forces from surge, sway and heave velocity errors, with anti-windup";
+        "3-DOF PID (13): body forces from surge, sway and heave velocity errors, with anti-windup and an optional error filter";
     const PARAMS: &'static [ParamSpec] = &[
         gains::gain_spec(
             "kp",
@@ -73,12 +88,22 @@ impl Plugin for VelocityPid {
         ),
         gains::ANTI_WINDUP,
         gains::TRACKING_TIME,
+        ParamSpec::number(
+            "error_filter_s",
+            "s",
+            0.0,
+            0.0,
+            60.0,
+            "time constant T_f of a first-order low-pass on the velocity error for the P and I terms; 0 = none",
+        ),
     ];
 
     fn new(params: &Params, _: &Context) -> Result<Self, PluginError> {
         Ok(VelocityPid {
             pid: gains::pid(params, "integral_limit_m", "output_limit_n")?,
             previous: None,
+            filter_s: params.f64("error_filter_s")?,
+            filtered: None,
         })
     }
 }
@@ -93,13 +118,30 @@ impl Regulator for VelocityPid {
             None => Vector3::zeros(),
         };
         self.previous = Some(v);
-        let f = self.pid.step(&(demand - v), &rate, active, dt);
+        let error = demand - v;
+        let error = if self.filter_s > 0.0 {
+            let k = 1.0 - (-dt / self.filter_s).exp();
+            let mut e = self.filtered.unwrap_or(error);
+            for i in 0..3 {
+                e[i] = if active[i] {
+                    e[i] + k * (error[i] - e[i])
+                } else {
+                    error[i]
+                };
+            }
+            self.filtered = Some(e);
+            e
+        } else {
+            error
+        };
+        let f = self.pid.step(&error, &rate, active, dt);
         Ok(f.into())
     }
 
     fn reset(&mut self) {
         self.pid.reset();
         self.previous = None;
+        self.filtered = None;
     }
 }
 
@@ -155,6 +197,29 @@ mod tests {
         assert_relative_eq!(f[0], -10.0, epsilon = 1e-9);
         r.reset();
         assert_eq!(r.step(&i).unwrap(), [0.0; 3]);
+    }
+
+    #[test]
+    fn error_filter_is_a_first_order_low_pass_on_worked_numbers() {
+        // K_p = 100, T_f = 1 s, Δt = 1 s: k = 1 − e^(−1) = 0.632121. ṽ = 1 m/s on the first
+        // step starts the filter at 1: f = 100 N. Then ṽ = 0: ṽ_f = e^(−1) = 0.367879 → 36.79 N,
+        // then e^(−2) = 0.135335 → 13.53 N. Without the filter the second step gives 0 N.
+        let mut r = make::<VelocityPid>(r#"{"kp": [100, 0, 0], "error_filter_s": 1.0}"#);
+        let mut i = input(1.0);
+        i.setpoints.linear[0] = Setpoint::active(1.0);
+        assert_relative_eq!(r.step(&i).unwrap()[0], 100.0, epsilon = 1e-12);
+        i.setpoints.linear[0] = Setpoint::active(0.0);
+        assert_relative_eq!(r.step(&i).unwrap()[0], 36.787944, epsilon = 1e-6);
+        assert_relative_eq!(r.step(&i).unwrap()[0], 13.533528, epsilon = 1e-6);
+        // reset forgets the filter: the next step starts at its own error
+        r.reset();
+        i.setpoints.linear[0] = Setpoint::active(0.5);
+        assert_relative_eq!(r.step(&i).unwrap()[0], 50.0, epsilon = 1e-12);
+        let mut plain = make::<VelocityPid>(r#"{"kp": [100, 0, 0]}"#);
+        i.setpoints.linear[0] = Setpoint::active(1.0);
+        plain.step(&i).unwrap();
+        i.setpoints.linear[0] = Setpoint::active(0.0);
+        assert_eq!(plain.step(&i).unwrap()[0], 0.0);
     }
 
     #[test]
