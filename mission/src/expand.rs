@@ -18,7 +18,7 @@ pub const MAX_SUBTREE_DEPTH: usize = 32;
 /// Largest expanded tree, in nodes: keeps a small file from expanding into millions of nodes.
 pub const MAX_NODES: usize = 100_000;
 
-type Args = BTreeMap<String, ArgValue>;
+pub(crate) type Args = BTreeMap<String, ArgValue>;
 
 /// Builds a [`Behaviour`] from the common fields of any behaviour spec, over the defaults.
 macro_rules! behaviour {
@@ -215,7 +215,7 @@ pub(crate) fn expand(file: &Path, m: &MissionFile) -> Result<Plan, MissionError>
 }
 
 impl Expander<'_> {
-    fn err(&self, at: Location, msg: impl Into<String>) -> MissionError {
+    pub(crate) fn err(&self, at: Location, msg: impl Into<String>) -> MissionError {
         MissionError::new(self.file, at, msg)
     }
 
@@ -242,7 +242,7 @@ impl Expander<'_> {
     }
 
     /// A field's value, checked against its declared range.
-    fn get<K: Kind>(
+    pub(crate) fn get<K: Kind>(
         &self,
         field: &Field<K>,
         context: &str,
@@ -254,7 +254,7 @@ impl Expander<'_> {
     }
 
     /// An optional field's value, when written.
-    fn opt<K: Kind>(
+    pub(crate) fn opt<K: Kind>(
         &self,
         field: &Field<K>,
         context: &str,
@@ -267,7 +267,7 @@ impl Expander<'_> {
     }
 
     /// An optional field's value, or its declared default.
-    fn value<K: Kind>(
+    pub(crate) fn value<K: Kind>(
         &self,
         field: &Field<K>,
         context: &str,
@@ -302,7 +302,7 @@ impl Expander<'_> {
         Ok(v as u32)
     }
 
-    fn pos(&self, p: &Position, args: &Args) -> Result<[f64; 2], MissionError> {
+    pub(crate) fn pos(&self, p: &Position, args: &Args) -> Result<[f64; 2], MissionError> {
         match &p.kind {
             PositionKind::Local { north, east } => Ok([
                 self.get(&f::position::NORTH, "", north, args)?,
@@ -566,34 +566,6 @@ impl Expander<'_> {
                     vec![],
                 )
             }
-            NodeSpec::DistanceFrom(d) => {
-                let point = self.pos(&d.point, args)?;
-                let max_m =
-                    self.get(&f::condition::DISTANCE_MAX, "distance_from.", &d.max, args)?;
-                mk(
-                    join(&d.name, "distance_from"),
-                    PlanKind::Condition(Condition::DistanceFrom { point, max_m }),
-                    vec![],
-                )
-            }
-            NodeSpec::Elapsed(e) => {
-                let at_least_s =
-                    self.value(&f::condition::AT_LEAST, "elapsed.", &e.at_least, args)?;
-                let less_than_s = self
-                    .opt(&f::condition::LESS_THAN, "elapsed.", &e.less_than, args)?
-                    .unwrap_or(f64::INFINITY);
-                if e.at_least.is_none() && e.less_than.is_none() {
-                    return Err(self.err(at, "elapsed needs `at_least`, `less_than` or both"));
-                }
-                mk(
-                    join(&e.name, "elapsed"),
-                    PlanKind::Condition(Condition::Elapsed {
-                        at_least_s,
-                        less_than_s,
-                    }),
-                    vec![],
-                )
-            }
             NodeSpec::NavSource(s) => {
                 if s.any_of.len() < f::control::MIN_CHILDREN {
                     return Err(self.err(at, "nav_source.any_of needs at least one source"));
@@ -603,14 +575,6 @@ impl Expander<'_> {
                     PlanKind::Condition(Condition::NavSource {
                         any_of: s.any_of.clone(),
                     }),
-                    vec![],
-                )
-            }
-            NodeSpec::GpsFixAge(g) => {
-                let max_s = self.get(&f::condition::FIX_AGE_MAX, "gps_fix_age.", &g.max, args)?;
-                mk(
-                    join(&g.name, "gps_fix_age"),
-                    PlanKind::Condition(Condition::GpsFixAge { max_s }),
                     vec![],
                 )
             }
@@ -822,6 +786,15 @@ impl Expander<'_> {
                 let child = r?;
                 // The call is a transparent wrapper: a one-child sequence keeps the call's name.
                 mk(path, PlanKind::Sequence, vec![child])
+            }
+            // The kinds of `crate::nodes`, one file each.
+            spec => {
+                let Some(k) = spec.registered() else {
+                    return Err(self.err(at, "this node kind is not registered (a bug)"));
+                };
+                let path = join(k.name(), k.kind());
+                let (kind, children) = k.expand(self, args, &path, at)?;
+                mk(path, kind, children)
             }
         })
     }

@@ -2,7 +2,8 @@
 //! range and default, all in SI units. The expander checks values against these declarations
 //! ([`Field::check`]), and the JSON Schema's `minimum`, `maximum` and `default` are written
 //! from them ([`annotate`]), so `docs/REFERENCE.md`, generated from the schema, states the
-//! same numbers the parser applies. What a field means is its doc comment in `spec.rs`.
+//! same numbers the parser applies. What a field means is its doc comment in `spec.rs` (or
+//! in its node kind's file under `nodes/`, which declares that kind's fields itself).
 
 use super::units::{Kind, Metres, MetresPerSecond, Number, Radians, Seconds};
 use serde_json::{json, Value};
@@ -246,14 +247,19 @@ pub fn annotate(schema: &mut Value) {
             o.insert("maxItems".into(), json!(polygon::MAX_VERTICES));
         }
     }
-    for (def, fields) in SCHEMA {
-        for d in *fields {
+    let declared = crate::nodes::declared();
+    let tables = SCHEMA
+        .iter()
+        .map(|(def, fields)| (*def, *fields))
+        .chain(declared.iter().map(|(def, fields)| (def.as_ref(), *fields)));
+    for (def, fields) in tables {
+        for d in fields {
             let p = if def.is_empty() {
                 schema.get_mut("properties")
             } else {
                 schema
                     .get_mut("definitions")
-                    .and_then(|s| s.get_mut(*def))
+                    .and_then(|s| s.get_mut(def))
                     .and_then(|s| s.get_mut("properties"))
             }
             .and_then(|s| s.get_mut(d.name));
@@ -416,14 +422,7 @@ pub mod condition {
     use super::*;
     pub const RANGE_MIN: Field<Metres> = Field::new("min", 0.0, 11_000.0).or(0.0);
     pub const RANGE_MAX: Field<Metres> = Field::new("max", 0.0, 11_000.0).optional();
-    pub const DISTANCE_MAX: Field<Metres> = Field::new("max", 0.0, 1.0e7);
-    pub const AT_LEAST: Field<Seconds> = Field::new("at_least", 0.0, 1.0e8).or(0.0);
-    pub const LESS_THAN: Field<Seconds> = Field::new("less_than", 0.0, 1.0e8).optional();
-    pub const FIX_AGE_MAX: Field<Seconds> = Field::new("max", 0.0, 1.0e8);
     pub const RANGE: &[Desc] = &[RANGE_MIN.desc(), RANGE_MAX.desc()];
-    pub const DISTANCE_FROM: &[Desc] = &[DISTANCE_MAX.desc()];
-    pub const ELAPSED: &[Desc] = &[AT_LEAST.desc(), LESS_THAN.desc()];
-    pub const GPS_FIX_AGE: &[Desc] = &[FIX_AGE_MAX.desc()];
 }
 
 /// The fields of particular behaviours.
@@ -477,7 +476,8 @@ pub mod health {
 }
 
 /// Which schema definition each table describes (`""`: the mission file itself). Behaviour
-/// definitions carry the common behaviour fields as well as their own.
+/// definitions carry the common behaviour fields as well as their own. The node kinds of
+/// [`crate::nodes`] declare theirs there ([`crate::nodes::declared`]).
 pub const SCHEMA: &[(&str, &[Desc])] = &[
     ("Origin", origin::ALL),
     ("SimulationSpec", simulation::ALL),
@@ -486,9 +486,6 @@ pub const SCHEMA: &[(&str, &[Desc])] = &[
     ("TimeoutSpec", control::TIMEOUT),
     ("CountSpec", control::COUNT),
     ("RangeSpec", condition::RANGE),
-    ("DistanceFromSpec", condition::DISTANCE_FROM),
-    ("ElapsedSpec", condition::ELAPSED),
-    ("GpsFixAgeSpec", condition::GPS_FIX_AGE),
     ("TrackSpec", behaviour::ALL),
     ("WaypointSpec", behaviour::ALL),
     ("LawnmowerSpec", behaviour::ALL),

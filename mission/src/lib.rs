@@ -13,6 +13,7 @@ pub mod error;
 pub mod expand;
 pub mod fields;
 pub mod geo;
+pub mod nodes;
 pub mod plan;
 pub mod simulation;
 pub mod spec;

@@ -2,6 +2,9 @@
 //! Every mapping denies unknown keys. Values keep their source location where a later check
 //! may need to point at them ([`Node`], [`Position`], every [`Q`](super::units::Q)).
 
+use super::nodes::{
+    distance_from::DistanceFromSpec, elapsed::ElapsedSpec, gps_fix_age::GpsFixAgeSpec,
+};
 use super::units::{Angle, Distance, Duration, Num, RawScalar, Scalar, Speed};
 use schemars::{JsonSchema, Schema, SchemaGenerator};
 use serde::de::{self, Deserializer};
@@ -413,32 +416,6 @@ pub struct PolygonSpec {
     pub points: Vec<Position>,
 }
 
-#[derive(Debug, Clone, Deserialize, JsonSchema)]
-#[serde(deny_unknown_fields)]
-pub struct DistanceFromSpec {
-    /// Name shown in logs and the tree (default: the kind and its index).
-    #[serde(default)]
-    pub name: Option<String>,
-    /// Centre of the circle.
-    pub point: Position,
-    /// SUCCESS while the horizontal distance is at most this.
-    pub max: Distance,
-}
-
-#[derive(Debug, Clone, Deserialize, JsonSchema)]
-#[serde(deny_unknown_fields)]
-pub struct ElapsedSpec {
-    /// Name shown in logs and the tree (default: the kind and its index).
-    #[serde(default)]
-    pub name: Option<String>,
-    /// SUCCESS while mission time is below this (default: no upper bound).
-    #[serde(default)]
-    pub less_than: Option<Duration>,
-    /// SUCCESS once mission time reaches this.
-    #[serde(default)]
-    pub at_least: Option<Duration>,
-}
-
 /// Navigation sources, Sec. 4.1.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Deserialize, JsonSchema)]
 #[serde(rename_all = "snake_case")]
@@ -461,16 +438,6 @@ pub struct NavSourceSpec {
     pub name: Option<String>,
     /// SUCCESS when the navigation source is one of these.
     pub any_of: Vec<NavSourceName>,
-}
-
-#[derive(Debug, Clone, Deserialize, JsonSchema)]
-#[serde(deny_unknown_fields)]
-pub struct GpsFixAgeSpec {
-    /// Name shown in logs and the tree (default: the kind and its index).
-    #[serde(default)]
-    pub name: Option<String>,
-    /// SUCCESS when the last GPS fix is at most this old.
-    pub max: Duration,
 }
 
 #[derive(Debug, Clone, Deserialize, JsonSchema)]

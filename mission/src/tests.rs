@@ -332,10 +332,15 @@ fn declared_defaults_are_the_ones_the_expander_applies_and_the_schema_states() {
 #[test]
 fn every_declared_field_is_a_property_of_its_schema_definition() {
     let schema = super::schema();
-    for (def, fields) in super::fields::SCHEMA {
-        let props = &schema["definitions"][*def]["properties"];
+    let declared = super::nodes::declared();
+    let tables = super::fields::SCHEMA
+        .iter()
+        .map(|(def, fields)| (*def, *fields))
+        .chain(declared.iter().map(|(def, fields)| (def.as_ref(), *fields)));
+    for (def, fields) in tables {
+        let props = &schema["definitions"][def]["properties"];
         assert!(props.is_object(), "no definition `{def}`");
-        for d in *fields {
+        for d in fields {
             // Common behaviour fields a behaviour does not take (`surface` has no depth).
             if props.get(d.name).is_none() && super::fields::behaviour::ALL.contains(d) {
                 continue;
@@ -430,5 +435,51 @@ fn a_link_check_shorter_than_a_tenth_of_a_second_is_refused_at_its_line() {
     assert!(
         msg.contains(&format!("t.yaml:{}:", header_lines + 2)),
         "located on the check's line: {msg}"
+    );
+}
+
+/// Each kind of `nodes/` is reached through its registration: its YAML key parses, its
+/// expansion names it, and a value out of its declared range is refused at the value.
+#[test]
+fn each_registered_node_kind_expands_under_its_own_name() {
+    use super::plan::Condition;
+    let m = load(
+        "tree: {sequence: {children: [\
+           {elapsed: {less_than: 10 min}},\
+           {gps_fix_age: {max: 30 s}},\
+           {distance_from: {point: {north: 10 m, east: 0 m}, max: 2 km}},\
+           {surface: {}}]}}\n",
+    );
+    let c = &m.plan.tree.children;
+    let paths: Vec<&str> = c.iter().map(|n| n.path.as_str()).collect();
+    assert_eq!(
+        &paths[..3],
+        [
+            "tree/0:sequence/0:elapsed",
+            "tree/0:sequence/1:gps_fix_age",
+            "tree/0:sequence/2:distance_from"
+        ]
+    );
+    assert!(matches!(
+        c[0].kind,
+        PlanKind::Condition(Condition::Elapsed { at_least_s, less_than_s })
+            if at_least_s == 0.0 && less_than_s == 600.0
+    ));
+    assert!(
+        matches!(c[1].kind, PlanKind::Condition(Condition::GpsFixAge { max_s }) if max_s == 30.0)
+    );
+    assert!(matches!(
+        c[2].kind,
+        PlanKind::Condition(Condition::DistanceFrom { point, max_m })
+            if point == [10.0, 0.0] && max_m == 2000.0
+    ));
+    let body = "tree: {gps_fix_age: {max: -1 s}}\n";
+    let e = Mission::from_str(&format!("{HEADER}{body}"), Path::new("t.yaml")).unwrap_err();
+    assert_eq!((e.line, e.column), (5, 27), "{}", e.render());
+    assert!(
+        e.message
+            .contains("gps_fix_age.max (s) = -1 s is out of range [0 s, 100000000 s]"),
+        "{}",
+        e.message
     );
 }

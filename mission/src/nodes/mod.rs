@@ -1,0 +1,71 @@
+//! Mission node kinds, one file each: the kind's YAML form (its `…Spec`, whose doc comments
+//! are the schema's and the reference's text), the unit, range and default of each of its
+//! numeric fields (`FIELDS`), and its expansion into a plan node ([`NodeKind::expand`]).
+//!
+//! A kind is registered twice, by name: its variant of [`NodeSpec`] (what the YAML key is,
+//! the kind's own description and its `x-category`), and its line in [`registered!`] below,
+//! from which the expander calls it and the schema's `minimum`/`maximum`/`default` are
+//! written ([`declared`]). Kinds not yet moved here are still expanded in
+//! [`crate::expand`] and declared in [`crate::fields::SCHEMA`].
+
+use crate::error::MissionError;
+use crate::expand::{Args, Expander};
+use crate::fields::Desc;
+use crate::plan::{PlanKind, PlanNode};
+use crate::spec::NodeSpec;
+use schemars::JsonSchema;
+use serde_saphyr::Location;
+use std::borrow::Cow;
+
+pub mod distance_from;
+pub mod elapsed;
+pub mod gps_fix_age;
+
+/// A node kind of this folder.
+pub(crate) trait NodeKind {
+    /// The kind as a mission writes it (`elapsed`): a node's default name, and the context
+    /// its fields' messages name (`elapsed.at_least`).
+    fn kind(&self) -> &'static str;
+    /// The node's `name:`.
+    fn name(&self) -> &Option<String>;
+    /// The plan node's kind and children; `path` is the node's own path, `at` where it is
+    /// written.
+    fn expand(
+        &self,
+        x: &mut Expander<'_>,
+        args: &Args,
+        path: &str,
+        at: Location,
+    ) -> Result<(PlanKind, Vec<PlanNode>), MissionError>;
+}
+
+/// The numeric fields of a node kind, for the schema.
+pub(crate) trait Declared: JsonSchema {
+    const FIELDS: &'static [Desc];
+}
+
+/// Registers each kind: `Variant => module::Spec`.
+macro_rules! registered {
+    ($($variant:ident => $spec:ty),* $(,)?) => {
+        impl NodeSpec {
+            /// This node as a kind of this folder, when it is one.
+            pub(crate) fn registered(&self) -> Option<&dyn NodeKind> {
+                match self {
+                    $(NodeSpec::$variant(s) => Some(s),)*
+                    _ => None,
+                }
+            }
+        }
+
+        /// Each registered kind's schema definition and its numeric fields.
+        pub fn declared() -> Vec<(Cow<'static, str>, &'static [Desc])> {
+            vec![$((<$spec>::schema_name(), <$spec as Declared>::FIELDS)),*]
+        }
+    };
+}
+
+registered! {
+    DistanceFrom => distance_from::DistanceFromSpec,
+    Elapsed => elapsed::ElapsedSpec,
+    GpsFixAge => gps_fix_age::GpsFixAgeSpec,
+}
