@@ -446,7 +446,7 @@ impl Expander<'_> {
             .collect()
     }
 
-    fn node_at(
+    pub(crate) fn node_at(
         &mut self,
         n: &Node,
         args: &Args,
@@ -508,12 +508,6 @@ impl Expander<'_> {
                     ch,
                 )
             }
-            NodeSpec::Timeout(t) => {
-                let path = join(&t.name, "timeout");
-                let after_s = self.get(&f::control::AFTER, "timeout.", &t.after, args)?;
-                let c = self.node_at(&t.child, args, &path, 0)?;
-                mk(path, PlanKind::Timeout { after_s }, vec![c])
-            }
             NodeSpec::Retry(t) | NodeSpec::Repeat(t) => {
                 let retry = matches!(n.spec, NodeSpec::Retry(_));
                 let k = if retry { "retry" } else { "repeat" };
@@ -557,36 +551,6 @@ impl Expander<'_> {
                     Condition::Altitude { min_m, max_m }
                 };
                 mk(join(&r.name, k), PlanKind::Condition(c), vec![])
-            }
-            NodeSpec::InsidePolygon(p) => {
-                let points = self.polygon(&p.points, args, at)?;
-                mk(
-                    join(&p.name, "inside_polygon"),
-                    PlanKind::Condition(Condition::InsidePolygon { points }),
-                    vec![],
-                )
-            }
-            NodeSpec::NavSource(s) => {
-                if s.any_of.len() < f::control::MIN_CHILDREN {
-                    return Err(self.err(at, "nav_source.any_of needs at least one source"));
-                }
-                mk(
-                    join(&s.name, "nav_source"),
-                    PlanKind::Condition(Condition::NavSource {
-                        any_of: s.any_of.clone(),
-                    }),
-                    vec![],
-                )
-            }
-            NodeSpec::ActuatorsAvailable(a) => {
-                self.indices(&a.indices, at)?;
-                mk(
-                    join(&a.name, "actuators_available"),
-                    PlanKind::Condition(Condition::ActuatorsAvailable {
-                        indices: a.indices.clone(),
-                    }),
-                    vec![],
-                )
             }
             NodeSpec::Track(t) => {
                 let to = self.pos(&t.to, args)?;
@@ -799,7 +763,7 @@ impl Expander<'_> {
         })
     }
 
-    fn polygon(
+    pub(crate) fn polygon(
         &mut self,
         pts: &[Position],
         args: &Args,
@@ -911,7 +875,7 @@ impl Expander<'_> {
         Ok(NoGoZone { name, polygon })
     }
 
-    fn indices(&self, idx: &[u8], at: Location) -> Result<(), MissionError> {
+    pub(crate) fn indices(&self, idx: &[u8], at: Location) -> Result<(), MissionError> {
         if let Some(i) = idx
             .iter()
             .find(|&&i| i as usize >= seahelm_plugin_api::MAX_EFFECTORS)

@@ -410,10 +410,8 @@ pub mod control {
     /// Bounded above by the number of children, checked where that is known.
     pub const FAILURE_THRESHOLD: Field<Number> =
         Field::count("failure_threshold", 1.0, f64::INFINITY).or(1.0);
-    pub const AFTER: Field<Seconds> = Field::new("after", 0.001, 1.0e7);
     pub const TIMES: Field<Number> = Field::count("times", 1.0, 1.0e6);
     pub const PARALLEL: &[Desc] = &[SUCCESS_THRESHOLD.desc(), FAILURE_THRESHOLD.desc()];
-    pub const TIMEOUT: &[Desc] = &[AFTER.desc()];
     pub const COUNT: &[Desc] = &[TIMES.desc()];
 }
 
@@ -483,7 +481,6 @@ pub const SCHEMA: &[(&str, &[Desc])] = &[
     ("SimulationSpec", simulation::ALL),
     ("Defaults", defaults::ALL),
     ("ParallelSpec", control::PARALLEL),
-    ("TimeoutSpec", control::TIMEOUT),
     ("CountSpec", control::COUNT),
     ("RangeSpec", condition::RANGE),
     ("TrackSpec", behaviour::ALL),

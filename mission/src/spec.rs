@@ -3,7 +3,9 @@
 //! may need to point at them ([`Node`], [`Position`], every [`Q`](super::units::Q)).
 
 use super::nodes::{
-    distance_from::DistanceFromSpec, elapsed::ElapsedSpec, gps_fix_age::GpsFixAgeSpec,
+    actuators_available::ActuatorsSpec, distance_from::DistanceFromSpec, elapsed::ElapsedSpec,
+    gps_fix_age::GpsFixAgeSpec, inside_polygon::PolygonSpec, nav_source::NavSourceSpec,
+    timeout::TimeoutSpec,
 };
 use super::units::{Angle, Distance, Duration, Num, RawScalar, Scalar, Speed};
 use schemars::{JsonSchema, Schema, SchemaGenerator};
@@ -359,18 +361,6 @@ pub struct ParallelSpec {
 
 #[derive(Debug, Clone, Deserialize, JsonSchema)]
 #[serde(deny_unknown_fields)]
-pub struct TimeoutSpec {
-    /// Name shown in logs and the tree (default: the kind and its index).
-    #[serde(default)]
-    pub name: Option<String>,
-    /// Longest run of the child, mission time.
-    pub after: Duration,
-    /// The decorated node.
-    pub child: Box<Node>,
-}
-
-#[derive(Debug, Clone, Deserialize, JsonSchema)]
-#[serde(deny_unknown_fields)]
 pub struct CountSpec {
     /// Name shown in logs and the tree (default: the kind and its index).
     #[serde(default)]
@@ -406,16 +396,6 @@ pub struct RangeSpec {
     pub max: Option<Distance>,
 }
 
-#[derive(Debug, Clone, Deserialize, JsonSchema)]
-#[serde(deny_unknown_fields)]
-pub struct PolygonSpec {
-    /// Name shown in logs and the tree (default: the kind and its index).
-    #[serde(default)]
-    pub name: Option<String>,
-    /// At least three vertices, in order (either winding).
-    pub points: Vec<Position>,
-}
-
 /// Navigation sources, Sec. 4.1.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Deserialize, JsonSchema)]
 #[serde(rename_all = "snake_case")]
@@ -428,26 +408,6 @@ pub enum NavSourceName {
     DeadReckoningModel,
     /// No usable navigation.
     Invalid,
-}
-
-#[derive(Debug, Clone, Deserialize, JsonSchema)]
-#[serde(deny_unknown_fields)]
-pub struct NavSourceSpec {
-    /// Name shown in logs and the tree (default: the kind and its index).
-    #[serde(default)]
-    pub name: Option<String>,
-    /// SUCCESS when the navigation source is one of these.
-    pub any_of: Vec<NavSourceName>,
-}
-
-#[derive(Debug, Clone, Deserialize, JsonSchema)]
-#[serde(deny_unknown_fields)]
-pub struct ActuatorsSpec {
-    /// Name shown in logs and the tree (default: the kind and its index).
-    #[serde(default)]
-    pub name: Option<String>,
-    /// Effector indices (0-based, in vehicle-file order); SUCCESS when all are available.
-    pub indices: Vec<u8>,
 }
 
 /// What an expired behaviour timeout means.

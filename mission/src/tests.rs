@@ -448,17 +448,32 @@ fn each_registered_node_kind_expands_under_its_own_name() {
            {elapsed: {less_than: 10 min}},\
            {gps_fix_age: {max: 30 s}},\
            {distance_from: {point: {north: 10 m, east: 0 m}, max: 2 km}},\
-           {surface: {}}]}}\n",
+           {inside_polygon: {points: [{north: 0, east: 0}, {north: 9, east: 0}, {north: 0, east: 9}]}},\
+           {nav_source: {any_of: [ins]}},\
+           {actuators_available: {indices: [0, 2]}},\
+           {timeout: {after: 1 h, child: {surface: {}}}}]}}\n",
     );
     let c = &m.plan.tree.children;
     let paths: Vec<&str> = c.iter().map(|n| n.path.as_str()).collect();
     assert_eq!(
-        &paths[..3],
+        paths,
         [
             "tree/0:sequence/0:elapsed",
             "tree/0:sequence/1:gps_fix_age",
-            "tree/0:sequence/2:distance_from"
+            "tree/0:sequence/2:distance_from",
+            "tree/0:sequence/3:inside_polygon",
+            "tree/0:sequence/4:nav_source",
+            "tree/0:sequence/5:actuators_available",
+            "tree/0:sequence/6:timeout",
         ]
+    );
+    assert_eq!(c[6].children[0].path, "tree/0:sequence/6:timeout/0:surface");
+    assert!(matches!(c[6].kind, PlanKind::Timeout { after_s } if after_s == 3600.0));
+    assert!(
+        matches!(&c[3].kind, PlanKind::Condition(Condition::InsidePolygon { points }) if points.len() == 3)
+    );
+    assert!(
+        matches!(&c[5].kind, PlanKind::Condition(Condition::ActuatorsAvailable { indices }) if indices == &[0, 2])
     );
     assert!(matches!(
         c[0].kind,

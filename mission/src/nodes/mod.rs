@@ -17,9 +17,13 @@ use schemars::JsonSchema;
 use serde_saphyr::Location;
 use std::borrow::Cow;
 
+pub mod actuators_available;
 pub mod distance_from;
 pub mod elapsed;
 pub mod gps_fix_age;
+pub mod inside_polygon;
+pub mod nav_source;
+pub mod timeout;
 
 /// A node kind of this folder.
 pub(crate) trait NodeKind {
@@ -65,7 +69,11 @@ macro_rules! registered {
 }
 
 registered! {
+    Timeout => timeout::TimeoutSpec,
+    InsidePolygon => inside_polygon::PolygonSpec,
     DistanceFrom => distance_from::DistanceFromSpec,
     Elapsed => elapsed::ElapsedSpec,
+    NavSource => nav_source::NavSourceSpec,
     GpsFixAge => gps_fix_age::GpsFixAgeSpec,
+    ActuatorsAvailable => actuators_available::ActuatorsSpec,
 }
