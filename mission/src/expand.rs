@@ -7,7 +7,7 @@ use super::fields::{self as f, Field};
 use super::geo::Tangent;
 use super::plan::*;
 use super::spec::{self, ArgValue, MissionFile, ModesSpec, Node, NodeSpec, Position, PositionKind};
-use super::units::{Kind, Metres, Number, QValue, Q};
+use super::units::{Kind, Number, QValue, Q};
 use seahelm_plugin_api::Constraints;
 use serde_saphyr::{Location, Spanned};
 use std::collections::BTreeMap;
@@ -21,58 +21,63 @@ pub const MAX_NODES: usize = 100_000;
 pub(crate) type Args = BTreeMap<String, ArgValue>;
 
 /// Builds a [`Behaviour`] from the common fields of any behaviour spec, over the defaults.
-macro_rules! behaviour {
+macro_rules! common_behaviour {
     ($x:expr, $s:expr, $args:expr, $kind:expr, $depth:expr) => {{
-        let x: &mut Expander = $x;
+        let x: &mut $crate::expand::Expander = $x;
         let s = $s;
         let a = $args;
         let d = x.defaults.clone();
-        let depth: Option<Q<Metres>> = $depth;
-        (|| -> Result<Behaviour, MissionError> {
+        let depth: Option<$crate::units::Q<$crate::units::Metres>> = $depth;
+        (|| -> Result<$crate::plan::Behaviour, $crate::error::MissionError> {
             let c = d.constraints;
             let modes = match &s.modes {
                 Some(m) => x.modes(m, d.modes)?,
                 None => d.modes,
             };
             let pitch_min = x
-                .opt(&f::behaviour::PITCH_MIN, "", &s.pitch_min, a)?
+                .opt(&$crate::fields::behaviour::PITCH_MIN, "", &s.pitch_min, a)?
                 .unwrap_or(c.pitch_min_rad);
             let pitch_max = x
-                .opt(&f::behaviour::PITCH_MAX, "", &s.pitch_max, a)?
+                .opt(&$crate::fields::behaviour::PITCH_MAX, "", &s.pitch_max, a)?
                 .unwrap_or(c.pitch_max_rad);
             if pitch_min > pitch_max {
                 return Err(x.err(
                     s.pitch_min
                         .as_ref()
                         .map(|q| q.at)
-                        .unwrap_or(Location::UNKNOWN),
+                        .unwrap_or(::serde_saphyr::Location::UNKNOWN),
                     "pitch_min is above pitch_max",
                 ));
             }
-            Ok(Behaviour {
+            Ok($crate::plan::Behaviour {
                 kind: $kind,
                 depth_m: match &depth {
-                    Some(q) => x.get(&f::behaviour::DEPTH, "", q, a)?,
+                    Some(q) => x.get(&$crate::fields::behaviour::DEPTH, "", q, a)?,
                     None => d.depth_m,
                 },
                 depth_at: depth.as_ref().map_or(d.depth_at, |q| q.at),
                 speed_mps: x
-                    .opt(&f::behaviour::SPEED, "", &s.speed, a)?
+                    .opt(&$crate::fields::behaviour::SPEED, "", &s.speed, a)?
                     .unwrap_or(d.speed_mps),
-                heading_rad: x.opt(&f::behaviour::HEADING, "", &s.heading, a)?,
+                heading_rad: x.opt(&$crate::fields::behaviour::HEADING, "", &s.heading, a)?,
                 roll_rad: x
-                    .opt(&f::behaviour::ROLL, "", &s.roll, a)?
+                    .opt(&$crate::fields::behaviour::ROLL, "", &s.roll, a)?
                     .unwrap_or(d.roll_rad),
-                constraints: Constraints {
+                constraints: ::seahelm_plugin_api::Constraints {
                     timeout_s: x
-                        .opt(&f::behaviour::TIMEOUT, "", &s.timeout, a)?
+                        .opt(&$crate::fields::behaviour::TIMEOUT, "", &s.timeout, a)?
                         .unwrap_or(f64::INFINITY),
                     depth_tolerance_m: x
-                        .opt(&f::behaviour::DEPTH_TOLERANCE, "", &s.depth_tolerance, a)?
+                        .opt(
+                            &$crate::fields::behaviour::DEPTH_TOLERANCE,
+                            "",
+                            &s.depth_tolerance,
+                            a,
+                        )?
                         .unwrap_or(c.depth_tolerance_m),
                     acceptance_radius_m: x
                         .opt(
-                            &f::behaviour::ACCEPTANCE_RADIUS,
+                            &$crate::fields::behaviour::ACCEPTANCE_RADIUS,
                             "",
                             &s.acceptance_radius,
                             a,
@@ -81,13 +86,18 @@ macro_rules! behaviour {
                     pitch_min_rad: pitch_min,
                     pitch_max_rad: pitch_max,
                     heave_min_mps: x
-                        .opt(&f::behaviour::HEAVE_MIN, "", &s.heave_min, a)?
+                        .opt(&$crate::fields::behaviour::HEAVE_MIN, "", &s.heave_min, a)?
                         .unwrap_or(c.heave_min_mps),
                     heave_max_mps: x
-                        .opt(&f::behaviour::HEAVE_MAX, "", &s.heave_max, a)?
+                        .opt(&$crate::fields::behaviour::HEAVE_MAX, "", &s.heave_max, a)?
                         .unwrap_or(c.heave_max_mps),
                     min_altitude_m: x
-                        .opt(&f::behaviour::MIN_ALTITUDE, "", &s.min_altitude, a)?
+                        .opt(
+                            &$crate::fields::behaviour::MIN_ALTITUDE,
+                            "",
+                            &s.min_altitude,
+                            a,
+                        )?
                         .unwrap_or(c.min_altitude_m),
                 },
                 on_timeout: s.on_timeout,
@@ -96,6 +106,7 @@ macro_rules! behaviour {
         })()
     }};
 }
+pub(crate) use common_behaviour;
 
 pub(crate) struct Expander<'a> {
     file: &'a Path,
@@ -107,7 +118,7 @@ pub(crate) struct Expander<'a> {
     nodes: usize,
     /// Polygon vertices in the expanded mission so far (zones, geofences, conditions).
     vertices: usize,
-    defaults: Behaviour,
+    pub(crate) defaults: Behaviour,
 }
 
 /// Full plugin id of a mode name: ids containing a `.` are kept, short names get the standard
@@ -336,7 +347,11 @@ impl Expander<'_> {
         Ok((self.modes.len() - 1) as u16)
     }
 
-    fn modes(&mut self, spec: &ModesSpec, base: ModeIds) -> Result<ModeIds, MissionError> {
+    pub(crate) fn modes(
+        &mut self,
+        spec: &ModesSpec,
+        base: ModeIds,
+    ) -> Result<ModeIds, MissionError> {
         Ok(ModeIds {
             frontal: match &spec.frontal {
                 Some(s) => self.mode(s)?,
@@ -552,136 +567,7 @@ impl Expander<'_> {
                 };
                 mk(join(&r.name, k), PlanKind::Condition(c), vec![])
             }
-            NodeSpec::Track(t) => {
-                let to = self.pos(&t.to, args)?;
-                let from = t.from.as_ref().map(|p| self.pos(p, args)).transpose()?;
-                let b = behaviour!(
-                    self,
-                    t,
-                    args,
-                    BehaviourKind::Track { from, to },
-                    t.depth.clone()
-                )?;
-                mk(join(&t.name, "track"), PlanKind::Behaviour(b), vec![])
-            }
-            NodeSpec::Waypoint(w) => {
-                let p = self.pos(&w.at, args)?;
-                let b = behaviour!(
-                    self,
-                    w,
-                    args,
-                    BehaviourKind::Track {
-                        from: Some(p),
-                        to: p
-                    },
-                    w.depth.clone()
-                )?;
-                mk(join(&w.name, "waypoint"), PlanKind::Behaviour(b), vec![])
-            }
             NodeSpec::Lawnmower(l) => self.lawnmower(l, args, join(&l.name, "lawnmower"), at)?,
-            NodeSpec::Profile(p) => {
-                let to = self.pos(&p.to, args)?;
-                let from = p.from.as_ref().map(|q| self.pos(q, args)).transpose()?;
-                use f::behaviours as B;
-                let upper_m = self.get(&B::UPPER, "profile.", &p.upper, args)?;
-                let lower_m = self.get(&B::LOWER, "profile.", &p.lower, args)?;
-                if upper_m >= lower_m {
-                    return Err(self.err(p.lower.at, format!("profile.lower ({lower_m} m) must be deeper than profile.upper ({upper_m} m)")));
-                }
-                let hold_s = self.get(&B::HOLD, "profile.", &p.hold, args)?;
-                let pitch_rad = self.get(&B::PITCH, "profile.", &p.pitch, args)?;
-                let kind = BehaviourKind::Profile {
-                    from,
-                    to,
-                    upper_m,
-                    lower_m,
-                    hold_s,
-                    pitch_rad,
-                };
-                let mut b = behaviour!(self, p, args, kind, Some(p.upper.clone()))?;
-                // The deepest demand a profile flies is its `lower`.
-                b.depth_at = p.lower.at;
-                mk(join(&p.name, "profile"), PlanKind::Behaviour(b), vec![])
-            }
-            NodeSpec::Hover(h) => {
-                let at_p = h.at.as_ref().map(|p| self.pos(p, args)).transpose()?;
-                let duration_s = self.get(&f::behaviours::DURATION, "hover.", &h.duration, args)?;
-                let b = behaviour!(
-                    self,
-                    h,
-                    args,
-                    BehaviourKind::Hover {
-                        at: at_p,
-                        duration_s
-                    },
-                    h.depth.clone()
-                )?;
-                mk(join(&h.name, "hover"), PlanKind::Behaviour(b), vec![])
-            }
-            NodeSpec::HoldPosition(h) => {
-                let duration_s = self.get(
-                    &f::behaviours::DURATION,
-                    "hold_position.",
-                    &h.duration,
-                    args,
-                )?;
-                let b = behaviour!(
-                    self,
-                    h,
-                    args,
-                    BehaviourKind::Hover {
-                        at: None,
-                        duration_s
-                    },
-                    h.depth.clone()
-                )?;
-                mk(
-                    join(&h.name, "hold_position"),
-                    PlanKind::Behaviour(b),
-                    vec![],
-                )
-            }
-            NodeSpec::Dive(d) => {
-                let b = behaviour!(self, d, args, BehaviourKind::Dive, Some(d.depth.clone()))?;
-                mk(join(&d.name, "dive"), PlanKind::Behaviour(b), vec![])
-            }
-            NodeSpec::Surface(s) => {
-                let await_fix_s =
-                    self.value(&f::behaviours::AWAIT_FIX, "surface.", &s.await_fix, args)?;
-                let b = behaviour!(
-                    self,
-                    s,
-                    args,
-                    BehaviourKind::Surface { await_fix_s },
-                    Some(Q::<Metres>::si(0.0))
-                )?;
-                mk(join(&s.name, "surface"), PlanKind::Behaviour(b), vec![])
-            }
-            NodeSpec::WaitGpsFix(w) => {
-                let max_age_s =
-                    self.value(&f::behaviours::MAX_AGE, "wait_gps_fix.", &w.max_age, args)?;
-                let converged_within_m = self.value(
-                    &f::behaviours::CONVERGED_WITHIN,
-                    "wait_gps_fix.",
-                    &w.converged_within,
-                    args,
-                )?;
-                let b = behaviour!(
-                    self,
-                    w,
-                    args,
-                    BehaviourKind::WaitGpsFix {
-                        max_age_s,
-                        converged_within_m
-                    },
-                    Some(Q::<Metres>::si(0.0))
-                )?;
-                mk(
-                    join(&w.name, "wait_gps_fix"),
-                    PlanKind::Behaviour(b),
-                    vec![],
-                )
-            }
             NodeSpec::Subtree(call) => {
                 let name = &call.reference.value;
                 let def = self.m.subtrees.get(name).ok_or_else(|| {
@@ -909,7 +795,7 @@ impl Expander<'_> {
         } else {
             1.0
         };
-        let template = behaviour!(
+        let template = common_behaviour!(
             self,
             l,
             args,

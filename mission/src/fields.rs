@@ -270,7 +270,8 @@ pub fn annotate(schema: &mut Value) {
     }
 }
 
-const DEG: f64 = PI / 180.0;
+/// One degree, rad.
+pub(crate) const DEG: f64 = PI / 180.0;
 
 /// The slowest cruise speed a behaviour may ask for, m/s (0.1 kn). A speed of 0 would never
 /// reach a waypoint: holding still is `hover` or `hold_position`, which hold a point whatever
@@ -430,25 +431,12 @@ pub mod behaviours {
     pub const LENGTH: Field<Metres> = Field::new("length", 1.0, 1.0e6);
     pub const SPACING: Field<Metres> = Field::new("spacing", 0.1, 1.0e5);
     pub const LEG_HEADING: Field<Radians> = Field::new("leg_heading", -2.0 * PI, 2.0 * PI);
-    pub const UPPER: Field<Metres> = Field::new("upper", 0.0, 11_000.0);
-    pub const LOWER: Field<Metres> = Field::new("lower", 0.0, 11_000.0);
-    pub const HOLD: Field<Seconds> = Field::new("hold", 0.0, 1.0e6);
-    pub const PITCH: Field<Radians> = Field::new("pitch", 0.01 * DEG, 60.0 * DEG);
-    pub const DURATION: Field<Seconds> = Field::new("duration", 0.0, 1.0e7);
-    pub const MAX_AGE: Field<Seconds> = Field::new("max_age", 0.0, 1.0e6).or(5.0);
-    pub const CONVERGED_WITHIN: Field<Metres> = Field::new("converged_within", 0.1, 1.0e5).or(5.0);
-    /// `surface`: how long to stay at the surface for a fix; 0 completes on the depth alone.
-    pub const AWAIT_FIX: Field<Seconds> = Field::new("await_fix", 0.0, 1.0e6).or(300.0);
     pub const LAWNMOWER: &[Desc] = &[
         LEGS.desc(),
         LENGTH.desc(),
         SPACING.desc(),
         LEG_HEADING.desc(),
     ];
-    pub const PROFILE: &[Desc] = &[UPPER.desc(), LOWER.desc(), HOLD.desc(), PITCH.desc()];
-    pub const HOVER: &[Desc] = &[DURATION.desc()];
-    pub const WAIT_GPS_FIX: &[Desc] = &[MAX_AGE.desc(), CONVERGED_WITHIN.desc()];
-    pub const SURFACE: &[Desc] = &[AWAIT_FIX.desc()];
 }
 
 /// Health checks.
@@ -483,21 +471,8 @@ pub const SCHEMA: &[(&str, &[Desc])] = &[
     ("ParallelSpec", control::PARALLEL),
     ("CountSpec", control::COUNT),
     ("RangeSpec", condition::RANGE),
-    ("TrackSpec", behaviour::ALL),
-    ("WaypointSpec", behaviour::ALL),
     ("LawnmowerSpec", behaviour::ALL),
     ("LawnmowerSpec", behaviours::LAWNMOWER),
-    ("ProfileSpec", behaviour::ALL),
-    ("ProfileSpec", behaviours::PROFILE),
-    ("HoverSpec", behaviour::ALL),
-    ("HoverSpec", behaviours::HOVER),
-    ("HoldPositionSpec", behaviour::ALL),
-    ("HoldPositionSpec", behaviours::HOVER),
-    ("DiveSpec", behaviour::ALL),
-    ("SurfaceSpec", behaviour::ALL),
-    ("SurfaceSpec", behaviours::SURFACE),
-    ("WaitGpsFixSpec", behaviour::ALL),
-    ("WaitGpsFixSpec", behaviours::WAIT_GPS_FIX),
     ("HealthSpec", health::ENTRY),
     ("MaxDepthSpec", health::MAX_DEPTH_CHECK),
     ("MinAltitudeSpec", health::MIN_ALTITUDE_CHECK),

@@ -3,9 +3,11 @@
 //! may need to point at them ([`Node`], [`Position`], every [`Q`](super::units::Q)).
 
 use super::nodes::{
-    actuators_available::ActuatorsSpec, distance_from::DistanceFromSpec, elapsed::ElapsedSpec,
-    gps_fix_age::GpsFixAgeSpec, inside_polygon::PolygonSpec, nav_source::NavSourceSpec,
-    timeout::TimeoutSpec,
+    actuators_available::ActuatorsSpec, distance_from::DistanceFromSpec, dive::DiveSpec,
+    elapsed::ElapsedSpec, gps_fix_age::GpsFixAgeSpec, hold_position::HoldPositionSpec,
+    hover::HoverSpec, inside_polygon::PolygonSpec, nav_source::NavSourceSpec, profile::ProfileSpec,
+    surface::SurfaceSpec, timeout::TimeoutSpec, track::TrackSpec, wait_gps_fix::WaitGpsFixSpec,
+    waypoint::WaypointSpec,
 };
 use super::units::{Angle, Distance, Duration, Num, RawScalar, Scalar, Speed};
 use schemars::{JsonSchema, Schema, SchemaGenerator};
@@ -422,10 +424,10 @@ pub enum OnTimeout {
 }
 
 /// Fields every behaviour accepts; absent ones come from `defaults`.
-macro_rules! behaviour {
+macro_rules! behaviour_spec {
     ($(#[$m:meta])* $name:ident { $($(#[$fm:meta])* $field:ident : $ty:ty),* $(,)? }) => {
         $(#[$m])*
-        #[derive(Debug, Clone, Deserialize, JsonSchema)]
+        #[derive(Debug, Clone, ::serde::Deserialize, ::schemars::JsonSchema)]
         #[serde(deny_unknown_fields)]
         pub struct $name {
             $($(#[$fm])* pub $field: $ty,)*
@@ -433,58 +435,38 @@ macro_rules! behaviour {
             #[serde(default)] pub name: Option<String>,
             /// Cruise speed s_cr, as `defaults.speed`: the navigation's surge speed (over the
             /// ground with DVL bottom lock or an INS, through the water otherwise).
-            #[serde(default)] pub speed: Option<Speed>,
+            #[serde(default)] pub speed: Option<$crate::units::Speed>,
             /// Behaviour timeout t_out of (1) (default none).
-            #[serde(default)] pub timeout: Option<Duration>,
+            #[serde(default)] pub timeout: Option<$crate::units::Duration>,
             /// What an expired `timeout` counts as (default success).
-            #[serde(default)] pub on_timeout: OnTimeout,
+            #[serde(default)] pub on_timeout: $crate::spec::OnTimeout,
             /// Depth tolerance d_tol of (2): the depth counts as achieved within ±this.
-            #[serde(default)] pub depth_tolerance: Option<Distance>,
+            #[serde(default)] pub depth_tolerance: Option<$crate::units::Distance>,
             /// Acceptance radius R_tol of (3) around the destination.
-            #[serde(default)] pub acceptance_radius: Option<Distance>,
+            #[serde(default)] pub acceptance_radius: Option<$crate::units::Distance>,
             /// Lower pitch limit θ_min (negative nose down).
-            #[serde(default)] pub pitch_min: Option<Angle>,
+            #[serde(default)] pub pitch_min: Option<$crate::units::Angle>,
             /// Upper pitch limit θ_max (positive nose up).
-            #[serde(default)] pub pitch_max: Option<Angle>,
+            #[serde(default)] pub pitch_max: Option<$crate::units::Angle>,
             /// Lower heave-rate limit w_min (NED, negative up).
-            #[serde(default)] pub heave_min: Option<Speed>,
+            #[serde(default)] pub heave_min: Option<$crate::units::Speed>,
             /// Upper heave-rate limit w_max (NED, positive down).
-            #[serde(default)] pub heave_max: Option<Speed>,
+            #[serde(default)] pub heave_max: Option<$crate::units::Speed>,
             /// Minimum altitude h_des of (6) above the seabed; 0 turns the constraint off.
-            #[serde(default)] pub min_altitude: Option<Distance>,
+            #[serde(default)] pub min_altitude: Option<$crate::units::Distance>,
             /// Roll demand φ_des (positive starboard side down).
-            #[serde(default)] pub roll: Option<Angle>,
+            #[serde(default)] pub roll: Option<$crate::units::Angle>,
             /// Desired steady-state heading ψ_des from north, clockwise (default: none, the
             /// guidance mode chooses).
-            #[serde(default)] pub heading: Option<Angle>,
+            #[serde(default)] pub heading: Option<$crate::units::Angle>,
             /// Guidance modes for this behaviour; an absent plane keeps the mission's.
-            #[serde(default)] pub modes: Option<ModesSpec>,
+            #[serde(default)] pub modes: Option<$crate::spec::ModesSpec>,
         }
     };
 }
+pub(crate) use behaviour_spec;
 
-behaviour!(
-    /// Follow the track S→D at a depth (Sec. 4, (8)–(12)). Completes per (1)–(3).
-    TrackSpec {
-        /// Track start S (default: the previous behaviour's destination if it got there, else
-        /// the position at start: after a timeout or a skip, where the vehicle is).
-        #[serde(default)] from: Option<Position>,
-        /// Track destination D.
-        to: Position,
-        /// Target depth d_des, positive down.
-        #[serde(default)] depth: Option<Distance>,
-    }
-);
-behaviour!(
-    /// Go to a point: a track with S = D.
-    WaypointSpec {
-        /// The point to reach (S = D).
-        at: Position,
-        /// Target depth d_des, positive down.
-        #[serde(default)] depth: Option<Distance>,
-    }
-);
-behaviour!(
+behaviour_spec!(
     /// A survey pattern, expanded at load into tracks: `legs` parallel legs of `length`, the
     /// first at `leg_heading`, each next one flown the opposite way `spacing` further to `side`,
     /// joined by short crossing tracks.
@@ -503,81 +485,6 @@ behaviour!(
         #[serde(default)] side: Option<Side>,
         /// Target depth d_des, positive down.
         #[serde(default)] depth: Option<Distance>,
-    }
-);
-behaviour!(
-    /// Sec. 5.2: along a track, alternate the depth demand between `upper` and `lower`; once
-    /// a depth is achieved (2) hold it for `hold`, then switch. While ascending the pitch limits
-    /// are both +`pitch`, while descending both −`pitch`. Completes when the track does (3).
-    ProfileSpec {
-        /// Track start S (default: the previous behaviour's destination if it got there, else
-        /// the position at start: after a timeout or a skip, where the vehicle is).
-        #[serde(default)] from: Option<Position>,
-        /// Track destination D.
-        to: Position,
-        /// Shallower depth of the profile, positive down.
-        upper: Distance,
-        /// Deeper depth of the profile, positive down.
-        lower: Distance,
-        /// How long each depth is held once achieved (2).
-        hold: Duration,
-        /// Magnitude of the constant pitch during ascents and descents.
-        pitch: Angle,
-    }
-);
-behaviour!(
-    /// Hover at a point and depth for a duration (strafe-capable vehicles). Within the
-    /// acceptance radius of the point the speed demand falls with the distance, s·r/R_tol,
-    /// so the vehicle settles on the point instead of cycling through it at cruise speed.
-    HoverSpec {
-        /// Where to hover (default: the position where the behaviour starts).
-        #[serde(default)] at: Option<Position>,
-        /// Target depth d_des, positive down.
-        #[serde(default)] depth: Option<Distance>,
-        /// How long to hover.
-        duration: Duration,
-    }
-);
-behaviour!(
-    /// Hold the position where the behaviour starts, at a depth, for a duration. The speed
-    /// demand falls with the distance within the acceptance radius, as for `hover`.
-    HoldPositionSpec {
-        /// Target depth d_des, positive down.
-        #[serde(default)] depth: Option<Distance>,
-        /// How long to hold.
-        duration: Duration,
-    }
-);
-behaviour!(
-    /// Dive (or climb) on the spot to a depth; completes when the depth is achieved (2).
-    DiveSpec {
-        /// Target depth d_des, positive down.
-        depth: Distance,
-    }
-);
-behaviour!(
-    /// Go to the surface and stay there for a GPS fix: completes when the depth (0 m) is
-    /// achieved (2) and then a fix newer than the start of the behaviour, at most 5 s old,
-    /// lands within 5 m of the estimate (as `wait_gps_fix` with its defaults), or when
-    /// `await_fix` has passed at the surface without one (still a success: the vehicle is up;
-    /// follow with `wait_gps_fix` to fail without a fix). While it waits it holds the spot at
-    /// zero speed. A mission that ends here thus ends with the estimate reset onto the fix.
-    SurfaceSpec {
-        /// Longest stay at the surface for a fix, from when the depth is achieved; `0 s`
-        /// completes on the depth alone.
-        #[serde(default)] await_fix: Option<Duration>,
-    }
-);
-behaviour!(
-    /// Wait at the surface for GPS fixes newer than the start of the behaviour, until the
-    /// navigation has converged onto them. Completes on a fix at most `max_age` old whose
-    /// innovation (fix − estimate before fusing it, (5)) is at most `converged_within`; on
-    /// the first fresh fix when the navigation does not fuse fixes (an INS solution).
-    WaitGpsFixSpec {
-        /// A fix counts when it is at most this old.
-        #[serde(default)] max_age: Option<Duration>,
-        /// The estimate has converged when a fix lands this close to it, horizontal.
-        #[serde(default)] converged_within: Option<Distance>,
     }
 );
 

@@ -245,7 +245,7 @@ fn schema_default<K: super::units::Kind>(
 
 #[test]
 fn declared_defaults_are_the_ones_the_expander_applies_and_the_schema_states() {
-    use super::fields::{behaviours, defaults, health};
+    use super::fields::{defaults, health};
     use super::plan::{BehaviourKind, CheckKind};
     use super::units::{Metres, MetresPerSecond, Radians, Seconds};
     let m = load(
@@ -320,7 +320,10 @@ fn declared_defaults_are_the_ones_the_expander_applies_and_the_schema_states() {
         want(defaults::DEPTH.default_value())
     );
     let max_age = schema_default::<Seconds>(&schema, "WaitGpsFixSpec", "max_age");
-    assert_eq!(max_age, want(behaviours::MAX_AGE.default_value()));
+    assert_eq!(
+        max_age,
+        want(super::nodes::wait_gps_fix::MAX_AGE.default_value())
+    );
     let behaviours = m.plan.behaviours();
     assert!(
         matches!(behaviours[0].1.kind, BehaviourKind::WaitGpsFix { max_age_s, .. } if max_age_s == max_age),

@@ -19,11 +19,19 @@ use std::borrow::Cow;
 
 pub mod actuators_available;
 pub mod distance_from;
+pub mod dive;
 pub mod elapsed;
 pub mod gps_fix_age;
+pub mod hold_position;
+pub mod hover;
 pub mod inside_polygon;
 pub mod nav_source;
+pub mod profile;
+pub mod surface;
 pub mod timeout;
+pub mod track;
+pub mod wait_gps_fix;
+pub mod waypoint;
 
 /// A node kind of this folder.
 pub(crate) trait NodeKind {
@@ -45,6 +53,9 @@ pub(crate) trait NodeKind {
 
 /// The numeric fields of a node kind, for the schema.
 pub(crate) trait Declared: JsonSchema {
+    /// The fields every kind of its family takes (every behaviour's speed, depth, …).
+    const COMMON: &'static [Desc] = &[];
+    /// Its own fields.
     const FIELDS: &'static [Desc];
 }
 
@@ -63,7 +74,10 @@ macro_rules! registered {
 
         /// Each registered kind's schema definition and its numeric fields.
         pub fn declared() -> Vec<(Cow<'static, str>, &'static [Desc])> {
-            vec![$((<$spec>::schema_name(), <$spec as Declared>::FIELDS)),*]
+            vec![$(
+                (<$spec>::schema_name(), <$spec as Declared>::COMMON),
+                (<$spec>::schema_name(), <$spec as Declared>::FIELDS),
+            )*]
         }
     };
 }
@@ -76,4 +90,12 @@ registered! {
     NavSource => nav_source::NavSourceSpec,
     GpsFixAge => gps_fix_age::GpsFixAgeSpec,
     ActuatorsAvailable => actuators_available::ActuatorsSpec,
+    Track => track::TrackSpec,
+    Waypoint => waypoint::WaypointSpec,
+    Profile => profile::ProfileSpec,
+    Hover => hover::HoverSpec,
+    HoldPosition => hold_position::HoldPositionSpec,
+    Dive => dive::DiveSpec,
+    Surface => surface::SurfaceSpec,
+    WaitGpsFix => wait_gps_fix::WaitGpsFixSpec,
 }
