@@ -295,7 +295,7 @@ impl Expander<'_> {
     }
 
     /// A whole-number field.
-    fn count(
+    pub(crate) fn count(
         &self,
         field: &Field<Number>,
         context: &str,
@@ -423,7 +423,7 @@ impl Expander<'_> {
         }
     }
 
-    fn bump(&mut self, at: Location) -> Result<(), MissionError> {
+    pub(crate) fn bump(&mut self, at: Location) -> Result<(), MissionError> {
         self.nodes += 1;
         if self.nodes > MAX_NODES {
             return Err(self.err(
@@ -445,7 +445,7 @@ impl Expander<'_> {
         self.node_at(n, args, parent, 0)
     }
 
-    fn children(
+    pub(crate) fn children(
         &mut self,
         cs: &[Node],
         args: &Args,
@@ -498,31 +498,6 @@ impl Expander<'_> {
                 let ch = self.children(&c.children, args, &path, at)?;
                 mk(path, kind, ch)
             }
-            NodeSpec::Parallel(p) => {
-                let path = join(&p.name, "parallel");
-                let ch = self.children(&p.children, args, &path, at)?;
-                let n_ch = ch.len() as u32;
-                let up_to = |field: &Field<Number>| field.up_to(n_ch as f64);
-                let s = match &p.success_threshold {
-                    Some(q) => {
-                        self.count(&up_to(&f::control::SUCCESS_THRESHOLD), "parallel.", q, args)?
-                    }
-                    None => n_ch,
-                };
-                let failure = up_to(&f::control::FAILURE_THRESHOLD);
-                let f = match &p.failure_threshold {
-                    Some(q) => self.count(&failure, "parallel.", q, args)?,
-                    None => failure.default_value().unwrap_or(1.0) as u32,
-                };
-                mk(
-                    path,
-                    PlanKind::Parallel {
-                        success_threshold: s,
-                        failure_threshold: f,
-                    },
-                    ch,
-                )
-            }
             NodeSpec::Retry(t) | NodeSpec::Repeat(t) => {
                 let retry = matches!(n.spec, NodeSpec::Retry(_));
                 let k = if retry { "retry" } else { "repeat" };
@@ -567,7 +542,6 @@ impl Expander<'_> {
                 };
                 mk(join(&r.name, k), PlanKind::Condition(c), vec![])
             }
-            NodeSpec::Lawnmower(l) => self.lawnmower(l, args, join(&l.name, "lawnmower"), at)?,
             NodeSpec::Subtree(call) => {
                 let name = &call.reference.value;
                 let def = self.m.subtrees.get(name).ok_or_else(|| {
@@ -775,85 +749,6 @@ impl Expander<'_> {
             ));
         }
         Ok(())
-    }
-
-    fn lawnmower(
-        &mut self,
-        l: &spec::LawnmowerSpec,
-        args: &Args,
-        path: String,
-        at: Location,
-    ) -> Result<PlanNode, MissionError> {
-        let start = self.pos(&l.start, args)?;
-        use f::behaviours as B;
-        let legs = self.count(&B::LEGS, "lawnmower.", &l.legs, args)?;
-        let length = self.get(&B::LENGTH, "lawnmower.", &l.length, args)?;
-        let spacing = self.get(&B::SPACING, "lawnmower.", &l.spacing, args)?;
-        let heading = self.get(&B::LEG_HEADING, "lawnmower.", &l.leg_heading, args)?;
-        let side = if l.side == Some(spec::Side::Port) {
-            -1.0
-        } else {
-            1.0
-        };
-        let template = common_behaviour!(
-            self,
-            l,
-            args,
-            BehaviourKind::Surface { await_fix_s: 0.0 },
-            l.depth.clone()
-        )?;
-        // Leg i runs along ±`heading`, offset i·spacing to the chosen side.
-        let (along, across) = (
-            [heading.cos(), heading.sin()],
-            [-(heading.sin()) * side, heading.cos() * side],
-        );
-        let point = |i: u32, end: bool| {
-            let off = i as f64 * spacing;
-            let a = if (i & 1 == 0) == end { length } else { 0.0 };
-            [
-                start[0] + along[0] * a + across[0] * off,
-                start[1] + along[1] * a + across[1] * off,
-            ]
-        };
-        let mut children = Vec::new();
-        for i in 0..legs {
-            if i > 0 {
-                let b = Behaviour {
-                    kind: BehaviourKind::Track {
-                        from: Some(point(i - 1, true)),
-                        to: point(i, false),
-                    },
-                    ..template.clone()
-                };
-                children.push(PlanNode {
-                    path: format!("{path}/turn {i}"),
-                    kind: PlanKind::Behaviour(b),
-                    children: vec![],
-                    at,
-                });
-            }
-            let b = Behaviour {
-                kind: BehaviourKind::Track {
-                    from: Some(point(i, false)),
-                    to: point(i, true),
-                },
-                ..template.clone()
-            };
-            children.push(PlanNode {
-                path: format!("{path}/leg {}", i + 1),
-                kind: PlanKind::Behaviour(b),
-                children: vec![],
-                at,
-            });
-            self.bump(at)?;
-        }
-        // A memory sequence: interrupted by a guard, the survey resumes at the current leg.
-        Ok(PlanNode {
-            path,
-            kind: PlanKind::MemorySequence,
-            children,
-            at,
-        })
     }
 
     fn health(&mut self, h: &spec::HealthSpec, at: Location) -> Result<HealthCheck, MissionError> {

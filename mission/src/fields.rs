@@ -405,14 +405,7 @@ pub mod control {
         ("ParallelSpec", "children"),
         ("NavSourceSpec", "any_of"),
     ];
-    /// Bounded above by the number of children, checked where that is known.
-    pub const SUCCESS_THRESHOLD: Field<Number> =
-        Field::count("success_threshold", 1.0, f64::INFINITY).optional();
-    /// Bounded above by the number of children, checked where that is known.
-    pub const FAILURE_THRESHOLD: Field<Number> =
-        Field::count("failure_threshold", 1.0, f64::INFINITY).or(1.0);
     pub const TIMES: Field<Number> = Field::count("times", 1.0, 1.0e6);
-    pub const PARALLEL: &[Desc] = &[SUCCESS_THRESHOLD.desc(), FAILURE_THRESHOLD.desc()];
     pub const COUNT: &[Desc] = &[TIMES.desc()];
 }
 
@@ -422,21 +415,6 @@ pub mod condition {
     pub const RANGE_MIN: Field<Metres> = Field::new("min", 0.0, 11_000.0).or(0.0);
     pub const RANGE_MAX: Field<Metres> = Field::new("max", 0.0, 11_000.0).optional();
     pub const RANGE: &[Desc] = &[RANGE_MIN.desc(), RANGE_MAX.desc()];
-}
-
-/// The fields of particular behaviours.
-pub mod behaviours {
-    use super::*;
-    pub const LEGS: Field<Number> = Field::count("legs", 1.0, 1000.0);
-    pub const LENGTH: Field<Metres> = Field::new("length", 1.0, 1.0e6);
-    pub const SPACING: Field<Metres> = Field::new("spacing", 0.1, 1.0e5);
-    pub const LEG_HEADING: Field<Radians> = Field::new("leg_heading", -2.0 * PI, 2.0 * PI);
-    pub const LAWNMOWER: &[Desc] = &[
-        LEGS.desc(),
-        LENGTH.desc(),
-        SPACING.desc(),
-        LEG_HEADING.desc(),
-    ];
 }
 
 /// Health checks.
@@ -468,11 +446,8 @@ pub const SCHEMA: &[(&str, &[Desc])] = &[
     ("Origin", origin::ALL),
     ("SimulationSpec", simulation::ALL),
     ("Defaults", defaults::ALL),
-    ("ParallelSpec", control::PARALLEL),
     ("CountSpec", control::COUNT),
     ("RangeSpec", condition::RANGE),
-    ("LawnmowerSpec", behaviour::ALL),
-    ("LawnmowerSpec", behaviours::LAWNMOWER),
     ("HealthSpec", health::ENTRY),
     ("MaxDepthSpec", health::MAX_DEPTH_CHECK),
     ("MinAltitudeSpec", health::MIN_ALTITUDE_CHECK),

@@ -5,9 +5,9 @@
 use super::nodes::{
     actuators_available::ActuatorsSpec, distance_from::DistanceFromSpec, dive::DiveSpec,
     elapsed::ElapsedSpec, gps_fix_age::GpsFixAgeSpec, hold_position::HoldPositionSpec,
-    hover::HoverSpec, inside_polygon::PolygonSpec, nav_source::NavSourceSpec, profile::ProfileSpec,
-    surface::SurfaceSpec, timeout::TimeoutSpec, track::TrackSpec, wait_gps_fix::WaitGpsFixSpec,
-    waypoint::WaypointSpec,
+    hover::HoverSpec, inside_polygon::PolygonSpec, lawnmower::LawnmowerSpec,
+    nav_source::NavSourceSpec, parallel::ParallelSpec, profile::ProfileSpec, surface::SurfaceSpec,
+    timeout::TimeoutSpec, track::TrackSpec, wait_gps_fix::WaitGpsFixSpec, waypoint::WaypointSpec,
 };
 use super::units::{Angle, Distance, Duration, Num, RawScalar, Scalar, Speed};
 use schemars::{JsonSchema, Schema, SchemaGenerator};
@@ -346,23 +346,6 @@ pub struct ControlSpec {
 
 #[derive(Debug, Clone, Deserialize, JsonSchema)]
 #[serde(deny_unknown_fields)]
-pub struct ParallelSpec {
-    /// Name shown in logs and the tree (default: the kind and its index).
-    #[serde(default)]
-    pub name: Option<String>,
-    /// SUCCESS once this many children succeeded (default: all; at most the number of
-    /// children).
-    #[serde(default)]
-    pub success_threshold: Option<Num>,
-    /// FAILURE once this many children failed (at most the number of children).
-    #[serde(default)]
-    pub failure_threshold: Option<Num>,
-    /// The child nodes, in order.
-    pub children: Vec<Node>,
-}
-
-#[derive(Debug, Clone, Deserialize, JsonSchema)]
-#[serde(deny_unknown_fields)]
 pub struct CountSpec {
     /// Name shown in logs and the tree (default: the kind and its index).
     #[serde(default)]
@@ -465,37 +448,6 @@ macro_rules! behaviour_spec {
     };
 }
 pub(crate) use behaviour_spec;
-
-behaviour_spec!(
-    /// A survey pattern, expanded at load into tracks: `legs` parallel legs of `length`, the
-    /// first at `leg_heading`, each next one flown the opposite way `spacing` further to `side`,
-    /// joined by short crossing tracks.
-    LawnmowerSpec {
-        /// First point of the first leg.
-        start: Position,
-        /// Number of parallel legs, ≥ 1.
-        legs: Num,
-        /// Length of each leg.
-        length: Distance,
-        /// Distance between neighbouring legs.
-        spacing: Distance,
-        /// Heading of the first leg, from north, clockwise.
-        leg_heading: Angle,
-        /// Side towards which the pattern grows, seen along the first leg (default starboard).
-        #[serde(default)] side: Option<Side>,
-        /// Target depth d_des, positive down.
-        #[serde(default)] depth: Option<Distance>,
-    }
-);
-
-#[derive(Debug, Clone, Copy, PartialEq, Eq, Deserialize, JsonSchema)]
-#[serde(rename_all = "snake_case")]
-pub enum Side {
-    /// To the left of the first leg.
-    Port,
-    /// To the right of the first leg.
-    Starboard,
-}
 
 /// A call of a reusable subtree.
 #[derive(Debug, Clone, Deserialize, JsonSchema)]

@@ -25,7 +25,9 @@ pub mod gps_fix_age;
 pub mod hold_position;
 pub mod hover;
 pub mod inside_polygon;
+pub mod lawnmower;
 pub mod nav_source;
+pub mod parallel;
 pub mod profile;
 pub mod surface;
 pub mod timeout;
@@ -83,6 +85,7 @@ macro_rules! registered {
 }
 
 registered! {
+    Parallel => parallel::ParallelSpec,
     Timeout => timeout::TimeoutSpec,
     InsidePolygon => inside_polygon::PolygonSpec,
     DistanceFrom => distance_from::DistanceFromSpec,
@@ -92,6 +95,7 @@ registered! {
     ActuatorsAvailable => actuators_available::ActuatorsSpec,
     Track => track::TrackSpec,
     Waypoint => waypoint::WaypointSpec,
+    Lawnmower => lawnmower::LawnmowerSpec,
     Profile => profile::ProfileSpec,
     Hover => hover::HoverSpec,
     HoldPosition => hold_position::HoldPositionSpec,
