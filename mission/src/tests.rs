@@ -501,3 +501,53 @@ fn each_registered_node_kind_expands_under_its_own_name() {
         e.message
     );
 }
+
+/// The behaviours and the control node of `nodes/` are named after their YAML keys too.
+#[test]
+fn each_registered_behaviour_and_control_is_named_after_its_key() {
+    let m = load(
+        "tree: {parallel: {children: [\
+           {track: {to: {north: 100 m, east: 0 m}}},\
+           {waypoint: {at: {north: 0 m, east: 100 m}}},\
+           {profile: {to: {north: 500 m, east: 0 m}, upper: 10 m, lower: 30 m, hold: 10 s, pitch: 10 deg}},\
+           {hover: {duration: 1 min}},\
+           {hold_position: {duration: 1 min}},\
+           {dive: {depth: 20 m}},\
+           {surface: {}},\
+           {wait_gps_fix: {}},\
+           {lawnmower: {start: {north: 0, east: 0}, legs: 2, length: 100 m, spacing: 20 m, leg_heading: 0 deg}}]}}\n",
+    );
+    assert!(matches!(
+        m.plan.tree.kind,
+        PlanKind::Parallel {
+            success_threshold: 9,
+            failure_threshold: 1
+        }
+    ));
+    let paths: Vec<&str> = m
+        .plan
+        .tree
+        .children
+        .iter()
+        .map(|n| n.path.as_str())
+        .collect();
+    let kinds = [
+        "track",
+        "waypoint",
+        "profile",
+        "hover",
+        "hold_position",
+        "dive",
+        "surface",
+        "wait_gps_fix",
+        "lawnmower",
+    ];
+    let want: Vec<String> = kinds
+        .iter()
+        .enumerate()
+        .map(|(i, k)| format!("tree/0:parallel/{i}:{k}"))
+        .collect();
+    assert_eq!(paths, want);
+    // two legs and the crossing track between them
+    assert_eq!(m.plan.tree.children[8].children.len(), 3);
+}

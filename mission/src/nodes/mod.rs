@@ -5,8 +5,10 @@
 //! A kind is registered twice, by name: its variant of [`NodeSpec`] (what the YAML key is,
 //! the kind's own description and its `x-category`), and its line in [`registered!`] below,
 //! from which the expander calls it and the schema's `minimum`/`maximum`/`default` are
-//! written ([`declared`]). Kinds not yet moved here are still expanded in
-//! [`crate::expand`] and declared in [`crate::fields::SCHEMA`].
+//! written ([`declared`]). The kinds that share one YAML form (the sequences and fallbacks,
+//! `retry`/`repeat`, the three one-child decorators, `depth`/`altitude`) and `subtree` are
+//! still expanded in [`crate::expand`] and declared in [`crate::fields::SCHEMA`]: a shared
+//! form cannot tell here which kind it was written as.
 
 use crate::error::MissionError;
 use crate::expand::{Args, Expander};
