@@ -413,8 +413,15 @@ pub fn chain_with_faults(
 
 /// Every slot of the chain, constructed and checked.
 fn parts(vehicle: &Vehicle, plan: &Plan, registry: &Registry) -> Result<ChainParts, BuildError> {
-    for (id, hex) in &vehicle.spec.plugin_pins {
-        registry.verify_pin(id, hex)?;
+    let pins = &vehicle.spec.plugin_pins;
+    for (id, hex) in pins {
+        let written = Written {
+            file: Place::Vehicle,
+            at: pins.key_or(id, Location::UNKNOWN),
+            params_at: None,
+            params: None,
+        };
+        registry.verify_pin(id, hex).map_err(at_plugin(&written))?;
     }
     let mut modes = Vec::with_capacity(plan.modes.len());
     for id in &plan.modes {
@@ -437,13 +444,22 @@ fn parts(vehicle: &Vehicle, plan: &Plan, registry: &Registry) -> Result<ChainPar
             let at = g.key_or(key, vehicle.spec.key_or("guidance", Location::UNKNOWN));
             (s, at)
         });
-        // The vehicle's slot for this mode, when it has one (else the mission names it, and
-        // the error is found where it does).
-        let written = own.map(|(s, at)| Written::slot(Place::Vehicle, at, s));
-        let here = |e: PluginLoadError| match &written {
-            Some(w) => at_plugin(w)(e),
-            None => BuildError::Plugin(e),
-        };
+        // The vehicle's slot for this mode, when it has one, else where the mission first
+        // names it.
+        let written = own.map_or_else(
+            || Written {
+                file: Place::Mission,
+                at: plan
+                    .mode_at
+                    .get(modes.len())
+                    .copied()
+                    .unwrap_or(Location::UNKNOWN),
+                params_at: None,
+                params: None,
+            },
+            |(s, at)| Written::slot(Place::Vehicle, at, s),
+        );
+        let here = at_plugin(&written);
         let own_at = own.map(|(_, at)| at);
         let own = own.map(|(s, _)| s);
         let chosen = own.and_then(|s| s.isolation);

@@ -319,32 +319,6 @@ fn mode_suggestions(registry: &Registry, id: &str, plane: Plane) -> String {
     }
 }
 
-/// An error at place `at` of the vehicle's file, with the line under the message; `None` for
-/// a vehicle with no file or a place not known.
-pub fn vehicle_error_at(
-    vehicle: &Vehicle,
-    at: Location,
-    message: &str,
-    code: &'static str,
-) -> Option<MissionError> {
-    if at.line() == 0 {
-        return None;
-    }
-    vehicle.path.as_ref().map(|file| {
-        // The text is read again only to show the line under the message.
-        let text = seahelm_input::read_text(file, seahelm_input::VEHICLE).ok();
-        MissionError {
-            file: file.clone(),
-            line: at.line(),
-            column: at.column(),
-            message: message.to_string(),
-            code,
-            width: 0,
-            source_text: text.map(|t| t.as_str().into()),
-        }
-    })
-}
-
 /// "Did you mean" over the full ids of the guidance plugins of `plane`, for a vehicle slot.
 fn plane_ids_suggestion(registry: &Registry, id: &str, plane: Plane) -> String {
     seahelm_common::suggest::did_you_mean(id, guidance_ids(registry, plane))
@@ -357,7 +331,7 @@ fn chain_error(m: &Mission, vehicle: &Vehicle, e: &seahelm_chain::BuildError) ->
     use seahelm_chain::build::Place;
     let (code, message) = (e.code(), e.to_string());
     let located = match e.place() {
-        Some(Place::Vehicle(at)) => vehicle_error_at(vehicle, *at, &message, code),
+        Some(Place::Vehicle(at)) => in_vehicle(vehicle, *at, code, &message),
         Some(Place::Mission(at)) if at.line() > 0 => Some(MissionError {
             file: m.file.clone(),
             line: at.line(),
@@ -370,6 +344,28 @@ fn chain_error(m: &Mission, vehicle: &Vehicle, e: &seahelm_chain::BuildError) ->
         _ => None,
     };
     located.unwrap_or_else(|| build_error(m, vehicle, code, &message))
+}
+
+/// `message` at `at` in the vehicle file, as its parsed spec keeps the place; `None` for a
+/// vehicle not read from a file or a place not known.
+pub fn in_vehicle(
+    vehicle: &Vehicle,
+    at: seahelm_common::spans::Location,
+    code: &'static str,
+    message: &str,
+) -> Option<MissionError> {
+    let file = vehicle.path.as_ref().filter(|_| at.line() > 0)?;
+    // The text is read again only to show the line under the message.
+    let text = seahelm_input::read_text(file, seahelm_input::VEHICLE).ok();
+    Some(MissionError {
+        file: file.clone(),
+        line: at.line(),
+        column: at.column(),
+        message: message.to_string(),
+        code,
+        width: 0,
+        source_text: text.map(|t| t.as_str().into()),
+    })
 }
 
 /// A chain-building error, located where the plugin it is about is named: the vehicle file's
@@ -437,21 +433,11 @@ fn build_error(m: &Mission, vehicle: &Vehicle, code: &'static str, message: &str
 /// has no lines; else at the vehicle file.
 pub fn registry_error(e: &seahelm_host::PluginLoadError, vehicle: &Vehicle) -> MissionError {
     let message = e.to_string();
-    if let (Some(id), Some(path)) = (e.pinned_id(), &vehicle.path) {
-        if let Ok(text) = seahelm_input::read_text(path, seahelm_input::VEHICLE) {
-            let pins = find_word(&text, "plugin_pins", 0).map_or(0, |(l, _)| l - 1);
-            if let Some((line, column)) = find_word(&text, id, pins) {
-                return MissionError {
-                    file: path.clone(),
-                    line,
-                    column,
-                    message,
-                    code: e.code(),
-                    width: 0,
-                    source_text: Some(text.as_str().into()),
-                };
-            }
-        }
+    let pin = e
+        .pinned_id()
+        .and_then(|id| vehicle.spec.plugin_pins.key(id));
+    if let Some(located) = pin.and_then(|at| in_vehicle(vehicle, at, e.code(), &message)) {
+        return located;
     }
     let file = e
         .file()

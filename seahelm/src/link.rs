@@ -225,7 +225,7 @@ fn link_error(vehicle: &Vehicle, e: seahelm_host::PluginLoadError) -> RunError {
         _ => None,
     };
     let at = key.and_then(|k| link.key(k)).unwrap_or(link.at);
-    match seahelm_flight::preflight::vehicle_error_at(vehicle, at, &e.to_string(), e.code()) {
+    match seahelm_flight::preflight::in_vehicle(vehicle, at, e.code(), &e.to_string()) {
         Some(located) => RunError::Preflight(vec![located]),
         None => RunError::Plugin(e),
     }
