@@ -574,6 +574,7 @@ fn parts(vehicle: &Vehicle, plan: &Plan, registry: &Registry) -> Result<ChainPar
         if let Some(fb) = &s.fallback {
             let own = PluginSlot {
                 plugin: fb.plugin.clone(),
+                plugin_at: fb.plugin_at,
                 params: fb.params.clone(),
                 fallback: None,
                 isolation: None,

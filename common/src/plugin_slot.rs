@@ -12,17 +12,22 @@ use crate::spans::Keyed;
 use schemars::JsonSchema;
 use serde::{Deserialize, Deserializer, Serialize};
 use serde_json::{Map, Value};
-use serde_saphyr::Location;
+use serde_saphyr::{Location, Spanned};
 use std::collections::BTreeMap;
 
 /// A plugin's parameters as written, each with the place of its key.
 pub type Params = Keyed<Map<String, Value>>;
 
+// Also where its plugin id is written; equality compares what is chosen, not where. (The
+// doc comment below is the schema's description.)
 /// A plugin chosen for one slot, with its parameters (passed to the plugin as JSON).
-#[derive(Debug, Clone, PartialEq, Serialize, Deserialize, JsonSchema)]
+#[derive(Debug, Clone, Serialize, JsonSchema)]
 #[serde(deny_unknown_fields)]
 pub struct PluginSlot {
     pub plugin: String,
+    /// Where `plugin`'s value is written (unknown for a slot built in code).
+    #[serde(skip)]
+    pub plugin_at: Location,
     #[serde(default)]
     #[schemars(with = "BTreeMap<String, Value>")]
     pub params: Params,
@@ -63,10 +68,13 @@ impl Isolation {
 
 /// The fallback of a slot: a plugin id and the fallback's own parameters (its defaults where
 /// absent). Written as a mapping `{plugin, params}` or as the bare id.
-#[derive(Debug, Clone, PartialEq, Serialize, JsonSchema)]
+#[derive(Debug, Clone, Serialize, JsonSchema)]
 #[schemars(with = "FallbackForm")]
 pub struct Fallback {
     pub plugin: String,
+    /// Where the fallback's plugin id is written.
+    #[serde(skip)]
+    pub plugin_at: Location,
     pub params: Params,
     /// Where `params:` is written, when it is.
     #[serde(skip)]
@@ -78,6 +86,7 @@ impl Fallback {
     pub fn id(plugin: impl Into<String>) -> Fallback {
         Fallback {
             plugin: plugin.into(),
+            plugin_at: Location::UNKNOWN,
             params: Params::default(),
             params_at: None,
         }
@@ -100,11 +109,60 @@ enum FallbackForm {
 #[serde(deny_unknown_fields)]
 struct FallbackSpec {
     /// Plugin id of the fallback.
-    plugin: String,
+    #[schemars(with = "String")]
+    plugin: Spanned<String>,
     /// The fallback's own parameters (its defaults where absent).
     #[serde(default)]
     #[schemars(with = "BTreeMap<String, Value>")]
     params: Params,
+}
+
+impl PartialEq for PluginSlot {
+    fn eq(&self, o: &Self) -> bool {
+        (&self.plugin, &self.params, &self.fallback, self.isolation)
+            == (&o.plugin, &o.params, &o.fallback, o.isolation)
+    }
+}
+
+impl PartialEq for Fallback {
+    fn eq(&self, o: &Self) -> bool {
+        (&self.plugin, &self.params) == (&o.plugin, &o.params)
+    }
+}
+
+/// [`PluginSlot`] as read, with the places of its plugin ids.
+#[derive(Deserialize)]
+#[serde(deny_unknown_fields)]
+struct SlotForm {
+    plugin: Spanned<String>,
+    #[serde(default)]
+    params: Params,
+    #[serde(default)]
+    fallback: Option<Spanned<Fallback>>,
+    #[serde(default)]
+    isolation: Option<Isolation>,
+}
+
+impl<'de> Deserialize<'de> for PluginSlot {
+    fn deserialize<D: Deserializer<'de>>(d: D) -> Result<PluginSlot, D::Error> {
+        let f = SlotForm::deserialize(d)?;
+        let fallback = f.fallback.map(|fb| {
+            // A bare id is placed by its own node; a mapping by its `plugin:` value.
+            let at = fb.referenced;
+            let mut fb = fb.value;
+            if fb.plugin_at.line() == 0 {
+                fb.plugin_at = at;
+            }
+            fb
+        });
+        Ok(PluginSlot {
+            plugin: f.plugin.value,
+            plugin_at: f.plugin.referenced,
+            params: f.params,
+            fallback,
+            isolation: f.isolation,
+        })
+    }
 }
 
 impl<'de> Deserialize<'de> for Fallback {
@@ -123,7 +181,8 @@ impl<'de> Deserialize<'de> for Fallback {
                 let params_at = s.key("params");
                 let FallbackSpec { plugin, params } = s.into_inner();
                 Ok(Fallback {
-                    plugin,
+                    plugin: plugin.value,
+                    plugin_at: plugin.referenced,
                     params,
                     params_at,
                 })
@@ -152,6 +211,10 @@ mod tests {
         // where its parameters are written
         let at = |l: Option<Location>| l.map(|l| (l.line(), l.column()));
         assert_eq!(at(fb.params_at), Some((2, 23)));
+        assert_eq!(at(Some(fb.plugin_at)), Some((2, 20)));
+        assert_eq!(at(Some(full.plugin_at)), Some((1, 9)));
+        let bare_at = bare.fallback.as_ref().map(|f| f.plugin_at);
+        assert_eq!(at(bare_at), Some((1, 39)));
         assert_eq!(at(fb.params.key("k")), Some((2, 32)));
         let e =
             serde_saphyr::from_str::<PluginSlot>("{plugin: a, fallback: {plugin: b, param: {}}}")

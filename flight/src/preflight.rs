@@ -251,8 +251,9 @@ pub fn check(mission: &Mission, vehicle: &Vehicle, registry: &Registry) -> Vec<M
         (&g.vertical, Plane::Vertical, "vertical"),
         (&g.horizontal, Plane::Horizontal, "horizontal"),
     ] {
-        let ids = std::iter::once(&slot.plugin).chain(slot.fallback.as_ref().map(|f| &f.plugin));
-        for id in ids {
+        let ids = std::iter::once((&slot.plugin, slot.plugin_at))
+            .chain(slot.fallback.as_ref().map(|f| (&f.plugin, f.plugin_at)));
+        for (id, at) in ids {
             let (code, message) = match plane_of(registry, id) {
                 None => (
                     codes::UNKNOWN_MODE,
@@ -272,7 +273,10 @@ pub fn check(mission: &Mission, vehicle: &Vehicle, registry: &Registry) -> Vec<M
                 ),
                 Some(_) => continue,
             };
-            errors.push(build_error(m, vehicle, code, &message));
+            errors.push(
+                in_vehicle(vehicle, at, code, &message)
+                    .unwrap_or_else(|| unplaced(m, code, &message)),
+            );
         }
     }
     // The chain: every plugin exists and accepts its parameters. Only when the modes are
@@ -325,8 +329,7 @@ fn plane_ids_suggestion(registry: &Registry, id: &str, plane: Plane) -> String {
 }
 
 /// A chain-building error at the slot it is about (at the parameter it names, where that is
-/// written), in the vehicle file or the mission, as the parsed files keep the places; an
-/// error of no known slot (a pin, a mode only the mission names) as [`build_error`] finds it.
+/// written), in the vehicle file or the mission, as the parsed files keep the places.
 fn chain_error(m: &Mission, vehicle: &Vehicle, e: &seahelm_chain::BuildError) -> MissionError {
     use seahelm_chain::build::Place;
     let (code, message) = (e.code(), e.to_string());
@@ -343,7 +346,7 @@ fn chain_error(m: &Mission, vehicle: &Vehicle, e: &seahelm_chain::BuildError) ->
         }),
         _ => None,
     };
-    located.unwrap_or_else(|| build_error(m, vehicle, code, &message))
+    located.unwrap_or_else(|| unplaced(m, code, &message))
 }
 
 /// `message` at `at` in the vehicle file, as its parsed spec keeps the place; `None` for a
@@ -368,61 +371,9 @@ pub fn in_vehicle(
     })
 }
 
-/// A chain-building error, located where the plugin it is about is named: the vehicle file's
-/// line naming the parameter the message is about (the first one after the plugin's id), else
-/// the line naming the plugin id, else the mission's, else the mission's `defaults.modes`.
-fn build_error(m: &Mission, vehicle: &Vehicle, code: &'static str, message: &str) -> MissionError {
-    // The plugin id or parameter name the message quotes in backticks, in order.
-    let quoted: Vec<&str> = message
-        .split('`')
-        .skip(1)
-        .step_by(2)
-        .filter(|q| !q.is_empty())
-        .collect();
-    // "parameter `NAME`": the key that is wrong, written after the plugin's id.
-    let parameter = message
-        .split_once("parameter `")
-        .and_then(|(_, rest)| rest.split('`').next())
-        .filter(|p| !p.is_empty());
-    let located = |text: &str| -> Option<(u64, u64)> {
-        let (id_line, id_column) = quoted.iter().find_map(|q| find_word(text, q, 0))?;
-        // Within the plugin's entry: before the next plugin id or effector model is named.
-        let next = ["plugin", "model"]
-            .iter()
-            .filter_map(|w| find_word(text, w, id_line).map(|(l, _)| l))
-            .min()
-            .unwrap_or(u64::MAX);
-        let at_parameter = parameter
-            .and_then(|p| find_word(text, p, id_line - 1))
-            .filter(|(l, _)| *l < next);
-        Some(at_parameter.unwrap_or((id_line, id_column)))
-    };
-    if let Some(path) = &vehicle.path {
-        if let Ok(text) = seahelm_input::read_text(path, seahelm_input::VEHICLE) {
-            if let Some((line, column)) = located(&text) {
-                return MissionError {
-                    file: path.clone(),
-                    line,
-                    column,
-                    message: message.to_string(),
-                    code,
-                    width: 0,
-                    source_text: Some(text.as_str().into()),
-                };
-            }
-        }
-    }
-    if let Some((line, column)) = located(&m.source) {
-        return MissionError {
-            file: m.file.clone(),
-            line,
-            column,
-            message: message.to_string(),
-            code,
-            width: 0,
-            source_text: Some(m.source.clone()),
-        };
-    }
+/// An error whose place neither file keeps (a vehicle built in code, not read from a
+/// file): at the mission's `defaults.modes`, where the chain's modes are chosen.
+fn unplaced(m: &Mission, code: &'static str, message: &str) -> MissionError {
     MissionError::new(&m.file, m.spec.defaults.modes.referenced, message)
         .with_code(code)
         .with_source(&m.source)
@@ -452,43 +403,5 @@ pub fn registry_error(e: &seahelm_host::PluginLoadError, vehicle: &Vehicle) -> M
         code: e.code(),
         width: 0,
         source_text: None,
-    }
-}
-
-/// The 1-based line and column of the first occurrence of `word` outside a comment, as a
-/// whole word (not part of a longer identifier), in the lines after the first `skip`.
-fn find_word(text: &str, word: &str, skip: u64) -> Option<(u64, u64)> {
-    let ident = |c: char| c.is_ascii_alphanumeric() || c == '_' || c == '.';
-    for (i, line) in text.lines().enumerate().skip(skip as usize) {
-        let code = line.split(" #").next().unwrap_or(line);
-        if code.trim_start().starts_with('#') {
-            continue;
-        }
-        let mut from = 0;
-        while let Some(k) = code[from..].find(word) {
-            let s = from + k;
-            let e = s + word.len();
-            let before = code[..s].chars().next_back();
-            let after = code[e..].chars().next();
-            if !before.is_some_and(ident) && !after.is_some_and(ident) {
-                return Some((i as u64 + 1, code[..s].chars().count() as u64 + 1));
-            }
-            from = e;
-        }
-    }
-    None
-}
-
-#[cfg(test)]
-mod tests {
-    use super::find_word;
-
-    #[test]
-    fn find_word_skips_comments_and_longer_names() {
-        let text = "# track_following here is a comment\nmodes: track_following_strafe\n  plugin: track_following # a note\n";
-        assert_eq!(find_word(text, "track_following", 0), Some((3, 11)));
-        assert_eq!(find_word(text, "track_following_strafe", 0), Some((2, 8)));
-        assert_eq!(find_word(text, "track_following_strafe", 2), None);
-        assert_eq!(find_word(text, "absent", 0), None);
     }
 }
