@@ -85,8 +85,13 @@ impl NodeKind for LawnmowerSpec {
         } else {
             1.0
         };
-        let template =
-            common_behaviour!(x, self, args, BehaviourKind::Surface { await_fix_s: 0.0 }, self.depth.clone())?;
+        let template = common_behaviour!(
+            x,
+            self,
+            args,
+            BehaviourKind::Surface { await_fix_s: 0.0 },
+            self.depth.clone()
+        )?;
         // Leg i runs along ±`heading`, offset i·spacing to the chosen side.
         let (along, across) = (
             [heading.cos(), heading.sin()],
