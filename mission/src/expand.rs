@@ -616,8 +616,8 @@ impl Expander<'_> {
                 let Some(k) = spec.registered() else {
                     return Err(self.err(at, "this node kind is not registered (a bug)"));
                 };
-                let path = join(k.name(), k.kind());
-                let (kind, children) = k.expand(self, args, &path, at)?;
+                let path = join(k.name, k.kind);
+                let (kind, children) = k.node.expand(self, args, &path, at)?;
                 mk(path, kind, children)
             }
         })

@@ -25,14 +25,6 @@ impl Declared for ActuatorsSpec {
 }
 
 impl NodeKind for ActuatorsSpec {
-    fn kind(&self) -> &'static str {
-        "actuators_available"
-    }
-
-    fn name(&self) -> &Option<String> {
-        &self.name
-    }
-
     fn expand(
         &self,
         x: &mut Expander<'_>,

@@ -30,14 +30,6 @@ impl Declared for DistanceFromSpec {
 }
 
 impl NodeKind for DistanceFromSpec {
-    fn kind(&self) -> &'static str {
-        "distance_from"
-    }
-
-    fn name(&self) -> &Option<String> {
-        &self.name
-    }
-
     fn expand(
         &self,
         x: &mut Expander<'_>,

@@ -23,14 +23,6 @@ impl Declared for DiveSpec {
 }
 
 impl NodeKind for DiveSpec {
-    fn kind(&self) -> &'static str {
-        "dive"
-    }
-
-    fn name(&self) -> &Option<String> {
-        &self.name
-    }
-
     fn expand(
         &self,
         x: &mut Expander<'_>,

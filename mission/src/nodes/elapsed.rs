@@ -32,14 +32,6 @@ impl Declared for ElapsedSpec {
 }
 
 impl NodeKind for ElapsedSpec {
-    fn kind(&self) -> &'static str {
-        "elapsed"
-    }
-
-    fn name(&self) -> &Option<String> {
-        &self.name
-    }
-
     fn expand(
         &self,
         x: &mut Expander<'_>,

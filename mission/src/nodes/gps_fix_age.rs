@@ -27,14 +27,6 @@ impl Declared for GpsFixAgeSpec {
 }
 
 impl NodeKind for GpsFixAgeSpec {
-    fn kind(&self) -> &'static str {
-        "gps_fix_age"
-    }
-
-    fn name(&self) -> &Option<String> {
-        &self.name
-    }
-
     fn expand(
         &self,
         x: &mut Expander<'_>,

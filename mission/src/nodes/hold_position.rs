@@ -27,14 +27,6 @@ impl Declared for HoldPositionSpec {
 }
 
 impl NodeKind for HoldPositionSpec {
-    fn kind(&self) -> &'static str {
-        "hold_position"
-    }
-
-    fn name(&self) -> &Option<String> {
-        &self.name
-    }
-
     fn expand(
         &self,
         x: &mut Expander<'_>,

@@ -34,14 +34,6 @@ impl Declared for HoverSpec {
 }
 
 impl NodeKind for HoverSpec {
-    fn kind(&self) -> &'static str {
-        "hover"
-    }
-
-    fn name(&self) -> &Option<String> {
-        &self.name
-    }
-
     fn expand(
         &self,
         x: &mut Expander<'_>,

@@ -27,14 +27,6 @@ impl Declared for PolygonSpec {
 }
 
 impl NodeKind for PolygonSpec {
-    fn kind(&self) -> &'static str {
-        "inside_polygon"
-    }
-
-    fn name(&self) -> &Option<String> {
-        &self.name
-    }
-
     fn expand(
         &self,
         x: &mut Expander<'_>,

@@ -59,14 +59,6 @@ impl Declared for LawnmowerSpec {
 }
 
 impl NodeKind for LawnmowerSpec {
-    fn kind(&self) -> &'static str {
-        "lawnmower"
-    }
-
-    fn name(&self) -> &Option<String> {
-        &self.name
-    }
-
     /// `legs` tracks joined by crossing tracks, as a memory sequence.
     fn expand(
         &self,

@@ -39,11 +39,6 @@ pub mod waypoint;
 
 /// A node kind of this folder.
 pub(crate) trait NodeKind {
-    /// The kind as a mission writes it (`elapsed`): a node's default name, and the context
-    /// its fields' messages name (`elapsed.at_least`).
-    fn kind(&self) -> &'static str;
-    /// The node's `name:`.
-    fn name(&self) -> &Option<String>;
     /// The plan node's kind and children; `path` is the node's own path, `at` where it is
     /// written.
     fn expand(
@@ -63,14 +58,26 @@ pub(crate) trait Declared: JsonSchema {
     const FIELDS: &'static [Desc];
 }
 
-/// Registers each kind: `Variant => module::Spec`.
+/// A registered node as the expander takes it: its kind as a mission writes it (`elapsed`:
+/// a node's default name), its `name:`, and the kind's expansion.
+pub(crate) struct Registered<'a> {
+    pub kind: &'static str,
+    pub name: &'a Option<String>,
+    pub node: &'a dyn NodeKind,
+}
+
+/// Registers each kind: `Variant => module::Spec as "kind"`, the kind as a mission writes it.
 macro_rules! registered {
-    ($($variant:ident => $spec:ty),* $(,)?) => {
+    ($($variant:ident => $spec:ty as $kind:literal),* $(,)?) => {
         impl NodeSpec {
             /// This node as a kind of this folder, when it is one.
-            pub(crate) fn registered(&self) -> Option<&dyn NodeKind> {
+            pub(crate) fn registered(&self) -> Option<Registered<'_>> {
                 match self {
-                    $(NodeSpec::$variant(s) => Some(s),)*
+                    $(NodeSpec::$variant(s) => Some(Registered {
+                        kind: $kind,
+                        name: &s.name,
+                        node: s,
+                    }),)*
                     _ => None,
                 }
             }
@@ -87,21 +94,21 @@ macro_rules! registered {
 }
 
 registered! {
-    Parallel => parallel::ParallelSpec,
-    Timeout => timeout::TimeoutSpec,
-    InsidePolygon => inside_polygon::PolygonSpec,
-    DistanceFrom => distance_from::DistanceFromSpec,
-    Elapsed => elapsed::ElapsedSpec,
-    NavSource => nav_source::NavSourceSpec,
-    GpsFixAge => gps_fix_age::GpsFixAgeSpec,
-    ActuatorsAvailable => actuators_available::ActuatorsSpec,
-    Track => track::TrackSpec,
-    Waypoint => waypoint::WaypointSpec,
-    Lawnmower => lawnmower::LawnmowerSpec,
-    Profile => profile::ProfileSpec,
-    Hover => hover::HoverSpec,
-    HoldPosition => hold_position::HoldPositionSpec,
-    Dive => dive::DiveSpec,
-    Surface => surface::SurfaceSpec,
-    WaitGpsFix => wait_gps_fix::WaitGpsFixSpec,
+    Parallel => parallel::ParallelSpec as "parallel",
+    Timeout => timeout::TimeoutSpec as "timeout",
+    InsidePolygon => inside_polygon::PolygonSpec as "inside_polygon",
+    DistanceFrom => distance_from::DistanceFromSpec as "distance_from",
+    Elapsed => elapsed::ElapsedSpec as "elapsed",
+    NavSource => nav_source::NavSourceSpec as "nav_source",
+    GpsFixAge => gps_fix_age::GpsFixAgeSpec as "gps_fix_age",
+    ActuatorsAvailable => actuators_available::ActuatorsSpec as "actuators_available",
+    Track => track::TrackSpec as "track",
+    Waypoint => waypoint::WaypointSpec as "waypoint",
+    Lawnmower => lawnmower::LawnmowerSpec as "lawnmower",
+    Profile => profile::ProfileSpec as "profile",
+    Hover => hover::HoverSpec as "hover",
+    HoldPosition => hold_position::HoldPositionSpec as "hold_position",
+    Dive => dive::DiveSpec as "dive",
+    Surface => surface::SurfaceSpec as "surface",
+    WaitGpsFix => wait_gps_fix::WaitGpsFixSpec as "wait_gps_fix",
 }

@@ -27,14 +27,6 @@ impl Declared for NavSourceSpec {
 }
 
 impl NodeKind for NavSourceSpec {
-    fn kind(&self) -> &'static str {
-        "nav_source"
-    }
-
-    fn name(&self) -> &Option<String> {
-        &self.name
-    }
-
     fn expand(
         &self,
         x: &mut Expander<'_>,

@@ -40,14 +40,6 @@ impl Declared for ParallelSpec {
 }
 
 impl NodeKind for ParallelSpec {
-    fn kind(&self) -> &'static str {
-        "parallel"
-    }
-
-    fn name(&self) -> &Option<String> {
-        &self.name
-    }
-
     fn expand(
         &self,
         x: &mut Expander<'_>,

@@ -43,14 +43,6 @@ impl Declared for ProfileSpec {
 }
 
 impl NodeKind for ProfileSpec {
-    fn kind(&self) -> &'static str {
-        "profile"
-    }
-
-    fn name(&self) -> &Option<String> {
-        &self.name
-    }
-
     fn expand(
         &self,
         x: &mut Expander<'_>,

@@ -33,14 +33,6 @@ impl Declared for SurfaceSpec {
 }
 
 impl NodeKind for SurfaceSpec {
-    fn kind(&self) -> &'static str {
-        "surface"
-    }
-
-    fn name(&self) -> &Option<String> {
-        &self.name
-    }
-
     fn expand(
         &self,
         x: &mut Expander<'_>,

@@ -30,14 +30,6 @@ impl Declared for TimeoutSpec {
 }
 
 impl NodeKind for TimeoutSpec {
-    fn kind(&self) -> &'static str {
-        "timeout"
-    }
-
-    fn name(&self) -> &Option<String> {
-        &self.name
-    }
-
     fn expand(
         &self,
         x: &mut Expander<'_>,

@@ -29,14 +29,6 @@ impl Declared for TrackSpec {
 }
 
 impl NodeKind for TrackSpec {
-    fn kind(&self) -> &'static str {
-        "track"
-    }
-
-    fn name(&self) -> &Option<String> {
-        &self.name
-    }
-
     fn expand(
         &self,
         x: &mut Expander<'_>,

@@ -32,14 +32,6 @@ impl Declared for WaitGpsFixSpec {
 }
 
 impl NodeKind for WaitGpsFixSpec {
-    fn kind(&self) -> &'static str {
-        "wait_gps_fix"
-    }
-
-    fn name(&self) -> &Option<String> {
-        &self.name
-    }
-
     fn expand(
         &self,
         x: &mut Expander<'_>,

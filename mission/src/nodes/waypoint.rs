@@ -26,14 +26,6 @@ impl Declared for WaypointSpec {
 }
 
 impl NodeKind for WaypointSpec {
-    fn kind(&self) -> &'static str {
-        "waypoint"
-    }
-
-    fn name(&self) -> &Option<String> {
-        &self.name
-    }
-
     fn expand(
         &self,
         x: &mut Expander<'_>,
