@@ -23,8 +23,11 @@ behaviour_spec!(
     }
 );
 
-pub const MAX_AGE: Field<Seconds> = Field::new("max_age", 0.0, 1.0e6).or(5.0);
-pub const CONVERGED_WITHIN: Field<Metres> = Field::new("converged_within", 0.1, 1.0e5).or(5.0);
+/// The defaults are those a `surface` waits for a fix with.
+pub const MAX_AGE: Field<Seconds> =
+    Field::new("max_age", 0.0, 1.0e6).or(crate::plan::SURFACE_FIX_MAX_AGE_S);
+pub const CONVERGED_WITHIN: Field<Metres> =
+    Field::new("converged_within", 0.1, 1.0e5).or(crate::plan::SURFACE_FIX_CONVERGED_WITHIN_M);
 
 impl Declared for WaitGpsFixSpec {
     const COMMON: &'static [Desc] = f::behaviour::ALL;
