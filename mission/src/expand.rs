@@ -6,7 +6,7 @@ use super::error::MissionError;
 use super::fields::{self as f, Field};
 use super::geo::Tangent;
 use super::plan::*;
-use super::spec::{self, ArgValue, MissionFile, ModesSpec, Node, NodeSpec, Position, PositionKind};
+use super::spec::{self, ArgValue, MissionFile, ModesSpec, Node, Position, PositionKind};
 use super::units::{Kind, Number, QValue, Q};
 use seahelm_plugin_api::Constraints;
 use serde_saphyr::{Location, Spanned};
@@ -110,11 +110,12 @@ pub(crate) use common_behaviour;
 
 pub(crate) struct Expander<'a> {
     file: &'a Path,
-    m: &'a MissionFile,
+    pub(crate) m: &'a MissionFile,
     geo: Tangent,
     modes: Vec<String>,
     mode_at: Vec<Location>,
-    stack: Vec<String>,
+    /// The subtrees being expanded, outermost first.
+    pub(crate) stack: Vec<String>,
     nodes: usize,
     /// Polygon vertices in the expanded mission so far (zones, geofences, conditions).
     vertices: usize,
@@ -162,9 +163,9 @@ pub(crate) fn expand(file: &Path, m: &MissionFile) -> Result<Plan, MissionError>
     let lon = x.get(&f::origin::LON, "origin.", &m.origin.lon, &none)?;
     x.geo = Tangent::new(lat, lon);
     x.defaults = x.read_defaults()?;
-    let tree = x.node(&m.tree, &none, "tree", &none)?;
+    let tree = x.node_at(&m.tree, &none, "tree", 0)?;
     let abort = match &m.abort {
-        Some(n) => x.node(n, &none, "abort", &none)?,
+        Some(n) => x.node_at(n, &none, "abort", 0)?,
         None => PlanNode {
             path: "abort/surface".into(),
             kind: PlanKind::Behaviour(Behaviour {
@@ -416,7 +417,7 @@ impl Expander<'_> {
         })
     }
 
-    fn label(name: &Option<String>, kind: &str, index: usize) -> String {
+    fn label(name: Option<&str>, kind: &str, index: usize) -> String {
         match name {
             Some(n) if !n.trim().is_empty() => n.replace('/', "∕"),
             _ => format!("{index}:{kind}"),
@@ -432,17 +433,6 @@ impl Expander<'_> {
             ));
         }
         Ok(())
-    }
-
-    /// Expands one node. `parent_args` are the arguments of the subtree being expanded.
-    fn node(
-        &mut self,
-        n: &Node,
-        args: &Args,
-        parent: &str,
-        _outer: &Args,
-    ) -> Result<PlanNode, MissionError> {
-        self.node_at(n, args, parent, 0)
     }
 
     pub(crate) fn children(
@@ -461,6 +451,8 @@ impl Expander<'_> {
             .collect()
     }
 
+    /// Expands one node, the `index`-th child of `parent` (a path); `args` are the arguments
+    /// of the subtree being expanded.
     pub(crate) fn node_at(
         &mut self,
         n: &Node,
@@ -469,157 +461,16 @@ impl Expander<'_> {
         index: usize,
     ) -> Result<PlanNode, MissionError> {
         self.bump(n.at)?;
-        let at = n.at;
-        let mk = |path: String, kind: PlanKind, children: Vec<PlanNode>| PlanNode {
+        let path = format!(
+            "{parent}/{}",
+            Self::label(n.spec.name(), n.spec.kind(), index)
+        );
+        let (kind, children) = n.spec.expand(self, args, &path, n.at)?;
+        Ok(PlanNode {
             path,
             kind,
             children,
-            at,
-        };
-        let join = |name: &Option<String>, kind: &str| {
-            format!("{parent}/{}", Self::label(name, kind, index))
-        };
-        Ok(match &n.spec {
-            NodeSpec::Sequence(c)
-            | NodeSpec::MemorySequence(c)
-            | NodeSpec::Fallback(c)
-            | NodeSpec::ReactiveSequence(c)
-            | NodeSpec::ReactiveFallback(c) => {
-                let (kind, k) = match &n.spec {
-                    NodeSpec::Sequence(_) => (PlanKind::Sequence, "sequence"),
-                    NodeSpec::MemorySequence(_) => (PlanKind::MemorySequence, "memory_sequence"),
-                    NodeSpec::Fallback(_) => (PlanKind::Fallback, "fallback"),
-                    NodeSpec::ReactiveSequence(_) => {
-                        (PlanKind::ReactiveSequence, "reactive_sequence")
-                    }
-                    _ => (PlanKind::ReactiveFallback, "reactive_fallback"),
-                };
-                let path = join(&c.name, k);
-                let ch = self.children(&c.children, args, &path, at)?;
-                mk(path, kind, ch)
-            }
-            NodeSpec::Retry(t) | NodeSpec::Repeat(t) => {
-                let retry = matches!(n.spec, NodeSpec::Retry(_));
-                let k = if retry { "retry" } else { "repeat" };
-                let path = join(&t.name, k);
-                let times = self.count(&f::control::TIMES, &format!("{k}."), &t.times, args)?;
-                let c = self.node_at(&t.child, args, &path, 0)?;
-                let kind = if retry {
-                    PlanKind::Retry { times }
-                } else {
-                    PlanKind::Repeat { times }
-                };
-                mk(path, kind, vec![c])
-            }
-            NodeSpec::Invert(d) | NodeSpec::ForceSuccess(d) | NodeSpec::ForceFailure(d) => {
-                let (kind, k) = match &n.spec {
-                    NodeSpec::Invert(_) => (PlanKind::Invert, "invert"),
-                    NodeSpec::ForceSuccess(_) => (PlanKind::ForceSuccess, "force_success"),
-                    _ => (PlanKind::ForceFailure, "force_failure"),
-                };
-                let path = join(&d.name, k);
-                let c = self.node_at(&d.child, args, &path, 0)?;
-                mk(path, kind, vec![c])
-            }
-            NodeSpec::Depth(r) | NodeSpec::Altitude(r) => {
-                let depth = matches!(n.spec, NodeSpec::Depth(_));
-                let k = if depth { "depth" } else { "altitude" };
-                let context = format!("{k}.");
-                let min_m = self.value(&f::condition::RANGE_MIN, &context, &r.min, args)?;
-                let max_m = self
-                    .opt(&f::condition::RANGE_MAX, &context, &r.max, args)?
-                    .unwrap_or(f64::INFINITY);
-                if r.min.is_none() && r.max.is_none() {
-                    return Err(self.err(at, format!("{k} needs `min`, `max` or both")));
-                }
-                if min_m > max_m {
-                    return Err(self.err(at, format!("{k}: min {min_m} m is above max {max_m} m")));
-                }
-                let c = if depth {
-                    Condition::Depth { min_m, max_m }
-                } else {
-                    Condition::Altitude { min_m, max_m }
-                };
-                mk(join(&r.name, k), PlanKind::Condition(c), vec![])
-            }
-            NodeSpec::Subtree(call) => {
-                let name = &call.reference.value;
-                let def = self.m.subtrees.get(name).ok_or_else(|| {
-                    let known: Vec<&str> = self.m.subtrees.keys().map(|s| s.as_str()).collect();
-                    self.err(
-                        call.reference.referenced,
-                        format!(
-                            "no subtree named `{name}` (defined: {})",
-                            if known.is_empty() {
-                                "none".to_string()
-                            } else {
-                                known.join(", ")
-                            }
-                        ),
-                    )
-                })?;
-                if let Some(i) = self.stack.iter().position(|s| s == name) {
-                    let mut cycle: Vec<&str> = self.stack[i..].iter().map(|s| s.as_str()).collect();
-                    cycle.push(name);
-                    return Err(self.err(
-                        call.reference.referenced,
-                        format!("subtrees form a cycle: {}", cycle.join(" → ")),
-                    ));
-                }
-                if self.stack.len() >= MAX_SUBTREE_DEPTH {
-                    return Err(self.err(
-                        call.reference.referenced,
-                        format!("subtrees nest deeper than {MAX_SUBTREE_DEPTH}"),
-                    ));
-                }
-                // Arguments: substitute outer parameters now, so the callee sees literals only.
-                let mut inner = Args::new();
-                for (k, v) in &call.args {
-                    if !def.params.contains(k) {
-                        return Err(self.err(
-                            v.at,
-                            format!(
-                                "subtree `{name}` has no parameter `{k}` (parameters: {})",
-                                def.params.join(", ")
-                            ),
-                        ));
-                    }
-                    let v = match &v.value {
-                        super::units::Scalar::Text(s) if s.starts_with('$') => {
-                            args.get(&s[1..]).cloned().ok_or_else(|| {
-                                self.err(
-                                    v.at,
-                                    format!("parameter `{s}` is not given to this subtree"),
-                                )
-                            })?
-                        }
-                        _ => v.clone(),
-                    };
-                    inner.insert(k.clone(), v);
-                }
-                if let Some(missing) = def.params.iter().find(|p| !inner.contains_key(*p)) {
-                    return Err(self.err(
-                        call.reference.referenced,
-                        format!("subtree `{name}` needs parameter `{missing}`"),
-                    ));
-                }
-                self.stack.push(name.clone());
-                let path = join(&call.name.clone().or_else(|| Some(name.clone())), "subtree");
-                let r = self.node_at(&def.tree, &inner, &path, 0);
-                self.stack.pop();
-                let child = r?;
-                // The call is a transparent wrapper: a one-child sequence keeps the call's name.
-                mk(path, PlanKind::Sequence, vec![child])
-            }
-            // The kinds of `crate::nodes`, one file each.
-            spec => {
-                let Some(k) = spec.registered() else {
-                    return Err(self.err(at, "this node kind is not registered (a bug)"));
-                };
-                let path = join(k.name, k.kind);
-                let (kind, children) = k.node.expand(self, args, &path, at)?;
-                mk(path, kind, children)
-            }
+            at: n.at,
         })
     }
 
@@ -753,80 +604,10 @@ impl Expander<'_> {
 
     fn health(&mut self, h: &spec::HealthSpec, at: Location) -> Result<HealthCheck, MissionError> {
         use f::health as H;
-        use spec::CheckSpec as C;
         let a = Args::new();
-        let (name, kind) = match &h.check {
-            C::MaxDepth(l) => (
-                "max_depth",
-                CheckKind::MaxDepth {
-                    limit_m: self.get(&H::MAX_DEPTH, "max_depth.", &l.limit, &a)?,
-                    hysteresis_m: self.value(&H::HYSTERESIS, "max_depth.", &l.hysteresis, &a)?,
-                },
-            ),
-            C::MinAltitude(l) => (
-                "min_altitude",
-                CheckKind::MinAltitude {
-                    limit_m: self.get(&H::MIN_ALTITUDE, "min_altitude.", &l.limit, &a)?,
-                    hysteresis_m: self.value(&H::HYSTERESIS, "min_altitude.", &l.hysteresis, &a)?,
-                },
-            ),
-            C::DepthSensor(d) => (
-                "depth_sensor",
-                CheckKind::DepthSensor {
-                    stale_after_s: self.value(
-                        &H::STALE_AFTER,
-                        "depth_sensor.",
-                        &d.stale_after,
-                        &a,
-                    )?,
-                    frozen_after_s: self.opt(
-                        &H::FROZEN_AFTER,
-                        "depth_sensor.",
-                        &d.frozen_after,
-                        &a,
-                    )?,
-                    max_jump_m: self.opt(&H::MAX_JUMP, "depth_sensor.", &d.max_jump, &a)?,
-                },
-            ),
-            C::Navigation(n) => (
-                "navigation",
-                CheckKind::Navigation {
-                    allowed: n.allowed.clone(),
-                },
-            ),
-            C::Actuators(x) => {
-                let mask = match &x.indices {
-                    Some(idx) => {
-                        self.indices(idx, at)?;
-                        idx.iter().fold(0u16, |m, &i| m | (1 << i))
-                    }
-                    None => u16::MAX,
-                };
-                ("actuators", CheckKind::Actuators { mask })
-            }
-            C::Plugin(_) => ("plugin", CheckKind::Plugin),
-            C::MissionTimeout(l) => (
-                "mission_timeout",
-                CheckKind::MissionTimeout {
-                    limit_s: self.get(&H::MISSION_TIMEOUT, "mission_timeout.", &l.limit, &a)?,
-                },
-            ),
-            C::Geofence(g) => (
-                "geofence",
-                CheckKind::Geofence {
-                    polygon: self.polygon(&g.polygon, &a, at)?,
-                },
-            ),
-            C::Leak(_) => ("leak", CheckKind::Leak),
-            C::Link(l) => (
-                "link",
-                CheckKind::Link {
-                    silent_after_s: self.value(&H::SILENT_AFTER, "link.", &l.silent_after, &a)?,
-                },
-            ),
-        };
+        let kind = h.check.expand(self, at)?;
         Ok(HealthCheck {
-            name: h.name.clone().unwrap_or_else(|| name.to_string()),
+            name: h.name.clone().unwrap_or_else(|| h.check.kind().to_string()),
             kind,
             action: h.action,
             debounce_s: self.value(&H::DEBOUNCE, "", &h.debounce, &a)?,

@@ -247,19 +247,14 @@ pub fn annotate(schema: &mut Value) {
             o.insert("maxItems".into(), json!(polygon::MAX_VERTICES));
         }
     }
-    let declared = crate::nodes::declared();
-    let tables = SCHEMA
-        .iter()
-        .map(|(def, fields)| (*def, *fields))
-        .chain(declared.iter().map(|(def, fields)| (def.as_ref(), *fields)));
-    for (def, fields) in tables {
+    for (def, fields) in declared() {
         for d in fields {
             let p = if def.is_empty() {
                 schema.get_mut("properties")
             } else {
                 schema
                     .get_mut("definitions")
-                    .and_then(|s| s.get_mut(def))
+                    .and_then(|s| s.get_mut(def.as_ref()))
                     .and_then(|s| s.get_mut("properties"))
             }
             .and_then(|s| s.get_mut(d.name));
@@ -268,6 +263,25 @@ pub fn annotate(schema: &mut Value) {
             }
         }
     }
+}
+
+/// The numeric fields of a node kind or a health check, for the schema.
+pub(crate) trait Declared: schemars::JsonSchema {
+    /// The fields every kind of its family takes (every behaviour's speed, depth, …).
+    const COMMON: &'static [Desc] = &[];
+    /// Its own fields.
+    const FIELDS: &'static [Desc];
+}
+
+/// Every table of declared fields, by schema definition (`""`: the mission file itself):
+/// [`SCHEMA`], the node kinds' and the health checks'.
+pub fn declared() -> Vec<(std::borrow::Cow<'static, str>, &'static [Desc])> {
+    SCHEMA
+        .iter()
+        .map(|(def, fields)| ((*def).into(), *fields))
+        .chain(crate::nodes::declared())
+        .chain(crate::checks::declared())
+        .collect()
 }
 
 /// One degree, rad.
@@ -394,9 +408,8 @@ pub mod behaviour {
     ];
 }
 
-/// Control nodes and decorators.
+/// Control nodes: their lists of children.
 pub mod control {
-    use super::*;
     /// Fewest children of a control node (and sources of `nav_source.any_of`).
     pub const MIN_CHILDREN: usize = 1;
     /// The schema definitions and properties that are lists of children.
@@ -405,53 +418,24 @@ pub mod control {
         ("ParallelSpec", "children"),
         ("NavSourceSpec", "any_of"),
     ];
-    pub const TIMES: Field<Number> = Field::count("times", 1.0, 1.0e6);
-    pub const COUNT: &[Desc] = &[TIMES.desc()];
 }
 
-/// Conditions.
-pub mod condition {
-    use super::*;
-    pub const RANGE_MIN: Field<Metres> = Field::new("min", 0.0, 11_000.0).or(0.0);
-    pub const RANGE_MAX: Field<Metres> = Field::new("max", 0.0, 11_000.0).optional();
-    pub const RANGE: &[Desc] = &[RANGE_MIN.desc(), RANGE_MAX.desc()];
-}
-
-/// Health checks.
+/// The fields every health check takes (each check's own are in its file under
+/// [`crate::checks`]).
 pub mod health {
     use super::*;
     pub const DEBOUNCE: Field<Seconds> = Field::new("debounce", 0.0, 1.0e5).or(0.0);
     pub const CLEAR_AFTER: Field<Seconds> = Field::new("clear_after", 0.0, 1.0e5).or(10.0);
     pub const ESCALATE_AFTER: Field<Seconds> = Field::new("escalate_after", 0.0, 1.0e6).optional();
-    pub const MAX_DEPTH: Field<Metres> = Field::new("limit", 0.0, 11_000.0);
-    pub const MIN_ALTITUDE: Field<Metres> = Field::new("limit", 0.0, 1000.0);
-    pub const HYSTERESIS: Field<Metres> = Field::new("hysteresis", 0.0, 1000.0).or(1.0);
-    pub const STALE_AFTER: Field<Seconds> = Field::new("stale_after", 0.0, 1.0e5).or(2.0);
-    pub const FROZEN_AFTER: Field<Seconds> = Field::new("frozen_after", 0.0, 1.0e5).optional();
-    pub const MAX_JUMP: Field<Metres> = Field::new("max_jump", 0.0, 11_000.0).optional();
-    pub const MISSION_TIMEOUT: Field<Seconds> = Field::new("limit", 1.0, 1.0e8);
-    pub const SILENT_AFTER: Field<Seconds> = Field::new("silent_after", 0.1, 3600.0).or(1.0);
     pub const ENTRY: &[Desc] = &[DEBOUNCE.desc(), CLEAR_AFTER.desc(), ESCALATE_AFTER.desc()];
-    pub const MAX_DEPTH_CHECK: &[Desc] = &[MAX_DEPTH.desc(), HYSTERESIS.desc()];
-    pub const MIN_ALTITUDE_CHECK: &[Desc] = &[MIN_ALTITUDE.desc(), HYSTERESIS.desc()];
-    pub const DEPTH_SENSOR: &[Desc] = &[STALE_AFTER.desc(), FROZEN_AFTER.desc(), MAX_JUMP.desc()];
-    pub const MISSION_TIMEOUT_CHECK: &[Desc] = &[MISSION_TIMEOUT.desc()];
-    pub const LINK_CHECK: &[Desc] = &[SILENT_AFTER.desc()];
 }
 
-/// Which schema definition each table describes (`""`: the mission file itself). Behaviour
-/// definitions carry the common behaviour fields as well as their own. The node kinds of
-/// [`crate::nodes`] declare theirs there ([`crate::nodes::declared`]).
+/// Which schema definition each table describes (`""`: the mission file itself). The node
+/// kinds of [`crate::nodes`] and the checks of [`crate::checks`] declare theirs in their own
+/// files ([`declared`]).
 pub const SCHEMA: &[(&str, &[Desc])] = &[
     ("Origin", origin::ALL),
     ("SimulationSpec", simulation::ALL),
     ("Defaults", defaults::ALL),
-    ("CountSpec", control::COUNT),
-    ("RangeSpec", condition::RANGE),
     ("HealthSpec", health::ENTRY),
-    ("MaxDepthSpec", health::MAX_DEPTH_CHECK),
-    ("MinAltitudeSpec", health::MIN_ALTITUDE_CHECK),
-    ("DepthSensorSpec", health::DEPTH_SENSOR),
-    ("MissionTimeoutSpec", health::MISSION_TIMEOUT_CHECK),
-    ("LinkCheckSpec", health::LINK_CHECK),
 ];

@@ -7,7 +7,13 @@
 //! 2. [`expand`]: subtrees inlined (cycles caught), parameters substituted, lawnmowers turned
 //!    into tracks, defaults merged, positions converted to {n}, ranges checked;
 //! 3. `seahelm check` adds what needs the vehicle and the plugins.
+//!
+//! Each node kind is one file of [`nodes`] and each health check one file of [`checks`]:
+//! its YAML form, its numeric fields as data ([`fields::Field`]) and its expansion, with one
+//! registration line that the mission's `NodeSpec`/`CheckSpec`, the schema and
+//! `docs/REFERENCE.md` come from.
 
+pub mod checks;
 pub mod editor;
 pub mod error;
 pub mod expand;

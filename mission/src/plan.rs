@@ -243,7 +243,9 @@ impl HealthCheck {
         HealthCheck {
             name: "link (default)".to_string(),
             kind: CheckKind::Link {
-                silent_after_s: H::SILENT_AFTER.default_value().unwrap_or(1.0),
+                silent_after_s: crate::checks::link::SILENT_AFTER
+                    .default_value()
+                    .unwrap_or(1.0),
             },
             action: Action::Emergency,
             debounce_s: 0.0,

@@ -271,7 +271,7 @@ fn declared_defaults_are_the_ones_the_expander_applies_and_the_schema_states() {
         h[0].clear_after_s,
         schema_default::<Seconds>(&schema, "HealthSpec", "clear_after")
     );
-    let hysteresis = want(health::HYSTERESIS.default_value());
+    let hysteresis = want(super::checks::HYSTERESIS.default_value());
     for def in ["MaxDepthSpec", "MinAltitudeSpec"] {
         assert_eq!(
             schema_default::<Metres>(&schema, def, "hysteresis"),
@@ -285,7 +285,10 @@ fn declared_defaults_are_the_ones_the_expander_applies_and_the_schema_states() {
         matches!(h[1].kind, CheckKind::MinAltitude { hysteresis_m, .. } if hysteresis_m == hysteresis)
     );
     let stale = schema_default::<Seconds>(&schema, "DepthSensorSpec", "stale_after");
-    assert_eq!(stale, want(health::STALE_AFTER.default_value()));
+    assert_eq!(
+        stale,
+        want(super::checks::depth_sensor::STALE_AFTER.default_value())
+    );
     assert!(
         matches!(h[2].kind, CheckKind::DepthSensor { stale_after_s, .. } if stale_after_s == stale)
     );
@@ -335,14 +338,15 @@ fn declared_defaults_are_the_ones_the_expander_applies_and_the_schema_states() {
 #[test]
 fn every_declared_field_is_a_property_of_its_schema_definition() {
     let schema = super::schema();
-    let declared = super::nodes::declared();
-    let tables = super::fields::SCHEMA
-        .iter()
-        .map(|(def, fields)| (*def, *fields))
-        .chain(declared.iter().map(|(def, fields)| (def.as_ref(), *fields)));
-    for (def, fields) in tables {
-        let props = &schema["definitions"][def]["properties"];
-        assert!(props.is_object(), "no definition `{def}`");
+    for (def, fields) in super::fields::declared() {
+        let def = def.as_ref();
+        let definition = if def.is_empty() {
+            &schema
+        } else {
+            &schema["definitions"][def]
+        };
+        assert!(definition.is_object(), "no definition `{def}`");
+        let props = &definition["properties"];
         for d in fields {
             // Common behaviour fields a behaviour does not take (`surface` has no depth).
             if props.get(d.name).is_none() && super::fields::behaviour::ALL.contains(d) {
@@ -550,4 +554,209 @@ fn each_registered_behaviour_and_control_is_named_after_its_key() {
     assert_eq!(paths, want);
     // two legs and the crossing track between them
     assert_eq!(m.plan.tree.children[8].children.len(), 3);
+}
+
+/// The kinds that share a YAML form are told apart by their registration: each expands to
+/// its own plan node under its own name, and a subtree call is named after the subtree.
+#[test]
+fn each_kind_of_a_shared_form_expands_to_its_own_plan_node() {
+    use super::plan::Condition;
+    let m = load(
+        "tree: {sequence: {children: [\
+           {memory_sequence: {children: [{surface: {}}]}},\
+           {fallback: {children: [{surface: {}}]}},\
+           {reactive_sequence: {children: [{surface: {}}]}},\
+           {reactive_fallback: {children: [{surface: {}}]}},\
+           {retry: {times: 3, child: {surface: {}}}},\
+           {repeat: {times: 2, child: {surface: {}}}},\
+           {invert: {child: {depth: {max: 5 m}}}},\
+           {force_success: {child: {altitude: {min: 3 m}}}},\
+           {force_failure: {child: {surface: {}}}},\
+           {subtree: {ref: up}}]}}\n\
+         subtrees:\n  up: {tree: {surface: {}}}\n",
+    );
+    assert!(matches!(m.plan.tree.kind, PlanKind::Sequence));
+    let c = &m.plan.tree.children;
+    let paths: Vec<&str> = c.iter().map(|n| n.path.as_str()).collect();
+    let names = [
+        "0:memory_sequence",
+        "1:fallback",
+        "2:reactive_sequence",
+        "3:reactive_fallback",
+        "4:retry",
+        "5:repeat",
+        "6:invert",
+        "7:force_success",
+        "8:force_failure",
+        "up",
+    ];
+    let want: Vec<String> = names
+        .iter()
+        .map(|k| format!("tree/0:sequence/{k}"))
+        .collect();
+    assert_eq!(paths, want);
+    let kinds: Vec<&PlanKind> = c.iter().map(|n| &n.kind).collect();
+    assert!(matches!(
+        kinds[..],
+        [
+            PlanKind::MemorySequence,
+            PlanKind::Fallback,
+            PlanKind::ReactiveSequence,
+            PlanKind::ReactiveFallback,
+            PlanKind::Retry { times: 3 },
+            PlanKind::Repeat { times: 2 },
+            PlanKind::Invert,
+            PlanKind::ForceSuccess,
+            PlanKind::ForceFailure,
+            PlanKind::Sequence,
+        ]
+    ));
+    assert!(c.iter().all(|n| n.children.len() == 1));
+    assert!(matches!(
+        c[6].children[0].kind,
+        PlanKind::Condition(Condition::Depth { min_m, max_m }) if min_m == 0.0 && max_m == 5.0
+    ));
+    assert!(matches!(
+        c[7].children[0].kind,
+        PlanKind::Condition(Condition::Altitude { min_m, max_m })
+            if min_m == 3.0 && max_m == f64::INFINITY
+    ));
+    assert_eq!(c[9].children[0].path, "tree/0:sequence/up/0:surface");
+    // Each kind's own name in its range error.
+    for (body, said, at) in [
+        (
+            "tree: {repeat: {times: 0, child: {surface: {}}}}\n",
+            "repeat.times",
+            (5, 24),
+        ),
+        (
+            "tree: {retry: {times: 1.5, child: {surface: {}}}}\n",
+            "retry.times",
+            (5, 23),
+        ),
+        (
+            "tree: {altitude: {max: -2 m}}\n",
+            "altitude.max (m) = -2 m",
+            (5, 24),
+        ),
+    ] {
+        let e = Mission::from_str(&format!("{HEADER}{body}"), Path::new("t.yaml")).unwrap_err();
+        assert_eq!((e.line, e.column), at, "{}", e.render());
+        assert!(e.message.contains(said), "{}", e.message);
+    }
+}
+
+/// A kind's YAML key is the kind its nodes are named after, for every registered kind.
+#[test]
+fn every_kind_of_the_schema_is_a_registered_kind_named_by_its_key() {
+    let schema = super::schema();
+    let kinds: Vec<String> = schema["definitions"]["Node"]["oneOf"]
+        .as_array()
+        .expect("a node is one of its kinds")
+        .iter()
+        .map(|v| {
+            let props = v["properties"].as_object().expect("a one-key mapping");
+            assert_eq!(props.len(), 1);
+            assert!(v.get("x-category").is_some(), "{v}");
+            props.keys().next().cloned().unwrap_or_default()
+        })
+        .collect();
+    assert_eq!(kinds.len(), 30, "{kinds:?}");
+    for k in &kinds {
+        let spec: super::spec::NodeSpec = match serde_saphyr::from_str(&format!("{k}: {{}}")) {
+            Ok(s) => s,
+            // Required fields missing: the key was still the kind's.
+            Err(e) => {
+                assert!(!e.to_string().contains("unknown variant"), "{k}: {e}");
+                continue;
+            }
+        };
+        assert_eq!(spec.kind(), k);
+    }
+}
+
+/// Each health check of `checks/` is reached through its registration: an unnamed check is
+/// named after its key, expands to its own kind with its declared defaults, and a value out
+/// of range is refused at the value, named by the check's key.
+#[test]
+fn each_registered_check_expands_under_its_own_name() {
+    use super::plan::CheckKind;
+    use super::spec::NavSourceName;
+    let m = load(
+        "health:\n\
+         - {check: {max_depth: {limit: 100 m}}, action: abort}\n\
+         - {check: {min_altitude: {limit: 5 m, hysteresis: 2 m}}, action: warn}\n\
+         - {check: {depth_sensor: {frozen_after: 30 s}}, action: emergency}\n\
+         - {check: {navigation: {allowed: [ins]}}, action: skip}\n\
+         - {check: {actuators: {indices: [0, 3]}}, action: warn}\n\
+         - {check: {plugin: {}}, action: emergency}\n\
+         - {check: {mission_timeout: {limit: 2 h}}, action: abort}\n\
+         - {check: {geofence: {polygon: [{north: 0, east: 0}, {north: 9, east: 0}, {north: 0, east: 9}]}}, action: abort}\n\
+         - {check: {leak: {}}, action: emergency}\n\
+         - {check: {link: {silent_after: 3 s}}, action: emergency}\n\
+         tree: {surface: {}}\n",
+    );
+    let h = &m.plan.health;
+    let names: Vec<&str> = h.iter().map(|c| c.name.as_str()).collect();
+    assert_eq!(
+        names,
+        [
+            "max_depth",
+            "min_altitude",
+            "depth_sensor",
+            "navigation",
+            "actuators",
+            "plugin",
+            "mission_timeout",
+            "geofence",
+            "leak",
+            "link"
+        ]
+    );
+    let k: Vec<&CheckKind> = h.iter().map(|c| &c.kind).collect();
+    assert!(
+        matches!(k[0], CheckKind::MaxDepth { limit_m, hysteresis_m } if *limit_m == 100.0 && *hysteresis_m == 1.0)
+    );
+    assert!(
+        matches!(k[1], CheckKind::MinAltitude { limit_m, hysteresis_m } if *limit_m == 5.0 && *hysteresis_m == 2.0)
+    );
+    assert!(matches!(
+        k[2],
+        CheckKind::DepthSensor { stale_after_s, frozen_after_s: Some(f), max_jump_m: None }
+            if *stale_after_s == 2.0 && *f == 30.0
+    ));
+    assert!(matches!(k[3], CheckKind::Navigation { allowed } if allowed == &[NavSourceName::Ins]));
+    assert!(matches!(k[4], CheckKind::Actuators { mask: 0b1001 }));
+    assert!(matches!(k[5], CheckKind::Plugin));
+    assert!(matches!(k[6], CheckKind::MissionTimeout { limit_s } if *limit_s == 7200.0));
+    assert!(matches!(k[7], CheckKind::Geofence { polygon } if polygon.len() == 3));
+    assert!(matches!(k[8], CheckKind::Leak));
+    assert!(matches!(k[9], CheckKind::Link { silent_after_s } if *silent_after_s == 3.0));
+    for (body, written, said) in [
+        (
+            "health: [{check: {max_depth: {limit: -1 m}}, action: warn}]\n",
+            "-1 m",
+            "max_depth.limit (m) = -1 m is out of range [0 m, 11000 m]",
+        ),
+        (
+            "health: [{check: {depth_sensor: {max_jump: 20 km}}, action: warn}]\n",
+            "20 km",
+            "depth_sensor.max_jump (m) = 20000 m is out of range [0 m, 11000 m]",
+        ),
+        (
+            "health: [{check: {mission_timeout: {limit: 0.5 s}}, action: warn}]\n",
+            "0.5 s",
+            "mission_timeout.limit (s) = 0.5 s is out of range [1 s, 100000000 s]",
+        ),
+    ] {
+        let e = Mission::from_str(
+            &format!("{HEADER}{body}tree: {{surface: {{}}}}\n"),
+            Path::new("t.yaml"),
+        )
+        .unwrap_err();
+        assert_eq!(e.line, 5, "{}", e.render());
+        assert!(e.message.contains(said), "{}", e.message);
+        let column = body.find(written).map(|i| i as u64 + 1);
+        assert_eq!(Some(e.column), column, "{}", e.render());
+    }
 }
