@@ -242,7 +242,7 @@ fn escape(s: &str) -> String {
 
 fn label(n: &PlanNode) -> String {
     let name = n.path.rsplit('/').next().unwrap_or("");
-    let kind = n.kind.name();
+    let kind = n.key;
     let (mark, _) = style(&n.kind);
     let head = if name.ends_with(kind) {
         format!("{mark}{name}")

@@ -19,7 +19,6 @@ use super::HelmInputs;
 use abi_stable::std_types::ROption;
 use seahelm_common::events::{CheckId, Countermeasure, Event};
 use seahelm_mission::plan::{Action, CheckKind, HealthCheck, NavSourceName};
-use seahelm_plugin_api::NavSource;
 
 /// Run state of one check.
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -76,15 +75,6 @@ fn countermeasure(a: Action) -> Countermeasure {
         Action::Skip => Countermeasure::Skip,
         Action::Abort => Countermeasure::Abort,
         Action::Emergency => Countermeasure::Emergency,
-    }
-}
-
-fn nav_name(s: NavSource) -> NavSourceName {
-    match s {
-        NavSource::Ins => NavSourceName::Ins,
-        NavSource::DeadReckoningDvl => NavSourceName::DeadReckoningDvl,
-        NavSource::DeadReckoningModel => NavSourceName::DeadReckoningModel,
-        NavSource::Invalid => NavSourceName::Invalid,
     }
 }
 
@@ -154,7 +144,7 @@ fn bad(c: &HealthCheck, s: &mut CheckState, inp: &HelmInputs, t_start: f64) -> b
             let frozen = frozen_after_s.is_some_and(|f| s.seen && t - s.same_since >= f);
             nan || stale || frozen || s.jumped
         }
-        CheckKind::Navigation { allowed } => !allowed.contains(&nav_name(inp.nav.source)),
+        CheckKind::Navigation { allowed } => !allowed.contains(&NavSourceName::of(inp.nav.source)),
         CheckKind::Actuators { mask } => {
             actuators_available::mask(&inp.actuators_available) & mask != *mask
         }

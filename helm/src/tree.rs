@@ -1,12 +1,12 @@
 //! The behaviour tree as a flat arena: nodes in a `Vec`, children as index ranges into a
-//! second `Vec`, condition data (polygon vertices) in a third. Built once at load; ticking
+//! second `Vec`, the conditions' and the behaviours' parameters in their own. Built once at load; ticking
 //! and halting only read and write these vectors in place, so a tick allocates nothing.
 
 use super::behaviours::{self, BehaviourState};
 use super::events::EndStatus;
 use super::{conditions, controls, decorators, HelmInputs, Shared, Status};
 use seahelm_common::events::{Event, NodeId};
-use seahelm_mission::plan::{Behaviour, Condition, NavSourceName, PlanKind, PlanNode};
+use seahelm_mission::plan::{Behaviour, Condition, PlanKind, PlanNode};
 
 /// What a node is, with its fixed parameters. `Copy`, so dispatch never borrows the arena.
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -32,38 +32,8 @@ pub(crate) enum Kind {
     Invert,
     ForceSuccess,
     ForceFailure,
-    Depth {
-        min_m: f64,
-        max_m: f64,
-    },
-    Altitude {
-        min_m: f64,
-        max_m: f64,
-    },
-    /// Vertices `points[first..first + len]`.
-    InsidePolygon {
-        first: u32,
-        len: u32,
-    },
-    DistanceFrom {
-        point: [f64; 2],
-        max_m: f64,
-    },
-    Elapsed {
-        at_least_s: f64,
-        less_than_s: f64,
-    },
-    /// Bit `NavSource as u8` set: accepted.
-    NavSource {
-        mask: u8,
-    },
-    GpsFixAge {
-        max_s: f64,
-    },
-    /// Bit i set: effector i must be available.
-    ActuatorsAvailable {
-        mask: u16,
-    },
+    /// Index into [`Tree::conditions`].
+    Condition(u32),
     /// Index into [`Tree::behaviours`].
     Behaviour(u32),
 }
@@ -95,7 +65,8 @@ pub(crate) struct TNode {
 pub(crate) struct Tree {
     pub nodes: Vec<TNode>,
     pub kids: Vec<u32>,
-    pub points: Vec<[f64; 2]>,
+    /// The conditions' parameters, read in place by [`conditions::check`].
+    pub conditions: Vec<Condition>,
     pub behaviours: Vec<(Behaviour, BehaviourState)>,
 }
 
@@ -105,15 +76,6 @@ pub(crate) struct Ctx<'a, 'b> {
     pub sh: &'a mut Shared,
 }
 
-fn nav_bit(s: NavSourceName) -> u8 {
-    1 << match s {
-        NavSourceName::Ins => 0,
-        NavSourceName::DeadReckoningDvl => 1,
-        NavSourceName::DeadReckoningModel => 2,
-        NavSourceName::Invalid => 3,
-    }
-}
-
 impl Tree {
     /// Flattens a plan tree. Node ids are positions in `paths`, to which each node's path is
     /// appended.
@@ -121,7 +83,7 @@ impl Tree {
         let mut t = Tree {
             nodes: Vec::new(),
             kids: Vec::new(),
-            points: Vec::new(),
+            conditions: Vec::new(),
             behaviours: Vec::new(),
         };
         // Breadth-first so that each node's children are contiguous in `kids`.
@@ -161,42 +123,10 @@ impl Tree {
             PlanKind::Invert => Kind::Invert,
             PlanKind::ForceSuccess => Kind::ForceSuccess,
             PlanKind::ForceFailure => Kind::ForceFailure,
-            PlanKind::Condition(c) => match c {
-                Condition::Depth { min_m, max_m } => Kind::Depth {
-                    min_m: *min_m,
-                    max_m: *max_m,
-                },
-                Condition::Altitude { min_m, max_m } => Kind::Altitude {
-                    min_m: *min_m,
-                    max_m: *max_m,
-                },
-                Condition::InsidePolygon { points } => {
-                    let first = self.points.len() as u32;
-                    self.points.extend_from_slice(points);
-                    Kind::InsidePolygon {
-                        first,
-                        len: points.len() as u32,
-                    }
-                }
-                Condition::DistanceFrom { point, max_m } => Kind::DistanceFrom {
-                    point: *point,
-                    max_m: *max_m,
-                },
-                Condition::Elapsed {
-                    at_least_s,
-                    less_than_s,
-                } => Kind::Elapsed {
-                    at_least_s: *at_least_s,
-                    less_than_s: *less_than_s,
-                },
-                Condition::NavSource { any_of } => Kind::NavSource {
-                    mask: any_of.iter().fold(0, |m, s| m | nav_bit(*s)),
-                },
-                Condition::GpsFixAge { max_s } => Kind::GpsFixAge { max_s: *max_s },
-                Condition::ActuatorsAvailable { indices } => Kind::ActuatorsAvailable {
-                    mask: indices.iter().fold(0u16, |m, &i| m | (1u16 << (i & 15))),
-                },
-            },
+            PlanKind::Condition(c) => {
+                self.conditions.push(c.clone());
+                Kind::Condition(self.conditions.len() as u32 - 1)
+            }
             PlanKind::Behaviour(b) => {
                 self.behaviours.push((b.clone(), BehaviourState::default()));
                 Kind::Behaviour(self.behaviours.len() as u32 - 1)
@@ -235,23 +165,8 @@ impl Tree {
             Kind::Invert => decorators::invert::tick(self, i, ctx),
             Kind::ForceSuccess => decorators::force_success::tick(self, i, ctx),
             Kind::ForceFailure => decorators::force_failure::tick(self, i, ctx),
-            Kind::Depth { min_m, max_m } => conditions::depth::check(ctx.inp, min_m, max_m),
-            Kind::Altitude { min_m, max_m } => conditions::altitude::check(ctx.inp, min_m, max_m),
-            Kind::InsidePolygon { first, len } => conditions::inside_polygon::check(
-                ctx.inp,
-                &self.points[first as usize..(first + len) as usize],
-            ),
-            Kind::DistanceFrom { point, max_m } => {
-                conditions::distance_from::check(ctx.inp, point, max_m)
-            }
-            Kind::Elapsed {
-                at_least_s,
-                less_than_s,
-            } => conditions::elapsed::check(ctx.inp, ctx.sh.t_start, at_least_s, less_than_s),
-            Kind::NavSource { mask } => conditions::nav_source::check(ctx.inp, mask),
-            Kind::GpsFixAge { max_s } => conditions::gps_fix_age::check(ctx.inp, max_s),
-            Kind::ActuatorsAvailable { mask } => {
-                conditions::actuators_available::check(ctx.inp, mask)
+            Kind::Condition(c) => {
+                conditions::check(&self.conditions[c as usize], ctx.inp, ctx.sh.t_start)
             }
             Kind::Behaviour(b) => {
                 let id = self.nodes[i].id;

@@ -168,6 +168,7 @@ pub(crate) fn expand(file: &Path, m: &MissionFile) -> Result<Plan, MissionError>
         Some(n) => x.node_at(n, &none, "abort", 0)?,
         None => PlanNode {
             path: "abort/surface".into(),
+            key: "surface",
             kind: PlanKind::Behaviour(Behaviour {
                 // An abort brings the vehicle up and ends; it does not stay for a fix.
                 kind: BehaviourKind::Surface { await_fix_s: 0.0 },
@@ -468,6 +469,7 @@ impl Expander<'_> {
         let (kind, children) = n.spec.expand(self, args, &path, n.at)?;
         Ok(PlanNode {
             path,
+            key: n.spec.kind(),
             kind,
             children,
             at: n.at,

@@ -39,6 +39,9 @@ pub enum Plane {
 pub struct PlanNode {
     /// Full path of the node in the expanded tree, e.g. `tree/survey/leg 3`.
     pub path: String,
+    /// The node's kind as the mission writes it, its YAML key (`subtree` for a call,
+    /// `track` for a lawnmower's legs and turns).
+    pub key: &'static str,
     pub kind: PlanKind,
     pub children: Vec<PlanNode>,
     /// Where the node was written (for a subtree's nodes: inside the subtree definition).
@@ -72,28 +75,6 @@ pub enum PlanKind {
     Behaviour(Behaviour),
 }
 
-impl PlanKind {
-    /// Short name of the kind, as written in the mission.
-    pub fn name(&self) -> &'static str {
-        match self {
-            PlanKind::Sequence => "sequence",
-            PlanKind::MemorySequence => "memory_sequence",
-            PlanKind::Fallback => "fallback",
-            PlanKind::ReactiveSequence => "reactive_sequence",
-            PlanKind::ReactiveFallback => "reactive_fallback",
-            PlanKind::Parallel { .. } => "parallel",
-            PlanKind::Timeout { .. } => "timeout",
-            PlanKind::Retry { .. } => "retry",
-            PlanKind::Repeat { .. } => "repeat",
-            PlanKind::Invert => "invert",
-            PlanKind::ForceSuccess => "force_success",
-            PlanKind::ForceFailure => "force_failure",
-            PlanKind::Condition(c) => c.name(),
-            PlanKind::Behaviour(b) => b.kind.name(),
-        }
-    }
-}
-
 /// Conditions: SUCCESS when true, FAILURE when false; never RUNNING.
 #[derive(Debug, Clone, PartialEq)]
 pub enum Condition {
@@ -113,21 +94,6 @@ pub enum Condition {
     GpsFixAge { max_s: f64 },
     /// All listed effectors available.
     ActuatorsAvailable { indices: Vec<u8> },
-}
-
-impl Condition {
-    pub fn name(&self) -> &'static str {
-        match self {
-            Condition::Depth { .. } => "depth",
-            Condition::Altitude { .. } => "altitude",
-            Condition::InsidePolygon { .. } => "inside_polygon",
-            Condition::DistanceFrom { .. } => "distance_from",
-            Condition::Elapsed { .. } => "elapsed",
-            Condition::NavSource { .. } => "nav_source",
-            Condition::GpsFixAge { .. } => "gps_fix_age",
-            Condition::ActuatorsAvailable { .. } => "actuators_available",
-        }
-    }
 }
 
 /// A behaviour leaf: what it flies, its goal parameters and its constraints.
@@ -191,21 +157,6 @@ pub const SURFACE_FIX_MAX_AGE_S: f64 = 5.0;
 /// How close to the estimate the fix a `surface` waits for must land, m (as
 /// `wait_gps_fix`'s default).
 pub const SURFACE_FIX_CONVERGED_WITHIN_M: f64 = 5.0;
-
-impl BehaviourKind {
-    pub fn name(&self) -> &'static str {
-        match self {
-            BehaviourKind::Track { from, to } if from.as_ref() == Some(to) => "waypoint",
-            BehaviourKind::Track { .. } => "track",
-            BehaviourKind::Profile { .. } => "profile",
-            BehaviourKind::Hover { at: Some(_), .. } => "hover",
-            BehaviourKind::Hover { at: None, .. } => "hold_position",
-            BehaviourKind::Dive => "dive",
-            BehaviourKind::Surface { .. } => "surface",
-            BehaviourKind::WaitGpsFix { .. } => "wait_gps_fix",
-        }
-    }
-}
 
 /// A health check, ready to run.
 #[derive(Debug, Clone, PartialEq)]

@@ -237,6 +237,19 @@ pub enum NavSourceName {
     Invalid,
 }
 
+impl NavSourceName {
+    /// The name of the navigation's source.
+    pub fn of(s: seahelm_plugin_api::NavSource) -> Self {
+        use seahelm_plugin_api::NavSource as S;
+        match s {
+            S::Ins => NavSourceName::Ins,
+            S::DeadReckoningDvl => NavSourceName::DeadReckoningDvl,
+            S::DeadReckoningModel => NavSourceName::DeadReckoningModel,
+            S::Invalid => NavSourceName::Invalid,
+        }
+    }
+}
+
 /// What an expired behaviour timeout means.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Default, Deserialize, JsonSchema)]
 #[serde(rename_all = "snake_case")]

@@ -12,6 +12,7 @@ pub fn mask(available: &[bool; seahelm_plugin_api::MAX_EFFECTORS]) -> u16 {
         .fold(0u16, |m, (i, &a)| if a { m | (1 << i) } else { m })
 }
 
-pub(crate) fn check(inp: &HelmInputs, required: u16) -> Status {
-    status(mask(&inp.actuators_available) & required == required)
+pub(crate) fn check(inp: &HelmInputs, indices: &[u8]) -> Status {
+    let available = |i: &u8| inp.actuators_available.get(usize::from(*i)) == Some(&true);
+    status(indices.iter().all(available))
 }

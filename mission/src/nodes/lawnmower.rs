@@ -109,6 +109,7 @@ impl NodeKind for LawnmowerSpec {
                 };
                 children.push(PlanNode {
                     path: format!("{path}/turn {i}"),
+                    key: "track",
                     kind: PlanKind::Behaviour(b),
                     children: vec![],
                     at,
@@ -123,6 +124,7 @@ impl NodeKind for LawnmowerSpec {
             };
             children.push(PlanNode {
                 path: format!("{path}/leg {}", i + 1),
+                key: "track",
                 kind: PlanKind::Behaviour(b),
                 children: vec![],
                 at,
