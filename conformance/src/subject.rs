@@ -14,7 +14,11 @@ use std::f64::consts::PI;
 
 /// Records a caught panic for `no_panic`, and converts the result.
 pub fn rr<T>(r: RResult<T, PluginError>) -> Result<T, PluginError> {
-    let r = r.into_result();
+    recorded(r.into_result())
+}
+
+/// `r`, with a panic it reports recorded for the report.
+fn recorded<T>(r: Result<T, PluginError>) -> Result<T, PluginError> {
     if let Err(e) = &r {
         if e.kind == ErrorKind::Panic {
             super::child::record_panic(e.message.as_str());
@@ -225,13 +229,7 @@ impl Subject for GuidanceSubject {
     type Out = PlaneOutput;
 
     fn construct(m: &LoadedModule, id: &str, params: &str) -> Result<Self, PluginError> {
-        let r = m.new_guidance(id, params, HostServices::SILENT);
-        if let Err(e) = &r {
-            if e.kind == ErrorKind::Panic {
-                super::child::record_panic(e.message.as_str());
-            }
-        }
-        r.map(GuidanceSubject)
+        recorded(m.new_guidance(id, params, HostServices::SILENT)).map(GuidanceSubject)
     }
     fn blank() -> PlaneOutput {
         PlaneOutput::INACTIVE
@@ -328,13 +326,7 @@ impl Subject for RegulatorSubject {
     type Out = Vec3;
 
     fn construct(m: &LoadedModule, id: &str, params: &str) -> Result<Self, PluginError> {
-        let r = m.new_regulator(id, params, HostServices::SILENT);
-        if let Err(e) = &r {
-            if e.kind == ErrorKind::Panic {
-                super::child::record_panic(e.message.as_str());
-            }
-        }
-        r.map(RegulatorSubject)
+        recorded(m.new_regulator(id, params, HostServices::SILENT)).map(RegulatorSubject)
     }
     fn blank() -> Vec3 {
         [0.0; 3]
@@ -420,13 +412,7 @@ impl Subject for AvoidanceSubject {
     type Out = AvoidanceOutput;
 
     fn construct(m: &LoadedModule, id: &str, params: &str) -> Result<Self, PluginError> {
-        let r = m.new_avoidance(id, params, HostServices::SILENT);
-        if let Err(e) = &r {
-            if e.kind == ErrorKind::Panic {
-                super::child::record_panic(e.message.as_str());
-            }
-        }
-        r.map(AvoidanceSubject)
+        recorded(m.new_avoidance(id, params, HostServices::SILENT)).map(AvoidanceSubject)
     }
     fn blank() -> AvoidanceOutput {
         AVOIDANCE_BLANK
@@ -515,13 +501,7 @@ impl Subject for AllocatorSubject {
     type Out = AllocationResult;
 
     fn construct(m: &LoadedModule, id: &str, params: &str) -> Result<Self, PluginError> {
-        let r = m.new_allocator(id, params, HostServices::SILENT);
-        if let Err(e) = &r {
-            if e.kind == ErrorKind::Panic {
-                super::child::record_panic(e.message.as_str());
-            }
-        }
-        r.map(AllocatorSubject)
+        recorded(m.new_allocator(id, params, HostServices::SILENT)).map(AllocatorSubject)
     }
     fn blank() -> AllocationResult {
         AllocationResult::ZERO
@@ -624,13 +604,7 @@ impl Subject for EffectorSubject {
     type Out = f64;
 
     fn construct(m: &LoadedModule, id: &str, params: &str) -> Result<Self, PluginError> {
-        let r = m.new_effector(id, params, HostServices::SILENT);
-        if let Err(e) = &r {
-            if e.kind == ErrorKind::Panic {
-                super::child::record_panic(e.message.as_str());
-            }
-        }
-        r.map(EffectorSubject)
+        recorded(m.new_effector(id, params, HostServices::SILENT)).map(EffectorSubject)
     }
     fn blank() -> f64 {
         0.0
