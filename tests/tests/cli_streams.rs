@@ -171,3 +171,42 @@ fn the_progress_bar_shows_mission_time_percentage_eta_and_behaviour_on_a_termina
         common::stderr(&o)
     );
 }
+
+/// With nowhere to write its error (stderr full, or a pipe its reader has closed), a bad
+/// input is still exit 2 and a good one exit 0: the exit code says what happened, never a
+/// panic's 101.
+#[test]
+fn an_unwritable_stderr_keeps_the_exit_code() {
+    let dir = tempfile::tempdir().expect("a temp folder");
+    let bad = dir.path().join("bad.yaml");
+    let text = std::fs::read_to_string(common::root().join(TUTORIAL)).expect("the tutorial");
+    std::fs::write(
+        &bad,
+        text.replace("  pitch_min: -15 deg", "  pitch_min: -15"),
+    )
+    .expect("a scratch file");
+    let vehicles = common::root().join("vehicles").display().to_string();
+    let bad = bad.display().to_string();
+    let good = mission();
+    for (file, code) in [(bad.as_str(), 2), (good.as_str(), 0)] {
+        // stderr full.
+        let full = std::fs::OpenOptions::new()
+            .write(true)
+            .open("/dev/full")
+            .expect("/dev/full");
+        let s = common::seahelm_cmd(&["check", file, "--vehicle-dir", &vehicles])
+            .stdout(std::process::Stdio::null())
+            .stderr(full)
+            .status()
+            .expect("seahelm runs");
+        assert_eq!(s.code(), Some(code), "{file}, stderr full");
+        // stderr a pipe whose reader is gone before anything is written.
+        let mut c = common::seahelm_cmd(&["check", file, "--vehicle-dir", &vehicles]);
+        c.stdout(std::process::Stdio::null())
+            .stderr(std::process::Stdio::piped());
+        let mut child = c.spawn().expect("seahelm runs");
+        drop(child.stderr.take());
+        let s = child.wait().expect("seahelm ends");
+        assert_eq!(s.code(), Some(code), "{file}, stderr closed");
+    }
+}

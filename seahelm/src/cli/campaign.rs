@@ -691,7 +691,7 @@ fn jobs(args: &JobsArgs) -> Status {
         if let Err(s) = write(&array_file, &array).and_then(|()| write(&merge_file, &merge)) {
             return s;
         }
-        print!("{}", cj::slurm_submit_hint(&out, &array_file, &merge_file));
+        super::print_stdout(&cj::slurm_submit_hint(&out, &array_file, &merge_file));
     } else {
         let seahelm = args
             .seahelm
@@ -719,10 +719,10 @@ fn jobs(args: &JobsArgs) -> Status {
         if let Err(s) = write(&file, &yaml) {
             return s;
         }
-        println!(
+        super::print_stdout(&format!(
             "kubectl apply -f {}",
             cj::shell_quote(&file.to_string_lossy())
-        );
+        ));
     }
     Status::Success
 }

@@ -1,5 +1,23 @@
 //! Subcommands of the `seahelm` binary, one file each.
 
+/// `eprintln!` that never panics. With stderr closed or full (`2>&-`, `2>/dev/full`) there is
+/// nowhere left to say anything, and the exit code must still say what happened; std's
+/// `eprintln!` would panic and exit 101 instead. Shadows std's in every subcommand.
+macro_rules! eprintln {
+    ($($arg:tt)*) => {{
+        use ::std::io::Write as _;
+        let _ = ::std::writeln!(::std::io::stderr(), $($arg)*);
+    }};
+}
+
+/// `eprint!` that never panics, as [`eprintln!`].
+macro_rules! eprint {
+    ($($arg:tt)*) => {{
+        use ::std::io::Write as _;
+        let _ = ::std::write!(::std::io::stderr(), $($arg)*);
+    }};
+}
+
 pub mod campaign;
 pub mod campaign_jobs;
 pub mod check;
