@@ -13,7 +13,7 @@
 //! execute), the abort branch `BehaviorTree ID="AbortBranch"`.
 
 use crate::dot::parameters_of;
-use seahelm_mission::plan::{BehaviourKind, Condition, PlanKind, PlanNode};
+use seahelm_mission::plan::{Condition, PlanKind, PlanNode};
 use seahelm_mission::Plan;
 use std::fmt::Write;
 
@@ -154,37 +154,52 @@ fn element(n: &PlanNode) -> (&'static str, Vec<(&'static str, String)>) {
         PlanKind::ForceSuccess => ("ForceSuccess", vec![]),
         PlanKind::ForceFailure => ("ForceFailure", vec![]),
         PlanKind::Condition(c) => {
-            let id = match c {
-                Condition::Depth { .. } => ("Depth", "range"),
-                Condition::Altitude { .. } => ("Altitude", "range"),
-                Condition::InsidePolygon { .. } => ("InsidePolygon", "polygon"),
-                Condition::DistanceFrom { .. } => ("DistanceFrom", "within"),
-                Condition::Elapsed { .. } => ("Elapsed", "range"),
-                Condition::NavSource { .. } => ("NavSource", "any_of"),
-                Condition::GpsFixAge { .. } => ("GpsFixAge", "max"),
-                Condition::ActuatorsAvailable { .. } => ("ActuatorsAvailable", "effectors"),
+            let port = match c {
+                Condition::Depth { .. } | Condition::Altitude { .. } => "range",
+                Condition::InsidePolygon { .. } => "polygon",
+                Condition::DistanceFrom { .. } => "within",
+                Condition::Elapsed { .. } => "range",
+                Condition::NavSource { .. } => "any_of",
+                Condition::GpsFixAge { .. } => "max",
+                Condition::ActuatorsAvailable { .. } => "effectors",
             };
             let value = parameters_of(n)
                 .into_iter()
                 .next()
                 .map(|(_, v)| v)
                 .unwrap_or_default();
-            (id.0, vec![(id.1, value)])
+            (own(n), vec![(port, value)])
         }
-        PlanKind::Behaviour(b) => {
-            let id = match &b.kind {
-                BehaviourKind::Track { from, to } if from.as_ref() == Some(to) => "Waypoint",
-                BehaviourKind::Track { .. } => "Track",
-                BehaviourKind::Profile { .. } => "Profile",
-                BehaviourKind::Hover { at: Some(_), .. } => "Hover",
-                BehaviourKind::Hover { at: None, .. } => "HoldPosition",
-                BehaviourKind::Dive => "Dive",
-                BehaviourKind::Surface { .. } => "Surface",
-                BehaviourKind::WaitGpsFix { .. } => "WaitGpsFix",
-            };
-            (id, parameters_of(n))
+        PlanKind::Behaviour(_) => (own(n), parameters_of(n)),
+    }
+}
+
+/// The id in [`MODEL`] of a condition or behaviour: its YAML key in CamelCase, so a node is
+/// exported as the kind the mission wrote (a `hover` without `at` is a `Hover`, not the
+/// `HoldPosition` it flies the same as). `Seahelm` for a kind without a model entry, which
+/// BT.CPP refuses to load (a test keeps every kind in the model).
+fn own(n: &PlanNode) -> &'static str {
+    MODEL
+        .iter()
+        .map(|m| m.0)
+        .find(|id| snake(id) == n.key)
+        .unwrap_or("Seahelm")
+}
+
+/// `WaitGpsFix` → `wait_gps_fix`.
+fn snake(id: &str) -> String {
+    let mut s = String::with_capacity(id.len() + 4);
+    for (i, c) in id.chars().enumerate() {
+        if c.is_ascii_uppercase() {
+            if i > 0 {
+                s.push('_');
+            }
+            s.push(c.to_ascii_lowercase());
+        } else {
+            s.push(c);
         }
     }
+    s
 }
 
 // XML attribute text.
@@ -234,4 +249,50 @@ pub fn to_xml(plan: &Plan) -> String {
     }
     out.push_str("  </TreeNodesModel>\n</root>\n");
     out
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use seahelm_mission::Mission;
+    use std::path::Path;
+
+    /// Every condition and behaviour of the every-kind mission is exported as the model
+    /// entry of the kind the mission wrote, and every attribute it gets is a declared port.
+    #[test]
+    fn every_leaf_is_its_written_kind_with_declared_ports() {
+        let file = Path::new(env!("CARGO_MANIFEST_DIR")).join("../tests/btcpp/every-kind.yaml");
+        let m = Mission::load(&file).unwrap_or_else(|e| panic!("{}", e.render()));
+        let mut leaves = Vec::new();
+        fn walk<'a>(n: &'a PlanNode, out: &mut Vec<&'a PlanNode>) {
+            if matches!(n.kind, PlanKind::Condition(_) | PlanKind::Behaviour(_)) {
+                out.push(n);
+            }
+            n.children.iter().for_each(|c| walk(c, out));
+        }
+        walk(&m.plan.tree, &mut leaves);
+        let mut keys: Vec<&str> = leaves.iter().map(|n| n.key).collect();
+        keys.sort_unstable();
+        keys.dedup();
+        // Eight conditions and eight behaviours (a lawnmower's legs are tracks).
+        assert_eq!(keys.len(), 16, "{keys:?}");
+        for n in leaves {
+            let (id, ports) = element(n);
+            let model = MODEL
+                .iter()
+                .find(|m| m.0 == id)
+                .unwrap_or_else(|| panic!("`{}` has no model entry", n.key));
+            assert_eq!(snake(id), n.key);
+            for (port, _) in &ports {
+                assert!(model.2.contains(port), "{id} has no port `{port}`");
+            }
+        }
+        let xml = to_xml(&m.plan);
+        assert!(xml.contains("<Hover name=\"0:hover\""), "{xml}");
+        assert!(
+            xml.contains("<HoldPosition name=\"0:hold_position\""),
+            "{xml}"
+        );
+        assert!(!xml.contains("<Seahelm "), "{xml}");
+    }
 }
