@@ -190,8 +190,11 @@ pub enum Event {
     Retry { node: NodeId, attempt: u32 },
     /// `mission_completed`: the mission tree succeeded.
     MissionCompleted,
-    /// `mission_failed`: the mission tree failed (the abort branch follows).
-    MissionFailed,
+    /// `mission_failed`: the mission tree failed (the abort branch follows). `node` is where
+    /// the failure began: the condition or behaviour that failed, or the decorator or
+    /// control node that made a failure of its children's outcome (an `invert` whose child
+    /// succeeded, a `timeout` that expired).
+    MissionFailed { node: NodeId },
     /// `abort_started`.
     AbortStarted { reason: AbortReason },
     /// `abort_finished`: the abort branch ended with `status` (success, or failure: the
@@ -290,7 +293,7 @@ impl Event {
             Event::TimeoutExpired { .. } => "timeout_expired",
             Event::Retry { .. } => "retry",
             Event::MissionCompleted => "mission_completed",
-            Event::MissionFailed => "mission_failed",
+            Event::MissionFailed { .. } => "mission_failed",
             Event::AbortStarted { .. } => "abort_started",
             Event::AbortFinished { .. } => "abort_finished",
             Event::Emergency => "emergency",
@@ -322,7 +325,7 @@ impl Event {
     /// was handled, [`Severity::Info`] for the rest. Exhaustive: a new event decides its own.
     pub fn severity(&self) -> Severity {
         match self {
-            Event::MissionFailed
+            Event::MissionFailed { .. }
             | Event::Emergency
             | Event::EmergencyNotSurfaced { .. }
             | Event::PluginFailed { .. }
@@ -453,7 +456,8 @@ impl fmt::Display for Detail<'_> {
                 write!(f, "{}: {after_s} s elapsed, child halted", node(id))
             }
             Event::Retry { node: id, attempt } => write!(f, "{}: attempt {attempt}", node(id)),
-            Event::MissionCompleted | Event::MissionFailed | Event::Emergency => Ok(()),
+            Event::MissionFailed { node: id } => write!(f, "failed at {}", node(id)),
+            Event::MissionCompleted | Event::Emergency => Ok(()),
             Event::AbortStarted { reason } => write!(
                 f,
                 "abort branch started ({})",
@@ -751,7 +755,7 @@ mod tests {
             Event::TimeoutExpired { node, after_s: 1.0 },
             Event::Retry { node, attempt: 2 },
             Event::MissionCompleted,
-            Event::MissionFailed,
+            Event::MissionFailed { node },
             Event::AbortStarted {
                 reason: AbortReason::Countermeasure,
             },
@@ -1006,6 +1010,10 @@ mod tests {
         );
         assert_eq!(d(Event::VehicleIo), "the vehicle is lost: link down");
         assert_eq!(d(Event::Emergency), "");
+        assert_eq!(
+            d(Event::MissionFailed { node: leg }),
+            "failed at tree/a/leg"
+        );
         let r = Event::Retry {
             node: leg,
             attempt: 2,

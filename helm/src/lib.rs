@@ -153,6 +153,9 @@ pub(crate) struct Shared {
     pub last_destination: Option<[f64; 2]>,
     pub skip_pending: bool,
     pub t_start: f64,
+    /// Where the last failure began ([`Tree::tick`]): how many have begun, and the node.
+    pub failures: u32,
+    pub failed: NodeId,
 }
 
 #[derive(Debug, Clone, Copy)]
@@ -219,6 +222,8 @@ impl Helm {
                 last_destination: None,
                 skip_pending: false,
                 t_start: 0.0,
+                failures: 0,
+                failed: NodeId(0),
             },
             detour: None,
             pending: Outcome::Aborted,
@@ -274,7 +279,8 @@ impl Helm {
                     self.finish(Outcome::Completed);
                 }
                 Status::Failure => {
-                    self.sh.logs.event(inp.t, Event::MissionFailed);
+                    let node = self.sh.failed;
+                    self.sh.logs.event(inp.t, Event::MissionFailed { node });
                     self.start_abort(inp, AbortReason::MissionFailed, Outcome::Failed);
                 }
             }

@@ -927,3 +927,47 @@ fn a_mission_without_a_link_check_raises_the_emergency_after_a_second_of_silence
     assert!(o.emergency);
     assert_eq!(o.outcome, Some(Outcome::Emergency));
 }
+
+/// `mission_failed` names where the failure began: the guard that failed, through the
+/// sequence and the reactive sequence above it; an `invert` whose child succeeded; a
+/// `timeout` that expired.
+#[test]
+fn mission_failed_names_the_node_where_the_failure_began() {
+    let failed_at = |h: &mut Helm| {
+        let node = events(h)
+            .into_iter()
+            .find_map(|e| match e {
+                Event::MissionFailed { node } => Some(node),
+                _ => None,
+            })
+            .expect("a mission_failed event");
+        h.node_path(node.0).to_string()
+    };
+    // A guard fails at 20 m while `a` runs.
+    let mut h = helm(&format!(
+        "tree: {{reactive_sequence: {{children: [{{sequence: {{name: guards, children: [{{elapsed: {{less_than: 1 h}}}}, {{depth: {{max: 10}}}}]}}}}, {}]}}}}\n",
+        hold("a", 100.0)
+    ));
+    at(&mut h, 0.0, 0.0, 0.0, 5.0);
+    assert_eq!(at(&mut h, 1.0, 0.0, 0.0, 20.0).phase, Phase::Abort);
+    assert_eq!(failed_at(&mut h), "tree/0:reactive_sequence/guards/1:depth");
+    // A failure in a fallback's first child is not the mission's: the fallback goes on,
+    // and its second child's inverted success is where the failure begins.
+    let mut h = helm(
+        "tree: {fallback: {children: [{depth: {max: 10}}, {invert: {name: not shallow, child: {depth: {max: 30}}}}]}}\n",
+    );
+    assert_eq!(at(&mut h, 0.0, 0.0, 0.0, 20.0).phase, Phase::Abort);
+    assert_eq!(failed_at(&mut h), "tree/0:fallback/not shallow");
+    // An expired timeout, its child halted while running.
+    let mut h = helm(&format!(
+        "tree: {{timeout: {{name: budget, after: 2 s, child: {}}}}}\n",
+        hold("a", 100.0)
+    ));
+    for t in [0.0, 1.0] {
+        assert_eq!(at(&mut h, t, 0.0, 0.0, 0.0).phase, Phase::Mission);
+    }
+    // At the surface already: the abort branch's surface ends on the same tick.
+    let o = at(&mut h, 2.5, 0.0, 0.0, 0.0);
+    assert_eq!(o.outcome, Some(Outcome::Failed));
+    assert_eq!(failed_at(&mut h), "tree/budget");
+}

@@ -148,8 +148,20 @@ impl Tree {
         self.kids[(self.nodes[i].first + k) as usize] as usize
     }
 
-    /// Ticks node `i`.
+    /// Ticks node `i`. A failure that no node below `i` began on this tick began at `i`
+    /// (a failed condition or behaviour, an `invert` whose child succeeded, an expired
+    /// `timeout`): it is kept in [`Shared::failed`] for the `mission_failed` event.
     pub fn tick(&mut self, i: usize, ctx: &mut Ctx) -> Status {
+        let before = ctx.sh.failures;
+        let s = self.step(i, ctx);
+        if s == Status::Failure && ctx.sh.failures == before {
+            ctx.sh.failures = before.wrapping_add(1);
+            ctx.sh.failed = NodeId(self.nodes[i].id);
+        }
+        s
+    }
+
+    fn step(&mut self, i: usize, ctx: &mut Ctx) -> Status {
         match self.nodes[i].kind {
             Kind::Sequence => controls::sequence::tick(self, i, ctx),
             Kind::MemorySequence => controls::memory_sequence::tick(self, i, ctx),
