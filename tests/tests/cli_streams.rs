@@ -210,3 +210,29 @@ fn an_unwritable_stderr_keeps_the_exit_code() {
         assert_eq!(s.code(), Some(code), "{file}, stderr closed");
     }
 }
+
+/// A mission whose tree fails says where, on the line after its result.
+#[test]
+fn a_failed_mission_says_where_its_tree_failed() {
+    let dir = tempfile::tempdir().expect("a temp folder");
+    let text = std::fs::read_to_string(common::root().join(TUTORIAL)).expect("the tutorial");
+    let head = &text[..text.find("\ntree:").expect("a tree") + 1];
+    let file = dir.path().join("early.yaml");
+    std::fs::write(
+        &file,
+        format!("{head}tree: {{sequence: {{name: go, children: [{{elapsed: {{at_least: 1 h}}}}, {{surface: {{}}}}]}}}}\n"),
+    )
+    .expect("a scratch file");
+    let vehicles = common::root().join("vehicles").display().to_string();
+    let out = dir.path().join("out").display().to_string();
+    let file = file.display().to_string();
+    let o = common::seahelm(&["run", &file, "--vehicle-dir", &vehicles, "--out", &out]);
+    assert_eq!(o.status.code(), Some(1), "{}", common::stderr(&o));
+    let said = common::stdout(&o);
+    let lines: Vec<&str> = said.lines().collect();
+    assert!(lines[0].starts_with("TUTORIAL: failed after "), "{said}");
+    assert_eq!(
+        lines[1], "mission_failed: failed at tree/go/0:elapsed",
+        "{said}"
+    );
+}

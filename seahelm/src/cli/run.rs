@@ -149,6 +149,10 @@ pub fn run(cli: &Cli, args: &Args) -> Status {
                     "{}: {} after {:.0} s simulated in {:.2} s ({} ticks); cross-track RMS {:.2} m, max depth {:.1} m",
                     s.mission, s.outcome, s.sim_time_s, s.wall_time_s, s.ticks, s.metrics.cross_track_rms_m, s.metrics.max_depth_m
                 ));
+                // Where a failed mission tree failed, as part of the result.
+                if let Some(e) = s.events.iter().find(|e| e.kind == "mission_failed") {
+                    super::print_stdout(&format!("{}: {}", e.kind, e.detail));
+                }
             }
             // Warnings about the run, on stderr whatever the format of the result.
             for e in s.events.iter().filter(|e| {
