@@ -11,6 +11,18 @@ fn mission() -> String {
     common::root().join(TUTORIAL).display().to_string()
 }
 
+/// The tutorial with `pitch_min` written without its unit (line 16, column 14), in `dir`.
+fn tutorial_with_bad_pitch(dir: &std::path::Path) -> String {
+    let bad = dir.join("bad.yaml");
+    let text = std::fs::read_to_string(common::root().join(TUTORIAL)).expect("the tutorial");
+    std::fs::write(
+        &bad,
+        text.replace("  pitch_min: -15 deg", "  pitch_min: -15"),
+    )
+    .expect("a scratch file");
+    bad.display().to_string()
+}
+
 #[test]
 fn run_json_prints_what_summary_json_holds_on_stdout() {
     let out = tempfile::tempdir().expect("a temp folder");
@@ -98,15 +110,8 @@ fn results_go_to_stdout_and_errors_to_stderr() {
 
     // A bad input: nothing on stdout, the located error on stderr, exit 2 (with --json too).
     let dir = tempfile::tempdir().expect("a temp folder");
-    let bad = dir.path().join("bad.yaml");
-    let text = std::fs::read_to_string(common::root().join(TUTORIAL)).expect("the tutorial");
-    std::fs::write(
-        &bad,
-        text.replace("  pitch_min: -15 deg", "  pitch_min: -15"),
-    )
-    .expect("a scratch file");
+    let bad = tutorial_with_bad_pitch(dir.path());
     let vehicles = common::root().join("vehicles").display().to_string();
-    let bad = bad.display().to_string();
     for json in [false, true] {
         let mut args = vec!["run", bad.as_str(), "--vehicle-dir", vehicles.as_str()];
         if json {
@@ -178,15 +183,8 @@ fn the_progress_bar_shows_mission_time_percentage_eta_and_behaviour_on_a_termina
 #[test]
 fn an_unwritable_stderr_keeps_the_exit_code() {
     let dir = tempfile::tempdir().expect("a temp folder");
-    let bad = dir.path().join("bad.yaml");
-    let text = std::fs::read_to_string(common::root().join(TUTORIAL)).expect("the tutorial");
-    std::fs::write(
-        &bad,
-        text.replace("  pitch_min: -15 deg", "  pitch_min: -15"),
-    )
-    .expect("a scratch file");
+    let bad = tutorial_with_bad_pitch(dir.path());
     let vehicles = common::root().join("vehicles").display().to_string();
-    let bad = bad.display().to_string();
     let good = mission();
     for (file, code) in [(bad.as_str(), 2), (good.as_str(), 0)] {
         // stderr full.
