@@ -145,9 +145,7 @@ fn bad(c: &HealthCheck, s: &mut CheckState, inp: &HelmInputs, t_start: f64) -> b
             nan || stale || frozen || s.jumped
         }
         CheckKind::Navigation { allowed } => !allowed.contains(&NavSourceName::of(inp.nav.source)),
-        CheckKind::Actuators { mask } => {
-            actuators_available::mask(&inp.actuators_available) & mask != *mask
-        }
+        CheckKind::Actuators { mask } => !actuators_available::all_available(inp, *mask),
         CheckKind::Plugin => inp.plugin_faulted,
         CheckKind::MissionTimeout { limit_s } => t - t_start > *limit_s,
         CheckKind::Geofence { polygon } => {

@@ -282,41 +282,28 @@ impl Registry {
             source: Source::Sealed(self.sealed.len()),
             standard: false,
         };
-        let mut fresh: Vec<Entry> = Vec::with_capacity(d.plugins.len());
+        let mut plugins = Vec::with_capacity(d.plugins.len());
         for p in &d.plugins {
             let role =
                 PluginRole::from_name(&p.role).ok_or_else(|| PluginLoadError::BadCatalogue {
                     file: path.to_path_buf(),
                     reason: format!("`{}`: unknown role `{}`", p.id, p.role),
                 })?;
-            let entry = self.entry_for(
-                origin,
-                Described {
-                    id: &p.id,
-                    version: &p.version,
-                    description: &p.description,
-                    params_schema: &p.params_schema,
-                },
-                role,
-                &fresh,
-            )?;
-            fresh.push(entry);
+            let described = Described {
+                id: &p.id,
+                version: &p.version,
+                description: &p.description,
+                params_schema: &p.params_schema,
+            };
+            plugins.push((described, role));
         }
-        let mut fresh_links: Vec<LinkEntry> = Vec::with_capacity(d.links.len());
-        for l in &d.links {
-            let link = self.link_entry_for(
-                origin,
-                Described {
-                    id: &l.id,
-                    version: &l.version,
-                    description: &l.description,
-                    params_schema: &l.params_schema,
-                },
-                &fresh,
-                &fresh_links,
-            )?;
-            fresh_links.push(link);
-        }
+        let links = d.links.iter().map(|l| Described {
+            id: &l.id,
+            version: &l.version,
+            description: &l.description,
+            params_schema: &l.params_schema,
+        });
+        let (fresh, fresh_links) = self.file_entries(origin, plugins, links)?;
         tracing::debug!(
             file = %path.display(),
             api = ?d.api_version,
@@ -330,12 +317,7 @@ impl Registry {
             panic: PanicStrategy::of_build_info(d.build_info.as_deref()),
             loaded: OnceLock::new(),
         });
-        for e in fresh {
-            self.entries.insert(e.description.id.clone(), e);
-        }
-        for l in fresh_links {
-            self.links.insert(l.description.id.clone(), l);
-        }
+        self.register(fresh, fresh_links);
         Ok(())
     }
 
@@ -397,40 +379,26 @@ impl Registry {
             source: Source::Loaded(self.modules.len()),
             standard,
         };
-        let mut fresh: Vec<Entry> = Vec::with_capacity(infos.len());
-        for info in infos {
-            let entry = self.entry_for(
-                origin,
-                Described {
-                    id: info.id.as_str(),
-                    version: info.version.as_str(),
-                    description: info.description.as_str(),
-                    params_schema: info.params_schema.as_str(),
-                },
-                info.role,
-                &fresh,
-            )?;
-            fresh.push(entry);
-        }
         let links = module.links().map_err(|e| PluginLoadError::BadCatalogue {
             file: path.to_path_buf(),
             reason: format!("its link catalogue call failed: {e}"),
         })?;
-        let mut fresh_links: Vec<LinkEntry> = Vec::with_capacity(links.len());
-        for info in links {
-            let link = self.link_entry_for(
-                origin,
-                Described {
-                    id: info.id.as_str(),
-                    version: info.version.as_str(),
-                    description: info.description.as_str(),
-                    params_schema: info.params_schema.as_str(),
-                },
-                &fresh,
-                &fresh_links,
-            )?;
-            fresh_links.push(link);
-        }
+        let plugins = infos.iter().map(|info| {
+            let described = Described {
+                id: info.id.as_str(),
+                version: info.version.as_str(),
+                description: info.description.as_str(),
+                params_schema: info.params_schema.as_str(),
+            };
+            (described, info.role)
+        });
+        let links = links.iter().map(|info| Described {
+            id: info.id.as_str(),
+            version: info.version.as_str(),
+            description: info.description.as_str(),
+            params_schema: info.params_schema.as_str(),
+        });
+        let (fresh, fresh_links) = self.file_entries(origin, plugins, links)?;
         tracing::debug!(
             file = %path.display(),
             api = ?module.api_version(),
@@ -440,13 +408,40 @@ impl Registry {
             "loaded plugin file"
         );
         self.modules.push(module);
-        for e in fresh {
+        self.register(fresh, fresh_links);
+        Ok(())
+    }
+
+    /// The entries of one file's plugins and then its links, each checked
+    /// ([`Registry::entry_for`], [`Registry::link_entry_for`]) and none registered yet: a
+    /// file is registered whole ([`Registry::register`]) or not at all.
+    fn file_entries<'d>(
+        &self,
+        origin: Origin<'_>,
+        plugins: impl IntoIterator<Item = (Described<'d>, PluginRole)>,
+        links: impl IntoIterator<Item = Described<'d>>,
+    ) -> Result<(Vec<Entry>, Vec<LinkEntry>), PluginLoadError> {
+        let mut fresh: Vec<Entry> = Vec::new();
+        for (d, role) in plugins {
+            let entry = self.entry_for(origin, d, role, &fresh)?;
+            fresh.push(entry);
+        }
+        let mut fresh_links: Vec<LinkEntry> = Vec::new();
+        for d in links {
+            let link = self.link_entry_for(origin, d, &fresh, &fresh_links)?;
+            fresh_links.push(link);
+        }
+        Ok((fresh, fresh_links))
+    }
+
+    /// Registers a file's checked entries and links.
+    fn register(&mut self, entries: Vec<Entry>, links: Vec<LinkEntry>) {
+        for e in entries {
             self.entries.insert(e.description.id.clone(), e);
         }
-        for l in fresh_links {
+        for l in links {
             self.links.insert(l.description.id.clone(), l);
         }
-        Ok(())
     }
 
     /// The entry of one link of the file at `path`: the checks of

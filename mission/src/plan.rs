@@ -96,6 +96,12 @@ pub enum Condition {
     ActuatorsAvailable { indices: Vec<u8> },
 }
 
+/// The bit mask of effector `indices` (vehicle-file order, each below
+/// `seahelm_plugin_api::MAX_EFFECTORS`, as the expander checks): bit i for effector i.
+pub fn effector_mask(indices: &[u8]) -> u16 {
+    indices.iter().fold(0, |m, &i| m | (1 << (i & 15)))
+}
+
 /// A behaviour leaf: what it flies, its goal parameters and its constraints.
 #[derive(Debug, Clone, PartialEq)]
 pub struct Behaviour {

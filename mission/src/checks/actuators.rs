@@ -31,7 +31,7 @@ impl Check for ActuatorCheckSpec {
         let mask = match &self.indices {
             Some(idx) => {
                 x.indices(idx, at)?;
-                idx.iter().fold(0u16, |m, &i| m | (1 << i))
+                crate::plan::effector_mask(idx)
             }
             None => u16::MAX,
         };
