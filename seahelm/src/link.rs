@@ -18,7 +18,7 @@ use seahelm_vehicle::STANDARD_LINK;
 use seahelm_vehicle::{EffectorPhysics, Vehicle};
 use seahelm_vehicle_io::plugin::PluginVehicle;
 use seahelm_vehicle_io::VehicleIo;
-use seahelm_zenoh_link::{Clocking, Endpoint, LinkOptions, Role, VehicleEndpoint};
+use seahelm_zenoh_link::{timeout, Clocking, Endpoint, LinkOptions, Role, VehicleEndpoint};
 use std::time::{Duration, Instant, SystemTime, UNIX_EPOCH};
 
 /// The vehicle's effectors as the link names them: propellers by shaft speed, control
@@ -83,25 +83,16 @@ pub struct Connect {
 /// when given.
 fn options(vehicle: &Vehicle, endpoint: Option<&str>) -> Result<LinkOptions, String> {
     let link = &vehicle.spec.link;
-    let file = || {
-        vehicle
-            .path
-            .as_deref()
-            .map_or_else(|| vehicle.spec.name.clone(), |p| p.display().to_string())
-    };
     if link.plugin != STANDARD_LINK {
         return Err(format!(
             "seahelm sim serves the standard link, `{STANDARD_LINK}`; the vehicle file `{}` names the link plugin `{}`",
-            file(),
+            vehicle_file(vehicle),
             link.plugin
         ));
     }
-    let text = endpoint.or(link.endpoint.as_deref()).ok_or_else(|| {
-        format!(
-            "no endpoint for the link: the vehicle file `{}` has no link.endpoint; name one with --listen tcp/HOST:PORT",
-            file()
-        )
-    })?;
+    let text = endpoint
+        .or(link.endpoint.as_deref())
+        .ok_or_else(|| no_endpoint(vehicle, "--listen"))?;
     let endpoint = Endpoint::parse(text).map_err(|e| e.to_string())?;
     Ok(LinkOptions {
         domain: link.domain(),
@@ -110,8 +101,20 @@ fn options(vehicle: &Vehicle, endpoint: Option<&str>) -> Result<LinkOptions, Str
     })
 }
 
-fn duration(s: f64) -> Duration {
-    Duration::from_secs_f64(s.clamp(0.0, 86_400.0))
+/// The vehicle file as messages name it: its path, else the vehicle's name.
+fn vehicle_file(vehicle: &Vehicle) -> String {
+    vehicle
+        .path
+        .as_deref()
+        .map_or_else(|| vehicle.spec.name.clone(), |p| p.display().to_string())
+}
+
+/// The link has no endpoint: the file gives none, and `flag` would.
+fn no_endpoint(vehicle: &Vehicle, flag: &str) -> String {
+    format!(
+        "no endpoint for the link: the vehicle file `{}` has no link.endpoint; name one with {flag} tcp/HOST:PORT",
+        vehicle_file(vehicle)
+    )
 }
 
 /// A flight of `mission` on the vehicle at `connect`. In lockstep the vehicle is a simulator,
@@ -131,13 +134,7 @@ pub fn linked(
             .link(&link.plugin)
             .is_some_and(|l| l.params.iter().any(|p| p.name == "endpoint"))
     {
-        return Err(RunError::Config(format!(
-            "no endpoint for the link: the vehicle file `{}` has no link.endpoint; name one with --connect tcp/HOST:PORT",
-            vehicle
-                .path
-                .as_deref()
-                .map_or_else(|| vehicle.spec.name.clone(), |p| p.display().to_string())
-        )));
+        return Err(RunError::Config(no_endpoint(vehicle, "--connect")));
     }
     // The link's id, placement and parameters are checked before any plugin is built, and
     // an error is shown at the vehicle file's line it is about.
@@ -301,7 +298,7 @@ pub fn serve(
             "real time"
         }
     ));
-    if !link.wait_for_executive(duration(opts.startup_timeout_s)) {
+    if !link.wait_for_executive(timeout(opts.startup_timeout_s)) {
         return Err(ServeError::NoExecutive {
             endpoint: endpoint.to_string(),
             timeout_s: opts.startup_timeout_s,
@@ -309,7 +306,7 @@ pub fn serve(
     }
     let n = vehicle.effectors.len();
     let mut v = SimulatedVehicle::new(sim, CONTROL_PERIOD_S / PHYSICS_STEPS as f64);
-    let mut failsafe = Failsafe::new(duration(opts.command_timeout_s));
+    let mut failsafe = Failsafe::new(timeout(opts.command_timeout_s));
     let started = Instant::now();
     let mut k: u64 = 0;
     loop {

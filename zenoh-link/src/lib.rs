@@ -20,6 +20,16 @@ pub use node::{Endpoint, LinkOptions, Role};
 pub use timing::TickTimer;
 pub use vehicle::{Command, VehicleEndpoint};
 
+/// A timeout of `s` seconds as a [`std::time::Duration`]: clamped to [0 s, 24 h], and 0 for
+/// a NaN or an infinity, so a setting from a file or a flag can never panic here.
+pub fn timeout(s: f64) -> std::time::Duration {
+    std::time::Duration::from_secs_f64(if s.is_finite() {
+        s.clamp(0.0, 86_400.0)
+    } else {
+        0.0
+    })
+}
+
 /// Why the link could not start or went down.
 #[derive(Debug, thiserror::Error)]
 pub enum LinkError {

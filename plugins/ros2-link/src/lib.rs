@@ -13,8 +13,7 @@ use seahelm_plugin_api::{
 };
 use seahelm_vehicle_io::plugin::{failure_to_abi, to_abi, truth_to_abi};
 use seahelm_vehicle_io::VehicleIo;
-use seahelm_zenoh_link::{Clocking, Endpoint, LinkOptions, LinkedVehicle, Role};
-use std::time::Duration;
+use seahelm_zenoh_link::{timeout, Clocking, Endpoint, LinkOptions, LinkedVehicle, Role};
 
 /// The id of the standard link.
 pub const ID: &str = "seahelm.link.ros2";
@@ -54,14 +53,6 @@ const PARAMS: &[ParamSpec] = &[
         },
     },
 ];
-
-fn duration(s: f64) -> Duration {
-    Duration::from_secs_f64(if s.is_finite() {
-        s.clamp(0.0, 86_400.0)
-    } else {
-        0.0
-    })
-}
 
 impl Link for Ros2Link {
     const ID: &'static str = ID;
@@ -120,8 +111,8 @@ impl Link for Ros2Link {
             },
             effectors,
             &required,
-            duration(setup.startup_timeout_s),
-            duration(setup.link_timeout_s),
+            timeout(setup.startup_timeout_s),
+            timeout(setup.link_timeout_s),
         )
         .map_err(|e| PluginError::new(ErrorKind::Internal, e.to_string()))?;
         let log = ctx.log;
